@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.20)
+project(flextrack VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FLEXTRACK_BUILD_TESTS "Build the unit tests" ON)
+option(FLEXTRACK_BUILD_VALIDATION "Build the validation harness (needs Simbody)" ON)
+option(FLEXTRACK_NO_MALLOC_CHECK "Compile EIGEN_RUNTIME_NO_MALLOC into the library (debug allocation checks)" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymGEigsShiftSolver.h REQUIRED)
+
+include(GNUInstallDirs)
+
+# ---- the library ---------------------------------------------------------------
+file(GLOB FLEXTRACK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/*.cpp)
+add_library(flextrack ${FLEXTRACK_SOURCES})
+add_library(flextrack::flextrack ALIAS flextrack)
+target_include_directories(flextrack PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/lib/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(flextrack PRIVATE ${SPECTRA_INCLUDE_DIR})
+target_link_libraries(flextrack PUBLIC Eigen3::Eigen PRIVATE GSL::gsl nlohmann_json::nlohmann_json)
+set_target_properties(flextrack PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(flextrack PRIVATE -Wall -Wextra)
+if(FLEXTRACK_NO_MALLOC_CHECK)
+  target_compile_definitions(flextrack PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+endif()
+
+# ---- the command-line tool -----------------------------------------------------
+file(GLOB FLEXTRACK_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/flextrack/*.cpp)
+if(FLEXTRACK_TOOL_SOURCES)
+  add_executable(flextrack_cli ${FLEXTRACK_TOOL_SOURCES})
+  set_target_properties(flextrack_cli PROPERTIES OUTPUT_NAME flextrack)
+  target_link_libraries(flextrack_cli PRIVATE flextrack nlohmann_json::nlohmann_json)
+  install(TARGETS flextrack_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# ---- benchmarks (not tests) ----------------------------------------------------
+file(GLOB FLEXTRACK_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/*.cpp)
+foreach(src ${FLEXTRACK_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE flextrack)
+endforeach()
+
+# ---- install and package config ------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS flextrack EXPORT flextrackTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY lib/include/flextrack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT flextrackTargets NAMESPACE flextrack:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flextrack)
+configure_package_config_file(cmake/flextrackConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/flextrackConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flextrack)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flextrackConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flextrackConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/flextrackConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flextrack)
+
+# ---- tests -----------------------------------------------------------------------
+if(FLEXTRACK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FLEXTRACK_BUILD_VALIDATION AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/CMakeLists.txt)
+  add_subdirectory(validation)
+endif()

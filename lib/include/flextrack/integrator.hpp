@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// Time integration of a linear time-varying second-order system
+///   M(t) a + C(t) v + K(t) d = F(t),
+/// which is the form of the reduced equation (62) once s(t) is prescribed.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+namespace flextrack {
+
+/// The system being integrated. evaluate() must not allocate (it runs per step).
+class SecondOrderSystem {
+ public:
+  virtual ~SecondOrderSystem() = default;
+  /// Number of generalized coordinates n.
+  virtual int size() const = 0;
+  /// Fill M, C, K (n x n) and F (n) at time t [s]. M is symmetric positive definite.
+  virtual void evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C,
+                        Eigen::Ref<Eigen::MatrixXd> K, Eigen::Ref<Eigen::VectorXd> F) = 0;
+};
+
+/// Outcome of one advance: ok, or why not (the caller stops and reports; the state is the
+/// last good one).
+struct StepStatus {
+  bool ok = true;
+  std::string message;  ///< empty when ok
+};
+
+/// Counters reported in summary.json.
+struct IntegratorStats {
+  long steps = 0;            ///< accepted steps
+  long rejected = 0;         ///< rejected steps (adaptive only)
+  long evaluations = 0;      ///< calls of SecondOrderSystem::evaluate
+  long factorizations = 0;   ///< dense LU/LDLT factorizations
+};
+
+enum class IntegratorKind { GeneralizedAlpha, Newmark, RungeKutta, Bdf };
+
+/// Options for makeIntegrator. Fixed-step methods use dt; adaptive ones use rtol/atol
+/// (gsl_odeiv2 y-error control on [d; v]) and dt as the initial step.
+struct IntegratorOptions {
+  IntegratorKind kind = IntegratorKind::GeneralizedAlpha;
+  double dt = 1e-3;          ///< step [s] (fixed) or first trial step (adaptive)
+  double rho_inf = 0.9;      ///< generalized-alpha spectral radius at infinity, in [0, 1]
+  double beta = 0.25;        ///< Newmark beta
+  double gamma = 0.5;        ///< Newmark gamma
+  double rtol = 1e-8;        ///< adaptive relative tolerance
+  double atol = 1e-10;       ///< adaptive absolute tolerance
+  long max_steps = 100000000;  ///< adaptive: per advanceTo call
+};
+
+/// A time stepper for SecondOrderSystem. Usage: initialize, then advanceTo(t_out) for
+/// increasing output times; reset() after an impulsive velocity update.
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  /// Bind the system and the initial state; computes the initial acceleration from the
+  /// equation of motion. @throws std::invalid_argument on size mismatch or non-finite values.
+  virtual void initialize(SecondOrderSystem& system, double t0, const Eigen::VectorXd& d0,
+                          const Eigen::VectorXd& v0) = 0;
+  /// Advance to exactly t_target (> t()). Fixed-step methods take steps of dt, the last one
+  /// shortened to land on t_target. On failure the state is left at the last good step.
+  virtual StepStatus advanceTo(double t_target) = 0;
+  /// Replace the state at the current time (after an impulse), recompute the acceleration.
+  virtual void reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) = 0;
+  virtual double t() const = 0;
+  virtual const Eigen::VectorXd& d() const = 0;
+  virtual const Eigen::VectorXd& v() const = 0;
+  /// Acceleration satisfying the equation of motion at t() (not the method's internal a).
+  virtual const Eigen::VectorXd& a() const = 0;
+  virtual const IntegratorStats& stats() const = 0;
+  /// Method name with its parameters, for summaries ("generalized-alpha rho_inf=0.9").
+  virtual std::string describe() const = 0;
+};
+
+/// @throws std::invalid_argument on out-of-range options (dt <= 0, rho_inf outside [0,1], ...).
+std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& options);
+
+}  // namespace flextrack

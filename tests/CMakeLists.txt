@@ -1,0 +1,30 @@
+find_package(Boost REQUIRED COMPONENTS unit_test_framework)
+
+# Shared fixtures (a beam, a truss, a vehicle), like Drake's test_utilities.
+file(GLOB FLEXTRACK_TEST_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+if(FLEXTRACK_TEST_COMMON)
+  add_library(flextrack_test_common STATIC ${FLEXTRACK_TEST_COMMON})
+  target_link_libraries(flextrack_test_common PUBLIC flextrack)
+  target_include_directories(flextrack_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
+# Every tests/*_test.cpp is one Boost.Test executable and one ctest test.
+file(GLOB FLEXTRACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src ${FLEXTRACK_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE flextrack Boost::unit_test_framework GSL::gsl nlohmann_json::nlohmann_json)
+  if(TARGET flextrack_test_common)
+    target_link_libraries(${name} PRIVATE flextrack_test_common)
+  endif()
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${SPECTRA_INCLUDE_DIR})
+  target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
+    FLEXTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+
+# Extra test scripts (CLI, consumer build) live in tests/cmake/*.cmake and are included here.
+file(GLOB FLEXTRACK_TEST_SCRIPTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/*.cmake)
+foreach(script ${FLEXTRACK_TEST_SCRIPTS})
+  include(${script})
+endforeach()
