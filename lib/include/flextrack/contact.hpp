@@ -1,0 +1,109 @@
+#pragma once
+/// @file
+/// Rails and moving-contact kinematics (paper, Sec. IV, Eqs. 63-78): the interpolation that
+/// gives a wheel's displacement from the nodal DOFs of the rail element under it,
+///   q_2b = G(s) q_1b + p(s),                                            Eq. (63)
+/// with linear axial and cubic Hermite bending shape functions (Eqs. 73-75).
+///
+/// Frame-free form used here (equivalent to Eqs. 68-72 for any element frame C^gamma): for a
+/// straight element of length l along the unit vector e, at xi in [0, 1],
+///   u(xi) = N1 P|| u_a + N2 P|| u_b + H1 P_|_ u_a + H3 P_|_ u_b + l H2 (r_a x e) + l H4 (r_b x e)
+/// with P|| = e e^T, P_|_ = I - e e^T, N = (1-xi, xi), H = Eqs. (74)-(75). The slope of the
+/// transverse displacement is r x e, which is (0, r_z, -r_y) for e = x: the plus sign for y
+/// and the MINUS sign for z of READING_NOTES item 4 (the printed Eq. 71 is wrong there).
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "flextrack/fe_model.hpp"
+
+namespace flextrack {
+
+/// A rail: an ordered chain of consecutive Beam elements of body 1, all collinear (rectilinear
+/// track, paper Sec. IV-A), with rigid approach and exit track before and after it.
+struct Rail {
+  std::vector<int> elements;   ///< indices into FeModel::elements, in travel order
+  double approach_length = 0;  ///< rigid track before the first node [m]
+  double exit_length = 0;      ///< rigid track after the last node [m]
+};
+
+/// A contact node of body 2 on a rail. Its position along the rail at s = 0 is taken from the
+/// vehicle's node coordinates (the node must lie on the rail line).
+struct Wheel {
+  int node = 0;  ///< node index in the vehicle FeModel
+  int rail = 0;  ///< index into the rail list
+};
+
+/// Where a rail coordinate sigma falls.
+enum class TrackZone { Approach, Structure, Exit, Beyond };
+
+/// Interpolation of one wheel at one s: the up-to-12 body-1 DOFs it touches and the dim x 12
+/// blocks of G, G_s, G_ss (columns = [u_a(3), r_a(3), u_b(3), r_b(3)]; rows = dim translations).
+struct WheelStencil {
+  TrackZone zone = TrackZone::Approach;
+  int element = -1;                  ///< rail element index (position in Rail::elements), or -1
+  double xi = 0;                     ///< local coordinate in [0, 1]
+  std::array<int, 12> dof{};         ///< body-1 DOF index per column, -1 if absent or fixed
+  Eigen::Matrix<double, 3, 12> N;    ///< G rows  [-]
+  Eigen::Matrix<double, 3, 12> N_s;  ///< dG/ds   [1/m]
+  Eigen::Matrix<double, 3, 12> N_ss; ///< d2G/ds2 [1/m^2]
+};
+
+/// Contact kinematics of all wheels on their rails. Built once (the rail tables), then
+/// evaluated per step with no allocation.
+class ContactKinematics {
+ public:
+  /// @throws std::invalid_argument naming the rail/wheel if a rail is empty, not connected,
+  ///   not in order, not collinear, made of Bar elements, if rails are not parallel (the
+  ///   vehicle translates rigidly along one direction), or if a wheel node is off its rail.
+  ContactKinematics(const FeModel& structure, const FeModel& vehicle, std::vector<Rail> rails,
+                    std::vector<Wheel> wheels);
+
+  int dim() const { return dim_; }
+  int numWheels() const { return static_cast<int>(wheels_.size()); }
+  /// Number of contact DOFs n_c = dim * wheels (translational compatibility, paper Sec. IV-B).
+  int numContactDofs() const { return dim_ * numWheels(); }
+  /// Unit direction of travel e (all rails are parallel to it).
+  const Eigen::Vector3d& direction() const { return direction_; }
+  /// Rail coordinate of wheel k at vehicle position s: sigma = s + offset_k.
+  double sigma(int wheel, double s) const { return s + offset_[wheel]; }
+  double offset(int wheel) const { return offset_[wheel]; }
+  const std::vector<Wheel>& wheels() const { return wheels_; }
+  const std::vector<Rail>& rails() const { return rails_; }
+  /// Rail stations (node positions along the rail, from 0 at its first node) [m].
+  const std::vector<double>& stations(int rail) const { return stations_[rail]; }
+  /// Body-1 node indices of a rail, in order (size = elements + 1).
+  const std::vector<int>& railNodes(int rail) const { return rail_nodes_[rail]; }
+
+  /// Fill the stencil of wheel k at s. At an element boundary the element being entered is
+  /// used: `side` = +1 takes the element ahead of the boundary, -1 the one behind (paper, end
+  /// of Sec. IV: one-sided limits). @throws std::out_of_range if the wheel is beyond all track.
+  void stencil(int wheel, double s, int side, WheelStencil& out) const;
+
+  /// Zone of a wheel at s without filling a stencil.
+  TrackZone zone(int wheel, double s) const;
+
+  /// Values of s in (s_lo, s_hi] at which some wheel crosses a rail station (enters, leaves
+  /// or changes element), sorted. Used for the one-sided limits and the velocity jump.
+  std::vector<double> switchPoints(double s_lo, double s_hi) const;
+
+  /// Interpolation of a rail point at sigma (a probe), same layout as a wheel stencil.
+  void railPointStencil(int rail, double sigma, int side, WheelStencil& out) const;
+
+ private:
+  void fill(int rail, double sigma, int side, WheelStencil& out) const;
+
+  int dim_ = 2;
+  std::vector<Rail> rails_;
+  std::vector<Wheel> wheels_;
+  std::vector<double> offset_;
+  std::vector<std::vector<double>> stations_;
+  std::vector<std::vector<int>> rail_nodes_;
+  std::vector<Eigen::Matrix<int, Eigen::Dynamic, 6>> rail_dof_;  // DOF map rows of rail nodes
+  std::vector<Eigen::Vector3d> origin_;
+  Eigen::Vector3d direction_ = Eigen::Vector3d::UnitX();
+  Eigen::Matrix3d cross_e_;  // [e]x, so that r x e = -[e]x r
+};
+
+}  // namespace flextrack

@@ -1,0 +1,181 @@
+#pragma once
+/// @file
+/// The reduced, constraint-free equations of motion (paper, Eqs. 38-62), assembled per step
+/// from constant blocks precomputed once and B(s) = G(s) phi_1b:
+///   M0 eta'' + C eta' + K eta = F,                                      Eq. (62)
+///   M0 = T^T Mbar T, C = D0 + 2 s' D_alpha, K = K0 + s' K_alpha + s'' K_beta + s'^2 K_gamma,
+///   F = T^T Fbar_e - K~0 p - s' K~_alpha p_s - s'' K~_beta p_s - s'^2 K~_gamma p_ss.
+/// eta = [eta_1 (m1 structure modes); eta_2 (m2 vehicle fixed-interface modes)].
+/// See docs/theory.md for the derivation of each block and the equation map.
+
+#include <Eigen/Core>
+#include <Eigen/Cholesky>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flextrack/contact.hpp"
+#include "flextrack/fe_model.hpp"
+#include "flextrack/modal.hpp"
+
+namespace flextrack {
+
+/// Damping of one body.
+struct DampingSpec {
+  enum class Kind { None, Modal, Rayleigh, Matrix };
+  Kind kind = Kind::None;
+  double ratio = 0;  ///< Modal: the same ratio zeta for every mode (Eqs. 21, 28)
+  Eigen::VectorXd ratios;  ///< Modal: per-mode ratios (overrides `ratio` where given)
+  double alpha = 0;  ///< Rayleigh: D = alpha M + beta K
+  double beta = 0;
+  // Matrix: FeModel::D is used.
+};
+
+/// A nodal force component f(t) = value * shape(t) on one body.
+struct NodalLoad {
+  int body = 1;        ///< 1 structure, 2 vehicle
+  int node = 0;
+  int component = Uy;  ///< Component
+  double value = 0;    ///< [N] or [N m]
+  std::function<double(double)> shape;  ///< time function; empty = constant 1
+};
+
+/// Everything that defines the reduced model (built once).
+struct ModelSpec {
+  FeModel structure;                 ///< body 1 (supports already applied)
+  int structure_modes = 10;          ///< m1
+  DampingSpec structure_damping;
+  FeModel vehicle;                   ///< body 2
+  int vehicle_modes = 0;             ///< m2 (fixed-interface modes kept)
+  DampingSpec vehicle_damping;
+  std::vector<Rail> rails;
+  std::vector<Wheel> wheels;         ///< contact nodes of body 2 (n_c = dim * wheels)
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< [m/s^2], on both bodies
+  std::vector<NodalLoad> loads;
+};
+
+/// Which terms of Eq. (62) a run needs: a term whose factor vanishes for the scene is not
+/// computed (paper: "one can simply bypass that part of the computation").
+struct TermSet {
+  bool motion_damping = false;   ///< 2 s' D_alpha        (s' != 0)
+  bool k_beta = false;           ///< s'' K_beta          (s'' != 0)
+  bool k_gamma = false;          ///< s'^2 K_gamma        (s' != 0)
+  bool k_alpha = false;          ///< s' K_alpha          (body-2 damping coupling contact DOFs)
+  bool structure_damping = false;///< phi_1^T D_1 phi_1
+  bool vehicle_damping = false;  ///< D_2 blocks (Eq. 28 form or general)
+  bool vehicle_modes = false;    ///< eta_2 block present (m2 > 0)
+  bool k0_tilde = false;         ///< K~0 p       (body 2 not translation invariant on its rails)
+  bool k_alpha_tilde = false;    ///< s' K~_alpha p_s
+  bool k_beta_tilde = false;     ///< s'' K~_beta p_s  (drive reaction while accelerating)
+  bool k_gamma_tilde = false;    ///< s'^2 K~_gamma p_ss (curved track: never on straight rails)
+  bool time_loads = false;       ///< time-varying nodal loads
+  /// Names of the terms in use, e.g. {"M0", "D0", "2s'D_alpha", "s'^2K_gamma"}.
+  std::vector<std::string> names() const;
+};
+
+/// The invariant part of the reduced model: modes, constant body-2 blocks, rail tables,
+/// load projections. Never modified by the per-step evaluation.
+class ReducedModel {
+ public:
+  /// Build from a spec. @throws std::invalid_argument with the offending field on bad input.
+  explicit ReducedModel(ModelSpec spec);
+
+  int m1() const { return m1_; }
+  int m2() const { return m2_; }
+  int nc() const { return nc_; }
+  int size() const { return m1_ + m2_; }
+  int dim() const { return spec_.structure.dim; }
+  const ModelSpec& spec() const { return spec_; }
+  const ContactKinematics& contact() const { return contact_; }
+  const Modes& structureModes() const { return modes1_; }
+  const VehicleReduction& vehicleReduction() const { return red2_; }
+  /// Terms that may be non-zero for this model whatever the motion (the run narrows them).
+  const TermSet& modelTerms() const { return model_terms_; }
+  /// Seconds spent building (eigen-solves and constant blocks).
+  double buildSeconds() const { return build_seconds_; }
+
+  // Constant blocks (names follow docs/theory.md).
+  const Eigen::MatrixXd& phi1b() const { return phi1b_; }   ///< n_1b x m1 rail DOF rows of phi_1
+  int phi1bRow(int dof1) const { return dof_to_row_[dof1]; } ///< row of a body-1 DOF in phi1b, -1
+  const Eigen::MatrixXd& Mcc() const { return Mcc_; }   ///< phi~2^T M2 phi~2
+  const Eigen::MatrixXd& Kcc() const { return Kcc_; }   ///< phi~2^T K2 phi~2
+  const Eigen::MatrixXd& Dcc() const { return Dcc_; }   ///< phi~2^T D2 phi~2
+  const Eigen::MatrixXd& Mnc() const { return Mnc_; }   ///< phi_2n^T M2 phi~2
+  const Eigen::MatrixXd& Dnc() const { return Dnc_; }   ///< phi_2n^T D2 phi~2
+  const Eigen::MatrixXd& D1() const { return D1_; }     ///< phi_1^T D1 phi_1 (m1 x m1)
+  const Eigen::MatrixXd& Dnn() const { return Dnn_; }   ///< phi_2n^T D2 phi_2n (m2 x m2)
+  const Eigen::VectorXd& pdir() const { return pdir_; } ///< p_s: travel direction per contact DOF
+  const Eigen::VectorXd& f1() const { return f1_; }     ///< phi_1^T F_1 (gravity)
+  const Eigen::VectorXd& f2c() const { return f2c_; }   ///< phi~2^T F_2 (gravity)
+  const Eigen::VectorXd& f2n() const { return f2n_; }   ///< phi_2n^T F_2 (gravity)
+  const Eigen::VectorXd& KccP() const { return Kcc_p_; }///< Kcc p_s (zero when translation invariant)
+  const Eigen::VectorXd& MccP() const { return Mcc_p_; }///< Mcc p_s
+  const Eigen::VectorXd& MncP() const { return Mnc_p_; }///< Mnc p_s
+  const Eigen::VectorXd& DccP() const { return Dcc_p_; }///< Dcc p_s
+  const Eigen::VectorXd& DncP() const { return Dnc_p_; }///< Dnc p_s
+  /// Projections of the time-varying nodal loads: column j = [phi_1^T f_j ; phi~2^T f_j ; phi_2n^T f_j].
+  const Eigen::MatrixXd& loadProjections() const { return load_proj_; }
+
+ private:
+  ModelSpec spec_;
+  ContactKinematics contact_;
+  Modes modes1_;
+  VehicleReduction red2_;
+  TermSet model_terms_;
+  int m1_ = 0, m2_ = 0, nc_ = 0;
+  double build_seconds_ = 0;
+  Eigen::MatrixXd phi1b_;
+  std::vector<int> dof_to_row_;
+  Eigen::MatrixXd Mcc_, Kcc_, Dcc_, Mnc_, Dnc_, D1_, Dnn_, load_proj_;
+  Eigen::VectorXd pdir_, f1_, f2c_, f2n_, Kcc_p_, Mcc_p_, Mnc_p_, Dcc_p_, Dnc_p_;
+};
+
+/// Per-step buffers, sized once from a model (Pinocchio's Data). evaluate() fills M0, C, K, F
+/// and the contact matrices B, B_s, B_ss without allocating.
+struct Workspace {
+  explicit Workspace(const ReducedModel& model);
+  Eigen::MatrixXd M0, C, K;   ///< n x n, n = m1 + m2
+  Eigen::VectorXd F;          ///< n
+  Eigen::MatrixXd B, B_s, B_ss;  ///< n_c x m1: G phi_1b and its s-derivatives
+  Eigen::MatrixXd McB, McBs, McBss, DcB, DcBs, KcB;  ///< n_c x m1 products with the constant blocks
+  Eigen::VectorXd p;          ///< n_c, p(s) = (s - 0) p_s for straight rails
+  std::vector<WheelStencil> stencils;
+  TermSet terms;              ///< the terms evaluate() computes (set by the caller once)
+  double s = 0, s_dot = 0, s_ddot = 0;  ///< where the buffers were last evaluated
+};
+
+/// Fill ws.B, ws.B_s, ws.B_ss at s (wheel stencils, `side` as ContactKinematics::stencil).
+void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int side);
+
+/// Eq. (62) at (s, s', s'') and time t (for time-varying loads): fills ws.M0, ws.C, ws.K, ws.F.
+/// Only the terms in ws.terms are computed. No allocation.
+void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot,
+              double t, int side = +1);
+
+/// Physical quantities recovered from (eta, eta', eta'') after evaluate() at the same s.
+struct Recovered {
+  Eigen::VectorXd q2b, q2b_dot, q2b_ddot;  ///< wheel displacements, velocities, accelerations
+  Eigen::VectorXd contact_force;          ///< F_c (n_c): force of body 2 on body 1 [N], Eq. (9)
+  double kinetic = 0, potential = 0;      ///< energies [J] (potential includes gravity)
+  double damping_power = 0;               ///< q'^T D q' [W] (>= 0)
+  double drive_power = 0;                 ///< power of the constraint forces = -s' F_c.(G_s q_1b + p_s) [W]
+  double load_power = 0;                  ///< power of time-varying nodal loads [W]
+  explicit Recovered(const ReducedModel& model);
+};
+
+/// Contact forces (Eq. 9 with E_2 of Eq. 11, projected on phi~2), energies and powers.
+void recover(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
+             const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot, double t,
+             Recovered& out);
+
+/// Velocity jump where B_s jumps (a wheel entering or leaving the structure over a support
+/// with non-zero slope, or crossing an element boundary where the axial rows of G_s jump):
+/// plastic impulse along the eliminated constraint, T^T Mbar (qbar'+ - qbar'-) = 0, i.e.
+///   M0 (eta'+ - eta'-) = -s' T^T Mbar (T_s+ - T_s-) eta.
+/// `before` and `after` hold B_s on either side (from evaluateContact with side -1, +1).
+/// Returns the new eta' in eta_dot. No allocation beyond the LDLT in `solver`.
+void velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after,
+                  double s_dot, const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot);
+
+}  // namespace flextrack

@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// A run: a reduced model, a prescribed motion, an integrator, initial state and outputs.
+/// simulate() integrates Eq. (62) between the contact switch points, applies the velocity
+/// jump at each, and samples probes, wheel forces and the energy balance.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flextrack/integrator.hpp"
+#include "flextrack/motion.hpp"
+#include "flextrack/reduced_model.hpp"
+
+namespace flextrack {
+
+/// A quantity sampled at every output time.
+struct Probe {
+  enum class Kind { StructureDof, VehicleDof, RailPoint };
+  Kind kind = Kind::StructureDof;
+  int node = 0;          ///< StructureDof / VehicleDof: node index of that body
+  int component = Uy;    ///< Component
+  int rail = 0;          ///< RailPoint: rail index
+  double position = 0;   ///< RailPoint: rail coordinate sigma [m]
+  std::string label;     ///< column name stem (e.g. "midspan_uy"); units are appended
+};
+
+/// Initial state of eta.
+struct InitialState {
+  enum class Kind { Rest, Static, Mode };
+  Kind kind = Kind::Rest;
+  int mode = 1;          ///< Mode: index among the FLEXIBLE structure modes, 1 = first flexible
+  double amplitude = 0;  ///< Mode: largest translational displacement of body 1 [m]
+};
+
+/// How to run.
+struct RunSpec {
+  std::shared_ptr<const MotionProfile> motion;
+  IntegratorOptions integrator;
+  InitialState initial;
+  double t_start = 0;     ///< [s]
+  double t_end = 1;       ///< [s]
+  double output_dt = 0;   ///< sampling interval [s]; 0 = every integrator step (fixed) or dt
+  std::vector<Probe> probes;
+  bool wheel_forces = true;    ///< one column per wheel and component
+  bool energy = true;          ///< energy, drive work, balance residual columns
+  bool velocity_jumps = true;  ///< apply velocityJump at switch points
+  double tau_length = 0;       ///< l for tau = v t / l (0: tau column = NaN-free 0)
+  double tau_speed = 0;        ///< v for tau
+};
+
+/// What a run produced. On failure `ok` is false, `message` says when and why, and the
+/// history holds the rows up to the last good step.
+struct RunResult {
+  bool ok = true;
+  std::string message;
+  std::vector<std::string> columns;   ///< "t [s]", "tau [-]", "s [m]", probes..., forces..., energy
+  std::vector<Eigen::VectorXd> rows;  ///< one per output time
+  TermSet terms;                      ///< terms used
+  IntegratorStats stats;
+  std::string integrator;             ///< describe()
+  double wall_seconds = 0;            ///< integration loop only
+  double build_seconds = 0;           ///< model precompute
+  long velocity_jumps = 0;            ///< switch points where the velocity update was applied
+  double max_velocity_jump = 0;       ///< largest |delta eta'| (2-norm)
+  double energy_balance_max = 0;      ///< max |E - E0 - W_drive - W_loads + W_damp| / max(|E|,...)
+  std::vector<std::string> notes;     ///< events worth stating (entering over a sloped support...)
+};
+
+/// Terms a run needs given the model and the motion (constant speed: no s'' terms, ...).
+TermSet termsForRun(const ReducedModel& model, const MotionProfile& motion, double t0, double t1);
+
+/// Integrate. Never throws for numerical trouble (returns ok = false with the message);
+/// throws std::invalid_argument for inconsistent specs (t_end <= t_start, probe out of range).
+RunResult simulate(const ReducedModel& model, const RunSpec& run);
+
+}  // namespace flextrack
