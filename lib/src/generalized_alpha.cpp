@@ -1,0 +1,167 @@
+#include "generalized_alpha.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include "integrator_detail.hpp"
+
+namespace flextrack::detail {
+
+AlphaParameters chungHulbertParameters(double rho_inf) {
+  AlphaParameters p;
+  p.alpha_m = (2 * rho_inf - 1) / (rho_inf + 1);                          // Eq. (25)
+  p.alpha_f = rho_inf / (rho_inf + 1);                                    // Eq. (25)
+  p.gamma = 0.5 - p.alpha_m + p.alpha_f;                                  // Eq. (17)
+  p.beta = 0.25 * (1 - p.alpha_m + p.alpha_f) * (1 - p.alpha_m + p.alpha_f);  // Eq. (20)
+  return p;
+}
+
+GeneralizedAlphaIntegrator::GeneralizedAlphaIntegrator(double dt, const AlphaParameters& parameters,
+                                                       std::string description)
+    : dt_(dt), p_(parameters), description_(std::move(description)) {}
+
+void GeneralizedAlphaIntegrator::requireInitialized(const char* what) const {
+  if (system_ == nullptr) {
+    throw std::logic_error(std::string("GeneralizedAlphaIntegrator::") + what +
+                           ": called before initialize()");
+  }
+}
+
+void GeneralizedAlphaIntegrator::initialize(SecondOrderSystem& system, double t0,
+                                            const Eigen::VectorXd& d0,
+                                            const Eigen::VectorXd& v0) {
+  const int n = system.size();
+  if (n <= 0) {
+    throw std::invalid_argument("GeneralizedAlphaIntegrator::initialize: system size must be > 0, got " +
+                                std::to_string(n));
+  }
+  if (!std::isfinite(t0)) {
+    throw std::invalid_argument("GeneralizedAlphaIntegrator::initialize: t0 must be finite, got " +
+                                formatDouble(t0));
+  }
+  checkState(n, d0, v0, "GeneralizedAlphaIntegrator::initialize");
+  system_ = &system;
+  n_ = n;
+  t_ = t0;
+  // Size every buffer once; step() only reuses them.
+  for (Eigen::VectorXd* x : {&d_, &v_, &a_alg_, &Ma_, &R_, &a_eom_, &d_new_, &v_new_, &a_new_,
+                             &Ma_new_, &R_new_, &d_pred_, &v_pred_, &rhs_, &F_}) {
+    x->setZero(n);
+  }
+  for (Eigen::MatrixXd* A : {&M_, &C_, &K_, &S_}) A->setZero(n, n);
+  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n);
+  ldlt_M_ = Eigen::LDLT<Eigen::MatrixXd>(n);
+  stats_ = IntegratorStats{};
+  d_ = d0;
+  v_ = v0;
+  restartAtCurrentState();
+}
+
+void GeneralizedAlphaIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) {
+  requireInitialized("reset");
+  checkState(n_, d, v, "GeneralizedAlphaIntegrator::reset");
+  d_ = d;
+  v_ = v;
+  restartAtCurrentState();
+}
+
+void GeneralizedAlphaIntegrator::computeEomAcceleration() {
+  ldlt_M_.compute(M_);
+  ++stats_.factorizations;
+  rhs_ = F_;
+  rhs_.noalias() -= C_ * v_;
+  rhs_.noalias() -= K_ * d_;
+  a_eom_ = ldlt_M_.solve(rhs_);  // a = M^-1 (F - C v - K d)
+}
+
+void GeneralizedAlphaIntegrator::restartAtCurrentState() {
+  system_->evaluate(t_, M_, C_, K_, F_);
+  ++stats_.evaluations;
+  computeEomAcceleration();
+  if (ldlt_M_.info() != Eigen::Success || !a_eom_.allFinite()) {
+    throw std::invalid_argument("GeneralizedAlphaIntegrator: the initial acceleration at t=" +
+                                formatDouble(t_) +
+                                " is not finite (expected M symmetric positive definite and "
+                                "finite M, C, K, F)");
+  }
+  // A consistent start: the algorithmic acceleration equals the physical one, and
+  // (M a)_0 + R_0 = 0 holds to round-off.
+  a_alg_ = a_eom_;
+  Ma_.noalias() = M_ * a_alg_;  // (M a)_n
+  R_ = -F_;
+  R_.noalias() += C_ * v_;      // R_n = C v_n + K d_n - F_n
+  R_.noalias() += K_ * d_;
+}
+
+bool GeneralizedAlphaIntegrator::step(double h, double t_next) {
+  const double am = p_.alpha_m, af = p_.alpha_f, beta = p_.beta, gamma = p_.gamma;
+  system_->evaluate(t_next, M_, C_, K_, F_);  // M, C, K, F at t_{n+1}
+  ++stats_.evaluations;
+
+  d_pred_ = d_ + h * v_ + (h * h * (0.5 - beta)) * a_alg_;  // d~ = d_n + h v_n + h^2 (1/2-beta) a_n
+  v_pred_ = v_ + (h * (1 - gamma)) * a_alg_;                // v~ = v_n + h (1-gamma) a_n
+
+  // S = (1-alpha_m) M_{n+1} + (1-alpha_f) (gamma h C_{n+1} + beta h^2 K_{n+1})
+  S_ = (1 - am) * M_ + ((1 - af) * gamma * h) * C_ + ((1 - af) * beta * h * h) * K_;
+  // rhs = -alpha_m (M a)_n - alpha_f R_n - (1-alpha_f) (C v~ + K d~ - F)_{n+1}
+  rhs_ = (-am) * Ma_ - af * R_ + (1 - af) * F_;
+  rhs_.noalias() -= ((1 - af) * C_) * v_pred_;
+  rhs_.noalias() -= ((1 - af) * K_) * d_pred_;
+
+  lu_.compute(S_);
+  ++stats_.factorizations;
+  a_new_ = lu_.solve(rhs_);                   // S a_{n+1} = rhs
+  d_new_ = d_pred_ + (beta * h * h) * a_new_;  // d_{n+1} = d~ + beta h^2 a_{n+1}
+  v_new_ = v_pred_ + (gamma * h) * a_new_;     // v_{n+1} = v~ + gamma h a_{n+1}
+  if (!d_new_.allFinite() || !v_new_.allFinite() || !a_new_.allFinite()) return false;
+
+  Ma_new_.noalias() = M_ * a_new_;  // (M a)_{n+1}
+  R_new_ = -F_;                     // R_{n+1} = C v_{n+1} + K d_{n+1} - F_{n+1}
+  R_new_.noalias() += C_ * v_new_;
+  R_new_.noalias() += K_ * d_new_;
+
+  // Swapping Eigen vectors swaps their data pointers: no copy, no allocation.
+  d_.swap(d_new_);
+  v_.swap(v_new_);
+  a_alg_.swap(a_new_);
+  Ma_.swap(Ma_new_);
+  R_.swap(R_new_);
+  t_ = t_next;
+  ++stats_.steps;
+  return true;
+}
+
+StepStatus GeneralizedAlphaIntegrator::advanceTo(double t_target) {
+  requireInitialized("advanceTo");
+  checkTarget(t_, t_target, "GeneralizedAlphaIntegrator::advanceTo");
+  if (t_target == t_) return {};
+  bool stepped = false;
+  while (t_ < t_target) {
+    const double remaining = t_target - t_;
+    // The last step is shortened to land on t_target; a remainder below 1e-9 dt after a full
+    // step is merged into that step rather than taken as a sliver.
+    const bool last = remaining <= dt_ * (1 + kSliverFraction);
+    const double h = last ? remaining : dt_;
+    const double t_next = last ? t_target : t_ + dt_;
+    if (!step(h, t_next)) {
+      StepStatus status{false, "generalized-alpha: non-finite state at t=" + formatDouble(t_next) +
+                                   ", step " + std::to_string(stats_.steps + 1) +
+                                   " (h=" + formatDouble(h) + " from t=" + formatDouble(t_) +
+                                   "); the state is left at the last good step. Likely cause: "
+                                   "non-finite M, C, K or F from the system, or a singular "
+                                   "effective matrix"};
+      // The buffers M_, C_, K_, F_ hold the failed time; a() must be at the last good t_.
+      system_->evaluate(t_, M_, C_, K_, F_);
+      ++stats_.evaluations;
+      computeEomAcceleration();
+      return status;
+    }
+    stepped = true;
+  }
+  // M_, C_, K_, F_ were evaluated at t_ by the last step.
+  if (stepped) computeEomAcceleration();
+  return {};
+}
+
+}  // namespace flextrack::detail

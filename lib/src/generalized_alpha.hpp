@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// Private header: the generalized-alpha / Newmark integrator behind makeIntegrator().
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <string>
+
+#include "flextrack/integrator.hpp"
+
+namespace flextrack::detail {
+
+/// The four parameters of the generalized-alpha family (Newmark when alpha_m = alpha_f = 0).
+struct AlphaParameters {
+  double alpha_m = 0;
+  double alpha_f = 0;
+  double beta = 0.25;
+  double gamma = 0.5;
+};
+
+/// Chung & Hulbert (1993), Eq. (25) with the second-order condition (17) and the
+/// high-frequency optimum (20): alpha_m = (2 rho - 1)/(rho + 1), alpha_f = rho/(rho + 1),
+/// gamma = 1/2 - alpha_m + alpha_f, beta = (1 - alpha_m + alpha_f)^2 / 4.
+/// @param rho_inf spectral radius at h omega -> infinity, in [0, 1] (not checked here).
+AlphaParameters chungHulbertParameters(double rho_inf);
+
+/// Generalized-alpha method of Chung & Hulbert, "A time integration algorithm for structural
+/// dynamics with improved numerical dissipation: the generalized-alpha method", J. Appl. Mech.
+/// 60 (1993) 371-375, for the linear time-varying system M(t) a + C(t) v + K(t) d = F(t).
+///
+/// Time-varying matrices enter in the force-interpolated form
+///   (1-alpha_m) (M a)_{n+1} + alpha_m (M a)_n
+///     + (1-alpha_f) (C v + K d - F)_{n+1} + alpha_f (C v + K d - F)_n = 0
+/// with the Newmark updates
+///   d_{n+1} = d_n + h v_n + h^2 ((1/2 - beta) a_n + beta a_{n+1}),
+///   v_{n+1} = v_n + h ((1 - gamma) a_n + gamma a_{n+1}),
+/// where a_n is the algorithmic acceleration. (M a)_n and the n-level residual
+/// R_n = (C v + K d - F)_n are kept from the previous step, so one step evaluates the system
+/// once, at t_{n+1}, and factorizes one n x n matrix (partial-pivoting LU, since C need not be
+/// symmetric).
+///
+/// Order: second in d and v for constant M when gamma = 1/2 - alpha_m + alpha_f (LTI analysis
+/// of the paper; time-varying C, K, F keep the order because all of them are interpolated at
+/// t_{n+1-alpha_f}). With a time-varying M and alpha_m != alpha_f the product (M a) is
+/// interpolated at t_{n+1-alpha_m} while the rest is at t_{n+1-alpha_f}, which is a
+/// first-order inconsistency of size (alpha_m - alpha_f) h M'(t) a. rho_inf = 1 gives
+/// alpha_m = alpha_f = 1/2 and is the trapezoidal rule (energy-conserving for undamped LTI
+/// systems); alpha_m = alpha_f = 0 with (beta, gamma) is Newmark's method, second order only
+/// for gamma = 1/2.
+///
+/// a() is the acceleration from the equation of motion at t() (M a = F - C v - K d solved with
+/// an LDLT of M), not the algorithmic a_n, which differs from it when alpha_m != alpha_f.
+class GeneralizedAlphaIntegrator final : public Integrator {
+ public:
+  /// @param dt step [s], > 0 (checked by makeIntegrator).
+  /// @param parameters alpha_m, alpha_f, beta, gamma.
+  /// @param description text returned by describe().
+  GeneralizedAlphaIntegrator(double dt, const AlphaParameters& parameters,
+                             std::string description);
+
+  void initialize(SecondOrderSystem& system, double t0, const Eigen::VectorXd& d0,
+                  const Eigen::VectorXd& v0) override;
+  StepStatus advanceTo(double t_target) override;
+  void reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) override;
+  double t() const override { return t_; }
+  const Eigen::VectorXd& d() const override { return d_; }
+  const Eigen::VectorXd& v() const override { return v_; }
+  const Eigen::VectorXd& a() const override { return a_eom_; }
+  const IntegratorStats& stats() const override { return stats_; }
+  std::string describe() const override { return description_; }
+
+ private:
+  /// One step of size h from t_ to t_next; on success the n-level buffers hold the new state.
+  /// Returns false (state untouched) when the new state is not finite.
+  bool step(double h, double t_next);
+  /// Evaluate the system at t_ and set a_alg_, (M a)_n, R_n, a_eom_ from the current d_, v_.
+  void restartAtCurrentState();
+  /// a_eom_ <- M^-1 (F - C v - K d) with the matrices in M_, C_, K_, F_ (which must be at t_).
+  void computeEomAcceleration();
+  void requireInitialized(const char* what) const;
+
+  double dt_;
+  AlphaParameters p_;
+  std::string description_;
+
+  SecondOrderSystem* system_ = nullptr;
+  int n_ = 0;
+  double t_ = 0;
+  // n-level state.
+  Eigen::VectorXd d_, v_, a_alg_, Ma_, R_, a_eom_;
+  // (n+1)-level candidates, swapped in on success.
+  Eigen::VectorXd d_new_, v_new_, a_new_, Ma_new_, R_new_;
+  // Work vectors.
+  Eigen::VectorXd d_pred_, v_pred_, rhs_;
+  // System at the last evaluation time.
+  Eigen::MatrixXd M_, C_, K_, S_;
+  Eigen::VectorXd F_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_M_;
+  IntegratorStats stats_;
+};
+
+}  // namespace flextrack::detail
