@@ -42,6 +42,12 @@ struct FeModel {
   std::optional<Eigen::SparseMatrix<double>> D;  ///< viscous damping, if given explicitly
   std::vector<Element> elements;              ///< line elements (rails, probes along members)
   std::string name;                           ///< for messages ("structure", "vehicle", a file)
+  /// Optional, n x 3: column j is the work-equivalent load of a unit uniform acceleration along
+  /// axis j, i.e. (M of the model BEFORE supports were removed) times the rigid translation,
+  /// restricted to the free DOFs. It keeps the consistent-mass coupling to fixed DOFs that M
+  /// alone has lost. Filled by the generators, kept by applySupports/addNodalMass; empty when
+  /// unknown (models read from files), and gravityLoad then uses M. Not used per step.
+  Eigen::MatrixX3d rigid_load;
 
   int numNodes() const { return static_cast<int>(nodes.rows()); }
   int numDofs() const { return static_cast<int>(M.rows()); }
@@ -74,9 +80,30 @@ enum class BeamEnds { PinnedPinned, ClampedClamped, ClampedFree, FreeFree };
 /// A straight uniform beam from `start` along `direction` (unit, any direction in 3D, in the
 /// x-y plane in 2D) of `length`, split into `elements` equal beam elements; nodes 0..elements.
 /// Planar (dim 2): DOFs Ux, Uy, Rz per node. Spatial (dim 3): 6 DOFs per node.
-/// Pinned ends fix translations (and, in 3D, the torsion Rx at the first node); clamped ends fix all.
-/// Lumped mass: HRZ lumping with rotary inertia (every DOF gets a positive mass).
-/// @throws std::invalid_argument on non-positive length, elements < 1, or bad section data.
+/// `direction` is normalized here; in 2D it and `start` must have z = 0.
+/// Supports (a = axial component of the beam axis, t = the transverse translations):
+///  - PinnedPinned (simply supported): node 0 fixes all translations, the last node fixes the
+///    transverse ones only (a roller: axial motion free, no axial restraint force); in 3D
+///    node 0 also fixes the rotation about the beam axis (torsion), else the beam would spin
+///    freely. Supports are global DOFs, so the beam must be parallel to a coordinate axis
+///    (for a beam along x: 2D fixes Ux, Uy at node 0 and Uy at the last node; 3D adds Uz at
+///    both ends and Rx at node 0).
+///  - ClampedClamped: every DOF of both end nodes. ClampedFree: every DOF of node 0.
+///  - FreeFree: nothing (3 rigid-body modes in 2D, 6 in 3D).
+/// Stiffness: Euler-Bernoulli frame element (axial EA, bending EIz in the local x-y plane with
+/// v' = theta_z, EIy in the local x-z plane with w' = -theta_y, torsion GJ). Local frame:
+/// x along the axis, y = r x x / |r x x|, z = x X y, with the reference vector r = global z
+/// (global y when the axis is within 0.1 rad of z): for an axis in the global x-y plane the
+/// local z is the global z, so Iz is the in-plane bending inertia as in 2D.
+/// Consistent mass: the standard Hermite/linear matrices with m = massPerLength(); torsional
+/// inertia per length m * (Iy + Iz) / A (= rho J_polar without added mass). No rotary inertia.
+/// Lumped mass: HRZ lumping of the consistent diagonal (every DOF gets a positive mass: m l/2
+/// per translation, m l^3/78 per bending rotation, the torsional inertia l/2 per node). It is
+/// diagonal for members parallel to coordinate axes; for a skewed 3D member the nodal 3x3
+/// rotational block is the rotated diagonal (block-diagonal, positive definite).
+/// @throws std::invalid_argument on non-positive length, elements < 1, bad section data
+///   (E, A, Iz, rho > 0; in 3D also Iy, J, G > 0; added mass >= 0), a zero or (2D) out-of-plane
+///   direction, or PinnedPinned with a direction not parallel to a coordinate axis.
 FeModel makeBeam(int dim, double length, int elements, const BeamSection& section,
                  MassKind mass, BeamEnds ends,
                  const Eigen::Vector3d& start = Eigen::Vector3d::Zero(),
@@ -90,24 +117,46 @@ void applySupports(FeModel& model, const std::vector<Support>& supports);
 /// verticals and one diagonal per bay. The chords are Beam elements (rails may run on them);
 /// verticals and diagonals are Beam elements too when `web_as_beams`, else Bars (pinned joints,
 /// their rotations carried by the chords). Node numbering: bottom chord 0..bays, top chord
-/// bays+1..2*bays+1. No supports (free-free); apply them with applySupports.
+/// bays+1..2*bays+1. Diagonals alternate: bay i runs from bottom node i to top node i+1 for
+/// even i, from top node i to bottom node i+1 for odd i. Element order (rails are chains of
+/// consecutive chord elements): bottom chord bay i is element i, top chord bay i is element
+/// bays+i, vertical i is 2*bays+i (i = 0..bays), diagonal of bay i is 3*bays+1+i.
+/// No supports (free-free); apply them with applySupports.
+/// @throws std::invalid_argument on bays < 1, non-positive bay_length or depth, or bad section
+///   data (chord: as makeBeam in 2D; web: E, A, rho > 0, plus Iz > 0 when web_as_beams).
 FeModel makePlanarTruss(int bays, double bay_length, double depth, const BeamSection& chord,
                         const BeamSection& web, MassKind mass, bool web_as_beams = false);
 
 /// Spatial box truss of `bays` bays along x, square cross-section of side `width`: four
 /// longerons (Beam elements, rails run on them), battens and face diagonals. Node numbering:
 /// longeron j (0..3: (y,z) = (0,0), (w,0), (w,w), (0,w)) node i is j*(bays+1)+i. Free-free.
+/// All web members are Bars: at every station i four battens (longeron j to j+1 mod 4) and one
+/// cross-section diagonal (longeron 0 to 2: without it the pin-jointed square frames would
+/// rack, a mechanism); in bay i, one diagonal per face j (between longerons j and j+1 mod 4),
+/// from (j, i) to (j+1, i+1) for even i, from (j+1, i) to (j, i+1) for odd i.
+/// Element order: longeron j bay i is element j*bays+i; batten (i, j) is 4*bays+4*i+j;
+/// cross-section diagonal i is 8*bays+4+i; face diagonal (bay i, face j) is 9*bays+5+4*i+j.
+/// @throws std::invalid_argument on bays < 1, non-positive bay_length or width, or bad section
+///   data (longeron: as makeBeam in 3D; web: E, A, rho > 0).
 FeModel makeBoxTruss(int bays, double bay_length, double width, const BeamSection& longeron,
                      const BeamSection& web, MassKind mass);
 
 /// A point mass with translational DOFs only (dim of them): the common vehicle, n_2i = 0.
+/// DOF k = component k (Ux, Uy[, Uz]); M = mass I, K = 0 (no entries), no elements.
+/// @throws std::invalid_argument on dim not 2 or 3, a non-positive or non-finite mass, or a
+///   non-finite position (z != 0 in 2D).
 FeModel makePointMass(int dim, double mass, const Eigen::Vector3d& position);
 
 /// A set of unconnected point masses (wheel loads of a rigid vehicle whose mass is lumped at
 /// its wheels), node k at positions.row(k) with masses(k). K = 0.
+/// DOFs node-major: node k component c is k*dim + c.
+/// @throws std::invalid_argument as makePointMass, or on masses.size() != positions.rows()
+///   or no mass at all.
 FeModel makeWheelSet(int dim, const Eigen::VectorXd& masses, const Eigen::MatrixX3d& positions);
 
-/// Add a concentrated mass (translations) and rotary inertia (rotations) at a node.
+/// Add a concentrated mass (to each translational DOF) and rotary inertia (to each rotational
+/// DOF) at a node; DOFs the node lacks or that are fixed receive nothing. Keeps rigid_load.
+/// @throws std::invalid_argument on a node out of range or a negative or non-finite value.
 void addNodalMass(FeModel& model, int node, double mass, double rotary_inertia = 0);
 
 /// Index lists of the translational DOFs (Ux, Uy[, Uz]) of the given nodes, in node order.
@@ -115,7 +164,11 @@ void addNodalMass(FeModel& model, int node, double mass, double rotary_inertia =
 std::vector<int> translationalDofs(const FeModel& model, const std::vector<int>& nodes);
 
 /// Dense gravity (or any uniform acceleration) load vector F = M * (g on every translational
-/// DOF). Rotational DOFs get the M coupling terms of a consistent mass matrix.
+/// DOF). Rotational DOFs get the M coupling terms of a consistent mass matrix. When
+/// model.rigid_load is filled, F = rigid_load * g: this is M of the unsupported model times the
+/// rigid translation, so the consistent-mass share of DOFs next to supports is kept (the
+/// work-equivalent load of a uniform weight; e.g. exact nodal deflections of a Hermite beam).
+/// @throws std::invalid_argument on non-finite g, or g.z() != 0 for a planar model.
 Eigen::VectorXd gravityLoad(const FeModel& model, const Eigen::Vector3d& g);
 
 }  // namespace flextrack

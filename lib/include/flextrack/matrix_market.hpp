@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// Matrix Market files (https://math.nist.gov/MatrixMarket/formats.html) and FE models read
+/// from them: M, K (and D) as Matrix Market files plus a JSON mesh naming the DOFs.
+
+#include "flextrack/fe_model.hpp"
+
+#include <Eigen/SparseCore>
+#include <string>
+
+namespace flextrack {
+
+/// Read a real matrix from a Matrix Market file.
+/// Accepted: header "%%MatrixMarket matrix coordinate|array real|integer|double general|symmetric"
+/// (keywords case-insensitive), '%' comment lines and blank lines before the size line.
+/// Coordinate: "rows cols nnz" then nnz lines "i j value" (1-based; a symmetric file stores the
+/// lower triangle i >= j, mirrored here). Array: "rows cols" then the values column by column
+/// (symmetric: the lower triangle column by column). Integer fields must hold integers.
+/// @throws InputError (errors.hpp) naming the file, the line, the value found and what was
+///   expected: unreadable file, wrong header, bad size line, fewer or more entries than
+///   announced, indices out of range or above the diagonal of a symmetric file, duplicate
+///   entries, non-numeric, NaN or infinite values, extra tokens on a line.
+Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path);
+
+/// Write `matrix` as "coordinate real general" with 17 significant digits (exact round trip);
+/// explicit zeros of the sparse storage are not written.
+/// @throws std::invalid_argument on non-finite entries; std::runtime_error if the file cannot
+///   be written.
+void writeMatrixMarket(const std::string& path, const Eigen::SparseMatrix<double>& matrix);
+
+/// Read an FE model: M, K (and D when damping_path is not empty) from Matrix Market files and
+/// the mesh from JSON:
+///   {"dim": 2|3, "nodes": [[x, y, z], ...], "dofs": [[node, "Ux"|"Uy"|"Uz"|"Rx"|"Ry"|"Rz",
+///    index], ...], "elements": [[a, b, "beam"|"bar"], ...], "name": "..." (optional)}
+/// (2D: only Ux, Uy, Rz; nodes may be [x, y] with z = 0; "elements" may be omitted).
+/// Checks, each error naming the file, the entry or JSON path, the value and what was expected:
+/// M and K (and D) square and of size n = number of "dofs" entries; DOF indices in [0, n) and
+/// unique, (node, component) pairs unique, nodes named by dofs and elements exist; all values
+/// finite; M, K, D symmetric (max |A - A^T| <= 1e-10 max |A|); M positive definite (sparse
+/// LDLT succeeds with all pivots > 0); K (and D) positive semidefinite, checked as: LDLT of
+/// K + sigma M has all pivots > 0 with sigma = 1e-8 max_i K_ii / M_ii. By Sylvester's law of
+/// inertia a negative pivot means K has a generalized eigenvalue (w.r.t. M) below -sigma;
+/// rigid-body (zero) eigenvalues, exact or with round-off far below sigma, pass.
+/// The model has no rigid_load (gravityLoad uses M).
+/// @throws InputError as described; std::runtime_error from readMatrixMarket.
+FeModel readFeModel(const std::string& mass_path, const std::string& stiffness_path,
+                    const std::string& mesh_path, const std::string& damping_path = "");
+
+/// Write a model in the format readFeModel reads (M, K, D if present, and the JSON mesh).
+/// @throws std::runtime_error if a file cannot be written; std::invalid_argument if D is present
+///   and damping_path is empty.
+void writeFeModel(const FeModel& model, const std::string& mass_path,
+                  const std::string& stiffness_path, const std::string& mesh_path,
+                  const std::string& damping_path = "");
+
+}  // namespace flextrack

@@ -1,0 +1,248 @@
+// Matrix Market reader/writer and FE models read from files (matrix_market.hpp).
+//
+// Why not Eigen's unsupported/Eigen/SparseExtra loadMarket: it returns only a bool (no file,
+// line or value in the message), does not check indices against the announced size (an
+// out-of-range index corrupts the triplet list), does not check the number of entries, and
+// accepts NaN/Inf. Input files are where user mistakes arrive, so this reader names them.
+
+#include "flextrack/matrix_market.hpp"
+
+#include "flextrack/errors.hpp"
+
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace flextrack {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+std::vector<std::string> tokens(const std::string& line) {
+  std::istringstream is(line);
+  std::vector<std::string> t;
+  std::string w;
+  while (is >> w) t.push_back(w);
+  return t;
+}
+
+bool blank(const std::string& line) {
+  return line.find_first_not_of(" \t\r\n") == std::string::npos;
+}
+
+// Line-oriented reader that knows where it is.
+class LineReader {
+ public:
+  explicit LineReader(const std::string& path) : path_(path), in_(path) {
+    if (!in_) throw InputError(path, "", "cannot open the file for reading");
+  }
+  // Next line that is neither blank nor a '%' comment; false at the end of the file.
+  bool nextData(std::string& line) {
+    while (std::getline(in_, line)) {
+      ++line_no_;
+      if (!blank(line) && line.find_first_not_of(" \t") != std::string::npos &&
+          line[line.find_first_not_of(" \t")] != '%')
+        return true;
+    }
+    return false;
+  }
+  bool nextRaw(std::string& line) {
+    if (!std::getline(in_, line)) return false;
+    ++line_no_;
+    return true;
+  }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError(path_, "line " + std::to_string(line_no_), message);
+  }
+  int lineNo() const { return line_no_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  int line_no_ = 0;
+};
+
+long long parseInt(const LineReader& r, const std::string& tok, const char* what) {
+  long long v = 0;
+  const char* b = tok.data();
+  const char* e = tok.data() + tok.size();
+  if (b != e && *b == '+') ++b;
+  const auto res = std::from_chars(b, e, v);
+  if (res.ec != std::errc() || res.ptr != e)
+    r.fail(std::string("expected an integer ") + what + ", got '" + tok + "'");
+  return v;
+}
+
+double parseReal(const LineReader& r, const std::string& tok, bool integer_field) {
+  if (integer_field) return static_cast<double>(parseInt(r, tok, "value (field 'integer')"));
+  double v = 0;
+  const char* b = tok.data();
+  const char* e = tok.data() + tok.size();
+  if (b != e && *b == '+') ++b;
+  const auto res = std::from_chars(b, e, v);
+  if (res.ec == std::errc::result_out_of_range)
+    r.fail("value '" + tok + "' is out of the range of double (expected a finite real)");
+  if (res.ec != std::errc() || res.ptr != e) r.fail("expected a real value, got '" + tok + "'");
+  if (!std::isfinite(v)) r.fail("expected a finite real value, got '" + tok + "'");
+  return v;
+}
+
+struct Entry {
+  long long row, col;
+  double value;
+  int line;
+};
+
+}  // namespace
+
+Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
+  LineReader r(path);
+  std::string line;
+  const std::string expected_banner =
+      "'%%MatrixMarket matrix coordinate|array real|integer|double general|symmetric'";
+  if (!r.nextRaw(line)) r.fail("the file is empty, expected the banner " + expected_banner);
+  const auto head = tokens(line);
+  if (head.size() != 5 || lower(head[0]) != "%%matrixmarket" || lower(head[1]) != "matrix")
+    r.fail("expected the banner " + expected_banner + ", got '" + line + "'");
+  const std::string format = lower(head[2]), field = lower(head[3]), symmetry = lower(head[4]);
+  if (format != "coordinate" && format != "array")
+    r.fail("format '" + head[2] + "' is not supported, expected 'coordinate' or 'array'");
+  if (field != "real" && field != "integer" && field != "double")
+    r.fail("field '" + head[3] + "' is not supported, expected 'real', 'integer' or 'double'");
+  if (symmetry != "general" && symmetry != "symmetric")
+    r.fail("symmetry '" + head[4] + "' is not supported, expected 'general' or 'symmetric'");
+  const bool coordinate = format == "coordinate";
+  const bool integer = field == "integer";
+  const bool symmetric = symmetry == "symmetric";
+
+  if (!r.nextData(line)) r.fail("the file ends before the size line");
+  const auto sz = tokens(line);
+  const std::size_t want = coordinate ? 3 : 2;
+  if (sz.size() != want)
+    r.fail(std::string("expected the size line '") + (coordinate ? "rows cols entries" : "rows cols") +
+           "', got '" + line + "'");
+  const long long rows = parseInt(r, sz[0], "row count"), cols = parseInt(r, sz[1], "column count");
+  if (rows < 0 || cols < 0 || rows > 2000000000 || cols > 2000000000)
+    r.fail("expected row and column counts in [0, 2e9], got " + sz[0] + " x " + sz[1]);
+  if (symmetric && rows != cols)
+    r.fail("a symmetric matrix must be square, got " + sz[0] + " x " + sz[1]);
+  const long long capacity = symmetric ? rows * (rows + 1) / 2 : rows * cols;
+  long long count = capacity;
+  if (coordinate) {
+    count = parseInt(r, sz[2], "entry count");
+    if (count < 0 || count > capacity)
+      r.fail("expected an entry count in [0, " + std::to_string(capacity) + "] for a " +
+             (symmetric ? "symmetric " : "") + sz[0] + " x " + sz[1] + " matrix, got " + sz[2]);
+  }
+  const int size_line = r.lineNo();
+
+  std::vector<Entry> entries;
+  entries.reserve(static_cast<std::size_t>(std::min<long long>(count, 50000000)));
+  long long ai = 0, aj = 0;  // array position (0-based), column by column
+  while (r.nextData(line)) {
+    if (static_cast<long long>(entries.size()) == count)
+      r.fail("more entries than the " + std::to_string(count) + " announced at line " +
+             std::to_string(size_line) + ", got '" + line + "'");
+    const auto t = tokens(line);
+    Entry e{};
+    e.line = r.lineNo();
+    if (coordinate) {
+      if (t.size() != 3) r.fail("expected 'row col value', got '" + line + "'");
+      e.row = parseInt(r, t[0], "row index");
+      e.col = parseInt(r, t[1], "column index");
+      if (e.row < 1 || e.row > rows || e.col < 1 || e.col > cols)
+        r.fail("index (" + t[0] + ", " + t[1] + ") is out of range, expected rows 1.." +
+               std::to_string(rows) + " and columns 1.." + std::to_string(cols));
+      if (symmetric && e.row < e.col)
+        r.fail("entry (" + t[0] + ", " + t[1] +
+               ") is above the diagonal; a symmetric file stores the lower triangle (row >= col)");
+      e.row -= 1;
+      e.col -= 1;
+      e.value = parseReal(r, t[2], integer);
+    } else {
+      if (t.size() != 1) r.fail("expected one value per line (array format), got '" + line + "'");
+      e.row = ai;
+      e.col = aj;
+      e.value = parseReal(r, t[0], integer);
+      if (++ai == rows) {
+        ++aj;
+        ai = symmetric ? aj : 0;
+      }
+    }
+    entries.push_back(e);
+  }
+  if (static_cast<long long>(entries.size()) != count)
+    r.fail("the file ends after " + std::to_string(entries.size()) + " entries, but " +
+           std::to_string(count) + " were announced at line " + std::to_string(size_line));
+
+  if (coordinate) {
+    std::vector<const Entry*> order(entries.size());
+    for (std::size_t k = 0; k < entries.size(); ++k) order[k] = &entries[k];
+    std::sort(order.begin(), order.end(), [](const Entry* a, const Entry* b) {
+      return a->col != b->col ? a->col < b->col : a->row < b->row;
+    });
+    for (std::size_t k = 1; k < order.size(); ++k)
+      if (order[k]->row == order[k - 1]->row && order[k]->col == order[k - 1]->col)
+        throw InputError(path, "line " + std::to_string(order[k]->line),
+                         "duplicate entry (" + std::to_string(order[k]->row + 1) + ", " +
+                             std::to_string(order[k]->col + 1) + "), first given at line " +
+                             std::to_string(order[k - 1]->line) + "; expected each entry once");
+  }
+
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(entries.size() * (symmetric ? 2 : 1));
+  for (const Entry& e : entries) {
+    if (e.value == 0) continue;
+    trip.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value);
+    if (symmetric && e.row != e.col)
+      trip.emplace_back(static_cast<int>(e.col), static_cast<int>(e.row), e.value);
+  }
+  Eigen::SparseMatrix<double> A(static_cast<int>(rows), static_cast<int>(cols));
+  A.setFromTriplets(trip.begin(), trip.end());
+  A.makeCompressed();
+  return A;
+}
+
+void writeMatrixMarket(const std::string& path, const Eigen::SparseMatrix<double>& matrix) {
+  for (int c = 0; c < matrix.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(matrix, c); it; ++it)
+      if (!std::isfinite(it.value()))
+        throw std::invalid_argument("writeMatrixMarket(" + path + "): entry (" +
+                                    std::to_string(it.row() + 1) + ", " + std::to_string(it.col() + 1) +
+                                    ") is " + num(it.value()) + ", expected a finite value");
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("writeMatrixMarket: cannot open '" + path + "' for writing");
+  long long nnz = 0;
+  for (int c = 0; c < matrix.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(matrix, c); it; ++it)
+      if (it.value() != 0) ++nnz;
+  out << "%%MatrixMarket matrix coordinate real general\n% written by flextrack\n";
+  out << matrix.rows() << ' ' << matrix.cols() << ' ' << nnz << '\n';
+  out.precision(17);
+  for (int c = 0; c < matrix.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(matrix, c); it; ++it)
+      if (it.value() != 0) out << it.row() + 1 << ' ' << it.col() + 1 << ' ' << it.value() << '\n';
+  out.flush();
+  if (!out) throw std::runtime_error("writeMatrixMarket: writing '" + path + "' failed");
+}
+
+}  // namespace flextrack

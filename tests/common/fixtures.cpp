@@ -1,0 +1,33 @@
+#include "common/fixtures.hpp"
+
+namespace flextrack {
+
+BeamSection testBeamSection() {
+  BeamSection s;
+  s.E = 70e9;
+  s.A = 0.01;
+  s.Iz = 8.33e-6;
+  s.Iy = 8.33e-6;
+  s.J = 2 * 8.33e-6;
+  s.G = 26e9;
+  s.rho = 2700;
+  return s;
+}
+
+FeModel testBeam2d(int elements) {
+  return makeBeam(2, 10.0, elements, testBeamSection(), MassKind::Consistent, BeamEnds::PinnedPinned);
+}
+
+FeModel testTruss2d(int bays) {
+  BeamSection chord;
+  chord.E = 70e9;
+  chord.A = 2e-3;
+  chord.Iz = 1e-6;
+  chord.rho = 2700;
+  BeamSection web = chord;
+  web.A = 1e-3;
+  web.Iz = 0;  // bars: no bending
+  return makePlanarTruss(bays, 1.0, 1.0, chord, web, MassKind::Consistent, false);
+}
+
+}  // namespace flextrack
