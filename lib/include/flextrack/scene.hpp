@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// Scene files: one JSON document that defines a whole run (structure, vehicle, rails, motion,
+/// loads, initial state, integrator, time span, outputs). The format is documented key by key
+/// in docs/scene-format.md. The reader is strict: unknown keys (with the nearest valid key as
+/// a suggestion), missing or wrongly typed fields, non-positive lengths, masses, stiffnesses or
+/// steps, non-finite numbers, an end time before the start and more modes than DOFs are all
+/// errors that name the file, the JSON path and the offending value.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "flextrack/errors.hpp"
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/simulation.hpp"
+
+namespace flextrack {
+
+/// Reference scales of a scene, for the nondimensional parameters of the paper (Sec. V):
+///   tau = v t / l (READING_NOTES 1), alpha = pi v / (omega_1 l) (Eq. 82, READING_NOTES 2),
+///   mu = m / (rho l) (Eq. 83), gamma = b / l (Eq. 81).
+/// Quantities that a scene does not determine are 0 (omega_1 is only computed when the scene
+/// is given in nondimensional form; the CLI fills it from the reduced model otherwise).
+struct SceneScales {
+  double length = 0;           ///< l: length of rail 0 [m]
+  double structure_mass = 0;   ///< rho l: total mass of the unsupported structure [kg]
+  double omega1 = 0;           ///< first flexible structure frequency [rad/s] (0 = not computed)
+  double speed = 0;            ///< v: constant (or cruise) speed [m/s], 0 if none
+  double vehicle_mass = 0;     ///< m: total vehicle mass [kg] (weight mass for moving forces)
+  double wheel_spacing = 0;    ///< b: largest minus smallest wheel offset [m]
+  bool nondimensional = false; ///< the scene gave alpha, mu, gamma instead of SI values
+  double alpha = 0, mu = 0, gamma = 0;  ///< as given (nondimensional) or derived (else 0)
+};
+
+/// A scene read from a file: the reduced-model spec, the run spec and what the CLI reports.
+struct Scene {
+  std::string path;             ///< the scene file as given
+  ModelSpec model;              ///< body 1, body 2, rails, wheels, loads (supports applied)
+  RunSpec run;                  ///< motion, integrator, initial state, time span, probes
+  SceneScales scales;
+  std::string structure_type;   ///< "beam", "planar_truss", "box_truss", "matrix_market"
+  std::string vehicle_type;     ///< "point_mass", "wheels", "frame", "matrix_market"
+  /// Static weight carried by each wheel [N] along the gravity direction, when the vehicle is
+  /// a set of rigid wheel masses (point_mass, wheels); empty otherwise. Used for the static
+  /// deflection ratio.
+  std::vector<double> wheel_weights;
+  bool moving_force = false;    ///< wheel inertia dropped, weights kept as nodal loads
+  bool end_at_exit = false;     ///< time.end was "exit"
+};
+
+/// Read and validate a scene file. Relative file paths inside it (Matrix Market matrices) are
+/// resolved against the scene file's directory.
+/// @throws InputError naming the file, the JSON path and the offending value (bad content,
+///   unknown keys, malformed JSON with line and column); std::runtime_error if unreadable.
+Scene loadScene(const std::string& path);
+
+/// Parse a scene from text (tests); `path` names it in messages and is the base for relative
+/// file paths. @throws as loadScene.
+Scene parseScene(const std::string& text, const std::string& path);
+
+/// Convert a byte offset (0-based) of `text` into 1-based line and column.
+void lineColumn(const std::string& text, std::size_t offset, int& line, int& column);
+
+/// Levenshtein edit distance between two strings.
+int editDistance(const std::string& a, const std::string& b);
+
+/// The candidate nearest to `word` by edit distance, or "" if none is close (distance more
+/// than max(2, |word| / 3)).
+std::string nearestKey(const std::string& word, const std::vector<std::string>& candidates);
+
+/// Parameters of the flexible "frame" vehicle (docs/scene-format.md, vehicle.type = "frame"):
+/// a rectangular chassis of beam members whose four corners are the wheels (two on each of two
+/// parallel rails), a central cross member carrying a vertical mast, an optional horizontal
+/// arm at the mast top, and a payload mass at the arm (or mast) tip.
+struct FrameVehicleSpec {
+  Eigen::Vector3d left_front;    ///< wheel 0 position at s = 0 (on the left rail) [m]
+  Eigen::Vector3d right_front;   ///< wheel 1 position at s = 0 (on the right rail) [m]
+  Eigen::Vector3d direction;     ///< unit travel direction e
+  Eigen::Vector3d up;            ///< unit mast direction (perpendicular to e)
+  double wheelbase = 0;          ///< distance front to rear wheels along e [m]
+  int elements_per_member = 2;   ///< beam elements per chassis member / mast / arm
+  BeamSection chassis;           ///< side and cross members
+  BeamSection mast;              ///< mast and arm
+  double mast_height = 0;        ///< [m]
+  double arm_length = 0;         ///< along e from the mast top, 0 = no arm [m]
+  double payload_mass = 0;       ///< [kg], at the arm tip (or mast top)
+  double payload_inertia = 0;    ///< rotary inertia of the payload about each axis [kg m^2]
+  double wheel_mass = 0;         ///< concentrated mass at each wheel node [kg]
+  MassKind mass = MassKind::Consistent;
+};
+
+/// Built frame vehicle: the FE model (3D, free-free) and its node indices.
+struct FrameVehicle {
+  FeModel model;
+  std::vector<int> wheel_nodes;  ///< left-front, right-front, left-rear, right-rear
+  int payload_node = -1;
+  int mast_base_node = -1;
+};
+
+/// Build the frame vehicle. @throws std::invalid_argument on bad geometry or sections.
+FrameVehicle makeFrameVehicle(const FrameVehicleSpec& spec);
+
+}  // namespace flextrack

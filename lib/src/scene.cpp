@@ -1,0 +1,989 @@
+// Scene files (scene.hpp, docs/scene-format.md): JSON -> ModelSpec + RunSpec.
+//
+// Reading order (later sections need earlier ones): structure, rails, loads.gravity,
+// nondimensional (omega_1 of the structure), vehicle, motion, time, integrator, initial,
+// output, then the rigid approach/exit lengths (they depend on the motion and the time span).
+
+#include "flextrack/scene.hpp"
+
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "flextrack/matrix_market.hpp"
+#include "flextrack/modal.hpp"
+#include "scene_json.hpp"
+
+namespace flextrack {
+
+namespace {
+
+using detail::JsonValue;
+using json = nlohmann::json;
+
+constexpr double kPi = 3.14159265358979323846;
+/// Moving force (vehicle inertia dropped): the wheel masses are this fraction of their weight
+/// mass, small enough to be invisible in the results (relative 1e-9) and large enough to keep
+/// the body-2 mass matrix positive definite.
+constexpr double kMovingForceMassFraction = 1e-9;
+
+const std::vector<std::string> kComponentNames{"Ux", "Uy", "Uz", "Rx", "Ry", "Rz"};
+
+std::string fmt(double x) {
+  std::ostringstream os;
+  os.precision(12);
+  os << x;
+  return os.str();
+}
+
+/// Component name -> Component, valid in `dim`.
+int readComponent(const JsonValue& v, int dim) {
+  const std::vector<std::string> names2{"Ux", "Uy", "Rz"};
+  const std::string c = v.choice(dim == 2 ? names2 : kComponentNames);
+  return static_cast<int>(std::find(kComponentNames.begin(), kComponentNames.end(), c) -
+                          kComponentNames.begin());
+}
+
+/// Rethrow a library std::invalid_argument as an InputError at `where`.
+template <class F>
+auto wrap(const JsonValue& where, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    where.failMessage(e.what());
+  }
+}
+
+BeamSection readSection(const JsonValue& v, int dim, bool bending_optional) {
+  v.requireKeys({"E", "A", "I", "Iz", "Iy", "J", "G", "rho", "mass_per_length",
+                 "added_mass_per_length"});
+  BeamSection s;
+  s.E = v.at("E", "Young's modulus > 0 [Pa]").positive();
+  s.A = v.at("A", "area > 0 [m^2]").positive();
+  const std::string ik = v.atMostOne({"I", "Iz"});
+  if (!ik.empty()) s.Iz = v.at(ik).positive();
+  else if (!bending_optional) v.at("I", "second moment of area > 0 [m^4]");
+  if (dim == 2) {
+    for (const char* k : {"Iy", "J", "G"})
+      if (v.has(k)) v.at(k).failMessage(std::string("\"") + k + "\" is for 3D models only (dim 3)");
+  } else {
+    if (v.has("Iy")) {
+      s.Iy = v.at("Iy").positive();
+    } else if (ik == "I") {
+      s.Iy = s.Iz;  // "I": the same second moment in both bending planes
+    } else if (!bending_optional) {
+      v.at("Iy", "second moment of area > 0 [m^4] (or give \"I\" for both planes)");
+    }
+    if (v.has("J") || !bending_optional) s.J = v.at("J", "torsion constant > 0 [m^4]").positive();
+    if (v.has("G") || !bending_optional) s.G = v.at("G", "shear modulus > 0 [Pa]").positive();
+  }
+  const std::string mk = v.exactlyOne({"rho", "mass_per_length"});
+  if (mk == "rho") s.rho = v.at("rho").positive();
+  else s.rho = v.at("mass_per_length").positive() / s.A;
+  s.added_mass_per_length = v.number("added_mass_per_length", 0.0);
+  if (v.has("added_mass_per_length")) v.at("added_mass_per_length").nonNegative();
+  return s;
+}
+
+MassKind readMassKind(const JsonValue& o) {
+  const auto v = o.find("mass");
+  if (!v) return MassKind::Consistent;
+  return v->choice({"consistent", "lumped"}) == "lumped" ? MassKind::Lumped : MassKind::Consistent;
+}
+
+/// Total translational mass along x of a model over its free DOFs: r^T M r with r = 1 on Ux.
+double totalMass(const FeModel& m) {
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
+  for (int n = 0; n < m.numNodes(); ++n)
+    if (m.dof(n, Ux) >= 0) r(m.dof(n, Ux)) = 1;
+  return r.dot(m.M * r);
+}
+
+std::string resolvePath(const std::string& scene_path, const JsonValue& v) {
+  const std::string p = v.string();
+  if (p.empty()) v.fail("a file path");
+  std::filesystem::path fp(p);
+  if (fp.is_relative()) fp = std::filesystem::path(scene_path).parent_path() / fp;
+  if (!std::filesystem::exists(fp)) v.fail("an existing file (looked for " + fp.string() + ")");
+  return fp.string();
+}
+
+FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o) {
+  const std::string mass = resolvePath(scene_path, o.at("mass", "a Matrix Market file"));
+  const std::string stiffness = resolvePath(scene_path, o.at("stiffness", "a Matrix Market file"));
+  const std::string mesh = resolvePath(scene_path, o.at("mesh", "a JSON mesh file"));
+  std::string damping;
+  if (o.has("damping_matrix")) damping = resolvePath(scene_path, o.at("damping_matrix"));
+  // readFeModel's InputError already names the matrix/mesh file and the entry.
+  return readFeModel(mass, stiffness, mesh, damping);
+}
+
+DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes) {
+  v.requireKeys({"modal_ratio", "modal_ratios", "rayleigh", "matrix"});
+  DampingSpec d;
+  const std::string k = v.exactlyOne({"modal_ratio", "modal_ratios", "rayleigh", "matrix"});
+  if (k == "modal_ratio") {
+    d.kind = DampingSpec::Kind::Modal;
+    d.ratio = v.at(k).inRange(0, 1, false, true);
+  } else if (k == "modal_ratios") {
+    d.kind = DampingSpec::Kind::Modal;
+    const std::vector<JsonValue> items = v.at(k).array(1);
+    if (static_cast<int>(items.size()) > modes)
+      v.at(k).fail("at most " + std::to_string(modes) + " ratios (one per kept mode)");
+    d.ratios.resize(static_cast<int>(items.size()));
+    for (std::size_t i = 0; i < items.size(); ++i)
+      d.ratios(static_cast<int>(i)) = items[i].inRange(0, 1, false, true);
+  } else if (k == "rayleigh") {
+    const std::vector<JsonValue> ab = v.at(k).array();
+    if (ab.size() != 2) v.at(k).fail("[alpha, beta] (D = alpha M + beta K) [1/s, s]");
+    d.kind = DampingSpec::Kind::Rayleigh;
+    d.alpha = ab[0].nonNegative();
+    d.beta = ab[1].nonNegative();
+  } else {
+    if (!v.at(k).boolean()) v.at(k).fail("true (use the damping matrix of the model) or remove it");
+    if (!body.D) v.at(k).failMessage("the model has no damping matrix (give damping_matrix)");
+    d.kind = DampingSpec::Kind::Matrix;
+  }
+  return d;
+}
+
+// ---------------------------------------------------------------- structure
+
+struct StructureInfo {
+  std::string type;
+  double total_mass = 0;  // rho l of the unsupported structure [kg]
+  int bays = 0;           // trusses
+};
+
+FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
+  const JsonValue type_v = o.at("type", "\"beam\", \"planar_truss\", \"box_truss\" or \"matrix_market\"");
+  info.type = type_v.choice({"beam", "planar_truss", "box_truss", "matrix_market"});
+  const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses"};
+  auto keys = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    o.requireKeys(extra);
+  };
+  FeModel m;
+  if (info.type == "beam") {
+    keys({"dim", "length", "elements", "E", "A", "I", "Iz", "Iy", "J", "G", "rho",
+          "mass_per_length", "added_mass_per_length", "mass", "ends", "start", "direction"});
+    int dim = 2;
+    if (auto d = o.find("dim")) {
+      dim = d->integer();
+      if (dim != 2 && dim != 3) d->fail("2 or 3");
+    }
+    const double length = o.at("length", "beam length > 0 [m]").positive();
+    const int elements = o.at("elements", "number of beam elements >= 1").integerAtLeast(1);
+    // The section keys sit on the structure object itself: read them through a filtered copy.
+    json sec = json::object();
+    for (const char* k : {"E", "A", "I", "Iz", "Iy", "J", "G", "rho", "mass_per_length",
+                          "added_mass_per_length"})
+      if (o.has(k)) sec[k] = o.json()[k];
+    const JsonValue sec_v(sec, o.path(), o.file());
+    const BeamSection section = readSection(sec_v, dim, false);
+    BeamEnds ends = BeamEnds::PinnedPinned;
+    if (auto e = o.find("ends")) {
+      const std::string s =
+          e->choice({"pinned-pinned", "clamped-clamped", "clamped-free", "free-free"});
+      ends = s == "pinned-pinned"     ? BeamEnds::PinnedPinned
+             : s == "clamped-clamped" ? BeamEnds::ClampedClamped
+             : s == "clamped-free"    ? BeamEnds::ClampedFree
+                                      : BeamEnds::FreeFree;
+    }
+    Eigen::Vector3d start = Eigen::Vector3d::Zero(), dir = Eigen::Vector3d::UnitX();
+    if (auto v = o.find("start")) start = v->vector3(dim == 2);
+    if (auto v = o.find("direction")) dir = v->vector3(dim == 2);
+    m = wrap(o, [&] { return makeBeam(dim, length, elements, section, readMassKind(o), ends, start, dir); });
+    info.total_mass = section.massPerLength() * length;
+  } else if (info.type == "planar_truss") {
+    keys({"bays", "bay_length", "depth", "chord", "web", "web_as_beams", "mass"});
+    info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
+    const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
+    const double depth = o.at("depth", "truss depth > 0 [m]").positive();
+    const bool web_beams = o.boolean("web_as_beams", false);
+    const BeamSection chord = readSection(o.at("chord", "a section object"), 2, false);
+    const BeamSection web = readSection(o.at("web", "a section object"), 2, !web_beams);
+    m = wrap(o, [&] { return makePlanarTruss(info.bays, bay, depth, chord, web, readMassKind(o), web_beams); });
+    info.total_mass = totalMass(m);
+  } else if (info.type == "box_truss") {
+    keys({"bays", "bay_length", "width", "longeron", "web", "mass"});
+    info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
+    const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
+    const double width = o.at("width", "cross-section side > 0 [m]").positive();
+    const BeamSection lon = readSection(o.at("longeron", "a section object"), 3, false);
+    const BeamSection web = readSection(o.at("web", "a section object"), 3, true);
+    m = wrap(o, [&] { return makeBoxTruss(info.bays, bay, width, lon, web, readMassKind(o)); });
+    info.total_mass = totalMass(m);
+  } else {
+    keys({"mass", "stiffness", "mesh", "damping_matrix"});
+    m = readMatrixMarketBody(scene_path, o);
+  }
+  m.name = "structure";
+
+  if (auto nm = o.find("nodal_masses")) {
+    for (const JsonValue& e : nm->array()) {
+      e.requireKeys({"node", "mass", "rotary_inertia"});
+      const int node = e.at("node").index(m.numNodes(), "a structure node");
+      const double mass = e.at("mass", "mass >= 0 [kg]").nonNegative();
+      const double rot = e.number("rotary_inertia", 0.0);
+      if (e.has("rotary_inertia")) e.at("rotary_inertia").nonNegative();
+      wrap(e, [&] { addNodalMass(m, node, mass, rot); });
+    }
+    if (info.type != "beam") info.total_mass = totalMass(m);
+    else info.total_mass = info.total_mass + 0;  // beam: rho l of the member (Eq. 83)
+  }
+  if (info.type == "matrix_market") info.total_mass = totalMass(m);
+
+  if (auto sup = o.find("supports")) {
+    std::vector<Support> supports;
+    for (const JsonValue& e : sup->array()) {
+      e.requireKeys({"node", "fix"});
+      Support s;
+      s.node = e.at("node").index(m.numNodes(), "a structure node");
+      const JsonValue fix = e.at("fix", "\"all\", \"translations\" or a list of components");
+      if (fix.json().is_string()) {
+        const std::string f = fix.choice({"all", "translations"});
+        for (int c = 0; c < 6; ++c) s.fixed[c] = f == "all" || c < 3;
+      } else {
+        for (const JsonValue& c : fix.array(1)) s.fixed[readComponent(c, m.dim)] = true;
+      }
+      supports.push_back(s);
+    }
+    wrap(*sup, [&] { applySupports(m, supports); });
+  }
+  if (m.numDofs() < 1) o.failMessage("the structure has no free DOFs left after the supports");
+  return m;
+}
+
+// ---------------------------------------------------------------- rails
+
+struct RailGeometry {
+  std::vector<int> nodes;  // chain of body-1 nodes in travel order
+  Eigen::Vector3d origin, direction;
+  double length = 0;
+  std::optional<double> approach, exit;  // given, else automatic
+};
+
+/// Element chain -> node chain, checking connectivity.
+std::vector<int> chainNodes(const FeModel& m, const std::vector<int>& elements, const JsonValue& where) {
+  const Element& e0 = m.elements[elements[0]];
+  std::vector<int> nodes;
+  if (elements.size() == 1) return {e0.a, e0.b};
+  const Element& e1 = m.elements[elements[1]];
+  if (e0.b == e1.a || e0.b == e1.b) nodes = {e0.a, e0.b};
+  else if (e0.a == e1.a || e0.a == e1.b) nodes = {e0.b, e0.a};
+  else where.failMessage("rail elements " + std::to_string(elements[0]) + " and " +
+                         std::to_string(elements[1]) + " do not share a node");
+  for (std::size_t i = 1; i < elements.size(); ++i) {
+    const Element& e = m.elements[elements[i]];
+    const int last = nodes.back();
+    if (e.a == last) nodes.push_back(e.b);
+    else if (e.b == last) nodes.push_back(e.a);
+    else where.failMessage("rail element " + std::to_string(elements[i]) + " does not continue the chain at node " +
+                           std::to_string(last));
+  }
+  return nodes;
+}
+
+/// The element joining two nodes (preferring Beam elements), or -1.
+int elementBetween(const FeModel& m, int a, int b) {
+  int found = -1;
+  for (std::size_t i = 0; i < m.elements.size(); ++i) {
+    const Element& e = m.elements[i];
+    if ((e.a == a && e.b == b) || (e.a == b && e.b == a)) {
+      if (e.kind == ElementKind::Beam) return static_cast<int>(i);
+      found = static_cast<int>(i);
+    }
+  }
+  return found;
+}
+
+std::vector<int> elementsOfPath(const FeModel& m, const std::vector<int>& path, const JsonValue& where) {
+  std::vector<int> els;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const int e = elementBetween(m, path[i], path[i + 1]);
+    if (e < 0)
+      where.failMessage("no element joins nodes " + std::to_string(path[i]) + " and " +
+                        std::to_string(path[i + 1]));
+    els.push_back(e);
+  }
+  return els;
+}
+
+std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonValue& root,
+                            const FeModel& m, const StructureInfo& info,
+                            std::vector<RailGeometry>& geo) {
+  json default_rails;
+  std::optional<JsonValue> holder;
+  if (!rails_v) {
+    if (info.type != "beam")
+      root.at("rails", "a list of rails (required unless the structure is a beam)");
+    default_rails = json::array({json{{"along", "beam"}}});
+    holder.emplace(default_rails, "rails", root.file());
+  }
+  const JsonValue& rv = rails_v ? *rails_v : *holder;
+  std::vector<Rail> rails;
+  for (const JsonValue& r : rv.array(1)) {
+    r.requireKeys({"elements", "nodes", "path", "along", "chord", "longeron", "approach", "exit"});
+    const std::string how = r.exactlyOne({"elements", "nodes", "path", "along", "chord", "longeron"});
+    const JsonValue hv = r.at(how);
+    std::vector<int> els;
+    if (how == "elements") {
+      for (const JsonValue& e : hv.array(1)) els.push_back(e.index(static_cast<int>(m.elements.size()), "an element"));
+    } else if (how == "nodes" || how == "path") {
+      std::vector<int> path;
+      const std::vector<JsonValue> items = hv.array(2);
+      if (how == "nodes") {
+        if (items.size() != 2) hv.fail("[first, last] (a consecutive node range)");
+        const int a = items[0].index(m.numNodes(), "a structure node");
+        const int b = items[1].index(m.numNodes(), "a structure node");
+        if (a == b) hv.fail("two different nodes");
+        for (int n = a; n != b; n += (b > a ? 1 : -1)) path.push_back(n);
+        path.push_back(b);
+      } else {
+        for (const JsonValue& n : items) path.push_back(n.index(m.numNodes(), "a structure node"));
+      }
+      els = elementsOfPath(m, path, hv);
+    } else if (how == "along") {
+      hv.choice({"beam"});
+      if (info.type != "beam") hv.failMessage("\"along\": \"beam\" needs structure.type \"beam\"");
+      for (std::size_t i = 0; i < m.elements.size(); ++i) els.push_back(static_cast<int>(i));
+    } else if (how == "chord") {
+      const std::string c = hv.choice({"bottom", "top"});
+      if (info.type != "planar_truss") hv.failMessage("\"chord\" needs structure.type \"planar_truss\"");
+      std::vector<int> path;
+      const int first = c == "bottom" ? 0 : info.bays + 1;
+      for (int i = 0; i <= info.bays; ++i) path.push_back(first + i);
+      els = elementsOfPath(m, path, hv);
+    } else {
+      if (info.type != "box_truss") hv.failMessage("\"longeron\" needs structure.type \"box_truss\"");
+      const int j = hv.index(4, "a longeron (0..3)");
+      std::vector<int> path;
+      for (int i = 0; i <= info.bays; ++i) path.push_back(j * (info.bays + 1) + i);
+      els = elementsOfPath(m, path, hv);
+    }
+    for (std::size_t i = 0; i < els.size(); ++i)
+      if (m.elements[els[i]].kind != ElementKind::Beam)
+        hv.failMessage("element " + std::to_string(els[i]) +
+                       " is a bar (axial only): rails must run on beam elements (G_s, G_ss need rotations)");
+    RailGeometry g;
+    g.nodes = chainNodes(m, els, hv);
+    g.origin = m.nodes.row(g.nodes.front()).transpose();
+    const Eigen::Vector3d span = m.nodes.row(g.nodes.back()).transpose() - g.origin;
+    g.length = span.norm();
+    if (!(g.length > 0)) hv.failMessage("the rail has zero length");
+    g.direction = span / g.length;
+    for (int n : g.nodes) {
+      const Eigen::Vector3d d = m.nodes.row(n).transpose() - g.origin;
+      if ((d - d.dot(g.direction) * g.direction).norm() > 1e-9 * g.length)
+        hv.failMessage("node " + std::to_string(n) + " is off the straight rail line (rails are rectilinear)");
+    }
+    if (r.has("approach")) g.approach = r.at("approach").nonNegative();
+    if (r.has("exit")) g.exit = r.at("exit").nonNegative();
+    Rail rail;
+    rail.elements = els;
+    rails.push_back(rail);
+    geo.push_back(g);
+  }
+  for (std::size_t i = 1; i < geo.size(); ++i)
+    if ((geo[i].direction - geo[0].direction).norm() > 1e-9)
+      rv.array()[i].failMessage("rail " + std::to_string(i) +
+                                " is not parallel to rail 0 with the same travel direction");
+  return rails;
+}
+
+// ---------------------------------------------------------------- helpers for time functions
+
+std::function<double(double)> readTimeFunction(const JsonValue& v) {
+  v.at("type", "\"constant\", \"sine\", \"ramp\" or \"table\"");
+  const std::string type = v.at("type").choice({"constant", "sine", "ramp", "table"});
+  if (type == "constant") {
+    v.requireKeys({"type"});
+    return {};
+  }
+  if (type == "sine") {
+    v.requireKeys({"type", "frequency", "phase"});
+    const double f = v.at("frequency", "frequency > 0 [Hz]").positive();
+    const double ph = v.number("phase", 0.0);
+    return [f, ph](double t) { return std::sin(2 * kPi * f * t + ph); };
+  }
+  if (type == "ramp") {
+    v.requireKeys({"type", "start", "duration"});
+    const double t0 = v.number("start", 0.0);
+    const double T = v.at("duration", "ramp duration > 0 [s]").positive();
+    return [t0, T](double t) { return std::clamp((t - t0) / T, 0.0, 1.0); };
+  }
+  v.requireKeys({"type", "t", "f"});
+  const Eigen::VectorXd t = v.at("t", "increasing times [s]").numbers(2);
+  const Eigen::VectorXd f = v.at("f", "factors [-]").numbers(2);
+  if (t.size() != f.size()) v.at("f").fail(std::to_string(t.size()) + " values (as many as t)");
+  for (int i = 1; i < t.size(); ++i)
+    if (!(t(i) > t(i - 1))) v.at("t").array()[i].fail("a time greater than the previous one");
+  // Piecewise linear, constant outside the table.
+  return [t, f](double x) {
+    if (x <= t(0)) return f(0);
+    if (x >= t(t.size() - 1)) return f(f.size() - 1);
+    const int i = static_cast<int>(std::upper_bound(t.data(), t.data() + t.size(), x) - t.data()) - 1;
+    const double w = (x - t(i)) / (t(i + 1) - t(i));
+    return (1 - w) * f(i) + w * f(i + 1);
+  };
+}
+
+int readModes(const JsonValue& o, const std::string& key, int fallback, int available,
+              const std::string& what) {
+  const auto v = o.find(key);
+  if (!v) return std::min(fallback, available);
+  const int k = v->integerAtLeast(key == "modes" && what == "structure" ? 1 : 0);
+  if (k > available)
+    v->fail("at most " + std::to_string(available) + " (" + what + " has " +
+            std::to_string(available) + " DOFs available for modes)");
+  return k;
+}
+
+/// First flexible frequency of the structure [rad/s].
+double firstFlexibleOmega(const FeModel& m, const JsonValue& where) {
+  const int n = m.numDofs();
+  const int k = std::min(n, 8);  // free-free 3D: 6 rigid modes, then the first flexible one
+  Modes modes;
+  try {
+    modes = lowestModes(m.K, m.M, k);
+  } catch (const std::exception& e) {
+    where.failMessage(std::string("cannot compute the structure's first frequency: ") + e.what());
+  }
+  if (modes.rigid >= modes.lambda.size())
+    where.failMessage("the structure has no flexible mode among its lowest " + std::to_string(k));
+  return std::sqrt(std::max(0.0, modes.lambda(modes.rigid)));
+}
+
+// ---------------------------------------------------------------- motion helpers
+
+/// s(t) range over [t0, t1] (sampled; motions are smooth between breakpoints).
+void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, double& s_max) {
+  s_min = s_max = mp.s(t0);
+  const int n = 4000;
+  for (int i = 1; i <= n; ++i) {
+    const double s = mp.s(t0 + (t1 - t0) * i / n);
+    s_min = std::min(s_min, s);
+    s_max = std::max(s_max, s);
+  }
+}
+
+/// First time after t0 with s(t) >= target (the motion assumed non-decreasing), or -1.
+double timeToReach(const MotionProfile& mp, double t0, double target) {
+  if (mp.s(t0) >= target) return t0;
+  double lo = t0, hi = t0;
+  double h = 1e-3;
+  bool found = false;
+  for (int k = 0; k < 60; ++k) {
+    hi = t0 + h;
+    if (mp.s(hi) >= target) {
+      found = true;
+      break;
+    }
+    lo = hi;
+    h *= 2;
+  }
+  if (!found) return -1;
+  for (int k = 0; k < 200 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (mp.s(mid) >= target ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+}  // namespace
+
+// ================================================================== parseScene
+
+Scene parseScene(const std::string& text, const std::string& path) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    int line = 0, col = 0;
+    // parse_error::byte is the 1-based index of the last character read.
+    lineColumn(text, e.byte > 0 ? e.byte - 1 : 0, line, col);
+    std::string what = e.what();
+    const std::size_t p = what.find("syntax error");
+    if (p != std::string::npos) what = what.substr(p);
+    throw InputError(path, "line " + std::to_string(line) + ", column " + std::to_string(col),
+                     "malformed JSON: " + what);
+  }
+  Scene scene;
+  scene.path = path;
+  const std::string& file = scene.path;
+  const JsonValue root(doc, "", file);
+  if (!doc.is_object()) root.fail("a JSON object at the top level");
+  root.requireKeys({"description", "structure", "vehicle", "rails", "motion", "nondimensional",
+                    "loads", "initial", "integrator", "time", "output"});
+  if (auto d = root.find("description")) d->string();
+
+  ModelSpec& spec = scene.model;
+  RunSpec& run = scene.run;
+  SceneScales& sc = scene.scales;
+
+  // ---- structure
+  const JsonValue st = root.at("structure", "an object");
+  StructureInfo sinfo;
+  spec.structure = readStructure(path, st, sinfo);
+  scene.structure_type = sinfo.type;
+  const int dim = spec.structure.dim;
+  spec.structure_modes = readModes(st, "modes", 10, spec.structure.numDofs(), "structure");
+  if (auto d = st.find("damping")) spec.structure_damping = readDamping(*d, spec.structure, spec.structure_modes);
+
+  // ---- rails
+  std::vector<RailGeometry> geo;
+  spec.rails = readRails(root.find("rails"), root, spec.structure, sinfo, geo);
+  sc.length = geo[0].length;
+  sc.structure_mass = sinfo.total_mass;
+  const Eigen::Vector3d e = geo[0].direction;
+
+  // ---- loads (gravity first: the vehicle's weights and mast direction need it)
+  std::optional<JsonValue> loads_v = root.find("loads");
+  if (loads_v) loads_v->requireKeys({"gravity", "nodal"});
+  if (loads_v && loads_v->has("gravity")) {
+    const JsonValue g = loads_v->at("gravity");
+    spec.gravity = g.vector3(dim == 2);
+    if (dim == 2 && spec.gravity.z() != 0) g.fail("gz = 0 for a planar (dim 2) model");
+  }
+
+  // ---- nondimensional parameters
+  std::optional<JsonValue> nd = root.find("nondimensional");
+  std::optional<double> nd_alpha, nd_mu, nd_gamma, nd_load_mu;
+  if (nd) {
+    nd->requireKeys({"alpha", "mu", "gamma", "load_mu"});
+    if (nd->has("alpha")) nd_alpha = nd->at("alpha").positive();
+    if (nd->has("mu")) nd_mu = nd->at("mu").nonNegative();
+    if (nd->has("gamma")) nd_gamma = nd->at("gamma").nonNegative();
+    if (nd->has("load_mu")) {
+      nd_load_mu = nd->at("load_mu").positive();
+      if (!nd_mu || *nd_mu != 0)
+        nd->at("load_mu").failMessage("load_mu (the weight of a moving force) is only used with mu = 0");
+    }
+    if (nd_mu && *nd_mu == 0 && !nd_load_mu)
+      nd->at("load_mu", "the weight ratio m g / (rho l g) of the moving force: mu = 0 drops the "
+                        "vehicle inertia but keeps its weight");
+    sc.nondimensional = true;
+    if (nd_alpha) sc.omega1 = firstFlexibleOmega(spec.structure, *nd);
+  }
+
+  // ---- vehicle
+  const JsonValue ve = root.at("vehicle", "an object");
+  const std::string vtype =
+      ve.at("type", "\"point_mass\", \"wheels\", \"frame\" or \"matrix_market\"")
+          .choice({"point_mass", "wheels", "frame", "matrix_market"});
+  scene.vehicle_type = vtype;
+  std::vector<double> weight_mass;  // per wheel, rigid-wheel vehicles only
+  auto railIndex = [&](const JsonValue& v) { return v.index(static_cast<int>(geo.size()), "a rail"); };
+  auto onRail = [&](int rail, double offset) -> Eigen::Vector3d {
+    return geo[rail].origin + offset * geo[rail].direction;
+  };
+  auto ndConflict = [&](const char* si_key, const char* nd_key) {
+    if (ve.has(si_key))
+      ve.at(si_key).failMessage(std::string("given both vehicle.") + si_key + " and nondimensional." +
+                                nd_key + ": give one");
+  };
+  if (vtype == "point_mass" || vtype == "wheels") {
+    if (vtype == "point_mass")
+      ve.requireKeys({"type", "mass", "rail", "offset", "inertia", "modes", "damping"});
+    else
+      ve.requireKeys({"type", "masses", "offsets", "rails", "count", "inertia", "modes", "damping"});
+    bool inertia = ve.boolean("inertia", true);
+    std::vector<double> masses, offsets;
+    std::vector<int> wheel_rails;
+    const double rho_l = sinfo.total_mass;
+    if (vtype == "point_mass") {
+      if (nd_mu) {
+        ndConflict("mass", "mu");
+        masses = {(*nd_mu > 0 ? *nd_mu : *nd_load_mu) * rho_l};
+      } else {
+        masses = {ve.at("mass", "mass > 0 [kg]").positive()};
+      }
+      offsets = {ve.number("offset", 0.0)};
+      wheel_rails = {ve.has("rail") ? railIndex(ve.at("rail")) : 0};
+      if (nd_gamma && *nd_gamma != 0)
+        nd->at("gamma").failMessage("a point mass has one wheel: gamma must be 0 (or use vehicle.type \"wheels\")");
+    } else {
+      int count = -1;
+      if (nd_gamma) {
+        ndConflict("offsets", "gamma");
+        count = ve.has("count") ? ve.at("count").integerAtLeast(1) : 2;
+        // gamma = 0: all wheels at one point, which is the single moving mass: one wheel.
+        if (*nd_gamma == 0) count = 1;
+        const double b = *nd_gamma * sc.length;
+        for (int k = 0; k < count; ++k) offsets.push_back(-k * b);
+      } else {
+        if (ve.has("count")) ve.at("count").failMessage("\"count\" is for nondimensional.gamma scenes");
+        const JsonValue ov = ve.at("offsets", "wheel offsets along the rail at s = 0 [m]");
+        for (const JsonValue& o : ov.array(1)) offsets.push_back(o.number());
+        count = static_cast<int>(offsets.size());
+      }
+      if (nd_mu) {
+        ndConflict("masses", "mu");
+        const double total = (*nd_mu > 0 ? *nd_mu : *nd_load_mu) * rho_l;
+        masses.assign(count, total / count);
+      } else {
+        const JsonValue mv = ve.at("masses", "wheel masses > 0 [kg]");
+        const std::vector<JsonValue> items = mv.array(1);
+        if (static_cast<int>(items.size()) != count)
+          mv.fail(std::to_string(count) + " masses (one per offset)");
+        for (const JsonValue& m : items) masses.push_back(m.positive());
+      }
+      if (auto rv = ve.find("rails")) {
+        const std::vector<JsonValue> items = rv->array(1);
+        if (static_cast<int>(items.size()) != count) rv->fail(std::to_string(count) + " rail indices");
+        for (const JsonValue& r : items) wheel_rails.push_back(railIndex(r));
+      } else {
+        wheel_rails.assign(count, 0);
+      }
+    }
+    if (nd_mu && *nd_mu == 0) {
+      if (ve.has("inertia") && ve.boolean("inertia", true))
+        ve.at("inertia").failMessage("nondimensional.mu = 0 is a moving force: inertia must be false");
+      inertia = false;
+    }
+    const int nw = static_cast<int>(masses.size());
+    Eigen::VectorXd mv(nw);
+    Eigen::MatrixX3d pos(nw, 3);
+    for (int k = 0; k < nw; ++k) {
+      mv(k) = inertia ? masses[k] : kMovingForceMassFraction * masses[k];
+      pos.row(k) = onRail(wheel_rails[k], offsets[k]).transpose();
+      spec.wheels.push_back({k, wheel_rails[k]});
+    }
+    spec.vehicle = wrap(ve, [&] { return makeWheelSet(dim, mv, pos); });
+    weight_mass = masses;
+    if (!inertia) {
+      if (spec.gravity.norm() == 0)
+        ve.failMessage("a moving force (inertia false or mu = 0) needs loads.gravity: its weights are m g");
+      scene.moving_force = true;
+      for (int k = 0; k < nw; ++k)
+        for (int c = 0; c < dim; ++c)
+          if (spec.gravity(c) != 0)
+            spec.loads.push_back({2, k, c, masses[k] * spec.gravity(c) * (1 - kMovingForceMassFraction), {}});
+    }
+    for (double m : masses) sc.vehicle_mass += m;
+  } else if (vtype == "frame") {
+    ve.requireKeys({"type", "rails", "front_offset", "wheelbase", "elements_per_member", "chassis",
+                    "mast", "mast_height", "arm_length", "payload_mass", "payload_inertia",
+                    "wheel_mass", "mass", "up", "modes", "damping"});
+    if (dim != 3) ve.at("type").failMessage("the frame vehicle is spatial: structure dim must be 3");
+    if (nd_mu || nd_gamma)
+      nd->failMessage("mu and gamma are not used with a frame vehicle (give its masses and wheelbase)");
+    int rl = 0, rr = 1;
+    if (auto rv = ve.find("rails")) {
+      const std::vector<JsonValue> items = rv->array();
+      if (items.size() != 2) rv->fail("[left rail, right rail]");
+      rl = railIndex(items[0]);
+      rr = railIndex(items[1]);
+      if (rl == rr) rv->fail("two different rails");
+    } else if (geo.size() < 2) {
+      ve.at("rails", "[left rail, right rail] (the scene has fewer than 2 rails)");
+    }
+    FrameVehicleSpec fs;
+    const double front = ve.number("front_offset", 0.0);
+    fs.left_front = onRail(rl, front);
+    fs.right_front = onRail(rr, front);
+    fs.direction = e;
+    if (auto up = ve.find("up")) {
+      fs.up = up->vector3();
+      if (!(fs.up.norm() > 0)) up->fail("a non-zero vector");
+      fs.up.normalize();
+    } else {
+      if (spec.gravity.norm() == 0) ve.at("up", "the mast direction (no gravity to take it from)");
+      fs.up = -spec.gravity.normalized();
+    }
+    fs.wheelbase = ve.at("wheelbase", "front-to-rear wheel distance > 0 [m]").positive();
+    if (ve.has("elements_per_member")) fs.elements_per_member = ve.at("elements_per_member").integerAtLeast(2);
+    fs.chassis = readSection(ve.at("chassis", "a section object"), 3, false);
+    fs.mast = readSection(ve.at("mast", "a section object"), 3, false);
+    fs.mast_height = ve.at("mast_height", "mast height > 0 [m]").positive();
+    if (ve.has("arm_length")) fs.arm_length = ve.at("arm_length").nonNegative();
+    if (ve.has("payload_mass")) fs.payload_mass = ve.at("payload_mass").nonNegative();
+    if (ve.has("payload_inertia")) fs.payload_inertia = ve.at("payload_inertia").nonNegative();
+    if (ve.has("wheel_mass")) fs.wheel_mass = ve.at("wheel_mass").nonNegative();
+    fs.mass = readMassKind(ve);
+    FrameVehicle fv = wrap(ve, [&] { return makeFrameVehicle(fs); });
+    spec.vehicle = std::move(fv.model);
+    spec.wheels = {{fv.wheel_nodes[0], rl}, {fv.wheel_nodes[1], rr}, {fv.wheel_nodes[2], rl},
+                   {fv.wheel_nodes[3], rr}};
+    sc.vehicle_mass = totalMass(spec.vehicle);
+  } else {
+    ve.requireKeys({"type", "mass", "stiffness", "mesh", "damping_matrix", "wheels", "modes", "damping"});
+    if (nd_mu || nd_gamma)
+      nd->failMessage("mu and gamma are not used with a matrix_market vehicle");
+    spec.vehicle = readMatrixMarketBody(path, ve);
+    if (spec.vehicle.dim != dim)
+      ve.at("mesh").failMessage("vehicle dim " + std::to_string(spec.vehicle.dim) +
+                                " differs from the structure dim " + std::to_string(dim));
+    for (const JsonValue& w : ve.at("wheels", "a list of {\"node\", \"rail\"}").array(1)) {
+      w.requireKeys({"node", "rail"});
+      Wheel wh;
+      wh.node = w.at("node").index(spec.vehicle.numNodes(), "a vehicle node");
+      wh.rail = w.has("rail") ? railIndex(w.at("rail")) : 0;
+      spec.wheels.push_back(wh);
+    }
+    sc.vehicle_mass = totalMass(spec.vehicle);
+  }
+  spec.vehicle.name = "vehicle";
+  // Wheel offsets (rail coordinate at s = 0) from the wheel node positions.
+  std::vector<double> offsets;
+  for (std::size_t k = 0; k < spec.wheels.size(); ++k) {
+    const Wheel& w = spec.wheels[k];
+    const RailGeometry& g = geo[w.rail];
+    const Eigen::Vector3d d = spec.vehicle.nodes.row(w.node).transpose() - g.origin;
+    if ((d - d.dot(g.direction) * g.direction).norm() > 1e-9 * g.length)
+      ve.failMessage("wheel " + std::to_string(k) + " (vehicle node " + std::to_string(w.node) +
+                     ") is not on rail " + std::to_string(w.rail));
+    offsets.push_back(d.dot(g.direction));
+  }
+  const int n_c = dim * static_cast<int>(spec.wheels.size());
+  spec.vehicle_modes =
+      readModes(ve, "modes", 0, std::max(0, spec.vehicle.numDofs() - n_c), "vehicle (internal DOFs)");
+  if (auto d = ve.find("damping")) spec.vehicle_damping = readDamping(*d, spec.vehicle, spec.vehicle_modes);
+  if (!weight_mass.empty()) {
+    for (double m : weight_mass) scene.wheel_weights.push_back(m * spec.gravity.norm());
+  }
+  const auto [off_min, off_max] = std::minmax_element(offsets.begin(), offsets.end());
+  sc.wheel_spacing = *off_max - *off_min;
+
+  // ---- nodal loads
+  if (loads_v && loads_v->has("nodal")) {
+    for (const JsonValue& l : loads_v->at("nodal").array()) {
+      l.requireKeys({"body", "node", "component", "value", "time"});
+      NodalLoad nl;
+      nl.body = l.at("body", "\"structure\" or \"vehicle\"").choice({"structure", "vehicle"}) == "structure" ? 1 : 2;
+      const FeModel& body = nl.body == 1 ? spec.structure : spec.vehicle;
+      nl.node = l.at("node").index(body.numNodes(), nl.body == 1 ? "a structure node" : "a vehicle node");
+      nl.component = readComponent(l.at("component", "a component name"), dim);
+      if (body.dof(nl.node, nl.component) < 0)
+        l.at("component").failMessage("node " + std::to_string(nl.node) + " has no free " +
+                                      kComponentNames[nl.component] + " DOF (fixed by a support?)");
+      nl.value = l.at("value", "force [N] or moment [N m]").number();
+      if (auto t = l.find("time")) nl.shape = readTimeFunction(*t);
+      spec.loads.push_back(std::move(nl));
+    }
+  }
+
+  // ---- motion
+  std::optional<JsonValue> mo = root.find("motion");
+  double speed_for_tau = 0;
+  if (nd_alpha) sc.speed = *nd_alpha * sc.omega1 * sc.length / kPi;  // Eq. (82)
+  if (!mo) {
+    if (!nd_alpha) root.at("motion", "an object (or nondimensional.alpha for a constant speed)");
+    run.motion = makeConstantSpeed(0.0, sc.speed);
+    speed_for_tau = sc.speed;
+  } else {
+    const std::string mt = mo->at("type", "a motion type")
+                               .choice({"constant_speed", "constant_acceleration", "trapezoidal", "table"});
+    if (nd_alpha && mt != "constant_speed")
+      mo->at("type").failMessage("nondimensional.alpha sets a constant speed: motion.type must be \"constant_speed\"");
+    if (mt == "constant_speed") {
+      mo->requireKeys({"type", "speed", "s0"});
+      double v;
+      if (nd_alpha) {
+        if (mo->has("speed"))
+          mo->at("speed").failMessage("given both motion.speed and nondimensional.alpha: give one");
+        v = sc.speed;
+      } else {
+        v = mo->at("speed", "speed [m/s]").number();
+      }
+      sc.speed = v;
+      speed_for_tau = std::abs(v);
+      run.motion = makeConstantSpeed(mo->number("s0", 0.0), v);
+    } else if (mt == "constant_acceleration") {
+      mo->requireKeys({"type", "s0", "v0", "accel"});
+      const double v0 = mo->number("v0", 0.0);
+      const double a = mo->at("accel", "acceleration [m/s^2]").number();
+      run.motion = makeConstantAcceleration(mo->number("s0", 0.0), v0, a);
+      speed_for_tau = std::abs(v0);
+    } else if (mt == "trapezoidal") {
+      mo->requireKeys({"type", "distance", "v_max", "accel", "decel", "t_start", "s0"});
+      const double dist = mo->positive("distance"), vmax = mo->positive("v_max");
+      const double acc = mo->positive("accel"), dec = mo->positive("decel");
+      run.motion = wrap(*mo, [&] {
+        return makeTrapezoidal(mo->number("s0", 0.0), dist, vmax, acc, dec, mo->number("t_start", 0.0));
+      });
+      sc.speed = vmax;
+      speed_for_tau = vmax;
+    } else {
+      mo->requireKeys({"type", "t", "s", "monotone"});
+      const Eigen::VectorXd t = mo->at("t", "times [s]").numbers(3);
+      const Eigen::VectorXd s = mo->at("s", "positions [m]").numbers(3);
+      if (t.size() != s.size()) mo->at("s").fail(std::to_string(t.size()) + " values (as many as t)");
+      for (int i = 1; i < t.size(); ++i)
+        if (!(t(i) > t(i - 1))) mo->at("t").array()[i].fail("a time greater than the previous one");
+      run.motion = wrap(*mo, [&] { return makeTabulated(t, s, mo->boolean("monotone", false)); });
+      speed_for_tau = std::abs(s(s.size() - 1) - s(0)) / (t(t.size() - 1) - t(0));
+    }
+  }
+  run.tau_length = sc.length;
+  run.tau_speed = speed_for_tau;
+
+  // ---- time span
+  const JsonValue tv = root.at("time", "{\"start\", \"end\"}");
+  tv.requireKeys({"start", "end", "after"});
+  run.t_start = tv.number("start", 0.0);
+  const JsonValue end_v = tv.at("end", "an end time [s] or \"exit\"");
+  if (end_v.json().is_string()) {
+    end_v.choice({"exit"});
+    scene.end_at_exit = true;
+    // The last wheel has left: every wheel past the end of its rail.
+    double t_exit = run.t_start;
+    for (std::size_t k = 0; k < spec.wheels.size(); ++k) {
+      const double target = geo[spec.wheels[k].rail].length - offsets[k];
+      const double t = timeToReach(*run.motion, run.t_start, target);
+      if (t < 0)
+        end_v.failMessage("the motion never takes wheel " + std::to_string(k) +
+                          " off the structure (it must reach s = " + fmt(target) + " m)");
+      t_exit = std::max(t_exit, t);
+    }
+    const double after = tv.has("after") ? tv.at("after").nonNegative() : 0.0;
+    run.t_end = t_exit + after;
+    if (!(run.t_end > run.t_start))
+      end_v.failMessage("every wheel has already left the structure at time.start = " + fmt(run.t_start) +
+                        " s (add time.after or start earlier)");
+  } else {
+    if (tv.has("after")) tv.at("after").failMessage("\"after\" is only used with \"end\": \"exit\"");
+    run.t_end = end_v.number();
+    if (!(run.t_end > run.t_start))
+      end_v.fail("an end time > time.start = " + fmt(run.t_start) + " s");
+  }
+  const double span = run.t_end - run.t_start;
+
+  // ---- integrator
+  const JsonValue iv = root.at("integrator", "an object with at least \"dt\" or \"steps\"");
+  iv.requireKeys({"type", "dt", "steps", "rho_inf", "beta", "gamma", "rtol", "atol", "max_steps",
+                  "velocity_jumps"});
+  IntegratorOptions& io = run.integrator;
+  if (auto t = iv.find("type")) {
+    const std::string k = t->choice({"generalized_alpha", "newmark", "rk45", "bdf"});
+    io.kind = k == "generalized_alpha" ? IntegratorKind::GeneralizedAlpha
+              : k == "newmark"         ? IntegratorKind::Newmark
+              : k == "rk45"            ? IntegratorKind::RungeKutta
+                                       : IntegratorKind::Bdf;
+  }
+  const std::string dk = iv.exactlyOne({"dt", "steps"});
+  if (dk == "dt") io.dt = iv.at("dt").positive();
+  else io.dt = span / iv.at("steps").integerAtLeast(1);
+  if (io.dt > span) iv.at(dk).fail("a step no longer than the time span " + fmt(span) + " s");
+  if (iv.has("rho_inf")) io.rho_inf = iv.at("rho_inf").inRange(0, 1, false, false);
+  if (iv.has("beta")) io.beta = iv.at("beta").positive();
+  if (iv.has("gamma")) io.gamma = iv.at("gamma").inRange(0, 1, false, false);
+  if (iv.has("rtol")) io.rtol = iv.at("rtol").positive();
+  if (iv.has("atol")) io.atol = iv.at("atol").positive();
+  if (iv.has("max_steps")) io.max_steps = iv.at("max_steps").integerAtLeast(1);
+  run.velocity_jumps = iv.boolean("velocity_jumps", true);
+
+  // ---- initial state
+  if (auto in = root.find("initial")) {
+    const std::string k = in->at("type", "\"rest\", \"static\" or \"mode\"").choice({"rest", "static", "mode"});
+    if (k == "mode") {
+      in->requireKeys({"type", "mode", "amplitude"});
+      run.initial.kind = InitialState::Kind::Mode;
+      run.initial.mode = in->has("mode") ? in->at("mode").integerAtLeast(1) : 1;
+      if (run.initial.mode > spec.structure_modes)
+        in->at("mode").fail("a flexible mode number <= structure.modes = " + std::to_string(spec.structure_modes));
+      run.initial.amplitude = in->at("amplitude", "largest structure displacement [m]").number();
+    } else {
+      in->requireKeys({"type"});
+      run.initial.kind = k == "rest" ? InitialState::Kind::Rest : InitialState::Kind::Static;
+    }
+  }
+
+  // ---- output
+  if (auto ou = root.find("output")) {
+    ou->requireKeys({"dt", "samples", "probes", "wheel_forces", "energy"});
+    const std::string ok = ou->atMostOne({"dt", "samples"});
+    if (ok == "dt") run.output_dt = ou->at("dt").positive();
+    else if (ok == "samples") run.output_dt = span / ou->at("samples").integerAtLeast(1);
+    run.wheel_forces = ou->boolean("wheel_forces", true);
+    run.energy = ou->boolean("energy", true);
+    std::set<std::string> labels;
+    // Default component of rail-point probes: the axis of gravity (vertical), else Uy.
+    int vertical = Uy;
+    if (spec.gravity.norm() > 0) spec.gravity.cwiseAbs().maxCoeff(&vertical);
+    if (auto pv = ou->find("probes")) {
+      for (const JsonValue& p : pv->array()) {
+        Probe pr;
+        const JsonValue lab = p.at("label", "a column name");
+        pr.label = lab.string();
+        if (pr.label.empty() || pr.label.find_first_of(",\"\n\r") != std::string::npos)
+          lab.fail("a non-empty label without commas, quotes or line breaks");
+        if (!labels.insert(pr.label).second) lab.fail("a label not used by another probe");
+        if (p.has("body")) {
+          p.requireKeys({"label", "body", "node", "component"});
+          const bool s1 = p.at("body").choice({"structure", "vehicle"}) == "structure";
+          const FeModel& body = s1 ? spec.structure : spec.vehicle;
+          pr.kind = s1 ? Probe::Kind::StructureDof : Probe::Kind::VehicleDof;
+          pr.node = p.at("node").index(body.numNodes(), s1 ? "a structure node" : "a vehicle node");
+          pr.component = readComponent(p.at("component", "a component name"), dim);
+          if (body.dof(pr.node, pr.component) < 0)
+            p.at("component").failMessage("node " + std::to_string(pr.node) + " has no free " +
+                                          kComponentNames[pr.component] + " DOF (fixed by a support?)");
+        } else {
+          p.requireKeys({"label", "rail", "position", "fraction", "component"});
+          pr.kind = Probe::Kind::RailPoint;
+          pr.rail = railIndex(p.at("rail", "a rail index (or give body, node, component)"));
+          const double L = geo[pr.rail].length;
+          if (p.exactlyOne({"position", "fraction"}) == "position")
+            pr.position = p.at("position").inRange(0, L, false, false);
+          else
+            pr.position = p.at("fraction").inRange(0, 1, false, false) * L;
+          pr.component = p.has("component") ? readComponent(p.at("component"), dim) : vertical;
+          if (pr.component >= 3) p.at("component").fail("a translation (Ux, Uy, Uz) for a rail point");
+        }
+        run.probes.push_back(pr);
+      }
+    }
+  }
+
+  // ---- rigid approach and exit track: as given, else long enough for the whole motion.
+  double s_lo = 0, s_hi = 0;
+  motionRange(*run.motion, run.t_start, run.t_end, s_lo, s_hi);
+  for (std::size_t r = 0; r < geo.size(); ++r) {
+    double need_before = 0, need_after = 0;
+    for (std::size_t k = 0; k < spec.wheels.size(); ++k) {
+      if (spec.wheels[k].rail != static_cast<int>(r)) continue;
+      need_before = std::max(need_before, -(s_lo + offsets[k]));
+      need_after = std::max(need_after, s_hi + offsets[k] - geo[r].length);
+    }
+    const double margin = 0.01 * geo[r].length;  // sampling of s(t) and the last step's overshoot
+    spec.rails[r].approach_length = geo[r].approach ? *geo[r].approach : std::max(0.0, need_before) + margin;
+    spec.rails[r].exit_length = geo[r].exit ? *geo[r].exit : std::max(0.0, need_after) + margin;
+    const std::string rp = "rails[" + std::to_string(r) + "]";
+    if (need_before > spec.rails[r].approach_length)
+      throw InputError(file, rp + ".approach",
+                       "found " + fmt(spec.rails[r].approach_length) + ", expected at least " +
+                           fmt(need_before) + " m (a wheel starts that far before the rail)");
+    if (need_after > spec.rails[r].exit_length)
+      throw InputError(file, rp + ".exit",
+                       "found " + fmt(spec.rails[r].exit_length) + ", expected at least " +
+                           fmt(need_after) + " m (a wheel runs that far past the rail)");
+  }
+
+  // ---- scales
+  if (sc.length > 0 && sc.structure_mass > 0) sc.mu = sc.vehicle_mass / sc.structure_mass;
+  sc.gamma = sc.wheel_spacing / sc.length;
+  if (sc.omega1 > 0) sc.alpha = kPi * sc.speed / (sc.omega1 * sc.length);
+  if (nd_alpha) sc.alpha = *nd_alpha;
+  if (nd_mu) sc.mu = *nd_mu;
+  if (nd_gamma) sc.gamma = *nd_gamma;
+  return scene;
+}
+
+Scene loadScene(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the scene file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  if (in.bad()) throw InputError(path, "", "cannot read the scene file");
+  return parseScene(os.str(), path);
+}
+
+}  // namespace flextrack

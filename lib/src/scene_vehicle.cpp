@@ -1,0 +1,108 @@
+// The flexible "frame" vehicle of scene files: chassis, mast, arm, payload (scene.hpp).
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fe_elements.hpp"
+#include "flextrack/scene.hpp"
+
+namespace flextrack {
+
+namespace {
+
+// Node and member bookkeeping before assembly (the Assembler needs all nodes up front).
+struct FrameLayout {
+  std::vector<Eigen::Vector3d> nodes;
+  struct Member {
+    int a, b;
+    bool mast;  // mast section (mast and arm) or chassis section
+  };
+  std::vector<Member> members;
+
+  int addNode(const Eigen::Vector3d& x) {
+    nodes.push_back(x);
+    return static_cast<int>(nodes.size()) - 1;
+  }
+  // A straight member from node a to node b split into n elements; returns its nodes a..b.
+  std::vector<int> addMember(int a, int b, int n, bool mast) {
+    std::vector<int> chain{a};
+    const Eigen::Vector3d xa = nodes[a], xb = nodes[b];
+    for (int i = 1; i < n; ++i) chain.push_back(addNode(xa + (xb - xa) * (double(i) / n)));
+    chain.push_back(b);
+    for (int i = 0; i < n; ++i) members.push_back({chain[i], chain[i + 1], mast});
+    return chain;
+  }
+};
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument("frame vehicle: " + message);
+}
+
+}  // namespace
+
+FrameVehicle makeFrameVehicle(const FrameVehicleSpec& spec) {
+  require(spec.wheelbase > 0 && std::isfinite(spec.wheelbase),
+          "wheelbase must be > 0, found " + std::to_string(spec.wheelbase));
+  require(spec.elements_per_member >= 2 && spec.elements_per_member % 2 == 0,
+          "elements_per_member must be even and >= 2 (the cross member and the sides need a "
+          "middle node), found " + std::to_string(spec.elements_per_member));
+  require(spec.mast_height > 0 && std::isfinite(spec.mast_height),
+          "mast_height must be > 0, found " + std::to_string(spec.mast_height));
+  require(spec.arm_length >= 0 && std::isfinite(spec.arm_length),
+          "arm_length must be >= 0, found " + std::to_string(spec.arm_length));
+  require(spec.payload_mass >= 0 && spec.payload_inertia >= 0 && spec.wheel_mass >= 0,
+          "payload_mass, payload_inertia and wheel_mass must be >= 0");
+  require(std::abs(spec.direction.norm() - 1) < 1e-9 && std::abs(spec.up.norm() - 1) < 1e-9,
+          "direction and up must be unit vectors");
+  require(std::abs(spec.direction.dot(spec.up)) < 1e-6,
+          "the mast direction (up) must be perpendicular to the travel direction");
+  const Eigen::Vector3d track = spec.right_front - spec.left_front;
+  require(track.norm() > 0, "the two front wheels coincide: the rails must be distinct");
+  require(std::abs(track.dot(spec.direction)) < 1e-9 * (1 + track.norm()),
+          "the front wheels must face each other across the track (rails at the same station)");
+
+  const int n = spec.elements_per_member;
+  const Eigen::Vector3d back = -spec.wheelbase * spec.direction;
+  FrameLayout f;
+  const int lf = f.addNode(spec.left_front);
+  const int rf = f.addNode(spec.right_front);
+  const int lr = f.addNode(spec.left_front + back);
+  const int rr = f.addNode(spec.right_front + back);
+  const std::vector<int> left = f.addMember(lr, lf, n, false);
+  const std::vector<int> right = f.addMember(rr, rf, n, false);
+  f.addMember(lf, rf, n, false);
+  f.addMember(lr, rr, n, false);
+  const std::vector<int> centre = f.addMember(left[n / 2], right[n / 2], n, false);
+  const int base = centre[n / 2];
+  const int top = f.addNode(f.nodes[base] + spec.mast_height * spec.up);
+  f.addMember(base, top, n, true);
+  int tip = top;
+  if (spec.arm_length > 0) {
+    tip = f.addNode(f.nodes[top] + spec.arm_length * spec.direction);
+    f.addMember(top, tip, n, true);
+  }
+
+  Eigen::MatrixX3d nodes(static_cast<int>(f.nodes.size()), 3);
+  for (std::size_t i = 0; i < f.nodes.size(); ++i) nodes.row(static_cast<int>(i)) = f.nodes[i];
+  detail::checkSection(spec.chassis, 3, false, "frame vehicle chassis");
+  detail::checkSection(spec.mast, 3, false, "frame vehicle mast");
+  detail::Assembler assembler(3, nodes);
+  for (const FrameLayout::Member& m : f.members)
+    assembler.addBeam(m.a, m.b, m.mast ? spec.mast : spec.chassis, spec.mass);
+
+  FrameVehicle out;
+  out.model = assembler.finish("vehicle (frame)");
+  if (spec.payload_mass > 0 || spec.payload_inertia > 0)
+    addNodalMass(out.model, tip, spec.payload_mass, spec.payload_inertia);
+  out.wheel_nodes = {lf, rf, lr, rr};
+  if (spec.wheel_mass > 0)
+    for (int w : out.wheel_nodes) addNodalMass(out.model, w, spec.wheel_mass, 0);
+  out.payload_node = tip;
+  out.mast_base_node = base;
+  return out;
+}
+
+}  // namespace flextrack
