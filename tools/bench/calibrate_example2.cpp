@@ -1,0 +1,248 @@
+/// @file
+/// Calibration of the planar truss of the paper's example 2 (Sec. V; READING_NOTES, "The
+/// paper's examples"): a free-free truss 100 ft long, 65,000 lbm, aluminium, first flexible
+/// frequency 0.66 rad/s. The paper gives no geometry; this program fixes a bay layout and
+/// solves for the member area that gives the stated frequency at the stated mass.
+///
+/// Layout (makePlanarTruss): `bays` equal bays over l = 30.48 m, depth h (default: square
+/// bays, 20 bays of 5 ft), two chords of Beam elements (the rails run on the top chord),
+/// verticals and alternating diagonals as pin-jointed Bars. Every member is the same thin
+/// round aluminium tube of area A (diameter-to-wall ratio D/t = 20: D = sqrt(20 A / pi),
+/// I = A D^2 / 8 for the chords' own bending). The rest of the 29,483.5 kg is non-structural
+/// mass spread uniformly along the two chords, so that the total mass is exact for every A:
+///   m_ns = (M - rho A L_members) / (2 l)   [kg/m per chord].
+/// The unknown A solves omega_1(A) = 0.66 rad/s, omega_1 = the lowest non-rigid frequency of
+/// K x = omega^2 M x (lowestModes; a free-free planar body has 3 rigid modes), by Brent's
+/// method (gsl_root_fsolver_brent) on a bracket around the equivalent-beam estimate
+///   EI_eq = E A h^2 / 2,  omega_1 = (4.7300 / l)^2 sqrt(EI_eq / (M / l)).
+///
+/// Usage: calibrate_example2 [--bays N] [--depth H] [--E PA] [--omega W] [--mass KG]
+/// Prints the calibrated section, the mass check from the assembled M, the lowest
+/// frequencies, and the equivalent continuous beam, in a form docs/example2-calibration.md and
+/// the reference_models/example2_*.json scenes quote.
+
+#include <flextrack/fe_model.hpp>
+#include <flextrack/modal.hpp>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace {
+
+constexpr double kFoot = 0.3048;            // [m], exact
+constexpr double kPoundMass = 0.45359237;   // [kg], exact
+constexpr double kPi = 3.14159265358979323846;
+// First root of cos(x) cosh(x) = 1: the free-free Euler-Bernoulli beam, omega_1 =
+// (beta_1 l)^2 / l^2 sqrt(EI / m).
+constexpr double kFreeFreeBetaL = 4.730040744862704;
+
+struct Problem {
+  double length = 100 * kFoot;          // l [m]
+  double mass = 65000 * kPoundMass;     // M [kg]
+  double omega_target = 0.66;           // [rad/s]
+  double E = 70e9;                      // aluminium [Pa]
+  double rho = 2700;                    // [kg/m^3]
+  int bays = 20;
+  double depth = 0;                     // h [m]; 0 = bay length (square bays)
+  double tube_d_over_t = 20;
+  std::string callback_error;           // set when omegaResidual failed inside GSL
+};
+
+/// Member section of area A: a thin round tube, D/t fixed.
+flextrack::BeamSection tube(const Problem& p, double A, double added_mass_per_length) {
+  flextrack::BeamSection s;
+  s.E = p.E;
+  s.A = A;
+  s.rho = p.rho;
+  const double D = std::sqrt(p.tube_d_over_t * A / kPi);  // A = pi D t, t = D / (D/t)
+  s.Iz = A * D * D / 8;                                    // thin tube: I = pi D^3 t / 8
+  s.added_mass_per_length = added_mass_per_length;
+  return s;
+}
+
+double bayLength(const Problem& p) { return p.length / p.bays; }
+
+/// Total member length: 2 chords, bays + 1 verticals, one diagonal per bay.
+double memberLength(const Problem& p) {
+  const double b = bayLength(p), h = p.depth;
+  return 2 * p.length + (p.bays + 1) * h + p.bays * std::hypot(b, h);
+}
+
+/// Non-structural mass per chord length that makes the total mass M for members of area A.
+double addedMassPerLength(const Problem& p, double A) {
+  return (p.mass - p.rho * A * memberLength(p)) / (2 * p.length);
+}
+
+flextrack::FeModel truss(const Problem& p, double A) {
+  const double ns = addedMassPerLength(p, A);
+  if (ns < 0)
+    throw std::runtime_error("area " + std::to_string(A) +
+                             " m^2 makes the members heavier than the whole truss");
+  return flextrack::makePlanarTruss(p.bays, bayLength(p), p.depth, tube(p, A, ns), tube(p, A, 0),
+                                    flextrack::MassKind::Consistent, /*web_as_beams=*/false);
+}
+
+struct Frequencies {
+  int rigid = 0;
+  double omega[3] = {0, 0, 0};  // lowest three flexible [rad/s]
+};
+
+Frequencies flexibleFrequencies(const flextrack::FeModel& model) {
+  // 3 rigid modes (free-free, planar) + 3 flexible.
+  const flextrack::Modes modes = flextrack::lowestModes(model.K, model.M, 6);
+  Frequencies f;
+  f.rigid = modes.rigid;
+  if (modes.rigid != 3)
+    throw std::runtime_error("expected 3 rigid-body modes of the free-free planar truss, found " +
+                             std::to_string(modes.rigid));
+  const Eigen::VectorXd w = modes.omega();
+  for (int k = 0; k < 3; ++k) f.omega[k] = w(3 + k);
+  return f;
+}
+
+/// omega_1(A) - target, for GSL. No exception may cross the C library: a failure is stored
+/// and reported as NaN (Brent then stops with GSL_EBADFUNC).
+double omegaResidual(double A, void* params) {
+  Problem& p = *static_cast<Problem*>(params);
+  try {
+    return flexibleFrequencies(truss(p, A)).omega[0] - p.omega_target;
+  } catch (const std::exception& e) {
+    p.callback_error = e.what();
+    return std::nan("");
+  }
+}
+
+/// r^T M r for a unit rigid translation r along `component` (Ux or Uy): the total mass that
+/// the assembled consistent mass matrix carries.
+double assembledMass(const flextrack::FeModel& m, int component) {
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
+  for (int n = 0; n < m.numNodes(); ++n)
+    if (m.dof(n, component) >= 0) r(m.dof(n, component)) = 1;
+  return r.dot(m.M * r);
+}
+
+Problem parse(int argc, char** argv) {
+  Problem p;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() {
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+      return std::stod(argv[++i]);
+    };
+    if (a == "--bays") p.bays = static_cast<int>(value());
+    else if (a == "--depth") p.depth = value();
+    else if (a == "--E") p.E = value();
+    else if (a == "--omega") p.omega_target = value();
+    else if (a == "--mass") p.mass = value();
+    else if (a == "--help" || a == "-h") {
+      std::printf("usage: calibrate_example2 [--bays N] [--depth H] [--E PA] [--omega W] "
+                  "[--mass KG]\n");
+      std::exit(0);
+    } else {
+      throw std::invalid_argument("unknown argument '" + a + "'");
+    }
+  }
+  if (p.bays < 1 || p.depth < 0 || !(p.E > 0) || !(p.omega_target > 0) || !(p.mass > 0))
+    throw std::invalid_argument("need bays >= 1, depth >= 0, E, omega, mass > 0");
+  if (p.depth == 0) p.depth = bayLength(p);
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    Problem p = parse(argc, argv);
+    gsl_set_error_handler_off();
+    const double m_per_l = p.mass / p.length;
+    // Equivalent-beam estimate of A: EI_eq = E A h^2 / 2 (chords only, no shear flexibility).
+    const double ei_needed = std::pow(p.omega_target * p.length * p.length /
+                                          (kFreeFreeBetaL * kFreeFreeBetaL), 2) * m_per_l;
+    const double A0 = 2 * ei_needed / (p.E * p.depth * p.depth);
+
+    std::printf("example 2 truss calibration\n");
+    std::printf("  target: l = %.4f m (100 ft), M = %.4f kg (65,000 lbm), omega_1 = %.4f rad/s\n",
+                p.length, p.mass, p.omega_target);
+    std::printf("  aluminium: E = %.4g Pa, rho = %.0f kg/m^3\n", p.E, p.rho);
+    std::printf("  layout: %d bays of %.4f m, depth %.4f m, chords = Beam elements, web = Bars;"
+                " members: round tubes D/t = %.0f\n",
+                p.bays, bayLength(p), p.depth, p.tube_d_over_t);
+    std::printf("  equivalent-beam estimate: EI = %.6g N m^2, A = %.6g m^2\n", ei_needed, A0);
+
+    // Bracket the root: omega_1 grows with A (stiffness ~ A, mass fixed).
+    double lo = A0 / 4, hi = A0 * 4;
+    Problem* params = &p;
+    const double f_lo = omegaResidual(lo, params), f_hi = omegaResidual(hi, params);
+    if (!p.callback_error.empty()) throw std::runtime_error(p.callback_error);
+    if (!(f_lo < 0 && f_hi > 0))
+      throw std::runtime_error("omega_1 - target does not change sign on [A0/4, 4 A0]");
+    gsl_function f{&omegaResidual, params};
+    gsl_root_fsolver* solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    gsl_root_fsolver_set(solver, &f, lo, hi);
+    int status = GSL_CONTINUE, iter = 0;
+    double A = A0;
+    while (status == GSL_CONTINUE && iter < 100) {
+      ++iter;
+      if (gsl_root_fsolver_iterate(solver) != GSL_SUCCESS) break;
+      A = gsl_root_fsolver_root(solver);
+      lo = gsl_root_fsolver_x_lower(solver);
+      hi = gsl_root_fsolver_x_upper(solver);
+      status = gsl_root_test_interval(lo, hi, 0, 1e-12);
+    }
+    gsl_root_fsolver_free(solver);
+    if (!p.callback_error.empty()) throw std::runtime_error(p.callback_error);
+    if (status != GSL_SUCCESS)
+      throw std::runtime_error("Brent did not converge in " + std::to_string(iter) +
+                               " iterations");
+
+    const flextrack::FeModel model = truss(p, A);
+    const Frequencies fr = flexibleFrequencies(model);
+    const flextrack::BeamSection chord = tube(p, A, addedMassPerLength(p, A));
+    const double D = std::sqrt(p.tube_d_over_t * A / kPi);
+    const double structural = p.rho * A * memberLength(p);
+    const double ei_truss = p.E * A * p.depth * p.depth / 2 + 2 * p.E * chord.Iz;
+    const double omega_beam =
+        kFreeFreeBetaL * kFreeFreeBetaL / (p.length * p.length) * std::sqrt(ei_truss / m_per_l);
+
+    std::printf("\nresult (Brent, %d iterations, |interval| < 1e-12 m^2)\n", iter);
+    std::printf("  member area A          = %.6e m^2 (tube D = %.4f mm, t = %.4f mm)\n", A,
+                1e3 * D, 1e3 * D / p.tube_d_over_t);
+    std::printf("  chord own Iz           = %.6e m^4\n", chord.Iz);
+    std::printf("  member length, total   = %.4f m\n", memberLength(p));
+    std::printf("  structural mass        = %.4f kg (%.5f %% of M)\n", structural,
+                100 * structural / p.mass);
+    std::printf("  non-structural mass    = %.6f kg/m on each chord\n",
+                addedMassPerLength(p, A));
+    std::printf("  assembled mass r^T M r = %.6f kg (x), %.6f kg (y); target %.6f kg\n",
+                assembledMass(model, flextrack::Ux), assembledMass(model, flextrack::Uy),
+                p.mass);
+    std::printf("  rigid modes            = %d\n", fr.rigid);
+    std::printf("  flexible omega_1..3    = %.6f %.6f %.6f rad/s\n", fr.omega[0], fr.omega[1],
+                fr.omega[2]);
+    std::printf("  equivalent beam EI     = %.6e N m^2 (E A h^2/2 + 2 E I_chord), m = %.4f kg/m\n",
+                ei_truss, m_per_l);
+    std::printf("  beam free-free omega_1 = %.6f rad/s (truss / beam = %.5f)\n", omega_beam,
+                fr.omega[0] / omega_beam);
+    std::printf("  omega_2/omega_1        = %.5f (Euler-Bernoulli free-free beam: %.5f)\n",
+                fr.omega[1] / fr.omega[0], std::pow(7.853204624095838 / kFreeFreeBetaL, 2));
+    // Speeds of the paper's runs: alpha = pi v / (omega_1 l) (Eq. 82, READING_NOTES 2).
+    for (double alpha : {0.2, 0.4})
+      std::printf("  alpha = %.1f: v = %.6f m/s, crossing time l/v = %.4f s\n", alpha,
+                  alpha * fr.omega[0] * p.length / kPi, kPi / (alpha * fr.omega[0]));
+    const double residual = std::abs(fr.omega[0] - p.omega_target);
+    if (residual > 1e-6 * p.omega_target) {
+      std::printf("FAIL: |omega_1 - target| = %.3e rad/s\n", residual);
+      return 1;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "calibrate_example2: %s\n", e.what());
+    return 2;
+  }
+}
