@@ -161,6 +161,7 @@ struct Recovered {
   double damping_power = 0;               ///< q'^T D q' [W] (>= 0)
   double drive_power = 0;                 ///< power of the constraint forces = -s' F_c.(G_s q_1b + p_s) [W]
   double load_power = 0;                  ///< power of time-varying nodal loads [W]
+  Eigen::VectorXd work;                   ///< scratch (G_s q_1b), sized once
   explicit Recovered(const ReducedModel& model);
 };
 
@@ -173,8 +174,9 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
 /// with non-zero slope, or crossing an element boundary where the axial rows of G_s jump):
 /// plastic impulse along the eliminated constraint, T^T Mbar (qbar'+ - qbar'-) = 0, i.e.
 ///   M0 (eta'+ - eta'-) = -s' T^T Mbar (T_s+ - T_s-) eta.
-/// `before` and `after` hold B_s on either side (from evaluateContact with side -1, +1).
-/// Returns the new eta' in eta_dot. No allocation beyond the LDLT in `solver`.
+/// `before` holds B_s behind the switch point (evaluateContact with side -1 for forward
+/// travel) and `after` the full evaluate() ahead of it (side +1). Updates eta_dot in place.
+/// Runs only at switch points, so it may allocate (one small LDLT).
 void velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after,
                   double s_dot, const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot);
 

@@ -1,0 +1,430 @@
+#include "flextrack/reduced_model.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace flextrack {
+namespace {
+
+std::vector<int> contactDofs(const FeModel& vehicle, const std::vector<Wheel>& wheels) {
+  std::vector<int> b;
+  for (size_t k = 0; k < wheels.size(); ++k) {
+    const int node = wheels[k].node;
+    for (int c = 0; c < vehicle.dim; ++c) {
+      const int d = vehicle.dof(node, c);
+      if (d < 0)
+        throw std::invalid_argument("vehicle.wheels[" + std::to_string(k) + "]: node " + std::to_string(node) +
+                                    " has no free translational DOF " + std::string(1, "xyz"[c]) +
+                                    ", expected every contact node to carry its translations");
+      b.push_back(d);
+    }
+  }
+  return b;
+}
+
+double maxAbs(const Eigen::MatrixXd& A) { return A.size() ? A.cwiseAbs().maxCoeff() : 0.0; }
+
+// Body-2 damping blocks in the (eta_2, q_2b) coordinates.
+void vehicleDamping(const ModelSpec& spec, const VehicleReduction& red, const Eigen::MatrixXd& Mcc,
+                    const Eigen::MatrixXd& Kcc, const Eigen::MatrixXd& Mnc, Eigen::MatrixXd& Dcc,
+                    Eigen::MatrixXd& Dnc, Eigen::MatrixXd& Dnn) {
+  const int nc = static_cast<int>(Mcc.rows());
+  const int m2 = static_cast<int>(red.lambda2.size());
+  Dcc = Eigen::MatrixXd::Zero(nc, nc);
+  Dnc = Eigen::MatrixXd::Zero(m2, nc);
+  Dnn = Eigen::MatrixXd::Zero(m2, m2);
+  const DampingSpec& d = spec.vehicle_damping;
+  switch (d.kind) {
+    case DampingSpec::Kind::None:
+      break;
+    case DampingSpec::Kind::Modal:  // Eq. (28): only the internal modes are damped.
+      for (int j = 0; j < m2; ++j) {
+        const double z = j < d.ratios.size() ? d.ratios(j) : d.ratio;
+        Dnn(j, j) = 2 * z * std::sqrt(std::max(0.0, red.lambda2(j)));
+      }
+      break;
+    case DampingSpec::Kind::Rayleigh:  // D2 = a M2 + b K2; phi_2n^T K2 phi~2 = 0 by Eq. (25).
+      Dcc = d.alpha * Mcc + d.beta * Kcc;
+      Dnc = d.alpha * Mnc;
+      Dnn = d.alpha * Eigen::MatrixXd::Identity(m2, m2);
+      Dnn.diagonal() += d.beta * red.lambda2;
+      break;
+    case DampingSpec::Kind::Matrix: {
+      if (!spec.vehicle.D)
+        throw std::invalid_argument("vehicle.damping: 'matrix' given but the vehicle model has no damping matrix");
+      const Eigen::SparseMatrix<double>& D2 = *spec.vehicle.D;
+      Dcc = red.phiTilde2.transpose() * (D2 * red.phiTilde2);
+      Dnc = red.phi2n.transpose() * (D2 * red.phiTilde2);
+      Dnn = red.phi2n.transpose() * (D2 * red.phi2n);
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> TermSet::names() const {
+  std::vector<std::string> n = {"M0", "K0"};
+  if (structure_damping || vehicle_damping) n.push_back("D0");
+  if (motion_damping) n.push_back("2s'D_alpha");
+  if (k_alpha) n.push_back("s'K_alpha");
+  if (k_beta) n.push_back("s''K_beta");
+  if (k_gamma) n.push_back("s'^2K_gamma");
+  if (k0_tilde) n.push_back("K~0 p");
+  if (k_alpha_tilde) n.push_back("s'K~_alpha p_s");
+  if (k_beta_tilde) n.push_back("s''K~_beta p_s");
+  if (k_gamma_tilde) n.push_back("s'^2K~_gamma p_ss");
+  if (vehicle_modes) n.push_back("eta_2");
+  if (time_loads) n.push_back("F_e(t)");
+  return n;
+}
+
+ReducedModel::ReducedModel(ModelSpec spec)
+    : spec_(std::move(spec)), contact_(spec_.structure, spec_.vehicle, spec_.rails, spec_.wheels) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const FeModel& s1 = spec_.structure;
+  const FeModel& s2 = spec_.vehicle;
+  if (!spec_.gravity.allFinite())
+    throw std::invalid_argument("loads.gravity: found a non-finite component, expected finite [m/s^2]");
+
+  // Body 1: modal reduction, Eqs. (19)-(20).
+  modes1_ = lowestModes(s1.K, s1.M, spec_.structure_modes);
+  m1_ = static_cast<int>(modes1_.lambda.size());
+
+  // Body 2: boundary coordinates retained, Eqs. (23)-(25).
+  const std::vector<int> b = contactDofs(s2, spec_.wheels);
+  red2_ = reduceVehicle(s2, b, spec_.vehicle_modes);
+  m2_ = static_cast<int>(red2_.lambda2.size());
+  nc_ = static_cast<int>(b.size());
+
+  // phi_1b: the rows of phi_1 at the rail DOFs, the only ones G touches.
+  dof_to_row_.assign(s1.numDofs(), -1);
+  std::vector<int> rail_dofs;
+  for (int r = 0; r < static_cast<int>(spec_.rails.size()); ++r)
+    for (int node : contact_.railNodes(r))
+      for (int c = 0; c < 6; ++c) {
+        const int d = s1.dof(node, c);
+        if (d >= 0 && dof_to_row_[d] < 0) {
+          dof_to_row_[d] = static_cast<int>(rail_dofs.size());
+          rail_dofs.push_back(d);
+        }
+      }
+  phi1b_.resize(rail_dofs.size(), m1_);
+  for (size_t i = 0; i < rail_dofs.size(); ++i) phi1b_.row(i) = modes1_.phi.row(rail_dofs[i]);
+
+  // Constant body-2 blocks (READING_NOTES: every s-dependent matrix of Eqs. 51-61 is a
+  // product of these with B(s) = G(s) phi_1b).
+  const Eigen::MatrixXd& Pt = red2_.phiTilde2;
+  const Eigen::MatrixXd& Pn = red2_.phi2n;
+  Mcc_ = Pt.transpose() * (s2.M * Pt);
+  Kcc_ = Pt.transpose() * (s2.K * Pt);
+  Mnc_ = Pn.transpose() * (s2.M * Pt);
+  Mcc_ = 0.5 * (Mcc_ + Mcc_.transpose()).eval();
+  Kcc_ = 0.5 * (Kcc_ + Kcc_.transpose()).eval();
+  vehicleDamping(spec_, red2_, Mcc_, Kcc_, Mnc_, Dcc_, Dnc_, Dnn_);
+
+  // Body-1 damping, Eq. (21) or its generalisations.
+  D1_ = Eigen::MatrixXd::Zero(m1_, m1_);
+  const DampingSpec& d1 = spec_.structure_damping;
+  switch (d1.kind) {
+    case DampingSpec::Kind::None:
+      break;
+    case DampingSpec::Kind::Modal:
+      for (int j = 0; j < m1_; ++j) {
+        const double z = j < d1.ratios.size() ? d1.ratios(j) : d1.ratio;
+        D1_(j, j) = 2 * z * std::sqrt(modes1_.lambda(j));
+      }
+      break;
+    case DampingSpec::Kind::Rayleigh:
+      D1_.diagonal().setConstant(d1.alpha);
+      D1_.diagonal() += d1.beta * modes1_.lambda;
+      break;
+    case DampingSpec::Kind::Matrix:
+      if (!s1.D) throw std::invalid_argument("structure.damping: 'matrix' given but the structure has no damping matrix");
+      D1_ = modes1_.phi.transpose() * (*s1.D * modes1_.phi);
+      break;
+  }
+
+  // p(s) = s p_s on straight parallel rails (the vehicle mesh is given at s = 0).
+  const int dim = s1.dim;
+  pdir_.resize(nc_);
+  for (int k = 0; k < contact_.numWheels(); ++k) pdir_.segment(k * dim, dim) = contact_.direction().head(dim);
+  Kcc_p_ = Kcc_ * pdir_;
+  Mcc_p_ = Mcc_ * pdir_;
+  Mnc_p_ = Mnc_ * pdir_;
+  Dcc_p_ = Dcc_ * pdir_;
+  Dnc_p_ = Dnc_ * pdir_;
+
+  // Gravity, Eq. (40): F_e = T^T Fbar_e for any load vector (READING_NOTES: the paper's (5),
+  // (11) are zero on boundary DOFs; a real scene has weight on the wheels and rails).
+  const Eigen::VectorXd F1 = gravityLoad(s1, spec_.gravity);
+  const Eigen::VectorXd F2 = gravityLoad(s2, spec_.gravity);
+  f1_ = modes1_.phi.transpose() * F1;
+  f2c_ = Pt.transpose() * F2;
+  f2n_ = Pn.transpose() * F2;
+
+  // Time-varying nodal loads: one projected column each.
+  load_proj_ = Eigen::MatrixXd::Zero(m1_ + nc_ + m2_, spec_.loads.size());
+  for (size_t j = 0; j < spec_.loads.size(); ++j) {
+    const NodalLoad& L = spec_.loads[j];
+    const std::string name = "loads.nodal[" + std::to_string(j) + "]";
+    if (!std::isfinite(L.value)) throw std::invalid_argument(name + ".value: found a non-finite value");
+    const FeModel& body = L.body == 1 ? s1 : s2;
+    if (L.body != 1 && L.body != 2)
+      throw std::invalid_argument(name + ".body: found " + std::to_string(L.body) + ", expected structure or vehicle");
+    if (L.node < 0 || L.node >= body.numNodes())
+      throw std::invalid_argument(name + ".node: found " + std::to_string(L.node) + ", expected a node in [0, " +
+                                  std::to_string(body.numNodes()) + ")");
+    if (L.component < 0 || L.component > 5)
+      throw std::invalid_argument(name + ".component: found " + std::to_string(L.component) + ", expected 0..5");
+    const int d = body.dof(L.node, L.component);
+    if (d < 0) continue;  // a load on a fixed DOF does no work on the system
+    if (L.body == 1) {
+      load_proj_.col(j).head(m1_) = L.value * modes1_.phi.row(d).transpose();
+    } else {
+      load_proj_.col(j).segment(m1_, nc_) = L.value * Pt.row(d).transpose();
+      load_proj_.col(j).tail(m2_) = L.value * Pn.row(d).transpose();
+    }
+  }
+
+  // Terms that can be non-zero for this model (the motion narrows them in termsForRun).
+  const double tiny = 1e-12;
+  model_terms_.structure_damping = maxAbs(D1_) > 0;
+  model_terms_.vehicle_damping = maxAbs(Dnn_) > 0 || maxAbs(Dcc_) > 0 || maxAbs(Dnc_) > 0;
+  model_terms_.k_alpha = maxAbs(Dcc_) > 0 || maxAbs(Dnc_) > 0;  // vanishes under Eq. (28)
+  model_terms_.vehicle_modes = m2_ > 0;
+  // K~0 p = (s Kcc) p_s vanishes when body 2 is translation invariant along the track (a
+  // rigid translation of all contact nodes produces no strain): tested to round-off.
+  model_terms_.k0_tilde = Kcc_p_.norm() > tiny * (maxAbs(Kcc_) * pdir_.norm() + 1e-300);
+  model_terms_.k_alpha_tilde = Dcc_p_.norm() > 0 || Dnc_p_.norm() > 0;
+  model_terms_.motion_damping = true;
+  model_terms_.k_beta = true;
+  model_terms_.k_gamma = true;
+  model_terms_.k_beta_tilde = Mcc_p_.norm() > 0 || Mnc_p_.norm() > 0;
+  model_terms_.k_gamma_tilde = false;  // p_ss = 0 on straight rails
+  model_terms_.time_loads = !spec_.loads.empty();
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+}
+
+Workspace::Workspace(const ReducedModel& model) {
+  const int n = model.size(), m1 = model.m1(), nc = model.nc();
+  M0 = Eigen::MatrixXd::Zero(n, n);
+  C = Eigen::MatrixXd::Zero(n, n);
+  K = Eigen::MatrixXd::Zero(n, n);
+  F = Eigen::VectorXd::Zero(n);
+  for (Eigen::MatrixXd* A : {&B, &B_s, &B_ss, &McB, &McBs, &McBss, &DcB, &DcBs, &KcB}) *A = Eigen::MatrixXd::Zero(nc, m1);
+  p = Eigen::VectorXd::Zero(nc);
+  stencils.resize(model.contact().numWheels());
+  terms = model.modelTerms();
+}
+
+void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int side) {
+  const ContactKinematics& ck = model.contact();
+  const int dim = ck.dim();
+  const Eigen::MatrixXd& phi1b = model.phi1b();
+  ws.B.setZero();
+  ws.B_s.setZero();
+  ws.B_ss.setZero();
+  for (int k = 0; k < ck.numWheels(); ++k) {
+    WheelStencil& st = ws.stencils[k];
+    ck.stencil(k, s, side, st);
+    if (st.zone != TrackZone::Structure) continue;  // rigid approach/exit track: G = 0
+    for (int c = 0; c < 12; ++c) {
+      if (st.dof[c] < 0) continue;
+      const int row = model.phi1bRow(st.dof[c]);
+      for (int i = 0; i < dim; ++i) {
+        // B = G phi_1b, row by row: each wheel row touches the two nodes of its element.
+        ws.B.row(k * dim + i) += st.N(i, c) * phi1b.row(row);
+        ws.B_s.row(k * dim + i) += st.N_s(i, c) * phi1b.row(row);
+        ws.B_ss.row(k * dim + i) += st.N_ss(i, c) * phi1b.row(row);
+      }
+    }
+  }
+  ws.p = s * model.pdir();
+  ws.s = s;
+}
+
+void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t,
+              int side) {
+  const int m1 = model.m1(), m2 = model.m2();
+  const TermSet& on = ws.terms;
+  evaluateContact(model, ws, s, side);
+  ws.s_dot = s_dot;
+  ws.s_ddot = s_ddot;
+  const Eigen::MatrixXd& B = ws.B;
+  ws.McB.noalias() = model.Mcc() * B;
+  ws.KcB.noalias() = model.Kcc() * B;
+  const bool moving = s_dot != 0.0;
+  const bool accel = s_ddot != 0.0;
+  if ((on.motion_damping || on.k_beta) && (moving || accel)) ws.McBs.noalias() = model.Mcc() * ws.B_s;
+  if (on.k_gamma && moving) ws.McBss.noalias() = model.Mcc() * ws.B_ss;
+
+  auto M11 = ws.M0.topLeftCorner(m1, m1);
+  auto C11 = ws.C.topLeftCorner(m1, m1);
+  auto K11 = ws.K.topLeftCorner(m1, m1);
+  // M0, Eq. (51): [I + B^T Mcc B, B^T Mnc^T; Mnc B, I].
+  M11.noalias() = B.transpose() * ws.McB;
+  M11.diagonal().array() += 1.0;
+  // K0, Eq. (54): [Lambda_1 + B^T Kcc B, 0; 0, Lambda_2] (Knc = 0 by Eq. 25).
+  K11.noalias() = B.transpose() * ws.KcB;
+  K11.diagonal() += model.structureModes().lambda;
+  // D0, Eq. (52) and its general form with body-2 damping on the contact DOFs.
+  if (on.structure_damping) C11 = model.D1(); else C11.setZero();
+  if (on.vehicle_damping && on.k_alpha) {
+    ws.DcB.noalias() = model.Dcc() * B;
+    C11.noalias() += B.transpose() * ws.DcB;
+  }
+  if (on.motion_damping && moving) C11.noalias() += (2.0 * s_dot) * (B.transpose() * ws.McBs);  // 2 s' D_alpha, Eq. (53)
+  if (on.k_beta && accel) K11.noalias() += s_ddot * (B.transpose() * ws.McBs);                  // s'' K_beta, Eq. (56)
+  if (on.k_gamma && moving) K11.noalias() += (s_dot * s_dot) * (B.transpose() * ws.McBss);      // s'^2 K_gamma, Eq. (57)
+  if (on.k_alpha && moving) {                                                                    // s' K_alpha, Eq. (47)
+    ws.DcBs.noalias() = model.Dcc() * ws.B_s;
+    K11.noalias() += s_dot * (B.transpose() * ws.DcBs);
+  }
+  auto F1 = ws.F.head(m1);
+  // F_e = T^T Fbar_e, Eq. (40): [f1 + B^T f2c; f2n].
+  F1 = model.f1();
+  F1.noalias() += B.transpose() * model.f2c();
+  if (on.k0_tilde) F1.noalias() -= s * (B.transpose() * model.KccP());                 // K~0 p, Eq. (58)
+  if (on.k_beta_tilde && accel) F1.noalias() -= s_ddot * (B.transpose() * model.MccP());  // K~_beta p_s, Eq. (60)
+  if (on.k_alpha_tilde && moving) F1.noalias() -= s_dot * (B.transpose() * model.DccP()); // K~_alpha p_s, Eq. (59)
+  if (on.time_loads) {
+    const Eigen::MatrixXd& P = model.loadProjections();
+    for (int j = 0; j < P.cols(); ++j) {
+      const NodalLoad& L = model.spec().loads[j];
+      const double f = L.shape ? L.shape(t) : 1.0;
+      F1.noalias() += f * P.col(j).head(m1);
+      F1.noalias() += f * (B.transpose() * P.col(j).segment(m1, model.nc()));
+    }
+  }
+  if (m2 > 0) {
+    const Eigen::MatrixXd& Mnc = model.Mnc();
+    auto M12 = ws.M0.topRightCorner(m1, m2);
+    auto M21 = ws.M0.bottomLeftCorner(m2, m1);
+    M21.noalias() = Mnc * B;
+    M12 = M21.transpose();
+    ws.M0.bottomRightCorner(m2, m2).setIdentity();
+    auto K21 = ws.K.bottomLeftCorner(m2, m1);
+    auto C21 = ws.C.bottomLeftCorner(m2, m1);
+    auto C12 = ws.C.topRightCorner(m1, m2);
+    ws.K.topRightCorner(m1, m2).setZero();
+    ws.K.bottomRightCorner(m2, m2).setZero();
+    ws.K.bottomRightCorner(m2, m2).diagonal() = model.vehicleReduction().lambda2;
+    K21.setZero();
+    C21.setZero();
+    C12.setZero();
+    if (on.vehicle_damping) {
+      ws.C.bottomRightCorner(m2, m2) = model.Dnn();
+      if (on.k_alpha) {
+        C21.noalias() = model.Dnc() * B;
+        C12 = C21.transpose();
+      }
+    } else {
+      ws.C.bottomRightCorner(m2, m2).setZero();
+    }
+    if (on.motion_damping && moving) C21.noalias() += (2.0 * s_dot) * (Mnc * ws.B_s);
+    if (on.k_beta && accel) K21.noalias() += s_ddot * (Mnc * ws.B_s);
+    if (on.k_gamma && moving) K21.noalias() += (s_dot * s_dot) * (Mnc * ws.B_ss);
+    if (on.k_alpha && moving) K21.noalias() += s_dot * (model.Dnc() * ws.B_s);
+    auto F2 = ws.F.tail(m2);
+    F2 = model.f2n();
+    if (on.k_beta_tilde && accel) F2.noalias() -= s_ddot * model.MncP();
+    if (on.k_alpha_tilde && moving) F2.noalias() -= s_dot * model.DncP();
+    if (on.time_loads) {
+      const Eigen::MatrixXd& P = model.loadProjections();
+      for (int j = 0; j < P.cols(); ++j) {
+        const NodalLoad& L = model.spec().loads[j];
+        F2.noalias() += (L.shape ? L.shape(t) : 1.0) * P.col(j).tail(m2);
+      }
+    }
+  }
+}
+
+Recovered::Recovered(const ReducedModel& model) {
+  const int nc = model.nc();
+  q2b = Eigen::VectorXd::Zero(nc);
+  q2b_dot = Eigen::VectorXd::Zero(nc);
+  q2b_ddot = Eigen::VectorXd::Zero(nc);
+  contact_force = Eigen::VectorXd::Zero(nc);
+  work = Eigen::VectorXd::Zero(nc);
+}
+
+void recover(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
+             const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot, double t, Recovered& out) {
+  const int m1 = model.m1(), m2 = model.m2(), nc = model.nc();
+  const auto e1 = eta.head(m1), e1d = eta_dot.head(m1), e1dd = eta_ddot.head(m1);
+  const auto e2 = eta.tail(m2), e2d = eta_dot.tail(m2), e2dd = eta_ddot.tail(m2);
+  const double s = ws.s, sd = ws.s_dot, sdd = ws.s_ddot;
+  const Eigen::VectorXd& pdir = model.pdir();
+  // Wheel kinematics from Eq. (63) and its time derivatives (cf. Eqs. 35-36).
+  out.q2b.noalias() = ws.B * e1;          // elastic part; p = s p_s added below
+  out.work.noalias() = ws.B_s * e1;       // G_s q_1b
+  out.q2b_dot.noalias() = ws.B * e1d;
+  out.q2b_dot += sd * (out.work + pdir);
+  out.q2b_ddot.noalias() = ws.B * e1dd;
+  out.q2b_ddot.noalias() += (2 * sd) * (ws.B_s * e1d);
+  out.q2b_ddot += sdd * (out.work + pdir);
+  out.q2b_ddot.noalias() += (sd * sd) * (ws.B_ss * e1);
+  // Contact force from the body-2 equation (9) with E_2 of (11), projected on phi~_2
+  // (phi~_2^T E_2 = -I):  F_c = phi~2^T (F_2e - M_2 q2'' - D_2 q2' - K_2 q2).
+  Eigen::VectorXd& Fc = out.contact_force;
+  Fc = model.f2c();
+  Fc.noalias() -= model.Mcc() * out.q2b_ddot;
+  Fc.noalias() -= model.Kcc() * out.q2b;
+  if (ws.terms.k0_tilde) Fc -= s * model.KccP();
+  if (m2 > 0) Fc.noalias() -= model.Mnc().transpose() * e2dd;
+  if (ws.terms.vehicle_damping) {
+    Fc.noalias() -= model.Dcc() * out.q2b_dot;
+    if (m2 > 0) Fc.noalias() -= model.Dnc().transpose() * e2d;
+  }
+  double load_power = 0;
+  if (ws.terms.time_loads) {
+    const Eigen::MatrixXd& P = model.loadProjections();
+    for (int j = 0; j < P.cols(); ++j) {
+      const NodalLoad& L = model.spec().loads[j];
+      const double f = L.shape ? L.shape(t) : 1.0;
+      Fc += f * P.col(j).segment(m1, nc);
+      load_power += f * (P.col(j).head(m1).dot(e1d) + P.col(j).segment(m1, nc).dot(out.q2b_dot) +
+                         P.col(j).tail(m2).dot(e2d));
+    }
+  }
+  // Energies: body 1 in modal coordinates (phi_1^T M_1 phi_1 = I), body 2 in (eta_2, q_2b).
+  const Eigen::VectorXd& lam1 = model.structureModes().lambda;
+  double kin = 0.5 * e1d.squaredNorm() + 0.5 * out.q2b_dot.dot(model.Mcc() * out.q2b_dot);
+  double pot = 0.5 * e1.dot(lam1.cwiseProduct(e1)) - model.f1().dot(e1);
+  // 1/2 q2b^T Kcc q2b with q2b = B eta_1 + s p_s, expanded so that Kcc p_s ~ 0 cancels exactly.
+  pot += 0.5 * out.q2b.dot(model.Kcc() * out.q2b) + s * out.q2b.dot(model.KccP()) + 0.5 * s * s * pdir.dot(model.KccP());
+  pot -= model.f2c().dot(out.q2b) + s * model.f2c().dot(pdir);
+  double pdamp = e1d.dot(model.D1() * e1d) + out.q2b_dot.dot(model.Dcc() * out.q2b_dot);
+  if (m2 > 0) {
+    kin += 0.5 * e2d.squaredNorm() + e2d.dot(model.Mnc() * out.q2b_dot);
+    pot += 0.5 * e2.dot(model.vehicleReduction().lambda2.cwiseProduct(e2)) - model.f2n().dot(e2);
+    pdamp += e2d.dot(model.Dnn() * e2d) + 2 * e2d.dot(model.Dnc() * out.q2b_dot);
+  }
+  out.kinetic = kin;
+  out.potential = pot;
+  out.damping_power = pdamp;
+  out.load_power = load_power;
+  // Power of the eliminated constraint forces (the drive): F_c^T (G q1' - q2b') = -s' F_c^T (G_s q_1b + p_s).
+  out.drive_power = -sd * Fc.dot(out.work + pdir);
+  out.q2b += s * pdir;
+}
+
+void velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after, double s_dot,
+                  const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot) {
+  const int m1 = model.m1(), m2 = model.m2();
+  const Eigen::MatrixXd dBs = after.B_s - before.B_s;
+  if (dBs.cwiseAbs().maxCoeff() == 0.0 || s_dot == 0.0) return;
+  // M0 (eta'+ - eta'-) = -s' T^T Mbar (T_s+ - T_s-) eta, with
+  // T^T Mbar dT_s = [B^T Mcc dB_s, 0; Mnc dB_s, 0].
+  const Eigen::VectorXd dBe = dBs * eta.head(m1);
+  Eigen::VectorXd rhs(m1 + m2);
+  rhs.head(m1) = -s_dot * (after.B.transpose() * (model.Mcc() * dBe));
+  if (m2 > 0) rhs.tail(m2) = -s_dot * (model.Mnc() * dBe);
+  eta_dot += after.M0.ldlt().solve(rhs);
+}
+
+}  // namespace flextrack

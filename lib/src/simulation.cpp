@@ -1,0 +1,377 @@
+#include "flextrack/simulation.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace flextrack {
+namespace {
+
+/// Eq. (62) with s(t) prescribed, as a SecondOrderSystem. evaluate() never throws (it may be
+/// called from GSL's C code): a wheel beyond all track sets `error` and returns NaN, which the
+/// integrators report as a failed step.
+class ReducedSystem final : public SecondOrderSystem {
+ public:
+  ReducedSystem(const ReducedModel& model, const MotionProfile& motion, const TermSet& terms)
+      : model_(model), motion_(motion), ws_(model) {
+    ws_.terms = terms;
+  }
+  int size() const override { return model_.size(); }
+  void evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C, Eigen::Ref<Eigen::MatrixXd> K,
+                Eigen::Ref<Eigen::VectorXd> F) override {
+    const double s = motion_.s(t);
+    for (int k = 0; k < model_.contact().numWheels(); ++k) {
+      if (model_.contact().zone(k, s) == TrackZone::Beyond) {
+        if (error.empty()) {
+          std::ostringstream os;
+          os << "wheel " << k << " is beyond all track at t = " << t << " s (s = " << s << " m)";
+          error = os.str();
+        }
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        M.setConstant(nan);
+        C.setConstant(nan);
+        K.setConstant(nan);
+        F.setConstant(nan);
+        return;
+      }
+    }
+    flextrack::evaluate(model_, ws_, s, motion_.sDot(t), motion_.sDdot(t), t, side);
+    M = ws_.M0;
+    C = ws_.C;
+    K = ws_.K;
+    F = ws_.F;
+  }
+  int side = +1;
+  std::string error;
+
+ private:
+  const ReducedModel& model_;
+  const MotionProfile& motion_;
+  Workspace ws_;
+};
+
+const char* kAxis = "xyz";
+
+std::string componentName(int c) {
+  static const char* names[6] = {"ux", "uy", "uz", "rx", "ry", "rz"};
+  return names[c];
+}
+
+// Root of s(t) = s_e in [ta, tb] by bisection (s monotone there): 60 halvings reach the
+// double-precision resolution of any interval.
+double crossingTime(const MotionProfile& m, double s_e, double ta, double tb) {
+  double fa = m.s(ta) - s_e;
+  if (fa == 0) return ta;
+  for (int it = 0; it < 200 && tb - ta > 1e-15 * std::max(1.0, std::abs(tb)); ++it) {
+    const double tm = 0.5 * (ta + tb);
+    const double fm = m.s(tm) - s_e;
+    if ((fm > 0) == (fa > 0)) {
+      ta = tm;
+      fa = fm;
+    } else {
+      tb = tm;
+    }
+  }
+  return tb;
+}
+
+}  // namespace
+
+TermSet termsForRun(const ReducedModel& model, const MotionProfile& motion, double t0, double t1) {
+  TermSet T = model.modelTerms();
+  // s' and s'' sampled on a fine grid plus the profile's breakpoints: a term is dropped only
+  // when its factor is zero at every sample (constant speed: s'' == 0 identically).
+  bool moving = false, accel = false;
+  std::vector<double> ts = motion.breakpoints(t0, t1);
+  const int n = 2000;
+  for (int i = 0; i <= n; ++i) ts.push_back(t0 + (t1 - t0) * i / n);
+  for (double t : ts) {
+    moving = moving || motion.sDot(t) != 0.0;
+    accel = accel || (!motion.constantSpeed() && motion.sDdot(t) != 0.0);
+  }
+  T.motion_damping = moving;
+  T.k_gamma = moving;
+  T.k_alpha = T.k_alpha && moving;
+  T.k_alpha_tilde = T.k_alpha_tilde && moving;
+  T.k_beta = accel;
+  T.k_beta_tilde = T.k_beta_tilde && accel;
+  return T;
+}
+
+RunResult simulate(const ReducedModel& model, const RunSpec& run) {
+  if (!run.motion) throw std::invalid_argument("motion: none given, expected a motion profile");
+  if (!(std::isfinite(run.t_start) && std::isfinite(run.t_end)) || !(run.t_end > run.t_start)) {
+    std::ostringstream os;
+    os << "time.end: found " << run.t_end << " s with time.start " << run.t_start << " s, expected end > start";
+    throw std::invalid_argument(os.str());
+  }
+  if (!(run.output_dt >= 0) || !std::isfinite(run.output_dt))
+    throw std::invalid_argument("output.dt: found " + std::to_string(run.output_dt) + ", expected >= 0 [s]");
+  const MotionProfile& motion = *run.motion;
+  const int m1 = model.m1(), m2 = model.m2(), n = model.size(), nc = model.nc(), dim = model.dim();
+  const ContactKinematics& ck = model.contact();
+  const FeModel& s1 = model.spec().structure;
+  const FeModel& s2 = model.spec().vehicle;
+  const Eigen::MatrixXd& phi1 = model.structureModes().phi;
+  const VehicleReduction& red = model.vehicleReduction();
+
+  RunResult res;
+  res.build_seconds = model.buildSeconds();
+  res.terms = termsForRun(model, motion, run.t_start, run.t_end);
+  std::unique_ptr<Integrator> integ = makeIntegrator(run.integrator);
+  res.integrator = integ->describe();
+
+  // Probes: each a fixed linear functional of eta (precomputed rows, O(m) per sample).
+  struct ProbeRows {
+    Eigen::VectorXd r1, rc, rn;  // on eta_1, on q_2b (elastic part), on eta_2
+  };
+  std::vector<ProbeRows> prow;
+  res.columns = {"t [s]", "tau [-]", "s [m]"};
+  for (size_t j = 0; j < run.probes.size(); ++j) {
+    const Probe& p = run.probes[j];
+    const std::string name = "output.probes[" + std::to_string(j) + "]";
+    ProbeRows r{Eigen::VectorXd::Zero(m1), Eigen::VectorXd::Zero(nc), Eigen::VectorXd::Zero(m2)};
+    if (p.component < 0 || p.component > 5)
+      throw std::invalid_argument(name + ".component: found " + std::to_string(p.component) + ", expected 0..5");
+    if (p.kind == Probe::Kind::StructureDof || p.kind == Probe::Kind::VehicleDof) {
+      const FeModel& body = p.kind == Probe::Kind::StructureDof ? s1 : s2;
+      if (p.node < 0 || p.node >= body.numNodes())
+        throw std::invalid_argument(name + ".node: found " + std::to_string(p.node) + ", expected a node in [0, " +
+                                    std::to_string(body.numNodes()) + ")");
+      const int d = body.dof(p.node, p.component);
+      if (d >= 0) {
+        if (p.kind == Probe::Kind::StructureDof) {
+          r.r1 = phi1.row(d).transpose();
+        } else {
+          r.rc = red.phiTilde2.row(d).transpose();
+          r.rn = red.phi2n.row(d).transpose();
+        }
+      }
+    } else {
+      if (p.rail < 0 || p.rail >= static_cast<int>(ck.rails().size()))
+        throw std::invalid_argument(name + ".rail: found " + std::to_string(p.rail) + ", expected a rail index");
+      const double L = ck.stations(p.rail).back();
+      if (!(p.position >= 0 && p.position <= L))
+        throw std::invalid_argument(name + ".position: found " + std::to_string(p.position) + " m, expected 0.." +
+                                    std::to_string(L) + " m along the rail");
+      if (p.component > 2) throw std::invalid_argument(name + ".component: rail points give translations only");
+      WheelStencil st;
+      ck.railPointStencil(p.rail, p.position, +1, st);
+      for (int c = 0; c < 12; ++c)
+        if (st.dof[c] >= 0) r.r1 += st.N(p.component, c) * phi1.row(st.dof[c]).transpose();
+    }
+    prow.push_back(std::move(r));
+    res.columns.push_back((p.label.empty() ? "probe" + std::to_string(j) : p.label) +
+                          (p.component > 2 ? " [rad]" : " [m]"));
+  }
+  if (run.wheel_forces)
+    for (int k = 0; k < ck.numWheels(); ++k)
+      for (int c = 0; c < dim; ++c) res.columns.push_back("F_w" + std::to_string(k) + "_" + kAxis[c] + " [N]");
+  if (run.energy) {
+    res.columns.push_back("E [J]");
+    res.columns.push_back("W_drive [J]");
+    res.columns.push_back("E_residual [J]");
+  }
+
+  // Initial state.
+  Eigen::VectorXd d0 = Eigen::VectorXd::Zero(n), v0 = Eigen::VectorXd::Zero(n);
+  const double t0 = run.t_start;
+  const double sd0 = motion.sDot(t0);
+  const int dir = sd0 < 0 ? -1 : +1;
+  Workspace ws(model), ws_b(model);
+  ws.terms = res.terms;
+  ws_b.terms = res.terms;
+  for (int k = 0; k < ck.numWheels(); ++k)
+    if (ck.zone(k, motion.s(t0)) == TrackZone::Beyond)
+      throw std::invalid_argument("motion: wheel " + std::to_string(k) + " starts beyond all track at s = " +
+                                  std::to_string(motion.s(t0)) + " m");
+  switch (run.initial.kind) {
+    case InitialState::Kind::Rest:
+      break;
+    case InitialState::Kind::Static: {
+      if (model.structureModes().rigid > 0)
+        throw std::invalid_argument("initial.type: 'static' needs a supported structure, found " +
+                                    std::to_string(model.structureModes().rigid) + " rigid-body modes");
+      evaluate(model, ws, motion.s(t0), 0.0, 0.0, t0, dir);
+      d0 = ws.K.partialPivLu().solve(ws.F);
+      break;
+    }
+    case InitialState::Kind::Mode: {
+      const int j = model.structureModes().rigid + run.initial.mode - 1;
+      if (run.initial.mode < 1 || j >= m1)
+        throw std::invalid_argument("initial.mode: found " + std::to_string(run.initial.mode) +
+                                    ", expected a flexible mode in 1.." +
+                                    std::to_string(m1 - model.structureModes().rigid) + " of the kept modes");
+      double peak = 0, signed_peak = 0;
+      for (int node = 0; node < s1.numNodes(); ++node)
+        for (int c = 0; c < 3; ++c) {
+          const int d = s1.dof(node, c);
+          if (d >= 0 && std::abs(phi1(d, j)) > peak) {
+            peak = std::abs(phi1(d, j));
+            signed_peak = phi1(d, j);
+          }
+        }
+      if (peak == 0) throw std::invalid_argument("initial.mode: the mode has no translation");
+      d0(j) = run.initial.amplitude / signed_peak;  // largest translation = +amplitude
+      break;
+    }
+  }
+
+  ReducedSystem sys(model, motion, res.terms);
+  sys.side = dir;
+  integ->initialize(sys, t0, d0, v0);
+  Recovered rec(model);
+
+  // Output and inner grids: fixed-step methods sample every inner step for the power
+  // integrals; the output interval is a whole number of inner steps.
+  const bool fixed = run.integrator.kind == IntegratorKind::GeneralizedAlpha || run.integrator.kind == IntegratorKind::Newmark;
+  const double out_dt = run.output_dt > 0 ? run.output_dt : run.integrator.dt;
+  const int n_sub = fixed ? std::max(1, static_cast<int>(std::ceil(out_dt / run.integrator.dt - 1e-9))) : 1;
+  const long n_out = std::max(1L, static_cast<long>(std::ceil((run.t_end - t0) / out_dt - 1e-9)));
+
+  double E0 = 0, W_drive = 0, W_load = 0, W_damp = 0, W_jump = 0, E_scale = 0;
+  double P_prev = 0, Pd_prev = 0, Pl_prev = 0;
+  auto sample = [&](double t, int side) {
+    evaluate(model, ws, motion.s(t), motion.sDot(t), motion.sDdot(t), t, side);
+    recover(model, ws, integ->d(), integ->v(), integ->a(), t, rec);
+  };
+  auto tau = [&](double t) {
+    if (!(run.tau_length > 0)) return 0.0;
+    return (run.tau_speed > 0 ? run.tau_speed * (t - t0) : motion.s(t) - motion.s(t0)) / run.tau_length;
+  };
+  auto record = [&](double t) -> bool {
+    Eigen::VectorXd row(res.columns.size());
+    int c = 0;
+    row(c++) = t;
+    row(c++) = tau(t);
+    row(c++) = motion.s(t);
+    const Eigen::VectorXd& eta = integ->d();
+    const Eigen::VectorXd q2b_el = rec.q2b - ws.s * model.pdir();
+    for (const ProbeRows& r : prow) row(c++) = r.r1.dot(eta.head(m1)) + r.rc.dot(q2b_el) + r.rn.dot(eta.tail(m2));
+    if (run.wheel_forces)
+      for (int k = 0; k < nc; ++k) row(c++) = rec.contact_force(k);
+    const double E = rec.kinetic + rec.potential;
+    if (run.energy) {
+      row(c++) = E;
+      row(c++) = W_drive;
+      row(c++) = (E - E0) - (W_drive + W_load - W_damp + W_jump);
+    }
+    if (!row.allFinite()) return false;
+    E_scale = std::max({E_scale, std::abs(E - E0), std::abs(W_drive), std::abs(W_damp), rec.kinetic});
+    if (run.energy) res.energy_balance_max = std::max(res.energy_balance_max, std::abs(row(c - 1)));
+    res.rows.push_back(std::move(row));
+    return true;
+  };
+  auto accumulate = [&](double h) {  // trapezoidal rule on the powers over the last interval h
+    W_drive += 0.5 * h * (P_prev + rec.drive_power);
+    W_load += 0.5 * h * (Pl_prev + rec.load_power);
+    W_damp += 0.5 * h * (Pd_prev + rec.damping_power);
+    P_prev = rec.drive_power;
+    Pl_prev = rec.load_power;
+    Pd_prev = rec.damping_power;
+  };
+  auto fail = [&](const std::string& why) {
+    res.ok = false;
+    res.message = why;
+  };
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  sample(t0, dir);
+  E0 = rec.kinetic + rec.potential;
+  P_prev = rec.drive_power;
+  Pl_prev = rec.load_power;
+  Pd_prev = rec.damping_power;
+  double t_prev = t0;
+  if (!record(t0)) fail("non-finite initial state at t = " + std::to_string(t0) + " s");
+
+  for (long k = 1; k <= n_out && res.ok; ++k) {
+    const double t_out = k == n_out ? run.t_end : t0 + k * out_dt;
+    const double t_seg0 = integ->t();
+    for (int j = 1; j <= n_sub && res.ok; ++j) {
+      const double tb = j == n_sub ? t_out : t_seg0 + (t_out - t_seg0) * j / n_sub;
+      const double ta = integ->t();
+      // Contact switch points inside (ta, tb]: one-sided limits and the velocity jump.
+      std::vector<double> sw = ck.switchPoints(motion.s(ta), motion.s(tb));
+      if (motion.s(tb) < motion.s(ta)) std::reverse(sw.begin(), sw.end());
+      for (double s_e : sw) {
+        const double fa = motion.s(ta) - s_e, fb = motion.s(tb) - s_e;
+        if (fa != 0 && (fa > 0) == (fb > 0)) continue;  // not crossed monotonically here
+        const double te = crossingTime(motion, s_e, integ->t(), tb);
+        const int side_before = motion.sDot(te) < 0 ? +1 : -1;
+        if (te > integ->t()) {
+          sys.side = side_before;
+          const StepStatus st = integ->advanceTo(te);
+          if (!st.ok) {
+            fail(sys.error.empty() ? st.message : sys.error);
+            break;
+          }
+          sample(te, side_before);
+          accumulate(te - t_prev);
+          t_prev = te;
+        }
+        if (!run.velocity_jumps) {
+          sys.side = -side_before;
+          continue;
+        }
+        // Velocity update across the switch point (plastic impulse along the constraint).
+        const double sd = motion.sDot(te);
+        evaluate(model, ws_b, s_e, sd, motion.sDdot(te), te, side_before);
+        Workspace& after = ws;
+        evaluate(model, after, s_e, sd, motion.sDdot(te), te, -side_before);
+        Eigen::VectorXd v = integ->v();
+        recover(model, ws_b, integ->d(), v, integ->a(), te, rec);
+        const double ke_before = rec.kinetic;
+        velocityJump(model, ws_b, after, sd, integ->d(), v);
+        const double jump = (v - integ->v()).norm();
+        if (jump > 0) {
+          res.velocity_jumps++;
+          res.max_velocity_jump = std::max(res.max_velocity_jump, jump);
+          for (int w = 0; w < ck.numWheels(); ++w) {
+            const TrackZone zb = ws_b.stencils[w].zone, za = after.stencils[w].zone;
+            if (zb != za && (zb != TrackZone::Structure || za != TrackZone::Structure)) {
+              std::ostringstream os;
+              os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
+                 << " s: velocity update |delta eta'| = " << jump << " applied (momentum-consistent, plastic)";
+              if (res.notes.size() < 50) res.notes.push_back(os.str());
+            }
+          }
+        }
+        sys.side = -side_before;
+        integ->reset(integ->d(), v);
+        sample(te, -side_before);
+        W_jump += rec.kinetic - ke_before;
+        P_prev = rec.drive_power;
+        Pl_prev = rec.load_power;
+        Pd_prev = rec.damping_power;
+      }
+      if (!res.ok) break;
+      if (tb > integ->t()) {
+        const StepStatus st = integ->advanceTo(tb);
+        if (!st.ok) {
+          fail(sys.error.empty() ? st.message : sys.error);
+          break;
+        }
+      }
+      sample(tb, sys.side);
+      accumulate(tb - t_prev);
+      t_prev = tb;
+    }
+    if (!res.ok) break;
+    if (!record(t_out)) {
+      std::ostringstream os;
+      os << "non-finite value in the output at t = " << t_out << " s (step " << integ->stats().steps
+         << "): the integration is unstable; reduce the step or use generalized-alpha";
+      fail(os.str());
+    }
+  }
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  res.stats = integ->stats();
+  if (E_scale > 0) res.energy_balance_max /= E_scale;
+  return res;
+}
+
+}  // namespace flextrack
