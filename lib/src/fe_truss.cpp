@@ -90,7 +90,18 @@ FeModel makeBoxTruss(int bays, double bay_length, double width, const BeamSectio
       else
         as.addBar(node(j + 1, i), node(j, i + 1), web, mass);
     }
-  return as.finish("box truss");
+  // Bars carry no rotation, so a longeron's rotation about its own axis (x) meets nothing but
+  // its own torsion: each longeron could spin freely (four mechanisms) and its twist is
+  // decoupled from every other DOF in K and M. Those DOFs are removed (fe_model.hpp).
+  FeModel model = as.finish("box truss");
+  std::vector<Support> no_twist;
+  for (int k = 0; k < model.numNodes(); ++k) {
+    Support s{k, {}};
+    s.fixed[Rx] = true;
+    no_twist.push_back(s);
+  }
+  applySupports(model, no_twist);
+  return model;
 }
 
 }  // namespace flextrack

@@ -136,6 +136,10 @@ FeModel makePlanarTruss(int bays, double bay_length, double depth, const BeamSec
 /// from (j, i) to (j+1, i+1) for even i, from (j+1, i) to (j, i+1) for odd i.
 /// Element order: longeron j bay i is element j*bays+i; batten (i, j) is 4*bays+4*i+j;
 /// cross-section diagonal i is 8*bays+4+i; face diagonal (bay i, face j) is 9*bays+5+4*i+j.
+/// DOFs: Ux, Uy, Uz, Ry, Rz per node (dof(k, Rx) = -1). The bar webs carry no rotation, so a
+/// longeron's twist Rx would meet only its own torsion: each longeron could spin about its
+/// axis (a mechanism) and the twists are decoupled from all other DOFs in K and M; they are
+/// removed. Lost with them: only the longerons' polar inertia about their own axes.
 /// @throws std::invalid_argument on bays < 1, non-positive bay_length or width, or bad section
 ///   data (longeron: as makeBeam in 3D; web: E, A, rho > 0).
 FeModel makeBoxTruss(int bays, double bay_length, double width, const BeamSection& longeron,
