@@ -1,5 +1,6 @@
 #include "generalized_alpha.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -18,8 +19,12 @@ AlphaParameters chungHulbertParameters(double rho_inf) {
 }
 
 GeneralizedAlphaIntegrator::GeneralizedAlphaIntegrator(double dt, const AlphaParameters& parameters,
+                                                       bool acceleration_form,
                                                        std::string description)
-    : dt_(dt), p_(parameters), description_(std::move(description)) {}
+    : dt_(dt),
+      p_(parameters),
+      acceleration_form_(acceleration_form),
+      description_(std::move(description)) {}
 
 void GeneralizedAlphaIntegrator::requireInitialized(const char* what) const {
   if (system_ == nullptr) {
@@ -46,7 +51,7 @@ void GeneralizedAlphaIntegrator::initialize(SecondOrderSystem& system, double t0
   t_ = t0;
   // Size every buffer once; step() only reuses them.
   for (Eigen::VectorXd* x : {&d_, &v_, &a_alg_, &Ma_, &R_, &a_eom_, &d_new_, &v_new_, &a_new_,
-                             &Ma_new_, &R_new_, &d_pred_, &v_pred_, &rhs_, &F_}) {
+                             &Ma_new_, &R_new_, &d_pred_, &v_pred_, &rhs_, &a_known_, &qdd_new_, &F_}) {
     x->setZero(n);
   }
   for (Eigen::MatrixXd* A : {&M_, &C_, &K_, &S_}) A->setZero(n, n);
@@ -94,11 +99,8 @@ void GeneralizedAlphaIntegrator::restartAtCurrentState() {
   R_.noalias() += K_ * d_;
 }
 
-bool GeneralizedAlphaIntegrator::step(double h, double t_next) {
+void GeneralizedAlphaIntegrator::stepForceForm(double h) {
   const double am = p_.alpha_m, af = p_.alpha_f, beta = p_.beta, gamma = p_.gamma;
-  system_->evaluate(t_next, M_, C_, K_, F_);  // M, C, K, F at t_{n+1}
-  ++stats_.evaluations;
-
   d_pred_ = d_ + h * v_ + (h * h * (0.5 - beta)) * a_alg_;  // d~ = d_n + h v_n + h^2 (1/2-beta) a_n
   v_pred_ = v_ + (h * (1 - gamma)) * a_alg_;                // v~ = v_n + h (1-gamma) a_n
 
@@ -111,22 +113,58 @@ bool GeneralizedAlphaIntegrator::step(double h, double t_next) {
 
   lu_.compute(S_);
   ++stats_.factorizations;
-  a_new_ = lu_.solve(rhs_);                   // S a_{n+1} = rhs
+  a_new_ = lu_.solve(rhs_);                    // S a_{n+1} = rhs
   d_new_ = d_pred_ + (beta * h * h) * a_new_;  // d_{n+1} = d~ + beta h^2 a_{n+1}
   v_new_ = v_pred_ + (gamma * h) * a_new_;     // v_{n+1} = v~ + gamma h a_{n+1}
+}
+
+void GeneralizedAlphaIntegrator::stepAccelerationForm(double h) {
+  const double am = p_.alpha_m, af = p_.alpha_f, beta = p_.beta, gamma = p_.gamma;
+  const double c = (1 - af) / (1 - am);  // a_{n+1} = a_known + c q''_{n+1}
+  a_known_ = (af / (1 - am)) * a_eom_ - (am / (1 - am)) * a_alg_;  // (alpha_f q''_n - alpha_m a_n)/(1-alpha_m)
+  // d^ = d_n + h v_n + h^2 ((1/2-beta) a_n + beta a_known), v^ = v_n + h ((1-gamma) a_n + gamma a_known)
+  d_pred_ = d_ + h * v_ + (h * h * (0.5 - beta)) * a_alg_ + (h * h * beta) * a_known_;
+  v_pred_ = v_ + (h * (1 - gamma)) * a_alg_ + (h * gamma) * a_known_;
+
+  // S = M_{n+1} + c (gamma h C_{n+1} + beta h^2 K_{n+1})
+  S_ = M_ + (c * gamma * h) * C_ + (c * beta * h * h) * K_;
+  rhs_ = F_;  // rhs = F_{n+1} - C_{n+1} v^ - K_{n+1} d^
+  rhs_.noalias() -= C_ * v_pred_;
+  rhs_.noalias() -= K_ * d_pred_;
+
+  lu_.compute(S_);
+  ++stats_.factorizations;
+  qdd_new_ = lu_.solve(rhs_);                      // S q''_{n+1} = rhs
+  d_new_ = d_pred_ + (c * beta * h * h) * qdd_new_;  // d_{n+1} = d^ + c beta h^2 q''_{n+1}
+  v_new_ = v_pred_ + (c * gamma * h) * qdd_new_;     // v_{n+1} = v^ + c gamma h q''_{n+1}
+  a_new_ = a_known_ + c * qdd_new_;                  // a_{n+1} = a_known + c q''_{n+1}
+}
+
+bool GeneralizedAlphaIntegrator::step(double h, double t_next) {
+  system_->evaluate(t_next, M_, C_, K_, F_);  // M, C, K, F at t_{n+1}
+  ++stats_.evaluations;
+  if (acceleration_form_) {
+    stepAccelerationForm(h);
+    if (!qdd_new_.allFinite()) return false;
+  } else {
+    stepForceForm(h);
+  }
   if (!d_new_.allFinite() || !v_new_.allFinite() || !a_new_.allFinite()) return false;
 
-  Ma_new_.noalias() = M_ * a_new_;  // (M a)_{n+1}
-  R_new_ = -F_;                     // R_{n+1} = C v_{n+1} + K d_{n+1} - F_{n+1}
-  R_new_.noalias() += C_ * v_new_;
-  R_new_.noalias() += K_ * d_new_;
-
+  if (acceleration_form_) {
+    a_eom_.swap(qdd_new_);
+  } else {
+    Ma_new_.noalias() = M_ * a_new_;  // (M a)_{n+1}
+    R_new_ = -F_;                     // R_{n+1} = C v_{n+1} + K d_{n+1} - F_{n+1}
+    R_new_.noalias() += C_ * v_new_;
+    R_new_.noalias() += K_ * d_new_;
+    Ma_.swap(Ma_new_);
+    R_.swap(R_new_);
+  }
   // Swapping Eigen vectors swaps their data pointers: no copy, no allocation.
   d_.swap(d_new_);
   v_.swap(v_new_);
   a_alg_.swap(a_new_);
-  Ma_.swap(Ma_new_);
-  R_.swap(R_new_);
   t_ = t_next;
   ++stats_.steps;
   return true;
@@ -136,14 +174,16 @@ StepStatus GeneralizedAlphaIntegrator::advanceTo(double t_target) {
   requireInitialized("advanceTo");
   checkTarget(t_, t_target, "GeneralizedAlphaIntegrator::advanceTo");
   if (t_target == t_) return {};
+  // Step k ends at t_start + k dt (not at an accumulated sum of dt, which drifts by an ulp
+  // of t per step); the last one is shortened to land on t_target. A remainder below 1e-9 dt
+  // is merged into the previous step rather than taken as a sliver step.
+  const double t_start = t_;
+  const double span = t_target - t_start;
+  const double n_steps = std::max(1.0, std::ceil(span / dt_ - kSliverFraction));
   bool stepped = false;
-  while (t_ < t_target) {
-    const double remaining = t_target - t_;
-    // The last step is shortened to land on t_target; a remainder below 1e-9 dt after a full
-    // step is merged into that step rather than taken as a sliver.
-    const bool last = remaining <= dt_ * (1 + kSliverFraction);
-    const double h = last ? remaining : dt_;
-    const double t_next = last ? t_target : t_ + dt_;
+  for (double k = 1; k <= n_steps; ++k) {
+    const double t_next = k == n_steps ? t_target : t_start + k * dt_;
+    const double h = t_next - t_;
     if (!step(h, t_next)) {
       StepStatus status{false, "generalized-alpha: non-finite state at t=" + formatDouble(t_next) +
                                    ", step " + std::to_string(stats_.steps + 1) +
@@ -151,16 +191,20 @@ StepStatus GeneralizedAlphaIntegrator::advanceTo(double t_target) {
                                    "); the state is left at the last good step. Likely cause: "
                                    "non-finite M, C, K or F from the system, or a singular "
                                    "effective matrix"};
-      // The buffers M_, C_, K_, F_ hold the failed time; a() must be at the last good t_.
-      system_->evaluate(t_, M_, C_, K_, F_);
-      ++stats_.evaluations;
-      computeEomAcceleration();
+      if (!acceleration_form_) {
+        // M_, C_, K_, F_ hold the failed time; a() must be at the last good t_. (In the
+        // acceleration form a_eom_ is still q''_n.)
+        system_->evaluate(t_, M_, C_, K_, F_);
+        ++stats_.evaluations;
+        computeEomAcceleration();
+      }
       return status;
     }
     stepped = true;
   }
-  // M_, C_, K_, F_ were evaluated at t_ by the last step.
-  if (stepped) computeEomAcceleration();
+  // M_, C_, K_, F_ were evaluated at t_ by the last step. The acceleration form has q''
+  // already, from the equation of motion at t_.
+  if (stepped && !acceleration_form_) computeEomAcceleration();
   return {};
 }
 

@@ -51,12 +51,23 @@ AlphaParameters chungHulbertParameters(double rho_inf);
 ///
 /// a() is the acceleration from the equation of motion at t() (M a = F - C v - K d solved with
 /// an LDLT of M), not the algorithmic a_n, which differs from it when alpha_m != alpha_f.
+///
+/// Acceleration form (IntegratorOptions::alpha_acceleration_form), from M. Arnold and
+/// O. Bruls, "Convergence of the generalized-alpha scheme for constrained mechanical systems",
+/// Multibody Syst. Dyn. 18 (2007) 185-202, Eq. (7)-(8): the equation of motion holds at t_{n+1}
+///   M_{n+1} q''_{n+1} + C_{n+1} v_{n+1} + K_{n+1} d_{n+1} = F_{n+1}
+/// for the physical acceleration q'', and the algorithmic acceleration follows from
+///   (1-alpha_m) a_{n+1} + alpha_m a_n = (1-alpha_f) q''_{n+1} + alpha_f q''_n
+/// with the same Newmark updates. For constant M it is the force-interpolated scheme
+/// multiplied by M^-1 (the same d, v sequence); for a time-varying M it stays second order.
+/// Here a() is q''_{n+1} itself. One evaluation and one LU per step in both forms.
 class GeneralizedAlphaIntegrator final : public Integrator {
  public:
   /// @param dt step [s], > 0 (checked by makeIntegrator).
   /// @param parameters alpha_m, alpha_f, beta, gamma.
+  /// @param acceleration_form the Arnold-Bruls form instead of the force-interpolated one.
   /// @param description text returned by describe().
-  GeneralizedAlphaIntegrator(double dt, const AlphaParameters& parameters,
+  GeneralizedAlphaIntegrator(double dt, const AlphaParameters& parameters, bool acceleration_form,
                              std::string description);
 
   void initialize(SecondOrderSystem& system, double t0, const Eigen::VectorXd& d0,
@@ -74,6 +85,10 @@ class GeneralizedAlphaIntegrator final : public Integrator {
   /// One step of size h from t_ to t_next; on success the n-level buffers hold the new state.
   /// Returns false (state untouched) when the new state is not finite.
   bool step(double h, double t_next);
+  /// The force-interpolated step (see the class comment); fills the (n+1) candidates.
+  void stepForceForm(double h);
+  /// The Arnold-Bruls step; fills the (n+1) candidates and qdd_new_.
+  void stepAccelerationForm(double h);
   /// Evaluate the system at t_ and set a_alg_, (M a)_n, R_n, a_eom_ from the current d_, v_.
   void restartAtCurrentState();
   /// a_eom_ <- M^-1 (F - C v - K d) with the matrices in M_, C_, K_, F_ (which must be at t_).
@@ -82,17 +97,21 @@ class GeneralizedAlphaIntegrator final : public Integrator {
 
   double dt_;
   AlphaParameters p_;
+  bool acceleration_form_;
   std::string description_;
 
   SecondOrderSystem* system_ = nullptr;
   int n_ = 0;
   double t_ = 0;
-  // n-level state.
+  // n-level state. a_eom_ is the physical acceleration q''_n (in the acceleration form it is
+  // part of the method's state).
   Eigen::VectorXd d_, v_, a_alg_, Ma_, R_, a_eom_;
   // (n+1)-level candidates, swapped in on success.
   Eigen::VectorXd d_new_, v_new_, a_new_, Ma_new_, R_new_;
   // Work vectors.
   Eigen::VectorXd d_pred_, v_pred_, rhs_;
+  // Acceleration form: the known part of a_{n+1} and the new physical acceleration.
+  Eigen::VectorXd a_known_, qdd_new_;
   // System at the last evaluation time.
   Eigen::MatrixXd M_, C_, K_, S_;
   Eigen::VectorXd F_;

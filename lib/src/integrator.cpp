@@ -58,6 +58,10 @@ void require(bool ok, const char* field, double value, const char* expected) {
   }
 }
 
+const char* form(const IntegratorOptions& o) {
+  return o.alpha_acceleration_form ? ", acceleration form (Arnold-Bruls)" : ", force-interpolated form";
+}
+
 }  // namespace
 
 std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
@@ -68,11 +72,11 @@ std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
       require(o.rho_inf >= 0 && o.rho_inf <= 1, "rho_inf", o.rho_inf, "a value in [0, 1]");
       const detail::AlphaParameters p = detail::chungHulbertParameters(o.rho_inf);
       return std::make_unique<detail::GeneralizedAlphaIntegrator>(
-          o.dt, p,
+          o.dt, p, o.alpha_acceleration_form,
           "generalized-alpha rho_inf=" + formatDouble(o.rho_inf) + " (alpha_m=" +
               formatDouble(p.alpha_m) + ", alpha_f=" + formatDouble(p.alpha_f) +
               ", beta=" + formatDouble(p.beta) + ", gamma=" + formatDouble(p.gamma) +
-              ") dt=" + formatDouble(o.dt));
+              ") dt=" + formatDouble(o.dt) + form(o));
     }
     case IntegratorKind::Newmark: {
       // gamma < 1/2 is negatively damped (unstable); gamma > 1 and beta > 1/2 are far outside
@@ -85,9 +89,9 @@ std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
       p.beta = o.beta;
       p.gamma = o.gamma;
       return std::make_unique<detail::GeneralizedAlphaIntegrator>(
-          o.dt, p,
+          o.dt, p, o.alpha_acceleration_form,
           "Newmark beta=" + formatDouble(o.beta) + " gamma=" + formatDouble(o.gamma) +
-              " dt=" + formatDouble(o.dt));
+              " dt=" + formatDouble(o.dt) + form(o));
     }
     case IntegratorKind::RungeKutta:
     case IntegratorKind::Bdf: {

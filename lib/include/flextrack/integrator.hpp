@@ -49,6 +49,12 @@ struct IntegratorOptions {
   double rtol = 1e-8;        ///< adaptive relative tolerance
   double atol = 1e-10;       ///< adaptive absolute tolerance
   long max_steps = 100000000;  ///< adaptive: per advanceTo call
+  /// Generalized-alpha/Newmark with a time-varying M. false: the force-interpolated form
+  /// (1-alpha_m)(M a)_{n+1} + alpha_m (M a)_n + (1-alpha_f) R_{n+1} + alpha_f R_n = 0, which is
+  /// only first order when M varies and alpha_m != alpha_f. true: the form of Arnold & Bruls
+  /// (2007), equation of motion at t_{n+1} and interpolated accelerations, second order also
+  /// for a time-varying M. Both are the same method when M is constant.
+  bool alpha_acceleration_form = false;
 };
 
 /// A time stepper for SecondOrderSystem. Usage: initialize, then advanceTo(t_out) for
