@@ -26,7 +26,6 @@ using flextrack::testing::referenceSolution;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 Eigen::VectorXd vec1(double x) { return Eigen::VectorXd::Constant(1, x); }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -71,20 +72,26 @@ void GeneralizedAlphaIntegrator::reset(const Eigen::VectorXd& d, const Eigen::Ve
   restartAtCurrentState();
 }
 
-void GeneralizedAlphaIntegrator::computeEomAcceleration() {
+bool GeneralizedAlphaIntegrator::computeEomAcceleration() {
   ldlt_M_.compute(M_);
   ++stats_.factorizations;
+  // Eigen's LDLT solves singular systems by a pseudo-inverse of D; M must be positive
+  // definite, so every pivot must be > 0.
+  if (ldlt_M_.info() != Eigen::Success || !(ldlt_M_.vectorD().array() > 0).all()) {
+    a_eom_.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return false;
+  }
   rhs_ = F_;
   rhs_.noalias() -= C_ * v_;
   rhs_.noalias() -= K_ * d_;
   a_eom_ = ldlt_M_.solve(rhs_);  // a = M^-1 (F - C v - K d)
+  return a_eom_.allFinite();
 }
 
 void GeneralizedAlphaIntegrator::restartAtCurrentState() {
   system_->evaluate(t_, M_, C_, K_, F_);
   ++stats_.evaluations;
-  computeEomAcceleration();
-  if (ldlt_M_.info() != Eigen::Success || !a_eom_.allFinite()) {
+  if (!computeEomAcceleration()) {
     throw std::invalid_argument("GeneralizedAlphaIntegrator: the initial acceleration at t=" +
                                 formatDouble(t_) +
                                 " is not finite (expected M symmetric positive definite and "
@@ -204,7 +211,11 @@ StepStatus GeneralizedAlphaIntegrator::advanceTo(double t_target) {
   }
   // M_, C_, K_, F_ were evaluated at t_ by the last step. The acceleration form has q''
   // already, from the equation of motion at t_.
-  if (stepped && !acceleration_form_) computeEomAcceleration();
+  if (stepped && !acceleration_form_ && !computeEomAcceleration()) {
+    return {false, "generalized-alpha: at t=" + formatDouble(t_) +
+                       " M is not symmetric positive definite or M, C, K, F are not finite: the "
+                       "acceleration a() is undefined (set to NaN)"};
+  }
   return {};
 }
 

@@ -92,7 +92,8 @@ class GeneralizedAlphaIntegrator final : public Integrator {
   /// Evaluate the system at t_ and set a_alg_, (M a)_n, R_n, a_eom_ from the current d_, v_.
   void restartAtCurrentState();
   /// a_eom_ <- M^-1 (F - C v - K d) with the matrices in M_, C_, K_, F_ (which must be at t_).
-  void computeEomAcceleration();
+  /// Returns false (a_eom_ set to NaN) when M is not positive definite or a is not finite.
+  bool computeEomAcceleration();
   void requireInitialized(const char* what) const;
 
   double dt_;

@@ -150,7 +150,11 @@ int GslIntegrator::rhs(double t, const double* y, double* f) {
   ++stats_.evaluations;
   ldlt_M_.compute(M_);
   ++stats_.factorizations;
-  if (ldlt_M_.info() != Eigen::Success || !ldlt_M_.isPositive()) return GSL_EBADFUNC;
+  // M must be positive definite: every LDLT pivot > 0 (Eigen would otherwise solve with a
+  // pseudo-inverse of D).
+  if (ldlt_M_.info() != Eigen::Success || !(ldlt_M_.vectorD().array() > 0).all()) {
+    return GSL_EBADFUNC;
+  }
   rhs_ = F_;
   rhs_.noalias() -= C_ * v;
   rhs_.noalias() -= K_ * d;
