@@ -97,7 +97,10 @@ class Engine {
  public:
   Engine(const Basis& basis, const std::vector<Wheel>& wheels, const MovingMassOptions& opt)
       : b_(basis), wheels_(wheels), opt_(opt), n_(basis.size()), mu_(basis.modalMass()),
-        omega_(n_), phi_(n_), dphi_(n_), ddphi_(n_), rhs_(n_), M_(n_, n_), llt_(n_),
+        omega_(n_), phi_(n_), dphi_(n_), ddphi_(n_), rhs_(n_),
+        V_(n_, static_cast<Eigen::Index>(wheels.size())),
+        S_(static_cast<Eigen::Index>(wheels.size()), static_cast<Eigen::Index>(wheels.size())),
+        small_llt_(static_cast<Eigen::Index>(wheels.size())), u_(static_cast<Eigen::Index>(wheels.size())),
         q_(n_), qd_(n_), qdd_(n_), active_(wheels.size(), 0) {
     for (int j = 0; j < n_; ++j) omega_[j] = b_.omega(j);
   }
@@ -112,30 +115,40 @@ class Engine {
   }
 
   /// q'' from M q'' = F - C q' - K q with the current active set; no allocation.
+  /// M = mu_b I + V V^T with V = [sqrt(m_k) phi_k] (N x n_w, zero columns for wheels off the beam),
+  /// solved by the Sherman-Morrison-Woodbury identity
+  ///   M^{-1} r = (r - V (mu_b I + V^T V)^{-1} V^T r) / mu_b,
+  /// an n_w x n_w SPD solve: O(N n_w^2) per call instead of O(N^3).
   void acceleration(double t, const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                     Eigen::Ref<Eigen::VectorXd> qdd) {
     const double v = opt_.speed;
     const double zeta = b_.zeta();
-    // Beam part: mu_b (2 zeta omega_j q_j' + omega_j^2 q_j).
+    // Beam part: -mu_b (2 zeta omega_j q_j' + omega_j^2 q_j).
     rhs_ = -mu_ * (2.0 * zeta * omega_.array() * qd.array() + omega_.array().square() * q.array()).matrix();
     bool any = false;
-    M_.setZero();
-    M_.diagonal().setConstant(mu_);
+    V_.setZero();
     for (std::size_t k = 0; k < wheels_.size(); ++k) {
       if (!active_[k]) continue;
       any = true;
       const Wheel& w = wheels_[k];
       b_.eval(position(k, t), phi_, dphi_, ddphi_);
-      // M += m phi phi^T; C q' + K q += phi m (2 v phi'.q' + v^2 phi''.q); F -= W phi.
-      M_.selfadjointView<Eigen::Lower>().rankUpdate(phi_, w.mass);
+      // F - (C - C_beam) q' - (K - K_beam) q = -phi_k [W_k + m_k (2 v phi'_k.q' + v^2 phi''_k.q)].
       rhs_ -= (w.load + w.mass * (2.0 * v * dphi_.dot(qd) + v * v * ddphi_.dot(q))) * phi_;
+      V_.col(static_cast<Eigen::Index>(k)) = std::sqrt(w.mass) * phi_;
     }
     if (!any) {
       qdd = rhs_ / mu_;
       return;
     }
-    llt_.compute(M_);  // reads the lower triangle; M is SPD (mu_b I + PSD)
-    qdd = llt_.solve(rhs_);
+    S_.setIdentity();
+    S_ *= mu_;
+    S_.noalias() += V_.transpose() * V_;
+    small_llt_.compute(S_);
+    u_.noalias() = V_.transpose() * rhs_;
+    u_ = small_llt_.solve(u_);
+    qdd = rhs_;
+    qdd.noalias() -= V_ * u_;
+    qdd /= mu_;
   }
 
   void matrices(double t, ModalMatrices& out) {
@@ -167,8 +180,9 @@ class Engine {
   int n_;
   double mu_;
   Eigen::VectorXd omega_, phi_, dphi_, ddphi_, rhs_;
-  Eigen::MatrixXd M_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::MatrixXd V_, S_;
+  Eigen::LLT<Eigen::MatrixXd> small_llt_;
+  Eigen::VectorXd u_;
   Eigen::VectorXd q_, qd_, qdd_;
   std::vector<char> active_;
   double q_ref_ = 1.0, w_ref_ = 1.0;
