@@ -580,6 +580,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
           .choice({"point_mass", "wheels", "frame", "matrix_market"});
   scene.vehicle_type = vtype;
   std::vector<double> weight_mass;  // per wheel, rigid-wheel vehicles only
+  std::map<std::string, int> vehicle_node_names;  // frame vehicle: "payload", "mast_base", ...
   auto railIndex = [&](const JsonValue& v) { return v.index(static_cast<int>(geo.size()), "a rail"); };
   auto onRail = [&](int rail, double offset) -> Eigen::Vector3d {
     return geo[rail].origin + offset * geo[rail].direction;
@@ -710,6 +711,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
     fs.mass = readMassKind(ve);
     FrameVehicle fv = wrap(ve, [&] { return makeFrameVehicle(fs); });
     spec.vehicle = std::move(fv.model);
+    vehicle_node_names = {{"payload", fv.payload_node}, {"mast_base", fv.mast_base_node}};
+    for (int k = 0; k < 4; ++k) vehicle_node_names["wheel" + std::to_string(k)] = fv.wheel_nodes[k];
     spec.wheels = {{fv.wheel_nodes[0], rl}, {fv.wheel_nodes[1], rr}, {fv.wheel_nodes[2], rl},
                    {fv.wheel_nodes[3], rr}};
     sc.vehicle_mass = totalMass(spec.vehicle);
@@ -752,6 +755,18 @@ Scene parseScene(const std::string& text, const std::string& path) {
   const auto [off_min, off_max] = std::minmax_element(offsets.begin(), offsets.end());
   sc.wheel_spacing = *off_max - *off_min;
 
+  // A node of body 1 or 2: an index, or (frame vehicle) a name such as "payload".
+  auto nodeIndex = [&](const JsonValue& v, int body) {
+    const FeModel& m = body == 1 ? spec.structure : spec.vehicle;
+    if (body == 2 && v.json().is_string()) {
+      std::vector<std::string> names;
+      for (const auto& [k, i] : vehicle_node_names) names.push_back(k);
+      if (names.empty()) v.fail("a vehicle node index (named nodes exist only for the frame vehicle)");
+      return vehicle_node_names.at(v.choice(names));
+    }
+    return v.index(m.numNodes(), body == 1 ? "a structure node" : "a vehicle node");
+  };
+
   // ---- nodal loads
   if (loads_v && loads_v->has("nodal")) {
     for (const JsonValue& l : loads_v->at("nodal").array()) {
@@ -759,7 +774,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
       NodalLoad nl;
       nl.body = l.at("body", "\"structure\" or \"vehicle\"").choice({"structure", "vehicle"}) == "structure" ? 1 : 2;
       const FeModel& body = nl.body == 1 ? spec.structure : spec.vehicle;
-      nl.node = l.at("node").index(body.numNodes(), nl.body == 1 ? "a structure node" : "a vehicle node");
+      nl.node = nodeIndex(l.at("node"), nl.body);
       nl.component = readComponent(l.at("component", "a component name"), dim);
       if (body.dof(nl.node, nl.component) < 0)
         l.at("component").failMessage("node " + std::to_string(nl.node) + " has no free " +
@@ -921,7 +936,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
           const bool s1 = p.at("body").choice({"structure", "vehicle"}) == "structure";
           const FeModel& body = s1 ? spec.structure : spec.vehicle;
           pr.kind = s1 ? Probe::Kind::StructureDof : Probe::Kind::VehicleDof;
-          pr.node = p.at("node").index(body.numNodes(), s1 ? "a structure node" : "a vehicle node");
+          pr.node = nodeIndex(p.at("node"), s1 ? 1 : 2);
           pr.component = readComponent(p.at("component", "a component name"), dim);
           if (body.dof(pr.node, pr.component) < 0)
             p.at("component").failMessage("node " + std::to_string(pr.node) + " has no free " +

@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// Output files of a run: DIR/history.csv (one row per output time), DIR/summary.json
+/// (counters, maxima, terms used, completion flag) and an optional DIR/plot.png drawn by
+/// gnuplot. Every file is written to FILE.tmp and renamed at the end, so a file with the
+/// final name is always complete. Non-finite values are refused (nothing is written).
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "flextrack/simulation.hpp"
+
+namespace flextrack {
+
+/// Largest |value| of one history column and the time of its first occurrence.
+struct ColumnMaximum {
+  std::string column;
+  double abs_max = 0;
+  double t = 0;  ///< [s]
+};
+
+/// Maxima of every history column except the time column "t [s]" (t is column 0).
+/// @throws std::invalid_argument if a row's size differs from the number of columns.
+std::vector<ColumnMaximum> columnMaxima(const RunResult& result);
+
+/// What the caller adds to summary.json besides the RunResult (all optional).
+struct SummaryExtra {
+  std::string scene;                                        ///< scene file
+  std::vector<std::pair<std::string, double>> numbers;     ///< "alpha", "omega1 [rad/s]", ...
+  std::vector<std::pair<std::string, std::string>> texts;  ///< "structure", "vehicle", ...
+  std::vector<std::string> probe_columns;  ///< columns to plot as displacements
+  std::vector<std::string> force_columns;  ///< columns to plot as wheel forces
+};
+
+/// Write `contents` to `path` atomically: path + ".tmp" then rename.
+/// @throws std::runtime_error naming the file if it cannot be written.
+void writeFileAtomic(const std::string& path, const std::string& contents);
+
+/// Write the history: DIR/history.csv when result.ok, else DIR/history.incomplete.csv (the
+/// rows up to the last good step); the other of the two names is removed so that a stale
+/// complete history never sits next to a failed run. Header: the column names (with units).
+/// The directory is created if missing. @return the path written.
+/// @throws std::invalid_argument on a non-finite value (naming row, time and column) or a row
+///   of the wrong size; std::runtime_error if the file cannot be written.
+std::string writeHistoryCsv(const std::string& dir, const RunResult& result);
+
+/// Write DIR/summary.json: "complete", "message", steps and solver counters, wall and build
+/// seconds, terms used, per-column maxima with times, velocity jumps, energy balance, notes,
+/// and `extra`. @return the path written.
+/// @throws std::invalid_argument on a non-finite number; std::runtime_error on I/O failure.
+std::string writeSummaryJson(const std::string& dir, const RunResult& result,
+                             const SummaryExtra& extra);
+
+/// True if a `gnuplot` executable is on PATH.
+bool gnuplotAvailable();
+
+/// Write DIR/plot.gp and run gnuplot on it to make DIR/plot.png: the `probe_columns`
+/// (top panel) and `force_columns` (bottom panel) of `history_file` (a CSV in DIR, by file
+/// name) against tau (or t when the tau column is all zero). Columns are named as in the
+/// CSV header. @return the PNG path. @throws std::runtime_error if gnuplot is missing or
+///   fails, or a column is not in the header; std::invalid_argument if both lists are empty.
+std::string writePlot(const std::string& dir, const std::string& history_file,
+                      const std::vector<std::string>& probe_columns,
+                      const std::vector<std::string>& force_columns, const std::string& title);
+
+}  // namespace flextrack

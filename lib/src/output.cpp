@@ -1,0 +1,277 @@
+// Output files of a run (output.hpp): history CSV, summary JSON, gnuplot PNG.
+
+#include "flextrack/output.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace flextrack {
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", x);
+  return buf;
+}
+
+void checkShape(const RunResult& r) {
+  for (std::size_t i = 0; i < r.rows.size(); ++i)
+    if (static_cast<std::size_t>(r.rows[i].size()) != r.columns.size())
+      throw std::invalid_argument("history row " + std::to_string(i) + " has " +
+                                  std::to_string(r.rows[i].size()) + " values, expected " +
+                                  std::to_string(r.columns.size()) + " (one per column)");
+}
+
+void checkFinite(const RunResult& r) {
+  checkShape(r);
+  for (std::size_t i = 0; i < r.rows.size(); ++i)
+    for (int c = 0; c < r.rows[i].size(); ++c)
+      if (!std::isfinite(r.rows[i](c)))
+        throw std::invalid_argument(
+            "history row " + std::to_string(i) + " (t = " +
+            (std::isfinite(r.rows[i](0)) ? num(r.rows[i](0)) : std::string("?")) + " s), column \"" +
+            r.columns[c] + "\": found " + num(r.rows[i](c)) +
+            ", expected a finite value; no history written");
+}
+
+void requireFinite(double x, const std::string& what) {
+  if (!std::isfinite(x))
+    throw std::invalid_argument("summary field " + what + ": found " + num(x) +
+                                ", expected a finite value; no summary written");
+}
+
+void ensureDir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw std::runtime_error(dir + ": cannot create the output directory" +
+                             (ec ? " (" + ec.message() + ")" : std::string()));
+}
+
+/// Quote for /bin/sh: 'text' with embedded ' as '\''.
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// Quote for a gnuplot string literal in double quotes.
+std::string gnuplotQuote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::vector<ColumnMaximum> columnMaxima(const RunResult& r) {
+  checkShape(r);
+  std::vector<ColumnMaximum> out;
+  for (std::size_t c = 1; c < r.columns.size(); ++c) {
+    ColumnMaximum m;
+    m.column = r.columns[c];
+    bool first = true;
+    for (const Eigen::VectorXd& row : r.rows) {
+      const double a = std::abs(row(static_cast<int>(c)));
+      if (first || a > m.abs_max) {
+        m.abs_max = a;
+        m.t = row(0);
+        first = false;
+      }
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+void writeFileAtomic(const std::string& path, const std::string& contents) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
+    out << contents;
+    out.flush();
+    if (!out) throw std::runtime_error(tmp + ": write failed");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp);
+    throw std::runtime_error(path + ": cannot rename " + tmp + " (" + ec.message() + ")");
+  }
+}
+
+std::string writeHistoryCsv(const std::string& dir, const RunResult& r) {
+  try {
+    checkFinite(r);
+  } catch (const std::invalid_argument&) {
+    // A refused history must not leave an older complete one looking like this run's result.
+    std::error_code ec;
+    fs::remove(fs::path(dir) / "history.csv", ec);
+    throw;
+  }
+  if (r.columns.empty()) throw std::invalid_argument("history has no columns");
+  ensureDir(dir);
+  std::ostringstream os;
+  for (std::size_t c = 0; c < r.columns.size(); ++c) os << (c ? "," : "") << r.columns[c];
+  os << '\n';
+  char buf[40];
+  for (const Eigen::VectorXd& row : r.rows) {
+    for (int c = 0; c < row.size(); ++c) {
+      std::snprintf(buf, sizeof buf, "%.12g", row(c));
+      os << (c ? "," : "") << buf;
+    }
+    os << '\n';
+  }
+  const fs::path complete = fs::path(dir) / "history.csv";
+  const fs::path partial = fs::path(dir) / "history.incomplete.csv";
+  const fs::path& target = r.ok ? complete : partial;
+  writeFileAtomic(target.string(), os.str());
+  std::error_code ec;
+  fs::remove(r.ok ? partial : complete, ec);  // no stale file of the other kind
+  return target.string();
+}
+
+std::string writeSummaryJson(const std::string& dir, const RunResult& r, const SummaryExtra& extra) {
+  checkShape(r);
+  json j;
+  j["complete"] = r.ok;
+  j["message"] = r.message;
+  if (!extra.scene.empty()) j["scene"] = extra.scene;
+  j["history"] = r.ok ? "history.csv" : "history.incomplete.csv";
+  j["rows"] = r.rows.size();
+  if (!r.rows.empty()) {
+    requireFinite(r.rows.front()(0), "t_first");
+    requireFinite(r.rows.back()(0), "t_last");
+    j["t_first [s]"] = r.rows.front()(0);
+    j["t_last [s]"] = r.rows.back()(0);
+  }
+  j["integrator"] = r.integrator;
+  j["steps"] = r.stats.steps;
+  j["rejected_steps"] = r.stats.rejected;
+  j["evaluations"] = r.stats.evaluations;
+  j["factorizations"] = r.stats.factorizations;
+  requireFinite(r.wall_seconds, "wall_seconds");
+  requireFinite(r.build_seconds, "build_seconds");
+  j["wall_seconds"] = r.wall_seconds;
+  j["build_seconds"] = r.build_seconds;
+  j["terms"] = r.terms.names();
+  json maxima = json::object();
+  for (const ColumnMaximum& m : columnMaxima(r)) {
+    requireFinite(m.abs_max, "maxima." + m.column);
+    maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t}};
+  }
+  j["maxima"] = maxima;
+  requireFinite(r.max_velocity_jump, "velocity_jumps.max_norm");
+  j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"max_norm", r.max_velocity_jump}};
+  requireFinite(r.energy_balance_max, "energy_balance_max");
+  j["energy_balance_max"] = r.energy_balance_max;
+  j["notes"] = r.notes;
+  json info = json::object();
+  for (const auto& [k, v] : extra.numbers) {
+    requireFinite(v, "scene_info." + k);
+    info[k] = v;
+  }
+  for (const auto& [k, v] : extra.texts) info[k] = v;
+  j["scene_info"] = info;
+  j["plot"] = {{"probes", extra.probe_columns}, {"forces", extra.force_columns}};
+  ensureDir(dir);
+  const std::string path = (fs::path(dir) / "summary.json").string();
+  writeFileAtomic(path, j.dump(2) + "\n");
+  return path;
+}
+
+bool gnuplotAvailable() {
+  return std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+}
+
+std::string writePlot(const std::string& dir, const std::string& history_file,
+                      const std::vector<std::string>& probe_columns,
+                      const std::vector<std::string>& force_columns, const std::string& title) {
+  if (probe_columns.empty() && force_columns.empty())
+    throw std::invalid_argument("plot: no columns to plot");
+  if (!gnuplotAvailable()) throw std::runtime_error("plot: gnuplot is not on PATH");
+  const fs::path csv = fs::path(dir) / history_file;
+  std::ifstream in(csv);
+  std::string header;
+  if (!in || !std::getline(in, header)) throw std::runtime_error(csv.string() + ": cannot read the header");
+  std::vector<std::string> names;
+  {
+    std::stringstream ss(header);
+    std::string item;
+    while (std::getline(ss, item, ',')) names.push_back(item);
+  }
+  auto index = [&](const std::string& name) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return static_cast<int>(i) + 1;  // gnuplot columns are 1-based
+    throw std::runtime_error(csv.string() + ": no column \"" + name + "\" in the header");
+  };
+  // x axis: tau when it moves, else t.
+  bool tau_moves = false;
+  {
+    const int ti = index("tau [-]") - 1;
+    std::string line;
+    while (!tau_moves && std::getline(in, line)) {
+      std::stringstream ss(line);
+      std::string item;
+      for (int i = 0; i <= ti && std::getline(ss, item, ','); ++i)
+        if (i == ti && std::strtod(item.c_str(), nullptr) != 0) tau_moves = true;
+    }
+  }
+  const int x = tau_moves ? index("tau [-]") : index("t [s]");
+  std::ostringstream gp;
+  gp << "# flextrack plot: " << history_file << "\n"
+     << "set terminal pngcairo size 1000," << (probe_columns.empty() || force_columns.empty() ? 500 : 900)
+     << " noenhanced\n"
+     << "set output 'plot.png.tmp'\n"
+     << "set datafile separator ','\n"
+     << "set grid\nset key outside right\n";
+  const int panels = (probe_columns.empty() ? 0 : 1) + (force_columns.empty() ? 0 : 1);
+  if (panels == 2) gp << "set multiplot layout 2,1 title " << gnuplotQuote(title) << "\n";
+  else gp << "set title " << gnuplotQuote(title) << "\n";
+  auto panel = [&](const std::vector<std::string>& cols, const std::string& ylabel) {
+    if (cols.empty()) return;
+    gp << "set xlabel " << gnuplotQuote(tau_moves ? "tau = v t / l [-]" : "t [s]") << "\n"
+       << "set ylabel " << gnuplotQuote(ylabel) << "\n"
+       << "plot ";
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      gp << (i ? ", \\\n     " : "") << gnuplotQuote(history_file) << " every ::1 using " << x << ":"
+         << index(cols[i]) << " with lines lw 2 title " << gnuplotQuote(cols[i]);
+    gp << "\n";
+  };
+  panel(probe_columns, "displacement [m]");
+  panel(force_columns, "wheel force on the structure [N]");
+  if (panels == 2) gp << "unset multiplot\n";
+  gp << "set output\n";
+  const fs::path script = fs::path(dir) / "plot.gp";
+  writeFileAtomic(script.string(), gp.str());
+  const std::string cmd = "cd " + shellQuote(dir) + " && gnuplot plot.gp 2>plot.log";
+  if (std::system(cmd.c_str()) != 0) {
+    std::error_code ec;
+    fs::remove(fs::path(dir) / "plot.png.tmp", ec);
+    throw std::runtime_error("plot: gnuplot failed on " + script.string() + " (see " +
+                             (fs::path(dir) / "plot.log").string() + ")");
+  }
+  const fs::path png = fs::path(dir) / "plot.png";
+  std::error_code ec;
+  fs::rename(fs::path(dir) / "plot.png.tmp", png, ec);
+  if (ec) throw std::runtime_error(png.string() + ": gnuplot wrote no image (" + ec.message() + ")");
+  fs::remove(fs::path(dir) / "plot.log", ec);
+  return png.string();
+}
+
+}  // namespace flextrack

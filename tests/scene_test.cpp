@@ -1,0 +1,348 @@
+// Scene reader (flextrack/scene.hpp): the reference models parse to the intended models, and
+// bad input gives messages naming the file, the JSON path and the offending value.
+
+#define BOOST_TEST_MODULE scene
+#include <boost/test/unit_test.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "flextrack/matrix_market.hpp"
+#include "flextrack/scene.hpp"
+
+using namespace flextrack;
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string model(const std::string& name) {
+  return std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/" + name;
+}
+
+/// A small SI scene (no nondimensional block, so no eigen-solve is needed to read it).
+json baseScene() {
+  return json::parse(R"({
+    "structure": {"type": "beam", "length": 10.0, "elements": 10, "E": 2.0e11, "A": 0.01,
+                  "I": 1.0e-4, "rho": 7800.0, "ends": "pinned-pinned", "modes": 6},
+    "vehicle": {"type": "wheels", "masses": [100.0, 200.0], "offsets": [0.0, -1.5]},
+    "motion": {"type": "constant_speed", "speed": 10.0},
+    "loads": {"gravity": [0.0, -9.81]},
+    "integrator": {"dt": 1e-3},
+    "time": {"end": "exit"},
+    "output": {"probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
+  })");
+}
+
+/// Parse `j` and return the InputError message (fails the test if it parses).
+std::string errorOf(const json& j) {
+  try {
+    parseScene(j.dump(2), "bad.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  BOOST_FAIL("expected an InputError for " + j.dump());
+  return "";
+}
+
+void checkMessage(const std::string& msg, std::initializer_list<std::string> parts) {
+  BOOST_TEST_INFO("message: " << msg);
+  BOOST_CHECK(msg.rfind("bad.json:", 0) == 0);  // the file comes first
+  for (const std::string& p : parts) {
+    BOOST_TEST_INFO("expected to contain: " << p);
+    BOOST_CHECK(msg.find(p) != std::string::npos);
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(base_scene_reads_si_values) {
+  const Scene s = parseScene(baseScene().dump(), "base.json");
+  BOOST_TEST(s.model.structure.dim == 2);
+  // 11 nodes x 3 DOFs, pinned: Ux, Uy at node 0 and Uy at node 10 fixed.
+  BOOST_TEST(s.model.structure.numDofs() == 30);
+  BOOST_TEST(s.model.structure_modes == 6);
+  BOOST_REQUIRE(s.model.wheels.size() == 2u);
+  BOOST_TEST(s.model.vehicle.nodes(1, 0) == -1.5);
+  BOOST_TEST(s.scales.vehicle_mass == 300.0);
+  BOOST_TEST(s.scales.wheel_spacing == 1.5);
+  BOOST_TEST(s.scales.length == 10.0);
+  // rho l = rho A l = 7800 * 0.01 * 10.
+  BOOST_TEST(s.scales.structure_mass == 780.0, boost::test_tools::tolerance(1e-12));
+  // "exit": the rear wheel (offset -1.5) reaches s + offset = l at t = 11.5 m / 10 m/s.
+  BOOST_TEST(s.end_at_exit);
+  BOOST_TEST(s.run.t_end == 1.15, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(s.run.tau_length == 10.0);
+  BOOST_TEST(s.run.tau_speed == 10.0);
+  BOOST_REQUIRE(s.run.probes.size() == 1u);
+  BOOST_TEST(s.run.probes[0].position == 5.0);
+  BOOST_TEST(s.run.probes[0].component == static_cast<int>(Uy));  // gravity axis
+  // Approach covers the rear wheel at t = 0 (1.5 m before the rail), exit the front wheel at
+  // t_end (s = 11.5: 1.5 m past the end), each plus a 1% of l margin.
+  BOOST_TEST(s.model.rails[0].approach_length == 1.6, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(s.model.rails[0].exit_length == 1.6, boost::test_tools::tolerance(1e-6));
+  BOOST_TEST(s.wheel_weights.size() == 2u);
+  BOOST_TEST(s.wheel_weights[1] == 200.0 * 9.81, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(!s.moving_force);
+}
+
+BOOST_AUTO_TEST_CASE(example1_nondimensional_parameters) {
+  const Scene s = loadScene(model("example1.json"));
+  // Independent check of omega_1: Euler-Bernoulli pinned-pinned beam (pi/l)^2 sqrt(EI/rho).
+  // 40 Hermite elements over-estimate omega_1 by ~1e-7 relative (error ~ (h/l)^4 / 1000).
+  const double EI = 2.1e11 * 0.01, rho = 1000.0, l = 20.0;
+  const double w1 = std::pow(kPi / l, 2) * std::sqrt(EI / rho);
+  BOOST_TEST(s.scales.omega1 == w1, boost::test_tools::tolerance(1e-5));
+  BOOST_TEST(s.scales.structure_mass == rho * l, boost::test_tools::tolerance(1e-12));
+  // alpha = pi v / (omega_1 l) = 0.25 -> v; mu = 0.2 -> m = 0.2 rho l; gamma = 0.1 -> b = 2 m.
+  BOOST_TEST(s.scales.speed == 0.25 * s.scales.omega1 * l / kPi, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(s.scales.vehicle_mass == 0.2 * rho * l, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(s.scales.wheel_spacing == 2.0, boost::test_tools::tolerance(1e-12));
+  BOOST_REQUIRE(s.model.wheels.size() == 2u);
+  BOOST_TEST(s.model.vehicle.M.diagonal().sum() == 2 * 0.2 * rho * l, boost::test_tools::tolerance(1e-12));
+  // Ends when the rear wheel leaves: tau_end = 1 + gamma.
+  BOOST_TEST(s.run.t_end * s.scales.speed / l == 1.1, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(s.model.structure_damping.kind == DampingSpec::Kind::Modal);
+  BOOST_TEST(s.model.structure_damping.ratio == 0.01);
+  BOOST_TEST(s.run.initial.kind == InitialState::Kind::Static);
+  BOOST_TEST(s.run.integrator.dt == s.run.t_end / 4000, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(s.run.output_dt == s.run.t_end / 400, boost::test_tools::tolerance(1e-12));
+}
+
+BOOST_AUTO_TEST_CASE(figure3_variants_parse) {
+  int count = 0;
+  for (const char* a : {"0.25", "0.5"})
+    for (const char* mu : {"0", "0.2", "0.5"})
+      for (const char* g : {"0", "0.1", "0.2"}) {
+        const std::string name = std::string("example1_alpha") + a + "_mu" + mu + "_gamma" + g + ".json";
+        BOOST_TEST_CONTEXT(name) {
+          const Scene s = loadScene(model(name));
+          BOOST_TEST(s.scales.alpha == std::stod(a));
+          BOOST_TEST(s.scales.gamma == std::stod(g));
+          BOOST_TEST(s.model.wheels.size() == (std::stod(g) == 0 ? 1u : 2u));
+          const bool force = std::stod(mu) == 0;
+          BOOST_TEST(s.moving_force == force);
+          // Moving force: the weight of mu = 0.2 as nodal loads on the wheels, inertia ~ 0.
+          const double weight = 0.2 * 20000.0 * 9.81;
+          if (force) {
+            double sum = 0;
+            for (const NodalLoad& nl : s.model.loads) sum += nl.value;
+            const double tiny = s.model.vehicle.M.diagonal().sum();
+            // Total downward force = nodal loads + gravity on the vanishing mass = m g.
+            BOOST_TEST(-(sum - tiny / 2 * 9.81) == weight, boost::test_tools::tolerance(1e-12));
+            BOOST_TEST(tiny < 1e-6 * 0.2 * 20000.0);
+          } else {
+            BOOST_TEST(s.model.loads.empty());
+          }
+          ++count;
+        }
+      }
+  BOOST_TEST(count == 18);
+}
+
+BOOST_AUTO_TEST_CASE(transporter3d_parses) {
+  const Scene s = loadScene(model("transporter3d.json"));
+  BOOST_TEST(s.model.structure.dim == 3);
+  BOOST_TEST(s.structure_type == "box_truss");
+  BOOST_TEST(s.vehicle_type == "frame");
+  BOOST_REQUIRE(s.model.rails.size() == 2u);
+  BOOST_TEST(s.model.rails[0].elements.size() == 10u);
+  BOOST_REQUIRE(s.model.wheels.size() == 4u);
+  BOOST_TEST(s.model.vehicle_modes == 6);
+  BOOST_TEST(s.model.structure_modes == 20);
+  // Wheels sit on the top longerons (z = width = 2 m): left on longeron 3 (y = 0), right on 2.
+  for (int k = 0; k < 4; ++k) {
+    const int node = s.model.wheels[k].node;
+    BOOST_TEST(s.model.vehicle.nodes(node, 2) == 2.0);
+    BOOST_TEST(s.model.vehicle.nodes(node, 1) == (k % 2 == 0 ? 0.0 : 2.0));
+  }
+  // Payload probe resolves the named node; the payload mass is in the vehicle's M.
+  BOOST_REQUIRE(s.run.probes.size() == 3u);
+  BOOST_TEST(static_cast<int>(s.run.probes[2].kind) == static_cast<int>(Probe::Kind::VehicleDof));
+  BOOST_TEST(s.scales.vehicle_mass > 500.0);
+  BOOST_TEST(s.run.t_end == 40.0);
+}
+
+BOOST_AUTO_TEST_CASE(bad_inputs_name_path_and_value) {
+  {
+    json j = baseScene();
+    j["structure"]["lenght"] = 10.0;
+    checkMessage(errorOf(j), {"structure.lenght", "unknown key", "did you mean \"length\""});
+  }
+  {
+    json j = baseScene();
+    j["structure"].erase("length");
+    checkMessage(errorOf(j), {"structure.length", "missing"});
+  }
+  {
+    json j = baseScene();
+    j["structure"]["E"] = -2.0e11;
+    checkMessage(errorOf(j), {"structure.E", "-2", "> 0"});
+  }
+  {
+    json j = baseScene();
+    j["structure"]["elements"] = "ten";
+    checkMessage(errorOf(j), {"structure.elements", "\"ten\"", "integer"});
+  }
+  {
+    json j = baseScene();
+    j["structure"]["type"] = "beem";
+    checkMessage(errorOf(j), {"structure.type", "\"beem\"", "did you mean \"beam\""});
+  }
+  {
+    json j = baseScene();
+    j["vehicle"]["masses"] = {100.0, 0.0};
+    checkMessage(errorOf(j), {"vehicle.masses[1]", "found 0", "> 0"});
+  }
+  {
+    json j = baseScene();
+    j["vehicle"]["masses"] = {100.0};
+    checkMessage(errorOf(j), {"vehicle.masses", "2 masses"});
+  }
+  {
+    json j = baseScene();
+    j["time"] = {{"start", 1.0}, {"end", 0.5}};
+    checkMessage(errorOf(j), {"time.end", "0.5", "> time.start"});
+  }
+  {
+    json j = baseScene();
+    j["structure"]["modes"] = 500;
+    checkMessage(errorOf(j), {"structure.modes", "500", "at most 30"});
+  }
+  {
+    json j = baseScene();
+    j["integrator"]["dt"] = 0.0;
+    checkMessage(errorOf(j), {"integrator.dt", "found 0"});
+  }
+  {
+    json j = baseScene();
+    j["output"]["probes"][0]["fraction"] = 1.5;
+    checkMessage(errorOf(j), {"output.probes[0].fraction", "1.5", "[0, 1]"});
+  }
+  {
+    json j = baseScene();
+    j["structure"]["supports"] = json::array({{{"node", 99}, {"fix", {"Ux"}}}});
+    checkMessage(errorOf(j), {"structure.supports[0].node", "99", "[0, 11)"});
+  }
+  {
+    json j = baseScene();
+    j["loads"]["gravity"] = {0.0, -9.81, 1.0};
+    checkMessage(errorOf(j), {"loads.gravity", "gz = 0"});
+  }
+  {
+    json j = baseScene();
+    j["vehicel"] = j["vehicle"];
+    checkMessage(errorOf(j), {"vehicel", "did you mean \"vehicle\""});
+  }
+  {
+    json j = baseScene();
+    j["vehicle"]["rails"] = {0, 3};
+    checkMessage(errorOf(j), {"vehicle.rails[1]", "3", "rail index"});
+  }
+  {
+    json j = baseScene();
+    j["nondimensional"] = {{"mu", 0.0}};
+    j["vehicle"].erase("masses");
+    checkMessage(errorOf(j), {"nondimensional.load_mu", "missing"});
+  }
+  {
+    json j = baseScene();
+    j["nondimensional"] = {{"mu", 0.2}};
+    checkMessage(errorOf(j), {"vehicle.masses", "nondimensional.mu"});
+  }
+  {
+    json j = baseScene();
+    j["output"]["probes"][0]["component"] = "Uz";
+    checkMessage(errorOf(j), {"output.probes[0].component", "\"Uz\"", "\"Uy\""});
+  }
+  {
+    json j = baseScene();
+    j["motion"] = {{"type", "trapezoidal"}, {"distance", 5.0}, {"v_max", 1.0}, {"accel", 1.0}, {"decel", 1.0}};
+    // Stops after 5 m: the rear wheel (offset -1.5) never leaves the 10 m beam.
+    checkMessage(errorOf(j), {"time.end", "never takes wheel"});
+  }
+  {
+    json j = baseScene();
+    j["rails"] = json::array({{{"along", "beam"}, {"approach", 0.5}}});
+    checkMessage(errorOf(j), {"rails[0].approach", "0.5", "at least 1.5"});
+  }
+}
+
+BOOST_AUTO_TEST_CASE(malformed_json_reports_line_and_column) {
+  // Line 3 has a missing comma before "vehicle": the parser stops at the '"' in column 3.
+  const std::string text = "{\n  \"structure\": {}\n  \"vehicle\": {}\n}\n";
+  try {
+    parseScene(text, "broken.json");
+    BOOST_FAIL("malformed JSON accepted");
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    BOOST_TEST_INFO(msg);
+    BOOST_CHECK(msg.rfind("broken.json:line 3, column 3:", 0) == 0);
+    BOOST_CHECK(msg.find("malformed JSON") != std::string::npos);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(missing_file_is_an_input_error) {
+  BOOST_CHECK_THROW(loadScene("/nonexistent/scene.json"), InputError);
+}
+
+BOOST_AUTO_TEST_CASE(line_column_of_offsets) {
+  const std::string text = "ab\ncd\n\nx";
+  int line = 0, col = 0;
+  lineColumn(text, 0, line, col);
+  BOOST_TEST((line == 1 && col == 1));
+  lineColumn(text, 4, line, col);  // 'd'
+  BOOST_TEST((line == 2 && col == 2));
+  lineColumn(text, 7, line, col);  // 'x'
+  BOOST_TEST((line == 4 && col == 1));
+}
+
+BOOST_AUTO_TEST_CASE(nearest_key_suggestion) {
+  BOOST_TEST(editDistance("kitten", "sitting") == 3);
+  BOOST_TEST(editDistance("", "abc") == 3);
+  BOOST_TEST(editDistance("same", "same") == 0);
+  const std::vector<std::string> keys{"length", "elements", "modes", "damping"};
+  BOOST_TEST(nearestKey("lenght", keys) == "length");
+  BOOST_TEST(nearestKey("element", keys) == "elements");
+  BOOST_TEST(nearestKey("zzzzzzzz", keys) == "");
+}
+
+BOOST_AUTO_TEST_CASE(matrix_market_structure_paths_are_relative_to_the_scene) {
+  const fs::path dir = fs::path(FLEXTRACK_BINARY_DIR) / "scene_test_mm";
+  fs::create_directories(dir);
+  BeamSection sec;
+  sec.E = 2e11;
+  sec.A = 0.01;
+  sec.Iz = 1e-4;
+  sec.rho = 7800;
+  const FeModel beam = makeBeam(2, 10.0, 8, sec, MassKind::Consistent, BeamEnds::PinnedPinned);
+  writeFeModel(beam, (dir / "m.mtx").string(), (dir / "k.mtx").string(), (dir / "mesh.json").string());
+  json j = baseScene();
+  j["structure"] = {{"type", "matrix_market"}, {"mass", "m.mtx"}, {"stiffness", "k.mtx"},
+                    {"mesh", "mesh.json"}, {"modes", 5}};
+  j["rails"] = json::array({{{"nodes", {0, 8}}}});
+  const fs::path scene = dir / "scene.json";
+  std::ofstream(scene) << j.dump(2);
+  const Scene s = loadScene(scene.string());
+  BOOST_TEST(s.model.structure.numDofs() == beam.numDofs());
+  BOOST_TEST(s.model.rails[0].elements.size() == 8u);
+  BOOST_TEST((s.model.structure.K - beam.K).norm() <= 1e-12 * beam.K.norm());
+  // A missing matrix file is reported at its JSON path with the resolved location.
+  j["structure"]["mass"] = "nope.mtx";
+  std::ofstream(scene) << j.dump(2);
+  try {
+    loadScene(scene.string());
+    BOOST_FAIL("missing matrix accepted");
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    BOOST_TEST_INFO(msg);
+    BOOST_CHECK(msg.find("structure.mass") != std::string::npos);
+    BOOST_CHECK(msg.find("nope.mtx") != std::string::npos);
+  }
+}

@@ -1,0 +1,334 @@
+// flextrack: command-line front end.
+//   flextrack run SCENE.json --out DIR [--plot]
+//   flextrack modes SCENE.json
+//   flextrack plot DIR
+// Exit codes: 0 ok, 1 run failed (incomplete output written), 2 bad input or usage.
+//
+// Arguments are parsed by hand: three subcommands with one option each do not justify a
+// dependency (Boost.Program_options would need a find_package in the top CMakeLists.txt,
+// which this tool does not own, for ~40 lines of parsing).
+
+#include <Eigen/SparseCholesky>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flextrack/errors.hpp"
+#include "flextrack/output.hpp"
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/scene.hpp"
+#include "flextrack/simulation.hpp"
+
+namespace {
+
+using namespace flextrack;
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2;
+
+const char* kUsage =
+    "usage:\n"
+    "  flextrack run SCENE.json --out DIR [--plot]   integrate a scene, write DIR/history.csv,\n"
+    "                                                DIR/summary.json (and DIR/plot.png)\n"
+    "  flextrack modes SCENE.json                    frequencies of both bodies\n"
+    "  flextrack plot DIR                            DIR/plot.png from a finished run\n"
+    "exit codes: 0 ok, 1 run failed (incomplete output), 2 bad input or usage\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Args {
+  std::string command, scene, out;
+  bool plot = false;
+};
+
+Args parseArgs(int argc, char** argv) {
+  Args a;
+  std::vector<std::string> pos;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    if (s == "--help" || s == "-h") throw UsageError("");
+    if (s == "--out") {
+      if (i + 1 >= argc) throw UsageError("--out needs a directory");
+      a.out = argv[++i];
+    } else if (s.rfind("--out=", 0) == 0) {
+      a.out = s.substr(6);
+    } else if (s == "--plot") {
+      a.plot = true;
+    } else if (s.rfind("--", 0) == 0) {
+      throw UsageError("unknown option " + s);
+    } else {
+      pos.push_back(s);
+    }
+  }
+  if (pos.empty()) throw UsageError("missing command");
+  a.command = pos[0];
+  if (a.command != "run" && a.command != "modes" && a.command != "plot")
+    throw UsageError("unknown command \"" + a.command + "\"");
+  if (pos.size() != 2)
+    throw UsageError(a.command + " takes exactly one " + (a.command == "plot" ? "DIR" : "SCENE.json") +
+                     " argument");
+  if (a.command == "plot") a.out = pos[1];
+  else a.scene = pos[1];
+  if (a.command == "run" && a.out.empty()) throw UsageError("run needs --out DIR");
+  if (a.command != "run" && a.plot) throw UsageError("--plot is an option of run");
+  if (a.command == "modes" && !a.out.empty()) throw UsageError("--out is an option of run");
+  return a;
+}
+
+double firstFlexibleOmega(const ReducedModel& model) {
+  const Modes& m = model.structureModes();
+  return m.rigid < m.lambda.size() ? std::sqrt(std::max(0.0, m.lambda(m.rigid))) : 0.0;
+}
+
+/// Static deflection at a rail-point probe, from the full FE structure model (independent of
+/// the modal truncation): self weight alone, and the vehicle's wheel weights alone with the
+/// vehicle centred on the probe (wheels off the rail carry nothing to it).
+struct StaticDeflection {
+  bool available = false;
+  double self_weight = 0;  ///< [m]
+  double vehicle = 0;      ///< [m]
+};
+
+StaticDeflection staticDeflection(const Scene& scene, const ReducedModel& model, const Probe& p) {
+  StaticDeflection out;
+  const ModelSpec& spec = scene.model;
+  if (p.kind != Probe::Kind::RailPoint || scene.wheel_weights.empty() || spec.gravity.norm() == 0 ||
+      model.structureModes().rigid > 0)
+    return out;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(spec.structure.K);
+  if (ldlt.info() != Eigen::Success) return out;
+  const ContactKinematics& ck = model.contact();
+  auto at = [&](int rail, double sigma, WheelStencil& st) { ck.railPointStencil(rail, sigma, +1, st); };
+  WheelStencil probe;
+  at(p.rail, p.position, probe);
+  auto probeValue = [&](const Eigen::VectorXd& u) {
+    double w = 0;
+    for (int c = 0; c < 12; ++c)
+      if (probe.dof[c] >= 0) w += probe.N(p.component, c) * u(probe.dof[c]);
+    return w;
+  };
+  const Eigen::VectorXd f_self = gravityLoad(spec.structure, spec.gravity);
+  out.self_weight = probeValue(ldlt.solve(f_self));
+  double mean_offset = 0;
+  for (int k = 0; k < ck.numWheels(); ++k) mean_offset += ck.offset(k) / ck.numWheels();
+  Eigen::VectorXd f_v = Eigen::VectorXd::Zero(spec.structure.numDofs());
+  const Eigen::Vector3d gdir = spec.gravity.normalized();
+  for (int k = 0; k < ck.numWheels(); ++k) {
+    const int rail = spec.wheels[k].rail;
+    const double sigma = p.position + ck.offset(k) - mean_offset;
+    if (sigma < 0 || sigma > ck.stations(rail).back()) continue;
+    WheelStencil st;
+    at(rail, sigma, st);
+    const Eigen::Vector3d w = scene.wheel_weights[k] * gdir;
+    for (int c = 0; c < 12; ++c)
+      if (st.dof[c] >= 0) f_v(st.dof[c]) += st.N.col(c).dot(w);
+  }
+  out.vehicle = probeValue(ldlt.solve(f_v));
+  out.available = std::isfinite(out.self_weight) && std::isfinite(out.vehicle) && out.vehicle != 0;
+  return out;
+}
+
+std::string fmt(double x, int digits = 6) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
+void printScales(const Scene& scene, const ReducedModel& model) {
+  const SceneScales& s = scene.scales;
+  const double w1 = firstFlexibleOmega(model);
+  std::cout << "  l = " << fmt(s.length) << " m, rho l = " << fmt(s.structure_mass)
+            << " kg, omega_1 = " << fmt(w1) << " rad/s\n";
+  if (s.length > 0 && w1 > 0 && s.speed != 0)
+    std::cout << "  alpha = pi v/(omega_1 l) = " << fmt(kPi * std::abs(s.speed) / (w1 * s.length))
+              << ", mu = m/(rho l) = " << fmt(s.mu) << ", gamma = b/l = " << fmt(s.gamma)
+              << (scene.moving_force ? " (moving force: inertia dropped)" : "") << "\n";
+}
+
+int commandModes(const Args& a) {
+  const Scene scene = loadScene(a.scene);
+  const ReducedModel model(scene.model);
+  const Modes& m1 = model.structureModes();
+  const FeModel& s1 = scene.model.structure;
+  const FeModel& s2 = scene.model.vehicle;
+  std::cout << "scene " << scene.path << "\n"
+            << "structure (" << scene.structure_type << "): " << s1.numNodes() << " nodes, "
+            << s1.numDofs() << " DOFs, " << model.m1() << " modes kept, " << m1.rigid
+            << " rigid-body\n";
+  std::cout << "   mode   omega [rad/s]        f [Hz]\n";
+  const Eigen::VectorXd w1 = m1.omega();
+  for (int j = 0; j < w1.size(); ++j)
+    std::printf("  %5d  %14.6g  %12.6g%s\n", j + 1, w1(j), w1(j) / (2 * kPi), j < m1.rigid ? "  rigid" : "");
+  const VehicleReduction& red = model.vehicleReduction();
+  std::cout << "vehicle (" << scene.vehicle_type << "): " << s2.numNodes() << " nodes, " << s2.numDofs()
+            << " DOFs, " << model.contact().numWheels() << " wheels, n_c = " << model.nc()
+            << " contact DOFs, " << red.i.size() << " internal DOFs, " << model.m2()
+            << " fixed-interface modes kept\n";
+  if (red.lambda2.size() > 0) {
+    std::cout << "   mode   omega [rad/s]        f [Hz]   (fixed-interface: wheels held)\n";
+    for (int j = 0; j < red.lambda2.size(); ++j) {
+      const double w = std::sqrt(std::max(0.0, red.lambda2(j)));
+      std::printf("  %5d  %14.6g  %12.6g\n", j + 1, w, w / (2 * kPi));
+    }
+  }
+  printScales(scene, model);
+  return kExitOk;
+}
+
+int commandRun(const Args& a) {
+  const Scene scene = loadScene(a.scene);
+  const ReducedModel model(scene.model);
+  std::cout << "scene " << scene.path << ": structure " << scene.structure_type << " ("
+            << scene.model.structure.numDofs() << " DOFs, " << model.m1() << " modes), vehicle "
+            << scene.vehicle_type << " (" << scene.model.vehicle.numDofs() << " DOFs, " << model.m2()
+            << " modes), t = " << fmt(scene.run.t_start) << " .. " << fmt(scene.run.t_end) << " s\n";
+  printScales(scene, model);
+  const RunResult result = simulate(model, scene.run);
+
+  SummaryExtra extra;
+  extra.scene = scene.path;
+  const SceneScales& s = scene.scales;
+  const double w1 = firstFlexibleOmega(model);
+  extra.texts = {{"structure", scene.structure_type}, {"vehicle", scene.vehicle_type},
+                 {"moving_force", scene.moving_force ? "true" : "false"}};
+  extra.numbers = {{"l [m]", s.length}, {"rho_l [kg]", s.structure_mass}, {"omega_1 [rad/s]", w1},
+                   {"v [m/s]", s.speed}, {"m [kg]", s.vehicle_mass}, {"b [m]", s.wheel_spacing},
+                   {"mu", s.mu}, {"gamma", s.gamma}, {"m1", double(model.m1())}, {"m2", double(model.m2())},
+                   {"rigid_modes", double(model.structureModes().rigid)}};
+  if (s.length > 0 && w1 > 0) extra.numbers.push_back({"alpha", kPi * std::abs(s.speed) / (w1 * s.length)});
+  const std::size_t np = scene.run.probes.size();
+  for (std::size_t j = 0; j < np && 3 + j < result.columns.size(); ++j)
+    extra.probe_columns.push_back(result.columns[3 + j]);
+  for (const std::string& c : result.columns)
+    if (c.rfind("F_w", 0) == 0) extra.force_columns.push_back(c);
+
+  // Static deflection ratios of rail-point probes (before writing, so they go in the summary).
+  std::vector<std::string> static_lines;
+  for (std::size_t j = 0; j < np; ++j) {
+    const StaticDeflection sd = staticDeflection(scene, model, scene.run.probes[j]);
+    if (!sd.available || result.rows.empty()) continue;
+    double peak = 0, peak_rel = 0;
+    for (const Eigen::VectorXd& row : result.rows) {
+      peak = std::max(peak, std::abs(row(3 + j)));
+      peak_rel = std::max(peak_rel, std::abs(row(3 + j) - sd.self_weight));
+    }
+    const std::string& lab = scene.run.probes[j].label;
+    extra.numbers.push_back({lab + ": static self-weight [m]", sd.self_weight});
+    extra.numbers.push_back({lab + ": static vehicle at probe [m]", sd.vehicle});
+    extra.numbers.push_back({lab + ": max|w - w_self| / |w_vehicle,static|", peak_rel / std::abs(sd.vehicle)});
+    extra.numbers.push_back({lab + ": max|w| / |w_self + w_vehicle,static|",
+                             peak / std::abs(sd.self_weight + sd.vehicle)});
+    static_lines.push_back("  " + lab + ": static deflection self-weight " + fmt(sd.self_weight) +
+                           " m, vehicle at the probe " + fmt(sd.vehicle) +
+                           " m; dynamic ratio max|w - w_self|/|w_vehicle| = " +
+                           fmt(peak_rel / std::abs(sd.vehicle), 4) + ", max|w|/|w_static total| = " +
+                           fmt(peak / std::abs(sd.self_weight + sd.vehicle), 4));
+  }
+
+  const std::string csv = writeHistoryCsv(a.out, result);
+  const std::string summary = writeSummaryJson(a.out, result, extra);
+  std::cout << (result.ok ? "wrote " : "run FAILED; wrote partial ") << csv << "\n"
+            << "wrote " << summary << "\n";
+  std::cout << "integrator: " << result.integrator << ", " << result.stats.steps << " steps ("
+            << result.stats.rejected << " rejected), wall " << fmt(result.wall_seconds, 4)
+            << " s, build " << fmt(result.build_seconds, 4) << " s\n";
+  std::cout << "terms used:";
+  for (const std::string& t : result.terms.names()) std::cout << " " << t;
+  std::cout << "\n";
+  if (result.velocity_jumps > 0)
+    std::cout << "velocity jumps: " << result.velocity_jumps << " (largest |d eta'| = "
+              << fmt(result.max_velocity_jump) << ")\n";
+  if (scene.run.energy) std::cout << "energy balance residual (max, relative): " << fmt(result.energy_balance_max) << "\n";
+  for (const std::string& n : result.notes) std::cout << "note: " << n << "\n";
+  const std::vector<ColumnMaximum> maxima = columnMaxima(result);
+  for (const ColumnMaximum& m : maxima) {
+    const bool probe = std::find(extra.probe_columns.begin(), extra.probe_columns.end(), m.column) !=
+                       extra.probe_columns.end();
+    const bool force = std::find(extra.force_columns.begin(), extra.force_columns.end(), m.column) !=
+                       extra.force_columns.end();
+    if (probe || force)
+      std::cout << "  max |" << m.column << "| = " << fmt(m.abs_max) << " at t = " << fmt(m.t) << " s\n";
+  }
+  for (const std::string& l : static_lines) std::cout << l << "\n";
+  if (!result.ok) {
+    std::cerr << "flextrack: run failed: " << result.message << " (" << a.scene << ")\n";
+    return kExitRunFailed;
+  }
+  if (a.plot) {
+    if (!gnuplotAvailable()) {
+      std::cerr << "flextrack: --plot: gnuplot is not on PATH, no plot written\n";
+    } else if (extra.probe_columns.empty() && extra.force_columns.empty()) {
+      std::cerr << "flextrack: --plot: the scene has no probes and no wheel forces to plot\n";
+    } else {
+      const std::string png = writePlot(a.out, "history.csv", extra.probe_columns, extra.force_columns,
+                                        std::filesystem::path(scene.path).filename().string());
+      std::cout << "wrote " << png << "\n";
+    }
+  }
+  return kExitOk;
+}
+
+int commandPlot(const Args& a) {
+  const std::filesystem::path summary = std::filesystem::path(a.out) / "summary.json";
+  std::ifstream in(summary);
+  if (!in) throw InputError(summary.string(), "", "cannot open (is " + a.out + " a flextrack run directory?)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(summary.string(), "", std::string("malformed JSON: ") + e.what());
+  }
+  auto strings = [&](const char* key) {
+    std::vector<std::string> out;
+    if (!j.contains("plot") || !j["plot"].contains(key) || !j["plot"][key].is_array())
+      throw InputError(summary.string(), std::string("plot.") + key, "missing, expected a list of column names");
+    for (const auto& v : j["plot"][key]) out.push_back(v.get<std::string>());
+    return out;
+  };
+  const bool complete = j.value("complete", false);
+  const std::string history = complete ? "history.csv" : "history.incomplete.csv";
+  const std::string png = writePlot(a.out, history, strings("probes"), strings("forces"),
+                                    j.value("scene", std::string("flextrack run")) +
+                                        (complete ? "" : " (INCOMPLETE)"));
+  std::cout << "wrote " << png << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  try {
+    args = parseArgs(argc, argv);
+  } catch (const UsageError& e) {
+    if (e.what()[0] != '\0') std::cerr << "flextrack: " << e.what() << "\n";
+    (e.what()[0] ? std::cerr : std::cout) << kUsage;
+    return e.what()[0] ? kExitBadInput : kExitOk;
+  }
+  try {
+    if (args.command == "modes") return commandModes(args);
+    if (args.command == "plot") return commandPlot(args);
+    return commandRun(args);
+  } catch (const InputError& e) {
+    std::cerr << "flextrack: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    // Library checks on the assembled model (rails, wheels, probes) name the field; add the file.
+    std::cerr << "flextrack: error: " << (args.scene.empty() ? args.out : args.scene) << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "flextrack: run failed: " << (args.scene.empty() ? args.out : args.scene) << ": " << e.what()
+              << "\n";
+    return kExitRunFailed;
+  }
+}
