@@ -9,15 +9,23 @@
 /// verticals and alternating diagonals as pin-jointed Bars. Every member is the same thin
 /// round aluminium tube of area A (diameter-to-wall ratio D/t = 20: D = sqrt(20 A / pi),
 /// I = A D^2 / 8 for the chords' own bending). The rest of the 29,483.5 kg is non-structural
-/// mass spread uniformly along the two chords, so that the total mass is exact for every A:
-///   m_ns = (M - rho A L_members) / (2 l)   [kg/m per chord].
+/// mass, uniform along the two chords, so that the total mass is exact for every A:
+///   m_ns = (M - rho A L_members) / (2 l)   [kg/m per chord],
+/// lumped at the chord nodes (m_ns * tributary length: one bay inside, half a bay at the
+/// ends; translations only). It is not put on the chord elements as distributed mass: the
+/// consistent rotary terms m_ns l^3 / 105 of a 480 kg/m payload on a 9 mm tube, whose
+/// rotations only the tube's own bending restrains (the web is pin-jointed), give spurious
+/// local modes of the chord nodes BELOW the first truss-bending mode (omega_2 / omega_1 =
+/// 1.02 instead of ~2.7); lumped at the nodes they sit above 100 rad/s.
 /// The unknown A solves omega_1(A) = 0.66 rad/s, omega_1 = the lowest non-rigid frequency of
 /// K x = omega^2 M x (lowestModes; a free-free planar body has 3 rigid modes), by Brent's
 /// method (gsl_root_fsolver_brent) on a bracket around the equivalent-beam estimate
 ///   EI_eq = E A h^2 / 2,  omega_1 = (4.7300 / l)^2 sqrt(EI_eq / (M / l)).
 ///
 /// Usage: calibrate_example2 [--bays N] [--depth H] [--E PA] [--omega W] [--mass KG]
-/// Prints the calibrated section, the mass check from the assembled M, the lowest
+///                           [--write-scenes DIR]
+/// --write-scenes writes DIR/example2_alpha{0.2,0.4}_mu{0.1,0.5,1}.json (docs/scene-format.md)
+/// with the calibrated truss. Prints the calibrated section, the mass check from the assembled M, the lowest
 /// frequencies, and the equivalent continuous beam, in a form docs/example2-calibration.md and
 /// the reference_models/example2_*.json scenes quote.
 
@@ -27,8 +35,13 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <utility>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -52,6 +65,7 @@ struct Problem {
   double depth = 0;                     // h [m]; 0 = bay length (square bays)
   double tube_d_over_t = 20;
   std::string callback_error;           // set when omegaResidual failed inside GSL
+  std::string scene_dir;                // --write-scenes: where the example-2 scenes go
 };
 
 /// Member section of area A: a thin round tube, D/t fixed.
@@ -79,13 +93,25 @@ double addedMassPerLength(const Problem& p, double A) {
   return (p.mass - p.rho * A * memberLength(p)) / (2 * p.length);
 }
 
+/// Chord node mass of the non-structural mass: m_ns times the tributary chord length.
+double nodeMass(const Problem& p, double A, int i) {
+  const double share = (i == 0 || i == p.bays) ? 0.5 : 1.0;
+  return addedMassPerLength(p, A) * share * bayLength(p);
+}
+
 flextrack::FeModel truss(const Problem& p, double A) {
-  const double ns = addedMassPerLength(p, A);
-  if (ns < 0)
+  if (addedMassPerLength(p, A) < 0)
     throw std::runtime_error("area " + std::to_string(A) +
                              " m^2 makes the members heavier than the whole truss");
-  return flextrack::makePlanarTruss(p.bays, bayLength(p), p.depth, tube(p, A, ns), tube(p, A, 0),
-                                    flextrack::MassKind::Consistent, /*web_as_beams=*/false);
+  flextrack::FeModel model =
+      flextrack::makePlanarTruss(p.bays, bayLength(p), p.depth, tube(p, A, 0), tube(p, A, 0),
+                                 flextrack::MassKind::Consistent, /*web_as_beams=*/false);
+  // Node numbering of makePlanarTruss: bottom chord 0..bays, top chord bays+1..2 bays+1.
+  for (int i = 0; i <= p.bays; ++i) {
+    flextrack::addNodalMass(model, i, nodeMass(p, A, i));
+    flextrack::addNodalMass(model, p.bays + 1 + i, nodeMass(p, A, i));
+  }
+  return model;
 }
 
 struct Frequencies {
@@ -131,18 +157,20 @@ Problem parse(int argc, char** argv) {
   Problem p;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&]() {
+    auto text = [&]() {
       if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-      return std::stod(argv[++i]);
+      return std::string(argv[++i]);
     };
+    auto value = [&]() { return std::stod(text()); };
     if (a == "--bays") p.bays = static_cast<int>(value());
     else if (a == "--depth") p.depth = value();
     else if (a == "--E") p.E = value();
     else if (a == "--omega") p.omega_target = value();
     else if (a == "--mass") p.mass = value();
+    else if (a == "--write-scenes") p.scene_dir = text();
     else if (a == "--help" || a == "-h") {
       std::printf("usage: calibrate_example2 [--bays N] [--depth H] [--E PA] [--omega W] "
-                  "[--mass KG]\n");
+                  "[--mass KG] [--write-scenes DIR]\n");
       std::exit(0);
     } else {
       throw std::invalid_argument("unknown argument '" + a + "'");
@@ -152,6 +180,90 @@ Problem parse(int argc, char** argv) {
     throw std::invalid_argument("need bays >= 1, depth >= 0, E, omega, mass > 0");
   if (p.depth == 0) p.depth = bayLength(p);
   return p;
+}
+
+// ---------------------------------------------------------------- scenes
+
+/// Initial amplitude of the first free-free mode: largest structure displacement (a tip's
+/// lateral displacement) = l / 100.
+constexpr double kAmplitudeOverLength = 0.01;
+
+nlohmann::ordered_json sectionJson(const flextrack::BeamSection& s, bool bending) {
+  nlohmann::ordered_json j;
+  j["E"] = s.E;
+  j["A"] = s.A;
+  if (bending) j["I"] = s.Iz;
+  j["rho"] = s.rho;
+  return j;
+}
+
+/// One example-2 scene (docs/scene-format.md): the calibrated free-free truss, initially in
+/// its first flexible mode, a point mass crossing the top chord at constant speed.
+nlohmann::ordered_json exampleScene(const Problem& p, double A, double omega1, double alpha,
+                                    double mu, const std::string& mu_text) {
+  nlohmann::ordered_json j;
+  const double amplitude = kAmplitudeOverLength * p.length;
+  char desc[1024];
+  std::snprintf(desc, sizeof desc,
+                "Paper Example 2 (Sec. V, Figs. 2b and 4): a point mass crosses a free-free planar "
+                "aluminium truss at constant speed; alpha = %g, mu = %s. Truss calibrated by "
+                "tools/bench/calibrate_example2 (docs/example2-calibration.md): l = 100 ft = %.4f m, "
+                "M = 65,000 lbm = %.4f kg, omega_1 = %.6f rad/s; %d square bays of %.4f m, chords "
+                "Beam elements, pin-jointed Bar web, every member a round tube of A = %.6e m^2, the "
+                "non-structural mass lumped at the chord nodes. No gravity (orbit), no damping. "
+                "Starts in the first free-free mode, largest displacement (the tips) %.4f m = l/100; "
+                "the mass starts at the left end of the top chord and the run ends when it leaves "
+                "at the right end. Probes: lateral (Uy) displacement of the left and right tips of "
+                "the top chord.",
+                alpha, mu_text.c_str(), p.length, p.mass, omega1, p.bays, bayLength(p), A, amplitude);
+  j["description"] = desc;
+  nlohmann::ordered_json st;
+  st["type"] = "planar_truss";
+  st["bays"] = p.bays;
+  st["bay_length"] = bayLength(p);
+  st["depth"] = p.depth;
+  st["chord"] = sectionJson(tube(p, A, 0), true);
+  st["web"] = sectionJson(tube(p, A, 0), false);
+  st["web_as_beams"] = false;
+  st["mass"] = "consistent";
+  nlohmann::ordered_json nodal = nlohmann::ordered_json::array();
+  for (int chord = 0; chord < 2; ++chord)
+    for (int i = 0; i <= p.bays; ++i)
+      nodal.push_back({{"node", chord * (p.bays + 1) + i}, {"mass", nodeMass(p, A, i)}});
+  st["nodal_masses"] = nodal;
+  st["modes"] = 15;  // 3 rigid + 12 flexible: up to 11.1 rad/s = 17 omega_1
+  j["structure"] = st;
+  j["nondimensional"] = {{"alpha", alpha}, {"mu", mu}};
+  j["vehicle"] = {{"type", "point_mass"}, {"rail", 0}, {"offset", 0.0}};
+  j["rails"] = nlohmann::ordered_json::array({{{"chord", "top"}}});
+  j["motion"] = {{"type", "constant_speed"}, {"s0", 0.0}};
+  j["initial"] = {{"type", "mode"}, {"mode", 1}, {"amplitude", amplitude}};
+  j["integrator"] = {{"type", "generalized_alpha"}, {"steps", 4000}, {"rho_inf", 0.9}};
+  j["time"] = {{"start", 0.0}, {"end", "exit"}};
+  const int left = p.bays + 1, right = 2 * p.bays + 1;  // top chord ends
+  j["output"] = {
+      {"samples", 400},
+      {"probes",
+       nlohmann::ordered_json::array(
+           {{{"label", "left_tip"}, {"body", "structure"}, {"node", left}, {"component", "Uy"}},
+            {{"label", "right_tip"}, {"body", "structure"}, {"node", right}, {"component", "Uy"}}})},
+      {"wheel_forces", true},
+      {"energy", true}};
+  return j;
+}
+
+void writeScenes(const Problem& p, double A, double omega1) {
+  std::filesystem::create_directories(p.scene_dir);
+  const std::pair<double, const char*> mus[] = {{0.1, "0.1"}, {0.5, "0.5"}, {1.0, "1"}};
+  for (const auto& [alpha, alpha_text] : {std::pair{0.2, "0.2"}, std::pair{0.4, "0.4"}})
+    for (const auto& [mu, mu_text] : mus) {
+      const std::filesystem::path file = std::filesystem::path(p.scene_dir) /
+          (std::string("example2_alpha") + alpha_text + "_mu" + mu_text + ".json");
+      std::ofstream out(file);
+      out << exampleScene(p, A, omega1, alpha, mu, mu_text).dump(2) << "\n";
+      if (!out) throw std::runtime_error("cannot write " + file.string());
+      std::printf("  wrote %s\n", file.string().c_str());
+    }
 }
 
 }  // namespace
@@ -203,7 +315,7 @@ int main(int argc, char** argv) {
 
     const flextrack::FeModel model = truss(p, A);
     const Frequencies fr = flexibleFrequencies(model);
-    const flextrack::BeamSection chord = tube(p, A, addedMassPerLength(p, A));
+    const flextrack::BeamSection chord = tube(p, A, 0);
     const double D = std::sqrt(p.tube_d_over_t * A / kPi);
     const double structural = p.rho * A * memberLength(p);
     const double ei_truss = p.E * A * p.depth * p.depth / 2 + 2 * p.E * chord.Iz;
@@ -217,8 +329,9 @@ int main(int argc, char** argv) {
     std::printf("  member length, total   = %.4f m\n", memberLength(p));
     std::printf("  structural mass        = %.4f kg (%.5f %% of M)\n", structural,
                 100 * structural / p.mass);
-    std::printf("  non-structural mass    = %.6f kg/m on each chord\n",
-                addedMassPerLength(p, A));
+    std::printf("  non-structural mass    = %.6f kg/m on each chord: %.6f kg at an inner chord "
+                "node, %.6f kg at an end node\n",
+                addedMassPerLength(p, A), nodeMass(p, A, 1), nodeMass(p, A, 0));
     std::printf("  assembled mass r^T M r = %.6f kg (x), %.6f kg (y); target %.6f kg\n",
                 assembledMass(model, flextrack::Ux), assembledMass(model, flextrack::Uy),
                 p.mass);
@@ -231,10 +344,22 @@ int main(int argc, char** argv) {
                 fr.omega[0] / omega_beam);
     std::printf("  omega_2/omega_1        = %.5f (Euler-Bernoulli free-free beam: %.5f)\n",
                 fr.omega[1] / fr.omega[0], std::pow(7.853204624095838 / kFreeFreeBetaL, 2));
+    // Shape of the first flexible mode on the rail (top chord): a beam-like truss has the
+    // free-free beam's tip / midspan ratio 2 / -1.2147 = -1.6466 and equal tips.
+    {
+      const flextrack::Modes modes = flextrack::lowestModes(model.K, model.M, 4);
+      const Eigen::VectorXd phi = modes.phi.col(3);
+      auto uy = [&](int node) { return phi(model.dof(node, flextrack::Uy)); };
+      const int left = p.bays + 1, right = 2 * p.bays + 1, mid = p.bays + 1 + p.bays / 2;
+      std::printf("  mode 1 top chord uy    = %.6f (left tip) %.6f (mid) %.6f (right tip); "
+                  "tip/mid = %.4f (beam: -1.6466)\n",
+                  uy(left), uy(mid), uy(right), uy(left) / uy(mid));
+    }
     // Speeds of the paper's runs: alpha = pi v / (omega_1 l) (Eq. 82, READING_NOTES 2).
     for (double alpha : {0.2, 0.4})
       std::printf("  alpha = %.1f: v = %.6f m/s, crossing time l/v = %.4f s\n", alpha,
                   alpha * fr.omega[0] * p.length / kPi, kPi / (alpha * fr.omega[0]));
+    if (!p.scene_dir.empty()) writeScenes(p, A, fr.omega[0]);
     const double residual = std::abs(fr.omega[0] - p.omega_target);
     if (residual > 1e-6 * p.omega_target) {
       std::printf("FAIL: |omega_1 - target| = %.3e rad/s\n", residual);
