@@ -253,3 +253,259 @@ BOOST_AUTO_TEST_CASE(moving_force_input_checks) {
   bad.EI = -1.0;
   BOOST_CHECK_THROW(fs::movingForceDeflection(bad, 1.0, 1.0, x, t, 4), std::invalid_argument);
 }
+
+// ============================================================================================
+// (b) moving masses on the pinned-pinned beam
+// ============================================================================================
+
+namespace {
+
+/// q_ref of the integrator for a total load W_tot on a pinned beam (moving_mass.cpp): the first-mode
+/// static response W_tot / (mu_b w_1^2), mu_b = rho L / 2. The driver holds each step's error to
+/// 1e-11 of the O(1) scaled state; over the <= 1e4 steps of these runs the global error per modal
+/// coordinate stays below 1e4 * 1e-11 = 1e-7 q_ref, and a deflection sums N of them.
+double pinnedOdeTolerance(const fs::PinnedBeam& b, double W_tot, int N) {
+  const double q_ref = W_tot / (0.5 * b.rho * b.length * b.omega(1) * b.omega(1));
+  return N * 1e-7 * q_ref;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(massless_wheels_equal_moving_force_closed_form) {
+  // m_k = 0 with loads W_k: the Galerkin integration must reproduce the closed form of (a) with
+  // P = -W_k (z up, loads down), each wheel delayed by its entry time -d_k / v (superposition).
+  const fs::PinnedBeam b = bridge(0.01);
+  const double L = b.length;
+  const int N = 8;
+  const std::vector<fs::Wheel> wheels{{0.0, 3.0e4, 0.0}, {0.0, 2.0e4, -0.25 * L}};
+  fs::MovingMassOptions o;
+  o.n_modes = N;
+  o.speed = b.speedForAlpha(0.3);
+  const double v = o.speed;
+  const std::vector<double> tv = linspace(0.0, 1.8 * L / v, 37);
+  const Eigen::VectorXd x = (Eigen::VectorXd(3) << 0.5 * L, 0.2 * L, 0.9 * L).finished();
+  const fs::MovingMassResult r = fs::simulatePinnedMovingMasses(b, wheels, o, toEigen(tv), x);
+  Eigen::MatrixXd reference = Eigen::MatrixXd::Zero(tv.size(), x.size());
+  for (std::size_t i = 0; i < tv.size(); ++i)
+    for (const fs::Wheel& w : wheels) {
+      const double t_local = tv[i] + w.offset / v;  // time since this wheel entered
+      if (t_local < 0) continue;
+      reference.row(i) += fs::movingForceDeflection(b, -w.load, v, x, Eigen::VectorXd::Constant(1, t_local), N);
+    }
+  const double err = (r.deflection - reference).lpNorm<Eigen::Infinity>();
+  BOOST_TEST_MESSAGE("massless wheels vs closed form: max |dw| = " << err << " of max |w| "
+                                                                  << reference.lpNorm<Eigen::Infinity>());
+  BOOST_CHECK_SMALL(err, pinnedOdeTolerance(b, 5.0e4, N));
+  // Massless: the wheel load is the load, on the beam and off it.
+  BOOST_CHECK_SMALL((r.contact_force.col(0).array() - 3.0e4).matrix().lpNorm<Eigen::Infinity>(), 1e-9);
+  // Wheel height on the beam is w at the wheel; on the approach track it is 0.
+  for (std::size_t i = 0; i < tv.size(); ++i)
+    if (tv[i] < 0.25 * L / v) BOOST_CHECK_EQUAL(r.wheel_height(i, 1), 0.0);
+  // The same call twice gives the same numbers (no hidden state).
+  const fs::MovingMassResult r2 = fs::simulatePinnedMovingMasses(b, wheels, o, toEigen(tv), x);
+  BOOST_CHECK_EQUAL((r2.deflection - r.deflection).lpNorm<Eigen::Infinity>(), 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(parked_mass_static_deflection) {
+  // v = 0, a mass parked at a = 0.3 L under gravity. (1) Started in the static modal state
+  // q_n = -2 W sin(n pi a/L) / (rho L w_n^2) (written out here), it must stay there with R = W.
+  // (2) Started from rest undeformed with zeta = 0.5 it must settle to the same state.
+  fs::PinnedBeam b = bridge(0.0);
+  const double L = b.length, a = 0.3 * L;
+  const double m = 0.5 * b.rho * L, g = 9.81, W = m * g;
+  const int N = 12;
+  Eigen::VectorXd q_static(N);
+  for (int n = 1; n <= N; ++n) q_static[n - 1] = -2 * W * std::sin(n * pi * a / L) / (b.rho * L * b.omega(n) * b.omega(n));
+  const Eigen::VectorXd x = (Eigen::VectorXd(3) << a, 0.5 * L, 0.8 * L).finished();
+  fs::MovingMassOptions o;
+  o.n_modes = N;
+  o.speed = 0.0;
+  o.q0 = q_static;
+  const double T1 = 2 * pi / b.omega(1);
+  const Eigen::VectorXd t = toEigen(linspace(0.0, 5 * T1, 11));
+  const fs::MovingMassResult r = fs::simulatePinnedMovingMasses(b, {fs::Wheel::withGravity(m, g, a)}, o, t, x);
+  const double tol = pinnedOdeTolerance(b, W, N);
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    BOOST_CHECK_SMALL((r.q.row(i).transpose() - q_static).lpNorm<Eigen::Infinity>(), tol);
+    // Equilibrium: z'' = 0, R = W; the residual of M q'' = F - K q is rounding of K q ~ 1e-15 W
+    // plus the ODE drift: R - W = m z'' with |z''| <= w_N^2 * tol.
+    BOOST_CHECK_SMALL(r.contact_force(i, 0) - W, m * b.omega(N) * b.omega(N) * tol + 1e-12 * W);
+    for (int j = 0; j < 3; ++j) {
+      // Against the closed-form static deflection: the series tail bound of static_series_converges.
+      const double tail = 2 * W * L * L * L / (b.EI * std::pow(pi, 4)) * (1.0 / (3.0 * N * N * N) + 4 * N * eps);
+      BOOST_CHECK_SMALL(r.deflection(i, j) - fs::staticDeflection(b, -W, a, x[j]), tail + N * tol);
+    }
+  }
+  // (2) Settling. The slowest coupled mode (frequency ~ w_1 / sqrt(1 + 2 mu sin^2(pi a/L)) = 0.78 w_1)
+  // decays like exp(-zeta_eff w t) with zeta_eff w ~ zeta w_1 / 1.65 = 0.3 w_1: at w_1 t = 130 the
+  // transient is ~ e^-39 ~ 1e-17 of its start, far below the ODE tolerance.
+  b.zeta = 0.5;
+  o.q0.resize(0);
+  const double t_end = 130.0 / b.omega(1);
+  const fs::MovingMassResult s = fs::simulatePinnedMovingMasses(b, {fs::Wheel::withGravity(m, g, a)}, o,
+                                                                Eigen::VectorXd::Constant(1, t_end), x);
+  BOOST_CHECK_SMALL((s.q.row(0).transpose() - q_static).lpNorm<Eigen::Infinity>(), tol);
+  BOOST_CHECK_SMALL(s.contact_force(0, 0) - W, m * b.omega(N) * b.omega(N) * tol + 1e-12 * W);
+}
+
+namespace {
+struct MassRatio {
+  double mu;
+};
+// Symmetric modes of a pinned beam with a point mass M = mu rho L at midspan (derivation: half beam
+// w = A sin bx + B sinh bx, w'(L/2) = 0, shear jump -2 EI w'''(L/2-) = M w^2 w(L/2)), c = b L / 2:
+//   mu c (tan c - tanh c) = 2.
+double midspanMassEquation(double c, void* p) {
+  const double mu = static_cast<MassRatio*>(p)->mu;
+  return mu * c * (std::tan(c) - std::tanh(c)) - 2.0;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(parked_mass_frequency_matches_exact_root) {
+  // The inertial coupling M = mu_b I + m phi phi^T is checked against the exact frequency of a beam
+  // with a midspan mass. Sine modes are a Ritz basis: omega_N >= omega_exact (Rayleigh-Ritz upper
+  // bound, up to rounding ~ 1e-14), and the error falls like N^-3 (the exact mode has a jump in
+  // w''' at the mass, so its sine coefficients fall like n^-4 and the energy error like N^-3).
+  const fs::PinnedBeam b = bridge(0.0);
+  const double L = b.length;
+  for (double mu : {0.2, 1.0}) {
+    MassRatio p{mu};
+    const double c = brent(&midspanMassEquation, &p, 1e-3, pi / 2 - 1e-9);
+    const double omega_exact = std::pow(2 * c / L, 2) * std::sqrt(b.EI / b.rho);
+    std::vector<double> rel;
+    for (int N : {25, 50, 100}) {
+      const fs::ModalMatrices mm = fs::pinnedModalMatrices(b, {{mu * b.rho * L, 0.0, 0.5 * L}}, 0.0, 0.0, N);
+      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(mm.K, mm.M);
+      BOOST_REQUIRE(es.info() == Eigen::Success);
+      const double omega = std::sqrt(es.eigenvalues()[0]);
+      rel.push_back(omega / omega_exact - 1);
+      BOOST_TEST_MESSAGE("mu " << mu << " N " << N << ": omega_1 / exact - 1 = " << rel.back());
+      BOOST_CHECK_GE(rel.back(), -1e-13);
+    }
+    // Doubling N divides the error by 2^3 = 8 asymptotically; require at least 6 (pre-asymptotic
+    // range: only odd modes couple, and the constant of the N^-3 law still drifts at N = 25).
+    BOOST_CHECK_GT(rel[0] / rel[1], 6.0);
+    BOOST_CHECK_GT(rel[1] / rel[2], 6.0);
+    BOOST_CHECK_LT(rel[2], 1e-4);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(integrated_acceleration_matches_dense_matrices) {
+  // The integrator solves M q'' = F - C q' - K q by Woodbury; here the same step is redone with the
+  // dense M, C, K, F of pinnedModalMatrices and the sine shapes written out, and the contact force
+  // R = W + m (phi.q'' + 2 v phi'.q' + v^2 phi''.q) compared. Both are direct solves of an SPD system
+  // with condition <= 1 + 2 m/(rho L) * N: agreement to ~1e-12 relative of the force.
+  const fs::PinnedBeam b = bridge(0.01);
+  const double L = b.length;
+  const int N = 10;
+  const std::vector<fs::Wheel> wheels{fs::Wheel::withGravity(0.4 * b.rho * L, 9.81, 0.0),
+                                      fs::Wheel::withGravity(0.2 * b.rho * L, 9.81, -0.3 * L)};
+  fs::MovingMassOptions o;
+  o.n_modes = N;
+  o.speed = b.speedForAlpha(0.6);
+  const double v = o.speed;
+  const std::vector<double> tv{0.2 * L / v, 0.45 * L / v, 0.8 * L / v, 1.1 * L / v};
+  const fs::MovingMassResult r = fs::simulatePinnedMovingMasses(b, wheels, o, toEigen(tv), Eigen::VectorXd::Constant(1, 0.5 * L));
+  for (std::size_t i = 0; i < tv.size(); ++i) {
+    const fs::ModalMatrices mm = fs::pinnedModalMatrices(b, wheels, v, tv[i], N);
+    const Eigen::VectorXd q = r.q.row(i).transpose(), qd = r.q_dot.row(i).transpose();
+    const Eigen::VectorXd qdd = mm.M.llt().solve(mm.F - mm.C * qd - mm.K * q);
+    for (std::size_t k = 0; k < wheels.size(); ++k) {
+      const double xk = v * tv[i] + wheels[k].offset;
+      if (xk < 0 || xk > L) continue;
+      double zdd = 0.0;
+      for (int n = 1; n <= N; ++n) {
+        const double kn = n * pi / L;
+        zdd += std::sin(kn * xk) * qdd[n - 1] + 2 * v * kn * std::cos(kn * xk) * qd[n - 1] -
+               v * v * kn * kn * std::sin(kn * xk) * q[n - 1];
+      }
+      const double R = wheels[k].load + wheels[k].mass * zdd;
+      BOOST_CHECK_CLOSE_FRACTION(r.contact_force(i, k), R, 1e-11);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(moving_mass_convergence_in_N) {
+  // One heavy wheel (mu = 0.3, alpha = 0.5, gravity). Deflections: the modal loads are O(1) and
+  // q_n ~ 1/w_n^2 ~ n^-4, so the truncation error falls like sum_{n>N} n^-4 ~ N^-3 (order 3).
+  // Contact force at mid-crossing: z'' contains v^2 w_xx whose series at the load point has
+  // coefficients ~ n^-2, error ~ N^-1 (order 1). Orders measured from N = 8, 16, 32.
+  const fs::PinnedBeam b = bridge(0.01);
+  const double L = b.length, m = 0.3 * b.rho * L;
+  fs::MovingMassOptions o;
+  o.speed = b.speedForAlpha(0.5);
+  const double te = L / o.speed;
+  const Eigen::VectorXd t = (Eigen::VectorXd(5) << 0.2, 0.4, 0.5, 0.6, 0.8).finished() * te;
+  const Eigen::VectorXd x = (Eigen::VectorXd(2) << 0.5 * L, 0.25 * L).finished();
+  const auto deflection = [&](int N) {
+    fs::MovingMassOptions on = o;
+    on.n_modes = N;
+    return fs::simulatePinnedMovingMasses(b, {fs::Wheel::withGravity(m, 9.81, 0.0)}, on, t, x).deflection;
+  };
+  const fs::ConvergenceReport rd = fs::convergenceStudy(deflection, 8);
+  BOOST_TEST_MESSAGE("deflection: diff(8,16) " << rd.diff_coarse << " diff(16,32) " << rd.diff_fine << " order "
+                                               << rd.observed_order);
+  // Order 3 expected; 2.5 allows the constant of the N^-3 law to drift between the levels.
+  BOOST_CHECK_GT(rd.observed_order, 2.5);
+  BOOST_CHECK_LT(rd.diff_fine, 1e-3 * rd.finest.lpNorm<Eigen::Infinity>());
+  const auto force = [&](int N) {
+    fs::MovingMassOptions on = o;
+    on.n_modes = N;
+    const fs::MovingMassResult r = fs::simulatePinnedMovingMasses(b, {fs::Wheel::withGravity(m, 9.81, 0.0)}, on, t, x);
+    BOOST_CHECK(r.force_reliable.all());  // 0.2 .. 0.8 L is away from the supports
+    return Eigen::MatrixXd(r.contact_force);
+  };
+  const fs::ConvergenceReport rf = fs::convergenceStudy(force, 8);
+  BOOST_TEST_MESSAGE("force: diff(8,16) " << rf.diff_coarse << " diff(16,32) " << rf.diff_fine << " order "
+                                          << rf.observed_order);
+  BOOST_CHECK_GT(rf.observed_order, 0.5);  // order 1 expected, see above
+  BOOST_CHECK_LT(rf.diff_fine, 1e-2 * m * 9.81);
+}
+
+BOOST_AUTO_TEST_CASE(contact_force_near_exit_is_flagged) {
+  // The documented trap: near the exit support the series force does not settle with N (heavy,
+  // fast wheel: mu = 1, alpha = 1). Deflections there still converge. Samples within the support
+  // margin are flagged.
+  const fs::PinnedBeam b = bridge(0.01);
+  const double L = b.length, m = b.rho * L;
+  fs::MovingMassOptions o;
+  o.speed = b.speedForAlpha(1.0);
+  const double te = L / o.speed;
+  const Eigen::VectorXd t = (Eigen::VectorXd(3) << 0.5, 0.99, 0.999).finished() * te;
+  std::vector<fs::MovingMassResult> r;
+  for (int N : {8, 16, 32}) {
+    o.n_modes = N;
+    r.push_back(fs::simulatePinnedMovingMasses(b, {fs::Wheel::withGravity(m, 9.81, 0.0)}, o, t, Eigen::VectorXd::Constant(1, 0.5 * L)));
+  }
+  BOOST_CHECK(r[0].force_reliable(0, 0));
+  BOOST_CHECK(!r[0].force_reliable(1, 0));
+  BOOST_CHECK(!r[0].force_reliable(2, 0));
+  const double W = m * 9.81;
+  for (int i = 0; i < 3; ++i)
+    BOOST_TEST_MESSAGE("x = " << t[i] / te << " L: R/W for N = 8, 16, 32: " << r[0].contact_force(i, 0) / W << ", "
+                              << r[1].contact_force(i, 0) / W << ", " << r[2].contact_force(i, 0) / W);
+  // Near the exit the N = 16 -> 32 change of R is larger than a tenth of the weight (it does not settle),
+  // while at midspan it is below a few per cent (order-1 convergence, see the previous test).
+  BOOST_CHECK_GT(std::abs(r[2].contact_force(1, 0) - r[1].contact_force(1, 0)), 0.1 * W);
+  BOOST_CHECK_LT(std::abs(r[2].contact_force(0, 0) - r[1].contact_force(0, 0)), 0.05 * W);
+  // Deflections converge at all three times: the N^-3 tail from 16 to 32, relative 1e-3.
+  BOOST_CHECK_LT((r[2].deflection - r[1].deflection).lpNorm<Eigen::Infinity>(), 1e-3 * r[2].deflection.lpNorm<Eigen::Infinity>());
+}
+
+BOOST_AUTO_TEST_CASE(moving_mass_input_checks) {
+  const fs::PinnedBeam b = bridge();
+  const Eigen::VectorXd t = Eigen::VectorXd::Constant(1, 0.1), x = Eigen::VectorXd::Constant(1, 6.0);
+  fs::MovingMassOptions o;
+  o.speed = -1.0;
+  BOOST_CHECK_THROW(fs::simulatePinnedMovingMasses(b, {}, o, t, x), std::invalid_argument);
+  o.speed = 1.0;
+  o.n_modes = 0;
+  BOOST_CHECK_THROW(fs::simulatePinnedMovingMasses(b, {}, o, t, x), std::invalid_argument);
+  o.n_modes = 4;
+  o.q0 = Eigen::VectorXd::Zero(3);
+  BOOST_CHECK_THROW(fs::simulatePinnedMovingMasses(b, {}, o, t, x), std::invalid_argument);
+  o.q0.resize(0);
+  BOOST_CHECK_THROW(fs::simulatePinnedMovingMasses(b, {{-1.0, 0.0, 0.0}}, o, t, x), std::invalid_argument);
+  BOOST_CHECK_THROW(fs::simulatePinnedMovingMasses(b, {}, o, t, Eigen::VectorXd::Constant(1, 20.0)), std::invalid_argument);
+  BOOST_CHECK_THROW(fs::simulatePinnedMovingMasses(b, {}, o, Eigen::VectorXd::Constant(1, -0.1), x), std::invalid_argument);
+}
