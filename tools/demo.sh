@@ -9,20 +9,15 @@ out=out/example1
 build/flextrack run reference_models/example1.json --out "$out" --plot
 
 echo
-echo "example 1 results (in $(pwd)/$out):"
-found=0
-for f in "$out"/*.csv "$out"/*summary*.json "$out"/*.png; do
-  if [[ -e "$f" ]]; then
-    case "$f" in
-      *.csv) kind="time history (CSV)" ;;
-      *.json) kind="summary" ;;
-      *.png) kind="plot (PNG)" ;;
-    esac
-    printf '  %-20s %s\n' "$kind" "$(pwd)/$f"
-    found=1
+echo "example 1 (reference_models/example1.json) results:"
+status=0
+for entry in "history.csv:time history (CSV)" "summary.json:summary (JSON)" "plot.png:plot (PNG)"; do
+  file="$out/${entry%%:*}"
+  if [[ -s "$file" ]]; then
+    printf '  %-19s %s\n' "${entry#*:}" "$(pwd)/$file"
+  else
+    echo "demo.sh: flextrack did not write $file" >&2
+    status=1
   fi
 done
-if [[ $found -eq 0 ]]; then
-  echo "demo.sh: flextrack wrote nothing into $out" >&2
-  exit 1
-fi
+exit $status
