@@ -108,9 +108,9 @@ BOOST_AUTO_TEST_CASE(example1_nondimensional_parameters) {
   BOOST_TEST(s.model.vehicle.M.diagonal().sum() == 2 * 0.2 * rho * l, boost::test_tools::tolerance(1e-12));
   // Ends when the rear wheel leaves: tau_end = 1 + gamma.
   BOOST_TEST(s.run.t_end * s.scales.speed / l == 1.1, boost::test_tools::tolerance(1e-9));
-  BOOST_TEST(s.model.structure_damping.kind == DampingSpec::Kind::Modal);
+  BOOST_TEST((s.model.structure_damping.kind == DampingSpec::Kind::Modal));
   BOOST_TEST(s.model.structure_damping.ratio == 0.01);
-  BOOST_TEST(s.run.initial.kind == InitialState::Kind::Static);
+  BOOST_TEST((s.run.initial.kind == InitialState::Kind::Static));
   BOOST_TEST(s.run.integrator.dt == s.run.t_end / 4000, boost::test_tools::tolerance(1e-12));
   BOOST_TEST(s.run.output_dt == s.run.t_end / 400, boost::test_tools::tolerance(1e-12));
 }
@@ -275,7 +275,8 @@ BOOST_AUTO_TEST_CASE(bad_inputs_name_path_and_value) {
 }
 
 BOOST_AUTO_TEST_CASE(malformed_json_reports_line_and_column) {
-  // Line 3 has a missing comma before "vehicle": the parser stops at the '"' in column 3.
+  // Line 3 has no comma before "vehicle": the parser stops at the end of the offending token,
+  // the closing quote of "vehicle" in column 11 (columns count from 1).
   const std::string text = "{\n  \"structure\": {}\n  \"vehicle\": {}\n}\n";
   try {
     parseScene(text, "broken.json");
@@ -283,7 +284,7 @@ BOOST_AUTO_TEST_CASE(malformed_json_reports_line_and_column) {
   } catch (const InputError& e) {
     const std::string msg = e.what();
     BOOST_TEST_INFO(msg);
-    BOOST_CHECK(msg.rfind("broken.json:line 3, column 3:", 0) == 0);
+    BOOST_CHECK(msg.rfind("broken.json:line 3, column 11:", 0) == 0);
     BOOST_CHECK(msg.find("malformed JSON") != std::string::npos);
   }
 }
