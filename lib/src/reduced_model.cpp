@@ -198,7 +198,11 @@ ReducedModel::ReducedModel(ModelSpec spec)
   model_terms_.vehicle_modes = m2_ > 0;
   // K~0 p = (s Kcc) p_s vanishes when body 2 is translation invariant along the track (a
   // rigid translation of all contact nodes produces no strain): tested to round-off.
-  model_terms_.k0_tilde = Kcc_p_.norm() > tiny * (maxAbs(Kcc_) * pdir_.norm() + 1e-300);
+  // The threshold is relative to the vehicle's own stiffness scale (Kcc itself may vanish:
+  // a statically determinate vehicle has no strain under any wheel motion).
+  double k2_scale = 0;
+  for (int d = 0; d < s2.numDofs(); ++d) k2_scale = std::max(k2_scale, std::abs(s2.K.coeff(d, d)));
+  model_terms_.k0_tilde = Kcc_p_.norm() > tiny * (k2_scale * pdir_.norm() + 1e-300);
   model_terms_.k_alpha_tilde = Dcc_p_.norm() > 0 || Dnc_p_.norm() > 0;
   model_terms_.motion_damping = true;
   model_terms_.k_beta = true;

@@ -1,0 +1,294 @@
+// Tests of lib/include/flextrack/reduced_model.hpp: Eq. (62) against the full constrained
+// model built here by direct elimination with Tbar (Eq. 15), with no modal truncation.
+#define BOOST_TEST_MODULE reduced_model
+#include <boost/test/unit_test.hpp>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "common/core_fixtures.hpp"
+#include "common/fixtures.hpp"
+#include "flextrack/reduced_model.hpp"
+
+using namespace flextrack;
+
+namespace {
+
+// Chain of the elements joining consecutive nodes along x among `nodes` (for rails).
+std::vector<int> chain(const FeModel& m, const std::vector<int>& nodes) {
+  std::vector<int> out;
+  for (size_t i = 0; i + 1 < nodes.size(); ++i)
+    for (int e = 0; e < static_cast<int>(m.elements.size()); ++e) {
+      const Element& el = m.elements[e];
+      if ((el.a == nodes[i] && el.b == nodes[i + 1]) || (el.b == nodes[i] && el.a == nodes[i + 1])) out.push_back(e);
+    }
+  return out;
+}
+
+// A planar scene: pinned-pinned beam of 6 elements, spring vehicle on 2 wheels; or a spatial
+// one: free-free box truss of 3 bays, spring vehicle with 3 wheels on two longerons.
+ModelSpec makeSpec(int dim, bool all_modes, int m1 = 0) {
+  ModelSpec spec;
+  if (dim == 2) {
+    spec.structure = makeBeam(2, 6.0, 6, testBeamSection(), MassKind::Consistent, BeamEnds::PinnedPinned);
+    Rail r;
+    r.elements = chain(spec.structure, {0, 1, 2, 3, 4, 5, 6});
+    r.approach_length = r.exit_length = 3;
+    spec.rails = {r};
+    Eigen::MatrixX3d w(2, 3);
+    w << 1.3, 0, 0, 2.9, 0, 0;
+    spec.vehicle = testing::springVehicle(2, w, Eigen::Vector3d(2.0, 0.8, 0), 4e5, 20, 300);
+    spec.wheels = {Wheel{0, 0}, Wheel{1, 0}};
+    spec.gravity = Eigen::Vector3d(0, -9.81, 0);
+  } else {
+    BeamSection lon = testBeamSection();
+    lon.A = 2e-3;
+    lon.Iz = lon.Iy = 2e-6;
+    lon.J = 4e-6;
+    BeamSection web = lon;
+    web.A = 1e-3;
+    spec.structure = makeBoxTruss(3, 1.0, 1.0, lon, web, MassKind::Consistent);
+    const int nb = 4;
+    Rail r0, r1;
+    r0.elements = chain(spec.structure, {0, 1, 2, 3});
+    r1.elements = chain(spec.structure, {nb, nb + 1, nb + 2, nb + 3});
+    r0.approach_length = r0.exit_length = r1.approach_length = r1.exit_length = 3;
+    spec.rails = {r0, r1};
+    Eigen::MatrixX3d w(3, 3);
+    w << 0.4, 0, 0, 1.7, 0, 0, 1.1, 1.0, 0;
+    spec.vehicle = testing::springVehicle(3, w, Eigen::Vector3d(1.0, 0.5, 0.9), 4e5, 5, 60);
+    spec.wheels = {Wheel{0, 0}, Wheel{1, 0}, Wheel{2, 1}};
+    spec.gravity = Eigen::Vector3d(0.3, -1.0, -9.81);  // any load vector, Eq. (40)
+  }
+  const int n2i = spec.vehicle.numDofs() - dim * static_cast<int>(spec.wheels.size());
+  spec.structure_modes = all_modes ? spec.structure.numDofs() : m1;
+  spec.vehicle_modes = all_modes ? n2i : 0;
+  spec.structure_damping.kind = DampingSpec::Kind::Rayleigh;
+  spec.structure_damping.alpha = 0.05;
+  spec.structure_damping.beta = 2e-5;
+  spec.vehicle_damping.kind = DampingSpec::Kind::Rayleigh;  // general: K_alpha, K~_alpha do not vanish
+  spec.vehicle_damping.alpha = 0.2;
+  spec.vehicle_damping.beta = 1e-4;
+  return spec;
+}
+
+// Full constrained model in q = [q1; q2i] by Tbar (Eq. 17), qbar = Tbar q + pbar (Eq. 15):
+//   Tbar^T (Mbar qbar'' + Dbar qbar' + Kbar qbar - Fbar) = 0 with
+//   qbar'  = Tbar q' + s' Tbar_s q + s' pbar_s,
+//   qbar'' = Tbar q'' + 2 s' Tbar_s q' + s'' Tbar_s q + s'^2 Tbar_ss q + s'' pbar_s.
+// Returns q'' and the multipliers F_c = -[M2 q2'' + D2 q2' + K2 q2 - F2]_b (Eq. 9, E_2 of 11).
+struct FullModel {
+  Eigen::MatrixXd Mb, Db, Kb, T, Ts, Tss;
+  Eigen::VectorXd Fb, pb, pbs;
+  std::vector<int> b, i;
+  int n1, n2;
+};
+
+FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s, int side) {
+  FullModel f;
+  const FeModel& s1 = spec.structure;
+  const FeModel& s2 = spec.vehicle;
+  f.n1 = s1.numDofs();
+  f.n2 = s2.numDofs();
+  const int n = f.n1 + f.n2, dim = s1.dim;
+  auto dense = [](const Eigen::SparseMatrix<double>& A) { return Eigen::MatrixXd(A); };
+  f.Mb = Eigen::MatrixXd::Zero(n, n);
+  f.Kb = f.Mb;
+  f.Db = f.Mb;
+  f.Mb.topLeftCorner(f.n1, f.n1) = dense(s1.M);
+  f.Mb.bottomRightCorner(f.n2, f.n2) = dense(s2.M);
+  f.Kb.topLeftCorner(f.n1, f.n1) = dense(s1.K);
+  f.Kb.bottomRightCorner(f.n2, f.n2) = dense(s2.K);
+  f.Db.topLeftCorner(f.n1, f.n1) = spec.structure_damping.alpha * dense(s1.M) + spec.structure_damping.beta * dense(s1.K);
+  f.Db.bottomRightCorner(f.n2, f.n2) = spec.vehicle_damping.alpha * dense(s2.M) + spec.vehicle_damping.beta * dense(s2.K);
+  f.Fb = Eigen::VectorXd::Zero(n);
+  f.Fb.head(f.n1) = gravityLoad(s1, spec.gravity);
+  f.Fb.tail(f.n2) = gravityLoad(s2, spec.gravity);
+  std::vector<char> isb(f.n2, 0);
+  for (const Wheel& w : spec.wheels)
+    for (int c = 0; c < dim; ++c) {
+      f.b.push_back(s2.dof(w.node, c));
+      isb[s2.dof(w.node, c)] = 1;
+    }
+  for (int d = 0; d < f.n2; ++d)
+    if (!isb[d]) f.i.push_back(d);
+  Eigen::MatrixXd G, Gs, Gss;
+  testing::denseG(ck, f.n1, s, side, G, Gs, Gss);
+  const int nq = f.n1 + static_cast<int>(f.i.size());
+  f.T = Eigen::MatrixXd::Zero(n, nq);
+  f.Ts = f.T;
+  f.Tss = f.T;
+  f.T.topLeftCorner(f.n1, f.n1).setIdentity();
+  for (size_t r = 0; r < f.i.size(); ++r) f.T(f.n1 + f.i[r], f.n1 + r) = 1;
+  f.pb = Eigen::VectorXd::Zero(n);
+  f.pbs = f.pb;
+  for (size_t c = 0; c < f.b.size(); ++c) {
+    f.T.row(f.n1 + f.b[c]).head(f.n1) = G.row(c);
+    f.Ts.row(f.n1 + f.b[c]).head(f.n1) = Gs.row(c);
+    f.Tss.row(f.n1 + f.b[c]).head(f.n1) = Gss.row(c);
+    const double e = ck.direction()(c % dim);
+    f.pb(f.n1 + f.b[c]) = s * e;
+    f.pbs(f.n1 + f.b[c]) = e;
+  }
+  return f;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(all_modes_reduced_model_equals_full_constrained_model) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> nd;
+  for (int dim : {2, 3}) {
+    const ModelSpec spec = makeSpec(dim, true);
+    const ReducedModel model(spec);
+    BOOST_TEST(model.m1() == spec.structure.numDofs());
+    Workspace ws(model);
+    Recovered rec(model);
+    const ContactKinematics& ck = model.contact();
+    const double sd = 3.0, sdd = -1.5;
+    for (double s : {-0.2, 0.35, 1.0, 2.2}) {  // wheels on the approach, inside elements, on a node
+      evaluate(model, ws, s, sd, sdd, 0.0, +1);
+      const int n = model.size();
+      Eigen::VectorXd eta(n), eta_d(n);
+      for (int k = 0; k < n; ++k) {
+        eta(k) = 1e-3 * nd(rng);
+        eta_d(k) = 1e-2 * nd(rng);
+      }
+      const Eigen::VectorXd eta_dd = ws.M0.ldlt().solve(ws.F - ws.C * eta_d - ws.K * eta);
+      recover(model, ws, eta, eta_d, eta_dd, 0.0, rec);
+      // The same physical state in the full coordinates q = [q1; q2i].
+      const FullModel f = buildFull(spec, ck, s, +1);
+      const VehicleReduction& red = model.vehicleReduction();
+      const Eigen::MatrixXd& phi1 = model.structureModes().phi;
+      const int m1 = model.m1(), m2 = model.m2(), ni = static_cast<int>(f.i.size());
+      Eigen::VectorXd q(f.n1 + ni), qd(f.n1 + ni);
+      q.head(f.n1) = phi1 * eta.head(m1);
+      qd.head(f.n1) = phi1 * eta_d.head(m1);
+      q.tail(ni) = red.phi2ii * eta.tail(m2) + red.phi2ib * rec.q2b;
+      qd.tail(ni) = red.phi2ii * eta_d.tail(m2) + red.phi2ib * rec.q2b_dot;
+      const Eigen::VectorXd qb = f.T * q + f.pb;
+      const Eigen::VectorXd qbd = f.T * qd + sd * (f.Ts * q + f.pbs);
+      const Eigen::MatrixXd Mq = f.T.transpose() * f.Mb * f.T;
+      const Eigen::VectorXd known = sd * 2 * f.Ts * qd + sdd * (f.Ts * q + f.pbs) + sd * sd * f.Tss * q;
+      const Eigen::VectorXd rhs = f.T.transpose() * (f.Fb - f.Kb * qb - f.Db * qbd - f.Mb * known);
+      const Eigen::VectorXd qdd = Mq.ldlt().solve(rhs);
+      // Reduced accelerations mapped to physical ones.
+      Eigen::VectorXd qdd_red(f.n1 + ni);
+      qdd_red.head(f.n1) = phi1 * eta_dd.head(m1);
+      qdd_red.tail(ni) = red.phi2ii * eta_dd.tail(m2) + red.phi2ib * rec.q2b_ddot;
+      // Tolerance: both sides solve systems with cond(M) ~ 1e4 and mix O(1e3) stiffness terms;
+      // 1e-8 of the largest acceleration is ~1e4 * eps * (force scale / mass scale) with margin.
+      const double scale = qdd.cwiseAbs().maxCoeff();
+      BOOST_TEST(scale > 0);
+      BOOST_TEST((qdd_red - qdd).cwiseAbs().maxCoeff() < 1e-8 * scale);
+      // Contact forces: Lagrange multipliers of the full model from the b rows of Eq. (9).
+      Eigen::VectorXd qbdd = f.T * qdd + known;
+      const Eigen::VectorXd r2 = (f.Mb * qbdd + f.Db * qbd + f.Kb * qb - f.Fb).tail(f.n2);
+      Eigen::VectorXd Fc(f.b.size());
+      for (size_t c = 0; c < f.b.size(); ++c) Fc(c) = -r2(f.b[c]);
+      const double fscale = Fc.cwiseAbs().maxCoeff();
+      BOOST_TEST((rec.contact_force - Fc).cwiseAbs().maxCoeff() < 1e-8 * fscale);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(stationary_vehicle_frequencies_equal_full_coupled_eigenvalues) {
+  // s' = 0: Eq. (62) is LTI (M0, K0). Independent reference: the coupled FE system with the
+  // contact as a linear constraint A qbar = 0, A = [-G, 0; I on q2b], eliminated through a
+  // null-space basis Z of A (Eigen FullPivLU kernel) - not through Tbar.
+  for (int dim : {2, 3}) {
+    const ModelSpec spec = makeSpec(dim, true);
+    const ReducedModel model(spec);
+    Workspace ws(model);
+    ws.terms.structure_damping = ws.terms.vehicle_damping = false;
+    const double s = 0.45;
+    evaluate(model, ws, s, 0.0, 0.0, 0.0, +1);
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> red(ws.K, ws.M0);
+    const FullModel f = buildFull(spec, model.contact(), s, +1);
+    Eigen::MatrixXd G, Gs, Gss;
+    testing::denseG(model.contact(), f.n1, s, +1, G, Gs, Gss);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(f.b.size(), f.n1 + f.n2);
+    A.leftCols(f.n1) = -G;
+    for (size_t c = 0; c < f.b.size(); ++c) A(c, f.n1 + f.b[c]) = 1;
+    const Eigen::MatrixXd Z = Eigen::FullPivLU<Eigen::MatrixXd>(A).kernel();
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> full(Z.transpose() * f.Kb * Z, Z.transpose() * f.Mb * Z);
+    BOOST_REQUIRE(red.eigenvalues().size() == full.eigenvalues().size());
+    const double top = full.eigenvalues().maxCoeff();
+    for (int k = 0; k < red.eigenvalues().size(); ++k) {
+      // Same eigenproblem in two bases: agreement to round-off relative to the top
+      // eigenvalue (the rigid/low ones are resolved only to eps * lambda_max).
+      BOOST_TEST(std::abs(red.eigenvalues()(k) - full.eigenvalues()(k)) < 1e-9 * top);
+    }
+    // Truncated to m1 structure modes (2D) the reduced model is a Ritz subspace of the
+    // constrained system, and the mode sets are nested: the first eigenvalue decreases
+    // monotonically to the full one as m1 grows (Rayleigh-Ritz), never below it.
+    if (dim == 2) {
+      double prev = std::numeric_limits<double>::infinity();
+      for (int m1 : {3, 6, 12}) {
+        const ReducedModel small(makeSpec(2, false, m1));
+        Workspace w2(small);
+        evaluate(small, w2, s, 0.0, 0.0, 0.0, +1);
+        Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> rm(w2.K, w2.M0);
+        const double l1r = rm.eigenvalues()(0);
+        BOOST_TEST(l1r >= full.eigenvalues()(0) * (1 - 1e-12));
+        BOOST_TEST(l1r <= prev * (1 + 1e-12));
+        prev = l1r;
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(terms_vanish_where_the_scene_does_not_need_them) {
+  // Modal (Eq. 28) vehicle damping: K_alpha and K~_alpha vanish; straight rails and a
+  // translation-invariant vehicle: K~0 p vanishes; no m2: no eta_2 block.
+  ModelSpec spec = makeSpec(2, false, 6);
+  spec.vehicle_damping = DampingSpec{};
+  spec.vehicle_damping.kind = DampingSpec::Kind::Modal;
+  spec.vehicle_damping.ratio = 0.02;
+  spec.vehicle_modes = 1;
+  const ReducedModel model(spec);
+  const TermSet& t = model.modelTerms();
+  BOOST_TEST(!t.k_alpha);
+  BOOST_TEST(!t.k_alpha_tilde);
+  BOOST_TEST(!t.k0_tilde);
+  BOOST_TEST(t.vehicle_modes);
+  BOOST_TEST(!t.k_gamma_tilde);
+  BOOST_TEST(model.Dcc().cwiseAbs().maxCoeff() == 0.0);
+  // General (Rayleigh) vehicle damping couples the contact DOFs: K_alpha is needed.
+  const ReducedModel general(makeSpec(2, false, 6));
+  BOOST_TEST(general.modelTerms().k_alpha);
+  // A vehicle with a spring to ground on a wheel is not translation invariant: K~0 p is needed.
+  ModelSpec grounded = makeSpec(2, false, 6);
+  Eigen::SparseMatrix<double> extra(grounded.vehicle.numDofs(), grounded.vehicle.numDofs());
+  extra.insert(0, 0) = 1e4;
+  grounded.vehicle.K += extra;
+  BOOST_TEST(ReducedModel(grounded).modelTerms().k0_tilde);
+  std::vector<std::string> names = t.names();
+  BOOST_TEST((std::find(names.begin(), names.end(), "eta_2") != names.end()));
+}
+
+BOOST_AUTO_TEST_CASE(evaluate_is_repeatable_and_bad_specs_throw) {
+  const ReducedModel model(makeSpec(2, false, 5));
+  Workspace a(model), b(model);
+  evaluate(model, a, 0.7, 2.0, 0.5, 0.1, +1);
+  evaluate(model, b, 2.1, 1.0, 0.0, 0.0, +1);
+  evaluate(model, b, 0.7, 2.0, 0.5, 0.1, +1);
+  BOOST_TEST((a.M0 - b.M0).norm() == 0.0);
+  BOOST_TEST((a.K - b.K).norm() == 0.0);
+  BOOST_TEST((a.F - b.F).norm() == 0.0);
+  ModelSpec bad = makeSpec(2, false, 5);
+  bad.structure_modes = bad.structure.numDofs() + 1;
+  BOOST_CHECK_THROW(ReducedModel{bad}, std::invalid_argument);
+  ModelSpec loose = makeSpec(2, false, 5);
+  // Two bars on one line from the body node: with the wheels held it can still move
+  // perpendicular to them -> K_2ii singular (Eq. 25 needs it non-singular).
+  Eigen::MatrixX3d w(2, 3);
+  w << 1.3, 0, 0, 2.9, 0, 0;
+  loose.vehicle = testing::springVehicle(2, w, Eigen::Vector3d(2.0, 0.0, 0), 4e5, 20, 300);
+  try {
+    ReducedModel m{loose};
+    BOOST_FAIL("a singular K_2ii was accepted");
+  } catch (const std::invalid_argument& e) {
+    BOOST_TEST(std::string(e.what()).find("K_2ii") != std::string::npos);
+  }
+}
