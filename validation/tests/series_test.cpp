@@ -509,3 +509,196 @@ BOOST_AUTO_TEST_CASE(moving_mass_input_checks) {
   BOOST_CHECK_THROW(fs::simulatePinnedMovingMasses(b, {}, o, t, Eigen::VectorXd::Constant(1, 20.0)), std::invalid_argument);
   BOOST_CHECK_THROW(fs::simulatePinnedMovingMasses(b, {}, o, Eigen::VectorXd::Constant(1, -0.1), x), std::invalid_argument);
 }
+
+// ============================================================================================
+// (c) free-free beam: roots, shapes, moving mass in free space
+// ============================================================================================
+
+BOOST_AUTO_TEST_CASE(free_free_roots) {
+  // Blevins, Formulas for Natural Frequency and Mode Shape (1979), Table 8-1, free-free beam:
+  // lambda_1 = 4.73004074486, lambda_2 = 7.85320462410 (more digits: 4.730040744862704,
+  // 7.853204624095838, e.g. Rao, Vibration of Continuous Systems, Table 11.x). Brent stops at a
+  // 4 eps relative bracket: ~ 1e-15 * 8, far below the 1e-10 asked.
+  BOOST_CHECK_SMALL(fs::freeFreeBetaL(1) - 4.7300407448627, 1e-10);
+  BOOST_CHECK_SMALL(fs::freeFreeBetaL(2) - 7.8532046240958, 1e-10);
+  for (int n = 1; n <= 30; ++n) {
+    const double x = fs::freeFreeBetaL(n), x0 = (n + 0.5) * pi;
+    // Residual of cos x - sech x (the scaled characteristic equation): |f'| ~ 1 at the root, so the
+    // residual is ~ the root error 4 eps x plus the rounding of cos at argument x (~ eps x).
+    BOOST_CHECK_SMALL(std::cos(x) - 1 / std::cosh(x), 8 * eps * x);
+    // Asymptotics: cos(x0 + d) = -(-1)^n d = sech(x0) ~ 2 e^{-x0}, so |x - x0| ~ 2 e^{-x0}
+    // (1% margin for the second-order terms, which are ~ e^{-2 x0}); plus the root tolerance.
+    BOOST_CHECK_SMALL(x - x0, 2.01 * std::exp(-x0) + 8 * eps * x);
+    if (n > 1) BOOST_CHECK_GT(x, fs::freeFreeBetaL(n - 1) + 3.0);  // one root per bracket, in order
+  }
+  BOOST_CHECK_THROW(fs::freeFreeBetaL(0), std::invalid_argument);
+}
+
+namespace {
+struct ProductParams {
+  const fs::FreeFreeModes* modes;
+  int i, j, k;  // product of the k-th derivatives of modes i and j
+};
+double shapeProduct(double x, void* p) {
+  const ProductParams& q = *static_cast<ProductParams*>(p);
+  return q.modes->shape(q.i, x, q.k) * q.modes->shape(q.j, x, q.k);
+}
+/// int_0^L of the product, GSL QAG (61-point Gauss-Kronrod), absolute target 1e-13 L * scale.
+double integrateProduct(const fs::FreeFreeModes& m, int i, int j, int k, double scale, gsl_integration_workspace* ws) {
+  ProductParams p{&m, i, j, k};
+  gsl_function f{&shapeProduct, &p};
+  double result = 0, abserr = 0;
+  const int status = gsl_integration_qag(&f, 0.0, m.beam().length, 1e-13 * m.beam().length * scale, 0.0, 1000,
+                                         GSL_INTEG_GAUSS61, ws, &result, &abserr);
+  BOOST_REQUIRE_EQUAL(status, GSL_SUCCESS);
+  return result;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(free_free_modes_orthonormal_up_to_30) {
+  // int phi_i phi_j = L delta_ij and int phi_i'' phi_j'' = beta_i^4 L delta_ij (the stiffness form
+  // of the defining equation EI phi'''' = rho w^2 phi with free ends), i, j over 2 rigid + 30
+  // flexible modes, by GSL quadrature. Error budget: quadrature 1e-13 relative (requested), shape
+  // rounding: cos/sin of arguments up to bL ~ 95 carry ~ 95 eps ~ 2e-14; sum << 1e-10.
+  fs::FreeBeam beam;
+  beam.length = 30.48;
+  beam.EI = 2.0e8;
+  beam.rho = 967.3;
+  const fs::FreeFreeModes modes(beam, 30);
+  const double L = beam.length;
+  gsl_integration_workspace* ws = gsl_integration_workspace_alloc(1000);
+  double worst_mass = 0, worst_stiffness = 0;
+  for (int i = 0; i < modes.size(); ++i)
+    for (int j = i; j < modes.size(); ++j) {
+      const double mass = integrateProduct(modes, i, j, 0, 1.0, ws) / L;
+      worst_mass = std::max(worst_mass, std::abs(mass - (i == j ? 1.0 : 0.0)));
+      if (i >= 2) {
+        const double scale = std::pow(modes.beta(i) * modes.beta(j), 2);
+        const double stiff = integrateProduct(modes, i, j, 2, scale, ws) / (L * scale);
+        worst_stiffness = std::max(worst_stiffness, std::abs(stiff - (i == j ? 1.0 : 0.0)));
+      }
+    }
+  gsl_integration_workspace_free(ws);
+  BOOST_TEST_MESSAGE("free-free orthonormality: max |<phi_i, phi_j>/L - delta| = " << worst_mass
+                     << ", stiffness " << worst_stiffness);
+  BOOST_CHECK_SMALL(worst_mass, 1e-10);
+  BOOST_CHECK_SMALL(worst_stiffness, 1e-10);
+}
+
+BOOST_AUTO_TEST_CASE(free_free_shapes_boundary_conditions_and_textbook_form) {
+  fs::FreeBeam beam;
+  beam.length = 2.5;
+  const double L = beam.length;
+  const fs::FreeFreeModes modes(beam, 60);  // beta L up to ~ 190: the textbook form has no digits left
+  for (int j = 2; j < modes.size(); ++j) {
+    const int n = j - 1;
+    const double bt = modes.beta(j);
+    // Free ends: phi'' = phi''' = 0 at x = 0 and x = L. The terms of phi'' / beta^2 are O(1) with
+    // O(eps) rounding each; bL eps for the argument of cos/sin at x = L.
+    for (double x : {0.0, L}) {
+      BOOST_CHECK_SMALL(modes.shape(j, x, 2) / (bt * bt), 10 * eps * (1 + bt * L));
+      BOOST_CHECK_SMALL(modes.shape(j, x, 3) / (bt * bt * bt), 10 * eps * (1 + bt * L));
+    }
+    // Tip values phi(0) = 2, phi(L) = 2 (-1)^(n+1) (the normalisation the tip amplitude relies on).
+    BOOST_CHECK_CLOSE_FRACTION(modes.shape(j, 0.0), 2.0, 10 * eps);
+    BOOST_CHECK_SMALL(modes.shape(j, L) - 2.0 * ((n % 2) ? 1.0 : -1.0), 10 * eps * (1 + bt * L));
+    // Finite and bounded everywhere: |phi| <= |cos| + |sigma sin| + a + b <= 1 + 1 + 1 + 1 (sigma, a, b ~ 1).
+    for (double x : linspace(0.0, L, 101)) BOOST_CHECK_LE(std::abs(modes.shape(j, x)), 4.0);
+    // Textbook cosh + cos - sigma (sinh + sin), for n <= 4 (bL <= 14.1): it cancels terms of size
+    // e^{bL}/2 so it carries ~ 10 e^{bL} eps absolute error; the scaled form is O(eps).
+    if (n <= 4)
+      for (double x : linspace(0.0, L, 11)) {
+        const double bl = fs::freeFreeBetaL(n);
+        BOOST_CHECK_SMALL(modes.shape(j, x) - fs::freeFreeShapeTextbook(bl, L, x), 10 * std::exp(bl) * eps);
+      }
+  }
+  // evaluate() agrees with shape() (the integrator uses evaluate).
+  Eigen::VectorXd phi(modes.size()), dphi(modes.size()), ddphi(modes.size());
+  modes.evaluate(0.37 * L, phi, dphi, ddphi);
+  for (int j = 0; j < modes.size(); ++j) {
+    BOOST_CHECK_EQUAL(phi[j], modes.shape(j, 0.37 * L, 0));
+    BOOST_CHECK_CLOSE_FRACTION(dphi[j] + 1.0, modes.shape(j, 0.37 * L, 1) + 1.0, 1e-14);
+    BOOST_CHECK_CLOSE_FRACTION(ddphi[j] + 1.0, modes.shape(j, 0.37 * L, 2) + 1.0, 1e-14);
+  }
+  BOOST_CHECK_THROW(modes.shape(modes.size(), 0.0), std::invalid_argument);
+  BOOST_CHECK_THROW(modes.shape(2, L * 1.01), std::invalid_argument);
+}
+
+namespace {
+/// The paper's Example 2 beam equivalent: 100 ft, 65,000 lbm, first free-free frequency 0.66 rad/s.
+fs::FreeBeam exampleTwoBeam(double zeta) {
+  fs::FreeBeam b;
+  b.length = 100 * 0.3048;
+  b.rho = 65000 * 0.45359237 / b.length;
+  const double bl = fs::freeFreeBetaL(1);
+  b.EI = std::pow(0.66, 2) * b.rho * std::pow(b.length, 4) / std::pow(bl, 4);
+  b.zeta = zeta;
+  return b;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(free_free_without_mass_is_first_mode_vibration) {
+  // Massless, unloaded wheel: no interaction, so the initial first-mode shape vibrates alone:
+  // w(0, t) = w(L, t) = A e^{-zeta w t} (cos wd t + zeta w / wd sin wd t), the rigid modes stay 0.
+  // ODE tolerance as for the pinned beam: <= 1e-7 q_ref per coordinate, q_ref = A / 2; N + 2 of them.
+  const fs::FreeBeam b = exampleTwoBeam(0.01);
+  const double L = b.length, A = 0.05;
+  const int N = 6;
+  fs::MovingMassOptions o;
+  o.n_modes = N;
+  o.speed = 0.2 * 0.66 * L / pi;  // alpha = 0.2
+  o.q0 = fs::freeFreeFirstModeState(A, N);
+  const Eigen::VectorXd t = toEigen(linspace(0.0, L / o.speed, 21));
+  const Eigen::VectorXd x = (Eigen::VectorXd(2) << 0.0, L).finished();
+  const fs::MovingMassResult r = fs::simulateFreeFreeMovingMasses(b, {{0.0, 0.0, 0.0}}, o, t, x);
+  const double w = 0.66, wd = w * std::sqrt(1 - b.zeta * b.zeta);
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    const double ref = A * std::exp(-b.zeta * w * t[i]) * (std::cos(wd * t[i]) + b.zeta * w / wd * std::sin(wd * t[i]));
+    for (int j = 0; j < 2; ++j) {
+      BOOST_CHECK_SMALL(r.deflection(i, j) - ref, (N + 2) * 1e-7 * A / 2 * 2);
+      BOOST_CHECK_SMALL(r.elastic_deflection(i, j) - ref, (N + 2) * 1e-7 * A / 2 * 2);
+    }
+  }
+  BOOST_CHECK_THROW(fs::simulateFreeFreeMovingMasses(b, {{1.0, 0.0, -1.0}}, o, t, x), std::invalid_argument);
+}
+
+BOOST_AUTO_TEST_CASE(free_free_moving_mass_conserves_momentum) {
+  // A point mass (mu = 0.5, alpha = 0.2 and 0.4, the paper's Fig. 4/5 cases) crosses the free beam
+  // initially deformed in its first mode. No external vertical force: the total vertical momentum
+  // rho L q_0' + m z' is constant, through the crossing and after the mass leaves at x = L.
+  // Bound: each coordinate carries <= 1e-7 q_ref (q_ref = A/2) of position error and 1e-7 q_ref w_1 of
+  // rate error; |dP| <= rho L 1e-7 q_ref w_1 + m sum_j (|phi_j| |dq_j'| + v |phi_j'| |dq_j|) with
+  // |phi_j| <= 2 and |phi_j'| <= 2 beta_N (beta_N the highest), N + 2 terms.
+  const fs::FreeBeam b = exampleTwoBeam(0.0);
+  const double L = b.length, A = 0.05, w1 = 0.66;
+  const int N = 6;
+  const double m = 0.5 * b.rho * L;
+  const fs::FreeFreeModes modes(b, N);
+  for (double alpha : {0.2, 0.4}) {
+    fs::MovingMassOptions o;
+    o.n_modes = N;
+    o.speed = alpha * w1 * L / pi;
+    o.q0 = fs::freeFreeFirstModeState(A, N);
+    const double te = L / o.speed;
+    const Eigen::VectorXd t = toEigen(linspace(0.0, 1.5 * te, 31));
+    const Eigen::VectorXd x = (Eigen::VectorXd(2) << 0.0, L).finished();
+    const fs::MovingMassResult r = fs::simulateFreeFreeMovingMasses(b, {{m, 0.0, 0.0}}, o, t, x);
+    // Initial momentum: beam at rest, the mass rides the slope at x = 0: m v phi_1'(0) q_1(0).
+    const double p0 = m * o.speed * modes.shape(2, 0.0, 1) * A / 2;
+    BOOST_CHECK_CLOSE_FRACTION(r.momentum[0], p0, 1e-14);
+    const double q_ref = A / 2, bN = modes.beta(N + 1);
+    const double tol = b.rho * L * 1e-7 * q_ref * w1 + m * (N + 2) * (2 * 1e-7 * q_ref * w1 + o.speed * 2 * bN * 1e-7 * q_ref);
+    const double drift = (r.momentum.array() - p0).abs().maxCoeff();
+    BOOST_TEST_MESSAGE("alpha " << alpha << ": momentum " << p0 << " kg m/s, max drift " << drift << " (bound " << tol
+                                << "); tips at exit: left " << r.deflection(20, 0) << " right " << r.deflection(20, 1)
+                                << " (elastic " << r.elastic_deflection(20, 0) << ", " << r.elastic_deflection(20, 1) << ")");
+    BOOST_CHECK_SMALL(drift, tol);
+    // Total minus elastic is the rigid motion q_0 + sqrt(3)(2x/L - 1) q_1 at the tips.
+    for (Eigen::Index i = 0; i < t.size(); ++i) {
+      BOOST_CHECK_SMALL(r.deflection(i, 0) - r.elastic_deflection(i, 0) - (r.q(i, 0) - std::sqrt(3.0) * r.q(i, 1)), 1e-15);
+      BOOST_CHECK_SMALL(r.deflection(i, 1) - r.elastic_deflection(i, 1) - (r.q(i, 0) + std::sqrt(3.0) * r.q(i, 1)), 1e-15);
+      // After the exit the mass is in free flight: no contact force.
+      if (t[i] > te) BOOST_CHECK_EQUAL(r.contact_force(i, 0), 0.0);
+    }
+  }
+}
