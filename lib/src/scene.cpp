@@ -235,8 +235,8 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
       if (e.has("rotary_inertia")) e.at("rotary_inertia").nonNegative();
       wrap(e, [&] { addNodalMass(m, node, mass, rot); });
     }
+    // A beam keeps rho l of the member itself (Eq. 83); trusses count every mass.
     if (info.type != "beam") info.total_mass = totalMass(m);
-    else info.total_mass = info.total_mass + 0;  // beam: rho l of the member (Eq. 83)
   }
   if (info.type == "matrix_market") info.total_mass = totalMass(m);
 
