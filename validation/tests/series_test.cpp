@@ -492,6 +492,77 @@ BOOST_AUTO_TEST_CASE(contact_force_near_exit_is_flagged) {
   BOOST_CHECK_LT((r[2].deflection - r[1].deflection).lpNorm<Eigen::Infinity>(), 1e-3 * r[2].deflection.lpNorm<Eigen::Infinity>());
 }
 
+BOOST_AUTO_TEST_CASE(moving_mass_jacobi_integral_rate) {
+  // Independent check of the moving-mass equations with v != 0 on the pinned beam: the Lagrangian
+  // L(q, q', t) = T - V depends on t through x_k = v t + d_k, so the Jacobi integral
+  //   h = (mu_b/2)|q'|^2 + (mu_b/2) sum w_j^2 q_j^2 + sum_k [ (m_k/2)((phi_k.q')^2 - (v phi'_k.q)^2) + W_k phi_k.q ]
+  // obeys dh/dt = -dL/dt|explicit - dissipation
+  //   = sum_k [ -m_k z_k' v (phi'_k.q' + v phi''_k.q) + W_k v phi'_k.q ] - mu_b sum_j 2 zeta w_j q_j'^2
+  // (z_k' = phi_k.q' + v phi'_k.q). h is computed here from the output q, q' with the sine shapes
+  // written out, its rate by a central difference over +-delta, and compared with the formula.
+  const fs::PinnedBeam b = bridge(0.01);
+  const double L = b.length, mu_b = 0.5 * b.rho * L;
+  const int N = 8;
+  const std::vector<fs::Wheel> wheels{fs::Wheel::withGravity(0.5 * b.rho * L, 9.81, 0.0),
+                                      fs::Wheel::withGravity(0.3 * b.rho * L, 9.81, -0.2 * L)};
+  fs::MovingMassOptions o;
+  o.n_modes = N;
+  o.speed = b.speedForAlpha(0.5);
+  o.tolerance = 1e-13;
+  const double v = o.speed, wN = b.omega(N);
+  const double delta = 1e-3 / wN;
+  std::vector<double> tv;
+  for (double f : {0.35, 0.5, 0.62, 0.8, 1.1}) {  // wheels strictly inside or off: h is smooth there
+    tv.push_back(f * L / v - delta);
+    tv.push_back(f * L / v);
+    tv.push_back(f * L / v + delta);
+  }
+  const fs::MovingMassResult r = fs::simulatePinnedMovingMasses(b, wheels, o, toEigen(tv), Eigen::VectorXd::Constant(1, 0.5 * L));
+  auto evaluate = [&](std::size_t i, double& h, double& rate) {
+    const Eigen::VectorXd q = r.q.row(i).transpose(), qd = r.q_dot.row(i).transpose();
+    h = 0.5 * mu_b * qd.squaredNorm();
+    rate = 0.0;
+    for (int n = 1; n <= N; ++n) {
+      h += 0.5 * mu_b * std::pow(b.omega(n) * q[n - 1], 2);
+      rate -= mu_b * 2 * b.zeta * b.omega(n) * qd[n - 1] * qd[n - 1];
+    }
+    for (const fs::Wheel& w : wheels) {
+      const double x = v * tv[i] + w.offset;
+      if (x < 0 || x > L) continue;
+      double pq = 0, pqd = 0, dpq = 0, dpqd = 0, ddpq = 0;
+      for (int n = 1; n <= N; ++n) {
+        const double k = n * pi / L;
+        pq += std::sin(k * x) * q[n - 1];
+        pqd += std::sin(k * x) * qd[n - 1];
+        dpq += k * std::cos(k * x) * q[n - 1];
+        dpqd += k * std::cos(k * x) * qd[n - 1];
+        ddpq -= k * k * std::sin(k * x) * q[n - 1];
+      }
+      const double zd = pqd + v * dpq;
+      h += 0.5 * w.mass * (pqd * pqd - v * v * dpq * dpq) + w.load * pq;
+      rate += -w.mass * zd * v * (dpqd + v * ddpq) + w.load * v * dpq;
+    }
+  };
+  double h_scale = 0, rate_scale = 0;
+  std::vector<double> h(tv.size()), rate(tv.size());
+  for (std::size_t i = 0; i < tv.size(); ++i) {
+    evaluate(i, h[i], rate[i]);
+    h_scale = std::max(h_scale, std::abs(h[i]));
+    rate_scale = std::max(rate_scale, std::abs(rate[i]));
+  }
+  // Central difference error <= delta^2/6 |h'''|, |h'''| <= w_N^2 rate_scale (no content above
+  // w_N): (w_N delta)^2/6 = 1.7e-7 of rate_scale. ODE error <= 1e4 steps * 1e-13 = 1e-9 of h_scale in
+  // each h, so <= 2e-9 h_scale / (2 delta) in the difference quotient.
+  const double tol = 1.7e-7 * rate_scale + 1e-9 * h_scale / delta;
+  for (std::size_t i = 1; i < tv.size(); i += 3) {
+    const double fd = (h[i + 1] - h[i - 1]) / (2 * delta);
+    BOOST_TEST_MESSAGE("t v / L = " << tv[i] * v / L << ": dh/dt " << rate[i] << ", central difference " << fd
+                                    << " (tol " << tol << ")");
+    BOOST_CHECK_SMALL(fd - rate[i], tol);
+  }
+  BOOST_CHECK_GT(rate_scale, 100 * tol);  // the check is not empty: the rate is well resolved
+}
+
 BOOST_AUTO_TEST_CASE(moving_mass_input_checks) {
   const fs::PinnedBeam b = bridge();
   const Eigen::VectorXd t = Eigen::VectorXd::Constant(1, 0.1), x = Eigen::VectorXd::Constant(1, 6.0);
