@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -346,4 +348,124 @@ BOOST_AUTO_TEST_CASE(matrix_market_structure_paths_are_relative_to_the_scene) {
     BOOST_CHECK(msg.find("structure.mass") != std::string::npos);
     BOOST_CHECK(msg.find("nope.mtx") != std::string::npos);
   }
+}
+
+BOOST_AUTO_TEST_CASE(duplicate_keys_are_errors) {
+  json j = baseScene();
+  std::string text = j.dump();
+  // Insert a second "length" into the structure object.
+  const std::string key = "\"length\":10.0";
+  BOOST_REQUIRE(text.find(key) != std::string::npos);
+  text.replace(text.find(key), key.size(), key + ",\"length\":12.0");
+  try {
+    parseScene(text, "dup.json");
+    BOOST_FAIL("duplicate key accepted");
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    BOOST_TEST_INFO(msg);
+    BOOST_CHECK(msg.find("dup.json:structure.length: duplicate key \"length\"") != std::string::npos);
+  }
+  // Inside an array element the index is part of the path.
+  text = R"({"output": {"probes": [{"label": "a"}, {"label": "b", "rail": 0, "rail": 1}]}})";
+  try {
+    parseScene(text, "dup.json");
+    BOOST_FAIL("duplicate key accepted");
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    BOOST_TEST_INFO(msg);
+    BOOST_CHECK(msg.find("dup.json:output.probes[1].rail: duplicate key") != std::string::npos);
+  }
+}
+
+namespace {
+
+FrameVehicleSpec frameSpec() {
+  FrameVehicleSpec f;
+  f.left_front = Eigen::Vector3d(0, 0, 2);
+  f.right_front = Eigen::Vector3d(0, 2, 2);
+  f.direction = Eigen::Vector3d::UnitX();
+  f.up = Eigen::Vector3d::UnitZ();
+  f.wheelbase = 3;
+  f.elements_per_member = 2;
+  BeamSection s;
+  s.E = 2.1e11;
+  s.A = 3e-3;
+  s.Iz = s.Iy = 5e-6;
+  s.J = 1e-5;
+  s.G = 8.1e10;
+  s.rho = 7850;
+  f.chassis = s;
+  s.A = 2e-3;
+  s.Iz = s.Iy = 2e-6;
+  s.J = 4e-6;
+  f.mast = s;
+  f.mast_height = 2;
+  f.arm_length = 1.5;
+  f.payload_mass = 500;
+  f.payload_inertia = 20;
+  f.wheel_mass = 10;
+  return f;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(frame_vehicle_geometry_mass_and_restraint) {
+  const FrameVehicleSpec spec = frameSpec();
+  const FrameVehicle fv = makeFrameVehicle(spec);
+  const FeModel& m = fv.model;
+  BOOST_TEST(m.dim == 3);
+  // 4 corners, 1 middle node on each of the 5 chassis members, mast top + middle, tip + middle.
+  BOOST_TEST(m.numNodes() == 13);
+  BOOST_TEST(m.numDofs() == 78);
+  BOOST_REQUIRE(fv.wheel_nodes.size() == 4u);
+  BOOST_TEST((m.nodes.row(fv.wheel_nodes[3]) - Eigen::RowVector3d(-3, 2, 2)).norm() == 0.0);
+  // Mast base at mid wheelbase on the centre line, mast 2 m up, arm 1.5 m forward.
+  BOOST_TEST((m.nodes.row(fv.payload_node) - Eigen::RowVector3d(0, 1, 4)).norm() < 1e-14);
+  // Mass for a rigid x translation: member lengths times mass per length, plus the payload
+  // and the four wheel masses: chassis 2 x 3 m sides + 3 x 2 m cross members.
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
+  for (int n = 0; n < m.numNodes(); ++n) r(m.dof(n, Ux)) = 1;
+  const double expected = 7850 * 3e-3 * 12.0 + 7850 * 2e-3 * 3.5 + 500 + 4 * 10;
+  BOOST_TEST(r.dot(m.M * r) == expected, boost::test_tools::tolerance(1e-12));
+  // A rigid rotation about z (u = theta x x, nodal rotations theta) is strain free:
+  // |K u| at round-off of |K| |u| (1e-10 for ~1e9 stiffness entries, 13 nodes).
+  const Eigen::Vector3d theta(0.3, -0.2, 0.1);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(m.numDofs());
+  for (int n = 0; n < m.numNodes(); ++n) {
+    const Eigen::Vector3d x = m.nodes.row(n).transpose();
+    const Eigen::Vector3d t = theta.cross(x);
+    for (int c = 0; c < 3; ++c) {
+      u(m.dof(n, c)) = t(c);
+      u(m.dof(n, 3 + c)) = theta(c);
+    }
+  }
+  const Eigen::MatrixXd K = Eigen::MatrixXd(m.K);
+  BOOST_TEST((K * u).norm() <= 1e-10 * K.norm() * u.norm());
+  // Wheels held (their 12 translations): the rest is restrained, K_ii positive definite.
+  std::vector<int> held;
+  for (int w : fv.wheel_nodes)
+    for (int c = 0; c < 3; ++c) held.push_back(m.dof(w, c));
+  std::vector<int> free;
+  for (int d = 0; d < m.numDofs(); ++d)
+    if (std::find(held.begin(), held.end(), d) == held.end()) free.push_back(d);
+  Eigen::MatrixXd Kii(free.size(), free.size());
+  for (std::size_t i = 0; i < free.size(); ++i)
+    for (std::size_t j = 0; j < free.size(); ++j) Kii(i, j) = K(free[i], free[j]);
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Kii).eigenvalues();
+  BOOST_TEST(ev.minCoeff() > 1e-9 * ev.maxCoeff());
+}
+
+BOOST_AUTO_TEST_CASE(frame_vehicle_rejects_bad_geometry) {
+  FrameVehicleSpec f = frameSpec();
+  f.elements_per_member = 3;
+  BOOST_CHECK_THROW(makeFrameVehicle(f), std::invalid_argument);
+  f = frameSpec();
+  f.up = Eigen::Vector3d(1, 0, 0);  // along the travel direction
+  BOOST_CHECK_THROW(makeFrameVehicle(f), std::invalid_argument);
+  f = frameSpec();
+  f.right_front = Eigen::Vector3d(1, 2, 2);  // front wheels at different stations
+  BOOST_CHECK_THROW(makeFrameVehicle(f), std::invalid_argument);
+  f = frameSpec();
+  f.wheelbase = -1;
+  BOOST_CHECK_THROW(makeFrameVehicle(f), std::invalid_argument);
 }

@@ -501,10 +501,66 @@ double timeToReach(const MotionProfile& mp, double t0, double target) {
 
 // ================================================================== parseScene
 
+namespace {
+
+/// Parser callback that rejects duplicate keys (nlohmann keeps the last one silently), with
+/// the JSON path of the duplicate.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& file) : file_(&file) {}
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        beginElement();
+        frames_.push_back({event == json::parse_event_t::object_start, "", -1, {}});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          throw InputError(*file_, path(), "duplicate key \"" + f.key + "\" (only one may be given)");
+        break;
+      }
+      case json::parse_event_t::value:
+        beginElement();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::string key;
+    int index;
+    std::set<std::string> keys;
+  };
+  void beginElement() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.object) p += (p.empty() ? "" : ".") + f.key;
+      else p += "[" + std::to_string(f.index) + "]";
+    }
+    return p;
+  }
+  const std::string* file_;
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
 Scene parseScene(const std::string& text, const std::string& path) {
   json doc;
   try {
-    doc = json::parse(text);
+    doc = json::parse(text, DuplicateKeyCheck(path));
   } catch (const json::parse_error& e) {
     int line = 0, col = 0;
     // parse_error::byte is the 1-based index of the last character read.
