@@ -236,9 +236,11 @@ std::vector<double> ContactKinematics::switchPoints(double s_lo, double s_hi) co
   const double lo = std::min(s_lo, s_hi), hi = std::max(s_lo, s_hi);
   std::vector<double> out;
   for (int k = 0; k < numWheels(); ++k) {
+    // The same tolerance as zone(): a station within 1e-12 L of hi counts as reached.
+    const double tol = 1e-12 * stations_[wheels_[k].rail].back();
     for (double st : stations_[wheels_[k].rail]) {
       const double s = st - offset_[k];
-      if (s > lo && s <= hi) out.push_back(s);
+      if (s > lo + tol && s <= hi + tol) out.push_back(s);
     }
   }
   std::sort(out.begin(), out.end());

@@ -171,6 +171,23 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   if (run.wheel_forces)
     for (int k = 0; k < ck.numWheels(); ++k)
       for (int c = 0; c < dim; ++c) res.columns.push_back("F_w" + std::to_string(k) + "_" + kAxis[c] + " [N]");
+  // Total linear momentum r_c^T (M1 q1' + M2 q2'), r_c a unit rigid translation along axis c:
+  // rows on eta_1', on q_2b' and on eta_2' (q2' = phi_2n eta_2' + phi~_2 q_2b').
+  std::vector<ProbeRows> mrow;
+  if (run.momentum) {
+    for (int c = 0; c < dim; ++c) {
+      auto unitTranslation = [c](const FeModel& m) {
+        Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
+        for (int node = 0; node < m.numNodes(); ++node)
+          if (m.dof(node, c) >= 0) r(m.dof(node, c)) = 1;
+        return r;
+      };
+      const Eigen::VectorXd M1r = s1.M * unitTranslation(s1);
+      const Eigen::VectorXd M2r = s2.M * unitTranslation(s2);
+      mrow.push_back(ProbeRows{phi1.transpose() * M1r, red.phiTilde2.transpose() * M2r, red.phi2n.transpose() * M2r});
+      res.columns.push_back(std::string("P_") + kAxis[c] + " [N s]");
+    }
+  }
   if (run.energy) {
     res.columns.push_back("E [J]");
     res.columns.push_back("W_drive [J]");
@@ -254,6 +271,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     for (const ProbeRows& r : prow) row(c++) = r.r1.dot(eta.head(m1)) + r.rc.dot(q2b_el) + r.rn.dot(eta.tail(m2));
     if (run.wheel_forces)
       for (int k = 0; k < nc; ++k) row(c++) = rec.contact_force(k);
+    for (const ProbeRows& r : mrow)
+      row(c++) = r.r1.dot(integ->v().head(m1)) + r.rc.dot(rec.q2b_dot) + r.rn.dot(integ->v().tail(m2));
     const double E = rec.kinetic + rec.potential;
     if (run.energy) {
       row(c++) = E;
@@ -299,8 +318,10 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
       if (motion.s(tb) < motion.s(ta)) std::reverse(sw.begin(), sw.end());
       for (double s_e : sw) {
         const double fa = motion.s(ta) - s_e, fb = motion.s(tb) - s_e;
-        if (fa != 0 && (fa > 0) == (fb > 0)) continue;  // not crossed monotonically here
-        const double te = crossingTime(motion, s_e, integ->t(), tb);
+        const double tol = 1e-12 * (1 + std::abs(s_e));  // as ContactKinematics::switchPoints
+        const bool at_end = std::abs(fb) <= tol;
+        if (!at_end && fa != 0 && (fa > 0) == (fb > 0)) continue;  // not crossed monotonically here
+        const double te = at_end ? tb : crossingTime(motion, s_e, integ->t(), tb);
         const int side_before = motion.sDot(te) < 0 ? +1 : -1;
         if (te > integ->t()) {
           sys.side = side_before;

@@ -45,6 +45,7 @@ struct RunSpec {
   std::vector<Probe> probes;
   bool wheel_forces = true;    ///< one column per wheel and component
   bool energy = true;          ///< energy, drive work, balance residual columns
+  bool momentum = false;       ///< total linear momentum of both bodies, one column per axis
   bool velocity_jumps = true;  ///< apply velocityJump at switch points
   double tau_length = 0;       ///< l for tau = v t / l (0: tau column = NaN-free 0)
   double tau_speed = 0;        ///< v for tau

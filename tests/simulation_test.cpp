@@ -1,0 +1,229 @@
+// Tests of lib/include/flextrack/simulation.hpp: whole runs against closed forms and
+// conservation laws.
+#define BOOST_TEST_MODULE simulation
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "common/fixtures.hpp"
+#include "flextrack/simulation.hpp"
+
+using namespace flextrack;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+int column(const RunResult& r, const std::string& stem) {
+  for (size_t c = 0; c < r.columns.size(); ++c)
+    if (r.columns[c].rfind(stem, 0) == 0) return static_cast<int>(c);
+  BOOST_FAIL("no column " + stem);
+  return -1;
+}
+
+Rail wholeBeamRail(const FeModel& beam, double approach, double exit) {
+  Rail r;
+  for (int e = 0; e < static_cast<int>(beam.elements.size()); ++e) r.elements.push_back(e);
+  r.approach_length = approach;
+  r.exit_length = exit;
+  return r;
+}
+
+// Undamped pinned-pinned Euler-Bernoulli beam under a force -P entering at x = 0 at t = 0
+// with speed v (Fryba, "Vibration of solids and structures under moving loads", Ch. 1):
+// with phi_n = sin(n pi x / L), generalised mass rho A L / 2, forcing -P sin(Omega_n t),
+// Omega_n = n pi v / L, from rest,
+//   q_n(t) = -(2P/(rho A L)) [sin(Omega_n t) - (Omega_n/omega_n) sin(omega_n t)] / (omega_n^2 - Omega_n^2).
+double movingForceSeries(double P, double v, double L, double EI, double rhoA, int N, double x, double t) {
+  double w = 0;
+  for (int n = 1; n <= N; ++n) {
+    const double wn = std::pow(n * kPi / L, 2) * std::sqrt(EI / rhoA);
+    const double Wn = n * kPi * v / L;
+    const double qn = -(2 * P / (rhoA * L)) * (std::sin(Wn * t) - (Wn / wn) * std::sin(wn * t)) / (wn * wn - Wn * Wn);
+    w += std::sin(n * kPi * x / L) * qn;
+  }
+  return w;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(massless_moving_force_matches_the_closed_form_modal_series) {
+  const double L = 10, P = 1e4;
+  const BeamSection sec = testBeamSection();
+  const double EI = sec.E * sec.Iz, rhoA = sec.rho * sec.A;
+  const double w1 = std::pow(kPi / L, 2) * std::sqrt(EI / rhoA);
+  ModelSpec spec;
+  spec.structure = testBeam2d(40);
+  // The 8 lowest FE modes are the bending modes 1..7 and the first axial mode (which the
+  // vertical force does not excite); the series keeps the same 7 bending modes.
+  spec.structure_modes = 8;
+  spec.vehicle = makePointMass(2, 1e-9, Eigen::Vector3d::Zero());  // massless: mu = 4e-12
+  spec.wheels = {Wheel{0, 0}};
+  spec.rails = {wholeBeamRail(spec.structure, 0, 1)};
+  NodalLoad f;
+  f.body = 2;
+  f.node = 0;
+  f.component = Uy;
+  f.value = -P;
+  spec.loads = {f};
+  const ReducedModel model(spec);
+  for (double alpha : {0.25, 0.5, 0.8, 2.0}) {  // alpha = 1 is the n = 1 resonance (0/0 here)
+    const double v = alpha * w1 * L / kPi;  // Eq. (82) as corrected in READING_NOTES item 2
+    RunSpec run;
+    run.motion = makeConstantSpeed(0.0, v);
+    run.integrator.kind = IntegratorKind::GeneralizedAlpha;
+    run.integrator.rho_inf = 1.0;
+    run.integrator.dt = 2e-5;
+    run.t_end = L / v;
+    run.output_dt = run.t_end / 200;
+    Probe mid;
+    mid.kind = Probe::Kind::RailPoint;
+    mid.position = L / 2;
+    mid.label = "mid";
+    run.probes = {mid};
+    const RunResult res = simulate(model, run);
+    BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+    const int c = column(res, "mid");
+    const double wstatic = P * L * L * L / (48 * EI);
+    double err = 0, peak = 0;
+    for (const Eigen::VectorXd& row : res.rows) {
+      err = std::max(err, std::abs(row(c) - movingForceSeries(P, v, L, EI, rhoA, 7, L / 2, row(0))));
+      peak = std::max(peak, std::abs(row(c)));
+    }
+    // Error budget relative to the static midspan deflection: FE frequencies of 40 Hermite
+    // elements are high by ~(k h)^4 / 2880 (< 1e-8 for mode 1, 3e-5 for mode 7) and their
+    // nodal shapes are the sines to the same order; the trapezoidal rule's phase error
+    // (omega dt)^2 / 12 is 7e-11 for mode 1 and 2e-5 for mode 7 over the crossing. Modes 2..7
+    // carry under 10% of the response, so 1e-4 of w_static bounds the sum with margin.
+    BOOST_TEST(err < 1e-4 * wstatic, "alpha " << alpha << ": max error " << err << " m, w_static " << wstatic);
+    BOOST_TEST(peak > 0.5 * wstatic);  // a non-trivial response
+    // Constant speed: no s'' terms were computed.
+    BOOST_TEST(!res.terms.k_beta);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(parked_vehicle_in_static_equilibrium_carries_its_weight) {
+  // Sign convention (contact.hpp, reduced_model.hpp): F_c is the force of body 2 on body 1,
+  // so a parked mass m under gravity -g y gives F_c,y = -m g.
+  const double m = 500, g = 9.81;
+  ModelSpec spec;
+  spec.structure = testBeam2d(10);
+  spec.structure_modes = 12;
+  spec.vehicle = makePointMass(2, m, Eigen::Vector3d(3.3, 0, 0));
+  spec.wheels = {Wheel{0, 0}};
+  spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  spec.gravity = Eigen::Vector3d(0, -g, 0);
+  const ReducedModel model(spec);
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, 0.0);
+  run.initial.kind = InitialState::Kind::Static;
+  run.integrator.dt = 1e-3;
+  run.t_end = 0.05;
+  const RunResult res = simulate(model, run);
+  BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+  const int fy = column(res, "F_w0_y");
+  for (const Eigen::VectorXd& row : res.rows) {
+    // The beam's own weight is not on the wheel; the wheel carries m g exactly in
+    // equilibrium: round-off of a 14-DOF solve, 1e-9 relative.
+    BOOST_TEST(std::abs(row(fy) + m * g) < 1e-9 * m * g);
+  }
+  // At rest no motion term is used.
+  BOOST_TEST(!res.terms.motion_damping);
+  BOOST_TEST(!res.terms.k_gamma);
+}
+
+BOOST_AUTO_TEST_CASE(energy_balance_closes_at_second_order_in_the_step) {
+  // Heavy moving mass (mu = 0.5), gravity, no damping: E(t) - E(0) = W_drive + W_jumps,
+  // with W_drive the work of the eliminated constraint forces (-s' F_c.(G_s q + p_s)). The
+  // residual is the time-discretisation error of the trapezoidal rule and of the power
+  // quadrature: it must fall by ~4 when the step is halved.
+  const BeamSection sec = testBeamSection();
+  const double L = 10, rhoA = sec.rho * sec.A;
+  ModelSpec spec;
+  spec.structure = testBeam2d(12);
+  spec.structure_modes = 6;
+  spec.vehicle = makePointMass(2, 0.5 * rhoA * L, Eigen::Vector3d::Zero());
+  spec.wheels = {Wheel{0, 0}};
+  spec.rails = {wholeBeamRail(spec.structure, 0, 1)};
+  spec.gravity = Eigen::Vector3d(0, -9.81, 0);
+  const ReducedModel model(spec);
+  std::vector<double> residual;
+  for (double dt : {4e-4, 2e-4, 1e-4}) {
+    RunSpec run;
+    run.motion = makeConstantSpeed(0.0, 20.0);
+    run.integrator.rho_inf = 1.0;
+    run.integrator.dt = dt;
+    run.t_end = L / 20.0;
+    run.output_dt = 4e-3;
+    const RunResult res = simulate(model, run);
+    BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+    residual.push_back(res.energy_balance_max);
+    BOOST_TEST(res.velocity_jumps > 0);  // axial rows of G_s jump at every station
+  }
+  const double r1 = residual[0] / residual[1], r2 = residual[1] / residual[2];
+  // Second order: ratio 4 per halving; [3, 5.5] allows the pre-asymptotic mix of modes.
+  BOOST_TEST(r1 > 3.0);
+  BOOST_TEST(r1 < 5.5);
+  BOOST_TEST(r2 > 3.0);
+  BOOST_TEST(r2 < 5.5);
+  BOOST_TEST(residual[2] < 1e-3);
+}
+
+BOOST_AUTO_TEST_CASE(free_free_structure_conserves_total_linear_momentum) {
+  // No external force: the contact and drive forces are internal, so the total linear
+  // momentum of structure + vehicle is constant, however the vehicle accelerates (the
+  // structure recoils). Trapezoidal accelerate-cruise-decelerate profile, adaptive RK.
+  ModelSpec spec;
+  spec.structure = makeBeam(2, 10.0, 10, testBeamSection(), MassKind::Consistent, BeamEnds::FreeFree);
+  spec.structure_modes = 8;  // 3 rigid + 5 flexible
+  spec.vehicle = makePointMass(2, 150.0, Eigen::Vector3d(1.0, 0, 0));
+  spec.wheels = {Wheel{0, 0}};
+  spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  const ReducedModel model(spec);
+  BOOST_TEST(model.structureModes().rigid == 3);
+  RunSpec run;
+  run.motion = makeTrapezoidal(0.0, 7.0, 4.0, 6.0, 6.0, 0.05);
+  run.integrator.kind = IntegratorKind::RungeKutta;
+  run.integrator.rtol = 1e-11;
+  run.integrator.atol = 1e-13;
+  run.integrator.dt = 1e-4;
+  run.initial.kind = InitialState::Kind::Mode;
+  run.initial.amplitude = 0.01;
+  run.t_end = 2.6;
+  run.output_dt = 5e-3;
+  run.momentum = true;
+  const RunResult res = simulate(model, run);
+  BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+  BOOST_TEST(res.terms.k_beta);
+  const int px = column(res, "P_x"), py = column(res, "P_y");
+  const double scale = 150.0 * 4.0;  // vehicle mass x cruise speed [N s]
+  double drift = 0;
+  for (const Eigen::VectorXd& row : res.rows)
+    drift = std::max({drift, std::abs(row(px) - res.rows[0](px)), std::abs(row(py) - res.rows[0](py))});
+  // Exact for the continuous reduced model (rigid modes kept, constraint modes reproduce a
+  // rigid translation of body 2); the integrator's local error 1e-11 over ~1e4 steps and
+  // the switch-point updates (exact momentum projections) leave ~1e-7 of the scale.
+  BOOST_TEST(drift < 1e-6 * scale, "momentum drift " << drift << " N s");
+}
+
+BOOST_AUTO_TEST_CASE(a_wheel_leaving_all_track_stops_the_run_with_its_name_and_time) {
+  ModelSpec spec;
+  spec.structure = testBeam2d(4);
+  spec.structure_modes = 4;
+  spec.vehicle = makePointMass(2, 10.0, Eigen::Vector3d(9.0, 0, 0));
+  spec.wheels = {Wheel{0, 0}};
+  spec.rails = {wholeBeamRail(spec.structure, 0, 0.5)};
+  const ReducedModel model(spec);
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, 5.0);
+  run.integrator.dt = 1e-3;
+  run.t_end = 1.0;
+  const RunResult res = simulate(model, run);
+  BOOST_TEST(!res.ok);
+  BOOST_TEST(res.message.find("wheel 0") != std::string::npos);
+  BOOST_TEST(res.message.find("beyond all track") != std::string::npos);
+  // Rows up to the failure only: the wheel reaches 10.5 m at t = 0.3 s.
+  BOOST_TEST(!res.rows.empty());
+  BOOST_TEST(res.rows.back()(0) <= 0.3 + 1e-9);
+}
