@@ -17,6 +17,20 @@ if(TARGET flextrack_cli)
   "time": {"end": 1.0}
 }
 ]=])
+  # A run whose integrator gives up (adaptive RK45 limited to 3 steps per output interval):
+  # exit 1, partial history under the incomplete name, summary marked incomplete.
+  file(WRITE ${FT_CLI_DIR}/fails.json [=[
+{
+  "structure": {"type": "beam", "length": 10.0, "elements": 10, "E": 2e11, "A": 0.01,
+                "I": 1e-4, "rho": 7800, "modes": 6},
+  "vehicle": {"type": "point_mass", "mass": 100},
+  "motion": {"type": "constant_speed", "speed": 10},
+  "loads": {"gravity": [0, -9.81]},
+  "integrator": {"type": "rk45", "dt": 1e-4, "max_steps": 3},
+  "time": {"end": "exit"},
+  "output": {"samples": 100, "probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
+}
+]=])
   # Malformed JSON: exit 2 with line and column.
   file(WRITE ${FT_CLI_DIR}/malformed.json "{\n  \"structure\": {\n    \"type\": \"beam\",,\n  }\n}\n")
 
@@ -43,6 +57,10 @@ if(TARGET flextrack_cli)
 
   add_test(NAME cli_bad_key_exits_2
     COMMAND sh -c "out=$(\"$0\" run '${FT_CLI_DIR}/bad_key.json' --out '${FT_CLI_DIR}/bad_out' 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q 'bad_key.json:structure.lenght: unknown key \"lenght\" (did you mean \"length\"?)' && test ! -e '${FT_CLI_DIR}/bad_out/history.csv'"
+            $<TARGET_FILE:flextrack_cli>)
+
+  add_test(NAME cli_failed_run_exits_1
+    COMMAND sh -c "d='${FT_CLI_DIR}/fails_out'; rm -rf \"$d\"; mkdir -p \"$d\"; echo stale > \"$d/history.csv\"; out=$(\"$0\" run '${FT_CLI_DIR}/fails.json' --out \"$d\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'run failed' && test -s \"$d/history.incomplete.csv\" && test ! -e \"$d/history.csv\" && grep -q '\"complete\": false' \"$d/summary.json\""
             $<TARGET_FILE:flextrack_cli>)
 
   add_test(NAME cli_malformed_json_exits_2

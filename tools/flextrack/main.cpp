@@ -216,7 +216,7 @@ int commandRun(const Args& a) {
   std::vector<std::string> static_lines;
   for (std::size_t j = 0; j < np; ++j) {
     const StaticDeflection sd = staticDeflection(scene, model, scene.run.probes[j]);
-    if (!sd.available || result.rows.empty()) continue;
+    if (!sd.available || result.rows.empty() || !result.ok) continue;  // ratios of a full run only
     double peak = 0, peak_rel = 0;
     for (const Eigen::VectorXd& row : result.rows) {
       peak = std::max(peak, std::abs(row(3 + j)));
@@ -257,7 +257,8 @@ int commandRun(const Args& a) {
     const bool force = std::find(extra.force_columns.begin(), extra.force_columns.end(), m.column) !=
                        extra.force_columns.end();
     if (probe || force)
-      std::cout << "  max |" << m.column << "| = " << fmt(m.abs_max) << " at t = " << fmt(m.t) << " s\n";
+      std::cout << (result.ok ? "  max |" : "  max so far (partial run) |") << m.column << "| = " << fmt(m.abs_max)
+                << " at t = " << fmt(m.t) << " s\n";
   }
   for (const std::string& l : static_lines) std::cout << l << "\n";
   if (!result.ok) {
