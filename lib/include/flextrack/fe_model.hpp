@@ -46,7 +46,8 @@ struct FeModel {
   /// axis j, i.e. (M of the model BEFORE supports were removed) times the rigid translation,
   /// restricted to the free DOFs. It keeps the consistent-mass coupling to fixed DOFs that M
   /// alone has lost. Filled by the generators, kept by applySupports/addNodalMass; empty when
-  /// unknown (models read from files), and gravityLoad then uses M. Not used per step.
+  /// unknown (models read from files), and gravityLoad then uses M. Code that edits M directly
+/// (not through addNodalMass) must update or clear it. Not used per step.
   Eigen::MatrixX3d rigid_load;
 
   int numNodes() const { return static_cast<int>(nodes.rows()); }
@@ -81,7 +82,7 @@ enum class BeamEnds { PinnedPinned, ClampedClamped, ClampedFree, FreeFree };
 /// x-y plane in 2D) of `length`, split into `elements` equal beam elements; nodes 0..elements.
 /// Planar (dim 2): DOFs Ux, Uy, Rz per node. Spatial (dim 3): 6 DOFs per node.
 /// `direction` is normalized here; in 2D it and `start` must have z = 0.
-/// Supports (a = axial component of the beam axis, t = the transverse translations):
+/// Supports:
 ///  - PinnedPinned (simply supported): node 0 fixes all translations, the last node fixes the
 ///    transverse ones only (a roller: axial motion free, no axial restraint force); in 3D
 ///    node 0 also fixes the rotation about the beam axis (torsion), else the beam would spin
@@ -92,7 +93,7 @@ enum class BeamEnds { PinnedPinned, ClampedClamped, ClampedFree, FreeFree };
 ///  - FreeFree: nothing (3 rigid-body modes in 2D, 6 in 3D).
 /// Stiffness: Euler-Bernoulli frame element (axial EA, bending EIz in the local x-y plane with
 /// v' = theta_z, EIy in the local x-z plane with w' = -theta_y, torsion GJ). Local frame:
-/// x along the axis, y = r x x / |r x x|, z = x X y, with the reference vector r = global z
+/// x along the axis, y = (r cross x) / |r cross x|, z = x cross y, with the reference vector r = global z
 /// (global y when the axis is within 0.1 rad of z): for an axis in the global x-y plane the
 /// local z is the global z, so Iz is the in-plane bending inertia as in 2D.
 /// Consistent mass: the standard Hermite/linear matrices with m = massPerLength(); torsional
@@ -109,7 +110,9 @@ FeModel makeBeam(int dim, double length, int elements, const BeamSection& sectio
                  const Eigen::Vector3d& start = Eigen::Vector3d::Zero(),
                  const Eigen::Vector3d& direction = Eigen::Vector3d::UnitX());
 
-/// Remove the fixed DOFs of `supports` from a model (renumbers `dof`, shrinks M, K, D).
+/// Remove the fixed DOFs of `supports` from a model (renumbers `dof` keeping the order of the
+/// remaining DOFs, shrinks M, K, D and the rows of rigid_load). Components a node lacks or that
+/// are already fixed are ignored.
 /// @throws std::invalid_argument if a support names a node that does not exist.
 void applySupports(FeModel& model, const std::vector<Support>& supports);
 
