@@ -235,7 +235,7 @@ BOOST_AUTO_TEST_CASE(natural_spline_reproduces_a_cubic_away_from_its_ends) {
       if (i == 0 && xi == 0.25) end_error_sddot = std::abs(p->sDdot(x) - cubic2(x));
     }
   }
-  // Away from the ends the reproduction is exact to ~1e-9 (bound h^2/8 * 2 * 24 r^10 ~ 1e-7);
+  // Away from the ends the reproduction is exact to ~2e-8 (bound h^2/8 * 2 * 24 r^10 ~ 1e-7);
   // at the first interval s'' is off by ~ |e_0| (1 - xi) = 3: the bounds are not vacuous.
   BOOST_TEST(interior_worst_s <= h * h / 8 * 2 * 24 * std::pow(r, 10) + 1e-11);
   BOOST_TEST(end_error_sddot > 1.0);
