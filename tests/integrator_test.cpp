@@ -322,3 +322,49 @@ BOOST_AUTO_TEST_CASE(spectral_radius_at_high_frequency_approaches_rho_inf) {
     BOOST_TEST(std::abs(r - 1) < 1e-10);
   }
 }
+
+BOOST_AUTO_TEST_CASE(force_and_acceleration_forms_coincide_for_constant_mass) {
+  // For constant M the acceleration form is the force-interpolated scheme multiplied by M^-1
+  // (generalized_alpha.hpp), so d, v agree in exact arithmetic. In floating point each step
+  // differs by a few ulps (c u, c ~ 10, kappa(S) ~ 10) and the scheme does not amplify
+  // (spectral radius <= 1), so after N = 2000 steps the difference is at most
+  // N c kappa u ~ 2000 * 100 * 1.1e-16 = 2.2e-11 relative to max|d|; bound 1e-10.
+  ConstantSystem sys = threeDof();
+  sys.C_ = 0.01 * sys.K_ + 0.1 * sys.M_;  // Rayleigh damping
+  sys.F_ = Eigen::Vector3d(1.0, -0.5, 0.25);
+  const Eigen::Vector3d d0(0.01, -0.02, 0.015), v0(0.3, 0.1, -0.2);
+  for (double rho : {0.0, 0.5, 0.9}) {
+    IntegratorOptions force = alphaOptions(rho, 1e-3), accel = force;
+    accel.alpha_acceleration_form = true;
+    auto a = makeIntegrator(force), b = makeIntegrator(accel);
+    a->initialize(sys, 0, d0, v0);
+    b->initialize(sys, 0, d0, v0);
+    BOOST_REQUIRE(a->advanceTo(2.0).ok);
+    BOOST_REQUIRE(b->advanceTo(2.0).ok);
+    const double scale = a->d().cwiseAbs().maxCoeff();
+    BOOST_TEST_INFO("rho_inf=" << rho);
+    BOOST_TEST((a->d() - b->d()).cwiseAbs().maxCoeff() <= 1e-10 * scale);
+    BOOST_TEST((a->v() - b->v()).cwiseAbs().maxCoeff() <= 1e-10 * a->v().cwiseAbs().maxCoeff());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(one_evaluation_per_step) {
+  // The n-level (M a)_n and R_n are kept, so a step evaluates the system once, at t_{n+1}:
+  // evaluations = 1 (initialize) + steps. The force form factorizes S once per step, plus the
+  // LDLT of M at initialize and at the end of each advanceTo (for a()); the acceleration form
+  // has a() from its own solve and needs only the LDLT at initialize.
+  ConstantSystem sys = threeDof();
+  for (bool acceleration_form : {false, true}) {
+    IntegratorOptions o = alphaOptions(0.8, 1e-2);
+    o.alpha_acceleration_form = acceleration_form;
+    auto integrator = makeIntegrator(o);
+    integrator->initialize(sys, 0, Eigen::Vector3d(0.01, 0, 0), Eigen::Vector3d::Zero());
+    const int calls = 7;
+    for (int k = 1; k <= calls; ++k) BOOST_REQUIRE(integrator->advanceTo(0.13 * k).ok);
+    const auto& s = integrator->stats();
+    BOOST_TEST(s.steps == 7 * 13);
+    BOOST_TEST(s.evaluations == 1 + s.steps);
+    BOOST_TEST(s.factorizations == 1 + s.steps + (acceleration_form ? 0 : calls));
+    BOOST_TEST(s.rejected == 0);
+  }
+}
