@@ -354,6 +354,9 @@ Recovered::Recovered(const ReducedModel& model) {
   q2b_ddot = Eigen::VectorXd::Zero(nc);
   contact_force = Eigen::VectorXd::Zero(nc);
   work = Eigen::VectorXd::Zero(nc);
+  tmp_c = Eigen::VectorXd::Zero(nc);
+  tmp_1 = Eigen::VectorXd::Zero(model.m1());
+  tmp_2 = Eigen::VectorXd::Zero(model.m2());
 }
 
 void recover(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
@@ -396,17 +399,29 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
     }
   }
   // Energies: body 1 in modal coordinates (phi_1^T M_1 phi_1 = I), body 2 in (eta_2, q_2b).
+  // Products go through the preallocated scratch vectors (a dot with a product expression
+  // would allocate a temporary).
   const Eigen::VectorXd& lam1 = model.structureModes().lambda;
-  double kin = 0.5 * e1d.squaredNorm() + 0.5 * out.q2b_dot.dot(model.Mcc() * out.q2b_dot);
+  Eigen::VectorXd& tc = out.tmp_c;
+  tc.noalias() = model.Mcc() * out.q2b_dot;
+  double kin = 0.5 * e1d.squaredNorm() + 0.5 * out.q2b_dot.dot(tc);
   double pot = 0.5 * e1.dot(lam1.cwiseProduct(e1)) - model.f1().dot(e1);
   // 1/2 q2b^T Kcc q2b with q2b = B eta_1 + s p_s, expanded so that Kcc p_s ~ 0 cancels exactly.
-  pot += 0.5 * out.q2b.dot(model.Kcc() * out.q2b) + s * out.q2b.dot(model.KccP()) + 0.5 * s * s * pdir.dot(model.KccP());
+  tc.noalias() = model.Kcc() * out.q2b;
+  pot += 0.5 * out.q2b.dot(tc) + s * out.q2b.dot(model.KccP()) + 0.5 * s * s * pdir.dot(model.KccP());
   pot -= model.f2c().dot(out.q2b) + s * model.f2c().dot(pdir);
-  double pdamp = e1d.dot(model.D1() * e1d) + out.q2b_dot.dot(model.Dcc() * out.q2b_dot);
+  out.tmp_1.noalias() = model.D1() * e1d;
+  tc.noalias() = model.Dcc() * out.q2b_dot;
+  double pdamp = e1d.dot(out.tmp_1) + out.q2b_dot.dot(tc);
   if (m2 > 0) {
-    kin += 0.5 * e2d.squaredNorm() + e2d.dot(model.Mnc() * out.q2b_dot);
+    Eigen::VectorXd& t2 = out.tmp_2;
+    t2.noalias() = model.Mnc() * out.q2b_dot;
+    kin += 0.5 * e2d.squaredNorm() + e2d.dot(t2);
     pot += 0.5 * e2.dot(model.vehicleReduction().lambda2.cwiseProduct(e2)) - model.f2n().dot(e2);
-    pdamp += e2d.dot(model.Dnn() * e2d) + 2 * e2d.dot(model.Dnc() * out.q2b_dot);
+    t2.noalias() = model.Dnc() * out.q2b_dot;
+    pdamp += 2 * e2d.dot(t2);
+    t2.noalias() = model.Dnn() * e2d;
+    pdamp += e2d.dot(t2);
   }
   out.kinetic = kin;
   out.potential = pot;

@@ -162,6 +162,7 @@ struct Recovered {
   double drive_power = 0;                 ///< power of the constraint forces = -s' F_c.(G_s q_1b + p_s) [W]
   double load_power = 0;                  ///< power of time-varying nodal loads [W]
   Eigen::VectorXd work;                   ///< scratch (G_s q_1b), sized once
+  Eigen::VectorXd tmp_c, tmp_1, tmp_2;    ///< scratch of sizes n_c, m1, m2
   explicit Recovered(const ReducedModel& model);
 };
 
