@@ -148,6 +148,24 @@ BOOST_AUTO_TEST_CASE(figure3_variants_parse) {
   BOOST_TEST(count == 18);
 }
 
+BOOST_AUTO_TEST_CASE(every_reference_model_parses) {
+  // Whatever is in reference_models/ (including scenes written by other tools) must load, and
+  // reach a time span and at least one wheel on a rail.
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models")) {
+    if (entry.path().extension() != ".json") continue;
+    BOOST_TEST_CONTEXT(entry.path().filename().string()) {
+      Scene s;
+      BOOST_CHECK_NO_THROW(s = loadScene(entry.path().string()));
+      BOOST_TEST(s.run.t_end > s.run.t_start);
+      BOOST_TEST(!s.model.wheels.empty());
+      BOOST_TEST(s.model.structure_modes >= 1);
+      ++count;
+    }
+  }
+  BOOST_TEST(count >= 20);  // example1 + 18 Fig. 3 variants + transporter3d (+ example2 files)
+}
+
 BOOST_AUTO_TEST_CASE(transporter3d_parses) {
   const Scene s = loadScene(model("transporter3d.json"));
   BOOST_TEST(s.model.structure.dim == 3);

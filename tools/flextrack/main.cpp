@@ -11,6 +11,7 @@
 #include <Eigen/SparseCholesky>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -209,8 +210,19 @@ int commandRun(const Args& a) {
   const std::size_t np = scene.run.probes.size();
   for (std::size_t j = 0; j < np && 3 + j < result.columns.size(); ++j)
     extra.probe_columns.push_back(result.columns[3 + j]);
+  // Wheel forces to plot: all of them, or under gravity only the vertical (gravity-axis) ones.
+  std::string vertical_suffix;
+  if (scene.model.gravity.norm() > 0) {
+    int axis = 0;
+    scene.model.gravity.cwiseAbs().maxCoeff(&axis);
+    vertical_suffix = std::string("_") + "xyz"[axis] + " [N]";
+  }
   for (const std::string& c : result.columns)
-    if (c.rfind("F_w", 0) == 0) extra.force_columns.push_back(c);
+    if (c.rfind("F_w", 0) == 0 && (vertical_suffix.empty() ||
+                                   (c.size() > vertical_suffix.size() &&
+                                    c.compare(c.size() - vertical_suffix.size(), vertical_suffix.size(),
+                                              vertical_suffix) == 0)))
+      extra.force_columns.push_back(c);
 
   // Static deflection ratios of rail-point probes (before writing, so they go in the summary).
   std::vector<std::string> static_lines;
@@ -254,8 +266,7 @@ int commandRun(const Args& a) {
   for (const ColumnMaximum& m : maxima) {
     const bool probe = std::find(extra.probe_columns.begin(), extra.probe_columns.end(), m.column) !=
                        extra.probe_columns.end();
-    const bool force = std::find(extra.force_columns.begin(), extra.force_columns.end(), m.column) !=
-                       extra.force_columns.end();
+    const bool force = m.column.rfind("F_w", 0) == 0;
     if (probe || force)
       std::cout << (result.ok ? "  max |" : "  max so far (partial run) |") << m.column << "| = " << fmt(m.abs_max)
                 << " at t = " << fmt(m.t) << " s\n";
