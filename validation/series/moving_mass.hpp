@@ -32,10 +32,12 @@
 /// (constant vertical velocity, R_k = 0 after exit).
 ///
 /// Known trap (pinned): the series contact force does not converge as the wheel approaches the exit
-/// support - the terms 2 v w_xt and v^2 w_xx of z'' are summed from series whose coefficients
-/// decay too slowly near a pinned end carrying a moving mass, and the value there grows with N.
-/// MovingMassResult::force_reliable marks samples inside MovingMassOptions::support_margin of a
-/// support; use forces elsewhere (deflections converge everywhere).
+/// support. z'' sums w_tt + 2 v w_xt + v^2 w_xx from modal series, and near a pinned end under a
+/// heavy fast wheel these sums do not settle: observed (series_test, alpha = 1, mu = 1) R/W =
+/// -6.9, 4.2, 24.4 at x = 0.99 L for N = 8, 16, 32, against 0.336, 0.345, 0.347 at midspan.
+/// Away from the supports the force converges, slowly (about N^-1 to N^-2; deflections ~ N^-3).
+/// MovingMassResult::force_reliable marks samples within MovingMassOptions::support_margin * L of
+/// a support; use the forces elsewhere, with wheel_position to select them.
 
 #include <Eigen/Dense>
 

@@ -773,3 +773,39 @@ BOOST_AUTO_TEST_CASE(free_free_moving_mass_conserves_momentum) {
     }
   }
 }
+BOOST_AUTO_TEST_CASE(free_free_contact_force_is_rate_of_wheel_momentum) {
+  // Free space, W = 0: the only force on the mass is the contact force, R = m z'' = d(m z')/dt.
+  // z' is output from the state (phi.q' + v phi'.q); its rate is taken here by a central difference
+  // and compared with the reported R (which uses q'' from the equations of motion).
+  const fs::FreeBeam b = exampleTwoBeam(0.0);
+  const double L = b.length, A = 0.05;
+  const int N = 6;
+  const double m = 0.5 * b.rho * L;
+  const fs::FreeFreeModes modes(b, N);
+  fs::MovingMassOptions o;
+  o.n_modes = N;
+  o.speed = 0.4 * 0.66 * L / pi;
+  o.q0 = fs::freeFreeFirstModeState(A, N);
+  o.tolerance = 1e-13;
+  const double te = L / o.speed, wN = modes.omega(N + 1);
+  const double delta = 1e-3 / wN;
+  std::vector<double> tv;
+  for (double f : {0.1, 0.3, 0.5, 0.7, 0.9}) {
+    tv.push_back(f * te - delta);
+    tv.push_back(f * te);
+    tv.push_back(f * te + delta);
+  }
+  const fs::MovingMassResult r = fs::simulateFreeFreeMovingMasses(b, {{m, 0.0, 0.0}}, o, toEigen(tv), Eigen::VectorXd::Constant(1, 0.0));
+  const double R_scale = r.contact_force.cwiseAbs().maxCoeff();
+  // Central difference: (w_N delta)^2/6 = 1.7e-7 of R_scale (no content above w_N). Noise: z' errs by
+  // <= (N + 2)(2 + 2 v beta_N / w_1) 1e-9 q_ref w_1 (1e4 steps at 1e-13, q_ref = A/2, |phi| <= 2,
+  // |phi'| <= 2 beta_N), over 2 delta, times m, twice.
+  const double zd_err = (N + 2) * (2 + 2 * o.speed * modes.beta(N + 1) / 0.66) * 1e-9 * (A / 2) * 0.66;
+  const double tol = 1.7e-7 * R_scale + m * zd_err / delta;
+  for (std::size_t i = 1; i < tv.size(); i += 3) {
+    const double fd = m * (r.wheel_velocity(i + 1, 0) - r.wheel_velocity(i - 1, 0)) / (2 * delta);
+    BOOST_CHECK_SMALL(fd - r.contact_force(i, 0), tol);
+  }
+  BOOST_TEST_MESSAGE("free-free contact force scale " << R_scale << " N, tolerance " << tol << " N");
+  BOOST_CHECK_GT(R_scale, 100 * tol);  // not an empty check
+}
