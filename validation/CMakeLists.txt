@@ -17,7 +17,11 @@ if(VAL_SIMBODY_SOURCES AND Simbody_FOUND)
   add_library(flextrack_simbody STATIC ${VAL_SIMBODY_SOURCES})
   target_include_directories(flextrack_simbody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
   target_link_libraries(flextrack_simbody PUBLIC flextrack ${Simbody_LIBRARIES})
-  target_compile_options(flextrack_simbody PUBLIC -std=c++20)
+  # Simbody 3.7's index types give ambiguous operator== under C++20's rewritten comparisons
+  # (GCC 12 errors): its translation units (validation/simbody/*.cpp) are C++17; the public
+  # headers there do not include Simbody, so consumers stay C++20.
+  set_target_properties(flextrack_simbody PROPERTIES CXX_STANDARD 17)
+  target_compile_options(flextrack_simbody INTERFACE -std=c++20)
 endif()
 
 set(VAL_LIBS flextrack GSL::gsl)
