@@ -348,6 +348,14 @@ BOOST_AUTO_TEST_CASE(pinned_supports_are_the_documented_dofs) {
   BOOST_TEST(b2.dof(0, Rz) >= 0);
   BOOST_TEST(b2.dof(4, Ux) >= 0);  // roller
   BOOST_TEST(b2.dof(4, Uy) == -1);
+  // Along -y: the roller frees Uy (the axis) at the last node and fixes Ux.
+  const FeModel by = makeBeam(2, 10, 4, testBeamSection(), MassKind::Consistent, BeamEnds::PinnedPinned,
+                              Eigen::Vector3d::Zero(), -Eigen::Vector3d::UnitY());
+  BOOST_TEST(by.dof(0, Ux) == -1);
+  BOOST_TEST(by.dof(0, Uy) == -1);
+  BOOST_TEST(by.dof(4, Ux) == -1);
+  BOOST_TEST(by.dof(4, Uy) >= 0);
+  BOOST_TEST(by.nodes(4, 1) == -10.0);
   const FeModel b3 = makeBeam(3, 10, 4, section3d(), MassKind::Consistent, BeamEnds::PinnedPinned);
   BOOST_TEST(b3.numDofs() == 5 * 6 - 6);
   for (int c : {Ux, Uy, Uz, Rx}) BOOST_TEST(b3.dof(0, c) == -1);
