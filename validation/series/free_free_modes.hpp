@@ -47,7 +47,9 @@ class FreeFreeModes {
   /// @throws std::invalid_argument on a bad beam or n_flexible < 0
   FreeFreeModes(const FreeBeam& beam, int n_flexible);
 
+  /// Number of modes, rigid included (n_flexible + 2).
   int size() const { return static_cast<int>(beta_.size()); }
+  /// The beam the modes were built for.
   const FreeBeam& beam() const { return beam_; }
   /// omega_j [rad/s]: 0 for the two rigid modes.
   double omega(int j) const;

@@ -50,9 +50,25 @@ class SineBasis final : public Basis {
             Eigen::Ref<Eigen::VectorXd> ddphi) const override {
     const double L = beam_.length;
     x = std::clamp(x, 0.0, L);
+    // phi_n = sin(n theta), theta = pi x / L. The trigonometric calls dominate the cost at large N,
+    // so sin(n theta), cos(n theta) come from the rotation recurrence
+    //   c_{n+1} = c_n c_1 - s_n s_1,  s_{n+1} = s_n c_1 + c_n s_1,
+    // whose rounding grows like n eps (<= 1e-13 for n <= 400), resynchronised with direct calls
+    // every 32 terms so that it stays at ~32 eps for any N.
+    const double theta = std::numbers::pi * x / L;
+    const double c1 = std::cos(theta), s1 = std::sin(theta);
+    double s = 0.0, c = 1.0;
     for (int j = 0; j < n_; ++j) {
-      const double k = (j + 1) * std::numbers::pi / L;  // phi_n = sin(n pi x / L)
-      const double s = std::sin(k * x), c = std::cos(k * x);
+      const int n = j + 1;
+      if (j % 32 == 0) {
+        s = std::sin(n * theta);
+        c = std::cos(n * theta);
+      } else {
+        const double s_next = s * c1 + c * s1;
+        c = c * c1 - s * s1;
+        s = s_next;
+      }
+      const double k = n * std::numbers::pi / L;
       phi[j] = s;
       dphi[j] = k * c;
       ddphi[j] = -k * k * s;

@@ -85,8 +85,10 @@ struct MovingMassResult {
 
 /// Time-frozen matrices of M q'' + C q' + K q = F (see the file comment) at time t.
 struct ModalMatrices {
-  Eigen::MatrixXd M, C, K;
-  Eigen::VectorXd F;
+  Eigen::MatrixXd M;  ///< N x N mass matrix [kg] (symmetric positive definite)
+  Eigen::MatrixXd C;  ///< N x N damping and gyroscopic-like 2 v m phi phi'^T terms [kg/s] (not symmetric)
+  Eigen::MatrixXd K;  ///< N x N stiffness plus v^2 m phi phi''^T terms [N/m] (not symmetric)
+  Eigen::VectorXd F;  ///< N modal loads -sum_k W_k phi_k [N]
 };
 
 /// Moving wheels on a pinned-pinned beam, sine-mode Galerkin with full inertial coupling.
