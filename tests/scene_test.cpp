@@ -309,6 +309,18 @@ BOOST_AUTO_TEST_CASE(malformed_json_reports_line_and_column) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(overflowing_number_is_reported_with_position) {
+  const std::string text = "{\n  \"structure\": {\"E\": 1e999}\n}\n";
+  try {
+    parseScene(text, "big.json");
+    BOOST_FAIL("1e999 accepted");
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    BOOST_TEST_INFO(msg);
+    BOOST_CHECK(msg.rfind("big.json:line 2, column 22: found 1e999, expected a finite number", 0) == 0);
+  }
+}
+
 BOOST_AUTO_TEST_CASE(missing_file_is_an_input_error) {
   BOOST_CHECK_THROW(loadScene("/nonexistent/scene.json"), InputError);
 }

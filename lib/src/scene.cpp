@@ -570,6 +570,25 @@ Scene parseScene(const std::string& text, const std::string& path) {
     if (p != std::string::npos) what = what.substr(p);
     throw InputError(path, "line " + std::to_string(line) + ", column " + std::to_string(col),
                      "malformed JSON: " + what);
+  } catch (const json::out_of_range& e) {
+    // A number literal too large for a double ("number overflow parsing '1e999'"): the lexer
+    // gives no position, so locate the literal (its first occurrence) in the text.
+    const std::string what = e.what();
+    const std::size_t a = what.find('\''), b = what.rfind('\'');
+    std::string location;
+    std::string token;
+    if (a != std::string::npos && b > a) {
+      token = what.substr(a + 1, b - a - 1);
+      const std::size_t at = text.find(token);
+      if (at != std::string::npos) {
+        int line = 0, col = 0;
+        lineColumn(text, at, line, col);
+        location = "line " + std::to_string(line) + ", column " + std::to_string(col);
+      }
+    }
+    throw InputError(path, location,
+                     "found " + (token.empty() ? std::string("a number") : token) +
+                         ", expected a finite number (it overflows a double)");
   }
   Scene scene;
   scene.path = path;
