@@ -39,7 +39,7 @@ if(TARGET flextrack_cli)
   # q = 1000 kg/m x 9.81 m/s^2, l = 20 m, EI = 2.1e9 N m^2: 0.00973214 m (Hermite elements with
   # work-equivalent loads give it exactly at the nodes).
   add_test(NAME cli_run_example1
-    COMMAND sh -c "d='${FT_CLI_DIR}/example1'; rm -rf \"$d\"; \"$0\" run '${FT_MODELS}/example1.json' --out \"$d\" > \"$d.log\" 2>&1 || { cat \"$d.log\"; exit 1; }; cat \"$d.log\"; test -s \"$d/history.csv\" && test -s \"$d/summary.json\" && test ! -e \"$d/history.incomplete.csv\" && head -n 1 \"$d/history.csv\" | grep -q '^t \\[s\\],tau \\[-\\],s \\[m\\],midspan \\[m\\],quarter \\[m\\],F_w0_x \\[N\\]' && grep -q '\"complete\": true' \"$d/summary.json\" && grep -q 'max |midspan \\[m\\]|' \"$d.log\" && grep -q 'terms used: M0' \"$d.log\" && grep -q 'midspan: static deflection self-weight -0.00973214 m' \"$d.log\" && ls \"$d\" | grep -q -v tmp"
+    COMMAND sh -c "d='${FT_CLI_DIR}/example1'; rm -rf \"$d\"; \"$0\" run '${FT_MODELS}/example1.json' --out \"$d\" > \"$d.log\" 2>&1 || { cat \"$d.log\"; exit 1; }; cat \"$d.log\"; test -s \"$d/history.csv\" && test -s \"$d/summary.json\" && test ! -e \"$d/history.incomplete.csv\" && head -n 1 \"$d/history.csv\" | grep -q '^t \\[s\\],tau \\[-\\],s \\[m\\],midspan \\[m\\],quarter \\[m\\],F_w0_x \\[N\\]' && grep -q '\"complete\": true' \"$d/summary.json\" && grep -q 'max |midspan \\[m\\]|' \"$d.log\" && grep -q 'terms used: M0' \"$d.log\" && grep -q 'midspan: static deflection self-weight -0.00973214 m' \"$d.log\" && ! ls \"$d\" | grep -q 'tmp$'"
             $<TARGET_FILE:flextrack_cli>)
   set_tests_properties(cli_run_example1 PROPERTIES TIMEOUT 60)
 
