@@ -375,9 +375,14 @@ BOOST_AUTO_TEST_CASE(parked_mass_frequency_matches_exact_root) {
     std::vector<double> rel;
     for (int N : {25, 50, 100}) {
       const fs::ModalMatrices mm = fs::pinnedModalMatrices(b, {{mu * b.rho * L, 0.0, 0.5 * L}}, 0.0, 0.0, N);
-      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(mm.K, mm.M);
+      // At v = 0, K = mu_b diag(w_n^2). The smallest eigenvalue of (K, M) from a generalized solver
+      // carries eps ||K|| ~ eps w_N^2 absolute error (1e-8 relative at N = 100, as large as the Ritz
+      // error); instead take the LARGEST eigenvalue 1/w^2 of D M D, D = K^{-1/2}: ~ eps relative.
+      BOOST_REQUIRE_EQUAL((mm.K - Eigen::MatrixXd(mm.K.diagonal().asDiagonal())).norm(), 0.0);
+      const Eigen::VectorXd D = mm.K.diagonal().cwiseSqrt().cwiseInverse();
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(D.asDiagonal() * mm.M * D.asDiagonal(), Eigen::EigenvaluesOnly);
       BOOST_REQUIRE(es.info() == Eigen::Success);
-      const double omega = std::sqrt(es.eigenvalues()[0]);
+      const double omega = 1.0 / std::sqrt(es.eigenvalues()[N - 1]);
       rel.push_back(omega / omega_exact - 1);
       BOOST_TEST_MESSAGE("mu " << mu << " N " << N << ": omega_1 / exact - 1 = " << rel.back());
       BOOST_CHECK_GE(rel.back(), -1e-13);
