@@ -12,10 +12,10 @@ namespace flextrack::detail {
 
 AlphaParameters chungHulbertParameters(double rho_inf) {
   AlphaParameters p;
-  p.alpha_m = (2 * rho_inf - 1) / (rho_inf + 1);                          // Eq. (25)
-  p.alpha_f = rho_inf / (rho_inf + 1);                                    // Eq. (25)
-  p.gamma = 0.5 - p.alpha_m + p.alpha_f;                                  // Eq. (17)
-  p.beta = 0.25 * (1 - p.alpha_m + p.alpha_f) * (1 - p.alpha_m + p.alpha_f);  // Eq. (20)
+  p.alpha_m = (2 * rho_inf - 1) / (rho_inf + 1);  // optimal high-frequency dissipation
+  p.alpha_f = rho_inf / (rho_inf + 1);            // for the given rho_inf
+  p.gamma = 0.5 - p.alpha_m + p.alpha_f;          // second-order accuracy
+  p.beta = 0.25 * (1 - p.alpha_m + p.alpha_f) * (1 - p.alpha_m + p.alpha_f);  // unconditional stability, merged principal roots at infinity
   return p;
 }
 
@@ -47,7 +47,8 @@ void GeneralizedAlphaIntegrator::initialize(SecondOrderSystem& system, double t0
                                 formatDouble(t0));
   }
   checkState(n, d0, v0, "GeneralizedAlphaIntegrator::initialize");
-  system_ = &system;
+  system_ = nullptr;  // not usable until the initial acceleration exists
+  SecondOrderSystem* const bound = &system;
   n_ = n;
   t_ = t0;
   // Size every buffer once; step() only reuses them.
@@ -61,15 +62,34 @@ void GeneralizedAlphaIntegrator::initialize(SecondOrderSystem& system, double t0
   stats_ = IntegratorStats{};
   d_ = d0;
   v_ = v0;
-  restartAtCurrentState();
+  system_ = bound;
+  try {
+    restartAtCurrentState();
+  } catch (...) {
+    system_ = nullptr;
+    throw;
+  }
 }
 
 void GeneralizedAlphaIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) {
   requireInitialized("reset");
   checkState(n_, d, v, "GeneralizedAlphaIntegrator::reset");
+  // Keep the old state in the candidate buffers: a reset that cannot form an acceleration
+  // (M(t) not positive definite) throws and leaves d, v, a as they were. restartAtCurrentState
+  // throws before it touches the method's history (a_alg_, Ma_, R_).
+  d_new_ = d_;
+  v_new_ = v_;
+  a_new_ = a_eom_;
   d_ = d;
   v_ = v;
-  restartAtCurrentState();
+  try {
+    restartAtCurrentState();
+  } catch (...) {
+    d_.swap(d_new_);
+    v_.swap(v_new_);
+    a_eom_.swap(a_new_);
+    throw;
+  }
 }
 
 bool GeneralizedAlphaIntegrator::computeEomAcceleration() {

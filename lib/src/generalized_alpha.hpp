@@ -19,9 +19,9 @@ struct AlphaParameters {
   double gamma = 0.5;
 };
 
-/// Chung & Hulbert (1993), Eq. (25) with the second-order condition (17) and the
-/// high-frequency optimum (20): alpha_m = (2 rho - 1)/(rho + 1), alpha_f = rho/(rho + 1),
-/// gamma = 1/2 - alpha_m + alpha_f, beta = (1 - alpha_m + alpha_f)^2 / 4.
+/// Chung & Hulbert (1993): the optimal high-frequency dissipation alpha_m = (2 rho - 1)/(rho + 1),
+/// alpha_f = rho/(rho + 1), with the second-order condition gamma = 1/2 - alpha_m + alpha_f and
+/// beta = (1 - alpha_m + alpha_f)^2 / 4.
 /// @param rho_inf spectral radius at h omega -> infinity, in [0, 1] (not checked here).
 AlphaParameters chungHulbertParameters(double rho_inf);
 
@@ -54,7 +54,7 @@ AlphaParameters chungHulbertParameters(double rho_inf);
 ///
 /// Acceleration form (IntegratorOptions::alpha_acceleration_form), from M. Arnold and
 /// O. Bruls, "Convergence of the generalized-alpha scheme for constrained mechanical systems",
-/// Multibody Syst. Dyn. 18 (2007) 185-202, Eq. (7)-(8): the equation of motion holds at t_{n+1}
+/// Multibody Syst. Dyn. 18 (2007) 185-202: the equation of motion holds at t_{n+1}
 ///   M_{n+1} q''_{n+1} + C_{n+1} v_{n+1} + K_{n+1} d_{n+1} = F_{n+1}
 /// for the physical acceleration q'', and the algorithmic acceleration follows from
 ///   (1-alpha_m) a_{n+1} + alpha_m a_n = (1-alpha_f) q''_{n+1} + alpha_f q''_n

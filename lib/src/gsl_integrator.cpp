@@ -105,6 +105,7 @@ void GslIntegrator::initialize(SecondOrderSystem& system, double t0, const Eigen
   y_good_ = y_;
   syncAcceleration();
   if (!a_.allFinite()) {
+    system_ = nullptr;  // not usable without an initial acceleration
     throw std::invalid_argument("GslIntegrator::initialize: the initial acceleration at t=" +
                                 formatDouble(t0) +
                                 " is not finite (expected M symmetric positive definite and "
@@ -117,11 +118,19 @@ void GslIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) {
   checkState(n_, d, v, "GslIntegrator::reset");
   y_.head(n_) = d;
   y_.tail(n_) = v;
+  syncAcceleration();
+  if (!a_.allFinite()) {
+    // M(t) is not positive definite: keep the old state, as GeneralizedAlphaIntegrator does.
+    y_ = y_good_;
+    syncAcceleration();
+    throw std::invalid_argument("GslIntegrator::reset: the acceleration at t=" + formatDouble(t_) +
+                                " is not finite (expected M symmetric positive definite and "
+                                "finite M, C, K, F)");
+  }
   y_good_ = y_;
   // The multistep history (msbdf) and the step-size history belong to the old state.
   gsl_odeiv2_driver_reset(driver_);
   h_ = dt_;
-  syncAcceleration();
 }
 
 void GslIntegrator::syncAcceleration() {
