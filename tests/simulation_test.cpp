@@ -227,3 +227,64 @@ BOOST_AUTO_TEST_CASE(a_wheel_leaving_all_track_stops_the_run_with_its_name_and_t
   BOOST_TEST(!res.rows.empty());
   BOOST_TEST(res.rows.back()(0) <= 0.3 + 1e-9);
 }
+
+BOOST_AUTO_TEST_CASE(explicit_runge_kutta_is_refused_when_its_stable_step_is_tiny) {
+  // 60 structure modes of an 80-element beam: omega_max = 2.7e4 rad/s (axial and high
+  // bending modes), so rkf45 needs steps below 2.8 / 2.7e4 = 1e-4 s: ~1e4 steps per simulated
+  // second. With a limit of 1e3 steps the run is refused up front, limit and mode named.
+  ModelSpec spec;
+  spec.structure = testBeam2d(80);
+  spec.structure_modes = 60;
+  spec.vehicle = makePointMass(2, 50.0, Eigen::Vector3d(1.0, 0, 0));
+  spec.wheels = {Wheel{0, 0}};
+  spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  const ReducedModel model(spec);
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, 5.0);
+  run.integrator.kind = IntegratorKind::RungeKutta;
+  run.t_end = 1.0;
+  run.explicit_step_limit = 1e3;
+  try {
+    simulate(model, run);
+    BOOST_FAIL("explicit RK was not refused");
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    BOOST_TEST(m.find("stability limit") != std::string::npos);
+    BOOST_TEST(m.find("generalized_alpha") != std::string::npos);
+  }
+  // The unconditionally stable generalized-alpha runs the same scene at a step chosen for
+  // the low modes (1e-3 s >> 2.8 / omega_max) without trouble.
+  run.integrator.kind = IntegratorKind::GeneralizedAlpha;
+  run.integrator.dt = 1e-3;
+  run.t_end = 0.5;
+  const RunResult ok = simulate(model, run);
+  BOOST_TEST(ok.ok, ok.message);
+}
+
+BOOST_AUTO_TEST_CASE(an_unstable_explicit_newmark_step_stops_the_run_with_the_cause) {
+  // Central differences (Newmark beta = 0, gamma = 1/2) are stable only for omega dt < 2.
+  // With 20 modes of a 40-element beam (omega_max ~ 1e4 rad/s) and dt = 1e-3 the solution
+  // grows without bound: the run must stop (growth bound or non-finite state), not finish.
+  ModelSpec spec;
+  spec.structure = testBeam2d(40);
+  spec.structure_modes = 20;
+  spec.vehicle = makePointMass(2, 50.0, Eigen::Vector3d(1.0, 0, 0));
+  spec.wheels = {Wheel{0, 0}};
+  spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  spec.gravity = Eigen::Vector3d(0, -9.81, 0);
+  const ReducedModel model(spec);
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, 5.0);
+  run.integrator.kind = IntegratorKind::Newmark;
+  run.integrator.beta = 0.0;
+  run.integrator.gamma = 0.5;
+  run.integrator.dt = 1e-3;
+  run.t_end = 1.5;
+  const RunResult res = simulate(model, run);
+  BOOST_TEST(!res.ok);
+  BOOST_TEST((res.message.find("energy balance violated") != std::string::npos ||
+              res.message.find("non-finite") != std::string::npos),
+             res.message);
+  BOOST_TEST(res.rows.back()(0) < 1.5);  // stopped early, rows up to the last good output
+  for (const Eigen::VectorXd& row : res.rows) BOOST_TEST(row.allFinite());
+}

@@ -238,6 +238,30 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     }
   }
 
+  // Explicit Runge-Kutta is only conditionally stable: its step must stay below about
+  // 2.8 / omega_max (the imaginary-axis stability limit of 4th/5th-order explicit pairs;
+  // 2 sqrt(2) for classical RK4). Refuse a run that would need more steps than allowed,
+  // naming the limit and the mode, instead of letting the adaptive control crawl.
+  if (run.integrator.kind == IntegratorKind::RungeKutta) {
+    evaluate(model, ws, motion.s(t0), sd0, motion.sDdot(t0), t0, dir);
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(ws.K, ws.M0, Eigen::EigenvaluesOnly);
+    const double lmax = es.info() == Eigen::Success ? es.eigenvalues().maxCoeff() : 0.0;
+    if (lmax > 0) {
+      const double wmax = std::sqrt(lmax);
+      const double h_stable = 2.8 / wmax;
+      const double steps = (run.t_end - t0) / h_stable;
+      if (steps > run.explicit_step_limit) {
+        std::ostringstream os;
+        os << "integrator.type: explicit Runge-Kutta needs steps below its stability limit " << h_stable
+           << " s, set by the highest mode kept (mode " << model.size() << " of the reduced system, omega = " << wmax
+           << " rad/s): about " << static_cast<long long>(steps) << " steps for this run, more than the limit "
+           << static_cast<long long>(run.explicit_step_limit)
+           << "; use generalized_alpha or bdf (unconditionally stable), or keep fewer modes";
+        throw std::invalid_argument(os.str());
+      }
+    }
+  }
+
   ReducedSystem sys(model, motion, res.terms);
   sys.side = dir;
   integ->initialize(sys, t0, d0, v0);
@@ -250,6 +274,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   const int n_sub = fixed ? std::max(1, static_cast<int>(std::ceil(out_dt / run.integrator.dt - 1e-9))) : 1;
   const long n_out = std::max(1L, static_cast<long>(std::ceil((run.t_end - t0) / out_dt - 1e-9)));
 
+  std::string growth_message;
   double E0 = 0, W_drive = 0, W_load = 0, W_damp = 0, W_jump = 0, E_scale = 0;
   double P_prev = 0, Pd_prev = 0, Pl_prev = 0;
   auto sample = [&](double t, int side) {
@@ -281,7 +306,21 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     }
     if (!row.allFinite()) return false;
     E_scale = std::max({E_scale, std::abs(E - E0), std::abs(W_drive), std::abs(W_damp), rec.kinetic});
-    if (run.energy) res.energy_balance_max = std::max(res.energy_balance_max, std::abs(row(c - 1)));
+    if (run.energy) {
+      const double r = std::abs(row(c - 1));
+      res.energy_balance_max = std::max(res.energy_balance_max, r);
+      // Growth bound: with fixed-step methods the powers are integrated every step, so an
+      // energy balance off by more than half the energy scale means the solution is growing
+      // (an unstable step) - stop instead of writing numbers that look right.
+      if (fixed && E_scale > 0 && r > 0.5 * E_scale) {
+        std::ostringstream os;
+        os << "energy balance violated at t = " << t << " s (step " << integ->stats().steps << "): residual " << r
+           << " J against an energy scale of " << E_scale
+           << " J; the integration is unstable or the step is too large for the modes kept";
+        growth_message = os.str();
+        return false;
+      }
+    }
     res.rows.push_back(std::move(row));
     return true;
   };
@@ -383,6 +422,10 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     }
     if (!res.ok) break;
     if (!record(t_out)) {
+      if (!growth_message.empty()) {
+        fail(growth_message);
+        break;
+      }
       std::ostringstream os;
       os << "non-finite value in the output at t = " << t_out << " s (step " << integ->stats().steps
          << "): the integration is unstable; reduce the step or use generalized-alpha";

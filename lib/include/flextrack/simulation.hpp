@@ -47,6 +47,7 @@ struct RunSpec {
   bool energy = true;          ///< energy, drive work, balance residual columns
   bool momentum = false;       ///< total linear momentum of both bodies, one column per axis
   bool velocity_jumps = true;  ///< apply velocityJump at switch points
+  double explicit_step_limit = 5e6;  ///< most steps an explicit Runge-Kutta run may need (else refused)
   double tau_length = 0;       ///< l for tau = v t / l (0: tau column = NaN-free 0)
   double tau_speed = 0;        ///< v for tau
 };
