@@ -154,7 +154,12 @@ BOOST_AUTO_TEST_CASE(parked_mass_static_deflection_matches_beam_formula) {
       BOOST_TEST(st.num_bodies == beam.numDofs() + 2);
       BOOST_TEST(st.residual_acceleration <= tol_udot);
       const double wmax = std::abs(pointLoadDeflection(b, -m * g, a, a));
-      // Tolerance: TOL_STATIC
+      // Tolerance: nodal values are exact for Hermite elements (point load at a node, or inside an
+      // element through the consistent load G^T lambda), so only rounding and the Newton stop
+      // remain. The linear solve of a 31 x 31 system with condition ~1e6 leaves ~1e-16 x 1e6 =
+      // 1e-10 relative; the stop |udot| < 1e-9 m/s^2 bounds the remaining force residual by
+      // m_max udot < 1e-6 N, i.e. < 1e-11 m of deflection (flexibility L^3 / (48 EI) = 1.2e-5
+      // m/N): 1e-9 of wmax (~3e-3 m) covers both with margin.
       const double tol = 1e-9 * wmax;
       for (int node = 1; node < ne; ++node) {
         const double x = node * b.L / ne;
@@ -164,7 +169,7 @@ BOOST_AUTO_TEST_CASE(parked_mass_static_deflection_matches_beam_formula) {
         BOOST_TEST(std::abs(st.structure_q[beam.dof(node, 0)]) <= tol);
       }
       // Force on the structure = the weight, downward (-y): the multiplier is the exact static
-      // reaction; TOL_FORCE
+      // reaction, the same rounding argument as above.
       BOOST_TEST(std::abs(st.contact_forces[0].y() + m * g) <= 1e-9 * m * g);
       BOOST_TEST(std::abs(st.contact_forces[0].x()) <= 1e-9 * m * g);
       BOOST_TEST(st.constraint_error <= 1e-9 * wmax);
@@ -189,13 +194,14 @@ double upcrossingPeriod(const Eigen::VectorXd& t, const Eigen::VectorXd& y) {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(free_vibration_periods_match_fe_eigenvalues) {
-  // A mass parked on node 3 of a 10-element pinned-pinned beam, no load. Released from the
+  // A mass parked on node 2 of a 6-element pinned-pinned beam (6, not 10: the explicit
+  // integrator's step is bounded by the top FE frequency, ~ elements^2), no load. Released from the
   // exact eigenvector phi_i of the constrained FE system (beam M, K with the wheel mass added
   // to the node's Ux, Uy: the contact constraint at xi = 0 selects exactly those DOFs), the
   // Simbody model must oscillate in that single mode at omega_i (Eigen's dense
   // GeneralizedSelfAdjointEigenSolver). Lumped (nodal sliders) and consistent (modal sliders).
   const BeamData b;
-  const int ne = 10, node = 3;
+  const int ne = 6, node = 2;
   const double m = 0.2 * b.mpl() * b.L;
   for (bool lumped : {true, false}) {
     const FeModel beam = pinnedBeam(b, ne, lumped);
@@ -225,8 +231,8 @@ BOOST_AUTO_TEST_CASE(free_vibration_periods_match_fe_eigenvalues) {
       sc.structure_u0 = omega * phi;
       FullOrderOptions o;
       o.integrator = "rkm";
-      o.accuracy = 1e-9;
-      const int periods = 5, per = 200;
+      o.accuracy = 1e-10;
+      const int periods = 3, per = 200;
       for (int k = 1; k <= periods * per + per / 4; ++k) o.output_times.push_back(k * T / per);
       o.probes = {probe};
       const FullOrderResult r = runFullOrder(sc, o);
@@ -236,15 +242,87 @@ BOOST_AUTO_TEST_CASE(free_vibration_periods_match_fe_eigenvalues) {
                          << ", Simbody " << 2 * kPi / Ts << ", rel " << (Ts - T) / T << "; bodies " << r.num_bodies
                          << ", coordinates " << r.num_coordinates << ", constraints " << r.num_constraints
                          << ", steps " << r.steps << ", " << r.wall_seconds << " s");
-      // Tolerance TOL_PERIOD
+      // Tolerance: (1) linear interpolation of a zero crossing of sin(omega t) between samples
+      // h apart errs by at most 0.016 omega^2 h^3 (cubic term of the sine; 0.096 = max of
+      // |x(1-x)(2x-1)| over the bracket, /6), with h = T/200 that is 8e-8 T per crossing, so
+      // 2 x 8e-8 / (periods - 1) = 8e-8 on the mean period; (2) RKM's local error per step is
+      // held below accuracy = 1e-10 (relative), phase errors add at most linearly over the
+      // ~3e3 steps of a run (the step is set by the top FE frequency, not by the accuracy):
+      // 3e-7. Sum 4e-7 < 1e-6.
       BOOST_TEST(std::abs(Ts - T) <= 1e-6 * T);
       // Single mode: the amplitude stays 1 mm (no energy leaks to other modes or is lost).
       // Sampled every T/200, the largest sample is within cos(pi/200) = 1 - 1.2e-4 of the true
-      // peak; the integration error allowance is the same 1e-6 as for the period.
+      // peak; the integration error allowance is the same 1e-6 as for the period (amplitude
+      // errors accumulate like the phase errors).
       const double peak = r.probes.col(0).cwiseAbs().maxCoeff();
       BOOST_TEST(peak <= 1e-3 * (1 + 1e-6));
       BOOST_TEST(peak >= 1e-3 * (std::cos(kPi / per) - 1e-6));
     }
     BOOST_TEST(found == 3);
   }
+}
+
+// ---- moving force ---------------------------------------------------------------------------
+
+BOOST_AUTO_TEST_CASE(moving_force_matches_closed_form_series) {
+  // A force P (downward) on a vehicle of negligible mass (mu = 1e-6) crosses a pinned-pinned
+  // beam of 10 consistent-mass Hermite elements (modal sliders, ALL 29 modes) at constant
+  // speed, alpha = pi v / (omega_1 L) = 0.5, undamped, beam at rest at t = 0. Midspan deflection
+  // against the closed-form modal series of the continuous Euler-Bernoulli beam (Fryba):
+  //   w(L/2, t) = -sum_n 2 P L^3 / (pi^4 EI n^4) sin(n pi/2)
+  //               [sin(n Omega t) - (n Omega / omega_n) sin(omega_n t)] / (1 - (n Omega/omega_n)^2),
+  //   Omega = pi v / L, omega_n = n^2 omega_1 (written here, independent of validation/series).
+  const BeamData b;
+  const int ne = 10;
+  const FeModel beam = pinnedBeam(b, ne, false);
+  const double P = 1e4, mu = 1e-6, alpha = 0.5;
+  const double v = alpha * b.omega(1) * b.L / kPi, t_exit = b.L / v, Omega = kPi * v / b.L;
+  FullOrderScene sc = oneWheelScene(beam, mu * b.mpl() * b.L, 0.0);
+  sc.s = [v](double t) { return v * t; };
+  sc.s_dot = [v](double) { return v; };
+  sc.s_ddot = [](double) { return 0.0; };
+  sc.vehicle_load = Eigen::Vector2d(0, -P);
+  FullOrderOptions o;
+  o.integrator = "rkm";
+  o.accuracy = 1e-8;
+  const int nout = 40;
+  for (int k = 1; k < nout; ++k) o.output_times.push_back(k * t_exit / nout);
+  const int mid = beam.dof(ne / 2, 1);
+  o.probes = {mid};
+  const FullOrderResult r = runFullOrder(sc, o);
+  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  BOOST_TEST(r.structure_coordinates == "modal");
+  BOOST_TEST(r.num_bodies == beam.numDofs() + 2);
+  BOOST_TEST(r.num_constraints == 2);
+  // The wheel crossed the interior nodes 1..9 (node 10 is reached at t_exit, after the run).
+  BOOST_TEST(r.events.size() == 9u);
+  double err = 0, peak = 0, ferr = 0;
+  for (int i = 0; i < r.times.size(); ++i) {
+    const double t = r.times[i];
+    double w = 0;
+    for (int n = 1; n <= 100; ++n) {
+      const double ratio = n * Omega / b.omega(n);
+      w -= 2 * P * std::pow(b.L, 3) / (std::pow(kPi, 4) * b.EI() * std::pow(n, 4)) * std::sin(n * kPi / 2) *
+           (std::sin(n * Omega * t) - ratio * std::sin(b.omega(n) * t)) / (1 - ratio * ratio);
+    }
+    err = std::max(err, std::abs(r.probes(i, 0) - w));
+    peak = std::max(peak, std::abs(w));
+    ferr = std::max(ferr, std::abs(r.contact_forces[0](i, 1) + P));
+  }
+  BOOST_TEST_MESSAGE("moving force: max |w - series| = " << err << " m, peak " << peak << " m (rel " << err / peak
+                     << "), max |F_y + P| = " << ferr << " N; bodies " << r.num_bodies << ", coordinates "
+                     << r.num_coordinates << ", constraints " << r.num_constraints << ", steps " << r.steps
+                     << ", segments " << r.segments << ", " << r.wall_seconds << " s");
+  // Tolerance on the deflection, relative to its peak: (a) FE discretization: Hermite
+  // eigenvalue errors ~ (k h)^4 / 720 (k = n pi / L, h = L/10): 1.4e-5 for mode 1, and the
+  // higher modes' share of the response falls like 1/n^4 while their error grows like n^4, so
+  // each of the ~4 resolved modes adds ~1e-5 and the unresolved ones (n >= 5) weigh
+  // (1/n^4)(alpha/n) < 2e-4 with an FE error far below 1: together < 1e-4; (b) vehicle inertia
+  // mu = 1e-6: ~1e-6; (c) series truncation at N = 100: sum_{n>100} 1/n^4 < 3.4e-7; (d)
+  // integration: accuracy 1e-8 over ~2e3 steps, < 2e-5. Sum < 1.3e-4; 2e-4.
+  BOOST_TEST(err <= 2e-4 * peak);
+  // Contact force = P up to the wheel's inertia mu rho L |y''| (|y''| <= omega_max^2 w... here
+  // ~ (200 rad/s)^2 x 1e-2 m = 4e2 m/s^2 at most for the resolved modes) = 3e-4 x 4e2 = 0.13 N,
+  // plus the integrator's constraint-projection noise; 1e-4 P = 1 N.
+  BOOST_TEST(ferr <= 1e-4 * P);
 }
