@@ -236,8 +236,9 @@ MovingMassResult Engine::run(const Eigen::Ref<const Eigen::VectorXd>& times, con
           "options.q_dot0: expected size 0 or the number of modes " + std::to_string(n_), double(opt_.q_dot0.size()));
   if (b_.freeFree())
     for (std::size_t k = 0; k < nw; ++k)
-      require(wheels_[k].offset >= 0 && wheels_[k].offset <= L,
-              "wheels[" + std::to_string(k) + "].offset: a free-free beam needs every wheel on the beam at t = 0 (offset in [0, L])",
+      require(wheels_[k].offset >= 0 && (wheels_[k].offset < L || v == 0.0),
+              "wheels[" + std::to_string(k) + "].offset: a free-free beam needs every wheel on the beam at t = 0 "
+              "(offset in [0, L), or [0, L] when parked)",
               wheels_[k].offset);
 
   Eigen::VectorXd q = opt_.q0.size() ? Eigen::VectorXd(opt_.q0) : Eigen::VectorXd::Zero(n_);

@@ -99,7 +99,8 @@ MovingMassResult simulatePinnedMovingMasses(const PinnedBeam& beam, const std::v
                                             const Eigen::Ref<const Eigen::VectorXd>& times,
                                             const Eigen::Ref<const Eigen::VectorXd>& x_out);
 
-/// Moving wheels on a free-free beam in free space; wheels must start on the beam (0 <= d_k <= L).
+/// Moving wheels on a free-free beam in free space; wheels must start on the beam (0 <= d_k < L;
+/// d_k = L only when parked, v = 0).
 /// Modal order: translation, rotation, flexible 1..n (FreeFreeModes).
 MovingMassResult simulateFreeFreeMovingMasses(const FreeBeam& beam, const std::vector<Wheel>& wheels,
                                               const MovingMassOptions& options,

@@ -736,6 +736,7 @@ BOOST_AUTO_TEST_CASE(free_free_without_mass_is_first_mode_vibration) {
     }
   }
   BOOST_CHECK_THROW(fs::simulateFreeFreeMovingMasses(b, {{1.0, 0.0, -1.0}}, o, t, x), std::invalid_argument);
+  BOOST_CHECK_THROW(fs::simulateFreeFreeMovingMasses(b, {{1.0, 0.0, L}}, o, t, x), std::invalid_argument);
 }
 
 BOOST_AUTO_TEST_CASE(free_free_moving_mass_conserves_momentum) {
