@@ -247,8 +247,8 @@ BOOST_AUTO_TEST_CASE(free_vibration_periods_match_fe_eigenvalues) {
       // |x(1-x)(2x-1)| over the bracket, /6), with h = T/200 that is 8e-8 T per crossing, so
       // 2 x 8e-8 / (periods - 1) = 8e-8 on the mean period; (2) RKM's local error per step is
       // held below accuracy = 1e-10 (relative), phase errors add at most linearly over the
-      // ~3e3 steps of a run (the step is set by the top FE frequency, not by the accuracy):
-      // 3e-7. Sum 4e-7 < 1e-6.
+      // <= 5e3 steps of a run (the step is set by the top FE frequency, not by the accuracy):
+      // 5e-7. Sum 6e-7 < 1e-6.
       BOOST_TEST(std::abs(Ts - T) <= 1e-6 * T);
       // Single mode: the amplitude stays 1 mm (no energy leaks to other modes or is lost).
       // Sampled every T/200, the largest sample is within cos(pi/200) = 1 - 1.2e-4 of the true
@@ -313,16 +313,65 @@ BOOST_AUTO_TEST_CASE(moving_force_matches_closed_form_series) {
                      << "), max |F_y + P| = " << ferr << " N; bodies " << r.num_bodies << ", coordinates "
                      << r.num_coordinates << ", constraints " << r.num_constraints << ", steps " << r.steps
                      << ", segments " << r.segments << ", " << r.wall_seconds << " s");
-  // Tolerance on the deflection, relative to its peak: (a) FE discretization: Hermite
-  // eigenvalue errors ~ (k h)^4 / 720 (k = n pi / L, h = L/10): 1.4e-5 for mode 1, and the
-  // higher modes' share of the response falls like 1/n^4 while their error grows like n^4, so
-  // each of the ~4 resolved modes adds ~1e-5 and the unresolved ones (n >= 5) weigh
-  // (1/n^4)(alpha/n) < 2e-4 with an FE error far below 1: together < 1e-4; (b) vehicle inertia
-  // mu = 1e-6: ~1e-6; (c) series truncation at N = 100: sum_{n>100} 1/n^4 < 3.4e-7; (d)
-  // integration: accuracy 1e-8 over ~2e3 steps, < 2e-5. Sum < 1.3e-4; 2e-4.
-  BOOST_TEST(err <= 2e-4 * peak);
+  // Tolerance on the deflection, relative to its peak (~ 2 P L^3 / (pi^4 EI)): the FE beam
+  // differs from the continuous one mainly through phase drift of the free-vibration part of
+  // each mode. Mode n carries a free part of relative weight (alpha/n)/n^4, turns through
+  // omega_n t_exit = n^2 pi / alpha radians during the crossing, and its Hermite frequency is
+  // high by (n k1 h)^4 / 1440 (half the eigenvalue error (kh)^4/720, k1 h = pi/10), so its
+  // error is about (alpha/n^5)(n^2 pi/alpha)(n^4 9.7e-3/1440) = 2.1e-5 n. At midspan only odd
+  // n count: n = 1, 3, 5 give 1.9e-4; n = 7, 9 (FE phase error > 1 rad, so bounded by twice
+  // their weight) 6e-5 + 2e-5. The quasi-static part is exact at the nodes (midspan is one).
+  // Further: vehicle inertia mu = 1e-6, series truncation (sum_{n>100} 1/n^4 < 3.4e-7), RKM at
+  // accuracy 1e-8 over ~8e3 steps (8e-5 at most, errors adding linearly). Sum 3.5e-4; the
+  // estimate is an upper bound (the modal phase errors do not all add in phase).
+  BOOST_TEST(err <= 3.5e-4 * peak);
   // Contact force = P up to the wheel's inertia mu rho L |y''| (|y''| <= omega_max^2 w... here
   // ~ (200 rad/s)^2 x 1e-2 m = 4e2 m/s^2 at most for the resolved modes) = 3e-4 x 4e2 = 0.13 N,
   // plus the integrator's constraint-projection noise; 1e-4 P = 1 N.
   BOOST_TEST(ferr <= 1e-4 * P);
+}
+
+// ---- misuse ------------------------------------------------------------------------------------
+
+BOOST_AUTO_TEST_CASE(bad_scenes_throw) {
+  const BeamData b;
+  const FeModel beam = pinnedBeam(b, 4, false);
+  FullOrderOptions o;
+  o.output_times = {0.01};
+  auto scene = [&] {
+    FullOrderScene sc = oneWheelScene(beam, 1.0, 0.0);
+    parkAt(sc, 1.0);
+    return sc;
+  };
+  {  // nodal sliders need a diagonal M
+    FullOrderScene sc = scene();
+    sc.structure_coordinates = FullOrderCoordinates::Nodal;
+    BOOST_CHECK_THROW(runFullOrder(sc, o), std::invalid_argument);
+  }
+  {  // a rail element that does not continue the chain
+    FullOrderScene sc = scene();
+    sc.rails[0].elements = {0, 2};
+    BOOST_CHECK_THROW(runFullOrder(sc, o), std::invalid_argument);
+  }
+  {  // a Bar cannot be a rail
+    FullOrderScene sc = scene();
+    sc.structure.elements[1].kind = flextrack::ElementKind::Bar;
+    BOOST_CHECK_THROW(runFullOrder(sc, o), std::invalid_argument);
+  }
+  {  // one rail per wheel
+    FullOrderScene sc = scene();
+    sc.rails.push_back(sc.rails[0]);
+    BOOST_CHECK_THROW(runFullOrder(sc, o), std::invalid_argument);
+  }
+  {  // unknown integrator
+    FullOrderScene sc = scene();
+    FullOrderOptions bad = o;
+    bad.integrator = "euler-forward-please";
+    BOOST_CHECK_THROW(runFullOrder(sc, bad), std::invalid_argument);
+  }
+  {  // wrong initial-condition length
+    FullOrderScene sc = scene();
+    sc.structure_q0 = Eigen::VectorXd::Zero(3);
+    BOOST_CHECK_THROW(runFullOrder(sc, o), std::invalid_argument);
+  }
 }
