@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Build the library, the CLI and every test with AddressSanitizer and UndefinedBehaviorSanitizer
+# in build-asan/ (clang if installed, else gcc) and run the whole ctest suite there. Any
+# sanitizer report aborts the test that triggers it (halt_on_error), so the exit status is
+# ctest's. Usage: tools/sanitize.sh [extra ctest args, e.g. -R bad_input]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+tools/deps.sh
+cxx=${CXX:-$(command -v clang++ || command -v g++)}
+san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# The flags also go to the environment: the consumer_package test configures a separate CMake
+# project against the installed (instrumented) library, and CMake seeds its flags from them.
+export CXXFLAGS="$san -g -O1"
+export LDFLAGS="-fsanitize=address,undefined"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DFLEXTRACK_BUILD_VALIDATION=OFF
+cmake --build build-asan -j2
+# detect_leaks: LeakSanitizer needs ptrace, which some containers forbid; keep it on where it works.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Instrumented code runs 2-5x slower: give each test 5x the default ctest timeout.
+ctest --test-dir build-asan --output-on-failure -j2 --timeout 7500 "$@"
