@@ -16,21 +16,23 @@ case "${1:---quick}" in
   *) echo "usage: tools/validate.sh [--quick | --full]" >&2; exit 2 ;;
 esac
 
+# FLEXTRACK_BUILD_DIR: build directory (default build/, as tools/build.sh).
+build=${FLEXTRACK_BUILD_DIR:-build}
 tools/deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j2 --target validate validate_figures
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j2 --target validate validate_figures
 
 out=docs/validation/$mode
 rm -rf "$out"
 mkdir -p "$out"
 start=$(date +%s)
 status=0
-build/validation/validate "--$mode" --root . --out "$out" || status=1
-build/validation/validate_figures "--$mode" --root . --out "$out" || status=1
+"$build"/validation/validate "--$mode" --root . --out "$out" || status=1
+"$build"/validation/validate_figures "--$mode" --root . --out "$out" || status=1
 end=$(date +%s)
 
-build_type=$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' build/CMakeCache.txt)
-cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' build/CMakeCache.txt)
+build_type=$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$build"/CMakeCache.txt)
+cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build"/CMakeCache.txt)
 cpu=$(lscpu 2>/dev/null | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
 {
   echo "# flextrack validation report ($mode)"

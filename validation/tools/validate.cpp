@@ -30,11 +30,11 @@ struct Settings {
   std::vector<h::Case> cases;
   std::vector<int> m1 = {2, 4, 8, 16, 32};  // plus "all"
   std::vector<int> steps = {1000, 4000};    // generalized-alpha steps over the run (timing rows)
-  std::vector<int> conv_steps = {1000, 4000, 16000};  // all-modes convergence rows
-  std::vector<double> simbody_acc = {1e-4, 1e-6};    // Simbody timing rows
+  std::vector<int> conv_steps = {2000, 4000, 8000};  // all-modes convergence rows
+  std::vector<double> simbody_acc = {1e-6};          // Simbody timing rows (the last one also in the convergence table)
   double simbody_ref = 1e-8;        // Simbody reference accuracy
-  std::vector<int> series_n = {8, 16, 32};
-  int series_ref = 64;
+  std::vector<int> series_n = {8, 16};
+  int series_ref = 32;
   double force_margin = 0.05;       // wheel forces compared only this fraction of L from the ends
   // Simbody integrator. The full-order model's coordinates are all FE modes (consistent mass), up
   // to ~2e5 rad/s for the 40-element beam: CPodes (implicit BDF, Newton with a numerical
@@ -72,8 +72,8 @@ Settings parse(int argc, char** argv) {
   }
   if (s.out.empty()) s.out = s.root + "/docs/validation/" + (s.quick ? "quick" : "full");
   if (s.quick) {
-    s.cases = {ex1(0.25, 0.2, 0), ex1(0.5, 0.5, 0), ex1(0.5, 0, 0), ex1(0.25, 0.5, 0.1), ex1(0.5, 0.2, 0.2),
-               ex2(0.2, 0.5)};
+    // Two alpha, two mu, gamma = 0 and > 0, and example 2, in three cases.
+    s.cases = {ex1(0.25, 0.2, 0), ex1(0.5, 0.5, 0.1), ex2(0.2, 0.5)};
   } else {
     for (double a : {0.25, 0.5})
       for (double mu : {0.0, 0.2, 0.5})
@@ -83,7 +83,7 @@ Settings parse(int argc, char** argv) {
     s.repeats = 5;
     s.steps = {500, 1000, 4000, 16000};
     s.conv_steps = {1000, 4000, 16000, 64000};
-    s.simbody_acc = {1e-3, 1e-4, 1e-5, 1e-6, 1e-7};
+    s.simbody_acc = {1e-4, 1e-5, 1e-6, 1e-7};
     s.simbody_ref = 1e-9;
     s.series_n = {4, 8, 16, 32, 64};
     s.series_ref = 128;
@@ -270,8 +270,9 @@ int main(int argc, char** argv) {
       }
 
       // Convergence of the all-modes model against Simbody with the step and the tolerance.
+      h::History sim_loose;
       if (ref.ok) {
-        const h::History sim_loose = h::runSimbody(p, sim(S.simbody_acc.back()), q0);
+        sim_loose = h::runSimbody(p, sim(S.simbody_acc.back()), q0);
         const h::History finest = h::runReduced(p, p.dofs, ga(S.conv_steps.back()));
         for (int st : S.conv_steps) {
           const h::History r = st == S.conv_steps.back() ? finest : h::runReduced(p, p.dofs, ga(st));
@@ -295,7 +296,10 @@ int main(int argc, char** argv) {
           }
         const int sim_repeats = S.quick ? 1 : std::min(S.repeats, 3);
         for (double a : S.simbody_acc) {
-          const h::History r = timed(sim_repeats, [&] { return h::runSimbody(p, sim(a), q0); });
+          // One repeat: the convergence run at this accuracy is that repeat (no second run).
+          const h::History r = sim_repeats == 1 && a == S.simbody_acc.back() && sim_loose.t.size() > 0
+                                   ? sim_loose
+                                   : timed(sim_repeats, [&] { return h::runSimbody(p, sim(a), q0); });
           if (!r.ok) { cs.notes += "Simbody acc " + num(a) + " failed: " + r.message + ". "; continue; }
           cs.timing.push_back({"Simbody", "accuracy=" + num(a), r.seconds, compare(p, r, ref, S.force_margin).defl, 1, 0});
         }

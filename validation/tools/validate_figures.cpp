@@ -272,6 +272,7 @@ int main(int argc, char** argv) {
           sc.model.loads = {{2, sc.model.wheels[0].node, flextrack::Uy, -W, {}}};
           sc.run.initial.kind = flextrack::InitialState::Kind::Rest;
           sc.run.motion = flextrack::makeConstantSpeed(0.0, v);
+          sc.model.rails[0].exit_length = v * T1 + L;  // the free vibration after the exit
           sc.run.t_end = t_end;
           sc.run.output_dt = t_end / (nt - 1);
           sc.run.integrator.dt = t_end / 16000;
