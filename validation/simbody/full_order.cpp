@@ -705,8 +705,11 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
     for (int p = 0; p < nvp; ++p) vprobes(recorded, p) = sh.b2.phys(options.vehicle_probes[p], z2);
     // lambda = force on the structure (Simbody applies -A^T lambda: on the wheel -lambda).
     const SimTK::Vector lam = model.contact.getMultipliersAsVector(copy);
-    for (int k = 0; k < nw; ++k)
-      for (int c = 0; c < dim; ++c) fc[k](recorded, c) = lam[k * dim + c];
+    // Off the rails the multiplier is the force on the rigid track: the structure gets 0.
+    for (int k = 0; k < nw; ++k) {
+      const bool on = sh.kin(k, copy.getTime()).on;
+      for (int c = 0; c < dim; ++c) fc[k](recorded, c) = on ? lam[k * dim + c] : 0.0;
+    }
     cerr[recorded] = maxAbs(copy.getQErr());
     ++recorded;
   };

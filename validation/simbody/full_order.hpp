@@ -136,7 +136,8 @@ struct FullOrderResult {
   Eigen::MatrixXd probe_velocities;             ///< times x probes
   Eigen::MatrixXd vehicle_probes;               ///< times x vehicle probes
   /// contact_forces[k]: times x dim, force of wheel k ON the structure, global components,
-  /// positive along +axis (the paper's F_c; a parked mass m under gravity g gives m g).
+  /// positive along +axis (the paper's F_c; a parked mass m under gravity g gives m g);
+  /// 0 while the wheel is on the rigid approach/exit track.
   std::vector<Eigen::MatrixXd> contact_forces;
   Eigen::VectorXd constraint_error;             ///< max |position error| at each output time [m]
   std::vector<FullOrderEvent> events;

@@ -267,7 +267,7 @@ BOOST_AUTO_TEST_CASE(free_vibration_periods_match_fe_eigenvalues) {
 BOOST_AUTO_TEST_CASE(moving_force_matches_closed_form_series) {
   // A force P (downward) on a vehicle of negligible mass (mu = 1e-6) crosses a pinned-pinned
   // beam of 10 consistent-mass Hermite elements (modal sliders, ALL 29 modes) at constant
-  // speed, alpha = pi v / (omega_1 L) = 0.5, undamped, beam at rest at t = 0. Midspan deflection
+  // speed, alpha = pi v / (omega_1 L) = 0.4, undamped, beam at rest at t = 0. Midspan deflection
   // against the closed-form modal series of the continuous Euler-Bernoulli beam (Fryba):
   //   w(L/2, t) = -sum_n 2 P L^3 / (pi^4 EI n^4) sin(n pi/2)
   //               [sin(n Omega t) - (n Omega / omega_n) sin(omega_n t)] / (1 - (n Omega/omega_n)^2),
@@ -275,7 +275,7 @@ BOOST_AUTO_TEST_CASE(moving_force_matches_closed_form_series) {
   const BeamData b;
   const int ne = 10;
   const FeModel beam = pinnedBeam(b, ne, false);
-  const double P = 1e4, mu = 1e-6, alpha = 0.5;
+  const double P = 1e4, mu = 1e-6, alpha = 0.4;  // (0.5 would leave the continuous beam exactly at rest at t_exit)
   const double v = alpha * b.omega(1) * b.L / kPi, t_exit = b.L / v, Omega = kPi * v / b.L;
   FullOrderScene sc = oneWheelScene(beam, mu * b.mpl() * b.L, 0.0);
   sc.s = [v](double t) { return v * t; };
@@ -286,7 +286,7 @@ BOOST_AUTO_TEST_CASE(moving_force_matches_closed_form_series) {
   o.integrator = "rkm";
   o.accuracy = 1e-8;
   const int nout = 40;
-  for (int k = 1; k < nout; ++k) o.output_times.push_back(k * t_exit / nout);
+  for (int k = 1; k <= nout + 4; ++k) o.output_times.push_back(k * t_exit / nout);  // to 1.1 t_exit
   const int mid = beam.dof(ne / 2, 1);
   o.probes = {mid};
   const FullOrderResult r = runFullOrder(sc, o);
@@ -294,11 +294,33 @@ BOOST_AUTO_TEST_CASE(moving_force_matches_closed_form_series) {
   BOOST_TEST(r.structure_coordinates == "modal");
   BOOST_TEST(r.num_bodies == beam.numDofs() + 2);
   BOOST_TEST(r.num_constraints == 2);
-  // The wheel crossed the interior nodes 1..9 (node 10 is reached at t_exit, after the run).
-  BOOST_TEST(r.events.size() == 9u);
+  // The wheel crossed the interior nodes 1..9 and left over the support (node 10).
+  BOOST_REQUIRE(r.events.size() == 10u);
+  BOOST_TEST(r.events.back().rail_node == ne);
+  BOOST_TEST(std::abs(r.events.back().time - t_exit) <= 1e-12 * t_exit);
+  // Leaving over the support the wheel's vertical velocity jumps from v theta(L) to 0 (rigid
+  // track): the reported jump against the series slope at x = L, t = t_exit:
+  //   theta(L) = -sum_n 2 P L^2 / (pi^3 EI n^3) cos(n pi) [...](t_exit).
+  double theta = 0;
+  for (int n = 1; n <= 2000; ++n) {
+    const double ratio = n * Omega / b.omega(n);
+    theta -= 2 * P * b.L * b.L / (std::pow(kPi, 3) * b.EI() * std::pow(n, 3)) * std::cos(n * kPi) *
+             (std::sin(n * Omega * t_exit) - ratio * std::sin(b.omega(n) * t_exit)) / (1 - ratio * ratio);
+  }
+  BOOST_TEST_MESSAGE("exit: velocity jump " << r.events.back().velocity_error << " m/s, v theta(L) " << v * std::abs(theta));
+  // Tolerance: the FE end rotation carries the same modal phase errors as the deflection, with
+  // slope weights (alpha/n)/n^3 (normalised by 2 P L^2 / (pi^3 EI) = 0.038 rad) and all n
+  // (cos(n pi) != 0): 2.1e-5 n^2 for n = 1..5 (1.2e-3) and twice the weight for the FE-
+  // unresolved n = 6..9 (1.3e-3), 2.5e-3 of 0.038 rad; theta(L) = 0.0185 rad here, so 5.2e-3 of
+  // it, plus the slope-series truncation at 2000 terms (1/(2 2000^2) relative, 1.3e-7): 5.5e-3.
+  BOOST_TEST(std::abs(r.events.back().velocity_error - v * std::abs(theta)) <= 5.5e-3 * v * std::abs(theta));
   double err = 0, peak = 0, ferr = 0;
   for (int i = 0; i < r.times.size(); ++i) {
     const double t = r.times[i];
+    if (t >= t_exit) {  // off the beam: no force on the structure
+      BOOST_TEST(r.contact_forces[0](i, 1) == 0.0);
+      continue;
+    }
     double w = 0;
     for (int n = 1; n <= 100; ++n) {
       const double ratio = n * Omega / b.omega(n);
@@ -320,11 +342,11 @@ BOOST_AUTO_TEST_CASE(moving_force_matches_closed_form_series) {
   // high by (n k1 h)^4 / 1440 (half the eigenvalue error (kh)^4/720, k1 h = pi/10), so its
   // error is about (alpha/n^5)(n^2 pi/alpha)(n^4 9.7e-3/1440) = 2.1e-5 n. At midspan only odd
   // n count: n = 1, 3, 5 give 1.9e-4; n = 7, 9 (FE phase error > 1 rad, so bounded by twice
-  // their weight) 6e-5 + 2e-5. The quasi-static part is exact at the nodes (midspan is one).
+  // their weight) 5e-5 + 1e-5. The quasi-static part is exact at the nodes (midspan is one).
   // Further: vehicle inertia mu = 1e-6, series truncation (sum_{n>100} 1/n^4 < 3.4e-7), RKM at
-  // accuracy 1e-8 over ~8e3 steps (8e-5 at most, errors adding linearly). Sum 3.5e-4; the
+  // accuracy 1e-8 over ~1.1e4 steps (1.1e-4 at most, errors adding linearly). Sum 3.6e-4; the
   // estimate is an upper bound (the modal phase errors do not all add in phase).
-  BOOST_TEST(err <= 3.5e-4 * peak);
+  BOOST_TEST(err <= 3.6e-4 * peak);
   // Contact force = P up to the wheel's inertia mu rho L |y''| (|y''| <= omega_max^2 w... here
   // ~ (200 rad/s)^2 x 1e-2 m = 4e2 m/s^2 at most for the resolved modes) = 3e-4 x 4e2 = 0.13 N,
   // plus the integrator's constraint-projection noise; 1e-4 P = 1 N.
