@@ -170,8 +170,10 @@ BOOST_AUTO_TEST_CASE(time_varying_mass_needs_the_acceleration_form_when_alpha_m_
   // The limitation documented for the force form is real: at h = 1/1600 and 1/3200 s the
   // first-order term dominates for rho_inf = 0.5 (orders measured 0.90 and 0.95). An order
   // in [0.7, 1.3] cannot be confused with 2.
-  const double e1 = timeVaryingError(alphaOptions(0.5, 1.0 / 1600), true);
-  const double e2 = timeVaryingError(alphaOptions(0.5, 1.0 / 3200), true);
+  IntegratorOptions force1 = alphaOptions(0.5, 1.0 / 1600), force2 = alphaOptions(0.5, 1.0 / 3200);
+  force1.alpha_acceleration_form = force2.alpha_acceleration_form = false;  // not the default
+  const double e1 = timeVaryingError(force1, true);
+  const double e2 = timeVaryingError(force2, true);
   const double p = std::log2(e1 / e2);
   BOOST_TEST_INFO("force form, time-varying M, rho_inf=0.5: observed order " << p);
   BOOST_TEST((p >= 0.7 && p <= 1.3));

@@ -39,13 +39,17 @@ class ReducedSystem final : public SecondOrderSystem {
         return;
       }
     }
-    flextrack::evaluate(model_, ws_, s, motion_.sDot(t), motion_.sDdot(t), t, side);
+    // At a motion breakpoint reached from the left, s'' takes its left limit (the step that
+    // ends there belongs to the phase before it).
+    const double sdd = t == left_limit_at ? motion_.sDdot(t - 1e-12 * (1 + std::abs(t))) : motion_.sDdot(t);
+    flextrack::evaluate(model_, ws_, s, motion_.sDot(t), sdd, t, side);
     M = ws_.M0;
     C = ws_.C;
     K = ws_.K;
     F = ws_.F;
   }
   int side = +1;
+  double left_limit_at = std::numeric_limits<double>::quiet_NaN();
   std::string error;
 
  private:
@@ -275,6 +279,17 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   const long n_out = std::max(1L, static_cast<long>(std::ceil((run.t_end - t0) / out_dt - 1e-9)));
 
   std::string growth_message;
+  // Energy floor of the growth bound: the vehicle's travel kinetic energy 1/2 m v_max^2
+  // (m = p_s^T Mcc p_s, the vehicle mass along the track), so that the onset of a run from
+  // rest, where every energy is tiny, is not taken for growth.
+  double E_floor = 0;
+  {
+    double vmax = 0;
+    std::vector<double> ts = motion.breakpoints(run.t_start, run.t_end);
+    for (int i = 0; i <= 200; ++i) ts.push_back(run.t_start + (run.t_end - run.t_start) * i / 200);
+    for (double t : ts) vmax = std::max(vmax, std::abs(motion.sDot(t)));
+    E_floor = 0.5 * model.pdir().dot(model.MccP()) * vmax * vmax;
+  }
   double E0 = 0, W_drive = 0, W_load = 0, W_damp = 0, W_jump = 0, E_scale = 0;
   double P_prev = 0, Pd_prev = 0, Pl_prev = 0;
   auto sample = [&](double t, int side) {
@@ -312,7 +327,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
       // Growth bound: with fixed-step methods the powers are integrated every step, so an
       // energy balance off by more than half the energy scale means the solution is growing
       // (an unstable step) - stop instead of writing numbers that look right.
-      if (fixed && E_scale > 0 && r > 0.5 * E_scale) {
+      if (fixed && r > 0.5 * std::max(E_scale, E_floor)) {
         std::ostringstream os;
         os << "energy balance violated at t = " << t << " s (step " << integ->stats().steps << "): residual " << r
            << " J against an energy scale of " << E_scale
@@ -352,27 +367,58 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     for (int j = 1; j <= n_sub && res.ok; ++j) {
       const double tb = j == n_sub ? t_out : t_seg0 + (t_out - t_seg0) * j / n_sub;
       const double ta = integ->t();
-      // Contact switch points inside (ta, tb]: one-sided limits and the velocity jump.
-      std::vector<double> sw = ck.switchPoints(motion.s(ta), motion.s(tb));
-      if (motion.s(tb) < motion.s(ta)) std::reverse(sw.begin(), sw.end());
-      for (double s_e : sw) {
+      // Events inside (ta, tb], in time order: contact switch points (one-sided limits and
+      // the velocity jump) and the motion's breakpoints (s'' jumps: the step ends there and
+      // the integrator restarts, so no step straddles a discontinuity of the coefficients).
+      struct Event {
+        double t;
+        bool contact;
+        double s_e;
+      };
+      std::vector<Event> events;
+      for (double s_e : ck.switchPoints(motion.s(ta), motion.s(tb))) {
         const double fa = motion.s(ta) - s_e, fb = motion.s(tb) - s_e;
         const double tol = 1e-12 * (1 + std::abs(s_e));  // as ContactKinematics::switchPoints
         const bool at_end = std::abs(fb) <= tol;
         if (!at_end && fa != 0 && (fa > 0) == (fb > 0)) continue;  // not crossed monotonically here
-        const double te = at_end ? tb : crossingTime(motion, s_e, integ->t(), tb);
-        const int side_before = motion.sDot(te) < 0 ? +1 : -1;
+        events.push_back({at_end ? tb : crossingTime(motion, s_e, ta, tb), true, s_e});
+      }
+      for (double tbp : motion.breakpoints(ta, tb)) events.push_back({tbp, false, 0.0});
+      std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
+      for (const Event& ev : events) {
+        const double te = ev.t;
+        const int side_before = ev.contact ? (motion.sDot(te) < 0 ? +1 : -1) : sys.side;
         if (te > integ->t()) {
           sys.side = side_before;
+          if (!ev.contact) sys.left_limit_at = te;
           const StepStatus st = integ->advanceTo(te);
+          sys.left_limit_at = std::numeric_limits<double>::quiet_NaN();
           if (!st.ok) {
             fail(sys.error.empty() ? st.message : sys.error);
             break;
           }
-          sample(te, side_before);
+          if (ev.contact) {
+            sample(te, side_before);
+          } else {
+            // The powers just before the breakpoint: s'' from the left and the acceleration
+            // that goes with it (the integrator's a() at te already uses the value after).
+            const double sdd_left = motion.sDdot(te - 1e-12 * (1 + std::abs(te)));
+            evaluate(model, ws, motion.s(te), motion.sDot(te), sdd_left, te, sys.side);
+            const Eigen::VectorXd a_left = ws.M0.ldlt().solve(ws.F - ws.C * integ->v() - ws.K * integ->d());
+            recover(model, ws, integ->d(), integ->v(), a_left, te, rec);
+          }
           accumulate(te - t_prev);
           t_prev = te;
         }
+        if (!ev.contact) {  // restart with the acceleration after the breakpoint
+          integ->reset(integ->d(), integ->v());
+          sample(te, sys.side);  // the powers after it (s'' jumped; F_c with it)
+          P_prev = rec.drive_power;
+          Pl_prev = rec.load_power;
+          Pd_prev = rec.damping_power;
+          continue;
+        }
+        const double s_e = ev.s_e;
         if (!run.velocity_jumps) {
           sys.side = -side_before;
           continue;

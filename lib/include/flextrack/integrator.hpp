@@ -54,7 +54,7 @@ struct IntegratorOptions {
   /// only first order when M varies and alpha_m != alpha_f. true: the form of Arnold & Bruls
   /// (2007), equation of motion at t_{n+1} and interpolated accelerations, second order also
   /// for a time-varying M. Both are the same method when M is constant.
-  bool alpha_acceleration_form = false;
+  bool alpha_acceleration_form = true;  // M0(s) varies along the track: second order needs this form
 };
 
 /// A time stepper for SecondOrderSystem. Usage: initialize, then advanceTo(t_out) for
