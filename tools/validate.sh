@@ -10,26 +10,35 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 mode=quick
-case "${1:---quick}" in
-  --quick) mode=quick ;;
-  --full) mode=full ;;
-  *) echo "usage: tools/validate.sh [--quick | --full]" >&2; exit 2 ;;
-esac
+assemble_only=0
+for arg in "$@"; do
+  case "$arg" in
+    --quick) mode=quick ;;
+    --full) mode=full ;;
+    # Only rebuild report.md from the matrix.md, figures.md and runtime.txt already in the output
+    # directory (when the two programs were run by hand).
+    --assemble-only) assemble_only=1 ;;
+    *) echo "usage: tools/validate.sh [--quick | --full] [--assemble-only]" >&2; exit 2 ;;
+  esac
+done
 
 # FLEXTRACK_BUILD_DIR: build directory (default build/, as tools/build.sh).
 build=${FLEXTRACK_BUILD_DIR:-build}
-tools/deps.sh
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j2 --target validate validate_figures
-
 out=docs/validation/$mode
-rm -rf "$out"
-mkdir -p "$out"
-start=$(date +%s)
 status=0
-"$build"/validation/validate "--$mode" --root . --out "$out" || status=1
-"$build"/validation/validate_figures "--$mode" --root . --out "$out" || status=1
-end=$(date +%s)
+if [[ $assemble_only -eq 0 ]]; then
+  tools/deps.sh
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" -j2 --target validate validate_figures
+  rm -rf "$out"
+  mkdir -p "$out"
+  start=$(date +%s)
+  "$build"/validation/validate "--$mode" --root . --out "$out" || status=1
+  "$build"/validation/validate_figures "--$mode" --root . --out "$out" || status=1
+  end=$(date +%s)
+  echo "$((end - start))" > "$out/runtime.txt"
+fi
+runtime=$(cat "$out/runtime.txt" 2>/dev/null || echo unknown)
 
 build_type=$(sed -n 's/^CMAKE_BUILD_TYPE:[A-Z]*=//p' "$build"/CMakeCache.txt)
 cxx=$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build"/CMakeCache.txt)
@@ -42,18 +51,20 @@ cpu=$(lscpu 2>/dev/null | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
   echo
   echo "- Machine: ${cpu:-unknown CPU}, $(nproc) cores visible, $(uname -srm)."
   echo "- Build: CMake build type ${build_type:-unknown}, $("$cxx" --version | head -1)."
-  echo "- Run time of the two programs: $((end - start)) s (build excluded). Timings were taken on a machine shared with other jobs: absolute times are noisy; ratios within one run are what the tables compare."
+  echo "- Run time of the two programs: $runtime s (build excluded). Timings were taken on a machine shared with other jobs: absolute times are noisy; ratios within one run are what the tables compare."
   echo
   echo "Contents: the validation matrix (accuracy, convergence, error against run time) and the paper's figures. Every number below was computed in this run; the CSV files beside this report hold the data of every table and plot."
   echo
-  for part in matrix figures; do
-    if [[ -s "$out/$part.md" ]]; then cat "$out/$part.md"; else echo "**$part.md was not written: the program failed.**"; fi
-    echo
-  done
+  # matrix.md, or matrix_<case>.md when the cases were run as separate processes (--only).
+  shopt -s nullglob
+  parts=("$out"/matrix*.md)
+  if [[ ${#parts[@]} -eq 0 ]]; then echo "**matrix.md was not written: the program failed.**"; fi
+  for part in "${parts[@]}"; do cat "$part"; echo; done
+  if [[ -s "$out/figures.md" ]]; then cat "$out/figures.md"; else echo "**figures.md was not written: the program failed.**"; fi
 } > "$out/report.md"
 rm -f "$out"/*.gp.tmp
 if [[ $status -ne 0 ]]; then
   echo "validate.sh: a validation program failed; see $out/report.md" >&2
 fi
-echo "validate.sh: report $(pwd)/$out/report.md ($((end - start)) s)"
+echo "validate.sh: report $(pwd)/$out/report.md ($runtime s)"
 exit $status

@@ -194,7 +194,11 @@ int main(int argc, char** argv) {
         return o;
       };
       // Reduced runs at the scene's step (the accuracy table) for every m1.
-      std::vector<int> m1s = S.m1;
+      // Example 2: m1 counts the 3 rigid-body modes and the initial state is the first flexible
+      // mode, so m1 >= 4.
+      std::vector<int> m1s;
+      for (int m : S.m1)
+        if (c.example == 1 || m >= 4) m1s.push_back(m);
       m1s.push_back(-1);
       std::map<int, h::History> red;
       for (int m : m1s) red[m] = h::runReduced(p, m < 0 ? p.dofs : m, ga(scene_steps));
@@ -252,7 +256,8 @@ int main(int argc, char** argv) {
           names.push_back(n + "_load0 [N]");
           cols.push_back(x.loads.col(0));
         };
-        add("reduced_m1=2", red[2]);
+        if (red.count(2)) add("reduced_m1=2", red[2]);
+        else add("reduced_m1=4", red[4]);
         add("reduced_m1=8", red[8]);
         add("reduced_all", red[-1]);
         add("simbody", ref);
