@@ -735,14 +735,23 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
       integ->setFinalTime(t_end);
       integ->initialize(state);
       ++res.segments;
+      // stepTo may return before reaching the report time (the first call after initialize
+      // returns StartOfContinuousInterval without stepping): repeat until it is reached.
+      auto advanceTo = [&](double tr) {
+        while (integ->getTime() < tr) {
+          integ->stepTo(tr, t_end);
+          if (integ->isSimulationOver() && integ->getTime() < tr)
+            throw std::runtime_error("integrator stopped early: " +
+                                     SimTK::Integrator::getTerminationReasonString(integ->getTerminationReason()));
+        }
+      };
       while (next_out < nt && options.output_times[next_out] <= t_end) {
         const double tr = options.output_times[next_out];
-        if (tr <= integ->getTime()) { record(integ->getState()); ++next_out; continue; }
-        integ->stepTo(tr, t_end);
+        advanceTo(tr);
         record(integ->getState());
         ++next_out;
       }
-      if (integ->getTime() < t_end) integ->stepTo(t_end, t_end);
+      advanceTo(t_end);
       res.steps += integ->getNumStepsTaken();
       res.realizations += integ->getNumRealizations();
       state = integ->getState();
