@@ -40,6 +40,7 @@ Modes lowestModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatri
     throw std::invalid_argument("modes: found " + std::to_string(m) + ", expected 1 <= modes <= " +
                                 std::to_string(n) + " (the number of free DOFs)");
   Modes out;
+  bool k_definite = false;  // K proved positive definite (dense inverted solve): no rigid modes
   // Scale of the spectrum for the shift and the rigid-mode threshold.
   double kmax = 0, mmax = 0;
   for (int i = 0; i < n; ++i) {
@@ -51,11 +52,45 @@ Modes lowestModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatri
   if (n <= 600 || 3 * m > n) {
     // Small problem: dense generalized solve (all modes), keep the lowest m.
     const Eigen::MatrixXd Kd(K), Md(M);
-    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kd, Md);
-    if (es.info() != Eigen::Success)
-      throw std::runtime_error("modal reduction: dense eigen-solve failed (is M positive definite?)");
-    out.lambda = es.eigenvalues().head(m);
-    out.phi = es.eigenvectors().leftCols(m);
+    // K M-solve: eigenvalue errors are about eps * lambda_max, so when lambda_max / lambda_1
+    // exceeds ~1e12 (a 5 mm element next to 4 m ones: tiny rotary masses on huge stiffnesses)
+    // the lowest modes are lost in round-off and even read as rigid. When K is positive
+    // definite (same test as the sparse branch), solve M x = nu K x instead (nu = 1/lambda):
+    // its errors are eps * nu_max = eps / lambda_1, so the lowest modes keep full accuracy.
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
+    const bool k_pd = ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() > 1e-13 * ldlt.vectorD().maxCoeff();
+    bool done = false;
+    if (k_pd) {
+      // K = L L^T, C = L^-1 M L^-T, C y = nu y, x = L^-T y (x^T K x = 1, x^T M x = nu).
+      const Eigen::LLT<Eigen::MatrixXd> llt(Kd);
+      if (llt.info() == Eigen::Success) {
+        Eigen::MatrixXd C = llt.matrixL().solve(Md);
+        C = llt.matrixL().solve(C.transpose()).eval();
+        C = 0.5 * (C + C.transpose()).eval();
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C);  // nu ascending
+        // Only the m largest nu are used; the smallest (the stiffest modes) may come out at
+        // round-off, eps * nu_max, even slightly negative: that is expected and harmless.
+        if (es.info() == Eigen::Success && es.eigenvalues()(n - m) > 0) {
+          out.lambda.resize(m);
+          out.phi.resize(n, m);
+          for (int j = 0; j < m; ++j) {
+            const double nu = es.eigenvalues()(n - 1 - j);  // largest nu = lowest lambda
+            out.lambda(j) = 1.0 / nu;
+            // phi = x / sqrt(nu): phi^T M phi = 1
+            out.phi.col(j) = llt.matrixU().solve(es.eigenvectors().col(n - 1 - j)) / std::sqrt(nu);
+          }
+          done = true;
+          k_definite = true;
+        }
+      }
+    }
+    if (!done) {
+      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kd, Md);
+      if (es.info() != Eigen::Success)
+        throw std::runtime_error("modal reduction: dense eigen-solve failed (is M positive definite?)");
+      out.lambda = es.eigenvalues().head(m);
+      out.phi = es.eigenvectors().leftCols(m);
+    }
   } else {
     // Shift-and-invert Lanczos (Spectra) about sigma <= 0. First try sigma = 0 (a supported
     // structure: K is positive definite). A free structure has rigid-body modes, K is
@@ -109,7 +144,10 @@ Modes lowestModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatri
   const double rigid_abs = 1e-10 * lambda_scale;
   const double rigid_rel = rigid_tol * rigid_tol * out.lambda.maxCoeff();
   out.rigid = 0;
-  for (int i = 0; i < out.lambda.size(); ++i) {
+  // (The diagonal ratio lambda_scale can exceed the true lambda_1 by 1e14 when a 5 mm element
+  // sits next to 4 m ones, 12 EI / l^3 being huge: a K known to be positive definite has no
+  // rigid-body modes, whatever the thresholds say.)
+  for (int i = 0; i < out.lambda.size() && !k_definite; ++i) {
     if (std::abs(out.lambda(i)) <= std::max(rigid_abs, rigid_rel) && out.lambda.maxCoeff() > 0) {
       out.rigid++;
       out.lambda(i) = 0;  // exact zero: a rigid mode has no strain energy
