@@ -1,0 +1,55 @@
+#pragma once
+// Helpers of the extreme-case tests (tests/extreme_*_test.cpp): load a scene of
+// reference_models/extreme/, run it, read columns, compare with a refined run.
+
+#include <boost/test/unit_test.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/scene.hpp"
+#include "flextrack/simulation.hpp"
+
+namespace extreme {
+
+inline std::string scenePath(const std::string& name) {
+  return std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/extreme/" + name + ".json";
+}
+
+inline flextrack::Scene load(const std::string& name) { return flextrack::loadScene(scenePath(name)); }
+
+/// Column index by name; fails the test if absent.
+inline int column(const flextrack::RunResult& r, const std::string& name) {
+  const auto it = std::find(r.columns.begin(), r.columns.end(), name);
+  BOOST_REQUIRE_MESSAGE(it != r.columns.end(), "no column \"" << name << "\"");
+  return static_cast<int>(it - r.columns.begin());
+}
+
+inline double maxAbs(const flextrack::RunResult& r, int c) {
+  double m = 0;
+  for (const Eigen::VectorXd& row : r.rows) m = std::max(m, std::abs(row(c)));
+  return m;
+}
+
+/// Run a scene with the fixed step divided by `refine` (same output samples).
+inline flextrack::RunResult run(const flextrack::Scene& scene, int refine = 1) {
+  flextrack::RunSpec spec = scene.run;
+  spec.integrator.dt /= refine;
+  const flextrack::ReducedModel model(scene.model);
+  return flextrack::simulate(model, spec);
+}
+
+/// max_t |a(t) - b(t)| / max_t |b(t)| over column c of two runs sampled at the same times.
+inline double relativeDifference(const flextrack::RunResult& a, const flextrack::RunResult& b, int c) {
+  BOOST_REQUIRE_EQUAL(a.rows.size(), b.rows.size());
+  double d = 0;
+  for (std::size_t i = 0; i < a.rows.size(); ++i) {
+    BOOST_REQUIRE_LE(std::abs(a.rows[i](0) - b.rows[i](0)), 1e-9 * (1 + std::abs(b.rows[i](0))));
+    d = std::max(d, std::abs(a.rows[i](c) - b.rows[i](c)));
+  }
+  return d / maxAbs(b, c);
+}
+
+}  // namespace extreme

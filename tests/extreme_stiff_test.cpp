@@ -1,0 +1,190 @@
+// Stiff cases (reference_models/extreme/): a vehicle body on springs whose fixed-interface
+// frequency is 1e2 .. 1e5 omega_1, a structure with 150 modes (omega_max / omega_1 > 1e4),
+// undamped long runs (energy drift) and a free-free structure (momentum). Explicit Runge-Kutta
+// must be refused up front with the stable step named, or handled; generalized-alpha must stay
+// stable at steps chosen for the low modes. Figures: docs/stability.md.
+
+#define BOOST_TEST_MODULE extreme_stiff
+#include <boost/test/unit_test.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "extreme_common.hpp"
+
+using namespace flextrack;
+
+namespace {
+
+/// Highest frequency of the reduced system at t = 0 [rad/s], for the messages.
+double omegaMax(const Scene& scene) {
+  const ReducedModel model(scene.model);
+  const Modes& m1 = model.structureModes();
+  double w = m1.lambda.size() ? std::sqrt(m1.lambda.maxCoeff()) : 0;
+  const VehicleReduction& red = model.vehicleReduction();
+  if (red.lambda2.size()) w = std::max(w, std::sqrt(red.lambda2.maxCoeff()));
+  return w;
+}
+
+/// Generalized-alpha at the scene's step (200 steps per period of mode 1, far above the stable
+/// step of an explicit method for the stiff mode) is stable and its low-mode response is
+/// converged: the midspan history moves by less than 1% of its peak at a quarter of the step
+/// (the 4/3 Richardson factor of checkConverged in extreme_speed_test applies).
+void checkGalpha(const std::string& name) {
+  const Scene scene = extreme::load(name);
+  const RunResult coarse = extreme::run(scene, 1);
+  BOOST_REQUIRE_MESSAGE(coarse.ok, name << ": " << coarse.message);
+  const RunResult fine = extreme::run(scene, 4);
+  BOOST_REQUIRE_MESSAGE(fine.ok, name << ": " << fine.message);
+  const int mid = extreme::column(coarse, "midspan [m]");
+  const double err = extreme::relativeDifference(coarse, fine, mid);
+  BOOST_TEST_MESSAGE(name << ": omega_max " << omegaMax(scene) << " rad/s, omega_max dt "
+                          << omegaMax(scene) * scene.run.integrator.dt << ", steps " << coarse.stats.steps << ", wall "
+                          << coarse.wall_seconds << " s, error vs 4x steps " << err << ", energy balance "
+                          << coarse.energy_balance_max << " (4x: " << fine.energy_balance_max << ")");
+  BOOST_CHECK_LT(err, 1e-2);
+  // No growth: with the body on stiff springs its displacement follows the wheels, which ride
+  // the beam: it stays within twice the largest beam deflection seen.
+  if (std::find(coarse.columns.begin(), coarse.columns.end(), "body_uy [m]") != coarse.columns.end()) {
+    const int body = extreme::column(coarse, "body_uy [m]");
+    BOOST_CHECK_LE(extreme::maxAbs(coarse, body), 2 * extreme::maxAbs(coarse, mid));
+  }
+  // Energy: generalized-alpha (rho_inf = 0.9) dissipates the unresolved stiff mode, and that
+  // loss shows in the balance residual; it must stay a small fraction of the energy scale.
+  // Observed up to 2.2e-2 at 1e4 omega_1 (docs/stability.md); 0.05 catches growth (the growth
+  // stop itself fires at 0.5).
+  BOOST_CHECK_LT(coarse.energy_balance_max, 0.05);
+}
+
+/// Explicit Runge-Kutta on a stiff system: refused before integrating, with the stable step,
+/// the mode and the advice in the message, and quickly (no crawl).
+void checkExplicitRefused(const std::string& name) {
+  const Scene scene = extreme::load(name);
+  const ReducedModel model(scene.model);
+  const double h_stable = 2.8 / omegaMax(scene);  // the RK45 imaginary-axis limit, about
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const RunResult r = simulate(model, scene.run);
+    BOOST_FAIL(name << ": explicit run not refused (ok = " << r.ok << ", " << r.stats.steps << " steps)");
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    BOOST_TEST_MESSAGE(name << ": refused: " << msg);
+    BOOST_CHECK(msg.find("stability limit") != std::string::npos);
+    BOOST_CHECK(msg.find("mode") != std::string::npos);
+    BOOST_CHECK(msg.find("generalized_alpha") != std::string::npos);
+    // The named step is 2.8 / omega_max to the 6 digits printed (or close: the reduced
+    // system's omega_max at t = 0 includes the contact coupling, within 1% of the separate
+    // bodies' largest frequency for these light wheels).
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2g", h_stable);
+    BOOST_CHECK_MESSAGE(msg.find(std::string(buf).substr(0, 3)) != std::string::npos,
+                        "stable step " << buf << " not in: " << msg);
+  }
+  BOOST_CHECK_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(stiff_vehicle_galpha_1e2) { checkGalpha("stiff_vehicle_1e2_galpha"); }
+BOOST_AUTO_TEST_CASE(stiff_vehicle_galpha_1e3) { checkGalpha("stiff_vehicle_1e3_galpha"); }
+BOOST_AUTO_TEST_CASE(stiff_vehicle_galpha_1e4) { checkGalpha("stiff_vehicle_1e4_galpha"); }
+BOOST_AUTO_TEST_CASE(stiff_vehicle_galpha_1e5) { checkGalpha("stiff_vehicle_1e5_galpha"); }
+
+// RK45 at 1e2 omega_1 is handled (the stable step allows the run); it agrees with
+// generalized-alpha at a quarter of its step to the 1% of the generalized-alpha check.
+BOOST_AUTO_TEST_CASE(stiff_vehicle_rk45_1e2_handled) {
+  const Scene scene = extreme::load("stiff_vehicle_1e2_rk45");
+  const RunResult rk = extreme::run(scene);
+  BOOST_REQUIRE_MESSAGE(rk.ok, rk.message);
+  const RunResult ga = extreme::run(extreme::load("stiff_vehicle_1e2_galpha"), 4);
+  BOOST_REQUIRE(ga.ok);
+  const double err = extreme::relativeDifference(rk, ga, extreme::column(rk, "midspan [m]"));
+  BOOST_TEST_MESSAGE("stiff_vehicle_1e2_rk45: steps " << rk.stats.steps << " (" << rk.stats.rejected
+                                                      << " rejected), wall " << rk.wall_seconds << " s, vs galpha "
+                                                      << err << ", energy balance " << rk.energy_balance_max);
+  BOOST_CHECK_LT(err, 1e-2);
+}
+BOOST_AUTO_TEST_CASE(stiff_vehicle_rk45_1e4_refused) { checkExplicitRefused("stiff_vehicle_1e4_rk45"); }
+BOOST_AUTO_TEST_CASE(stiff_vehicle_rk45_1e5_refused) { checkExplicitRefused("stiff_vehicle_1e5_rk45"); }
+BOOST_AUTO_TEST_CASE(many_modes_rk45_refused) { checkExplicitRefused("many_modes_rk45"); }
+
+// 150 modes, omega_max / omega_1 > 1e4: generalized-alpha at 4000 steps (omega_max dt > 30)
+// stays stable and gives the low-mode response: midspan within 1% of the 12-mode run of the
+// same crossing (the modes 13..150 add less than the truncation bound sum_{n>12} n^-4 to a
+// point-load deflection, and their dynamic part is damped).
+BOOST_AUTO_TEST_CASE(many_modes_galpha) {
+  Scene scene = extreme::load("many_modes_galpha");
+  const double w_ratio = omegaMax(scene) / 35.756;
+  BOOST_CHECK_GE(w_ratio, 1e4);
+  scene.run.integrator.dt *= 4;  // 1000 steps keeps the test short; still omega_1 dt = 0.35
+  const RunResult r = extreme::run(scene);
+  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  // The same scene with the 40-element beam and 12 modes (the other extreme scenes' beam).
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(extreme::scenePath("many_modes_galpha")));
+  j["structure"]["elements"] = 40;
+  j["structure"]["modes"] = 12;
+  Scene base = parseScene(j.dump(), extreme::scenePath("many_modes_galpha"));
+  base.run.integrator.dt = scene.run.integrator.dt;
+  const RunResult r12 = extreme::run(base);
+  BOOST_REQUIRE_MESSAGE(r12.ok, r12.message);
+  const double diff = extreme::relativeDifference(r, r12, extreme::column(r, "midspan [m]"));
+  BOOST_TEST_MESSAGE("many_modes_galpha: omega_max/omega_1 " << w_ratio << ", steps " << r.stats.steps << ", wall "
+                                                            << r.wall_seconds << " s, vs 12 modes " << diff
+                                                            << ", energy balance " << r.energy_balance_max);
+  BOOST_CHECK_LT(diff, 1e-2);
+  BOOST_CHECK_LT(r.energy_balance_max, 1e-3);
+}
+
+// Undamped, rho_inf = 1 (no numerical dissipation): the energy balance residual stays bounded
+// and does not grow secularly. Run at 1e5 steps here (the scene's 1e6 in docs/stability.md):
+// the residual of the second half of the run must not exceed twice that of the first half
+// (secular growth would make it grow with time; a bounded oscillating error does not).
+BOOST_AUTO_TEST_CASE(undamped_long_run) {
+  Scene scene = extreme::load("undamped_1e6_steps");
+  scene.run.integrator.dt *= 10;
+  const RunResult r = extreme::run(scene);
+  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  const int res = extreme::column(r, "E_residual [J]"), E = extreme::column(r, "E [J]");
+  double first = 0, second = 0, scale = 0;
+  for (std::size_t i = 0; i < r.rows.size(); ++i) {
+    (i < r.rows.size() / 2 ? first : second) = std::max(i < r.rows.size() / 2 ? first : second, std::abs(r.rows[i](res)));
+    scale = std::max(scale, std::abs(r.rows[i](E)));
+  }
+  BOOST_TEST_MESSAGE("undamped (1e5 steps): wall " << r.wall_seconds << " s, energy balance " << r.energy_balance_max
+                                                  << ", max residual first half " << first << " J, second half "
+                                                  << second << " J, energy scale " << scale << " J");
+  BOOST_CHECK_LE(second, 2 * first + 1e-12 * scale);
+  BOOST_CHECK_LT(r.energy_balance_max, 1e-3);
+}
+
+// Free-free, undamped, no gravity, no loads: the only external force is the drive along the
+// rail (x), so the transverse momentum P_y of both bodies is conserved: zero from the rest
+// state, to round-off of the momentum scale m_total * max|v_y| over the run.
+BOOST_AUTO_TEST_CASE(free_free_momentum) {
+  Scene scene = extreme::load("free_free_undamped");
+  scene.run.momentum = true;
+  const RunResult r = extreme::run(scene);
+  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  const int py = extreme::column(r, "P_y [N s]");
+  // Momentum scale: total mass 24 t times the largest vibration velocity, omega_1 * 5 mm with
+  // omega_1 = 81 rad/s for the free-free beam: about 1e4 N s.
+  const double scale = 24000.0 * 81.0 * 0.005;
+  double drift = 0;
+  for (const Eigen::VectorXd& row : r.rows) drift = std::max(drift, std::abs(row(py) - r.rows.front()(py)));
+  BOOST_TEST_MESSAGE("free_free_undamped: steps " << r.stats.steps << ", |P_y - P_y(0)| max " << drift
+                                                  << " N s (scale " << scale << "), energy balance "
+                                                  << r.energy_balance_max);
+  // Round-off: the momentum row is a dot product over the m1 + m2 modal velocities, each step's
+  // error ~ 1e-16 x scale, accumulated over 2e4 steps as a random walk: ~1e-14 scale; 1e-9 x
+  // scale leaves margin for the velocity jumps (momentum-consistent by construction: exact to
+  // the solver's round-off).
+  BOOST_CHECK_LT(drift, 1e-9 * scale);
+  BOOST_CHECK_LT(r.energy_balance_max, 1e-6);
+}

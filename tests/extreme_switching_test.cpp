@@ -1,0 +1,117 @@
+// Contact switching and large rigid-body motion (reference_models/extreme/): all wheels on
+// nodes and switching at once, 5 mm elements next to 4 m ones, entering and leaving over
+// sloped supports, start and stop on the structure with a 2 g trapezoid, and a heavy mass on a
+// free-free beam in free fall. Figures: docs/stability.md.
+
+#define BOOST_TEST_MODULE extreme_switching
+#include <boost/test/unit_test.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "extreme_common.hpp"
+
+using namespace flextrack;
+
+namespace {
+
+/// Runs at the scene's step and at a quarter of it: converged to 1% of the peak (the 4/3
+/// Richardson factor of extreme_speed_test), energy balance residual below `energy_bound`.
+RunResult checkConverged(const std::string& name, const std::string& col, double energy_bound) {
+  const Scene scene = extreme::load(name);
+  const RunResult coarse = extreme::run(scene, 1);
+  BOOST_REQUIRE_MESSAGE(coarse.ok, name << ": " << coarse.message);
+  const RunResult fine = extreme::run(scene, 4);
+  BOOST_REQUIRE_MESSAGE(fine.ok, name << ": " << fine.message);
+  const double err = extreme::relativeDifference(coarse, fine, extreme::column(coarse, col));
+  BOOST_TEST_MESSAGE(name << ": steps " << coarse.stats.steps << ", wall " << coarse.wall_seconds << " s, "
+                          << coarse.velocity_jumps << " velocity updates (largest " << coarse.max_velocity_jump
+                          << "), error vs 4x steps " << err << ", energy balance " << coarse.energy_balance_max
+                          << " (4x: " << fine.energy_balance_max << ")");
+  BOOST_CHECK_LT(err, 1e-2);
+  BOOST_CHECK_LT(coarse.energy_balance_max, energy_bound);
+  return coarse;
+}
+
+bool hasNote(const RunResult& r, const std::string& what) {
+  return std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) { return n.find(what) != std::string::npos; });
+}
+
+}  // namespace
+
+// Five wheels one element apart, the front one on node 20 at t = 0: every switch point is
+// shared by all wheels. (The initial vertical wheel forces are the weight plus the centripetal
+// m v^2 w'' of the sagged beam, 4.5% more at this speed, so they are not checked against m g.)
+BOOST_AUTO_TEST_CASE(all_wheels_on_nodes) {
+  const RunResult r = checkConverged("switch_all_wheels_on_nodes", "midspan [m]", 1e-3);
+  // 4000 steps over 0.29 s: the wheels (0.5 m apart, 0.5 m elements) cross element
+  // boundaries together, 40 times each on the beam (the front wheel from node 20 on: 20,
+  // the others more), and the run applies one velocity update per shared switch point.
+  BOOST_CHECK_GE(r.velocity_jumps, 20);
+}
+
+// Entering and leaving over supports where the self-weight sag has a slope (1.56e-3 rad): the
+// run reports each entry and exit after t = 0 (wheel 0 starts on the support). A rigid wheel
+// at a pinned support node has G = 0 there, so the plastic impulse that gives the wheel its
+// vertical velocity v theta goes into the support and the modal velocities do not jump: the
+// update is zero to round-off (1e-12 of the modal velocity scale is far above the 1e-17 seen
+// and far below a wrong jump, which would be of order m v theta / sqrt(rho l) ~ 1e-3).
+BOOST_AUTO_TEST_CASE(enter_leave_sloped_supports) {
+  const RunResult r = checkConverged("switch_enter_leave_sloped", "midspan [m]", 1e-3);
+  BOOST_CHECK(hasNote(r, "wheel 1 enters the structure"));
+  BOOST_CHECK(hasNote(r, "wheel 0 leaves the structure"));
+  BOOST_CHECK(hasNote(r, "momentum-consistent"));
+  BOOST_CHECK_LT(r.max_velocity_jump, 1e-12);
+}
+
+// Elements of 5 mm to 4 m (ratio 800): the modal solve keeps the first mode (omega_1 =
+// (pi/l)^2 sqrt(EI/rho) = 35.756 rad/s for this section; 8 Hermite elements give it within
+// 1e-3) and every element boundary is a switch point handled like the others.
+BOOST_AUTO_TEST_CASE(short_next_to_long_elements) {
+  const Scene scene = extreme::load("switch_short_long_elements");
+  BOOST_CHECK_CLOSE(scene.scales.omega1, 35.756, 0.1);
+  const RunResult r = checkConverged("switch_short_long_elements", "midspan [m]", 1e-3);
+  BOOST_CHECK_GE(r.velocity_jumps, 1);
+}
+
+// Start at rest on the beam, 2 g acceleration and braking (jerk unbounded at the corners),
+// stop on the beam: stable, converged, energy balance closed.
+BOOST_AUTO_TEST_CASE(start_stop_large_acceleration) {
+  const RunResult r = checkConverged("start_stop_on_structure", "midspan [m]", 1e-3);
+  // After the stop (t > 1.5 s) the vehicle is parked: the midspan keeps vibrating about the
+  // static deflection, with 1% damping, so nothing grows: the last second's peak deviation
+  // from the final value is below the peak of the whole run.
+  const int mid = extreme::column(r, "midspan [m]");
+  BOOST_CHECK_LE(std::abs(r.rows.back()(mid)), extreme::maxAbs(r, mid));
+}
+
+// A 100 t mass crossing a free-free beam in free fall: uniform gravity deforms nothing, so
+// every point falls as -g t^2 / 2 and the wheel force is zero. The default (force-interpolated)
+// generalized-alpha is first order when M varies (integrator.hpp); the acceleration form
+// (Arnold & Bruls) is second order. Both are checked, each against its own error bound.
+BOOST_AUTO_TEST_CASE(heavy_mass_free_free_fall) {
+  Scene scene = extreme::load("heavy_free_free_fall");
+  for (bool accel_form : {false, true}) {
+    scene.run.integrator.alpha_acceleration_form = accel_form;
+    const RunResult r = extreme::run(scene);
+    BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+    const int mid = extreme::column(r, "midspan [m]"), q = extreme::column(r, "quarter [m]");
+    const int fy = extreme::column(r, "F_w0_y [N]");
+    double werr = 0, ferr = 0, fall = 0;
+    for (const Eigen::VectorXd& row : r.rows) {
+      const double exact = -9.81 * row(0) * row(0) / 2;
+      werr = std::max({werr, std::abs(row(mid) - exact), std::abs(row(q) - exact)});
+      ferr = std::max(ferr, std::abs(row(fy)));
+      fall = std::max(fall, std::abs(exact));
+    }
+    BOOST_TEST_MESSAGE("heavy_free_free_fall (" << (accel_form ? "acceleration" : "force-interpolated")
+                                                << " form): fall " << fall << " m, max|w + g t^2/2| " << werr
+                                                << " m, max|F_y| " << ferr << " N (weight 981000 N), steps "
+                                                << r.stats.steps << ", energy balance " << r.energy_balance_max);
+    // Bounds: force-interpolated, first order: observed 2.5e-4 x the fall at 4000 steps
+    // (halves with the step); 1e-3 x fall. Acceleration form: second order, 1e-5 x fall.
+    BOOST_CHECK_LT(werr, (accel_form ? 1e-5 : 1e-3) * fall);
+    BOOST_CHECK_LT(ferr, (accel_form ? 1e-4 : 1e-2) * 981000.0);
+  }
+}
