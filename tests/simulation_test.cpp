@@ -131,6 +131,26 @@ BOOST_AUTO_TEST_CASE(parked_vehicle_in_static_equilibrium_carries_its_weight) {
   // At rest no motion term is used.
   BOOST_TEST(!res.terms.motion_damping);
   BOOST_TEST(!res.terms.k_gamma);
+
+  // Gravity on the vehicle only, every mode kept: the static deflection at node 3 (x = 3 m)
+  // is the closed form of a simply supported beam under P = m g at a = 3.3 m (Hermite
+  // elements are nodally exact for point loads): x <= a: P b x (L^2 - b^2 - x^2) / (6 L EI).
+  spec.structure_gravity = false;
+  spec.structure_modes = spec.structure.numDofs();
+  const ReducedModel alone(spec);
+  Probe node3;
+  node3.kind = Probe::Kind::StructureDof;
+  node3.node = 3;
+  node3.component = Uy;
+  node3.label = "n3";
+  run.probes = {node3};
+  const RunResult st = simulate(alone, run);
+  BOOST_REQUIRE_MESSAGE(st.ok, st.message);
+  const BeamSection sec = testBeamSection();
+  const double L = 10, a = 3.3, b = L - a, x = 3.0, EI = sec.E * sec.Iz;
+  const double expect = -m * g * b * x * (L * L - b * b - x * x) / (6 * L * EI);
+  // Round-off of the dense 30-mode solve: 1e-9 relative.
+  BOOST_TEST(std::abs(st.rows.front()(column(st, "n3")) - expect) < 1e-9 * std::abs(expect));
 }
 
 BOOST_AUTO_TEST_CASE(energy_balance_closes_at_second_order_in_the_step) {

@@ -160,7 +160,7 @@ ReducedModel::ReducedModel(ModelSpec spec)
 
   // Gravity, Eq. (40): F_e = T^T Fbar_e for any load vector (READING_NOTES: the paper's (5),
   // (11) are zero on boundary DOFs; a real scene has weight on the wheels and rails).
-  const Eigen::VectorXd F1 = gravityLoad(s1, spec_.gravity);
+  const Eigen::VectorXd F1 = gravityLoad(s1, spec_.structure_gravity ? spec_.gravity : Eigen::Vector3d::Zero());
   const Eigen::VectorXd F2 = gravityLoad(s2, spec_.gravity);
   f1_ = modes1_.phi.transpose() * F1;
   f2c_ = Pt.transpose() * F2;

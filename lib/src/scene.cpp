@@ -621,12 +621,13 @@ Scene parseScene(const std::string& text, const std::string& path) {
 
   // ---- loads (gravity first: the vehicle's weights and mast direction need it)
   std::optional<JsonValue> loads_v = root.find("loads");
-  if (loads_v) loads_v->requireKeys({"gravity", "nodal"});
+  if (loads_v) loads_v->requireKeys({"gravity", "gravity_on_structure", "nodal"});
   if (loads_v && loads_v->has("gravity")) {
     const JsonValue g = loads_v->at("gravity");
     spec.gravity = g.vector3(dim == 2);
     if (dim == 2 && spec.gravity.z() != 0) g.fail("gz = 0 for a planar (dim 2) model");
   }
+  if (loads_v) spec.structure_gravity = loads_v->boolean("gravity_on_structure", true);
 
   // ---- nondimensional parameters
   std::optional<JsonValue> nd = root.find("nondimensional");

@@ -51,7 +51,10 @@ struct ModelSpec {
   DampingSpec vehicle_damping;
   std::vector<Rail> rails;
   std::vector<Wheel> wheels;         ///< contact nodes of body 2 (n_c = dim * wheels)
-  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< [m/s^2], on both bodies
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< [m/s^2], on the vehicle and (see below) the structure
+  /// Gravity on the structure too (its self-weight sag). false: weight on the vehicle only, as
+  /// in the classical moving-mass solutions that neglect the beam's own weight.
+  bool structure_gravity = true;
   std::vector<NodalLoad> loads;
 };
 
