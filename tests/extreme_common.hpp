@@ -46,7 +46,9 @@ inline double relativeDifference(const flextrack::RunResult& a, const flextrack:
   BOOST_REQUIRE_EQUAL(a.rows.size(), b.rows.size());
   double d = 0;
   for (std::size_t i = 0; i < a.rows.size(); ++i) {
-    BOOST_REQUIRE_LE(std::abs(a.rows[i](0) - b.rows[i](0)), 1e-9 * (1 + std::abs(b.rows[i](0))));
+    // Same sample times (to 1e-6 relative: scenes given by alpha on two meshes differ in
+    // omega_1, hence in speed and end time, by ~1e-7 relative).
+    BOOST_REQUIRE_LE(std::abs(a.rows[i](0) - b.rows[i](0)), 1e-6 * (1 + std::abs(b.rows[i](0))));
     d = std::max(d, std::abs(a.rows[i](c) - b.rows[i](c)));
   }
   return d / maxAbs(b, c);
