@@ -1,6 +1,7 @@
 // Beam generator, supports and model helpers (fe_model.hpp). Element matrices: fe_elements.cpp.
 
 #include "flextrack/fe_model.hpp"
+#include "text_detail.hpp"
 
 #include "fe_elements.hpp"
 
@@ -13,12 +14,7 @@ namespace flextrack {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+using detail::num;
 
 std::string vec(const Eigen::Vector3d& v) {
   return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")";

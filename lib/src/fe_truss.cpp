@@ -1,6 +1,7 @@
 // Planar and box truss generators (fe_model.hpp). Element matrices: fe_elements.cpp.
 
 #include "flextrack/fe_model.hpp"
+#include "text_detail.hpp"
 
 #include "fe_elements.hpp"
 
@@ -13,12 +14,7 @@ namespace flextrack {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+using detail::num;
 
 void checkGeometry(const char* where, int bays, double bay_length, const char* size_name,
                    double size) {

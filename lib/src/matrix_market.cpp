@@ -6,6 +6,7 @@
 // accepts NaN/Inf. Input files are where user mistakes arrive, so this reader names them.
 
 #include "flextrack/matrix_market.hpp"
+#include "text_detail.hpp"
 
 #include "flextrack/errors.hpp"
 
@@ -24,12 +25,7 @@ namespace flextrack {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+using detail::num;
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
