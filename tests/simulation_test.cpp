@@ -30,6 +30,18 @@ Rail wholeBeamRail(const FeModel& beam, double approach, double exit) {
   return r;
 }
 
+// A point mass at x0 on a rail along the whole of a pinned-pinned testBeam2d (the common
+// scene of these tests).
+ModelSpec pointMassOnBeam(int elements, int modes, double mass, double x0, double approach, double exit) {
+  ModelSpec spec;
+  spec.structure = testBeam2d(elements);
+  spec.structure_modes = modes;
+  spec.vehicle = makePointMass(2, mass, Eigen::Vector3d(x0, 0, 0));
+  spec.wheels = {Wheel{0, 0}};
+  spec.rails = {wholeBeamRail(spec.structure, approach, exit)};
+  return spec;
+}
+
 // Undamped pinned-pinned Euler-Bernoulli beam under a force -P entering at x = 0 at t = 0
 // with speed v (Fryba, "Vibration of solids and structures under moving loads", Ch. 1):
 // with phi_n = sin(n pi x / L), generalised mass rho A L / 2, forcing -P sin(Omega_n t),
@@ -107,12 +119,7 @@ BOOST_AUTO_TEST_CASE(parked_vehicle_in_static_equilibrium_carries_its_weight) {
   // Sign convention (contact.hpp, reduced_model.hpp): F_c is the force of body 2 on body 1,
   // so a parked mass m under gravity -g y gives F_c,y = -m g.
   const double m = 500, g = 9.81;
-  ModelSpec spec;
-  spec.structure = testBeam2d(10);
-  spec.structure_modes = 12;
-  spec.vehicle = makePointMass(2, m, Eigen::Vector3d(3.3, 0, 0));
-  spec.wheels = {Wheel{0, 0}};
-  spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  ModelSpec spec = pointMassOnBeam(10, 12, m, 3.3, 0, 0);
   spec.gravity = Eigen::Vector3d(0, -g, 0);
   const ReducedModel model(spec);
   RunSpec run;
@@ -228,12 +235,7 @@ BOOST_AUTO_TEST_CASE(free_free_structure_conserves_total_linear_momentum) {
 }
 
 BOOST_AUTO_TEST_CASE(a_wheel_leaving_all_track_stops_the_run_with_its_name_and_time) {
-  ModelSpec spec;
-  spec.structure = testBeam2d(4);
-  spec.structure_modes = 4;
-  spec.vehicle = makePointMass(2, 10.0, Eigen::Vector3d(9.0, 0, 0));
-  spec.wheels = {Wheel{0, 0}};
-  spec.rails = {wholeBeamRail(spec.structure, 0, 0.5)};
+  ModelSpec spec = pointMassOnBeam(4, 4, 10.0, 9.0, 0, 0.5);
   const ReducedModel model(spec);
   RunSpec run;
   run.motion = makeConstantSpeed(0.0, 5.0);
@@ -252,12 +254,7 @@ BOOST_AUTO_TEST_CASE(explicit_runge_kutta_is_refused_when_its_stable_step_is_tin
   // 60 structure modes of an 80-element beam: omega_max = 2.7e4 rad/s (axial and high
   // bending modes), so rkf45 needs steps below 2.8 / 2.7e4 = 1e-4 s: ~1e4 steps per simulated
   // second. With a limit of 1e3 steps the run is refused up front, limit and mode named.
-  ModelSpec spec;
-  spec.structure = testBeam2d(80);
-  spec.structure_modes = 60;
-  spec.vehicle = makePointMass(2, 50.0, Eigen::Vector3d(1.0, 0, 0));
-  spec.wheels = {Wheel{0, 0}};
-  spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  ModelSpec spec = pointMassOnBeam(80, 60, 50.0, 1.0, 0, 0);
   const ReducedModel model(spec);
   RunSpec run;
   run.motion = makeConstantSpeed(0.0, 5.0);
@@ -285,12 +282,7 @@ BOOST_AUTO_TEST_CASE(an_unstable_explicit_newmark_step_stops_the_run_with_the_ca
   // Central differences (Newmark beta = 0, gamma = 1/2) are stable only for omega dt < 2.
   // With 20 modes of a 40-element beam (omega_max ~ 1e4 rad/s) and dt = 1e-3 the solution
   // grows without bound: the run must stop (growth bound or non-finite state), not finish.
-  ModelSpec spec;
-  spec.structure = testBeam2d(40);
-  spec.structure_modes = 20;
-  spec.vehicle = makePointMass(2, 50.0, Eigen::Vector3d(1.0, 0, 0));
-  spec.wheels = {Wheel{0, 0}};
-  spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  ModelSpec spec = pointMassOnBeam(40, 20, 50.0, 1.0, 0, 0);
   spec.gravity = Eigen::Vector3d(0, -9.81, 0);
   const ReducedModel model(spec);
   RunSpec run;
