@@ -432,34 +432,34 @@ Eigen::VectorXd freeFreeFirstModeState(double tip_amplitude, int n_flexible) {
   return q;
 }
 
-ModalMatrices pinnedModalMatrices(const PinnedBeam& beam, const std::vector<Wheel>& wheels, double speed,
-                                  double t, int n_modes) {
+namespace {
+
+// M, C, K, F of the Galerkin system at t for either basis (the two public wrappers below).
+template <class Basis, class Beam>
+ModalMatrices modalMatrices(const Beam& beam, const std::vector<Wheel>& wheels, double speed, double t, int n) {
   beam.validate();
   validateWheels(wheels);
   MovingMassOptions o;
-  o.n_modes = n_modes;
+  o.n_modes = n;
   o.speed = speed;
   validateOptions(o);
-  SineBasis basis(beam, n_modes);
+  Basis basis(beam, n);
   Engine engine(basis, wheels, o);
   ModalMatrices m;
   engine.matrices(t, m);
   return m;
 }
 
+}  // namespace
+
+ModalMatrices pinnedModalMatrices(const PinnedBeam& beam, const std::vector<Wheel>& wheels, double speed,
+                                  double t, int n_modes) {
+  return modalMatrices<SineBasis>(beam, wheels, speed, t, n_modes);
+}
+
 ModalMatrices freeFreeModalMatrices(const FreeBeam& beam, const std::vector<Wheel>& wheels, double speed,
                                     double t, int n_flexible) {
-  beam.validate();
-  validateWheels(wheels);
-  MovingMassOptions o;
-  o.n_modes = n_flexible;
-  o.speed = speed;
-  validateOptions(o);
-  FreeFreeBasis basis(beam, n_flexible);
-  Engine engine(basis, wheels, o);
-  ModalMatrices m;
-  engine.matrices(t, m);
-  return m;
+  return modalMatrices<FreeFreeBasis>(beam, wheels, speed, t, n_flexible);
 }
 
 }  // namespace flextrack_validation::series
