@@ -40,6 +40,10 @@ struct Case {
   std::string scene;  ///< path relative to the source tree
   int example = 1;
   double alpha = 0, mu = 0, gamma = 0;
+  /// Example 1: > 0 replaces the beam's element count of the scene file (the same beam on a
+  /// coarser or finer mesh). The full-order model's top frequency grows with the square of the
+  /// element count and Simbody's explicit step with it, so the quick matrix uses a coarse mesh.
+  int elements = 0;
 };
 
 /// Sampled outputs of one run, on the case's sample times.
@@ -82,7 +86,17 @@ inline Prepared prepare(const Case& c, const std::string& root) {
   Prepared p;
   p.c = c;
   const std::string path = root + "/" + c.scene;
-  p.scene = flextrack::loadScene(path);
+  nlohmann::json j;
+  {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open");
+    j = nlohmann::json::parse(in);
+  }
+  if (c.elements > 0) {
+    if (c.example != 1) throw std::runtime_error(c.name + ": an element count override needs an example 1 beam");
+    j.at("structure").at("elements") = c.elements;
+  }
+  p.scene = flextrack::parseScene(j.dump(), path);
   flextrack::ModelSpec& spec = p.scene.model;
   flextrack::RunSpec& run = p.scene.run;
   const flextrack::FeModel& st = spec.structure;
@@ -98,8 +112,6 @@ inline Prepared prepare(const Case& c, const std::string& root) {
     p.wheel_offset.push_back(ve.nodes(w.node, 0) - st.nodes(st.elements[spec.rails[w.rail].elements.front()].a, 0));
   }
   if (c.example == 1) {
-    std::ifstream in(path);
-    const nlohmann::json j = nlohmann::json::parse(in);
     const nlohmann::json& s = j.at("structure");
     p.EI = s.at("E").get<double>() * s.at("I").get<double>();
     p.rho = s.at("mass_per_length").get<double>();

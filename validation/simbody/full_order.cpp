@@ -14,6 +14,8 @@
 
 #include "simbody/full_order.hpp"
 
+#include <cstdio>
+#include <cstdlib>
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 // Debian's libSimTKcommon 3.7 is built without NDEBUG, and StateImpl.h / CacheEntryInfo change
@@ -251,6 +253,14 @@ struct Shared {
   std::vector<std::array<int, 3>> wheel_dofs;  // vehicle physical DOFs of the wheel translations
   Eigen::Matrix<int, Eigen::Dynamic, 6> dof1;  // structure DOF map
   std::function<double(double)> s, s_dot, s_ddot;
+  // Per constrained mobilizer of the contact constraint (filled after realizeModel): its index
+  // in the constraint's constrained-q arrays and its global q and u indices. Every mobilizer is
+  // a Slider (one q, one u). The Custom::Implementation accessors (getOneQ, addInOneQForce, ...)
+  // look these up through the state cache on every call, which made a 126-coordinate model
+  // spend 40 % of its time in dynamic_cast and cache lookups.
+  std::vector<SimTK::ConstrainedQIndex> cm_cq;
+  std::vector<SimTK::QIndex> cm_q;
+  std::vector<SimTK::UIndex> cm_u;
 
   // Element selection: a wheel exactly on a node is on the element being entered (the one
   // ahead in the direction of s-dot; s-dot = 0 counts as forward). Off [0, L]: rigid track.
@@ -376,7 +386,7 @@ class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
   void calcPositionErrors(const SimTK::State& state, const SimTK::Array_<SimTK::Transform, SimTK::ConstrainedBodyIndex>&,
                           const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& cq,
                           SimTK::Array_<SimTK::Real>& perr) const override {
-    auto getq = [&](int cm) { return getOneQ(state, cq, SimTK::ConstrainedMobilizerIndex(cm), SimTK::MobilizerQIndex(0)); };
+    auto getq = [&](int cm) { return cq[sh_->cm_cq[cm]]; };
     gatherAll(getq, z1_, z2_);
     for (int k = 0; k < sh_->n_wheels; ++k) {
       const WheelKin w = sh_->kin(k, state.getTime());
@@ -388,8 +398,9 @@ class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
   void calcPositionDotErrors(const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
                              const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& cqd,
                              SimTK::Array_<SimTK::Real>& pverr) const override {
-    auto getq = [&](int cm) { return getOneQFromState(state, SimTK::ConstrainedMobilizerIndex(cm), SimTK::MobilizerQIndex(0)); };
-    auto getqd = [&](int cm) { return getOneQDot(state, cqd, SimTK::ConstrainedMobilizerIndex(cm), SimTK::MobilizerQIndex(0)); };
+    const SimTK::Vector& q = state.getQ();
+    auto getq = [&](int cm) { return q[sh_->cm_q[cm]]; };
+    auto getqd = [&](int cm) { return cqd[sh_->cm_cq[cm]]; };
     gatherAll(getq, z1_, z2_);
     gatherAll(getqd, zd1_, zd2_);
     for (int k = 0; k < sh_->n_wheels; ++k) {
@@ -403,9 +414,11 @@ class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
   void calcPositionDotDotErrors(const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
                                 const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& cqdd,
                                 SimTK::Array_<SimTK::Real>& paerr) const override {
-    auto getq = [&](int cm) { return getOneQFromState(state, SimTK::ConstrainedMobilizerIndex(cm), SimTK::MobilizerQIndex(0)); };
-    auto getqd = [&](int cm) { return getOneQDotFromState(state, SimTK::ConstrainedMobilizerIndex(cm), SimTK::MobilizerQIndex(0)); };
-    auto getqdd = [&](int cm) { return getOneQDotDot(state, cqdd, SimTK::ConstrainedMobilizerIndex(cm), SimTK::MobilizerQIndex(0)); };
+    const SimTK::Vector& q = state.getQ();
+    const SimTK::Vector& u = state.getU();  // Slider: q-dot = u
+    auto getq = [&](int cm) { return q[sh_->cm_q[cm]]; };
+    auto getqd = [&](int cm) { return u[sh_->cm_u[cm]]; };
+    auto getqdd = [&](int cm) { return cqdd[sh_->cm_cq[cm]]; };
     gatherAll(getq, z1_, z2_);
     gatherAll(getqd, zd1_, zd2_);
     gatherAll(getqdd, zdd1_, zdd2_);
@@ -452,11 +465,10 @@ class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
   void addPhys(const BodyCoords& b, const std::vector<int>& cm, int j, double f, const SimTK::State& state,
                SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qForces) const {
     if (!b.modal) {
-      addInOneQForce(state, SimTK::ConstrainedMobilizerIndex(cm[j]), SimTK::MobilizerQIndex(0), f, qForces);
+      qForces[sh_->cm_cq[cm[j]]] += f;
       return;
     }
-    for (int i = 0; i < b.n; ++i)
-      addInOneQForce(state, SimTK::ConstrainedMobilizerIndex(cm[i]), SimTK::MobilizerQIndex(0), f * b.Phi(j, i), qForces);
+    for (int i = 0; i < b.n; ++i) qForces[sh_->cm_cq[cm[i]]] += f * b.Phi(j, i);
   }
   const Shared* sh_;
   std::vector<int> cm1_, cm2_;
@@ -515,6 +527,16 @@ struct Model {
     };
     indices(sh.b1);
     indices(sh.b2);
+    system.realize(state, SimTK::Stage::Instance);  // constrained-q indices are Instance-stage data
+    const int ncm = contact.getNumConstrainedMobilizers();
+    for (int cm = 0; cm < ncm; ++cm) {
+      const SimTK::ConstrainedMobilizerIndex c(cm);
+      if (contact.getNumConstrainedQ(state, c) != 1 || contact.getNumConstrainedU(state, c) != 1)
+        fail("contact constraint: mobilizer " + std::to_string(cm) + " is not a one-coordinate slider");
+      sh.cm_cq.push_back(contact.getConstrainedQIndex(state, c, SimTK::MobilizerQIndex(0)));
+      sh.cm_q.push_back(contact.getQIndexOfConstrainedQ(state, sh.cm_cq.back()));
+      sh.cm_u.push_back(contact.getUIndexOfConstrainedU(state, contact.getConstrainedUIndex(state, c, SimTK::MobilizerUIndex(0))));
+    }
   }
 
   static void validate(const FullOrderScene& sc) {
@@ -740,6 +762,7 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
       auto advanceTo = [&](double tr) {
         while (integ->getTime() < tr) {
           integ->stepTo(tr, t_end);
+          if (std::getenv("FT_TRACE")) std::fprintf(stderr, "t %.6g steps %d attempts %d fails %d proj %d\n", integ->getTime(), integ->getNumStepsTaken(), integ->getNumStepsAttempted(), integ->getNumErrorTestFailures(), integ->getNumProjectionFailures());
           if (integ->isSimulationOver() && integ->getTime() < tr)
             throw std::runtime_error("integrator stopped early: " +
                                      SimTK::Integrator::getTerminationReasonString(integ->getTerminationReason()));

@@ -42,6 +42,7 @@ struct Settings {
   // stability to a step ~1e-5 s and is far cheaper per step.
   std::string simbody_integrator = "rkm";
   std::string only;                 // run only the cases whose name contains this
+  int elements = 0;                 // example 1 beam elements (0: the scene file's 40)
 };
 
 std::string g(double v) { return num(v, 6); }
@@ -67,8 +68,9 @@ Settings parse(int argc, char** argv) {
     else if (a == "--simbody-integrator" && i + 1 < argc) s.simbody_integrator = argv[++i];
     else if (a == "--simbody-ref" && i + 1 < argc) ref_override = std::stod(argv[++i]);
     else if (a == "--only" && i + 1 < argc) s.only = argv[++i];
+    else if (a == "--elements" && i + 1 < argc) s.elements = std::stoi(argv[++i]);
     else throw std::invalid_argument("unknown argument '" + a + "' (usage: validate [--quick|--full] [--root DIR] [--out DIR] "
-                                     "[--simbody-integrator NAME] [--simbody-ref ACCURACY] [--only TEXT])");
+                                     "[--simbody-integrator NAME] [--simbody-ref ACCURACY] [--only TEXT] [--elements N])");
   }
   if (s.out.empty()) s.out = s.root + "/docs/validation/" + (s.quick ? "quick" : "full");
   if (s.quick) {
@@ -89,6 +91,12 @@ Settings parse(int argc, char** argv) {
     s.series_ref = 128;
   }
   if (ref_override > 0) s.simbody_ref = ref_override;
+  if (s.elements > 0)
+    for (h::Case& c : s.cases)
+      if (c.example == 1) {
+        c.elements = s.elements;
+        c.name += "_ne" + std::to_string(s.elements);
+      }
   if (!s.only.empty()) {
     std::vector<h::Case> keep;
     for (const h::Case& c : s.cases)
