@@ -300,3 +300,28 @@ BOOST_AUTO_TEST_CASE(an_unstable_explicit_newmark_step_stops_the_run_with_the_ca
   BOOST_TEST(res.rows.back()(0) < 1.5);  // stopped early, rows up to the last good output
   for (const Eigen::VectorXd& row : res.rows) BOOST_TEST(row.allFinite());
 }
+
+BOOST_AUTO_TEST_CASE(the_growth_stop_does_not_depend_on_writing_the_energy_columns) {
+  // The same unstable run as above with and without the energy columns: it must stop at the
+  // same output row with the same cause. (Before this was checked, "energy": false disabled
+  // the growth bound and an exponentially growing run was reported complete once its numbers
+  // stayed finite: found on example 2 with all 126 truss modes.)
+  ModelSpec spec = pointMassOnBeam(40, 20, 50.0, 1.0, 0, 0);
+  spec.gravity = Eigen::Vector3d(0, -9.81, 0);
+  const ReducedModel model(spec);
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, 5.0);
+  run.integrator.kind = IntegratorKind::Newmark;
+  run.integrator.beta = 0.0;
+  run.integrator.gamma = 0.5;
+  run.integrator.dt = 1e-3;
+  run.t_end = 1.5;
+  run.energy = true;
+  const RunResult with = simulate(model, run);
+  run.energy = false;
+  const RunResult without = simulate(model, run);
+  BOOST_TEST(!with.ok);
+  BOOST_TEST(!without.ok);
+  BOOST_TEST(without.message.find("energy balance violated") != std::string::npos, without.message);
+  BOOST_TEST(without.rows.size() == with.rows.size());
+}

@@ -314,15 +314,18 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     for (const ProbeRows& r : mrow)
       row(c++) = r.r1.dot(integ->v().head(m1)) + r.rc.dot(rec.q2b_dot) + r.rn.dot(integ->v().tail(m2));
     const double E = rec.kinetic + rec.potential;
+    const double residual = (E - E0) - (W_drive + W_load - W_damp + W_jump);
     if (run.energy) {
       row(c++) = E;
       row(c++) = W_drive;
-      row(c++) = (E - E0) - (W_drive + W_load - W_damp + W_jump);
+      row(c++) = residual;
     }
-    if (!row.allFinite()) return false;
+    if (!row.allFinite() || !std::isfinite(residual)) return false;
     E_scale = std::max({E_scale, std::abs(E - E0), std::abs(W_drive), std::abs(W_damp), rec.kinetic});
-    if (run.energy) {
-      const double r = std::abs(row(c - 1));
+    {
+      // The balance is checked whether or not its columns are written: a run with
+      // "energy": false must not be trusted more than one with them.
+      const double r = std::abs(residual);
       res.energy_balance_max = std::max(res.energy_balance_max, r);
       // Growth bound: with fixed-step methods the powers are integrated every step, so an
       // energy balance off by more than half the energy scale means the solution is growing
