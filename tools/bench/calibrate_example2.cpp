@@ -64,12 +64,19 @@ struct Problem {
   int bays = 20;
   double depth = 0;                     // h [m]; 0 = bay length (square bays)
   double tube_d_over_t = 20;
+  // The rail: the top and bottom chords' own bending inertia [m^4] and a distributed rail mass
+  // [kg/m] (counted as structure, consistent mass: it gives the chord-node rotations inertia).
+  // A thin tube's own I (rail_I = 0) is a 7.9 mm tube carrying a 3-30 t point mass: with all
+  // modes kept the mass bends the member between two nodes (local stiffness ~70 N/m) and the
+  // run is not a truss problem any more (docs/example2-calibration.md, "The rail").
+  double rail_I = 1.0e-6;
+  double rail_mass = 20;
   std::string callback_error;           // set when omegaResidual failed inside GSL
   std::string scene_dir;                // --write-scenes: where the example-2 scenes go
 };
 
 /// Member section of area A: a thin round tube, D/t fixed.
-flextrack::BeamSection tube(const Problem& p, double A, double added_mass_per_length) {
+flextrack::BeamSection tube(const Problem& p, double A, double added_mass_per_length = 0) {
   flextrack::BeamSection s;
   s.E = p.E;
   s.A = A;
@@ -77,6 +84,14 @@ flextrack::BeamSection tube(const Problem& p, double A, double added_mass_per_le
   const double D = std::sqrt(p.tube_d_over_t * A / kPi);  // A = pi D t, t = D / (D/t)
   s.Iz = A * D * D / 8;                                    // thin tube: I = pi D^3 t / 8
   s.added_mass_per_length = added_mass_per_length;
+  return s;
+}
+
+/// Chord section: the tube's area (axial stiffness: the truss's bending), the rail's bending
+/// inertia (rail_I > 0) and the rail's mass per length as distributed added mass.
+flextrack::BeamSection chordSection(const Problem& p, double A) {
+  flextrack::BeamSection s = tube(p, A, p.rail_mass);
+  if (p.rail_I > 0) s.Iz = s.Iy = p.rail_I;
   return s;
 }
 
@@ -88,9 +103,14 @@ double memberLength(const Problem& p) {
   return 2 * p.length + (p.bays + 1) * h + p.bays * std::hypot(b, h);
 }
 
+/// Structural mass: the tubes and the rail mass on both chords.
+double structuralMass(const Problem& p, double A) {
+  return p.rho * A * memberLength(p) + 2 * p.length * p.rail_mass;
+}
+
 /// Non-structural mass per chord length that makes the total mass M for members of area A.
 double addedMassPerLength(const Problem& p, double A) {
-  return (p.mass - p.rho * A * memberLength(p)) / (2 * p.length);
+  return (p.mass - structuralMass(p, A)) / (2 * p.length);
 }
 
 /// Chord node mass of the non-structural mass: m_ns times the tributary chord length.
@@ -104,7 +124,7 @@ flextrack::FeModel truss(const Problem& p, double A) {
     throw std::runtime_error("area " + std::to_string(A) +
                              " m^2 makes the members heavier than the whole truss");
   flextrack::FeModel model =
-      flextrack::makePlanarTruss(p.bays, bayLength(p), p.depth, tube(p, A, 0), tube(p, A, 0),
+      flextrack::makePlanarTruss(p.bays, bayLength(p), p.depth, chordSection(p, A), tube(p, A),
                                  flextrack::MassKind::Consistent, /*web_as_beams=*/false);
   // Node numbering of makePlanarTruss: bottom chord 0..bays, top chord bays+1..2 bays+1.
   for (int i = 0; i <= p.bays; ++i) {
@@ -167,17 +187,20 @@ Problem parse(int argc, char** argv) {
     else if (a == "--E") p.E = value();
     else if (a == "--omega") p.omega_target = value();
     else if (a == "--mass") p.mass = value();
+    else if (a == "--rail-I") p.rail_I = value();
+    else if (a == "--rail-mass") p.rail_mass = value();
     else if (a == "--write-scenes") p.scene_dir = text();
     else if (a == "--help" || a == "-h") {
       std::printf("usage: calibrate_example2 [--bays N] [--depth H] [--E PA] [--omega W] "
-                  "[--mass KG] [--write-scenes DIR]\n");
+                  "[--mass KG] [--rail-I M4 (0: the tube's own)] [--rail-mass KG_PER_M] [--write-scenes DIR]\n");
       std::exit(0);
     } else {
       throw std::invalid_argument("unknown argument '" + a + "'");
     }
   }
-  if (p.bays < 1 || p.depth < 0 || !(p.E > 0) || !(p.omega_target > 0) || !(p.mass > 0))
-    throw std::invalid_argument("need bays >= 1, depth >= 0, E, omega, mass > 0");
+  if (p.bays < 1 || p.depth < 0 || !(p.E > 0) || !(p.omega_target > 0) || !(p.mass > 0) ||
+      p.rail_I < 0 || p.rail_mass < 0)
+    throw std::invalid_argument("need bays >= 1, depth >= 0, E, omega, mass > 0, rail-I, rail-mass >= 0");
   if (p.depth == 0) p.depth = bayLength(p);
   return p;
 }
@@ -194,6 +217,7 @@ nlohmann::ordered_json sectionJson(const flextrack::BeamSection& s, bool bending
   j["A"] = s.A;
   if (bending) j["I"] = s.Iz;
   j["rho"] = s.rho;
+  if (s.added_mass_per_length > 0) j["added_mass_per_length"] = s.added_mass_per_length;
   return j;
 }
 
@@ -203,27 +227,28 @@ nlohmann::ordered_json exampleScene(const Problem& p, double A, double omega1, d
                                     double mu, const std::string& mu_text) {
   nlohmann::ordered_json j;
   const double amplitude = kAmplitudeOverLength * p.length;
-  char desc[1024];
+  char desc[1400];
   std::snprintf(desc, sizeof desc,
                 "Paper Example 2 (Sec. V, Figs. 2b and 4): a point mass crosses a free-free planar "
                 "aluminium truss at constant speed; alpha = %g, mu = %s. Truss calibrated by "
                 "tools/bench/calibrate_example2 (docs/example2-calibration.md): l = 100 ft = %.4f m, "
                 "M = 65,000 lbm = %.4f kg, omega_1 = %.6f rad/s; %d square bays of %.4f m, chords "
-                "Beam elements, pin-jointed Bar web, every member a round tube of A = %.6e m^2, the "
-                "non-structural mass lumped at the chord nodes. No gravity (orbit), no damping. "
+                "Beam elements (the rails: I = %.3e m^4, rail mass %.4g kg/m), pin-jointed Bar web, "
+                "every member a round tube of A = %.6e m^2, the non-structural mass lumped at the chord nodes. No gravity (orbit), no damping. "
                 "Starts in the first free-free mode, largest displacement (the tips) %.4f m = l/100; "
                 "the mass starts at the left end of the top chord and the run ends when it leaves "
                 "at the right end. Probes: lateral (Uy) displacement of the left and right tips of "
                 "the top chord.",
-                alpha, mu_text.c_str(), p.length, p.mass, omega1, p.bays, bayLength(p), A, amplitude);
+                alpha, mu_text.c_str(), p.length, p.mass, omega1, p.bays, bayLength(p), chordSection(p, A).Iz,
+                p.rail_mass, A, amplitude);
   j["description"] = desc;
   nlohmann::ordered_json st;
   st["type"] = "planar_truss";
   st["bays"] = p.bays;
   st["bay_length"] = bayLength(p);
   st["depth"] = p.depth;
-  st["chord"] = sectionJson(tube(p, A, 0), true);
-  st["web"] = sectionJson(tube(p, A, 0), false);
+  st["chord"] = sectionJson(chordSection(p, A), true);
+  st["web"] = sectionJson(tube(p, A), false);
   st["web_as_beams"] = false;
   st["mass"] = "consistent";
   nlohmann::ordered_json nodal = nlohmann::ordered_json::array();
@@ -276,7 +301,13 @@ int main(int argc, char** argv) {
     // Equivalent-beam estimate of A: EI_eq = E A h^2 / 2 (chords only, no shear flexibility).
     const double ei_needed = std::pow(p.omega_target * p.length * p.length /
                                           (kFreeFreeBetaL * kFreeFreeBetaL), 2) * m_per_l;
-    const double A0 = 2 * ei_needed / (p.E * p.depth * p.depth);
+    // The rail's own bending (2 chords) carries part of it: EI_eq = E A h^2 / 2 + 2 E I_rail.
+    const double ei_rail = p.rail_I > 0 ? 2 * p.E * p.rail_I : 0.0;
+    if (!(ei_rail < 0.8 * ei_needed))
+      throw std::invalid_argument("--rail-I " + std::to_string(p.rail_I) + " m^4: the two rails alone give EI = " +
+                                  std::to_string(ei_rail) + " N m^2, more than 80 % of the " + std::to_string(ei_needed) +
+                                  " N m^2 the target frequency allows");
+    const double A0 = 2 * (ei_needed - ei_rail) / (p.E * p.depth * p.depth);
 
     std::printf("example 2 truss calibration\n");
     std::printf("  target: l = %.4f m (100 ft), M = %.4f kg (65,000 lbm), omega_1 = %.4f rad/s\n",
@@ -315,9 +346,9 @@ int main(int argc, char** argv) {
 
     const flextrack::FeModel model = truss(p, A);
     const Frequencies fr = flexibleFrequencies(model);
-    const flextrack::BeamSection chord = tube(p, A, 0);
+    const flextrack::BeamSection chord = chordSection(p, A);
     const double D = std::sqrt(p.tube_d_over_t * A / kPi);
-    const double structural = p.rho * A * memberLength(p);
+    const double structural = structuralMass(p, A);
     const double ei_truss = p.E * A * p.depth * p.depth / 2 + 2 * p.E * chord.Iz;
     const double omega_beam =
         kFreeFreeBetaL * kFreeFreeBetaL / (p.length * p.length) * std::sqrt(ei_truss / m_per_l);
@@ -325,7 +356,8 @@ int main(int argc, char** argv) {
     std::printf("\nresult (Brent, %d iterations, |interval| < 1e-12 m^2)\n", iter);
     std::printf("  member area A          = %.6e m^2 (tube D = %.4f mm, t = %.4f mm)\n", A,
                 1e3 * D, 1e3 * D / p.tube_d_over_t);
-    std::printf("  chord own Iz           = %.6e m^4\n", chord.Iz);
+    std::printf("  chord (rail) Iz        = %.6e m^4 (%s), rail mass %.4g kg/m\n", chord.Iz,
+                p.rail_I > 0 ? "--rail-I" : "the tube's own", p.rail_mass);
     std::printf("  member length, total   = %.4f m\n", memberLength(p));
     std::printf("  structural mass        = %.4f kg (%.5f %% of M)\n", structural,
                 100 * structural / p.mass);
