@@ -55,6 +55,7 @@ struct History {
   Eigen::MatrixXd loads;    ///< n_t x n_w wheel load = -(force of wheel on structure)_y [N]
   double seconds = 0;       ///< wall time of this run, model construction included [s]
   long steps = 0;
+  int bodies = 0, coordinates = 0, constraints = 0;  ///< full-order model size (Simbody runs)
 };
 
 /// A case made ready to run: the (modified) scene, probe DOFs and the data the series need.
@@ -260,6 +261,9 @@ inline History runSimbody(const Prepared& p, const flextrack::validation::FullOr
   h.ok = r.ok;
   h.message = r.message;
   h.steps = r.steps;
+  h.bodies = r.num_bodies;
+  h.coordinates = r.num_coordinates;
+  h.constraints = r.num_constraints;
   h.t = r.times;
   h.probes = r.probes;
   const int nw = static_cast<int>(r.contact_forces.size());

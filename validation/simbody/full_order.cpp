@@ -762,7 +762,7 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
       auto advanceTo = [&](double tr) {
         while (integ->getTime() < tr) {
           integ->stepTo(tr, t_end);
-          if (std::getenv("FT_TRACE")) std::fprintf(stderr, "t %.6g steps %d attempts %d fails %d proj %d\n", integ->getTime(), integ->getNumStepsTaken(), integ->getNumStepsAttempted(), integ->getNumErrorTestFailures(), integ->getNumProjectionFailures());
+          if (std::getenv("FLEXTRACK_SIMBODY_TRACE")) std::fprintf(stderr, "t %.6g steps %d attempts %d fails %d proj %d\n", integ->getTime(), integ->getNumStepsTaken(), integ->getNumStepsAttempted(), integ->getNumErrorTestFailures(), integ->getNumProjectionFailures());
           if (integ->isSimulationOver() && integ->getTime() < tr)
             throw std::runtime_error("integrator stopped early: " +
                                      SimTK::Integrator::getTerminationReasonString(integ->getTerminationReason()));
@@ -782,6 +782,20 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
 
       // Boundary: move to the far side of the crossed node and apply the velocity jump.
       const Boundary& b = bounds[seg];
+      // A wheel leaving the rail at the last output time (a run that ends "at exit"): there is
+      // nothing to integrate beyond it, and the far side may not be reachable (a free structure
+      // whose rail end is displaced from the rigid exit track). The remaining outputs, a few ulp
+      // after t_lo, are the state at t_lo: the left limit, as the last step of the reduced run.
+      // (1e-9 of the run: the exit time of the scene and the root of s(t) + offset = L found
+      // here differ by rounding; the wheel travels 1e-9 of the run in between.)
+      if (b.wheel >= 0 && b.t_hi >= t1 - 1e-9 * (t1 - t0)) {
+        while (next_out < nt) {
+          record(state);
+          times[recorded - 1] = options.output_times[next_out];
+          ++next_out;
+        }
+        break;
+      }
       state.setTime(b.t_hi);
       model.system.realize(state, SimTK::Stage::Position);
       Eigen::MatrixXd A; Eigen::VectorXd c;
@@ -812,6 +826,7 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
       for (int i = 0; i < sh.b1.n; ++i) state.updU()[sh.b1.u_index[i]] = zd[i];
       for (int i = 0; i < sh.b2.n; ++i) state.updU()[sh.b2.u_index[i]] = zd[sh.b1.n + i];
       if (b.wheel >= 0) res.events.push_back({b.t_hi, b.wheel, b.rail_node, verr.norm(), lam.norm()});
+      if (std::getenv("FLEXTRACK_SIMBODY_TRACE")) std::fprintf(stderr, "boundary t %.9g wheel %d node %d perr %g verr %g impulse %g\n", b.t_hi, b.wheel, b.rail_node, perr, verr.norm(), lam.norm());
     }
     res.ok = next_out == nt;
     if (!res.ok) res.message = "not all output times were reached";

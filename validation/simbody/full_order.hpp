@@ -104,6 +104,8 @@ enum class JumpTreatment {
 };
 
 /// Numerical options.
+/// Environment: FLEXTRACK_SIMBODY_TRACE set prints the integrator's progress at every report
+/// time and every segment boundary (velocity error, impulse) to stderr.
 struct FullOrderOptions {
   std::string integrator = "cpodes";  ///< "rkm", "rkf", "rk3", "rk2", "cpodes", "verlet", "see2"
   double accuracy = 1e-6;             ///< Simbody integrator accuracy (relative)

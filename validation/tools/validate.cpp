@@ -74,8 +74,14 @@ Settings parse(int argc, char** argv) {
   }
   if (s.out.empty()) s.out = s.root + "/docs/validation/" + (s.quick ? "quick" : "full");
   if (s.quick) {
-    // Two alpha, two mu, gamma = 0 and > 0, and example 2, in three cases.
+    // Two alpha, two mu, gamma = 0 and > 0, and example 2, in three cases. Example 1 on a
+    // 12-element mesh of the same beam (36 DOFs): Simbody's explicit step is set by the top
+    // FE frequency (2.9e5 rad/s with 40 elements, 1.8e4 with 12) and one 40-element crossing
+    // took 530-940 s, a 12-element one 4 s.
     s.cases = {ex1(0.25, 0.2, 0), ex1(0.5, 0.5, 0.1), ex2(0.2, 0.5)};
+    if (s.elements == 0) s.elements = 12;
+    s.steps = {1000, 4000, 16000};
+    s.simbody_acc = {1e-4, 1e-6};
   } else {
     for (double a : {0.25, 0.5})
       for (double mu : {0.0, 0.2, 0.5})
@@ -85,12 +91,14 @@ Settings parse(int argc, char** argv) {
     s.repeats = 5;
     s.steps = {500, 1000, 4000, 16000};
     s.conv_steps = {1000, 4000, 16000, 64000};
-    s.simbody_acc = {1e-4, 1e-5, 1e-6, 1e-7};
+    s.simbody_acc = {1e-4, 1e-6};
     s.simbody_ref = 1e-9;
+    if (s.elements == 0) s.elements = 20;  // 61 DOFs: m1 = 32 < all; Simbody ~20 s per run
     s.series_n = {4, 8, 16, 32, 64};
     s.series_ref = 128;
   }
   if (ref_override > 0) s.simbody_ref = ref_override;
+  if (s.elements < 0) s.elements = 0;  // --elements -1: the scene files' 40 elements
   if (s.elements > 0)
     for (h::Case& c : s.cases)
       if (c.example == 1) {
@@ -180,6 +188,8 @@ int main(int argc, char** argv) {
                    "vs Simbody acc " + num(S.simbody_ref), "gen-alpha self-diff (vs finest)"}};
     h::Table timing{{"case", "method", "setting", "median wall [s]", "defl. err vs Simbody ref"}};
     h::Table rates{{"case", "rate p (err ~ m1^-p, vs full)", "all-modes floor"}};
+    h::Table sizes{{"case", "structure FE DOFs", "Simbody bodies", "coordinates", "constraints (multipliers)",
+                    "steps at the reference accuracy", "wall [s]"}};
     std::string conv_m1_csv = "case,m1,error\n";
 
     for (const h::Case& c : S.cases) {
@@ -227,6 +237,8 @@ int main(int argc, char** argv) {
       }
       const h::History ref = h::runSimbody(p, sim(S.simbody_ref), q0);
       cs.simbody_ok = ref.ok;
+      sizes.add({c.name, std::to_string(p.dofs), std::to_string(ref.bodies), std::to_string(ref.coordinates),
+                 std::to_string(ref.constraints), std::to_string(ref.steps), num(ref.seconds)});
       if (!ref.ok) { pass = false; cs.notes += "Simbody reference failed: " + ref.message + ". "; }
       const h::History ser = h::runSeries(p, c.example == 1 ? S.series_ref : 32, tip0);
 
@@ -382,12 +394,17 @@ int main(int argc, char** argv) {
           "the samples where the wheel is on the span and at least " + num(S.force_margin) + " L from both ends, divided by "
           "the wheel's static weight (example 2: by the largest reference force). Reduced model: generalized-alpha "
           "(rho_inf = 0.9) with the scene's step, m1 structure modes. Full order: Simbody, all FE DOFs (consistent mass: "
-          "all modes as coordinates), Lagrange multipliers for the rail constraint, CPodes BDF at accuracy " +
+          "all modes as coordinates), Lagrange multipliers for the rail constraint, Simbody integrator " + S.simbody_integrator +
+          " (rkm: Runge-Kutta-Merson) at accuracy " +
           num(S.simbody_ref) + ". Series (example 1): pinned-pinned moving-mass Galerkin series, N = " +
-          std::to_string(S.series_ref) + " sine modes, GSL rk8pd; it is the continuous beam, the others the 40-element FE "
+          std::to_string(S.series_ref) + " sine modes, GSL rk8pd; it is the continuous beam, the others the " +
+          (S.elements > 0 ? std::to_string(S.elements) : std::string("40")) + "-element FE "
           "beam. Series (example 2): the EQUIVALENT free-free beam (same length, mass and first frequency), not the truss: "
           "its errors measure how beam-like the truss is (Fig. 5), not the reduced model.\n\n"
           "Example 1 here is run with the vehicle loads only (no self-weight; see validation/harness/cases.hpp for why).\n\n";
+    md += "### Full-order models\n\nOne Simbody Slider per coordinate (consistent mass: every FE mode of the "
+          "unconstrained structure is a coordinate), one custom rheonomic constraint per wheel with a multiplier per "
+          "translation.\n\n" + sizes.markdown() + "\n";
     md += "### Headline\n\n";
     md += "- Worst reduced-vs-full-order deflection error at m1 = 8: " + num(worst8) + " (" + worst8_case + "); at m1 = 32: " +
           num(worst32) + " (" + worst32_case + ").\n";
