@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
-# Install missing dependencies, build, and run every test. Exit status is ctest's.
+# Install missing dependencies, build, run every test and the quick validation matrix.
+# Exit status: non-zero when a test or the validation fails.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 tools/build.sh
 ctest --test-dir build --output-on-failure -j2
+# The validation harness's quick matrix (issue 3: what CI runs), into the build tree so that a
+# test run leaves the committed report in docs/validation/quick alone. About 2 minutes.
+tools/validate.sh --quick --out build/validation-quick

@@ -5,26 +5,31 @@
 # the CSV and PNG files it shows.
 #   tools/validate.sh [--quick]   the CI run (a few cases, short timing rows)
 #   tools/validate.sh --full      the release matrix (every reference scene)
+#   --out DIR                     write there instead of docs/validation/<quick|full>
 # Exit status: 0 when every run completed and the report was written.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 mode=quick
 assemble_only=0
-for arg in "$@"; do
-  case "$arg" in
+out=
+while [[ $# -gt 0 ]]; do
+  case "$1" in
     --quick) mode=quick ;;
     --full) mode=full ;;
     # Only rebuild report.md from the matrix.md, figures.md and runtime.txt already in the output
     # directory (when the two programs were run by hand).
     --assemble-only) assemble_only=1 ;;
-    *) echo "usage: tools/validate.sh [--quick | --full] [--assemble-only]" >&2; exit 2 ;;
+    # Write the report elsewhere than docs/validation/<mode> (tools/test.sh: into the build tree).
+    --out) shift; out=${1:?--out needs a directory} ;;
+    *) echo "usage: tools/validate.sh [--quick | --full] [--assemble-only] [--out DIR]" >&2; exit 2 ;;
   esac
+  shift
 done
 
 # FLEXTRACK_BUILD_DIR: build directory (default build/, as tools/build.sh).
 build=${FLEXTRACK_BUILD_DIR:-build}
-out=docs/validation/$mode
+out=${out:-docs/validation/$mode}
 status=0
 if [[ $assemble_only -eq 0 ]]; then
   tools/deps.sh

@@ -218,9 +218,11 @@ VehicleReduction reduceVehicle(const FeModel& vehicle, const std::vector<int>& b
     red.lambda2.resize(0);
     red.phi2ii.resize(ni, 0);
   }
+  // (m2 = 0: phi2n has no columns and no storage; Eigen's row() of it forms an offset from a
+  // null pointer, which UBSan reports: skip it.)
   for (int r = 0; r < ni; ++r) {
     red.phiTilde2.row(red.i[r]) = red.phi2ib.row(r);
-    red.phi2n.row(red.i[r]) = red.phi2ii.row(r);
+    if (m2 > 0) red.phi2n.row(red.i[r]) = red.phi2ii.row(r);
   }
   return red;
 }

@@ -186,7 +186,7 @@ ReducedModel::ReducedModel(ModelSpec spec)
       load_proj_.col(j).head(m1_) = L.value * modes1_.phi.row(d).transpose();
     } else {
       load_proj_.col(j).segment(m1_, nc_) = L.value * Pt.row(d).transpose();
-      load_proj_.col(j).tail(m2_) = L.value * Pn.row(d).transpose();
+      if (m2_ > 0) load_proj_.col(j).tail(m2_) = L.value * Pn.row(d).transpose();  // (m2 = 0: no storage)
     }
   }
 

@@ -168,6 +168,7 @@ struct CaseSummary {
   double rate = 0;
   std::vector<TimingRow> timing;
   std::string notes;
+  std::string check;  // the all-modes-vs-Simbody check, as reported
 };
 
 std::string m1Name(int m1, int all) { return m1 < 0 ? "all (" + std::to_string(all) + ")" : std::to_string(m1); }
@@ -305,9 +306,27 @@ int main(int argc, char** argv) {
           conv.add({c.name, std::to_string(st), num(span / st), num(d_loose), num(compare(p, r, ref, S.force_margin).defl),
                     num(compare(p, r, finest, S.force_margin).defl)});
         }
+        const double sim_diff = sim_loose.ok ? compare(p, sim_loose, ref, S.force_margin).defl : NAN;
         if (sim_loose.ok)
           conv.add({c.name, "Simbody acc " + num(S.simbody_acc.back()) + " vs " + num(S.simbody_ref), "", "",
-                    num(compare(p, sim_loose, ref, S.force_margin).defl), ""});
+                    num(sim_diff), ""});
+        // Check: all modes at the scene's step agree with Simbody to the integration errors.
+        // Generalized-alpha is second order, so its error at step h is estimated from the
+        // difference to the finest run (step h / r) as d r^2 / (r^2 - 1) (Richardson); Simbody's
+        // own error is at most its change between the loose accuracy and the reference. The
+        // factor 1.5 covers the estimate's own error (the order is reached only asymptotically).
+        const int fine = S.conv_steps.back();
+        if (scene_steps < fine && sim_loose.ok) {
+          const double r = static_cast<double>(fine) / scene_steps;
+          const double est = compare(p, red[-1], finest, S.force_margin).defl * r * r / (r * r - 1) + sim_diff;
+          const double got = cs.vs_full[-1].defl;
+          cs.check = "all modes vs Simbody " + num(got) + ", integration-error estimate " + num(est) +
+                     (got <= 1.5 * est ? " (within 1.5x: pass)" : " (MORE than 1.5x: FAIL)");
+          if (!(got <= 1.5 * est)) {
+            pass = false;
+            cs.notes += "all-modes model differs from Simbody by " + num(got) + ", more than 1.5 x the integration-error estimate " + num(est) + ". ";
+          }
+        }
       }
 
       // Error against run time (median of repeats).
@@ -383,6 +402,29 @@ int main(int argc, char** argv) {
           speed.add({cs.name, s.setting, num(s.error), num(s.seconds), "none reaches it", "", ""});
       }
     }
+    // At an engineering error level: Simbody's cost does not fall below its stability-limited
+    // step (its loosest setting is already far more accurate than needed), so the comparison
+    // is its cheapest run against the cheapest reduced run that meets the level.
+    h::Table eng{{"case", "error level", "fastest reduced meeting it", "reduced wall [s]", "cheapest Simbody run",
+                  "Simbody wall [s]", "speed-up"}};
+    for (const CaseSummary& cs : sums) {
+      if (!cs.simbody_ok) continue;
+      const TimingRow* cheap = nullptr;
+      for (const TimingRow& s : cs.timing)
+        if (s.kind == 1 && (!cheap || s.seconds < cheap->seconds)) cheap = &s;
+      if (!cheap) continue;
+      for (double level : {1e-2, 1e-3, 1e-4}) {
+        const TimingRow* best = nullptr;
+        for (const TimingRow& r : cs.timing)
+          if (r.kind == 0 && r.error <= level && (!best || r.seconds < best->seconds)) best = &r;
+        if (best && cheap->error <= level)
+          eng.add({cs.name, num(level), best->setting + " (err " + num(best->error) + ")", num(best->seconds),
+                   cheap->setting + " (err " + num(cheap->error) + ")", num(cheap->seconds), num(cheap->seconds / best->seconds)});
+        else
+          eng.add({cs.name, num(level), best ? best->setting : "none reaches it", best ? num(best->seconds) : "",
+                   cheap->setting, num(cheap->seconds), ""});
+      }
+    }
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
 
     md += "## Validation matrix (" + std::string(S.quick ? "quick" : "full") + ")\n\n";
@@ -412,7 +454,12 @@ int main(int argc, char** argv) {
           "reference is not larger than that of the Simbody setting).\n\n";
     md += "### Accuracy\n\n" + acc.markdown() + "\n";
     md += "### Convergence in m1\n\n![error against m1](convergence_m1.png)\n\n" + rates.markdown() + "\n";
-    md += "### All modes against Simbody: step and tolerance\n\nThe reduced model with all " +
+    std::string checks;
+    for (const CaseSummary& cs : sums)
+      if (!cs.check.empty()) checks += "- " + cs.name + ": " + cs.check + "\n";
+    md += "### All modes against Simbody: step and tolerance\n\nChecked (exit status): at the scene's step the all-modes "
+          "model's difference from Simbody is within 1.5 times the estimated integration errors (generalized-alpha by "
+          "Richardson from the finest run, Simbody by its change between the two accuracies).\n\n" + checks + "\nThe reduced model with all " +
           std::string("modes is the full FE model in modal coordinates; its difference from Simbody must fall as the "
                       "generalized-alpha step and the Simbody accuracy are refined, down to the size of the integration "
                       "errors themselves (last row per case: Simbody's own change between its two accuracies).\n\n") +
@@ -423,6 +470,9 @@ int main(int argc, char** argv) {
     for (const CaseSummary& cs : sums)
       if (cs.simbody_ok) md += "![timing " + cs.name + "](timing_" + cs.name + ".png)\n";
     md += "\n" + timing.markdown() + "\n### Speed-up at equal error\n\n" + speed.markdown() + "\n";
+    md += "### Speed-up at an engineering error level\n\nMax deflection error / peak against the Simbody reference; "
+          "Simbody's cheapest setting (its step is limited by stability, not by the accuracy asked) against the "
+          "cheapest reduced run within the level.\n\n" + eng.markdown() + "\n";
     md += "### Histories\n\n";
     for (const CaseSummary& cs : sums) md += "![" + cs.name + "](history_" + cs.name + ".png)\n";
     std::string notes;
@@ -434,6 +484,7 @@ int main(int argc, char** argv) {
     h::writeText(S.out + "/convergence_steps.csv", conv.csv());
     h::writeText(S.out + "/timing.csv", timing.csv());
     h::writeText(S.out + "/speedup.csv", speed.csv());
+    h::writeText(S.out + "/speedup_levels.csv", eng.csv());
     h::writeText(S.out + "/rates.csv", rates.csv());
     std::fprintf(stderr, "validate: wrote %s/matrix.md in %.1f s%s\n", S.out.c_str(), total, pass ? "" : " (FAILURES)");
     return pass ? 0 : 1;
