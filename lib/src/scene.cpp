@@ -161,10 +161,49 @@ struct StructureInfo {
   int bays = 0;           // trusses
 };
 
+/// The number of rigid-body (zero-frequency) modes must match the supports: `rigid_body_modes`
+/// when given, else 0 for a structure with `supports` or a beam with supported ends. A
+/// mismatch is a mechanism (a missing support, a node held by nothing) or a support where none
+/// was meant. Free structures without the key are not checked.
+void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type) {
+  int expected = -1;
+  std::string why;
+  if (auto r = o.find("rigid_body_modes")) {
+    expected = r->integerAtLeast(0);
+    why = "structure.rigid_body_modes";
+  } else if (o.has("supports")) {
+    expected = 0;
+    why = "a structure with supports (set \"rigid_body_modes\" if some are meant to stay free)";
+  } else if (type == "beam" && o.has("ends") && o.at("ends").json() != "free-free") {
+    expected = 0;
+    why = "a beam with supported ends";
+  } else if (type == "beam" && !o.has("ends")) {
+    expected = 0;
+    why = "a beam with supported ends (pinned-pinned by default)";
+  }
+  if (expected < 0) return;
+  const int n = m.numDofs();
+  const int k = std::min(n, expected + 7);  // a body has at most 6 rigid-body modes: count them all
+  Modes modes;
+  try {
+    modes = lowestModes(m.K, m.M, k);
+  } catch (const std::exception& e) {
+    o.failMessage(std::string("cannot count the structure's rigid-body modes: ") + e.what());
+  }
+  if (modes.rigid != expected) {
+    const JsonValue& at = o.has("rigid_body_modes") ? o.at("rigid_body_modes") : o;
+    std::ostringstream os;
+    os << "the structure has " << (modes.rigid == k && k < n ? "at least " : "") << modes.rigid
+       << " rigid-body (zero-frequency) mode" << (modes.rigid == 1 ? "" : "s") << ", expected " << expected << " for "
+       << why << (modes.rigid > expected ? ": a mechanism (a DOF or node that nothing restrains)" : ": more supports than meant");
+    at.failMessage(os.str());
+  }
+}
+
 FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
   const JsonValue type_v = o.at("type", "\"beam\", \"planar_truss\", \"box_truss\" or \"matrix_market\"");
   info.type = type_v.choice({"beam", "planar_truss", "box_truss", "matrix_market"});
-  const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses"};
+  const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses", "rigid_body_modes"};
   auto keys = [&](std::vector<std::string> extra) {
     extra.insert(extra.end(), common.begin(), common.end());
     o.requireKeys(extra);
@@ -258,6 +297,7 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     wrap(*sup, [&] { applySupports(m, supports); });
   }
   if (m.numDofs() < 1) o.failMessage("the structure has no free DOFs left after the supports");
+  checkRigidBodyModes(m, o, info.type);
   return m;
 }
 
