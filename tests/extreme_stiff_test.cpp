@@ -173,30 +173,57 @@ BOOST_AUTO_TEST_CASE(undamped_long_run) {
   BOOST_CHECK_LT(r.energy_balance_max, 1e-3);
 }
 
-// Free-free, undamped, no gravity, no loads: the only external force is the drive along the
-// rail (x), so the transverse momentum P_y of both bodies is conserved: zero from the rest
-// state, to round-off of the momentum scale m_total * max|v_y| over the run.
-// KNOWN DEFECT (docs/stability.md): P_y drifts by 400 N s, 4% of the scale, in this scene;
-// the check is kept and marked as the one expected failure until the cause is found (the
-// decorator makes the test fail if the check starts passing, so remove it then).
-BOOST_AUTO_TEST_CASE(free_free_momentum, *boost::unit_test::expected_failures(1)) {
+// Free-free, undamped, no gravity, no loads: the drive between the two bodies is internal, so
+// the transverse momentum P_y of both bodies is conserved while the wheel is on the structure.
+// It is not at the exit: the wheel leaves onto the FIXED exit track while the free rail end is
+// displaced and moving, so the track takes the wheel's transverse momentum (this was the
+// "402 N s drift" once listed as an open defect: all of it is the last sample). The run must
+// say so in a note.
+BOOST_AUTO_TEST_CASE(free_free_momentum) {
   Scene scene = extreme::load("free_free_undamped");
   scene.run.momentum = true;
-  const RunResult r = extreme::run(scene);
-  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
-  const int py = extreme::column(r, "P_y [N s]");
+  auto drift = [&](int steps, RunResult* out) {
+    Scene sc = scene;
+    sc.run.integrator.dt = (sc.run.t_end - sc.run.t_start) / steps;
+    const RunResult r = extreme::run(sc);
+    BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+    const int py = extreme::column(r, "P_y [N s]");
+    double d = 0;
+    for (std::size_t i = 0; i + 1 < r.rows.size(); ++i)  // every sample before the exit
+      d = std::max(d, std::abs(r.rows[i](py) - r.rows.front()(py)));
+    if (out) *out = r;
+    return d;
+  };
+  RunResult r;
+  const double d_fine = drift(20000, &r), d_coarse = drift(10000, nullptr);
   // Momentum scale: total mass 24 t times the largest vibration velocity, omega_1 * 5 mm with
   // omega_1 = 81 rad/s for the free-free beam: about 1e4 N s.
   const double scale = 24000.0 * 81.0 * 0.005;
-  double drift = 0;
-  for (const Eigen::VectorXd& row : r.rows) drift = std::max(drift, std::abs(row(py) - r.rows.front()(py)));
-  BOOST_TEST_MESSAGE("free_free_undamped: steps " << r.stats.steps << ", |P_y - P_y(0)| max " << drift
-                                                  << " N s (scale " << scale << "), energy balance "
+  BOOST_TEST_MESSAGE("free_free_undamped: |P_y - P_y(0)| max " << d_coarse << " / " << d_fine
+                                                  << " N s at 10000 / 20000 steps (scale " << scale << "), energy balance "
                                                   << r.energy_balance_max);
-  // Round-off: the momentum row is a dot product over the m1 + m2 modal velocities, each step's
-  // error ~ 1e-16 x scale, accumulated over 2e4 steps as a random walk: ~1e-14 scale; 1e-9 x
-  // scale leaves margin for the velocity jumps (momentum-consistent by construction: exact to
-  // the solver's round-off).
-  BOOST_CHECK_LT(drift, 1e-9 * scale);
+  // With a time-varying mass matrix generalized-alpha conserves momentum only to its
+  // truncation error: the drift must be second order in dt (measured ratio 3.9; 3..5 allows
+  // for the pre-asymptotic range) and small (measured 8.9e-4 N s = 9e-8 of the scale; 1e-6
+  // leaves a factor 10 and is far below the 4e-2 the exit causes).
+  BOOST_TEST(d_coarse / d_fine > 3.0);
+  BOOST_TEST(d_coarse / d_fine < 5.0);
+  BOOST_TEST(d_fine < 1e-6 * scale);
   BOOST_CHECK_LT(r.energy_balance_max, 1e-6);
+  // The exit: the last sample loses the wheel's transverse momentum m * v_y to the fixed track,
+  // and the run names it.
+  const int py = extreme::column(r, "P_y [N s]");
+  const double loss = std::abs(r.rows.back()(py) - r.rows[r.rows.size() - 2](py));
+  bool noted = false;
+  double dv = 0;
+  for (const std::string& n : r.notes)
+    if (n.find("wheel 0 leaves the structure") != std::string::npos && n.find("displaced by") != std::string::npos) {
+      noted = true;
+      const std::size_t at = n.find("transverse velocity ");
+      if (at != std::string::npos) dv = std::stod(n.substr(at + 20));
+    }
+  BOOST_TEST(noted);
+  // 4000 kg times the velocity the note reports (printed to 6 digits, so 1e-5 relative), plus
+  // the interior drift of the last output interval.
+  BOOST_TEST(std::abs(loss - 4000.0 * dv) < 1e-5 * loss + d_fine);
 }

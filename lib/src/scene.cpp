@@ -1029,12 +1029,13 @@ Scene parseScene(const std::string& text, const std::string& path) {
 
   // ---- output
   if (auto ou = root.find("output")) {
-    ou->requireKeys({"dt", "samples", "probes", "wheel_forces", "energy"});
+    ou->requireKeys({"dt", "samples", "probes", "wheel_forces", "energy", "momentum"});
     const std::string ok = ou->atMostOne({"dt", "samples"});
     if (ok == "dt") run.output_dt = ou->at("dt").positive();
     else if (ok == "samples") run.output_dt = span / ou->at("samples").integerAtLeast(1);
     run.wheel_forces = ou->boolean("wheel_forces", true);
     run.energy = ou->boolean("energy", true);
+    run.momentum = ou->boolean("momentum", false);
     std::set<std::string> labels;
     // Default component of rail-point probes: the axis of gravity (vertical), else Uy.
     int vertical = Uy;

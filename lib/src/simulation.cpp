@@ -422,6 +422,37 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
           continue;
         }
         const double s_e = ev.s_e;
+        // A wheel entering or leaving the structure where the rail end is not where the rigid
+        // track is (a free or moving structure): the wheel's position jumps by the mismatch and
+        // the fixed track takes (or gives) its transverse momentum. No impulse can remove a
+        // position jump: the run says so instead of carrying on silently.
+        {
+          const double sd = motion.sDot(te), sdd = motion.sDdot(te);
+          evaluate(model, ws_b, s_e, sd, sdd, te, side_before);
+          evaluate(model, ws, s_e, sd, sdd, te, -side_before);
+          const int nw = ck.numWheels(), per = ck.dim();
+          for (int w = 0; w < nw; ++w) {
+            const TrackZone zb = ws_b.stencils[w].zone, za = ws.stencils[w].zone;
+            if (zb == za || (zb != TrackZone::Structure && za != TrackZone::Structure)) continue;
+            recover(model, ws_b, integ->d(), integ->v(), integ->a(), te, rec);
+            const Eigen::VectorXd q_b = rec.q2b.segment(w * per, per), qd_b = rec.q2b_dot.segment(w * per, per);
+            recover(model, ws, integ->d(), integ->v(), integ->a(), te, rec);
+            const double gap = (rec.q2b.segment(w * per, per) - q_b).norm();
+            // Threshold: 1e-10 of the rail length, far above round-off of a supported end (0)
+            // and far below any displacement that matters.
+            const std::vector<double>& st = ck.stations(ck.wheels()[w].rail);
+            if (gap > 1e-10 * st.back()) {
+              std::ostringstream os;
+              os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
+                 << " s where the rail end is displaced by " << gap << " m from the rigid "
+                 << (za == TrackZone::Structure ? "approach" : "exit")
+                 << " track: the wheel jumps by that much and the fixed track takes its transverse velocity "
+                 << (rec.q2b_dot.segment(w * per, per) - qd_b).norm()
+                 << " m/s (momentum is not conserved there; end the run before the wheel leaves a free structure)";
+              if (res.notes.size() < 50) res.notes.push_back(os.str());
+            }
+          }
+        }
         if (!run.velocity_jumps) {
           sys.side = -side_before;
           continue;
