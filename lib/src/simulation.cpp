@@ -60,11 +60,6 @@ class ReducedSystem final : public SecondOrderSystem {
 
 const char* kAxis = "xyz";
 
-std::string componentName(int c) {
-  static const char* names[6] = {"ux", "uy", "uz", "rx", "ry", "rz"};
-  return names[c];
-}
-
 // Root of s(t) = s_e in [ta, tb] by bisection (s monotone there): 60 halvings reach the
 // double-precision resolution of any interval.
 double crossingTime(const MotionProfile& m, double s_e, double ta, double tb) {

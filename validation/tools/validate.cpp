@@ -93,7 +93,7 @@ Settings parse(int argc, char** argv) {
     s.conv_steps = {1000, 4000, 16000, 64000};
     s.simbody_acc = {1e-4, 1e-6};
     s.simbody_ref = 1e-9;
-    if (s.elements == 0) s.elements = 20;  // 61 DOFs: m1 = 32 < all; Simbody ~20 s per run
+    if (s.elements == 0) s.elements = 12;  // as quick: a 20-element mesh took 6 min per case
     s.series_n = {4, 8, 16, 32, 64};
     s.series_ref = 128;
   }
