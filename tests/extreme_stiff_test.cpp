@@ -88,10 +88,12 @@ void checkExplicitRefused(const std::string& name) {
     // The named step is 2.8 / omega_max to the 6 digits printed (or close: the reduced
     // system's omega_max at t = 0 includes the contact coupling, within 1% of the separate
     // bodies' largest frequency for these light wheels).
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2g", h_stable);
-    BOOST_CHECK_MESSAGE(msg.find(std::string(buf).substr(0, 3)) != std::string::npos,
-                        "stable step " << buf << " not in: " << msg);
+    const std::string key = "stability limit ";
+    const std::size_t at = msg.find(key);
+    BOOST_REQUIRE(at != std::string::npos);
+    const double named = std::stod(msg.substr(at + key.size()));
+    BOOST_CHECK_MESSAGE(std::abs(named - h_stable) < 0.01 * h_stable,
+                        "stable step named " << named << ", expected 2.8 / omega_max = " << h_stable << " (1%): " << msg);
   }
   BOOST_CHECK_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
 }
@@ -127,11 +129,11 @@ BOOST_AUTO_TEST_CASE(many_modes_rk45_refused) { checkExplicitRefused("many_modes
 // point-load deflection, and their dynamic part is damped).
 BOOST_AUTO_TEST_CASE(many_modes_galpha) {
   Scene scene = extreme::load("many_modes_galpha");
-  // omega_max / omega_1 of this scene is 2427 (150 modes of 120 elements: the axial modes
-  // interleave with the bending ones), short of the 1e4 asked in the issue; a 1e4 ratio needs
-  // ~300 modes, too slow for ctest (docs/stability.md). Checked: the scene stays above 2000.
+  // omega_max / omega_1 of this scene is 21262 (150 modes of a 120-element beam made axially
+  // near-rigid, A = 1000 m^2, so that the axial modes do not fill the lowest 150; with A = 0.1
+  // they interleave and 150 modes reach only 2427). The issue asks for at least 1e4.
   const double w_ratio = omegaMax(scene) / 35.756;
-  BOOST_CHECK_GE(w_ratio, 2e3);
+  BOOST_CHECK_GE(w_ratio, 1e4);
   scene.run.integrator.dt *= 4;  // 1000 steps keeps the test short; still omega_1 dt = 0.35
   const RunResult r = extreme::run(scene);
   BOOST_REQUIRE_MESSAGE(r.ok, r.message);

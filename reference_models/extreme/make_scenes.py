@@ -112,7 +112,10 @@ for r in (100, 1000, 10000, 100000):
 
 # ---- many structural modes: omega_max / omega_1 >= 1e4 -------------------------------------
 many = copy.deepcopy(BEAM)
-many.update({"elements": 120, "modes": 150})
+# A = 1000 m^2 (mass per length unchanged): an axially near-rigid beam, so that the axial modes
+# (first one 2000 omega_1) no longer fill the lowest 150 and those reach bending mode ~145:
+# omega_max / omega_1 > 1e4. With A = 0.1 they interleave and 150 modes reach only 2427.
+many.update({"elements": 120, "modes": 150, "A": 1000.0})
 for integ, opts in (("galpha", {"type": "generalized_alpha", "steps": 4000, "rho_inf": 0.9}),
                     ("bdf", {"type": "bdf", "dt": 1e-4, "rtol": 1e-6, "atol": 1e-9}),
                     ("rk45", {"type": "rk45", "dt": 1e-4, "rtol": 1e-6, "atol": 1e-9, "max_steps": 20000})):
