@@ -1,0 +1,506 @@
+// Readers of the scene file's sections (scene_readers.hpp): structure (with the rigid-body
+// mode check), rails, damping, time functions, motion helpers.
+
+#include "scene_readers.hpp"
+
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "flextrack/matrix_market.hpp"
+#include "flextrack/modal.hpp"
+
+namespace flextrack::detail {
+
+using json = nlohmann::json;
+std::string fmt(double x) {
+  std::ostringstream os;
+  os.precision(12);
+  os << x;
+  return os.str();
+}
+
+/// Component name -> Component, valid in `dim`.
+int readComponent(const JsonValue& v, int dim) {
+  const std::vector<std::string> names2{"Ux", "Uy", "Rz"};
+  const std::string c = v.choice(dim == 2 ? names2 : kComponentNames);
+  return static_cast<int>(std::find(kComponentNames.begin(), kComponentNames.end(), c) -
+                          kComponentNames.begin());
+}
+
+
+BeamSection readSection(const JsonValue& v, int dim, bool bending_optional) {
+  v.requireKeys({"E", "A", "I", "Iz", "Iy", "J", "G", "rho", "mass_per_length",
+                 "added_mass_per_length"});
+  BeamSection s;
+  s.E = v.at("E", "Young's modulus > 0 [Pa]").positive();
+  s.A = v.at("A", "area > 0 [m^2]").positive();
+  const std::string ik = v.atMostOne({"I", "Iz"});
+  if (!ik.empty()) s.Iz = v.at(ik).positive();
+  else if (!bending_optional) v.at("I", "second moment of area > 0 [m^4]");
+  if (dim == 2) {
+    for (const char* k : {"Iy", "J", "G"})
+      if (v.has(k)) v.at(k).failMessage(std::string("\"") + k + "\" is for 3D models only (dim 3)");
+  } else {
+    if (v.has("Iy")) {
+      s.Iy = v.at("Iy").positive();
+    } else if (ik == "I") {
+      s.Iy = s.Iz;  // "I": the same second moment in both bending planes
+    } else if (!bending_optional) {
+      v.at("Iy", "second moment of area > 0 [m^4] (or give \"I\" for both planes)");
+    }
+    if (v.has("J") || !bending_optional) s.J = v.at("J", "torsion constant > 0 [m^4]").positive();
+    if (v.has("G") || !bending_optional) s.G = v.at("G", "shear modulus > 0 [Pa]").positive();
+  }
+  const std::string mk = v.exactlyOne({"rho", "mass_per_length"});
+  if (mk == "rho") s.rho = v.at("rho").positive();
+  else s.rho = v.at("mass_per_length").positive() / s.A;
+  s.added_mass_per_length = v.number("added_mass_per_length", 0.0);
+  if (v.has("added_mass_per_length")) v.at("added_mass_per_length").nonNegative();
+  return s;
+}
+
+MassKind readMassKind(const JsonValue& o) {
+  const auto v = o.find("mass");
+  if (!v) return MassKind::Consistent;
+  return v->choice({"consistent", "lumped"}) == "lumped" ? MassKind::Lumped : MassKind::Consistent;
+}
+
+/// Total translational mass along x of a model over its free DOFs: r^T M r with r = 1 on Ux.
+double totalMass(const FeModel& m) {
+  Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
+  for (int n = 0; n < m.numNodes(); ++n)
+    if (m.dof(n, Ux) >= 0) r(m.dof(n, Ux)) = 1;
+  return r.dot(m.M * r);
+}
+
+std::string resolvePath(const std::string& scene_path, const JsonValue& v) {
+  const std::string p = v.string();
+  if (p.empty()) v.fail("a file path");
+  std::filesystem::path fp(p);
+  if (fp.is_relative()) fp = std::filesystem::path(scene_path).parent_path() / fp;
+  if (!std::filesystem::exists(fp)) v.fail("an existing file (looked for " + fp.string() + ")");
+  return fp.string();
+}
+
+FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o) {
+  const std::string mass = resolvePath(scene_path, o.at("mass", "a Matrix Market file"));
+  const std::string stiffness = resolvePath(scene_path, o.at("stiffness", "a Matrix Market file"));
+  const std::string mesh = resolvePath(scene_path, o.at("mesh", "a JSON mesh file"));
+  std::string damping;
+  if (o.has("damping_matrix")) damping = resolvePath(scene_path, o.at("damping_matrix"));
+  // readFeModel's InputError already names the matrix/mesh file and the entry.
+  return readFeModel(mass, stiffness, mesh, damping);
+}
+
+DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes) {
+  v.requireKeys({"modal_ratio", "modal_ratios", "rayleigh", "matrix"});
+  DampingSpec d;
+  const std::string k = v.exactlyOne({"modal_ratio", "modal_ratios", "rayleigh", "matrix"});
+  if (k == "modal_ratio") {
+    d.kind = DampingSpec::Kind::Modal;
+    d.ratio = v.at(k).inRange(0, 1, false, true);
+  } else if (k == "modal_ratios") {
+    d.kind = DampingSpec::Kind::Modal;
+    const std::vector<JsonValue> items = v.at(k).array(1);
+    if (static_cast<int>(items.size()) > modes)
+      v.at(k).fail("at most " + std::to_string(modes) + " ratios (one per kept mode)");
+    d.ratios.resize(static_cast<int>(items.size()));
+    for (std::size_t i = 0; i < items.size(); ++i)
+      d.ratios(static_cast<int>(i)) = items[i].inRange(0, 1, false, true);
+  } else if (k == "rayleigh") {
+    const std::vector<JsonValue> ab = v.at(k).array();
+    if (ab.size() != 2) v.at(k).fail("[alpha, beta] (D = alpha M + beta K) [1/s, s]");
+    d.kind = DampingSpec::Kind::Rayleigh;
+    d.alpha = ab[0].nonNegative();
+    d.beta = ab[1].nonNegative();
+  } else {
+    if (!v.at(k).boolean()) v.at(k).fail("true (use the damping matrix of the model) or remove it");
+    if (!body.D) v.at(k).failMessage("the model has no damping matrix (give damping_matrix)");
+    d.kind = DampingSpec::Kind::Matrix;
+  }
+  return d;
+}
+
+// ---------------------------------------------------------------- structure
+
+
+
+/// The number of rigid-body (zero-frequency) modes must match the supports: `rigid_body_modes`
+/// when given, else 0 for a structure with `supports` or a beam with supported ends. A
+/// mismatch is a mechanism (a missing support, a node held by nothing) or a support where none
+/// was meant. Free structures without the key are not checked.
+void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type) {
+  int expected = -1;
+  std::string why;
+  if (auto r = o.find("rigid_body_modes")) {
+    expected = r->integerAtLeast(0);
+    why = "structure.rigid_body_modes";
+  } else if (o.has("supports")) {
+    expected = 0;
+    why = "a structure with supports (set \"rigid_body_modes\" if some are meant to stay free)";
+  } else if (type == "beam" && o.has("ends") && o.at("ends").json() != "free-free") {
+    expected = 0;
+    why = "a beam with supported ends";
+  } else if (type == "beam" && !o.has("ends")) {
+    expected = 0;
+    why = "a beam with supported ends (pinned-pinned by default)";
+  }
+  if (expected < 0) return;
+  const int n = m.numDofs();
+  const int k = std::min(n, expected + 7);  // a body has at most 6 rigid-body modes: count them all
+  Modes modes;
+  try {
+    modes = lowestModes(m.K, m.M, k);
+  } catch (const std::exception& e) {
+    o.failMessage(std::string("cannot count the structure's rigid-body modes: ") + e.what());
+  }
+  if (modes.rigid != expected) {
+    const JsonValue& at = o.has("rigid_body_modes") ? o.at("rigid_body_modes") : o;
+    std::ostringstream os;
+    os << "the structure has " << (modes.rigid == k && k < n ? "at least " : "") << modes.rigid
+       << " rigid-body (zero-frequency) mode" << (modes.rigid == 1 ? "" : "s") << ", expected " << expected << " for "
+       << why << (modes.rigid > expected ? ": a mechanism (a DOF or node that nothing restrains)" : ": more supports than meant");
+    at.failMessage(os.str());
+  }
+}
+
+FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
+  const JsonValue type_v = o.at("type", "\"beam\", \"planar_truss\", \"box_truss\" or \"matrix_market\"");
+  info.type = type_v.choice({"beam", "planar_truss", "box_truss", "matrix_market"});
+  const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses", "rigid_body_modes"};
+  auto keys = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    o.requireKeys(extra);
+  };
+  FeModel m;
+  if (info.type == "beam") {
+    keys({"dim", "length", "elements", "E", "A", "I", "Iz", "Iy", "J", "G", "rho",
+          "mass_per_length", "added_mass_per_length", "mass", "ends", "start", "direction"});
+    int dim = 2;
+    if (auto d = o.find("dim")) {
+      dim = d->integer();
+      if (dim != 2 && dim != 3) d->fail("2 or 3");
+    }
+    const double length = o.at("length", "beam length > 0 [m]").positive();
+    const int elements = o.at("elements", "number of beam elements >= 1").integerAtLeast(1);
+    // The section keys sit on the structure object itself: read them through a filtered copy.
+    json sec = json::object();
+    for (const char* k : {"E", "A", "I", "Iz", "Iy", "J", "G", "rho", "mass_per_length",
+                          "added_mass_per_length"})
+      if (o.has(k)) sec[k] = o.json()[k];
+    const JsonValue sec_v(sec, o.path(), o.file());
+    const BeamSection section = readSection(sec_v, dim, false);
+    BeamEnds ends = BeamEnds::PinnedPinned;
+    if (auto e = o.find("ends")) {
+      const std::string s =
+          e->choice({"pinned-pinned", "clamped-clamped", "clamped-free", "free-free"});
+      ends = s == "pinned-pinned"     ? BeamEnds::PinnedPinned
+             : s == "clamped-clamped" ? BeamEnds::ClampedClamped
+             : s == "clamped-free"    ? BeamEnds::ClampedFree
+                                      : BeamEnds::FreeFree;
+    }
+    Eigen::Vector3d start = Eigen::Vector3d::Zero(), dir = Eigen::Vector3d::UnitX();
+    if (auto v = o.find("start")) start = v->vector3(dim == 2);
+    if (auto v = o.find("direction")) dir = v->vector3(dim == 2);
+    m = wrap(o, [&] { return makeBeam(dim, length, elements, section, readMassKind(o), ends, start, dir); });
+    info.total_mass = section.massPerLength() * length;
+  } else if (info.type == "planar_truss") {
+    keys({"bays", "bay_length", "depth", "chord", "web", "web_as_beams", "mass"});
+    info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
+    const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
+    const double depth = o.at("depth", "truss depth > 0 [m]").positive();
+    const bool web_beams = o.boolean("web_as_beams", false);
+    const BeamSection chord = readSection(o.at("chord", "a section object"), 2, false);
+    const BeamSection web = readSection(o.at("web", "a section object"), 2, !web_beams);
+    m = wrap(o, [&] { return makePlanarTruss(info.bays, bay, depth, chord, web, readMassKind(o), web_beams); });
+    info.total_mass = totalMass(m);
+  } else if (info.type == "box_truss") {
+    keys({"bays", "bay_length", "width", "longeron", "web", "mass"});
+    info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
+    const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
+    const double width = o.at("width", "cross-section side > 0 [m]").positive();
+    const BeamSection lon = readSection(o.at("longeron", "a section object"), 3, false);
+    const BeamSection web = readSection(o.at("web", "a section object"), 3, true);
+    m = wrap(o, [&] { return makeBoxTruss(info.bays, bay, width, lon, web, readMassKind(o)); });
+    info.total_mass = totalMass(m);
+  } else {
+    keys({"mass", "stiffness", "mesh", "damping_matrix"});
+    m = readMatrixMarketBody(scene_path, o);
+  }
+  m.name = "structure";
+
+  if (auto nm = o.find("nodal_masses")) {
+    for (const JsonValue& e : nm->array()) {
+      e.requireKeys({"node", "mass", "rotary_inertia"});
+      const int node = e.at("node").index(m.numNodes(), "a structure node");
+      const double mass = e.at("mass", "mass >= 0 [kg]").nonNegative();
+      const double rot = e.number("rotary_inertia", 0.0);
+      if (e.has("rotary_inertia")) e.at("rotary_inertia").nonNegative();
+      wrap(e, [&] { addNodalMass(m, node, mass, rot); });
+    }
+    // A beam keeps rho l of the member itself (Eq. 83); trusses count every mass.
+    if (info.type != "beam") info.total_mass = totalMass(m);
+  }
+  if (info.type == "matrix_market") info.total_mass = totalMass(m);
+
+  if (auto sup = o.find("supports")) {
+    std::vector<Support> supports;
+    for (const JsonValue& e : sup->array()) {
+      e.requireKeys({"node", "fix"});
+      Support s;
+      s.node = e.at("node").index(m.numNodes(), "a structure node");
+      const JsonValue fix = e.at("fix", "\"all\", \"translations\" or a list of components");
+      if (fix.json().is_string()) {
+        const std::string f = fix.choice({"all", "translations"});
+        for (int c = 0; c < 6; ++c) s.fixed[c] = f == "all" || c < 3;
+      } else {
+        for (const JsonValue& c : fix.array(1)) s.fixed[readComponent(c, m.dim)] = true;
+      }
+      supports.push_back(s);
+    }
+    wrap(*sup, [&] { applySupports(m, supports); });
+  }
+  if (m.numDofs() < 1) o.failMessage("the structure has no free DOFs left after the supports");
+  checkRigidBodyModes(m, o, info.type);
+  return m;
+}
+
+// ---------------------------------------------------------------- rails
+
+
+
+/// Element chain -> node chain, checking connectivity.
+std::vector<int> chainNodes(const FeModel& m, const std::vector<int>& elements, const JsonValue& where) {
+  const Element& e0 = m.elements[elements[0]];
+  std::vector<int> nodes;
+  if (elements.size() == 1) return {e0.a, e0.b};
+  const Element& e1 = m.elements[elements[1]];
+  if (e0.b == e1.a || e0.b == e1.b) nodes = {e0.a, e0.b};
+  else if (e0.a == e1.a || e0.a == e1.b) nodes = {e0.b, e0.a};
+  else where.failMessage("rail elements " + std::to_string(elements[0]) + " and " +
+                         std::to_string(elements[1]) + " do not share a node");
+  for (std::size_t i = 1; i < elements.size(); ++i) {
+    const Element& e = m.elements[elements[i]];
+    const int last = nodes.back();
+    if (e.a == last) nodes.push_back(e.b);
+    else if (e.b == last) nodes.push_back(e.a);
+    else where.failMessage("rail element " + std::to_string(elements[i]) + " does not continue the chain at node " +
+                           std::to_string(last));
+  }
+  return nodes;
+}
+
+/// The element joining two nodes (preferring Beam elements), or -1.
+int elementBetween(const FeModel& m, int a, int b) {
+  int found = -1;
+  for (std::size_t i = 0; i < m.elements.size(); ++i) {
+    const Element& e = m.elements[i];
+    if ((e.a == a && e.b == b) || (e.a == b && e.b == a)) {
+      if (e.kind == ElementKind::Beam) return static_cast<int>(i);
+      found = static_cast<int>(i);
+    }
+  }
+  return found;
+}
+
+std::vector<int> elementsOfPath(const FeModel& m, const std::vector<int>& path, const JsonValue& where) {
+  std::vector<int> els;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const int e = elementBetween(m, path[i], path[i + 1]);
+    if (e < 0)
+      where.failMessage("no element joins nodes " + std::to_string(path[i]) + " and " +
+                        std::to_string(path[i + 1]));
+    els.push_back(e);
+  }
+  return els;
+}
+
+std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonValue& root,
+                            const FeModel& m, const StructureInfo& info,
+                            std::vector<RailGeometry>& geo) {
+  json default_rails;
+  std::optional<JsonValue> holder;
+  if (!rails_v) {
+    if (info.type != "beam")
+      root.at("rails", "a list of rails (required unless the structure is a beam)");
+    default_rails = json::array({json{{"along", "beam"}}});
+    holder.emplace(default_rails, "rails", root.file());
+  }
+  const JsonValue& rv = rails_v ? *rails_v : *holder;
+  std::vector<Rail> rails;
+  for (const JsonValue& r : rv.array(1)) {
+    r.requireKeys({"elements", "nodes", "path", "along", "chord", "longeron", "approach", "exit"});
+    const std::string how = r.exactlyOne({"elements", "nodes", "path", "along", "chord", "longeron"});
+    const JsonValue hv = r.at(how);
+    std::vector<int> els;
+    if (how == "elements") {
+      for (const JsonValue& e : hv.array(1)) els.push_back(e.index(static_cast<int>(m.elements.size()), "an element"));
+    } else if (how == "nodes" || how == "path") {
+      std::vector<int> path;
+      const std::vector<JsonValue> items = hv.array(2);
+      if (how == "nodes") {
+        if (items.size() != 2) hv.fail("[first, last] (a consecutive node range)");
+        const int a = items[0].index(m.numNodes(), "a structure node");
+        const int b = items[1].index(m.numNodes(), "a structure node");
+        if (a == b) hv.fail("two different nodes");
+        for (int n = a; n != b; n += (b > a ? 1 : -1)) path.push_back(n);
+        path.push_back(b);
+      } else {
+        for (const JsonValue& n : items) path.push_back(n.index(m.numNodes(), "a structure node"));
+      }
+      els = elementsOfPath(m, path, hv);
+    } else if (how == "along") {
+      hv.choice({"beam"});
+      if (info.type != "beam") hv.failMessage("\"along\": \"beam\" needs structure.type \"beam\"");
+      for (std::size_t i = 0; i < m.elements.size(); ++i) els.push_back(static_cast<int>(i));
+    } else if (how == "chord") {
+      const std::string c = hv.choice({"bottom", "top"});
+      if (info.type != "planar_truss") hv.failMessage("\"chord\" needs structure.type \"planar_truss\"");
+      std::vector<int> path;
+      const int first = c == "bottom" ? 0 : info.bays + 1;
+      for (int i = 0; i <= info.bays; ++i) path.push_back(first + i);
+      els = elementsOfPath(m, path, hv);
+    } else {
+      if (info.type != "box_truss") hv.failMessage("\"longeron\" needs structure.type \"box_truss\"");
+      const int j = hv.index(4, "a longeron (0..3)");
+      std::vector<int> path;
+      for (int i = 0; i <= info.bays; ++i) path.push_back(j * (info.bays + 1) + i);
+      els = elementsOfPath(m, path, hv);
+    }
+    for (std::size_t i = 0; i < els.size(); ++i)
+      if (m.elements[els[i]].kind != ElementKind::Beam)
+        hv.failMessage("element " + std::to_string(els[i]) +
+                       " is a bar (axial only): rails must run on beam elements (G_s, G_ss need rotations)");
+    RailGeometry g;
+    g.nodes = chainNodes(m, els, hv);
+    g.origin = m.nodes.row(g.nodes.front()).transpose();
+    const Eigen::Vector3d span = m.nodes.row(g.nodes.back()).transpose() - g.origin;
+    g.length = span.norm();
+    if (!(g.length > 0)) hv.failMessage("the rail has zero length");
+    g.direction = span / g.length;
+    for (int n : g.nodes) {
+      const Eigen::Vector3d d = m.nodes.row(n).transpose() - g.origin;
+      if ((d - d.dot(g.direction) * g.direction).norm() > 1e-9 * g.length)
+        hv.failMessage("node " + std::to_string(n) + " is off the straight rail line (rails are rectilinear)");
+    }
+    if (r.has("approach")) g.approach = r.at("approach").nonNegative();
+    if (r.has("exit")) g.exit = r.at("exit").nonNegative();
+    Rail rail;
+    rail.elements = els;
+    rails.push_back(rail);
+    geo.push_back(g);
+  }
+  for (std::size_t i = 1; i < geo.size(); ++i)
+    if ((geo[i].direction - geo[0].direction).norm() > 1e-9)
+      rv.array()[i].failMessage("rail " + std::to_string(i) +
+                                " is not parallel to rail 0 with the same travel direction");
+  return rails;
+}
+
+// ---------------------------------------------------------------- helpers for time functions
+
+std::function<double(double)> readTimeFunction(const JsonValue& v) {
+  v.at("type", "\"constant\", \"sine\", \"ramp\" or \"table\"");
+  const std::string type = v.at("type").choice({"constant", "sine", "ramp", "table"});
+  if (type == "constant") {
+    v.requireKeys({"type"});
+    return {};
+  }
+  if (type == "sine") {
+    v.requireKeys({"type", "frequency", "phase"});
+    const double f = v.at("frequency", "frequency > 0 [Hz]").positive();
+    const double ph = v.number("phase", 0.0);
+    return [f, ph](double t) { return std::sin(2 * kPi * f * t + ph); };
+  }
+  if (type == "ramp") {
+    v.requireKeys({"type", "start", "duration"});
+    const double t0 = v.number("start", 0.0);
+    const double T = v.at("duration", "ramp duration > 0 [s]").positive();
+    return [t0, T](double t) { return std::clamp((t - t0) / T, 0.0, 1.0); };
+  }
+  v.requireKeys({"type", "t", "f"});
+  const Eigen::VectorXd t = v.at("t", "increasing times [s]").numbers(2);
+  const Eigen::VectorXd f = v.at("f", "factors [-]").numbers(2);
+  if (t.size() != f.size()) v.at("f").fail(std::to_string(t.size()) + " values (as many as t)");
+  for (int i = 1; i < t.size(); ++i)
+    if (!(t(i) > t(i - 1))) v.at("t").array()[i].fail("a time greater than the previous one");
+  // Piecewise linear, constant outside the table.
+  return [t, f](double x) {
+    if (x <= t(0)) return f(0);
+    if (x >= t(t.size() - 1)) return f(f.size() - 1);
+    const int i = static_cast<int>(std::upper_bound(t.data(), t.data() + t.size(), x) - t.data()) - 1;
+    const double w = (x - t(i)) / (t(i + 1) - t(i));
+    return (1 - w) * f(i) + w * f(i + 1);
+  };
+}
+
+int readModes(const JsonValue& o, const std::string& key, int fallback, int available,
+              const std::string& what) {
+  const auto v = o.find(key);
+  if (!v) return std::min(fallback, available);
+  const int k = v->integerAtLeast(key == "modes" && what == "structure" ? 1 : 0);
+  if (k > available)
+    v->fail("at most " + std::to_string(available) + " (" + what + " has " +
+            std::to_string(available) + " DOFs available for modes)");
+  return k;
+}
+
+/// First flexible frequency of the structure [rad/s].
+double firstFlexibleOmega(const FeModel& m, const JsonValue& where) {
+  const int n = m.numDofs();
+  const int k = std::min(n, 8);  // free-free 3D: 6 rigid modes, then the first flexible one
+  Modes modes;
+  try {
+    modes = lowestModes(m.K, m.M, k);
+  } catch (const std::exception& e) {
+    where.failMessage(std::string("cannot compute the structure's first frequency: ") + e.what());
+  }
+  if (modes.rigid >= modes.lambda.size())
+    where.failMessage("the structure has no flexible mode among its lowest " + std::to_string(k));
+  return std::sqrt(std::max(0.0, modes.lambda(modes.rigid)));
+}
+
+// ---------------------------------------------------------------- motion helpers
+
+/// s(t) range over [t0, t1] (sampled; motions are smooth between breakpoints).
+void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, double& s_max) {
+  s_min = s_max = mp.s(t0);
+  const int n = 4000;
+  for (int i = 1; i <= n; ++i) {
+    const double s = mp.s(t0 + (t1 - t0) * i / n);
+    s_min = std::min(s_min, s);
+    s_max = std::max(s_max, s);
+  }
+}
+
+/// First time after t0 with s(t) >= target (the motion assumed non-decreasing), or -1.
+double timeToReach(const MotionProfile& mp, double t0, double target) {
+  if (mp.s(t0) >= target) return t0;
+  double lo = t0, hi = t0;
+  double h = 1e-3;
+  bool found = false;
+  for (int k = 0; k < 60; ++k) {
+    hi = t0 + h;
+    if (mp.s(hi) >= target) {
+      found = true;
+      break;
+    }
+    lo = hi;
+    h *= 2;
+  }
+  if (!found) return -1;
+  for (int k = 0; k < 200 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (mp.s(mid) >= target ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+}  // namespace flextrack::detail

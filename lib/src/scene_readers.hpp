@@ -1,0 +1,104 @@
+#pragma once
+// Readers of the scene file's sections (structure, rails, damping, time functions, motion
+// helpers) used by parseScene (scene.cpp). Internal to the library: not installed.
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flextrack/contact.hpp"
+#include "flextrack/fe_model.hpp"
+#include "flextrack/motion.hpp"
+#include "flextrack/reduced_model.hpp"
+#include "scene_json.hpp"
+
+namespace flextrack::detail {
+
+inline constexpr double kPi = 3.14159265358979323846;
+/// Moving force (vehicle inertia dropped): the wheel masses are this fraction of their weight
+/// mass, small enough to be invisible in the results (relative 1e-9) and large enough to keep
+/// the body-2 mass matrix positive definite.
+inline constexpr double kMovingForceMassFraction = 1e-9;
+
+inline const std::vector<std::string> kComponentNames{"Ux", "Uy", "Uz", "Rx", "Ry", "Rz"};
+
+struct StructureInfo {
+  std::string type;
+  double total_mass = 0;  // rho l of the unsupported structure [kg]
+  int bays = 0;           // trusses
+};
+
+struct RailGeometry {
+  std::vector<int> nodes;  // chain of body-1 nodes in travel order
+  Eigen::Vector3d origin, direction;
+  double length = 0;
+  std::optional<double> approach, exit;  // given, else automatic
+};
+
+/// Rethrow a library std::invalid_argument as an InputError at `where`.
+template <class F>
+auto wrap(const JsonValue& where, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    where.failMessage(e.what());
+  }
+}
+
+std::string fmt(double x);
+
+/// Component name -> Component, valid in `dim`.
+int readComponent(const JsonValue& v, int dim);
+
+BeamSection readSection(const JsonValue& v, int dim, bool bending_optional);
+
+MassKind readMassKind(const JsonValue& o);
+
+/// Total translational mass along x of a model over its free DOFs: r^T M r with r = 1 on Ux.
+double totalMass(const FeModel& m);
+
+std::string resolvePath(const std::string& scene_path, const JsonValue& v);
+
+FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o);
+
+DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes);
+
+/// The number of rigid-body (zero-frequency) modes must match the supports: `rigid_body_modes`
+/// when given, else 0 for a structure with `supports` or a beam with supported ends. A
+/// mismatch is a mechanism (a missing support, a node held by nothing) or a support where none
+/// was meant. Free structures without the key are not checked.
+void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type);
+
+FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info);
+
+/// Element chain -> node chain, checking connectivity.
+std::vector<int> chainNodes(const FeModel& m, const std::vector<int>& elements, const JsonValue& where);
+
+/// The element joining two nodes (preferring Beam elements), or -1.
+int elementBetween(const FeModel& m, int a, int b);
+
+std::vector<int> elementsOfPath(const FeModel& m, const std::vector<int>& path, const JsonValue& where);
+
+std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonValue& root,
+                            const FeModel& m, const StructureInfo& info,
+                            std::vector<RailGeometry>& geo);
+
+std::function<double(double)> readTimeFunction(const JsonValue& v);
+
+int readModes(const JsonValue& o, const std::string& key, int fallback, int available,
+              const std::string& what);
+
+/// First flexible frequency of the structure [rad/s].
+double firstFlexibleOmega(const FeModel& m, const JsonValue& where);
+
+/// s(t) range over [t0, t1] (sampled; motions are smooth between breakpoints).
+void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, double& s_max);
+
+/// First time after t0 with s(t) >= target (the motion assumed non-decreasing), or -1.
+double timeToReach(const MotionProfile& mp, double t0, double target);
+
+}  // namespace flextrack::detail
