@@ -1,0 +1,12 @@
+set terminal pngcairo size 1000,700 noenhanced font ',10'
+set output 'history_ex2_alpha0.4_mu0.5.png'
+set datafile separator ','
+set key autotitle columnhead
+set multiplot layout 2,1 title 'ex2_alpha0.4_mu0.5'
+set xlabel 'tau = v t / l'
+set ylabel 'left_tip Uy [m] (total, rigid-body motion included)'
+set key outside right
+plot 'history_ex2_alpha0.4_mu0.5.csv' u 1:2 w l, 'history_ex2_alpha0.4_mu0.5.csv' u 1:4 w l, 'history_ex2_alpha0.4_mu0.5.csv' u 1:6 w l, 'history_ex2_alpha0.4_mu0.5.csv' u 1:8 w l, 'history_ex2_alpha0.4_mu0.5.csv' u 1:10 w l
+set ylabel 'wheel 0 load [N]'
+plot 'history_ex2_alpha0.4_mu0.5.csv' u 1:3 w l, 'history_ex2_alpha0.4_mu0.5.csv' u 1:5 w l, 'history_ex2_alpha0.4_mu0.5.csv' u 1:7 w l, 'history_ex2_alpha0.4_mu0.5.csv' u 1:9 w l, 'history_ex2_alpha0.4_mu0.5.csv' u 1:11 w l
+unset multiplot
