@@ -278,13 +278,16 @@ BOOST_AUTO_TEST_CASE(explicit_runge_kutta_is_refused_when_its_stable_step_is_tin
   BOOST_TEST(ok.ok, ok.message);
 }
 
-BOOST_AUTO_TEST_CASE(an_unstable_explicit_newmark_step_stops_the_run_with_the_cause) {
-  // Central differences (Newmark beta = 0, gamma = 1/2) are stable only for omega dt < 2.
-  // With 20 modes of a 40-element beam (omega_max ~ 1e4 rad/s) and dt = 1e-3 the solution
-  // grows without bound: the run must stop (growth bound or non-finite state), not finish.
+// Central differences (Newmark beta = 0, gamma = 1/2) are stable only for omega dt < 2.
+// With 20 modes of a 40-element beam (omega_max ~ 1e4 rad/s) and dt = 1e-3 the solution
+// grows without bound.
+namespace {
+ModelSpec unstableNewmarkModel() {
   ModelSpec spec = pointMassOnBeam(40, 20, 50.0, 1.0, 0, 0);
   spec.gravity = Eigen::Vector3d(0, -9.81, 0);
-  const ReducedModel model(spec);
+  return spec;
+}
+RunSpec unstableNewmarkRun() {
   RunSpec run;
   run.motion = makeConstantSpeed(0.0, 5.0);
   run.integrator.kind = IntegratorKind::Newmark;
@@ -292,6 +295,14 @@ BOOST_AUTO_TEST_CASE(an_unstable_explicit_newmark_step_stops_the_run_with_the_ca
   run.integrator.gamma = 0.5;
   run.integrator.dt = 1e-3;
   run.t_end = 1.5;
+  return run;
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(an_unstable_explicit_newmark_step_stops_the_run_with_the_cause) {
+  // The run must stop (growth bound or non-finite state), not finish.
+  const ReducedModel model(unstableNewmarkModel());
+  const RunSpec run = unstableNewmarkRun();
   const RunResult res = simulate(model, run);
   BOOST_TEST(!res.ok);
   BOOST_TEST((res.message.find("energy balance violated") != std::string::npos ||
@@ -306,16 +317,8 @@ BOOST_AUTO_TEST_CASE(the_growth_stop_does_not_depend_on_writing_the_energy_colum
   // same output row with the same cause. (Before this was checked, "energy": false disabled
   // the growth bound and an exponentially growing run was reported complete once its numbers
   // stayed finite: found on example 2 with all 126 truss modes.)
-  ModelSpec spec = pointMassOnBeam(40, 20, 50.0, 1.0, 0, 0);
-  spec.gravity = Eigen::Vector3d(0, -9.81, 0);
-  const ReducedModel model(spec);
-  RunSpec run;
-  run.motion = makeConstantSpeed(0.0, 5.0);
-  run.integrator.kind = IntegratorKind::Newmark;
-  run.integrator.beta = 0.0;
-  run.integrator.gamma = 0.5;
-  run.integrator.dt = 1e-3;
-  run.t_end = 1.5;
+  const ReducedModel model(unstableNewmarkModel());
+  RunSpec run = unstableNewmarkRun();
   run.energy = true;
   const RunResult with = simulate(model, run);
   run.energy = false;
