@@ -41,6 +41,20 @@ inline flextrack::RunResult run(const flextrack::Scene& scene, int refine = 1) {
   return flextrack::simulate(model, spec);
 }
 
+/// A scene run at its step and at a quarter of it; both must complete.
+struct Refinement {
+  flextrack::Scene scene;
+  flextrack::RunResult coarse, fine;
+};
+inline Refinement refine(const std::string& name) {
+  Refinement r{load(name), {}, {}};
+  r.coarse = run(r.scene, 1);
+  BOOST_REQUIRE_MESSAGE(r.coarse.ok, name << ": " << r.coarse.message);
+  r.fine = run(r.scene, 4);
+  BOOST_REQUIRE_MESSAGE(r.fine.ok, name << ": " << r.fine.message);
+  return r;
+}
+
 /// max_t |a(t) - b(t)| / max_t |b(t)| over column c of two runs sampled at the same times.
 inline double relativeDifference(const flextrack::RunResult& a, const flextrack::RunResult& b, int c) {
   BOOST_REQUIRE_EQUAL(a.rows.size(), b.rows.size());

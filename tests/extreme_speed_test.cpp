@@ -21,11 +21,9 @@ namespace {
 /// p >= 1 the difference estimates the error of the coarse run to within a factor
 /// 1 / (1 - 4^-p) <= 4/3, so the check bounds the coarse error by 1.33%.
 void checkConverged(const std::string& name, double energy_bound) {
-  const Scene scene = extreme::load(name);
-  const RunResult coarse = extreme::run(scene, 1);
-  BOOST_REQUIRE_MESSAGE(coarse.ok, name << ": " << coarse.message);
-  const RunResult fine = extreme::run(scene, 4);
-  BOOST_REQUIRE_MESSAGE(fine.ok, name << ": " << fine.message);
+  const extreme::Refinement ref = extreme::refine(name);
+  const Scene& scene = ref.scene;
+  const RunResult &coarse = ref.coarse, &fine = ref.fine;
   const int mid = extreme::column(coarse, "midspan [m]");
   const int force = extreme::column(coarse, "F_w0_y [N]");
   const double err = extreme::relativeDifference(coarse, fine, mid);

@@ -39,11 +39,9 @@ double omegaMax(const Scene& scene) {
 /// so the difference to a quarter of the step is 3/4 of the coarse error; observed differences
 /// 0.4% (1e2 omega_1) to 1.4% (1e4) bound the error by 1.9%.
 void checkGalpha(const std::string& name) {
-  const Scene scene = extreme::load(name);
-  const RunResult coarse = extreme::run(scene, 1);
-  BOOST_REQUIRE_MESSAGE(coarse.ok, name << ": " << coarse.message);
-  const RunResult fine = extreme::run(scene, 4);
-  BOOST_REQUIRE_MESSAGE(fine.ok, name << ": " << fine.message);
+  const extreme::Refinement ref = extreme::refine(name);
+  const Scene& scene = ref.scene;
+  const RunResult &coarse = ref.coarse, &fine = ref.fine;
   const int mid = extreme::column(coarse, "midspan [m]");
   const double err = extreme::relativeDifference(coarse, fine, mid);
   BOOST_TEST_MESSAGE(name << ": omega_max " << omegaMax(scene) << " rad/s, omega_max dt "

@@ -19,11 +19,9 @@ namespace {
 /// Runs at the scene's step and at a quarter of it: converged to 1% of the peak (the 4/3
 /// Richardson factor of extreme_speed_test), energy balance residual below `energy_bound`.
 RunResult checkConverged(const std::string& name, const std::string& col, double energy_bound) {
-  const Scene scene = extreme::load(name);
-  const RunResult coarse = extreme::run(scene, 1);
-  BOOST_REQUIRE_MESSAGE(coarse.ok, name << ": " << coarse.message);
-  const RunResult fine = extreme::run(scene, 4);
-  BOOST_REQUIRE_MESSAGE(fine.ok, name << ": " << fine.message);
+  const extreme::Refinement ref = extreme::refine(name);
+  const Scene& scene = ref.scene;
+  const RunResult &coarse = ref.coarse, &fine = ref.fine;
   const double err = extreme::relativeDifference(coarse, fine, extreme::column(coarse, col));
   BOOST_TEST_MESSAGE(name << ": steps " << coarse.stats.steps << ", wall " << coarse.wall_seconds << " s, "
                           << coarse.velocity_jumps << " velocity updates (largest " << coarse.max_velocity_jump
