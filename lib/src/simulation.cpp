@@ -417,22 +417,31 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
           continue;
         }
         const double s_e = ev.s_e;
+        // Both sides of the switch point: ws_b behind it, ws (after) ahead of it. Used by the
+        // rail-end check below and by the velocity update.
+        const double sd = motion.sDot(te), sdd = motion.sDdot(te);
+        evaluate(model, ws_b, s_e, sd, sdd, te, side_before);
+        Workspace& after = ws;
+        evaluate(model, after, s_e, sd, sdd, te, -side_before);
         // A wheel entering or leaving the structure where the rail end is not where the rigid
         // track is (a free or moving structure): the wheel's position jumps by the mismatch and
         // the fixed track takes (or gives) its transverse momentum. No impulse can remove a
         // position jump: the run says so instead of carrying on silently.
         {
-          const double sd = motion.sDot(te), sdd = motion.sDdot(te);
-          evaluate(model, ws_b, s_e, sd, sdd, te, side_before);
-          evaluate(model, ws, s_e, sd, sdd, te, -side_before);
           const int nw = ck.numWheels(), per = ck.dim();
+          bool recovered = false;
+          Eigen::VectorXd q_b, qd_b;  // wheel positions and velocities behind the switch point
           for (int w = 0; w < nw; ++w) {
-            const TrackZone zb = ws_b.stencils[w].zone, za = ws.stencils[w].zone;
+            const TrackZone zb = ws_b.stencils[w].zone, za = after.stencils[w].zone;
             if (zb == za || (zb != TrackZone::Structure && za != TrackZone::Structure)) continue;
-            recover(model, ws_b, integ->d(), integ->v(), integ->a(), te, rec);
-            const Eigen::VectorXd q_b = rec.q2b.segment(w * per, per), qd_b = rec.q2b_dot.segment(w * per, per);
-            recover(model, ws, integ->d(), integ->v(), integ->a(), te, rec);
-            const double gap = (rec.q2b.segment(w * per, per) - q_b).norm();
+            if (!recovered) {
+              recover(model, ws_b, integ->d(), integ->v(), integ->a(), te, rec);
+              q_b = rec.q2b;
+              qd_b = rec.q2b_dot;
+              recover(model, after, integ->d(), integ->v(), integ->a(), te, rec);
+              recovered = true;
+            }
+            const double gap = (rec.q2b - q_b).segment(w * per, per).norm();
             // Threshold: 1e-10 of the rail length, far above round-off of a supported end (0)
             // and far below any displacement that matters.
             const std::vector<double>& st = ck.stations(ck.wheels()[w].rail);
@@ -442,7 +451,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
                  << " s where the rail end is displaced by " << gap << " m from the rigid "
                  << (za == TrackZone::Structure ? "approach" : "exit")
                  << " track: the wheel jumps by that much and the fixed track takes its transverse velocity "
-                 << (rec.q2b_dot.segment(w * per, per) - qd_b).norm()
+                 << (rec.q2b_dot - qd_b).segment(w * per, per).norm()
                  << " m/s (momentum is not conserved there; end the run before the wheel leaves a free structure)";
               if (res.notes.size() < 50) res.notes.push_back(os.str());
             }
@@ -453,10 +462,6 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
           continue;
         }
         // Velocity update across the switch point (plastic impulse along the constraint).
-        const double sd = motion.sDot(te);
-        evaluate(model, ws_b, s_e, sd, motion.sDdot(te), te, side_before);
-        Workspace& after = ws;
-        evaluate(model, after, s_e, sd, motion.sDdot(te), te, -side_before);
         Eigen::VectorXd v = integ->v();
         recover(model, ws_b, integ->d(), v, integ->a(), te, rec);
         const double ke_before = rec.kinetic;
