@@ -139,14 +139,22 @@ write("undamped_1e6_steps", scene(
     integrator={"type": "generalized_alpha", "steps": 1000000, "rho_inf": 1.0},
     time={"start": 0.0, "end": "exit", "after": 2.0},
     output={"samples": 1000, "probes": copy.deepcopy(PROBES), "wheel_forces": True, "energy": True}))
-ff = copy.deepcopy(und)
-ff["ends"] = "free-free"
-ff["modes"] = 10
+def free_free(base, modes=10):
+    """The base beam with free ends (3 rigid-body modes among `modes`)."""
+    b = copy.deepcopy(base)
+    b["ends"] = "free-free"
+    b["modes"] = modes
+    return b
+
+
+ff = free_free(und)
 write("free_free_undamped", scene(
     "Undamped free-free beam (3 rigid-body modes kept among 10), no gravity, vibrating in its first "
     "flexible mode (5 mm) while a mu = 0.2 mass crosses at 20 m/s. Expected: the transverse linear "
-    "momentum of both bodies stays zero and the energy balance closes (the drive does work only "
-    "through the prescribed travel).",
+    "momentum of both bodies stays constant while the wheel is on the beam (to the integrator's "
+    "second-order error) and the energy balance closes (the drive does work only through the "
+    "prescribed travel); where the wheel leaves the free, displaced beam end onto the fixed exit "
+    "track, the track takes its transverse momentum m v and the run says so in a note.",
     structure=ff, nondimensional=None, vehicle={"type": "point_mass", "mass": 4000.0},
     motion={"type": "constant_speed", "speed": 20.0, "s0": 0.0},
     loads=None, initial={"type": "mode", "mode": 1, "amplitude": 0.005},
@@ -181,9 +189,7 @@ write("start_stop_on_structure", scene(
     time={"start": 0.0, "end": 3.0}))
 
 # ---- a heavy mass crossing a free-free structure under gravity (free fall) ----------------------
-fall = copy.deepcopy(BEAM)
-fall["ends"] = "free-free"
-fall["modes"] = 10
+fall = free_free(BEAM)
 write("heavy_free_free_fall", scene(
     "A 100 t mass (mu = 5) crosses a free-free beam at 40 m/s while the whole system falls "
     "freely under gravity (large rigid-body motion: 1.4 m in 0.53 s). Expected: every point falls "
