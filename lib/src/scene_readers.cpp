@@ -145,12 +145,9 @@ void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string
   } else if (o.has("supports")) {
     expected = 0;
     why = "a structure with supports (set \"rigid_body_modes\" if some are meant to stay free)";
-  } else if (type == "beam" && o.has("ends") && o.at("ends").json() != "free-free") {
+  } else if (type == "beam" && (!o.has("ends") || o.at("ends").json() != "free-free")) {
     expected = 0;
-    why = "a beam with supported ends";
-  } else if (type == "beam" && !o.has("ends")) {
-    expected = 0;
-    why = "a beam with supported ends (pinned-pinned by default)";
+    why = "a beam with supported ends (pinned-pinned unless \"ends\" says otherwise)";
   }
   if (expected < 0) return;
   const int n = m.numDofs();
