@@ -76,5 +76,6 @@ rm -f "$out"/*.gp.tmp
 if [[ $status -ne 0 ]]; then
   echo "validate.sh: a validation program failed; see $out/report.md" >&2
 fi
-echo "validate.sh: report $(pwd)/$out/report.md ($runtime s)"
+case "$out" in /*) where=$out ;; *) where=$(pwd)/$out ;; esac
+echo "validate.sh: report $where/report.md ($runtime s)"
 exit $status
