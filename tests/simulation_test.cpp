@@ -197,6 +197,39 @@ BOOST_AUTO_TEST_CASE(energy_balance_closes_at_second_order_in_the_step) {
   BOOST_TEST(residual[2] < 1e-3);
 }
 
+BOOST_AUTO_TEST_CASE(a_motion_breakpoint_on_a_step_boundary_keeps_the_balance_second_order) {
+  // Trapezoidal profile starting at t = 0.05 s and ending its acceleration at t = 0.8 s: both
+  // breakpoints fall ON the step grid (dt = 1e-3, 5e-4). The step that ends there must use
+  // the left limit of s'' like one that ends at a breakpoint inside an output interval: it
+  // once used the value after it (breakpoints were looked for in the open (ta, tb)), an
+  // O(dt) error per breakpoint - energy residual 1.3e-3 then 6.6e-4 (first order).
+  ModelSpec spec;
+  spec.structure = makeBeam(2, 10.0, 10, testBeamSection(), MassKind::Consistent, BeamEnds::FreeFree);
+  spec.structure_modes = 8;
+  spec.vehicle = makePointMass(2, 340.0, Eigen::Vector3d(1.0, 0, 0));
+  spec.wheels = {Wheel{0, 0}};
+  spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  const ReducedModel model(spec);
+  std::vector<double> residual;
+  for (double dt : {1e-3, 5e-4}) {
+    RunSpec run;
+    run.motion = makeTrapezoidal(0.0, 7.0, 3.0, 4.0, 4.0, 0.05);
+    run.integrator.rho_inf = 1.0;
+    run.integrator.dt = dt;
+    run.initial.kind = InitialState::Kind::Mode;
+    run.initial.amplitude = 0.01;
+    run.t_end = 3.2;
+    run.output_dt = 0.01;
+    const RunResult res = simulate(model, run);
+    BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+    residual.push_back(res.energy_balance_max);
+  }
+  BOOST_TEST_MESSAGE("breakpoints on the grid: energy balance " << residual[0] << " / " << residual[1]);
+  // Second order: ratio 4 per halving ([3, 5.5] as above); measured 7.6e-7 / 1.9e-7 = 4.06.
+  BOOST_TEST(residual[0] / residual[1] > 3.0);
+  BOOST_TEST(residual[0] / residual[1] < 5.5);
+}
+
 BOOST_AUTO_TEST_CASE(free_free_structure_conserves_total_linear_momentum) {
   // No external force: the contact and drive forces are internal, so the total linear
   // momentum of structure + vehicle is constant, however the vehicle accelerates (the

@@ -381,7 +381,11 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         if (!at_end && fa != 0 && (fa > 0) == (fb > 0)) continue;  // not crossed monotonically here
         events.push_back({at_end ? tb : crossingTime(motion, s_e, ta, tb), true, s_e});
       }
-      for (double tbp : motion.breakpoints(ta, tb)) events.push_back({tbp, false, 0.0});
+      // (ta, tb]: breakpoints() gives the open interval, and a breakpoint ON the grid point tb
+      // (an acceleration phase starting at a whole number of steps) must end this step with
+      // the left limit of s'' too - else the step sees the value after it (first order).
+      for (double tbp : motion.breakpoints(ta, std::nextafter(tb, std::numeric_limits<double>::infinity())))
+        events.push_back({tbp, false, 0.0});
       std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
       for (const Event& ev : events) {
         const double te = ev.t;
