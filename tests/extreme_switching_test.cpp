@@ -18,7 +18,8 @@ namespace {
 
 /// Runs at the scene's step and at a quarter of it: converged to 1% of the peak (the 4/3
 /// Richardson factor of extreme_speed_test), energy balance residual below `energy_bound`.
-RunResult checkConverged(const std::string& name, const std::string& col, double energy_bound) {
+/// Returns both runs.
+extreme::Refinement checkConverged(const std::string& name, const std::string& col, double energy_bound) {
   const extreme::Refinement ref = extreme::refine(name);
   const Scene& scene = ref.scene;
   const RunResult &coarse = ref.coarse, &fine = ref.fine;
@@ -29,7 +30,7 @@ RunResult checkConverged(const std::string& name, const std::string& col, double
                           << " (4x: " << fine.energy_balance_max << ")");
   BOOST_CHECK_LT(err, 1e-2);
   BOOST_CHECK_LT(coarse.energy_balance_max, energy_bound);
-  return coarse;
+  return ref;
 }
 
 bool hasNote(const RunResult& r, const std::string& what) {
@@ -42,7 +43,7 @@ bool hasNote(const RunResult& r, const std::string& what) {
 // shared by all wheels. (The initial vertical wheel forces are the weight plus the centripetal
 // m v^2 w'' of the sagged beam, 4.5% more at this speed, so they are not checked against m g.)
 BOOST_AUTO_TEST_CASE(all_wheels_on_nodes) {
-  const RunResult r = checkConverged("switch_all_wheels_on_nodes", "midspan [m]", 1e-3);
+  const RunResult r = checkConverged("switch_all_wheels_on_nodes", "midspan [m]", 1e-3).coarse;
   // 4000 steps over 0.29 s: the wheels (0.5 m apart, 0.5 m elements) cross element
   // boundaries together, 40 times each on the beam (the front wheel from node 20 on: 20,
   // the others more), and the run applies one velocity update per shared switch point.
@@ -56,7 +57,7 @@ BOOST_AUTO_TEST_CASE(all_wheels_on_nodes) {
 // update is zero to round-off (1e-12 of the modal velocity scale is far above the 1e-17 seen
 // and far below a wrong jump, which would be of order m v theta / sqrt(rho l) ~ 1e-3).
 BOOST_AUTO_TEST_CASE(enter_leave_sloped_supports) {
-  const RunResult r = checkConverged("switch_enter_leave_sloped", "midspan [m]", 1e-3);
+  const RunResult r = checkConverged("switch_enter_leave_sloped", "midspan [m]", 1e-3).coarse;
   BOOST_CHECK(hasNote(r, "wheel 1 enters the structure"));
   BOOST_CHECK(hasNote(r, "wheel 0 leaves the structure"));
   BOOST_CHECK(hasNote(r, "momentum-consistent"));
@@ -69,14 +70,21 @@ BOOST_AUTO_TEST_CASE(enter_leave_sloped_supports) {
 BOOST_AUTO_TEST_CASE(short_next_to_long_elements) {
   const Scene scene = extreme::load("switch_short_long_elements");
   BOOST_CHECK_CLOSE(scene.scales.omega1, 35.756, 0.1);
-  const RunResult r = checkConverged("switch_short_long_elements", "midspan [m]", 1e-3);
+  const RunResult r = checkConverged("switch_short_long_elements", "midspan [m]", 1e-3).coarse;
   BOOST_CHECK_GE(r.velocity_jumps, 1);
 }
 
 // Start at rest on the beam, 2 g acceleration and braking (jerk unbounded at the corners),
 // stop on the beam: stable, converged, energy balance closed.
 BOOST_AUTO_TEST_CASE(start_stop_large_acceleration) {
-  const RunResult r = checkConverged("start_stop_on_structure", "midspan [m]", 1e-3);
+  const extreme::Refinement ref = checkConverged("start_stop_on_structure", "midspan [m]", 1e-3);
+  const RunResult& r = ref.coarse;
+  // The energy balance converges at second order: 16x smaller at a quarter of the step (first
+  // order: 4x). Measured 8.8e-8 / 8.2e-9 = 10.8 (pre-asymptotic; 2.7, 4.1, 4.0 per halving).
+  // The phase corners fall on the step grid (t = 0.5, 1.0, 1.5 s at dt = 2e-4 s) and the stop
+  // is on a node (a switch point at the breakpoint): these steps once took the value of s''
+  // after the corner, a first-order error (4.0e-4, 2.0e-4 at a quarter of the step).
+  BOOST_TEST(r.energy_balance_max / ref.fine.energy_balance_max > 8.0);
   // After the stop (t > 1.5 s) the vehicle is parked: the midspan keeps vibrating about the
   // static deflection, with 1% damping, so nothing grows: the last second's peak deviation
   // from the final value is below the peak of the whole run.

@@ -386,7 +386,11 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
       // the left limit of s'' too - else the step sees the value after it (first order).
       for (double tbp : motion.breakpoints(ta, std::nextafter(tb, std::numeric_limits<double>::infinity())))
         events.push_back({tbp, false, 0.0});
-      std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
+      // At equal times the breakpoint goes first: its step ends with the left limit of s'' (a
+      // switch point processed first would end the step with the value after the breakpoint).
+      std::stable_sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
+        return a.t < b.t || (a.t == b.t && !a.contact && b.contact);
+      });
       for (const Event& ev : events) {
         const double te = ev.t;
         const int side_before = ev.contact ? (motion.sDot(te) < 0 ? +1 : -1) : sys.side;
