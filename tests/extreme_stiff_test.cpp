@@ -182,15 +182,19 @@ BOOST_AUTO_TEST_CASE(undamped_long_run) {
 BOOST_AUTO_TEST_CASE(free_free_momentum) {
   Scene scene = extreme::load("free_free_undamped");
   scene.run.momentum = true;
+  double dL[2] = {0, 0};  // max |L_z - L_z(0)| before the exit, coarse and fine
   auto drift = [&](int steps, RunResult* out) {
     Scene sc = scene;
     sc.run.integrator.dt = (sc.run.t_end - sc.run.t_start) / steps;
     const RunResult r = extreme::run(sc);
     BOOST_REQUIRE_MESSAGE(r.ok, r.message);
-    const int py = extreme::column(r, "P_y [N s]");
-    double d = 0;
-    for (std::size_t i = 0; i + 1 < r.rows.size(); ++i)  // every sample before the exit
+    const int py = extreme::column(r, "P_y [N s]"), lz = extreme::column(r, "L_z [N m s]");
+    double d = 0, l = 0;
+    for (std::size_t i = 0; i + 1 < r.rows.size(); ++i) {  // every sample before the exit
       d = std::max(d, std::abs(r.rows[i](py) - r.rows.front()(py)));
+      l = std::max(l, std::abs(r.rows[i](lz) - r.rows.front()(lz)));
+    }
+    dL[out ? 1 : 0] = l;
     if (out) *out = r;
     return d;
   };
@@ -226,4 +230,19 @@ BOOST_AUTO_TEST_CASE(free_free_momentum) {
   // 4000 kg times the velocity the note reports (printed to 6 digits, so 1e-5 relative), plus
   // the interior drift of the last output interval.
   BOOST_TEST(std::abs(loss - 4000.0 * dv) < 1e-5 * loss + d_fine);
+
+  // Angular momentum: no torque acts while the wheel is on the beam (constant speed, no loads,
+  // the contact torques cancel), so L_z is conserved there to the truncation error: second
+  // order (measured 0.0485 / 0.0129 N m s, ratio 3.8) and small against m v l = 4000 x 20 x 20
+  // = 1.6e6 N m s (measured 8e-9 of it; 1e-7 leaves a factor 12). At the exit the fixed track's
+  // impulse changes L by about 8e3 N m s; the balance books it as a jump, so the residual of the
+  // last sample stays at the interior drift (measured 3.2e-3 N m s).
+  const double L_scale = 4000.0 * 20.0 * 20.0;
+  BOOST_TEST_MESSAGE("free_free_undamped: |L_z - L_z(0)| max " << dL[0] << " / " << dL[1] << " N m s");
+  BOOST_TEST(dL[0] / dL[1] > 3.0);
+  BOOST_TEST(dL[0] / dL[1] < 5.0);
+  BOOST_TEST(dL[1] < 1e-7 * L_scale);
+  const int lz = extreme::column(r, "L_z [N m s]"), lr = extreme::column(r, "L_z_residual [N m s]");
+  BOOST_TEST(std::abs(r.rows.back()(lz) - r.rows.front()(lz)) > 1e3);
+  BOOST_TEST(std::abs(r.rows.back()(lr)) < dL[1]);
 }

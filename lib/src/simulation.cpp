@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "momentum.hpp"
+
 namespace flextrack {
 namespace {
 
@@ -170,22 +172,18 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   if (run.wheel_forces)
     for (int k = 0; k < ck.numWheels(); ++k)
       for (int c = 0; c < dim; ++c) res.columns.push_back("F_w" + std::to_string(k) + "_" + kAxis[c] + " [N]");
-  // Total linear momentum r_c^T (M1 q1' + M2 q2'), r_c a unit rigid translation along axis c:
-  // rows on eta_1', on q_2b' and on eta_2' (q2' = phi_2n eta_2' + phi~_2 q_2b').
-  std::vector<ProbeRows> mrow;
+  // Linear and angular momentum of both bodies and the angular-momentum balance
+  // L - L0 - integral of dL/dt - jumps at the rail ends (momentum.hpp).
+  std::unique_ptr<detail::MomentumBalance> mom;
+  int n_lin = 0, n_ang = 0;
   if (run.momentum) {
-    for (int c = 0; c < dim; ++c) {
-      auto unitTranslation = [c](const FeModel& m) {
-        Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
-        for (int node = 0; node < m.numNodes(); ++node)
-          if (m.dof(node, c) >= 0) r(m.dof(node, c)) = 1;
-        return r;
-      };
-      const Eigen::VectorXd M1r = s1.M * unitTranslation(s1);
-      const Eigen::VectorXd M2r = s2.M * unitTranslation(s2);
-      mrow.push_back(ProbeRows{phi1.transpose() * M1r, red.phiTilde2.transpose() * M2r, red.phi2n.transpose() * M2r});
-      res.columns.push_back(std::string("P_") + kAxis[c] + " [N s]");
-    }
+    mom = std::make_unique<detail::MomentumBalance>(model);
+    n_lin = mom->numLinear();
+    n_ang = mom->numAngular();
+    for (const std::string& c : mom->linearNames()) res.columns.push_back(c);
+    for (const std::string& c : mom->angularNames()) res.columns.push_back(c);
+    for (const std::string& c : mom->angularNames())
+      res.columns.push_back(c.substr(0, c.find(' ')) + "_residual [N m s]");
   }
   if (run.energy) {
     res.columns.push_back("E [J]");
@@ -287,6 +285,11 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   }
   double E0 = 0, W_drive = 0, W_load = 0, W_damp = 0, W_jump = 0, E_scale = 0;
   double P_prev = 0, Pd_prev = 0, Pl_prev = 0;
+  // Angular momentum balance: L0, the integral of dL/dt (trapezoidal, on the power grid), the
+  // jumps where a wheel enters or leaves the structure (the fixed track's impulse), and the
+  // torque at the last sample.
+  Eigen::VectorXd L0 = Eigen::VectorXd::Zero(n_ang), L_torque = L0, L_jump = L0, tau_prev = L0, tau_now = L0,
+                  L_before = L0, L_after = L0;
   auto sample = [&](double t, int side) {
     evaluate(model, ws, motion.s(t), motion.sDot(t), motion.sDdot(t), t, side);
     recover(model, ws, integ->d(), integ->v(), integ->a(), t, rec);
@@ -306,8 +309,13 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     for (const ProbeRows& r : prow) row(c++) = r.r1.dot(eta.head(m1)) + r.rc.dot(q2b_el) + r.rn.dot(eta.tail(m2));
     if (run.wheel_forces)
       for (int k = 0; k < nc; ++k) row(c++) = rec.contact_force(k);
-    for (const ProbeRows& r : mrow)
-      row(c++) = r.r1.dot(integ->v().head(m1)) + r.rc.dot(rec.q2b_dot) + r.rn.dot(integ->v().tail(m2));
+    if (mom) {
+      mom->linear(rec, integ->v(), row.segment(c, n_lin));
+      c += n_lin;
+      mom->angular(ws, rec, integ->d(), integ->v(), row.segment(c, n_ang));
+      row.segment(c + n_ang, n_ang) = row.segment(c, n_ang) - L0 - L_torque - L_jump;
+      c += 2 * n_ang;
+    }
     const double E = rec.kinetic + rec.potential;
     const double residual = (E - E0) - (W_drive + W_load - W_damp + W_jump);
     if (run.energy) {
@@ -337,13 +345,25 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     res.rows.push_back(std::move(row));
     return true;
   };
-  auto accumulate = [&](double h) {  // trapezoidal rule on the powers over the last interval h
+  double t_prev = t0;
+  auto accumulate = [&](double t) {  // trapezoidal rule on the powers over (t_prev, t]
+    const double h = t - t_prev;
+    t_prev = t;
     W_drive += 0.5 * h * (P_prev + rec.drive_power);
     W_load += 0.5 * h * (Pl_prev + rec.load_power);
     W_damp += 0.5 * h * (Pd_prev + rec.damping_power);
     P_prev = rec.drive_power;
     Pl_prev = rec.load_power;
     Pd_prev = rec.damping_power;
+    if (mom) {
+      mom->torque(ws, rec, integ->d(), integ->v(), t, tau_now);
+      L_torque += 0.5 * h * (tau_prev + tau_now);
+      tau_prev = tau_now;
+    }
+  };
+  // The torque after an event (s'' or the contact changed): the start of the next interval.
+  auto restart_torque = [&](double t) {
+    if (mom) mom->torque(ws, rec, integ->d(), integ->v(), t, tau_prev);
   };
   auto fail = [&](const std::string& why) {
     res.ok = false;
@@ -356,7 +376,10 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   P_prev = rec.drive_power;
   Pl_prev = rec.load_power;
   Pd_prev = rec.damping_power;
-  double t_prev = t0;
+  if (mom) {
+    mom->angular(ws, rec, integ->d(), integ->v(), L0);
+    restart_torque(t0);
+  }
   if (!record(t0)) fail("non-finite initial state at t = " + std::to_string(t0) + " s");
 
   for (long k = 1; k <= n_out && res.ok; ++k) {
@@ -413,8 +436,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
             const Eigen::VectorXd a_left = ws.M0.ldlt().solve(ws.F - ws.C * integ->v() - ws.K * integ->d());
             recover(model, ws, integ->d(), integ->v(), a_left, te, rec);
           }
-          accumulate(te - t_prev);
-          t_prev = te;
+          accumulate(te);
         }
         if (!ev.contact) {  // restart with the acceleration after the breakpoint
           integ->reset(integ->d(), integ->v());
@@ -422,6 +444,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
           P_prev = rec.drive_power;
           Pl_prev = rec.load_power;
           Pd_prev = rec.damping_power;
+          restart_torque(te);
           continue;
         }
         const double s_e = ev.s_e;
@@ -431,6 +454,23 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         evaluate(model, ws_b, s_e, sd, sdd, te, side_before);
         Workspace& after = ws;
         evaluate(model, after, s_e, sd, sdd, te, -side_before);
+        bool enters_or_leaves = false;
+        for (int w = 0; w < ck.numWheels(); ++w) {
+          const TrackZone zb = ws_b.stencils[w].zone, za = after.stencils[w].zone;
+          enters_or_leaves = enters_or_leaves || (zb != za && (zb == TrackZone::Structure || za == TrackZone::Structure));
+        }
+        if (mom) {
+          recover(model, ws_b, integ->d(), integ->v(), integ->a(), te, rec);
+          mom->angular(ws_b, rec, integ->d(), integ->v(), L_before);
+        }
+        // After the switch point (and its velocity update): a wheel entering or leaving the
+        // structure takes an impulse from the fixed track, booked as a jump of L.
+        auto after_switch = [&]() {
+          if (!mom) return;
+          mom->angular(ws, rec, integ->d(), integ->v(), L_after);
+          if (enters_or_leaves) L_jump += L_after - L_before;
+          restart_torque(te);
+        };
         // A wheel entering or leaving the structure where the rail end is not where the rigid
         // track is (a free or moving structure): the wheel's position jumps by the mismatch and
         // the fixed track takes (or gives) its transverse momentum. No impulse can remove a
@@ -467,6 +507,10 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         }
         if (!run.velocity_jumps) {
           sys.side = -side_before;
+          if (mom) {
+            recover(model, after, integ->d(), integ->v(), integ->a(), te, rec);
+            after_switch();
+          }
           continue;
         }
         // Velocity update across the switch point (plastic impulse along the constraint).
@@ -495,6 +539,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         P_prev = rec.drive_power;
         Pl_prev = rec.load_power;
         Pd_prev = rec.damping_power;
+        after_switch();
       }
       if (!res.ok) break;
       if (tb > integ->t()) {
@@ -505,8 +550,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         }
       }
       sample(tb, sys.side);
-      accumulate(tb - t_prev);
-      t_prev = tb;
+      accumulate(tb);
     }
     if (!res.ok) break;
     if (!record(t_out)) {

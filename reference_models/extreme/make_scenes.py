@@ -151,15 +151,18 @@ ff = free_free(und)
 write("free_free_undamped", scene(
     "Undamped free-free beam (3 rigid-body modes kept among 10), no gravity, vibrating in its first "
     "flexible mode (5 mm) while a mu = 0.2 mass crosses at 20 m/s. Expected: the transverse linear "
-    "momentum of both bodies stays constant while the wheel is on the beam (to the integrator's "
-    "second-order error) and the energy balance closes (the drive does work only through the "
-    "prescribed travel); where the wheel leaves the free, displaced beam end onto the fixed exit "
-    "track, the track takes its transverse momentum m v and the run says so in a note.",
+    "momentum P_y and the angular momentum L_z of both bodies stay constant while the wheel is on "
+    "the beam (to the integrator's second-order error) and the energy balance closes (the drive "
+    "does work only through the prescribed travel); where the wheel leaves the free, displaced beam "
+    "end onto the fixed exit track, the track takes its transverse momentum m v and the run says so "
+    "in a note (the angular-momentum balance books the track's impulse as a jump).",
     structure=ff, nondimensional=None, vehicle={"type": "point_mass", "mass": 4000.0},
     motion={"type": "constant_speed", "speed": 20.0, "s0": 0.0},
     loads=None, initial={"type": "mode", "mode": 1, "amplitude": 0.005},
     integrator={"type": "generalized_alpha", "steps": 20000, "rho_inf": 1.0},
-    time={"start": 0.0, "end": "exit"}))
+    time={"start": 0.0, "end": "exit"},
+    output={"samples": 400, "probes": copy.deepcopy(PROBES), "wheel_forces": True, "energy": True,
+            "momentum": True}))
 
 # ---- contact switching ------------------------------------------------------------------------
 write("switch_all_wheels_on_nodes", scene(
