@@ -70,9 +70,13 @@ MomentumBalance::MomentumBalance(const ReducedModel& model) : model_(model) {
     r.g1 = r.l1.dot(model.f1());
     r.gr0 = r.r0.dot(model.f2c());
     r.gh = r.h.dot(model.f2c());
-    r.load1 = P.topRows(m1).transpose() * r.l1;
-    r.loadr0 = P.middleRows(m1, nc).transpose() * r.r0;
-    r.loadh = P.middleRows(m1, nc).transpose() * r.h;
+    // (No loads: P has no columns and no storage; a block of it would offset a null pointer.)
+    r.load1 = r.loadr0 = r.loadh = Eigen::VectorXd::Zero(P.cols());
+    if (P.cols() > 0) {
+      r.load1 = P.topRows(m1).transpose() * r.l1;
+      r.loadr0 = P.middleRows(m1, nc).transpose() * r.r0;
+      r.loadh = P.middleRows(m1, nc).transpose() * r.h;
+    }
     ang_.push_back(std::move(r));
   }
   Bl_ = Eigen::VectorXd::Zero(nc);
