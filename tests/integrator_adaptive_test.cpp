@@ -57,24 +57,26 @@ Run sdofRun(const IntegratorOptions& o) {
 
 }  // namespace
 
-// Tolerances. The control keeps each step's local error estimate below atol + rtol |y_i|
-// <= tol (1 + |y|max), |y|max ~ wn = 6.3 here. Summing the local errors carried by the flow,
-// which is non-expansive for these damped systems up to the ratio of the d and v scales,
-// bounds the global error by
-//   (A) steps * tol * (1 + |y|max)             (coherent accumulation, always valid),
+// Tolerances. The control keeps each step's local error estimate below atol s_i + rtol |y_i|
+// <= tol (s + |y|max), |y|max ~ wn = 6.3 here; s = 1 for rkf45, and for msbdf the largest
+// scale of the coordinate checked, s = max(1, omega) (its velocities are held to omega atol).
+// Summing the local errors carried by the flow, which is non-expansive for these damped
+// systems up to the ratio of the d and v scales, bounds the global error by
+//   (A) steps * tol * (s + |y|max)             (coherent accumulation, always valid),
 // and when the local errors largely cancel from step to step (a method whose error on an
 // oscillator is mostly phase, not amplitude) by
 //   (B) 100 tol                                (the brief's target).
 // rkf45 (local extrapolation: it advances the 5th-order solution) meets (B): measured 24 tol.
 // msbdf does not: BDF is dissipative, its amplitude errors add coherently, and the measured
-// global error is 900-3000 tol -- the same numbers to all digits as a plain
-// gsl_odeiv2_driver_apply run of msbdf on the same first-order ODE (checked while writing
-// this test), so it is GSL's msbdf error control, not this wrapper. msbdf is therefore held
-// to (A), which it meets with a margin of ~3-5. Both are also checked for tolerance
+// global error is 2500-4700 tol (with the plain y-control, 1100-3100 tol -- the same numbers
+// to all digits as a plain gsl_odeiv2_driver_apply run of msbdf on the same first-order ODE,
+// checked while writing this test -- so it is GSL's msbdf error control, not this wrapper;
+// the wrapper's velocity scale omega = 6.3 loosens the velocity tolerance by that factor).
+// msbdf is therefore held to (A), which it meets with a margin of ~3-4. Both are also checked for tolerance
 // proportionality (100x tighter tol -> >= 10x smaller error), which a method ignoring the
 // tolerance fails.
-double accumulationBound(long steps, double tol, double y_max) {
-  return static_cast<double>(steps) * tol * (1 + y_max);
+double accumulationBound(long steps, double tol, double y_max, double scale) {
+  return static_cast<double>(steps) * tol * (scale + y_max);
 }
 
 BOOST_AUTO_TEST_CASE(adaptive_methods_meet_the_tolerance_on_the_damped_sdof) {
@@ -92,8 +94,8 @@ BOOST_AUTO_TEST_CASE(adaptive_methods_meet_the_tolerance_on_the_damped_sdof) {
       BOOST_TEST(loose.error < 100 * 1e-7);
       BOOST_TEST(tight.error < 100 * 1e-9);
     } else {
-      BOOST_TEST(loose.error < accumulationBound(loose.steps, 1e-7, y_max));
-      BOOST_TEST(tight.error < accumulationBound(tight.steps, 1e-9, y_max));
+      BOOST_TEST(loose.error < accumulationBound(loose.steps, 1e-7, y_max, DampedSdof{}.wn));
+      BOOST_TEST(tight.error < accumulationBound(tight.steps, 1e-9, y_max, DampedSdof{}.wn));
     }
     BOOST_TEST(tight.error < loose.error / 10);
     BOOST_TEST(tight.steps > loose.steps);
@@ -121,7 +123,7 @@ BOOST_AUTO_TEST_CASE(bdf_handles_a_stiff_mode_that_rkf45_pays_for) {
     BOOST_REQUIRE_MESSAGE(status.ok, status.message);
     const long n = integrator->stats().steps;
     // (B) for rkf45, (A) for msbdf (see above); |y|max ~ wn of the slow mode (its v).
-    const double bound = kind == IntegratorKind::RungeKutta ? 100 * 1e-8 : accumulationBound(n, 1e-8, w1);
+    const double bound = kind == IntegratorKind::RungeKutta ? 100 * 1e-8 : accumulationBound(n, 1e-8, w1, w1);
     BOOST_TEST_INFO(integrator->describe());
     BOOST_TEST(std::abs(integrator->d()[0] - slow.d(2.0)) < bound);
     BOOST_TEST(std::abs(integrator->d()[1]) < 1e-6);  // the stiff transient has died out
@@ -150,11 +152,11 @@ BOOST_AUTO_TEST_CASE(adaptive_methods_follow_a_time_varying_system) {
     const auto status = integrator->advanceTo(3.0);
     BOOST_REQUIRE_MESSAGE(status.ok, status.message);
     // Bounds (B) for rkf45, (A) for msbdf, as above (the flow of this system stays bounded
-    // over 3 s; |y|max ~ 2 pi).
+    // over 3 s; |y|max ~ 2 pi, and msbdf's velocity scale omega(t0) = 2 pi).
     const double y_max = 2 * std::numbers::pi;
     const double bound = kind == IntegratorKind::RungeKutta
                              ? 100 * 1e-9
-                             : accumulationBound(integrator->stats().steps, 1e-9, y_max);
+                             : accumulationBound(integrator->stats().steps, 1e-9, y_max, y_max);
     BOOST_TEST_INFO(integrator->describe());
     BOOST_TEST(std::abs(integrator->d()[0] - d_ref[0]) < bound);
     BOOST_TEST(std::abs(integrator->v()[0] - v_ref[0]) < bound * y_max);

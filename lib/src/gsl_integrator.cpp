@@ -54,7 +54,7 @@ void GslIntegrator::freeDriver() {
 }
 
 std::string GslIntegrator::describe() const {
-  return std::string(bdf_ ? "gsl_odeiv2 msbdf (BDF orders 1-5, analytic Jacobian)"
+  return std::string(bdf_ ? "gsl_odeiv2 msbdf (BDF orders 1-5, analytic Jacobian, velocity errors per omega_j)"
                           : "gsl_odeiv2 rkf45 (Runge-Kutta-Fehlberg 4(5))") +
          " rtol=" + formatDouble(rtol_) + " atol=" + formatDouble(atol_) +
          " dt0=" + formatDouble(dt_);
@@ -63,6 +63,42 @@ std::string GslIntegrator::describe() const {
 void GslIntegrator::requireInitialized(const char* what) const {
   if (system_ == nullptr) {
     throw std::logic_error(std::string("GslIntegrator::") + what + ": called before initialize()");
+  }
+}
+
+void GslIntegrator::allocateDriver(double t) {
+  freeDriver();
+  const int n = n_;
+  if (bdf_) {
+    // Error control: |err_i| <= atol s_i + rtol |y_i| with s = 1 on the displacements and
+    // s = omega_j on the velocities, omega_j^2 = K_jj / M_jj at t (the frequency of
+    // coordinate j; exact for uncoupled modal coordinates). A velocity error omega_j x atol is
+    // the displacement error atol in that coordinate: a stiff coordinate (omega_j large) whose
+    // displacement stays below atol does not set the step, as it would if its velocity had
+    // to be resolved to atol (docs/stability.md). Coordinates without stiffness (rigid-body
+    // modes) take the lowest omega of the others.
+    system_->evaluate(t, M_, C_, K_, F_);
+    ++stats_.evaluations;
+    Eigen::VectorXd omega(n);
+    double omega_min = std::numeric_limits<double>::infinity(), omega_max = 0;
+    for (int j = 0; j < n; ++j) {
+      omega(j) = M_(j, j) > 0 && K_(j, j) > 0 ? std::sqrt(K_(j, j) / M_(j, j)) : 0.0;
+      omega_max = std::max(omega_max, omega(j));
+    }
+    for (int j = 0; j < n; ++j)
+      if (omega(j) > 1e-8 * omega_max) omega_min = std::min(omega_min, omega(j));
+    if (!std::isfinite(omega_min)) omega_min = 1.0;
+    scale_abs_ = Eigen::VectorXd::Ones(2 * n);
+    for (int j = 0; j < n; ++j) scale_abs_(n + j) = omega(j) > 1e-8 * omega_max ? omega(j) : omega_min;
+    driver_ = gsl_odeiv2_driver_alloc_scaled_new(&sys_, gsl_odeiv2_step_msbdf, dt_, atol_, rtol_, 1.0, 0.0,
+                                                 scale_abs_.data());
+  } else {
+    // y-error control: |err_i| <= atol + rtol |y_i|.
+    driver_ = gsl_odeiv2_driver_alloc_y_new(&sys_, gsl_odeiv2_step_rkf45, dt_, atol_, rtol_);
+  }
+  if (driver_ == nullptr) {
+    throw std::runtime_error("GslIntegrator: gsl_odeiv2 driver allocation failed for dimension " +
+                             std::to_string(2 * n));
   }
 }
 
@@ -93,13 +129,7 @@ void GslIntegrator::initialize(SecondOrderSystem& system, double t0, const Eigen
   sys_.jacobian = &GslIntegrator::jacobianCallback;
   sys_.dimension = static_cast<size_t>(2 * n);
   sys_.params = this;
-  // y-error control: |err_i| <= atol + rtol |y_i|.
-  driver_ = gsl_odeiv2_driver_alloc_y_new(
-      &sys_, bdf_ ? gsl_odeiv2_step_msbdf : gsl_odeiv2_step_rkf45, dt_, atol_, rtol_);
-  if (driver_ == nullptr) {
-    throw std::runtime_error("GslIntegrator::initialize: gsl_odeiv2_driver_alloc_y_new failed for "
-                             "dimension " + std::to_string(2 * n));
-  }
+  allocateDriver(t0);
   y_.head(n) = d0;
   y_.tail(n) = v0;
   y_good_ = y_;
@@ -128,8 +158,9 @@ void GslIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) {
                                 "finite M, C, K, F)");
   }
   y_good_ = y_;
-  // The multistep history (msbdf) and the step-size history belong to the old state.
-  gsl_odeiv2_driver_reset(driver_);
+  // The multistep history (msbdf), the step-size history and msbdf's error scales (the
+  // frequencies at the new time) belong to the old state: a new driver, as in initialize().
+  allocateDriver(t_);
   h_ = dt_;
 }
 

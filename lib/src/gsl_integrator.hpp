@@ -24,8 +24,12 @@ namespace flextrack::detail {
 ///   dt = eps^(1/3) max(1, |t|), which balances the O(dt^2) truncation against the
 ///   O(eps/dt) round-off (two extra evaluations per Jacobian).
 ///
-/// Error control: gsl_odeiv2_control_y_new(atol, rtol): the local error estimate of every
-/// component of y must stay below atol + rtol |y_i|. The first trial step is dt.
+/// Error control: rkf45, gsl_odeiv2_control_y_new(atol, rtol): the local error estimate of
+/// every component of y must stay below atol + rtol |y_i|. msbdf, gsl_odeiv2_control_scaled_new:
+/// below atol s_i + rtol |y_i| with s_i = 1 on the displacements and s_i = omega_j on the
+/// velocities, omega_j^2 = K_jj / M_jj at t0 (rigid coordinates: the lowest omega): a velocity
+/// error omega_j atol is the displacement error atol of that coordinate, so a stiff coordinate
+/// whose displacement stays below atol does not set the step. The first trial step is dt.
 /// max_steps bounds the accepted steps per advanceTo call. GSL's abort-on-error handler is
 /// switched off (gsl_set_error_handler_off) at construction: every failure is returned as a
 /// StepStatus.
@@ -65,6 +69,8 @@ class GslIntegrator final : public Integrator {
   /// y_, d_, v_ from the state; a_ from the equation of motion at t_.
   void syncAcceleration();
   void freeDriver();
+  /// A new GSL driver at time t (msbdf: the error scales from the system at t).
+  void allocateDriver(double t);
   void requireInitialized(const char* what) const;
 
   bool bdf_;
@@ -78,6 +84,7 @@ class GslIntegrator final : public Integrator {
   Eigen::VectorXd d_, v_, a_;
   Eigen::VectorXd y_, y_good_, f_, f_plus_, f_minus_;
   Eigen::MatrixXd M_, C_, K_, MinvK_, MinvC_;
+  Eigen::VectorXd scale_abs_;  // msbdf: per-component scale of atol (copied by GSL)
   Eigen::VectorXd F_, rhs_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_M_;
   IntegratorStats stats_;

@@ -38,8 +38,10 @@ struct IntegratorStats {
 
 enum class IntegratorKind { GeneralizedAlpha, Newmark, RungeKutta, Bdf };
 
-/// Options for makeIntegrator. Fixed-step methods use dt; adaptive ones use rtol/atol
-/// (gsl_odeiv2 y-error control on [d; v]) and dt as the initial step.
+/// Options for makeIntegrator. Fixed-step methods use dt; adaptive ones use rtol/atol and dt as
+/// the initial step: Runge-Kutta, |err_i| <= atol + rtol |y_i| on y = [d; v]; BDF, the same
+/// with atol omega_j on the velocity of coordinate j (omega_j^2 = K_jj / M_jj), so that atol is
+/// a displacement tolerance in every coordinate.
 struct IntegratorOptions {
   IntegratorKind kind = IntegratorKind::GeneralizedAlpha;
   double dt = 1e-3;          ///< step [s] (fixed) or first trial step (adaptive)
