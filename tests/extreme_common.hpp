@@ -68,4 +68,20 @@ inline double relativeDifference(const flextrack::RunResult& a, const flextrack:
   return d / maxAbs(b, c);
 }
 
+/// An adaptive run of a stiff scene that its method handles (the stable step or the error
+/// control allows the run): it agrees with generalized-alpha (scene `galpha`) at its step
+/// divided by `refine` to `bound` of the peak midspan deflection. Returns the adaptive run.
+inline flextrack::RunResult checkHandled(const std::string& name, const std::string& galpha, double bound = 1e-2,
+                                         int refine = 4) {
+  const flextrack::RunResult r = run(load(name));
+  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  const flextrack::RunResult ga = run(load(galpha), refine);
+  BOOST_REQUIRE_MESSAGE(ga.ok, ga.message);
+  const double err = relativeDifference(r, ga, column(r, "midspan [m]"));
+  BOOST_TEST_MESSAGE(name << ": steps " << r.stats.steps << " (" << r.stats.rejected << " rejected), wall "
+                          << r.wall_seconds << " s, vs galpha " << err << ", energy balance " << r.energy_balance_max);
+  BOOST_CHECK_LT(err, bound);
+  return r;
+}
+
 }  // namespace extreme

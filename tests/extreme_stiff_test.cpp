@@ -103,26 +103,12 @@ BOOST_AUTO_TEST_CASE(stiff_vehicle_galpha_1e3) { checkGalpha("stiff_vehicle_1e3_
 BOOST_AUTO_TEST_CASE(stiff_vehicle_galpha_1e4) { checkGalpha("stiff_vehicle_1e4_galpha"); }
 BOOST_AUTO_TEST_CASE(stiff_vehicle_galpha_1e5) { checkGalpha("stiff_vehicle_1e5_galpha"); }
 
-/// An adaptive run of a stiff scene that its method handles (the stable step or the error
-/// control allows the run): it agrees with generalized-alpha at a quarter of its step to the 1%
-/// of the generalized-alpha check.
-void checkHandled(const std::string& name, const std::string& galpha) {
-  const RunResult r = extreme::run(extreme::load(name));
-  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
-  const RunResult ga = extreme::run(extreme::load(galpha), 4);
-  BOOST_REQUIRE(ga.ok);
-  const double err = extreme::relativeDifference(r, ga, extreme::column(r, "midspan [m]"));
-  BOOST_TEST_MESSAGE(name << ": steps " << r.stats.steps << " (" << r.stats.rejected << " rejected), wall "
-                          << r.wall_seconds << " s, vs galpha " << err << ", energy balance " << r.energy_balance_max);
-  BOOST_CHECK_LT(err, 1e-2);
-}
-
 // RK45 at 1e2 omega_1: the stable step allows the run.
-BOOST_AUTO_TEST_CASE(stiff_vehicle_rk45_1e2_handled) { checkHandled("stiff_vehicle_1e2_rk45", "stiff_vehicle_1e2_galpha"); }
+BOOST_AUTO_TEST_CASE(stiff_vehicle_rk45_1e2_handled) { extreme::checkHandled("stiff_vehicle_1e2_rk45", "stiff_vehicle_1e2_galpha"); }
 // msbdf at 1e2 and 1e3 omega_1 (its steps still follow the stiff mode: 10699 and 53245,
 // docs/stability.md; 1e4 and 1e5 take 8.5 s and 58 s, too long for the suite).
-BOOST_AUTO_TEST_CASE(stiff_vehicle_bdf_1e2_handled) { checkHandled("stiff_vehicle_1e2_bdf", "stiff_vehicle_1e2_galpha"); }
-BOOST_AUTO_TEST_CASE(stiff_vehicle_bdf_1e3_handled) { checkHandled("stiff_vehicle_1e3_bdf", "stiff_vehicle_1e3_galpha"); }
+BOOST_AUTO_TEST_CASE(stiff_vehicle_bdf_1e2_handled) { extreme::checkHandled("stiff_vehicle_1e2_bdf", "stiff_vehicle_1e2_galpha"); }
+BOOST_AUTO_TEST_CASE(stiff_vehicle_bdf_1e3_handled) { extreme::checkHandled("stiff_vehicle_1e3_bdf", "stiff_vehicle_1e3_galpha"); }
 BOOST_AUTO_TEST_CASE(stiff_vehicle_rk45_1e4_refused) { checkExplicitRefused("stiff_vehicle_1e4_rk45"); }
 BOOST_AUTO_TEST_CASE(stiff_vehicle_rk45_1e5_refused) { checkExplicitRefused("stiff_vehicle_1e5_rk45"); }
 BOOST_AUTO_TEST_CASE(many_modes_rk45_refused) { checkExplicitRefused("many_modes_rk45"); }

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Build the library, the CLI and every test with AddressSanitizer and UndefinedBehaviorSanitizer
-# in build-asan/ (clang if installed, else gcc) and run the whole ctest suite there. Any
-# sanitizer report aborts the test that triggers it (halt_on_error), so the exit status is
-# ctest's. Usage: tools/sanitize.sh [extra ctest args, e.g. -R bad_input]
+# in build-asan/ (clang if installed, else gcc) and run the ctest suite there (all but the
+# test labelled "slow", below). Any sanitizer report aborts the test that triggers it
+# (halt_on_error), so the exit status is ctest's. Usage: tools/sanitize.sh [extra ctest args, e.g. -R bad_input]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -20,4 +20,7 @@ cmake --build build-asan -j2
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # Instrumented code runs 2-5x slower: give each test 5x the default ctest timeout.
-ctest --test-dir build-asan --output-on-failure -j2 --timeout 7500 "$@"
+# -LE slow: extreme_bdf_test (msbdf on the 1e4/1e5 stiff vehicles and 150 modes, 1 min 46 s in
+# Release, several times that here) is left out; the same integrator code runs under the
+# sanitizers on the 1e2 and 1e3 scenes of extreme_stiff_test.
+ctest --test-dir build-asan --output-on-failure -j2 --timeout 7500 -LE slow "$@"
