@@ -158,6 +158,9 @@ BOOST_AUTO_TEST_CASE(each_bad_file_names_file_line_value_and_expectation) {
   expectInputError(read(p), {"intfield.mtx", "line 3", "'1.5'", "integer"});
   p = writeText("shortarr.mtx", "%%MatrixMarket matrix array real general\n2 2\n1\n2\n3\n");
   expectInputError(read(p), {"shortarr.mtx", "after 3 entries", "4 were announced"});
+  // A size line that would allocate gigabytes of empty columns (fuzz_matrix_market's finding).
+  p = writeText("dims.mtx", head + "77777 1342163635 0\n");
+  expectInputError(read(p), {"dims.mtx", "line 2", "[0, 1e8]", "77777 x 1342163635"});
   p = writeText("count.mtx", head + "2 2 5\n");
   expectInputError(read(p), {"count.mtx", "line 2", "[0, 4]", "got 5"});
   expectInputError(read((scratch() / "missing.mtx").string()), {"missing.mtx", "cannot open"});

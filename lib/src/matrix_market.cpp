@@ -137,8 +137,13 @@ Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
     r.fail(std::string("expected the size line '") + (coordinate ? "rows cols entries" : "rows cols") +
            "', got '" + line + "'");
   const long long rows = parseInt(r, sz[0], "row count"), cols = parseInt(r, sz[1], "column count");
-  if (rows < 0 || cols < 0 || rows > 2000000000 || cols > 2000000000)
-    r.fail("expected row and column counts in [0, 2e9], got " + sz[0] + " x " + sz[1]);
+  // The sparse storage takes 4 bytes per column however few the entries, so a size line alone
+  // could ask for gigabytes (found by fuzz_matrix_market: "77777 1342163635 0" allocated
+  // 5.4 GB). 1e8 is far beyond the FE models this library reduces (the factorization of K
+  // for the modal solve would need much more) and keeps that storage below 0.4 GB.
+  constexpr long long kMaxDim = 100000000;
+  if (rows < 0 || cols < 0 || rows > kMaxDim || cols > kMaxDim)
+    r.fail("expected row and column counts in [0, 1e8], got " + sz[0] + " x " + sz[1]);
   if (symmetric && rows != cols)
     r.fail("a symmetric matrix must be square, got " + sz[0] + " x " + sz[1]);
   const long long capacity = symmetric ? rows * (rows + 1) / 2 : rows * cols;

@@ -17,9 +17,10 @@ namespace flextrack {
 /// lower triangle i >= j, mirrored here). Array: "rows cols" then the values column by column
 /// (symmetric: the lower triangle column by column). Integer fields must hold integers.
 /// @throws InputError (errors.hpp) naming the file, the line, the value found and what was
-///   expected: unreadable file, wrong header, bad size line, fewer or more entries than
-///   announced, indices out of range or above the diagonal of a symmetric file, duplicate
-///   entries, non-numeric, NaN or infinite values, extra tokens on a line.
+///   expected: unreadable file, wrong header, bad size line (or a dimension above 1e8), fewer
+///   or more entries than announced, indices out of range or above the diagonal of a
+///   symmetric file, duplicate entries, non-numeric, NaN or infinite values, extra tokens on a
+///   line.
 Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path);
 
 /// Write `matrix` as "coordinate real general" with 17 significant digits (exact round trip);
