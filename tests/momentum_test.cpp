@@ -23,14 +23,6 @@ int column(const RunResult& r, const std::string& name) {
   return -1;
 }
 
-Rail wholeBeamRail(const FeModel& beam, double approach, double exit) {
-  Rail r;
-  for (int e = 0; e < static_cast<int>(beam.elements.size()); ++e) r.elements.push_back(e);
-  r.approach_length = approach;
-  r.exit_length = exit;
-  return r;
-}
-
 // A flexible two-wheel vehicle (wheels 1 m apart at x0, x0 + 1; body 0.8 m above the middle
 // and, in 3D, 0.3 m to the side, so that all three components of L are exercised), on a rail
 // along the whole beam.

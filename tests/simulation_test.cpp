@@ -22,14 +22,6 @@ int column(const RunResult& r, const std::string& stem) {
   return -1;
 }
 
-Rail wholeBeamRail(const FeModel& beam, double approach, double exit) {
-  Rail r;
-  for (int e = 0; e < static_cast<int>(beam.elements.size()); ++e) r.elements.push_back(e);
-  r.approach_length = approach;
-  r.exit_length = exit;
-  return r;
-}
-
 // A point mass at x0 on a rail along the whole of a pinned-pinned testBeam2d (the common
 // scene of these tests).
 ModelSpec pointMassOnBeam(int elements, int modes, double mass, double x0, double approach, double exit) {

@@ -30,4 +30,12 @@ FeModel testTruss2d(int bays) {
   return makePlanarTruss(bays, 1.0, 1.0, chord, web, MassKind::Consistent, false);
 }
 
+Rail wholeBeamRail(const FeModel& beam, double approach, double exit) {
+  Rail r;
+  for (int e = 0; e < static_cast<int>(beam.elements.size()); ++e) r.elements.push_back(e);
+  r.approach_length = approach;
+  r.exit_length = exit;
+  return r;
+}
+
 }  // namespace flextrack

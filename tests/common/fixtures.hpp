@@ -2,6 +2,7 @@
 /// @file
 /// Shared test fixtures: small FE models with known properties.
 
+#include "flextrack/contact.hpp"
 #include "flextrack/fe_model.hpp"
 
 namespace flextrack {
@@ -19,5 +20,8 @@ FeModel testBeam2d(int elements);
 /// Iz = 1e-6 m^4, rho = 2700 kg/m^3 (Beam elements); web Bars, A = 1e-3 m^2, same material;
 /// consistent mass. See makePlanarTruss for the numbering.
 FeModel testTruss2d(int bays);
+
+/// A rail along all elements of a beam (in element order), with rigid approach and exit track.
+Rail wholeBeamRail(const FeModel& beam, double approach, double exit);
 
 }  // namespace flextrack
