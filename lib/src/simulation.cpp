@@ -62,6 +62,12 @@ class ReducedSystem final : public SecondOrderSystem {
 
 const char* kAxis = "xyz";
 
+// Wheel w is on the structure on one side of a switch point and on rigid track on the other.
+bool entersOrLeaves(const Workspace& before, const Workspace& after, int w) {
+  const TrackZone zb = before.stencils[w].zone, za = after.stencils[w].zone;
+  return zb != za && (zb == TrackZone::Structure || za == TrackZone::Structure);
+}
+
 // Root of s(t) = s_e in [ta, tb] by bisection (s monotone there): 60 halvings reach the
 // double-precision resolution of any interval.
 double crossingTime(const MotionProfile& m, double s_e, double ta, double tb) {
@@ -455,10 +461,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         Workspace& after = ws;
         evaluate(model, after, s_e, sd, sdd, te, -side_before);
         bool enters_or_leaves = false;
-        for (int w = 0; w < ck.numWheels(); ++w) {
-          const TrackZone zb = ws_b.stencils[w].zone, za = after.stencils[w].zone;
-          enters_or_leaves = enters_or_leaves || (zb != za && (zb == TrackZone::Structure || za == TrackZone::Structure));
-        }
+        for (int w = 0; w < ck.numWheels(); ++w) enters_or_leaves = enters_or_leaves || entersOrLeaves(ws_b, after, w);
         if (mom) {
           recover(model, ws_b, integ->d(), integ->v(), integ->a(), te, rec);
           mom->angular(ws_b, rec, integ->d(), integ->v(), L_before);
@@ -480,8 +483,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
           bool recovered = false;
           Eigen::VectorXd q_b, qd_b;  // wheel positions and velocities behind the switch point
           for (int w = 0; w < nw; ++w) {
-            const TrackZone zb = ws_b.stencils[w].zone, za = after.stencils[w].zone;
-            if (zb == za || (zb != TrackZone::Structure && za != TrackZone::Structure)) continue;
+            if (!entersOrLeaves(ws_b, after, w)) continue;
+            const TrackZone za = after.stencils[w].zone;
             if (!recovered) {
               recover(model, ws_b, integ->d(), integ->v(), integ->a(), te, rec);
               q_b = rec.q2b;
@@ -523,8 +526,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
           res.velocity_jumps++;
           res.max_velocity_jump = std::max(res.max_velocity_jump, jump);
           for (int w = 0; w < ck.numWheels(); ++w) {
-            const TrackZone zb = ws_b.stencils[w].zone, za = after.stencils[w].zone;
-            if (zb != za && (zb != TrackZone::Structure || za != TrackZone::Structure)) {
+            if (entersOrLeaves(ws_b, after, w)) {
+              const TrackZone za = after.stencils[w].zone;
               std::ostringstream os;
               os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
                  << " s: velocity update |delta eta'| = " << jump << " applied (momentum-consistent, plastic)";
