@@ -66,19 +66,18 @@ void GslIntegrator::requireInitialized(const char* what) const {
   }
 }
 
-void GslIntegrator::allocateDriver(double t) {
+void GslIntegrator::allocateDriver() {
   freeDriver();
   const int n = n_;
   if (bdf_) {
     // Error control: |err_i| <= atol s_i + rtol |y_i| with s = 1 on the displacements and
-    // s = omega_j on the velocities, omega_j^2 = K_jj / M_jj at t (the frequency of
+    // s = omega_j on the velocities, omega_j^2 = K_jj / M_jj at t_ (the frequency of
     // coordinate j; exact for uncoupled modal coordinates). A velocity error omega_j x atol is
     // the displacement error atol in that coordinate: a stiff coordinate (omega_j large) whose
     // displacement stays below atol does not set the step, as it would if its velocity had
     // to be resolved to atol (docs/stability.md). Coordinates without stiffness (rigid-body
-    // modes) take the lowest omega of the others.
-    system_->evaluate(t, M_, C_, K_, F_);
-    ++stats_.evaluations;
+    // modes) take the lowest omega of the others. M_ and K_ hold the system at t_: the
+    // callers evaluated it there just before (syncAcceleration).
     Eigen::VectorXd omega(n);
     double omega_min = std::numeric_limits<double>::infinity(), omega_max = 0;
     for (int j = 0; j < n; ++j) {
@@ -129,7 +128,6 @@ void GslIntegrator::initialize(SecondOrderSystem& system, double t0, const Eigen
   sys_.jacobian = &GslIntegrator::jacobianCallback;
   sys_.dimension = static_cast<size_t>(2 * n);
   sys_.params = this;
-  allocateDriver(t0);
   y_.head(n) = d0;
   y_.tail(n) = v0;
   y_good_ = y_;
@@ -141,6 +139,7 @@ void GslIntegrator::initialize(SecondOrderSystem& system, double t0, const Eigen
                                 " is not finite (expected M symmetric positive definite and "
                                 "finite M, C, K, F)");
   }
+  allocateDriver();  // after syncAcceleration: M_, K_ at t0
 }
 
 void GslIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) {
@@ -160,7 +159,7 @@ void GslIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) {
   y_good_ = y_;
   // The multistep history (msbdf), the step-size history and msbdf's error scales (the
   // frequencies at the new time) belong to the old state: a new driver, as in initialize().
-  allocateDriver(t_);
+  allocateDriver();  // M_, K_ at t_ from syncAcceleration above
   h_ = dt_;
 }
 

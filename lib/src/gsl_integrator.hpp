@@ -69,8 +69,8 @@ class GslIntegrator final : public Integrator {
   /// y_, d_, v_ from the state; a_ from the equation of motion at t_.
   void syncAcceleration();
   void freeDriver();
-  /// A new GSL driver at time t (msbdf: the error scales from the system at t).
-  void allocateDriver(double t);
+  /// A new GSL driver (msbdf: the error scales from M_, K_, which must hold the system at t_).
+  void allocateDriver();
   void requireInitialized(const char* what) const;
 
   bool bdf_;
