@@ -57,11 +57,14 @@ BOOST_AUTO_TEST_CASE(all_modes_and_fifteen_modes_tell_the_same_story) {
       const Peaks few = run(scene, 15), full = run(scene, all);
       BOOST_TEST(few.ok, few.message);
       BOOST_TEST(full.ok, full.message);
-      // Energy balance (relative): generalized-alpha at the scene's 4000 steps measured
-      // 1.3e-6 (15 modes) and 3.0e-5 (126 modes); 1e-4 leaves a factor 3 and is 5000 times
-      // below the 0.5 at which the library stops a run as growing.
-      BOOST_TEST(few.energy < 1e-4);
-      BOOST_TEST(full.energy < 1e-4);
+      // Energy balance, relative to the vibration energy and the work exchanged (issue 9 item
+      // 6; it was relative to the travel's kinetic energy, 100 times larger here):
+      // generalized-alpha at the scene's 4000 steps measured 5.0e-5 / 7.1e-5 (15 modes,
+      // alpha 0.2 / 0.4) and 5.6e-4 / 9.0e-4 (126 modes, whose upper truss modes are not
+      // resolved by the step and are dissipated by rho_inf = 0.9): bounds 3e-4 and 3e-3 leave
+      // a factor 3 or more.
+      BOOST_TEST(few.energy < 3e-4);
+      BOOST_TEST(full.energy < 3e-3);
       // Modal truncation: the peaks of the tips differ by 1.1 % (left) and 0.3 % (right)
       // between 15 and 126 modes. A 5 % bound keeps them in the same regime while the
       // tube-only rail gave a left tip 40 times the 15-mode one before the growth stop.

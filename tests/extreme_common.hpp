@@ -68,6 +68,33 @@ inline double relativeDifference(const flextrack::RunResult& a, const flextrack:
   return d / maxAbs(b, c);
 }
 
+/// The energy balance as a check that can fail (issue 9 item 6). The residual E - E0 - W_drive
+/// - W_loads + W_damp - W_jumps of a consistent model is the integrator's truncation error, of
+/// the method's order p = 2 in the step: at a quarter of the step it falls 4^2 = 16 times
+/// (observed 10.8-16 on the extreme scenes). A missing or wrong term in the equations leaves a
+/// residual that does not fall with the step. Passes when the coarse residual (relative to the
+/// vibration energy and the work exchanged, RunResult::energy_scale) is below `bound` and the
+/// fine one is below coarse / 8 (second order with a factor 2 for the pre-asymptotic mix), or
+/// both are at the round-off floor 1e-9. `why` says which part failed.
+inline bool energyBalanceConverges(const flextrack::RunResult& coarse, const flextrack::RunResult& fine, double bound,
+                                   std::string* why = nullptr) {
+  const double c = coarse.energy_balance_max, f = fine.energy_balance_max;
+  std::string w;
+  if (!(c < bound)) w = "residual " + std::to_string(c) + " above " + std::to_string(bound);
+  else if (!(f < c / 8 || c < 1e-9)) w = "residual does not converge: " + std::to_string(c) + " -> " + std::to_string(f);
+  if (why) *why = w;
+  return w.empty();
+}
+
+/// The largest positive energy residual over a run, relative to its energy scale: energy the
+/// integration created. Algorithmic dissipation of an unresolved stiff mode only removes energy.
+inline double energyCreated(const flextrack::RunResult& r) {
+  const int c = column(r, "E_residual [J]");
+  double m = 0;
+  for (const Eigen::VectorXd& row : r.rows) m = std::max(m, row(c));
+  return r.energy_scale > 0 ? m / r.energy_scale : 0.0;
+}
+
 /// An adaptive run of a stiff scene that its method handles (the stable step or the error
 /// control allows the run): it agrees with generalized-alpha (scene `galpha`) at its step
 /// divided by `refine` to `bound` of the peak midspan deflection. Returns the adaptive run.

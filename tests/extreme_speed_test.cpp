@@ -33,18 +33,17 @@ void checkConverged(const std::string& name, double energy_bound) {
                           << err << " (wheel force " << err_f << "), energy balance " << coarse.energy_balance_max
                           << " (4x steps: " << fine.energy_balance_max << ")");
   BOOST_CHECK_LT(err, 1e-2);
-  BOOST_CHECK_LT(coarse.energy_balance_max, energy_bound);
-  // Refining must not make the balance worse (beyond its round-off floor, 1e-9 relative):
-  // a residual that does not shrink with the step is a modelling error, not truncation.
-  BOOST_CHECK_LE(fine.energy_balance_max, coarse.energy_balance_max + 1e-9);
+  std::string why;
+  BOOST_CHECK_MESSAGE(extreme::energyBalanceConverges(coarse, fine, energy_bound, &why), name << ": " << why);
 }
 
 }  // namespace
 
-// Energy bounds: the balance residual of a second-order method falls as dt^2 (simulation_test
-// checks the order); at the scenes' 4000 steps the observed residuals are <= 1e-4 (see
-// docs/stability.md), so 1e-3 leaves a factor 10 for other platforms while still catching a
-// residual that does not converge (a wrong drive-work or jump term is O(1e-2) or more).
+// Energy bounds, relative to the vibration energy and the work exchanged (not to the travel's
+// kinetic energy): generalized-alpha's residual at the scenes' 4000 steps measured 8.6e-7
+// (mu 1) to 6.1e-4 (alpha 10), falling 14.7-16 times at a quarter of the step; 1e-3 is the
+// largest with a margin of 1.6, and the convergence test of energyBalanceConverges is what
+// catches a missing term (a_dropped_term_fails_the_energy_check).
 BOOST_AUTO_TEST_CASE(supercritical_alpha2) { checkConverged("supercritical_alpha2", 1e-3); }
 BOOST_AUTO_TEST_CASE(supercritical_alpha5) { checkConverged("supercritical_alpha5", 1e-3); }
 BOOST_AUTO_TEST_CASE(supercritical_alpha10) { checkConverged("supercritical_alpha10", 1e-3); }
@@ -52,6 +51,25 @@ BOOST_AUTO_TEST_CASE(heavy_mu1) { checkConverged("heavy_mu1", 1e-3); }
 BOOST_AUTO_TEST_CASE(heavy_mu2) { checkConverged("heavy_mu2", 1e-3); }
 BOOST_AUTO_TEST_CASE(heavy_mu5) { checkConverged("heavy_mu5", 1e-3); }
 BOOST_AUTO_TEST_CASE(heavy_mu10) { checkConverged("heavy_mu10", 1e-3); }
+
+// The check can fail: the same supercritical crossing integrated without the s'^2 K_gamma term
+// (the centripetal stiffness of the wheel riding the curved beam, Eq. 57) is a different,
+// wrong model; its balance residual does not fall with the step.
+BOOST_AUTO_TEST_CASE(a_dropped_term_fails_the_energy_check) {
+  Scene scene = extreme::load("supercritical_alpha5");
+  const ReducedModel model(scene.model);
+  TermSet terms = termsForRun(model, *scene.run.motion, scene.run.t_start, scene.run.t_end);
+  BOOST_REQUIRE(terms.k_gamma);
+  terms.k_gamma = false;
+  scene.run.terms = terms;
+  const RunResult coarse = extreme::run(scene, 1), fine = extreme::run(scene, 4);
+  BOOST_REQUIRE_MESSAGE(coarse.ok && fine.ok, coarse.message << fine.message);
+  std::string why;
+  const bool passes = extreme::energyBalanceConverges(coarse, fine, 1e-3, &why);
+  BOOST_TEST_MESSAGE("without s'^2 K_gamma: energy balance " << coarse.energy_balance_max << " (4x steps "
+                                                             << fine.energy_balance_max << "): " << why);
+  BOOST_TEST(!passes);
+}
 
 // alpha = 0.001: the midspan deflection follows the static deflection with the vehicle parked
 // at s(t), computed here independently from the full FE stiffness (sparse LDLT) and a point
@@ -109,5 +127,8 @@ BOOST_AUTO_TEST_CASE(quasistatic_alpha0_001) {
   const double bound = 1e-4 * std::abs(w_vehicle) + entry;
   BOOST_TEST_MESSAGE("  bound " << bound << " m (entry transient " << entry << " m)");
   BOOST_CHECK_LT(worst, bound);
-  BOOST_CHECK_LT(r.energy_balance_max, 1e-3);
+  // Energy: measured 1.0e-9 of the vibration energy (a quasi-static crossing: the dynamic part
+  // is O(alpha^2) = 1e-6 of the response and its truncation error smaller still); 1e-7 leaves
+  // a factor 100.
+  BOOST_CHECK_LT(r.energy_balance_max, 1e-7);
 }

@@ -55,12 +55,18 @@ void checkGalpha(const std::string& name) {
     const int body = extreme::column(coarse, "body_uy [m]");
     BOOST_CHECK_LE(extreme::maxAbs(coarse, body), 2 * extreme::maxAbs(coarse, mid));
   }
-  // Energy: generalized-alpha (rho_inf = 0.9) dissipates the unresolved stiff mode and the
-  // trapezoidal power integrals cannot follow it, so the balance residual grows with the
-  // stiffness: observed 2.5e-6, 2.9e-4, 2.2e-2, 5.9e-2 at 1e2..1e5 omega_1 (docs/stability.md).
-  // The residual is then a diagnostic, not an accuracy measure; the bound 0.1 still catches
-  // growth before the library's own growth stop (0.5).
-  BOOST_CHECK_LT(coarse.energy_balance_max, 0.1);
+  // Energy, relative to the vibration energy and the work exchanged: generalized-alpha
+  // (rho_inf = 0.9) dissipates the stiff mode where omega dt >> 1, and the energy the moving
+  // contact feeds into it is lost: residual 1.2e-3, 4.9e-2, 0.76, 0.90 at 1e2..1e5 omega_1
+  // (omega_max dt 0.7, 7, 72, 715; docs/stability.md). Where the mode is resolved or nearly
+  // (omega_max dt < 10) the residual is truncation and falls at second order (1.2e-3 -> 8.1e-5
+  // and 4.9e-2 -> 6.0e-3 at a quarter of the step); beyond, algorithmic dissipation can only
+  // remove energy: the residual must never be positive (energy created), up to the round-off
+  // of the energy sums, 1e-9 of the scale (measured exactly 0 at 1e3..1e5).
+  std::string why;
+  if (omegaMax(scene) * scene.run.integrator.dt < 10)
+    BOOST_CHECK_MESSAGE(extreme::energyBalanceConverges(coarse, fine, 0.1, &why), name << ": " << why);
+  BOOST_CHECK_LT(extreme::energyCreated(coarse), omegaMax(scene) * scene.run.integrator.dt < 1 ? 1e-3 : 1e-9);
 }
 
 /// Explicit Runge-Kutta on a stiff system: refused before integrating, with the stable step,
@@ -140,7 +146,9 @@ BOOST_AUTO_TEST_CASE(many_modes_galpha) {
                                                             << r.wall_seconds << " s, vs 12 modes " << diff
                                                             << ", energy balance " << r.energy_balance_max);
   BOOST_CHECK_LT(diff, 1e-2);
-  BOOST_CHECK_LT(r.energy_balance_max, 1e-3);
+  // Relative to the vibration energy: measured 1.3e-6 (150 modes up to 21262 omega_1, most of
+  // them unresolved and dissipated by rho_inf = 0.9, but barely excited); 1e-5 leaves a factor 8.
+  BOOST_CHECK_LT(r.energy_balance_max, 1e-5);
 }
 
 // Undamped, rho_inf = 1 (no numerical dissipation): the energy balance residual stays bounded
@@ -162,7 +170,9 @@ BOOST_AUTO_TEST_CASE(undamped_long_run) {
                                                   << ", max residual first half " << first << " J, second half "
                                                   << second << " J, energy scale " << scale << " J");
   BOOST_CHECK_LE(second, 2 * first + 1e-12 * scale);
-  BOOST_CHECK_LT(r.energy_balance_max, 1e-3);
+  // Relative to the vibration energy: measured 2.7e-9 (rho_inf = 1, 1e5 steps); 1e-7 leaves a
+  // factor 30 (the old bound 1e-3 was against the travel's kinetic energy and could not fail).
+  BOOST_CHECK_LT(r.energy_balance_max, 1e-7);
 }
 
 // Free-free, undamped, no gravity, no loads: the drive between the two bodies is internal, so
@@ -205,7 +215,9 @@ BOOST_AUTO_TEST_CASE(free_free_momentum) {
   BOOST_TEST(d_coarse / d_fine > 3.0);
   BOOST_TEST(d_coarse / d_fine < 5.0);
   BOOST_TEST(d_fine < 1e-6 * scale);
-  BOOST_CHECK_LT(r.energy_balance_max, 1e-6);
+  // Relative to the vibration energy (a 5 mm first-mode swing and the wheel's exchange with
+  // it): measured 2.6e-6 at 20000 steps; 1e-5 leaves a factor 4.
+  BOOST_CHECK_LT(r.energy_balance_max, 1e-5);
   // The exit: the last sample loses the wheel's transverse momentum m * v_y to the fixed track,
   // and the run names it.
   const int py = extreme::column(r, "P_y [N s]");

@@ -17,7 +17,11 @@ using namespace flextrack;
 namespace {
 
 /// Runs at the scene's step and at a quarter of it: converged to 1% of the peak (the 4/3
-/// Richardson factor of extreme_speed_test), energy balance residual below `energy_bound`.
+/// Richardson factor of extreme_speed_test), energy balance below `energy_bound` and falling at
+/// second order (extreme::energyBalanceConverges). Bounds, relative to the vibration energy and
+/// the work exchanged, measured at the scenes' steps: 5.5e-9 (all wheels on nodes), 1.3e-7
+/// (sloped supports), 3.9e-8 (short next to long elements), 1.7e-5 (start-stop, 2 g): 1e-6 and
+/// 1e-4 leave a factor 8 or more; the convergence part catches a missing term.
 /// Returns both runs.
 extreme::Refinement checkConverged(const std::string& name, const std::string& col, double energy_bound) {
   const extreme::Refinement ref = extreme::refine(name);
@@ -29,7 +33,8 @@ extreme::Refinement checkConverged(const std::string& name, const std::string& c
                           << "), error vs 4x steps " << err << ", energy balance " << coarse.energy_balance_max
                           << " (4x: " << fine.energy_balance_max << ")");
   BOOST_CHECK_LT(err, 1e-2);
-  BOOST_CHECK_LT(coarse.energy_balance_max, energy_bound);
+  std::string why;
+  BOOST_CHECK_MESSAGE(extreme::energyBalanceConverges(coarse, fine, energy_bound, &why), name << ": " << why);
   return ref;
 }
 
@@ -43,7 +48,7 @@ bool hasNote(const RunResult& r, const std::string& what) {
 // shared by all wheels. (The initial vertical wheel forces are the weight plus the centripetal
 // m v^2 w'' of the sagged beam, 4.5% more at this speed, so they are not checked against m g.)
 BOOST_AUTO_TEST_CASE(all_wheels_on_nodes) {
-  const RunResult r = checkConverged("switch_all_wheels_on_nodes", "midspan [m]", 1e-3).coarse;
+  const RunResult r = checkConverged("switch_all_wheels_on_nodes", "midspan [m]", 1e-6).coarse;
   // 4000 steps over 0.29 s: the wheels (0.5 m apart, 0.5 m elements) cross element
   // boundaries together, 40 times each on the beam (the front wheel from node 20 on: 20,
   // the others more), and the run applies one velocity update per shared switch point.
@@ -57,7 +62,7 @@ BOOST_AUTO_TEST_CASE(all_wheels_on_nodes) {
 // update is zero to round-off (1e-12 of the modal velocity scale is far above the 1e-17 seen
 // and far below a wrong jump, which would be of order m v theta / sqrt(rho l) ~ 1e-3).
 BOOST_AUTO_TEST_CASE(enter_leave_sloped_supports) {
-  const RunResult r = checkConverged("switch_enter_leave_sloped", "midspan [m]", 1e-3).coarse;
+  const RunResult r = checkConverged("switch_enter_leave_sloped", "midspan [m]", 1e-6).coarse;
   BOOST_CHECK(hasNote(r, "wheel 1 enters the structure"));
   BOOST_CHECK(hasNote(r, "wheel 0 leaves the structure"));
   BOOST_CHECK(hasNote(r, "momentum-consistent"));
@@ -70,14 +75,14 @@ BOOST_AUTO_TEST_CASE(enter_leave_sloped_supports) {
 BOOST_AUTO_TEST_CASE(short_next_to_long_elements) {
   const Scene scene = extreme::load("switch_short_long_elements");
   BOOST_CHECK_CLOSE(scene.scales.omega1, 35.756, 0.1);
-  const RunResult r = checkConverged("switch_short_long_elements", "midspan [m]", 1e-3).coarse;
+  const RunResult r = checkConverged("switch_short_long_elements", "midspan [m]", 1e-6).coarse;
   BOOST_CHECK_GE(r.velocity_jumps, 1);
 }
 
 // Start at rest on the beam, 2 g acceleration and braking (jerk unbounded at the corners),
 // stop on the beam: stable, converged, energy balance closed.
 BOOST_AUTO_TEST_CASE(start_stop_large_acceleration) {
-  const extreme::Refinement ref = checkConverged("start_stop_on_structure", "midspan [m]", 1e-3);
+  const extreme::Refinement ref = checkConverged("start_stop_on_structure", "midspan [m]", 1e-4);
   const RunResult& r = ref.coarse;
   // The energy balance converges at second order: 16x smaller at a quarter of the step (first
   // order: 4x). Measured 8.8e-8 / 8.2e-9 = 10.8 (pre-asymptotic; 2.7, 4.1, 4.0 per halving).

@@ -9,6 +9,7 @@
 #include "common/core_fixtures.hpp"
 #include "common/fixtures.hpp"
 #include "flextrack/reduced_model.hpp"
+#include "flextrack/simulation.hpp"
 
 using namespace flextrack;
 
@@ -73,13 +74,17 @@ ModelSpec makeSpec(int dim, bool all_modes, int m1 = 0) {
 }
 
 // Full constrained model in q = [q1; q2i] by Tbar (Eq. 17), qbar = Tbar q + pbar (Eq. 15):
-//   Tbar^T (Mbar qbar'' + Dbar qbar' + Kbar qbar - Fbar) = 0 with
+//   Tbar^T (Mbar qbar'' + Dbar (qbar' - s' rbar) + Kbar qbar - Fbar) = 0 with
 //   qbar'  = Tbar q' + s' Tbar_s q + s' pbar_s,
 //   qbar'' = Tbar q'' + 2 s' Tbar_s q' + s'' Tbar_s q + s'^2 Tbar_ss q + s'' pbar_s.
-// Returns q'' and the multipliers F_c = -[M2 q2'' + D2 q2' + K2 q2 - F2]_b (Eq. 9, E_2 of 11).
+// Damping acts on the deformation (docs/theory.md): on body 2 on the velocity relative to the
+// rigid travel s' rbar (rbar = the rigid translation of every body-2 node along the track),
+// and on body 1 the alpha M1 part is projected off the rigid-body motions of a free structure,
+// M1 -> M1 - M1 R (R^T M1 R)^-1 R^T M1 with R its rigid-body fields built from the geometry.
+// Returns q'' and the multipliers F_c = -[M2 q2'' + D2 (q2' - s' r2) + K2 q2 - F2]_b (Eq. 9).
 struct FullModel {
   Eigen::MatrixXd Mb, Db, Kb, T, Ts, Tss;
-  Eigen::VectorXd Fb, pb, pbs;
+  Eigen::VectorXd Fb, pb, pbs, rb;
   std::vector<int> b, i;
   int n1, n2;
 };
@@ -99,7 +104,31 @@ FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s
   f.Mb.bottomRightCorner(f.n2, f.n2) = dense(s2.M);
   f.Kb.topLeftCorner(f.n1, f.n1) = dense(s1.K);
   f.Kb.bottomRightCorner(f.n2, f.n2) = dense(s2.K);
-  f.Db.topLeftCorner(f.n1, f.n1) = spec.structure_damping.alpha * dense(s1.M) + spec.structure_damping.beta * dense(s1.K);
+  // Rigid-body fields of body 1 from its nodes and DOF map: translations e_j and rotations
+  // about the axes through the origin, u = a x X, theta = a (planar: x, y, rotation about z).
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(f.n1, dim == 2 ? 3 : 6);
+  for (int node = 0; node < s1.numNodes(); ++node) {
+    const Eigen::Vector3d X = s1.nodes.row(node).transpose();
+    for (int j = 0; j < (dim == 2 ? 3 : 6); ++j) {
+      Eigen::Vector3d t = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+      if (dim == 2) (j < 2 ? t(j) : a(2)) = 1; else (j < 3 ? t(j) : a(j - 3)) = 1;
+      const Eigen::Vector3d u = t + a.cross(X);
+      for (int c = 0; c < 6; ++c)
+        if (s1.dof(node, c) >= 0) R(s1.dof(node, c), j) = c < 3 ? u(c) : a(c - 3);
+    }
+  }
+  Eigen::MatrixXd M1 = dense(s1.M), K1 = dense(s1.K);
+  // Keep only the fields K annihilates (a supported structure has none): K R = 0.
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(K1 * R, Eigen::ComputeFullV);
+  const double kr = K1.cwiseAbs().maxCoeff() * R.cwiseAbs().maxCoeff();
+  std::vector<int> null_cols;
+  for (int j = 0; j < R.cols(); ++j)
+    if (svd.singularValues()(j) <= 1e-9 * kr) null_cols.push_back(j);
+  Eigen::MatrixXd Rn(f.n1, null_cols.size());
+  for (size_t j = 0; j < null_cols.size(); ++j) Rn.col(j) = R * svd.matrixV().col(null_cols[j]);
+  Eigen::MatrixXd M1_flex = M1;
+  if (Rn.cols() > 0) M1_flex -= M1 * Rn * (Rn.transpose() * M1 * Rn).ldlt().solve(Rn.transpose() * M1);
+  f.Db.topLeftCorner(f.n1, f.n1) = spec.structure_damping.alpha * M1_flex + spec.structure_damping.beta * K1;
   f.Db.bottomRightCorner(f.n2, f.n2) = spec.vehicle_damping.alpha * dense(s2.M) + spec.vehicle_damping.beta * dense(s2.K);
   f.Fb = Eigen::VectorXd::Zero(n);
   f.Fb.head(f.n1) = gravityLoad(s1, spec.gravity);
@@ -122,6 +151,10 @@ FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s
   for (size_t r = 0; r < f.i.size(); ++r) f.T(f.n1 + f.i[r], f.n1 + r) = 1;
   f.pb = Eigen::VectorXd::Zero(n);
   f.pbs = f.pb;
+  f.rb = f.pb;  // the rigid travel of body 2: every node translates along the track
+  for (int node = 0; node < s2.numNodes(); ++node)
+    for (int c = 0; c < dim; ++c)
+      if (s2.dof(node, c) >= 0) f.rb(f.n1 + s2.dof(node, c)) = ck.direction()(c);
   for (size_t c = 0; c < f.b.size(); ++c) {
     f.T.row(f.n1 + f.b[c]).head(f.n1) = G.row(c);
     f.Ts.row(f.n1 + f.b[c]).head(f.n1) = Gs.row(c);
@@ -133,61 +166,94 @@ FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s
   return f;
 }
 
+// Accelerations and contact forces of the reduced model in the state (eta, eta') after
+// evaluate(model, ws, s, sd, sdd) against the full constrained model (buildFull) in the same
+// physical state. Returns the worst relative differences {accelerations, forces}.
+std::pair<double, double> compareWithFull(const ModelSpec& spec, const ReducedModel& model, Workspace& ws, double s,
+                                          double sd, double sdd, std::mt19937& rng) {
+  std::normal_distribution<double> nd;
+  Recovered rec(model);
+  const ContactKinematics& ck = model.contact();
+  evaluate(model, ws, s, sd, sdd, 0.0, +1);
+  const int n = model.size();
+  Eigen::VectorXd eta(n), eta_d(n);
+  for (int k = 0; k < n; ++k) {
+    eta(k) = 1e-3 * nd(rng);
+    eta_d(k) = 1e-2 * nd(rng);
+  }
+  const Eigen::VectorXd eta_dd = ws.M0.ldlt().solve(ws.F - ws.C * eta_d - ws.K * eta);
+  recover(model, ws, eta, eta_d, eta_dd, 0.0, rec);
+  // The same physical state in the full coordinates q = [q1; q2i].
+  const FullModel f = buildFull(spec, ck, s, +1);
+  const VehicleReduction& red = model.vehicleReduction();
+  const Eigen::MatrixXd& phi1 = model.structureModes().phi;
+  const int m1 = model.m1(), m2 = model.m2(), ni = static_cast<int>(f.i.size());
+  Eigen::VectorXd q(f.n1 + ni), qd(f.n1 + ni);
+  q.head(f.n1) = phi1 * eta.head(m1);
+  qd.head(f.n1) = phi1 * eta_d.head(m1);
+  q.tail(ni) = red.phi2ii * eta.tail(m2) + red.phi2ib * rec.q2b;
+  qd.tail(ni) = red.phi2ii * eta_d.tail(m2) + red.phi2ib * rec.q2b_dot;
+  const Eigen::VectorXd qb = f.T * q + f.pb;
+  const Eigen::VectorXd qbd = f.T * qd + sd * (f.Ts * q + f.pbs);
+  const Eigen::MatrixXd Mq = f.T.transpose() * f.Mb * f.T;
+  const Eigen::VectorXd known = sd * 2 * f.Ts * qd + sdd * (f.Ts * q + f.pbs) + sd * sd * f.Tss * q;
+  const Eigen::VectorXd rhs = f.T.transpose() * (f.Fb - f.Kb * qb - f.Db * (qbd - sd * f.rb) - f.Mb * known);
+  const Eigen::VectorXd qdd = Mq.ldlt().solve(rhs);
+  // Reduced accelerations mapped to physical ones.
+  Eigen::VectorXd qdd_red(f.n1 + ni);
+  qdd_red.head(f.n1) = phi1 * eta_dd.head(m1);
+  qdd_red.tail(ni) = red.phi2ii * eta_dd.tail(m2) + red.phi2ib * rec.q2b_ddot;
+  const double scale = qdd.cwiseAbs().maxCoeff();
+  BOOST_TEST(scale > 0);
+  // Contact forces: Lagrange multipliers of the full model from the b rows of Eq. (9).
+  Eigen::VectorXd qbdd = f.T * qdd + known;
+  const Eigen::VectorXd r2 = (f.Mb * qbdd + f.Db * (qbd - sd * f.rb) + f.Kb * qb - f.Fb).tail(f.n2);
+  Eigen::VectorXd Fc(f.b.size());
+  for (size_t c = 0; c < f.b.size(); ++c) Fc(c) = -r2(f.b[c]);
+  const double fscale = Fc.cwiseAbs().maxCoeff();
+  return {(qdd_red - qdd).cwiseAbs().maxCoeff() / scale, (rec.contact_force - Fc).cwiseAbs().maxCoeff() / fscale};
+}
+
 }  // namespace
 
+// Tolerance: both sides solve systems with cond(M) ~ 1e4 and mix O(1e3) stiffness terms;
+// 1e-8 of the largest acceleration (force) is ~1e4 * eps * (force scale / mass scale) with margin.
 BOOST_AUTO_TEST_CASE(all_modes_reduced_model_equals_full_constrained_model) {
   std::mt19937 rng(11);
-  std::normal_distribution<double> nd;
   for (int dim : {2, 3}) {
     const ModelSpec spec = makeSpec(dim, true);
     const ReducedModel model(spec);
     BOOST_TEST(model.m1() == spec.structure.numDofs());
     Workspace ws(model);
-    Recovered rec(model);
-    const ContactKinematics& ck = model.contact();
-    const double sd = 3.0, sdd = -1.5;
     for (double s : {-0.2, 0.35, 1.0, 2.2}) {  // wheels on the approach, inside elements, on a node
-      evaluate(model, ws, s, sd, sdd, 0.0, +1);
-      const int n = model.size();
-      Eigen::VectorXd eta(n), eta_d(n);
-      for (int k = 0; k < n; ++k) {
-        eta(k) = 1e-3 * nd(rng);
-        eta_d(k) = 1e-2 * nd(rng);
-      }
-      const Eigen::VectorXd eta_dd = ws.M0.ldlt().solve(ws.F - ws.C * eta_d - ws.K * eta);
-      recover(model, ws, eta, eta_d, eta_dd, 0.0, rec);
-      // The same physical state in the full coordinates q = [q1; q2i].
-      const FullModel f = buildFull(spec, ck, s, +1);
-      const VehicleReduction& red = model.vehicleReduction();
-      const Eigen::MatrixXd& phi1 = model.structureModes().phi;
-      const int m1 = model.m1(), m2 = model.m2(), ni = static_cast<int>(f.i.size());
-      Eigen::VectorXd q(f.n1 + ni), qd(f.n1 + ni);
-      q.head(f.n1) = phi1 * eta.head(m1);
-      qd.head(f.n1) = phi1 * eta_d.head(m1);
-      q.tail(ni) = red.phi2ii * eta.tail(m2) + red.phi2ib * rec.q2b;
-      qd.tail(ni) = red.phi2ii * eta_d.tail(m2) + red.phi2ib * rec.q2b_dot;
-      const Eigen::VectorXd qb = f.T * q + f.pb;
-      const Eigen::VectorXd qbd = f.T * qd + sd * (f.Ts * q + f.pbs);
-      const Eigen::MatrixXd Mq = f.T.transpose() * f.Mb * f.T;
-      const Eigen::VectorXd known = sd * 2 * f.Ts * qd + sdd * (f.Ts * q + f.pbs) + sd * sd * f.Tss * q;
-      const Eigen::VectorXd rhs = f.T.transpose() * (f.Fb - f.Kb * qb - f.Db * qbd - f.Mb * known);
-      const Eigen::VectorXd qdd = Mq.ldlt().solve(rhs);
-      // Reduced accelerations mapped to physical ones.
-      Eigen::VectorXd qdd_red(f.n1 + ni);
-      qdd_red.head(f.n1) = phi1 * eta_dd.head(m1);
-      qdd_red.tail(ni) = red.phi2ii * eta_dd.tail(m2) + red.phi2ib * rec.q2b_ddot;
-      // Tolerance: both sides solve systems with cond(M) ~ 1e4 and mix O(1e3) stiffness terms;
-      // 1e-8 of the largest acceleration is ~1e4 * eps * (force scale / mass scale) with margin.
-      const double scale = qdd.cwiseAbs().maxCoeff();
-      BOOST_TEST(scale > 0);
-      BOOST_TEST((qdd_red - qdd).cwiseAbs().maxCoeff() < 1e-8 * scale);
-      // Contact forces: Lagrange multipliers of the full model from the b rows of Eq. (9).
-      Eigen::VectorXd qbdd = f.T * qdd + known;
-      const Eigen::VectorXd r2 = (f.Mb * qbdd + f.Db * qbd + f.Kb * qb - f.Fb).tail(f.n2);
-      Eigen::VectorXd Fc(f.b.size());
-      for (size_t c = 0; c < f.b.size(); ++c) Fc(c) = -r2(f.b[c]);
-      const double fscale = Fc.cwiseAbs().maxCoeff();
-      BOOST_TEST((rec.contact_force - Fc).cwiseAbs().maxCoeff() < 1e-8 * fscale);
+      const auto [acc, force] = compareWithFull(spec, model, ws, s, 3.0, -1.5, rng);
+      BOOST_TEST(acc < 1e-8);
+      BOOST_TEST(force < 1e-8);
+    }
+  }
+}
+
+// Issue 9 item 2: a parked vehicle (s' = s'' = 0 throughout) keeps all of its damping. The run
+// drops the motion terms (termsForRun), but the body-2 damping blocks of D0 on the contact
+// coordinates (B^T Dcc B, Dnc B) do not depend on the motion. Before the fix they were gated on
+// the s' K_alpha term and vanished with it: the accelerations differed from the full model by
+// up to 4.8e-7 of their scale and the contact forces by 2.4e-5 (D2 = 2 M2 + 1e-4 K2).
+BOOST_AUTO_TEST_CASE(parked_vehicle_keeps_its_contact_damping) {
+  std::mt19937 rng(5);
+  for (int dim : {2, 3}) {
+    ModelSpec spec = makeSpec(dim, true);
+    spec.vehicle_damping.alpha = 2.0;  // D2 = 2 M2 + 1e-4 K2: the issue's case (was "unstable")
+    const ReducedModel model(spec);
+    Workspace ws(model);
+    const std::shared_ptr<const MotionProfile> parked = makeConstantSpeed(0.8, 0.0);
+    ws.terms = termsForRun(model, *parked, 0.0, 1.0);
+    BOOST_TEST(!ws.terms.k_alpha);  // s' K_alpha is zero for a parked vehicle: not computed
+    BOOST_TEST(ws.terms.vehicle_contact_damping);
+    for (double s : {0.35, 1.0, 2.2}) {
+      const auto [acc, force] = compareWithFull(spec, model, ws, s, 0.0, 0.0, rng);
+      BOOST_TEST_MESSAGE("parked, dim " << dim << ", s = " << s << ": accelerations " << acc << ", forces " << force);
+      BOOST_TEST(acc < 1e-8);
+      BOOST_TEST(force < 1e-8);
     }
   }
 }
@@ -291,4 +357,53 @@ BOOST_AUTO_TEST_CASE(evaluate_is_repeatable_and_bad_specs_throw) {
   } catch (const std::invalid_argument& e) {
     BOOST_TEST(std::string(e.what()).find("K_2ii") != std::string::npos);
   }
+}
+
+// The velocity update at a switch point (issue 9 item 5): in the full coordinates it is a
+// plastic impulse along the eliminated constraint, T^T Mbar (qbar'+ - qbar'-) = 0, and the
+// energy it dissipates, returned by velocityJump, is 1/2 |qbar'+ - qbar'-|^2 in the Mbar norm,
+// both computed here from the FE matrices and the dense G of each side.
+BOOST_AUTO_TEST_CASE(velocity_update_is_a_plastic_impulse_and_reports_its_loss) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> nd;
+  const ModelSpec spec = makeSpec(2, true);
+  const ReducedModel model(spec);
+  Workspace before(model), after(model);
+  Recovered rec(model);
+  const int n = model.size(), m1 = model.m1(), m2 = model.m2();
+  // Wheel 0 (at x = 1.3 on the vehicle mesh) on node 2 of the 1 m elements: s = 0.7.
+  const double s = 0.7, sd = 4.0;
+  evaluate(model, before, s, sd, 0.0, 0.0, -1);
+  evaluate(model, after, s, sd, 0.0, 0.0, +1);
+  Eigen::VectorXd eta(n), eta_d(n);
+  for (int k = 0; k < n; ++k) {
+    eta(k) = 1e-3 * nd(rng);
+    eta_d(k) = 1e-2 * nd(rng);
+  }
+  // Physical velocities of both bodies (structure DOFs, then vehicle DOFs) on one side.
+  const FullModel fb = buildFull(spec, model.contact(), s, -1), fa = buildFull(spec, model.contact(), s, +1);
+  const VehicleReduction& red = model.vehicleReduction();
+  auto velocity = [&](const Workspace& ws, const Eigen::VectorXd& v) {
+    recover(model, ws, eta, v, Eigen::VectorXd::Zero(n), 0.0, rec);
+    Eigen::VectorXd q(fb.n1 + fb.n2);
+    q.head(fb.n1) = model.structureModes().phi * v.head(m1);
+    q.tail(fb.n2) = red.phiTilde2 * rec.q2b_dot + red.phi2n * v.tail(m2);
+    return q;
+  };
+  const Eigen::VectorXd v_minus = velocity(before, eta_d);
+  Eigen::VectorXd eta_d_plus = eta_d;
+  const double loss = velocityJump(model, before, after, sd, eta, eta_d_plus);
+  const Eigen::VectorXd dv = velocity(after, eta_d_plus) - v_minus;
+  const Eigen::VectorXd impulse = fa.T.transpose() * (fa.Mb * dv);  // generalized momentum change
+  const Eigen::VectorXd p_scale = fa.T.transpose() * (fa.Mb * v_minus);
+  const double loss_full = 0.5 * dv.dot(fa.Mb * dv);
+  BOOST_TEST_MESSAGE("velocity update: |T^T Mbar dv| " << impulse.cwiseAbs().maxCoeff() << " of "
+                                                       << p_scale.cwiseAbs().maxCoeff() << ", loss " << loss
+                                                       << " J, full " << loss_full << " J");
+  // The jump is real here (the axial rows of G_s jump at a node of linear axial interpolation).
+  BOOST_TEST(loss_full > 0);
+  // Round-off of M0 solves (cond ~ 1e4) and sums of O(1) products: 1e-10 relative.
+  BOOST_TEST(impulse.cwiseAbs().maxCoeff() < 1e-10 * p_scale.cwiseAbs().maxCoeff());
+  BOOST_TEST(std::abs(loss - loss_full) < 1e-9 * loss_full);
+  (void)fb;
 }

@@ -1,6 +1,7 @@
 // Tests of lib/include/flextrack/simulation.hpp: whole runs against closed forms and
 // conservation laws.
 #define BOOST_TEST_MODULE simulation
+#include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
@@ -222,7 +223,12 @@ BOOST_AUTO_TEST_CASE(a_motion_breakpoint_on_a_step_boundary_keeps_the_balance_se
   BOOST_TEST(residual[0] / residual[1] < 5.5);
 }
 
-BOOST_AUTO_TEST_CASE(free_free_structure_conserves_total_linear_momentum) {
+// Undamped, and with Rayleigh damping D1 = a M1 + b K1 on the structure (issue 9 item 3):
+// damping acts on the deformation, so the a M1 part does not touch the rigid-body modes (a
+// free structure has no ground to push on) and the momentum is kept. Before that fix the
+// damped run lost momentum at the rate a P_structure: drift 242.6 N s (scale 600 N s).
+BOOST_DATA_TEST_CASE(free_free_structure_conserves_total_linear_momentum, boost::unit_test::data::make({false, true}),
+                     damped) {
   // No external force: the contact and drive forces are internal, so the total linear
   // momentum of structure + vehicle is constant, however the vehicle accelerates (the
   // structure recoils). Trapezoidal accelerate-cruise-decelerate profile, adaptive RK.
@@ -232,6 +238,11 @@ BOOST_AUTO_TEST_CASE(free_free_structure_conserves_total_linear_momentum) {
   spec.vehicle = makePointMass(2, 150.0, Eigen::Vector3d(1.0, 0, 0));
   spec.wheels = {Wheel{0, 0}};
   spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  if (damped) {
+    spec.structure_damping.kind = DampingSpec::Kind::Rayleigh;
+    spec.structure_damping.alpha = 0.5;  // [1/s]
+    spec.structure_damping.beta = 1e-4;  // [s]
+  }
   const ReducedModel model(spec);
   BOOST_TEST(model.structureModes().rigid == 3);
   RunSpec run;
@@ -257,6 +268,90 @@ BOOST_AUTO_TEST_CASE(free_free_structure_conserves_total_linear_momentum) {
   // rigid translation of body 2); the integrator's local error 1e-11 over ~1e4 steps and
   // the switch-point updates (exact momentum projections) leave ~1e-7 of the scale.
   BOOST_TEST(drift < 1e-6 * scale, "momentum drift " << drift << " N s");
+}
+
+// Issue 9 item 2: a parked vehicle with Rayleigh damping D2 = a M2 on a pinned-pinned beam
+// that vibrates in its first mode. The run at s' = 0 drops the motion terms; it must still
+// integrate all of D0 and agree with the same scene crawling at s' = 1e-13 m/s (whose motion
+// terms are 1e-13 relative, and whose travel over the run, 2e-13 m, moves nothing). Before
+// the fix the parked run lost B^T Dcc B and stopped as "energy balance violated at t = 0.33 s ... unstable".
+BOOST_AUTO_TEST_CASE(a_parked_damped_vehicle_is_damped_as_one_that_crawls) {
+  std::vector<Eigen::VectorXd> rows[2];
+  std::string status[2];
+  for (int crawl : {0, 1}) {
+    ModelSpec spec = pointMassOnBeam(10, 6, 2000.0, 5.0, 1.0, 1.0);
+    spec.vehicle_damping.kind = DampingSpec::Kind::Rayleigh;
+    spec.vehicle_damping.alpha = 2.0;  // [1/s]: D2 = 2 M2, the issue's case
+    const ReducedModel model(spec);
+    RunSpec run;
+    run.motion = makeConstantSpeed(0.0, crawl ? 1e-13 : 0.0);
+    run.integrator.dt = 1e-3;
+    run.initial.kind = InitialState::Kind::Mode;
+    run.initial.amplitude = 0.01;
+    run.t_end = 2.0;
+    run.output_dt = 1e-2;
+    run.probes = {Probe{Probe::Kind::StructureDof, 5, Uy, 0, 0, "mid"}};
+    const RunResult r = simulate(model, run);
+    status[crawl] = r.ok ? "ok" : r.message;
+    BOOST_REQUIRE_MESSAGE(r.ok, (crawl ? "crawling: " : "parked: ") << r.message);
+    rows[crawl] = r.rows;
+  }
+  BOOST_REQUIRE_EQUAL(rows[0].size(), rows[1].size());
+  double diff = 0, peak = 0, late = 0;
+  for (size_t i = 0; i < rows[0].size(); ++i) {
+    diff = std::max(diff, std::abs(rows[0][i](3) - rows[1][i](3)));
+    peak = std::max(peak, std::abs(rows[1][i](3)));
+    if (rows[1][i](0) > 1.0) late = std::max(late, std::abs(rows[1][i](3)));
+  }
+  BOOST_TEST_MESSAGE("parked vs crawling: max |w_mid difference| " << diff << " m, peak " << peak << " m, late (t > 1 s) "
+                                                                   << late << " m");
+  // The two runs integrate the same equations to 1e-13 relative (the motion terms), with the
+  // same steps: 1e-9 of the peak is round-off with margin.
+  BOOST_TEST(diff < 1e-9 * peak);
+}
+
+// Issue 9 item 3: mass-proportional damping of a rigid vehicle, D2 = a M2, acts on its
+// velocity relative to the prescribed travel, not on the travel itself: crossing a straight
+// beam at constant speed, the along-track wheel force is the same as without damping. (It was
+// the drag -a m v = -5000 N before the fix: no real damper pulls on the travel.) A straight
+// pinned-pinned beam under vertical loads has no axial response in linear theory (the axial
+// and bending DOFs are uncoupled in K and M), so F_x is zero to round-off in both runs:
+// 1e-9 m g is far above round-off (1e-16 relative of forces of order m g) and far below the
+// old drag (5e3 N = 0.5 m g).
+BOOST_AUTO_TEST_CASE(mass_proportional_vehicle_damping_does_not_drag_on_the_travel) {
+  const double m = 1000, v = 10, a = 0.5, g = 9.81;
+  double fx[2] = {0, 0}, fy_diff = 0, fy_max = 0;
+  std::vector<Eigen::VectorXd> undamped;
+  for (int damped : {0, 1}) {
+    ModelSpec spec = pointMassOnBeam(20, 10, m, 0.0, 1.0, 1.0);
+    spec.gravity = Eigen::Vector3d(0, -g, 0);
+    if (damped) {
+      spec.vehicle_damping.kind = DampingSpec::Kind::Rayleigh;
+      spec.vehicle_damping.alpha = a;
+    }
+    const ReducedModel model(spec);
+    RunSpec run;
+    run.motion = makeConstantSpeed(0.0, v);
+    run.integrator.dt = 1e-3;
+    run.t_end = 1.0;
+    const RunResult r = simulate(model, run);
+    BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+    BOOST_TEST(!r.terms.k_alpha_tilde);
+    const int cx = column(r, "F_w0_x"), cy = column(r, "F_w0_y");
+    for (size_t i = 0; i < r.rows.size(); ++i) {
+      fx[damped] = std::max(fx[damped], std::abs(r.rows[i](cx)));
+      fy_max = std::max(fy_max, std::abs(r.rows[i](cy)));
+      if (damped) fy_diff = std::max(fy_diff, std::abs(r.rows[i](cy) - undamped[i](cy)));
+    }
+    if (!damped) undamped = r.rows;
+  }
+  BOOST_TEST_MESSAGE("max |F_x|: undamped " << fx[0] << " N, damped " << fx[1] << " N (old drag a m v = " << a * m * v
+                                            << " N); vertical force changed by " << fy_diff << " N of " << fy_max);
+  BOOST_TEST(fx[0] < 1e-9 * m * g);
+  BOOST_TEST(fx[1] < 1e-9 * m * g);
+  // The damping does act on the vertical motion relative to the travel (the wheel follows
+  // the deflecting beam): the vertical force changes, so the damping is not simply off.
+  BOOST_TEST(fy_diff > 1e-6 * m * g);
 }
 
 BOOST_AUTO_TEST_CASE(a_wheel_leaving_all_track_stops_the_run_with_its_name_and_time) {

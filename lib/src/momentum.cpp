@@ -134,7 +134,7 @@ void MomentumBalance::torque(const Workspace& ws, const Recovered& rec, const Ei
     T -= (r.Kr0 - s * r.Kh).dot(rec.q2b - s * pdir);
     if (on.k0_tilde) T -= s * rs_.dot(model_.KccP());
     if (on.vehicle_damping) {
-      T -= (r.Dr0 - s * r.Dh).dot(rec.q2b_dot);
+      T -= (r.Dr0 - s * r.Dh).dot(rec.q2b_rel_dot);  // damping acts on the velocity relative to the travel
       if (m2 > 0) T -= (r.Er0 - s * r.Eh).dot(e2d);
     }
     if (on.time_loads) {

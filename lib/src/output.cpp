@@ -177,9 +177,16 @@ std::string writeSummaryJson(const std::string& dir, const RunResult& r, const S
   }
   j["maxima"] = maxima;
   requireFinite(r.max_velocity_jump, "velocity_jumps.max_norm");
-  j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"max_norm", r.max_velocity_jump}};
+  requireFinite(r.work_jumps, "velocity_jumps.work");
+  requireFinite(r.jump_dissipation, "velocity_jumps.dissipated");
+  // W_jumps: the kinetic energy the plastic velocity updates added (<= 0: removed) [J].
+  j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"max_norm", r.max_velocity_jump}, {"work [J]", r.work_jumps}, {"dissipated [J]", r.jump_dissipation}};
   requireFinite(r.energy_balance_max, "energy_balance_max");
+  requireFinite(r.energy_scale, "energy_scale");
+  requireFinite(r.vibration_energy_max, "vibration_energy_max");
   j["energy_balance_max"] = r.energy_balance_max;
+  j["energy_scale [J]"] = r.energy_scale;
+  j["vibration_energy_max [J]"] = r.vibration_energy_max;
   j["notes"] = r.notes;
   json info = json::object();
   for (const auto& [k, v] : extra.numbers) {

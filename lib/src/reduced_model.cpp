@@ -147,6 +147,15 @@ ReducedModel::ReducedModel(ModelSpec spec)
       D1_ = modes1_.phi.transpose() * (*s1.D * modes1_.phi);
       break;
   }
+  // Damping acts on the deformation: the rigid-body modes of a free structure (the lowest
+  // `rigid` ones, lambda = 0) get no damping and no coupling to the flexible ones, unless the
+  // spec asks for it (a damper to an inertial ground). A physical damper inside a free body
+  // already has D r = 0 for a rigid motion r; this removes only the alpha M part of Rayleigh
+  // damping and the like, which would drag on the free body's momentum.
+  if (!d1.rigid_body_modes && modes1_.rigid > 0) {
+    D1_.topRows(modes1_.rigid).setZero();
+    D1_.leftCols(modes1_.rigid).setZero();
+  }
 
   // p(s) = s p_s on straight parallel rails (the vehicle mesh is given at s = 0).
   const int dim = s1.dim;
@@ -194,7 +203,8 @@ ReducedModel::ReducedModel(ModelSpec spec)
   const double tiny = 1e-12;
   model_terms_.structure_damping = maxAbs(D1_) > 0;
   model_terms_.vehicle_damping = maxAbs(Dnn_) > 0 || maxAbs(Dcc_) > 0 || maxAbs(Dnc_) > 0;
-  model_terms_.k_alpha = maxAbs(Dcc_) > 0 || maxAbs(Dnc_) > 0;  // vanishes under Eq. (28)
+  model_terms_.vehicle_contact_damping = maxAbs(Dcc_) > 0 || maxAbs(Dnc_) > 0;  // zero under Eq. (28)
+  model_terms_.k_alpha = model_terms_.vehicle_contact_damping;  // s' B^T Dcc B_s: zero under Eq. (28)
   model_terms_.vehicle_modes = m2_ > 0;
   // K~0 p = (s Kcc) p_s vanishes when body 2 is translation invariant along the track (a
   // rigid translation of all contact nodes produces no strain): tested to round-off.
@@ -203,7 +213,10 @@ ReducedModel::ReducedModel(ModelSpec spec)
   double k2_scale = 0;
   for (int d = 0; d < s2.numDofs(); ++d) k2_scale = std::max(k2_scale, std::abs(s2.K.coeff(d, d)));
   model_terms_.k0_tilde = Kcc_p_.norm() > tiny * (k2_scale * pdir_.norm() + 1e-300);
-  model_terms_.k_alpha_tilde = Dcc_p_.norm() > 0 || Dnc_p_.norm() > 0;
+  // s' K~_alpha p_s = s' T^T Dbar phi~ p_s would damp the rigid travel itself (a drag a M p_s s'
+  // with mass-proportional damping, that no real damper makes): body-2 damping acts on the
+  // velocity relative to the travel, and the term cancels (docs/theory.md).
+  model_terms_.k_alpha_tilde = false;
   model_terms_.motion_damping = true;
   model_terms_.k_beta = true;
   model_terms_.k_gamma = true;
@@ -277,7 +290,7 @@ void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, 
   K11.diagonal() += model.structureModes().lambda;
   // D0, Eq. (52) and its general form with body-2 damping on the contact DOFs.
   if (on.structure_damping) C11 = model.D1(); else C11.setZero();
-  if (on.vehicle_damping && on.k_alpha) {
+  if (on.vehicle_contact_damping) {
     ws.DcB.noalias() = model.Dcc() * B;
     C11.noalias() += B.transpose() * ws.DcB;
   }
@@ -294,7 +307,6 @@ void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, 
   F1.noalias() += B.transpose() * model.f2c();
   if (on.k0_tilde) F1.noalias() -= s * (B.transpose() * model.KccP());                 // K~0 p, Eq. (58)
   if (on.k_beta_tilde && accel) F1.noalias() -= s_ddot * (B.transpose() * model.MccP());  // K~_beta p_s, Eq. (60)
-  if (on.k_alpha_tilde && moving) F1.noalias() -= s_dot * (B.transpose() * model.DccP()); // K~_alpha p_s, Eq. (59)
   if (on.time_loads) {
     const Eigen::MatrixXd& P = model.loadProjections();
     for (int j = 0; j < P.cols(); ++j) {
@@ -322,7 +334,7 @@ void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, 
     C12.setZero();
     if (on.vehicle_damping) {
       ws.C.bottomRightCorner(m2, m2) = model.Dnn();
-      if (on.k_alpha) {
+      if (on.vehicle_contact_damping) {
         C21.noalias() = model.Dnc() * B;
         C12 = C21.transpose();
       }
@@ -336,7 +348,6 @@ void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, 
     auto F2 = ws.F.tail(m2);
     F2 = model.f2n();
     if (on.k_beta_tilde && accel) F2.noalias() -= s_ddot * model.MncP();
-    if (on.k_alpha_tilde && moving) F2.noalias() -= s_dot * model.DncP();
     if (on.time_loads) {
       const Eigen::MatrixXd& P = model.loadProjections();
       for (int j = 0; j < P.cols(); ++j) {
@@ -351,6 +362,7 @@ Recovered::Recovered(const ReducedModel& model) {
   const int nc = model.nc();
   q2b = Eigen::VectorXd::Zero(nc);
   q2b_dot = Eigen::VectorXd::Zero(nc);
+  q2b_rel_dot = Eigen::VectorXd::Zero(nc);
   q2b_ddot = Eigen::VectorXd::Zero(nc);
   contact_force = Eigen::VectorXd::Zero(nc);
   work = Eigen::VectorXd::Zero(nc);
@@ -375,6 +387,8 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
   out.q2b_ddot.noalias() += (2 * sd) * (ws.B_s * e1d);
   out.q2b_ddot += sdd * (out.work + pdir);
   out.q2b_ddot.noalias() += (sd * sd) * (ws.B_ss * e1);
+  // Relative to the rigid travel s' p_s: what body-2 damping acts on.
+  out.q2b_rel_dot = out.q2b_dot - sd * pdir;
   // Contact force from the body-2 equation (9) with E_2 of (11), projected on phi~_2
   // (phi~_2^T E_2 = -I):  F_c = phi~2^T (F_2e - M_2 q2'' - D_2 q2' - K_2 q2).
   Eigen::VectorXd& Fc = out.contact_force;
@@ -384,7 +398,7 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
   if (ws.terms.k0_tilde) Fc -= s * model.KccP();
   if (m2 > 0) Fc.noalias() -= model.Mnc().transpose() * e2dd;
   if (ws.terms.vehicle_damping) {
-    Fc.noalias() -= model.Dcc() * out.q2b_dot;
+    Fc.noalias() -= model.Dcc() * out.q2b_rel_dot;
     if (m2 > 0) Fc.noalias() -= model.Dnc().transpose() * e2d;
   }
   double load_power = 0;
@@ -405,45 +419,67 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
   Eigen::VectorXd& tc = out.tmp_c;
   tc.noalias() = model.Mcc() * out.q2b_dot;
   double kin = 0.5 * e1d.squaredNorm() + 0.5 * out.q2b_dot.dot(tc);
-  double pot = 0.5 * e1.dot(lam1.cwiseProduct(e1)) - model.f1().dot(e1);
+  const Eigen::VectorXd& vr = out.q2b_rel_dot;
+  tc.noalias() = model.Mcc() * vr;
+  double kin_rel = 0.5 * e1d.squaredNorm() + 0.5 * vr.dot(tc);  // kinetic energy relative to the travel
+  double strain = 0.5 * e1.dot(lam1.cwiseProduct(e1));
+  double pot = strain - model.f1().dot(e1);
   // 1/2 q2b^T Kcc q2b with q2b = B eta_1 + s p_s, expanded so that Kcc p_s ~ 0 cancels exactly.
   tc.noalias() = model.Kcc() * out.q2b;
-  pot += 0.5 * out.q2b.dot(tc) + s * out.q2b.dot(model.KccP()) + 0.5 * s * s * pdir.dot(model.KccP());
+  const double strain2 = 0.5 * out.q2b.dot(tc) + s * out.q2b.dot(model.KccP()) + 0.5 * s * s * pdir.dot(model.KccP());
+  strain += strain2;
+  pot += strain2;
   pot -= model.f2c().dot(out.q2b) + s * model.f2c().dot(pdir);
+  // Dissipation v_rel^T D v_rel (structure: its own velocities; vehicle: relative to the
+  // travel), and the power the drive spends on the vehicle's dampers through the travelling
+  // frame they push on, s' p~^T D2 v_rel = s' (DccP . v_rel + DncP . eta2').
   out.tmp_1.noalias() = model.D1() * e1d;
-  tc.noalias() = model.Dcc() * out.q2b_dot;
-  double pdamp = e1d.dot(out.tmp_1) + out.q2b_dot.dot(tc);
+  tc.noalias() = model.Dcc() * vr;
+  double pdamp = e1d.dot(out.tmp_1) + vr.dot(tc);
+  double p_frame = model.DccP().dot(vr);
   if (m2 > 0) {
     Eigen::VectorXd& t2 = out.tmp_2;
     t2.noalias() = model.Mnc() * out.q2b_dot;
     kin += 0.5 * e2d.squaredNorm() + e2d.dot(t2);
-    pot += 0.5 * e2.dot(model.vehicleReduction().lambda2.cwiseProduct(e2)) - model.f2n().dot(e2);
-    t2.noalias() = model.Dnc() * out.q2b_dot;
+    t2.noalias() = model.Mnc() * vr;
+    kin_rel += 0.5 * e2d.squaredNorm() + e2d.dot(t2);
+    const double strain_n = 0.5 * e2.dot(model.vehicleReduction().lambda2.cwiseProduct(e2));
+    strain += strain_n;
+    pot += strain_n - model.f2n().dot(e2);
+    t2.noalias() = model.Dnc() * vr;
     pdamp += 2 * e2d.dot(t2);
     t2.noalias() = model.Dnn() * e2d;
     pdamp += e2d.dot(t2);
+    p_frame += model.DncP().dot(e2d);
   }
   out.kinetic = kin;
   out.potential = pot;
+  out.vibration = kin_rel + strain;
   out.damping_power = pdamp;
   out.load_power = load_power;
-  // Power of the eliminated constraint forces (the drive): F_c^T (G q1' - q2b') = -s' F_c^T (G_s q_1b + p_s).
-  out.drive_power = -sd * Fc.dot(out.work + pdir);
+  // Power of the eliminated constraint forces (the drive): F_c^T (G q1' - q2b') = -s' F_c^T
+  // (G_s q_1b + p_s), and the drive's share of the vehicle's damper forces.
+  out.drive_power = -sd * Fc.dot(out.work + pdir) - sd * p_frame;
   out.q2b += s * pdir;
 }
 
-void velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after, double s_dot,
-                  const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot) {
+double velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after, double s_dot,
+                    const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot) {
   const int m1 = model.m1(), m2 = model.m2();
   const Eigen::MatrixXd dBs = after.B_s - before.B_s;
-  if (dBs.cwiseAbs().maxCoeff() == 0.0 || s_dot == 0.0) return;
+  if (dBs.cwiseAbs().maxCoeff() == 0.0 || s_dot == 0.0) return 0.0;
   // M0 (eta'+ - eta'-) = -s' T^T Mbar (T_s+ - T_s-) eta, with
   // T^T Mbar dT_s = [B^T Mcc dB_s, 0; Mnc dB_s, 0].
   const Eigen::VectorXd dBe = dBs * eta.head(m1);
   Eigen::VectorXd rhs(m1 + m2);
   rhs.head(m1) = -s_dot * (after.B.transpose() * (model.Mcc() * dBe));
   if (m2 > 0) rhs.tail(m2) = -s_dot * (model.Mnc() * dBe);
-  eta_dot += after.M0.ldlt().solve(rhs);
+  const Eigen::VectorXd d_eta_dot = after.M0.ldlt().solve(rhs);
+  eta_dot += d_eta_dot;
+  // Dissipated energy 1/2 |dv|^2_Mbar, dv = T d_eta' + s' dT_s eta: with T^T Mbar dv = 0 (the
+  // update's condition) |dv|^2 = s' dv^T Mbar dT_s eta = s'^2 dBe^T Mcc dBe - d_eta'^T M0 d_eta'.
+  const double loss = 0.5 * (s_dot * s_dot * dBe.dot(model.Mcc() * dBe) - d_eta_dot.dot(after.M0 * d_eta_dot));
+  return std::max(0.0, loss);  // >= 0 up to round-off
 }
 
 }  // namespace flextrack

@@ -142,7 +142,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
   scene.structure_type = sinfo.type;
   const int dim = spec.structure.dim;
   spec.structure_modes = readModes(st, "modes", 10, spec.structure.numDofs(), "structure");
-  if (auto d = st.find("damping")) spec.structure_damping = readDamping(*d, spec.structure, spec.structure_modes);
+  if (auto d = st.find("damping")) spec.structure_damping = readDamping(*d, spec.structure, spec.structure_modes, true);
 
   // ---- rails
   std::vector<RailGeometry> geo;
@@ -356,7 +356,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
   const int n_c = dim * static_cast<int>(spec.wheels.size());
   spec.vehicle_modes =
       readModes(ve, "modes", 0, std::max(0, spec.vehicle.numDofs() - n_c), "vehicle (internal DOFs)");
-  if (auto d = ve.find("damping")) spec.vehicle_damping = readDamping(*d, spec.vehicle, spec.vehicle_modes);
+  if (auto d = ve.find("damping")) spec.vehicle_damping = readDamping(*d, spec.vehicle, spec.vehicle_modes, false);
   if (!weight_mass.empty()) {
     for (double m : weight_mass) scene.wheel_weights.push_back(m * spec.gravity.norm());
   }

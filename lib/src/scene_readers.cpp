@@ -99,9 +99,13 @@ FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o) 
   return readFeModel(mass, stiffness, mesh, damping);
 }
 
-DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes) {
-  v.requireKeys({"modal_ratio", "modal_ratios", "rayleigh", "matrix"});
+DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure) {
+  if (structure)
+    v.requireKeys({"modal_ratio", "modal_ratios", "rayleigh", "matrix", "rigid_body_modes"});
+  else
+    v.requireKeys({"modal_ratio", "modal_ratios", "rayleigh", "matrix"});
   DampingSpec d;
+  if (auto r = v.find("rigid_body_modes")) d.rigid_body_modes = r->boolean();
   const std::string k = v.exactlyOne({"modal_ratio", "modal_ratios", "rayleigh", "matrix"});
   if (k == "modal_ratio") {
     d.kind = DampingSpec::Kind::Modal;

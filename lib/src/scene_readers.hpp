@@ -65,7 +65,9 @@ std::string resolvePath(const std::string& scene_path, const JsonValue& v);
 
 FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o);
 
-DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes);
+/// A `damping` object. `structure`: the object may also say `"rigid_body_modes": true` (damp
+/// the structure's rigid-body modes too, as against an inertial ground; default false).
+DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure);
 
 /// The number of rigid-body (zero-frequency) modes must match the supports: `rigid_body_modes`
 /// when given, else 0 for a structure with `supports` or a beam with supported ends. A

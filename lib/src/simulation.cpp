@@ -86,6 +86,37 @@ double crossingTime(const MotionProfile& m, double s_e, double ta, double tb) {
   return tb;
 }
 
+// The terms asked for, less those the model cannot have (their blocks are zero or absent).
+TermSet restrictTerms(const TermSet& asked, const TermSet& possible) {
+  TermSet t = asked;
+  t.structure_damping = asked.structure_damping && possible.structure_damping;
+  t.vehicle_damping = asked.vehicle_damping && possible.vehicle_damping;
+  t.vehicle_contact_damping = asked.vehicle_contact_damping && possible.vehicle_contact_damping;
+  t.k_alpha = asked.k_alpha && possible.k_alpha;
+  t.vehicle_modes = possible.vehicle_modes;  // the eta_2 block is part of the state, not a term
+  t.k0_tilde = asked.k0_tilde && possible.k0_tilde;
+  t.k_alpha_tilde = false;
+  t.k_beta_tilde = asked.k_beta_tilde && possible.k_beta_tilde;
+  t.k_gamma_tilde = asked.k_gamma_tilde && possible.k_gamma_tilde;
+  t.time_loads = possible.time_loads;  // loads are the scene's input
+  return t;
+}
+
+// The work of the velocity updates, stated when it matters: more than 1e-3 of the peak
+// vibration energy (the energy balance itself is closed to ~1e-6 of it at the scenes' steps,
+// so such a share is the update's, not round-off or truncation).
+void noteJumpWork(RunResult& res) {
+  const double share = std::max(std::abs(res.work_jumps), res.jump_dissipation);
+  if (res.velocity_jumps == 0 || !(share > 1e-3 * res.vibration_energy_max)) return;
+  std::ostringstream os;
+  os << "the velocity updates at " << res.velocity_jumps << " switch points changed the kinetic energy by W_jumps = "
+     << res.work_jumps << " J (plastic loss " << res.jump_dissipation << " J, the rest the travel's impulsive work), "
+     << 100 * share / res.vibration_energy_max
+     << " % of the peak vibration energy: each is a plastic impulse where G_s jumps (docs/theory.md, \"Velocity "
+        "updates\"); on element boundaries it is an artefact of the axial interpolation";
+  res.notes.push_back(os.str());
+}
+
 }  // namespace
 
 TermSet termsForRun(const ReducedModel& model, const MotionProfile& motion, double t0, double t1) {
@@ -129,6 +160,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   RunResult res;
   res.build_seconds = model.buildSeconds();
   res.terms = termsForRun(model, motion, run.t_start, run.t_end);
+  if (run.terms) res.terms = restrictTerms(*run.terms, model.modelTerms());
   std::unique_ptr<Integrator> integ = makeIntegrator(run.integrator);
   res.integrator = integ->describe();
 
@@ -194,6 +226,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   if (run.energy) {
     res.columns.push_back("E [J]");
     res.columns.push_back("W_drive [J]");
+    res.columns.push_back("W_jumps [J]");
     res.columns.push_back("E_residual [J]");
   }
 
@@ -282,13 +315,16 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   // (m = p_s^T Mcc p_s, the vehicle mass along the track), so that the onset of a run from
   // rest, where every energy is tiny, is not taken for growth.
   double E_floor = 0;
+  const double m_travel = model.pdir().dot(model.MccP());  // the vehicle's mass along the track
   {
     double vmax = 0;
     std::vector<double> ts = motion.breakpoints(run.t_start, run.t_end);
     for (int i = 0; i <= 200; ++i) ts.push_back(run.t_start + (run.t_end - run.t_start) * i / 200);
     for (double t : ts) vmax = std::max(vmax, std::abs(motion.sDot(t)));
-    E_floor = 0.5 * model.pdir().dot(model.MccP()) * vmax * vmax;
+    E_floor = 0.5 * m_travel * vmax * vmax;
   }
+  // E_scale: the growth stop's scale (total energies and works, the travel included, so that it
+  // does not fire on the exchange of a large travel energy); res.energy_scale: the balance's.
   double E0 = 0, W_drive = 0, W_load = 0, W_damp = 0, W_jump = 0, E_scale = 0;
   double P_prev = 0, Pd_prev = 0, Pl_prev = 0;
   // Angular momentum balance: L0, the integral of dL/dt (trapezoidal, on the power grid), the
@@ -327,10 +363,18 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     if (run.energy) {
       row(c++) = E;
       row(c++) = W_drive;
+      row(c++) = W_jump;
       row(c++) = residual;
     }
     if (!row.allFinite() || !std::isfinite(residual)) return false;
     E_scale = std::max({E_scale, std::abs(E - E0), std::abs(W_drive), std::abs(W_damp), rec.kinetic});
+    res.vibration_energy_max = std::max(res.vibration_energy_max, rec.vibration);
+    // The drive's work beyond the change of the travel's kinetic energy: what it exchanges with
+    // the vibration (and gravity), the travel itself left out.
+    const double sd_t = motion.sDot(t);
+    const double W_exchanged = W_drive - 0.5 * m_travel * (sd_t * sd_t - sd0 * sd0);
+    res.energy_scale = std::max({res.energy_scale, rec.vibration, std::abs(W_damp), std::abs(W_load),
+                                 std::abs(W_jump), std::abs(W_exchanged)});
     {
       // The balance is checked whether or not its columns are written: a run with
       // "energy": false must not be trusted more than one with them.
@@ -520,7 +564,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         Eigen::VectorXd v = integ->v();
         recover(model, ws_b, integ->d(), v, integ->a(), te, rec);
         const double ke_before = rec.kinetic;
-        velocityJump(model, ws_b, after, sd, integ->d(), v);
+        res.jump_dissipation += velocityJump(model, ws_b, after, sd, integ->d(), v);
         const double jump = (v - integ->v()).norm();
         if (jump > 0) {
           res.velocity_jumps++;
@@ -569,7 +613,9 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.stats = integ->stats();
-  if (E_scale > 0) res.energy_balance_max /= E_scale;
+  if (res.energy_scale > 0) res.energy_balance_max /= res.energy_scale;
+  res.work_jumps = W_jump;
+  noteJumpWork(res);
   return res;
 }
 

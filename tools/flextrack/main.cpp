@@ -259,8 +259,10 @@ int commandRun(const Args& a) {
   std::cout << "\n";
   if (result.velocity_jumps > 0)
     std::cout << "velocity jumps: " << result.velocity_jumps << " (largest |d eta'| = "
-              << fmt(result.max_velocity_jump) << ")\n";
-  if (scene.run.energy) std::cout << "energy balance residual (max, relative): " << fmt(result.energy_balance_max) << "\n";
+              << fmt(result.max_velocity_jump) << ", W_jumps = " << fmt(result.work_jumps) << " J)\n";
+  if (scene.run.energy)
+    std::cout << "energy balance residual (max, relative to the vibration energy and work exchanged, "
+              << fmt(result.energy_scale) << " J): " << fmt(result.energy_balance_max) << "\n";
   for (const std::string& n : result.notes) std::cout << "note: " << n << "\n";
   const std::vector<ColumnMaximum> maxima = columnMaxima(result);
   for (const ColumnMaximum& m : maxima) {

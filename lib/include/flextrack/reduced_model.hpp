@@ -30,6 +30,11 @@ struct DampingSpec {
   double alpha = 0;  ///< Rayleigh: D = alpha M + beta K
   double beta = 0;
   // Matrix: FeModel::D is used.
+  /// Structure only: damp its rigid-body modes too. Off by default: damping acts on the
+  /// deformation, and a free structure has no inertial ground for a damper to push on (the
+  /// alpha M of Rayleigh damping, or a given matrix, would otherwise drag on its rigid-body
+  /// motion and remove momentum). Modal damping never touches them (2 zeta sqrt(0) = 0).
+  bool rigid_body_modes = false;
 };
 
 /// A nodal force component f(t) = value * shape(t) on one body.
@@ -64,12 +69,18 @@ struct TermSet {
   bool motion_damping = false;   ///< 2 s' D_alpha        (s' != 0)
   bool k_beta = false;           ///< s'' K_beta          (s'' != 0)
   bool k_gamma = false;          ///< s'^2 K_gamma        (s' != 0)
-  bool k_alpha = false;          ///< s' K_alpha          (body-2 damping coupling contact DOFs)
+  bool k_alpha = false;          ///< s' K_alpha          (body-2 damping coupling contact DOFs, s' != 0)
+  /// The body-2 damping blocks on the contact coordinates in D0 (B^T Dcc B, Dnc B): present
+  /// whenever Dcc or Dnc is non-zero, whatever the motion (a parked vehicle is damped too).
+  bool vehicle_contact_damping = false;
   bool structure_damping = false;///< phi_1^T D_1 phi_1
   bool vehicle_damping = false;  ///< D_2 blocks (Eq. 28 form or general)
   bool vehicle_modes = false;    ///< eta_2 block present (m2 > 0)
   bool k0_tilde = false;         ///< K~0 p       (body 2 not translation invariant on its rails)
-  bool k_alpha_tilde = false;    ///< s' K~_alpha p_s
+  /// s' K~_alpha p_s: always false. Body-2 damping acts on the velocity relative to the rigid
+  /// travel (q2b' - s' p_s), so the travel itself is not damped and K~_alpha p_s cancels
+  /// (docs/theory.md, "Damping acts on the deformation"). Kept so that a TermSet names it.
+  bool k_alpha_tilde = false;
   bool k_beta_tilde = false;     ///< s'' K~_beta p_s  (drive reaction while accelerating)
   bool k_gamma_tilde = false;    ///< s'^2 K~_gamma p_ss (curved track: never on straight rails)
   bool time_loads = false;       ///< time-varying nodal loads
@@ -159,10 +170,16 @@ void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, 
 /// Physical quantities recovered from (eta, eta', eta'') after evaluate() at the same s.
 struct Recovered {
   Eigen::VectorXd q2b, q2b_dot, q2b_ddot;  ///< wheel displacements, velocities, accelerations
+  Eigen::VectorXd q2b_rel_dot;  ///< q2b' - s' p_s: wheel velocities relative to the rigid travel (damped)
   Eigen::VectorXd contact_force;          ///< F_c (n_c): force of body 2 on body 1 [N], Eq. (9)
   double kinetic = 0, potential = 0;      ///< energies [J] (potential includes gravity)
-  double damping_power = 0;               ///< q'^T D q' [W] (>= 0)
-  double drive_power = 0;                 ///< power of the constraint forces = -s' F_c.(G_s q_1b + p_s) [W]
+  /// Vibration energy [J]: the kinetic energy relative to the rigid travel plus the elastic
+  /// energy of both bodies (no gravity, no travel). The scale of the energy balance.
+  double vibration = 0;
+  double damping_power = 0;               ///< v_rel^T D v_rel [W] (>= 0), v_rel relative to the travel
+  /// Power of the drive [W]: the constraint forces, -s' F_c.(G_s q_1b + p_s), plus the power
+  /// it spends on the vehicle's dampers through the travelling frame, -s' p~^T D2 v_rel.
+  double drive_power = 0;
   double load_power = 0;                  ///< power of time-varying nodal loads [W]
   Eigen::VectorXd work;                   ///< scratch (G_s q_1b), sized once
   Eigen::VectorXd tmp_c, tmp_1, tmp_2;    ///< scratch of sizes n_c, m1, m2
@@ -181,7 +198,11 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
 /// `before` holds B_s behind the switch point (evaluateContact with side -1 for forward
 /// travel) and `after` the full evaluate() ahead of it (side +1). Updates eta_dot in place.
 /// Runs only at switch points, so it may allocate (one small LDLT).
-void velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after,
-                  double s_dot, const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot);
+/// @return the kinetic energy the impact dissipates [J], 1/2 |qbar'+ - qbar'-|^2 in the Mbar
+///   norm (>= 0): with T^T Mbar (qbar'+ - qbar'-) = 0 it is
+///   1/2 (s'^2 dBe^T Mcc dBe - d_eta'^T M0 d_eta'), dBe = (B_s+ - B_s-) eta_1. The rest of the
+///   kinetic-energy change at the switch point is the impulsive work of the prescribed travel.
+double velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after,
+                    double s_dot, const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot);
 
 }  // namespace flextrack

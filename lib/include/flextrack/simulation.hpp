@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,11 @@ struct RunSpec {
   double explicit_step_limit = 5e6;  ///< most steps an explicit Runge-Kutta run may need (else refused)
   double tau_length = 0;       ///< l for tau = v t / l (0: tau column = NaN-free 0)
   double tau_speed = 0;        ///< v for tau
+  /// The terms of Eq. (62) to integrate with, instead of termsForRun's choice: to measure what
+  /// a term contributes (a run without s'^2 K_gamma, say). A term the model cannot have stays
+  /// off. The outputs (wheel forces, energies) are always the physical ones, so a dropped term
+  /// that matters shows in the energy balance.
+  std::optional<TermSet> terms;
 };
 
 /// What a run produced. On failure `ok` is false, `message` says when and why, and the
@@ -66,7 +72,22 @@ struct RunResult {
   double build_seconds = 0;           ///< model precompute
   long velocity_jumps = 0;            ///< switch points where the velocity update was applied
   double max_velocity_jump = 0;       ///< largest |delta eta'| (2-norm)
-  double energy_balance_max = 0;      ///< max |E - E0 - W_drive - W_loads + W_damp| / max(|E|,...)
+  /// max_t |E - E0 - W_drive - W_loads + W_damp - W_jumps| / energy_scale: the energy balance
+  /// residual relative to the energy that takes part in the vibration (not to the kinetic
+  /// energy of the rigid travel, which would hide a missing term).
+  double energy_balance_max = 0;
+  /// max over the run of the vibration energy (kinetic energy relative to the rigid travel plus
+  /// the elastic energy of both bodies) and of the works exchanged, |W_damp|, |W_loads|,
+  /// |W_jumps| and |W_drive - the change of the travel's kinetic energy 1/2 m s'^2| [J].
+  double energy_scale = 0;
+  double vibration_energy_max = 0;    ///< max over the run of the vibration energy alone [J]
+  /// W_jumps [J]: the change of kinetic energy at the switch points where G_s jumps (the
+  /// velocity updates), summed over the run: a plastic impulse along the eliminated
+  /// constraint, with the prescribed travel doing impulsive work (docs/theory.md).
+  double work_jumps = 0;
+  /// Of that, the energy the plastic impulses dissipated [J] (>= 0); the rest, W_jumps +
+  /// jump_dissipation, is the impulsive work of the prescribed travel.
+  double jump_dissipation = 0;
   std::vector<std::string> notes;     ///< events worth stating (entering over a sloped support...)
 };
 
