@@ -222,6 +222,17 @@ const std::vector<BadInput> kCases = {
      {"dofs[11][0]", "node 9 does not exist, expected 0..4"}, "beam4_mesh_missing_node.json"},
     {"mm_file_missing", kMatrixMarket, {{"/structure/mass", "\"@DATA@/no_such_file.mtx\""}}, "", 2,
      {"structure.mass", "found \"", "no_such_file.mtx\", expected an existing file"}},
+    // -- the unit-acceleration load file of a structure exported already constrained
+    {"mm_gravity_load_missing", kMatrixMarket, {{"/structure/gravity_load", "\"@DATA@/no_such_load.mtx\""}}, "", 2,
+     {"structure.gravity_load", "found \"", "no_such_load.mtx\", expected an existing file"}},
+    {"mm_gravity_load_wrong_size", kMatrixMarket, {{"/structure/gravity_load", "\"@DATA@/bad_size_gravity_load.mtx\""}},
+     "", 2, {"the gravity load is 11 x 2, expected 12 x 2", "one row per DOF of the model (12, as M and K)",
+            "(the file given as structure.gravity_load in "},
+     "bad_size_gravity_load.mtx"},
+    {"mm_gravity_load_not_finite", kMatrixMarket, {{"/structure/gravity_load", "\"@DATA@/bad_inf_gravity_load.mtx\""}},
+     "", 2, {"line 19", "expected a finite real value, got 'inf'", "(the file given as structure.gravity_load in "}, "bad_inf_gravity_load.mtx"},
+    {"gravity_load_on_a_beam", kBeam, {{"/structure/gravity_load", "\"@DATA@/beam4_gravity_load.mtx\""}}, "", 2,
+     {"structure.gravity_load", "unknown key \"gravity_load\""}},
     // -- rigid-body modes that do not match the supports
     {"rigid_modes_mechanism", kBeam,
      {{"/structure/ends", "\"free-free\""}, {"/structure/supports", R"([{"node": 0, "fix": ["Uy"]}])"}}, "", 2,

@@ -6,12 +6,17 @@
 #include "flextrack/errors.hpp"
 #include "flextrack/fe_model.hpp"
 #include "flextrack/matrix_market.hpp"
+#include "flextrack/scene.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <random>
 #include <string>
 #include <unistd.h>
@@ -193,7 +198,14 @@ BOOST_AUTO_TEST_CASE(fe_model_round_trip) {
       BOOST_TEST(r.elements[e].b == m->elements[e].b);
       BOOST_TEST((r.elements[e].kind == m->elements[e].kind));
     }
-    BOOST_TEST(r.rigid_load.rows() == 0);  // not in the file format: gravityLoad uses M
+    // rigid_load = M r of the model as read (r: unit translations along each axis).
+    BOOST_REQUIRE(r.rigid_load.rows() == r.numDofs());
+    for (int c = 0; c < 3; ++c) {
+      Eigen::VectorXd unit = Eigen::VectorXd::Zero(r.numDofs());
+      for (int k = 0; k < r.numNodes(); ++k)
+        if (r.dof(k, c) >= 0) unit(r.dof(k, c)) = 1;
+      BOOST_TEST((r.rigid_load.col(c) - dense(r.M) * unit).cwiseAbs().maxCoeff() <= 1e-13 * dense(r.M).norm());
+    }
   }
   BOOST_CHECK_THROW(writeFeModel(beam, "a", "b", "c"), std::invalid_argument);  // D without a path
 }
@@ -269,4 +281,142 @@ BOOST_AUTO_TEST_CASE(psd_check_passes_free_free_structures) {
     writeFeModel(*m, base + "_M.mtx", base + "_K.mtx", base + ".json");
     BOOST_CHECK_NO_THROW(readFeModel(base + "_M.mtx", base + "_K.mtx", base + ".json"));
   }
+}
+
+namespace {
+
+/// How the pinned-pinned beam of the gravity tests is exported.
+enum class Export {
+  Full,              ///< free-free M, K; the scene applies the supports
+  Constrained,       ///< M, K with the supports already removed, no load file
+  ConstrainedLoad,   ///< the same plus "gravity_load": the unit-acceleration loads
+};
+
+/// A scene whose structure is a Hermite beam (length L along x, `elements` elements,
+/// consistent mass, pinned-pinned: node 0 holds all translations, and Rx in 3D; the last node
+/// the transverse translations) read from Matrix Market files exported as `how` says.
+/// Gravity g along -y (2D) or -z (3D). Returns the scene path.
+std::string pinnedMatrixMarketBeamScene(int dim, double L, int elements, double g, Export how) {
+  const FeModel model = makeBeam(dim, L, elements, testBeamSection(), MassKind::Consistent,
+                                 how == Export::Full ? BeamEnds::FreeFree : BeamEnds::PinnedPinned);
+  const fs::path dir = scratch() / ("mm_sag_" + std::to_string(dim) + "_" + std::to_string(static_cast<int>(how)));
+  fs::create_directories(dir);
+  writeFeModel(model, (dir / "M.mtx").string(), (dir / "K.mtx").string(), (dir / "mesh.json").string());
+  nlohmann::json j;
+  j["structure"] = {{"type", "matrix_market"}, {"mass", "M.mtx"}, {"stiffness", "K.mtx"}, {"mesh", "mesh.json"},
+                    {"modes", 4}};
+  if (how == Export::Full) {
+    const nlohmann::json pin = dim == 2 ? nlohmann::json{"Ux", "Uy"} : nlohmann::json{"Ux", "Uy", "Uz", "Rx"};
+    const nlohmann::json roller = dim == 2 ? nlohmann::json{"Uy"} : nlohmann::json{"Uy", "Uz"};
+    j["structure"]["supports"] = {{{"node", 0}, {"fix", pin}}, {{"node", elements}, {"fix", roller}}};
+  }
+  if (how == Export::ConstrainedLoad) {
+    // The generator's rigid_load is M of the free-free beam times the rigid translations,
+    // restricted to the free DOFs: what an FE program exports for unit gravity load cases.
+    const Eigen::MatrixXd load = model.rigid_load.leftCols(dim);
+    writeMatrixMarket((dir / "gravity_load.mtx").string(), load.sparseView());
+    j["structure"]["gravity_load"] = "gravity_load.mtx";
+  }
+  j["vehicle"] = {{"type", "point_mass"}, {"mass", 100.0}};
+  j["rails"] = nlohmann::json::array({{{"nodes", {0, elements}}}});
+  j["motion"] = {{"type", "constant_speed"}, {"speed", 10.0}};
+  j["loads"] = {{"gravity", dim == 2 ? nlohmann::json{0.0, -g} : nlohmann::json{0.0, 0.0, -g}}};
+  j["integrator"] = {{"dt", 1e-3}};
+  j["time"] = {{"end", 0.1}};
+  const fs::path scene = dir / "scene.json";
+  std::ofstream(scene) << j.dump(2);
+  return scene.string();
+}
+
+/// Midspan sag of the scene's structure under its own weight: K u = F_gravity, solved on the
+/// structure's sparse K and gravity load as the scene builds them. Also returns the 2-norm
+/// condition number of the bending block of K that carries the load (the transverse
+/// translations and bending rotations: Uy, Rz in 2D, Uz, Ry in 3D, for a beam along x).
+double midspanSag(const Scene& scene, int elements, double& cond) {
+  const FeModel& s = scene.model.structure;
+  const Eigen::VectorXd F = gravityLoad(s, scene.model.gravity);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(s.K);
+  BOOST_REQUIRE(ldlt.info() == Eigen::Success);
+  const Eigen::VectorXd u = ldlt.solve(F);
+  const int w = s.dim == 2 ? Uy : Uz, r = s.dim == 2 ? Rz : Ry;
+  std::vector<int> bending;
+  for (int k = 0; k < s.numNodes(); ++k)
+    for (int c : {w, r})
+      if (s.dof(k, c) >= 0) bending.push_back(s.dof(k, c));
+  const Eigen::MatrixXd K = Eigen::MatrixXd(s.K)(bending, bending);
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K).eigenvalues();
+  cond = ev.maxCoeff() / ev.minCoeff();
+  return u(s.dof(elements / 2, w));
+}
+
+}  // namespace
+
+// Issue 9 item 4. A pinned-pinned Hermite beam exported as FULL Matrix Market matrices, its
+// supports applied by the scene: the self-weight sag at midspan must be the closed form
+// 5 w L^4 / (384 EI), w = rho A g. Consistent (work-equivalent) loads on Hermite elements give
+// exact nodal deflections for a uniform load, so only round-off remains: this needs the load
+// of the FULL M (the coupling M_fs r_s to the fixed DOFs), which M_ff r_f after the supports
+// has lost (the nodes next to the supports get ~13% too little load).
+// Tolerance: for a straight beam along x, K and the load have no entries coupling the bending
+// DOFs (Uy, Rz in 2D; Uz, Ry in 3D) to the others, so LDLT solves the bending block on its
+// own: a backward-stable solve has a relative error of order eps cond(K_b), K_b that block.
+// cond(K_b) is computed here (5.4e3 for 10 elements, printed) and the test requires
+// 100 eps cond(K_b) <= 1e-9 (a factor 100 over the first-order bound for the growth
+// constants of its n = 20 DOFs), so 1e-9 relative is a round-off bound; a lost load share (1.4%
+// of the sag before the fix) fails it by 7 orders of magnitude.
+BOOST_AUTO_TEST_CASE(gravity_sag_of_a_matrix_market_beam_with_scene_supports_is_exact) {
+  const double L = 10, g = 9.81, eps = std::numeric_limits<double>::epsilon();
+  const int elements = 10;
+  const BeamSection sec = testBeamSection();
+  const double w = sec.rho * sec.A * g;
+  for (int dim : {2, 3}) {
+    const double EI = sec.E * (dim == 2 ? sec.Iz : sec.Iy);
+    const double exact = -5 * w * std::pow(L, 4) / (384 * EI);
+    for (Export how : {Export::Full, Export::ConstrainedLoad, Export::Constrained}) {
+      const Scene scene = loadScene(pinnedMatrixMarketBeamScene(dim, L, elements, g, how));
+      double cond = 0;
+      const double sag = midspanSag(scene, elements, cond);
+      BOOST_TEST_MESSAGE("dim " << dim << ", export " << static_cast<int>(how) << ": midspan sag " << sag
+                                << " m, closed form " << exact << " m, relative error " << std::abs(sag / exact - 1)
+                                << ", cond(K_b) " << cond);
+      BOOST_TEST(100 * eps * cond <= 1e-9);
+      if (how != Export::Constrained) {
+        BOOST_TEST(sag == exact, boost::test_tools::tolerance(1e-9));
+      } else {
+        // Documented limit (matrix_market.hpp): from a constrained M the coupling to the
+        // supports is lost and M r gives the nodes next to them too little load, so the sag
+        // is short: 1.4% for 10 elements (0.00085 m of 0.059 m).
+        BOOST_TEST(std::abs(sag) < (1 - 1e-2) * std::abs(exact));
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(gravity_load_file_is_checked_and_kept) {
+  // The load of the node next to a support: 13% more than M_ff r_f for a consistent mass.
+  const FeModel beam = testBeam2d(10);
+  const std::string base = (scratch() / "gl").string();
+  writeFeModel(beam, base + "_M.mtx", base + "_K.mtx", base + ".json");
+  FeModel r = readFeModel(base + "_M.mtx", base + "_K.mtx", base + ".json");
+  const Eigen::MatrixXd load = beam.rigid_load.leftCols(2);
+  writeMatrixMarket(base + "_F.mtx", load.sparseView());
+  readGravityLoad(r, base + "_F.mtx");
+  BOOST_REQUIRE(r.rigid_load.rows() == beam.numDofs());
+  BOOST_TEST((r.rigid_load - beam.rigid_load).cwiseAbs().maxCoeff() == 0.0);  // 17 digits: exact
+  // The free-free share of node 1: m l (1/2 + 1/2) with m l = 27 kg per 1 m element; M_ff r_f
+  // misses the coupling 9/70 m l to the pinned node 0 (0.129 of the node's load).
+  const double ml = testBeamSection().rho * testBeamSection().A * 1.0;
+  BOOST_TEST(r.rigid_load(beam.dof(1, Uy), 1) == ml, boost::test_tools::tolerance(1e-14));
+  FeModel plain = readFeModel(base + "_M.mtx", base + "_K.mtx", base + ".json");
+  BOOST_TEST(plain.rigid_load(beam.dof(1, Uy), 1) == ml * (1 - 9.0 / 70), boost::test_tools::tolerance(1e-14));
+
+  const std::string head = "%%MatrixMarket matrix array real general\n";
+  expectInputError([&] { readGravityLoad(r, base + "_M.mtx"); },
+                   {"gl_M.mtx", "the gravity load is 30 x 30", "expected 30 x 2", "one column per axis (x, y)"});
+  expectInputError([&] { readGravityLoad(r, writeText("short.mtx", head + "2 2\n1\n2\n3\n4\n")); },
+                   {"short.mtx", "the gravity load is 2 x 2", "expected 30 x 2"});
+  expectInputError([&] { readGravityLoad(r, writeText("nan.mtx", head + "1 1\nnan\n")); },
+                   {"nan.mtx", "line 3", "expected a finite real value, got 'nan'"});
+  BOOST_CHECK_THROW(readGravityLoad(r, (scratch() / "no_such_load.mtx").string()), std::runtime_error);
+  BOOST_TEST((r.rigid_load - beam.rigid_load).cwiseAbs().maxCoeff() == 0.0);  // a failed read changes nothing
 }

@@ -159,6 +159,16 @@ void checkSemidefinite(const Eigen::SparseMatrix<double>& K, const Eigen::Sparse
                                    ", expected all pivots > 0 (generalized eigenvalues >= -sigma)");
 }
 
+// M times the unit rigid translations (column j: 1 on every Uj DOF), n x 3: the load of a unit
+// uniform acceleration, computed on the model as read, before any supports the caller applies.
+Eigen::MatrixX3d rigidTranslationLoad(const FeModel& model) {
+  Eigen::MatrixX3d unit = Eigen::MatrixX3d::Zero(model.numDofs(), 3);
+  for (int k = 0; k < model.numNodes(); ++k)
+    for (int c = 0; c < 3; ++c)
+      if (model.dof(k, c) >= 0) unit(model.dof(k, c), c) = 1;
+  return model.M * unit;
+}
+
 }  // namespace
 
 FeModel readFeModel(const std::string& mass_path, const std::string& stiffness_path,
@@ -273,7 +283,22 @@ FeModel readFeModel(const std::string& mass_path, const std::string& stiffness_p
   checkPositiveDefinite(model.M, mass_path);
   checkSemidefinite(model.K, model.M, stiffness_path, "K");
   if (model.D) checkSemidefinite(*model.D, model.M, damping_path, "D");
+  model.rigid_load = rigidTranslationLoad(model);
   return model;
+}
+
+void readGravityLoad(FeModel& model, const std::string& path) {
+  const Eigen::SparseMatrix<double> F = readMatrixMarket(path);  // finite values, or InputError
+  const int n = model.numDofs();
+  if (F.rows() != n || F.cols() != model.dim)
+    throw InputError(path, "", "the gravity load is " + std::to_string(F.rows()) + " x " +
+                                   std::to_string(F.cols()) + ", expected " + std::to_string(n) + " x " +
+                                   std::to_string(model.dim) + ": one row per DOF of the model (" +
+                                   std::to_string(n) + ", as M and K) and one column per axis (x, y" +
+                                   (model.dim == 3 ? ", z" : "") +
+                                   "), the load of a unit acceleration (1 m/s^2) along that axis");
+  model.rigid_load = Eigen::MatrixX3d::Zero(n, 3);
+  model.rigid_load.leftCols(model.dim) = Eigen::MatrixXd(F);
 }
 
 void writeFeModel(const FeModel& model, const std::string& mass_path, const std::string& stiffness_path,

@@ -96,7 +96,23 @@ FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o) 
   std::string damping;
   if (o.has("damping_matrix")) damping = resolvePath(scene_path, o.at("damping_matrix"));
   // readFeModel's InputError already names the matrix/mesh file and the entry.
-  return readFeModel(mass, stiffness, mesh, damping);
+  FeModel m = readFeModel(mass, stiffness, mesh, damping);
+  // Unit-acceleration loads for matrices exported already constrained (readFeModel's M r
+  // cannot rebuild the coupling to DOFs that are not in the file).
+  if (auto v = o.find("gravity_load")) {
+    const std::string load = resolvePath(scene_path, *v);
+    try {
+      readGravityLoad(m, load);
+    } catch (const InputError& e) {
+      // The load file's message, plus the scene field that named the file.
+      const std::string head = e.file() + (e.location().empty() ? "" : ":" + e.location()) + ": ";
+      const std::string what = e.what();
+      throw InputError(e.file(), e.location(),
+                       what.substr(std::min(head.size(), what.size())) + " (the file given as " + v->path() +
+                           " in " + v->file() + ")");
+    }
+  }
+  return m;
 }
 
 DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes) {
@@ -228,8 +244,8 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     m = wrap(o, [&] { return makeBoxTruss(info.bays, bay, width, lon, web, readMassKind(o)); });
     info.total_mass = totalMass(m);
   } else {
-    keys({"mass", "stiffness", "mesh", "damping_matrix"});
-    m = readMatrixMarketBody(scene_path, o);
+    keys({"mass", "stiffness", "mesh", "damping_matrix", "gravity_load"});
+    m = readMatrixMarketBody(scene_path, o);  // rigid_load from the full M, before the supports
   }
   m.name = "structure";
 

@@ -45,9 +45,10 @@ struct FeModel {
   /// Optional, n x 3: column j is the work-equivalent load of a unit uniform acceleration along
   /// axis j, i.e. (M of the model BEFORE supports were removed) times the rigid translation,
   /// restricted to the free DOFs. It keeps the consistent-mass coupling to fixed DOFs that M
-  /// alone has lost. Filled by the generators, kept by applySupports/addNodalMass; empty when
-  /// unknown (models read from files), and gravityLoad then uses M. Code that edits M directly
-/// (not through addNodalMass) must update or clear it. Not used per step.
+  /// alone has lost. Filled by the generators and by readFeModel (M as read) or
+  /// readGravityLoad (a load file), kept by applySupports/addNodalMass; when empty gravityLoad
+  /// uses M. Code that edits M directly (not through addNodalMass) must update or clear it.
+  /// Not used per step.
   Eigen::MatrixX3d rigid_load;
 
   int numNodes() const { return static_cast<int>(nodes.rows()); }

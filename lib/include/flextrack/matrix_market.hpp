@@ -42,10 +42,25 @@ void writeMatrixMarket(const std::string& path, const Eigen::SparseMatrix<double
 /// K + sigma M has all pivots > 0 with sigma = 1e-8 max_i K_ii / M_ii. By Sylvester's law of
 /// inertia a negative pivot means K has a generalized eigenvalue (w.r.t. M) below -sigma;
 /// rigid-body (zero) eigenvalues, exact or with round-off far below sigma, pass.
-/// The model has no rigid_load (gravityLoad uses M).
+/// rigid_load is M r (r: the unit rigid translations) with M as read, so that supports applied
+/// afterwards (applySupports) keep the coupling of the free DOFs to the fixed ones in the
+/// gravity load. This is the consistent load only if the files hold the UNCONSTRAINED model:
+/// from a matrix exported already constrained the coupling M_fs is gone and cannot be rebuilt;
+/// give the load with readGravityLoad instead.
 /// @throws InputError as described; std::runtime_error from readMatrixMarket.
 FeModel readFeModel(const std::string& mass_path, const std::string& stiffness_path,
                     const std::string& mesh_path, const std::string& damping_path = "");
+
+/// Replace model.rigid_load by unit-acceleration loads read from a Matrix Market file (array
+/// or coordinate, real): n rows (one per DOF of `model`, in its index order: the rows of M and
+/// K) and dim columns; column j is the load vector of a uniform acceleration of +1 m/s^2
+/// along axis j (x, y[, z]) [N per m/s^2], e.g. the load vectors an FE program writes for
+/// gravity load cases of unit magnitude along each axis (NASTRAN GRAV, Abaqus *DLOAD GRAV),
+/// exported with the same constraints as M and K. gravityLoad then gives rigid_load * g.
+/// Call it before applySupports (which keeps the rows of the free DOFs).
+/// @throws InputError naming the file: a size other than n x dim (the value found and the
+///   size expected); from readMatrixMarket: an unreadable file, non-finite values, ...
+void readGravityLoad(FeModel& model, const std::string& path);
 
 /// Write a model in the format readFeModel reads (M, K, D if present, and the JSON mesh).
 /// @throws std::runtime_error if a file cannot be written; std::invalid_argument if D is present
