@@ -56,6 +56,30 @@ double pointLoadDeflection(double P, double a, double L, double EI, double x) {
   return P * a * xr * (L * L - a * a - xr * xr) / (6 * L * EI);
 }
 
+// Displacement of the rail point at x of a straight beam along the global x axis (node
+// coordinates ascending in x), from the nodal displacements q, by the element shape
+// functions written out here (independent of contact.cpp): axial linear, transverse cubic
+// Hermite with v' = theta_z and w' = -theta_y (Euler-Bernoulli). `printed_sign`: the plus
+// sign of the printed Eq. (71) for w (wrong: READING_NOTES item 4), for a control.
+Eigen::Vector3d hermiteRailPoint(const FeModel& beam, double x, const Eigen::VectorXd& q, bool printed_sign) {
+  auto value = [&](int node, int c) { return beam.dof(node, c) >= 0 ? q(beam.dof(node, c)) : 0.0; };
+  for (const Element& e : beam.elements) {
+    const double xa = beam.nodes(e.a, 0), xb = beam.nodes(e.b, 0), l = xb - xa;
+    if (x < xa || x >= xb) continue;  // the element ahead at a node (side +1)
+    const double xi = (x - xa) / l;
+    const double H1 = 1 - 3 * xi * xi + 2 * xi * xi * xi, H2 = xi - 2 * xi * xi + xi * xi * xi;
+    const double H3 = 3 * xi * xi - 2 * xi * xi * xi, H4 = xi * xi * xi - xi * xi;
+    const double zs = printed_sign ? 1 : -1;  // w' = -theta_y
+    Eigen::Vector3d u;
+    u.x() = (1 - xi) * value(e.a, Ux) + xi * value(e.b, Ux);
+    u.y() = H1 * value(e.a, Uy) + l * H2 * value(e.a, Rz) + H3 * value(e.b, Uy) + l * H4 * value(e.b, Rz);
+    u.z() = H1 * value(e.a, Uz) + zs * l * H2 * value(e.a, Ry) + H3 * value(e.b, Uz) + zs * l * H4 * value(e.b, Ry);
+    return u;
+  }
+  BOOST_FAIL("x = " << x << " is not on the beam");
+  return Eigen::Vector3d::Zero();
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(rigid_body_motion_is_reproduced_exactly_2d_and_3d) {
@@ -148,8 +172,14 @@ BOOST_AUTO_TEST_CASE(G_transpose_is_the_consistent_load_of_a_point_force_eq8) {
 }
 
 BOOST_AUTO_TEST_CASE(virtual_work_Tbar_transpose_Ebar_vanishes_eq18) {
-  // Eq. (18): with Tbar of Eq. (17) and Ebar = [E_1; E_2] = [G^T; 0; -I] the constraint
-  // forces do no work on any compatible motion. Built explicitly, in 2D and 3D.
+  // Eq. (18): Tbar^T Ebar = 0, with Tbar of Eq. (17) built from the library's G and Ebar =
+  // [E_1; E_2] (Eq. 13) built from the definitions, not from G: E_2 = [0; -I] (Eq. 11) and
+  // E_1 = [0; E_1b] (Eq. 5), where E_1b F_c is the generalized force of the contact force F_c
+  // on body 1 by virtual work (Eq. 6): F_c . delta u_c for every virtual nodal displacement
+  // delta q_1 = e_m, u_c the displacement of the rail at the wheel, evaluated here by the
+  // shape functions of the element under the wheel (hermiteRailPoint). Tbar^T Ebar =
+  // [E_1 - G^T; 0]: it vanishes only if G is the interpolation that virtual work gives, i.e.
+  // Eq. (8) E_1b = G^T. 2D and 3D (the minus sign of the z row, READING_NOTES item 4).
   for (int dim : {2, 3}) {
     FeModel beam = makeBeam(dim, 6.0, 3, testBeamSection(), MassKind::Consistent, BeamEnds::PinnedPinned);
     Eigen::MatrixX3d wheels(2, 3);
@@ -158,7 +188,7 @@ BOOST_AUTO_TEST_CASE(virtual_work_Tbar_transpose_Ebar_vanishes_eq18) {
     Rail r;
     r.elements = {0, 1, 2};
     const ContactKinematics ck(beam, veh, {r}, {Wheel{0, 0}, Wheel{1, 0}});
-    for (double s : {0.0, 0.4, 1.1}) {
+    for (double s : {0.0, 0.4, 1.1}) {  // the wheels at x = 1.3 + s, 4.1 + s: inside elements
       Eigen::MatrixXd G, Gs, Gss;
       testing::denseG(ck, beam.numDofs(), s, +1, G, Gs, Gss);
       const int n1 = beam.numDofs(), n2 = veh.numDofs(), nc = ck.numContactDofs(), n2i = n2 - nc;
@@ -167,11 +197,30 @@ BOOST_AUTO_TEST_CASE(virtual_work_Tbar_transpose_Ebar_vanishes_eq18) {
       Tbar.topLeftCorner(n1, n1).setIdentity();
       Tbar.block(n1, n1, n2i, n2i).setIdentity();
       Tbar.bottomLeftCorner(nc, n1) = G;
-      Eigen::MatrixXd Ebar = Eigen::MatrixXd::Zero(n1 + n2, nc);
-      Ebar.topRows(n1) = G.transpose();          // E_1, Eq. (8)
-      Ebar.bottomRows(nc) = -Eigen::MatrixXd::Identity(nc, nc);  // E_2, Eq. (11)
-      // Entries are sums of two O(1) terms: round-off 1e-15.
-      BOOST_TEST((Tbar.transpose() * Ebar).cwiseAbs().maxCoeff() < 1e-14);
+      // E_1 by virtual work, column by column of delta q_1 (u_c is linear in q_1, so unit
+      // virtual displacements give the exact derivative), for both the correct slope sign of
+      // the z row and the sign of the printed Eq. (71) (a control: the check must see it).
+      for (bool printed_sign : {false, true}) {
+        Eigen::MatrixXd E1 = Eigen::MatrixXd::Zero(n1, nc);
+        for (int m = 0; m < n1; ++m) {
+          const Eigen::VectorXd dq = Eigen::VectorXd::Unit(n1, m);
+          for (int k = 0; k < 2; ++k)
+            E1.block(m, k * dim, 1, dim) =
+                hermiteRailPoint(beam, wheels(k, 0) + s, dq, printed_sign).head(dim).transpose();
+        }
+        Eigen::MatrixXd Ebar = Eigen::MatrixXd::Zero(n1 + n2, nc);
+        Ebar.topRows(n1) = E1;                                      // E_1, Eq. (5)-(6)
+        Ebar.bottomRows(nc) = -Eigen::MatrixXd::Identity(nc, nc);  // E_2, Eq. (11)
+        const double residual = (Tbar.transpose() * Ebar).cwiseAbs().maxCoeff();
+        if (!printed_sign) {
+          // Entries are differences of two shape-function values of O(1) computed in
+          // different orders: round-off of a few eps, 1e-14.
+          BOOST_TEST(residual < 1e-14);
+        } else if (dim == 3) {
+          // The z row with the slope sign flipped differs by 2 l |H2|, 2 l |H4| >= 0.1 here.
+          BOOST_TEST(residual > 0.1);
+        }
+      }
       BOOST_TEST(G.cwiseAbs().maxCoeff() > 0.1);  // and the test is not vacuous
     }
   }
