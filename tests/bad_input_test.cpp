@@ -23,6 +23,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -374,7 +375,23 @@ BOOST_AUTO_TEST_CASE(bases_run) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(table_has_at_least_40_cases) { BOOST_CHECK_GE(kCases.size() + 3u, 40u); }
+// The table itself: each case writes to its own directory (a repeated id would let a case
+// overwrite another's scene and outputs), checks at least one fragment of the message (else
+// any message would do), and each edit changes its base scene (else the case would run the
+// base, which bases_run shows is good, and pass only through another defect).
+BOOST_AUTO_TEST_CASE(table_cases_are_distinct_and_each_edit_changes_the_base) {
+  std::set<std::string> ids;
+  for (const BadInput& c : kCases) {
+    BOOST_TEST_CONTEXT("case " << c.id) {
+      BOOST_CHECK_MESSAGE(ids.insert(c.id).second, c.id << ": the id is used twice");
+      BOOST_CHECK_MESSAGE(!c.fragments.empty(), c.id << ": no fragment to look for in the message");
+      if (c.base) {
+        const BadInput base{c.id, c.base, {}, "", 0, {}};
+        BOOST_CHECK_MESSAGE(!c.edits.empty() && sceneText(c) != sceneText(base), c.id << ": the edits leave the base unchanged");
+      }
+    }
+  }
+}
 
 BOOST_AUTO_TEST_CASE(every_case_through_library_and_cli) {
   for (const BadInput& c : kCases) {

@@ -35,9 +35,9 @@ double omegaMax(const Scene& scene) {
 
 /// Generalized-alpha at the scene's step (880 steps per period of mode 1, far above the stable
 /// step of an explicit method for the stiff mode) is stable and its low-mode response is
-/// converged to 2%: the force-interpolated form is first order when M varies (integrator.hpp),
-/// so the difference to a quarter of the step is 3/4 of the coarse error; observed differences
-/// 0.4% (1e2 omega_1) to 1.4% (1e4) bound the error by 1.9%.
+/// converged to 2%: the default acceleration form (Arnold & Bruls) is second order also when M
+/// varies (integrator.hpp), so the difference to a quarter of the step is 15/16 of the coarse
+/// error; observed differences 0.37% (1e2 omega_1) to 1.37% (1e4) bound the error by 1.5%.
 void checkGalpha(const std::string& name) {
   const extreme::Refinement ref = extreme::refine(name);
   const Scene& scene = ref.scene;
@@ -48,7 +48,7 @@ void checkGalpha(const std::string& name) {
                           << omegaMax(scene) * scene.run.integrator.dt << ", steps " << coarse.stats.steps << ", wall "
                           << coarse.wall_seconds << " s, error vs 4x steps " << err << ", energy balance "
                           << coarse.energy_balance_max << " (4x: " << fine.energy_balance_max << ")");
-  BOOST_CHECK_LT(err, 1.5e-2);  // difference < 1.5% <=> error < 2%
+  BOOST_CHECK_LT(err, 1.5e-2);  // difference < 1.5% <=> error < 1.6% (second order)
   // No growth: with the body on stiff springs its displacement follows the wheels, which ride
   // the beam: it stays within twice the largest beam deflection seen.
   if (std::find(coarse.columns.begin(), coarse.columns.end(), "body_uy [m]") != coarse.columns.end()) {

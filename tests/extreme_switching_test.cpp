@@ -85,17 +85,57 @@ BOOST_AUTO_TEST_CASE(start_stop_large_acceleration) {
   // is on a node (a switch point at the breakpoint): these steps once took the value of s''
   // after the corner, a first-order error (4.0e-4, 2.0e-4 at a quarter of the step).
   BOOST_TEST(r.energy_balance_max / ref.fine.energy_balance_max > 8.0);
-  // After the stop (t > 1.5 s) the vehicle is parked: the midspan keeps vibrating about the
-  // static deflection, with 1% damping, so nothing grows: the last second's peak deviation
-  // from the final value is below the peak of the whole run.
+  // After the stop (t = 1.5 s) the vehicle is parked (wheels at 12 and 14 m, 2 t each): the
+  // midspan vibrates freely about the static deflection, the beam's self-weight sag plus the
+  // two wheel loads (closed forms, simply supported Euler-Bernoulli beam).
+  const double L = 20, EI = 2.1e11 * 0.01, m = 1000, w = m * 9.81, P = 2000 * 9.81, x = L / 2;
+  auto point = [&](double a) {  // deflection at x <= a under P at a
+    const double b = L - a;
+    return P * b * x * (L * L - b * b - x * x) / (6 * L * EI);
+  };
+  const double w_static = -(5 * w * std::pow(L, 4) / (384 * EI) + point(12) + point(14));
+  // Mode 1 carries the free vibration at midspan and decays slowest. Its damping force is
+  // 2 zeta omega_1 (m L / 2) eta (1% modal damping of the structure alone, omega_1 =
+  // (pi/L)^2 sqrt(EI/m)); the parked wheels add 2000 (sin^2(0.6 pi) + sin^2(0.7 pi)) kg to
+  // its modal mass m L / 2, so the amplitude decays as exp(-zeta omega_1 t / (1 + added /
+  // (m L / 2))): 0.762 per second. Higher modes decay faster, generalized-alpha's numerical
+  // damping at omega dt = 0.006 is negligible. The peak-to-peak swing of [2.5, 3] s over that of
+  // [1.5, 2] s must be this factor to 2% (sampled extremes: 27 samples per period of 0.2 s,
+  // each within 1 - cos(pi/27) = 0.7%); a growing or undamped vibration fails.
+  const double pi = 3.14159265358979323846, omega1 = std::pow(pi / L, 2) * std::sqrt(EI / m);
+  const double added = 2000 * (std::pow(std::sin(0.6 * pi), 2) + std::pow(std::sin(0.7 * pi), 2));
+  const double decay = std::exp(-0.01 * omega1 / (1 + added / (m * L / 2)));
   const int mid = extreme::column(r, "midspan [m]");
-  BOOST_CHECK_LE(std::abs(r.rows.back()(mid)), extreme::maxAbs(r, mid));
+  auto window = [&](double t0, double t1, double& lo, double& hi) {
+    lo = 1e300;
+    hi = -1e300;
+    for (const Eigen::VectorXd& row : r.rows)
+      if (row(0) >= t0 && row(0) <= t1) {
+        lo = std::min(lo, row(mid));
+        hi = std::max(hi, row(mid));
+      }
+  };
+  double lo1, hi1, lo2, hi2;
+  window(1.5, 2.0, lo1, hi1);
+  window(2.5, 3.0, lo2, hi2);
+  const double ratio = (hi2 - lo2) / (hi1 - lo1), center = (hi2 + lo2) / 2;
+  BOOST_TEST_MESSAGE("parked: static " << w_static << " m; midspan in [1.5, 2] s " << lo1 << " .. " << hi1
+                                       << ", in [2.5, 3] s " << lo2 << " .. " << hi2 << ", swing ratio " << ratio
+                                       << " (mode-1 decay " << decay << "), center - static " << center - w_static);
+  BOOST_TEST(ratio == decay, boost::test_tools::tolerance(0.02));
+  // Observed: ratio 0.7595 for 0.7614. It vibrates about the static deflection: the max and
+  // the min of the last window are half a period (0.1 s) apart, in which the amplitude decays
+  // by 1 - decay^0.1 = 2.7%, so their mean is off the center by about 1.4% of the half swing;
+  // 0.1 of the half swing leaves room for the higher modes and the 12-mode truncation of the
+  // static deflection (observed 3.3e-7 m = 0.018 of the half swing of 1.8e-5 m).
+  BOOST_TEST(std::abs(center - w_static) <= 0.1 * (hi2 - lo2) / 2);
 }
 
 // A 100 t mass crossing a free-free beam in free fall: uniform gravity deforms nothing, so
-// every point falls as -g t^2 / 2 and the wheel force is zero. The default (force-interpolated)
-// generalized-alpha is first order when M varies (integrator.hpp); the acceleration form
-// (Arnold & Bruls) is second order. Both are checked, each against its own error bound.
+// every point falls as -g t^2 / 2 and the wheel force is zero. The force-interpolated
+// generalized-alpha (alpha_acceleration_form = false, not the default) is first order when M
+// varies (integrator.hpp); the default acceleration form (Arnold & Bruls) is second order.
+// Both are checked, each against its own error bound.
 BOOST_AUTO_TEST_CASE(heavy_mass_free_free_fall) {
   Scene scene = extreme::load("heavy_free_free_fall");
   for (bool accel_form : {false, true}) {
@@ -115,7 +155,7 @@ BOOST_AUTO_TEST_CASE(heavy_mass_free_free_fall) {
                                                 << " form): fall " << fall << " m, max|w + g t^2/2| " << werr
                                                 << " m, max|F_y| " << ferr << " N (weight 981000 N), steps "
                                                 << r.stats.steps << ", energy balance " << r.energy_balance_max);
-    // Bounds: force-interpolated, first order: observed 2.5e-4 x the fall at 4000 steps
+    // Bounds: force-interpolated, first order: observed 3.2e-4 x the fall at 4039 steps
     // (halves with the step); 1e-3 x fall. Acceleration form: second order, 1e-5 x fall.
     BOOST_CHECK_LT(werr, (accel_form ? 1e-5 : 1e-3) * fall);
     BOOST_CHECK_LT(ferr, (accel_form ? 1e-4 : 1e-2) * 981000.0);
