@@ -380,6 +380,35 @@ BOOST_AUTO_TEST_CASE(matrix_market_structure_paths_are_relative_to_the_scene) {
   }
 }
 
+// Issue 9 item 7: a value quoted in a message is shortened to about 60 characters; a path
+// keeps its file name wherever the tree lives (a checkout in a deep folder once lost it:
+// bad_input_test's mm_file_missing failed). Synthetic paths, independent of the checkout.
+BOOST_AUTO_TEST_CASE(long_values_in_messages_keep_the_file_name) {
+  std::string deep = "/tmp";
+  for (int k = 0; k < 8; ++k) deep += "/very_long_directory_name_" + std::to_string(k);
+  json j = baseScene();
+  j["structure"] = {{"type", "matrix_market"}, {"mass", deep + "/no_such_file.mtx"}, {"stiffness", "k.mtx"},
+                    {"mesh", "mesh.json"}};
+  const std::string msg = errorOf(j);
+  checkMessage(msg, {"structure.mass", "found \"/tmp/very_lo", "...", "/no_such_file.mtx\", expected an existing file"});
+  // The quoted value is short: the head, the ellipsis and the file name, not the whole path.
+  const std::size_t from = msg.find("found \""), to = msg.find("\", expected");
+  BOOST_REQUIRE(from != std::string::npos && to != std::string::npos);
+  BOOST_TEST(to + 1 - (from + 6) <= 60u);
+  // A file name longer than the limit is kept whole.
+  const std::string name(80, 'n');
+  j["structure"]["mass"] = deep + "/" + name + ".mtx";
+  checkMessage(errorOf(j), {"structure.mass", "/" + name + ".mtx\", expected an existing file"});
+  // Values without a path keep their head (arrays and plain strings alike).
+  j = baseScene();
+  j["structure"]["type"] = std::string(100, 'b');
+  checkMessage(errorOf(j), {"structure.type", "found \"" + std::string(56, 'b') + "...,"});
+  j = baseScene();
+  j["loads"]["gravity"] = json::array();
+  for (int k = 0; k < 40; ++k) j["loads"]["gravity"].push_back(k);
+  checkMessage(errorOf(j), {"loads.gravity", "found [0,1,2,3", "..."});
+}
+
 BOOST_AUTO_TEST_CASE(duplicate_keys_are_errors) {
   json j = baseScene();
   std::string text = j.dump();

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "flextrack/scene.hpp"
+#include "text_detail.hpp"
 
 namespace flextrack {
 
@@ -71,9 +72,11 @@ std::string childPath(const std::string& parent, const std::string& key) {
 }  // namespace
 
 std::string describeJson(const nlohmann::json& j) {
-  std::string s = j.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
+  const std::string s = j.dump();
+  // A string (a file path) keeps its last path component: the file name identifies it
+  // wherever the tree lives. Arrays and objects keep their head.
+  if (j.is_string()) return shortenForMessage(s, 60);
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
 }
 
 void JsonValue::fail(const std::string& expected) const {

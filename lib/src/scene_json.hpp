@@ -72,7 +72,8 @@ class JsonValue {
   const std::string* file_;
 };
 
-/// Short text of a JSON value for messages (truncated).
+/// Short text of a JSON value for messages: at most about 60 characters; a string keeps its
+/// last path component (shortenForMessage, text_detail.hpp), other values their head.
 std::string describeJson(const nlohmann::json& j);
 
 }  // namespace flextrack::detail
