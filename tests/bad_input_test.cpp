@@ -23,6 +23,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -222,6 +223,17 @@ const std::vector<BadInput> kCases = {
      {"dofs[11][0]", "node 9 does not exist, expected 0..4"}, "beam4_mesh_missing_node.json"},
     {"mm_file_missing", kMatrixMarket, {{"/structure/mass", "\"@DATA@/no_such_file.mtx\""}}, "", 2,
      {"structure.mass", "found \"", "no_such_file.mtx\", expected an existing file"}},
+    // -- the unit-acceleration load file of a structure exported already constrained
+    {"mm_gravity_load_missing", kMatrixMarket, {{"/structure/gravity_load", "\"@DATA@/no_such_load.mtx\""}}, "", 2,
+     {"structure.gravity_load", "found \"", "no_such_load.mtx\", expected an existing file"}},
+    {"mm_gravity_load_wrong_size", kMatrixMarket, {{"/structure/gravity_load", "\"@DATA@/bad_size_gravity_load.mtx\""}},
+     "", 2, {"the gravity load is 11 x 2, expected 12 x 2", "one row per DOF of the model (12, as M and K)",
+            "(the file given as structure.gravity_load in "},
+     "bad_size_gravity_load.mtx"},
+    {"mm_gravity_load_not_finite", kMatrixMarket, {{"/structure/gravity_load", "\"@DATA@/bad_inf_gravity_load.mtx\""}},
+     "", 2, {"line 19", "expected a finite real value, got 'inf'", "(the file given as structure.gravity_load in "}, "bad_inf_gravity_load.mtx"},
+    {"gravity_load_on_a_beam", kBeam, {{"/structure/gravity_load", "\"@DATA@/beam4_gravity_load.mtx\""}}, "", 2,
+     {"structure.gravity_load", "unknown key \"gravity_load\""}},
     // -- rigid-body modes that do not match the supports
     {"rigid_modes_mechanism", kBeam,
      {{"/structure/ends", "\"free-free\""}, {"/structure/supports", R"([{"node": 0, "fix": ["Uy"]}])"}}, "", 2,
@@ -363,7 +375,23 @@ BOOST_AUTO_TEST_CASE(bases_run) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(table_has_at_least_40_cases) { BOOST_CHECK_GE(kCases.size() + 3u, 40u); }
+// The table itself: each case writes to its own directory (a repeated id would let a case
+// overwrite another's scene and outputs), checks at least one fragment of the message (else
+// any message would do), and each edit changes its base scene (else the case would run the
+// base, which bases_run shows is good, and pass only through another defect).
+BOOST_AUTO_TEST_CASE(table_cases_are_distinct_and_each_edit_changes_the_base) {
+  std::set<std::string> ids;
+  for (const BadInput& c : kCases) {
+    BOOST_TEST_CONTEXT("case " << c.id) {
+      BOOST_CHECK_MESSAGE(ids.insert(c.id).second, c.id << ": the id is used twice");
+      BOOST_CHECK_MESSAGE(!c.fragments.empty(), c.id << ": no fragment to look for in the message");
+      if (c.base) {
+        const BadInput base{c.id, c.base, {}, "", 0, {}};
+        BOOST_CHECK_MESSAGE(!c.edits.empty() && sceneText(c) != sceneText(base), c.id << ": the edits leave the base unchanged");
+      }
+    }
+  }
+}
 
 BOOST_AUTO_TEST_CASE(every_case_through_library_and_cli) {
   for (const BadInput& c : kCases) {
