@@ -14,6 +14,7 @@
 
 #include "flextrack/fe_model.hpp"
 #include "flextrack/modal.hpp"
+#include "flextrack/rigid_body.hpp"
 #include "flextrack/scene.hpp"
 
 using namespace flextrack;
@@ -60,7 +61,7 @@ BOOST_AUTO_TEST_CASE(free_free_planar_beam_has_three_rigid_modes_on_any_mesh) {
   const double lambda1 = std::pow(kBetaL1, 4) * s.E * s.Iz / (s.rho * s.A * std::pow(L, 4));  // 36.59^2
   for (int elements : {100, 700, 1500, 5000}) {
     const FeModel b = makeBeam(2, L, elements, s, MassKind::Consistent, BeamEnds::FreeFree);
-    const Modes modes = lowestModes(b.K, b.M, 6);
+    const Modes modes = lowestModes(b, 6);
     BOOST_TEST_MESSAGE(elements << " elements: " << modes.rigid << " rigid, first flexible omega = "
                                 << modes.omega()(std::min<int>(modes.rigid, 5)) << " rad/s (analytic omega_1 = " << std::sqrt(lambda1) << ")");
     BOOST_TEST(modes.rigid == 3, elements << " elements");
@@ -89,7 +90,7 @@ BOOST_AUTO_TEST_CASE(free_free_spatial_beam_has_six_rigid_modes) {
   const double lambda1 = std::pow(kBetaL1, 4) * s.E * s.Iz / (s.rho * s.A * std::pow(L, 4));
   for (int elements : {100, 1500}) {
     const FeModel b = makeBeam(3, L, elements, s, MassKind::Consistent, BeamEnds::FreeFree);
-    const Modes modes = lowestModes(b.K, b.M, 8);
+    const Modes modes = lowestModes(b, 8);
     BOOST_TEST_MESSAGE(elements << " elements, 3D: " << modes.rigid << " rigid, first flexible omega = "
                                 << modes.omega()(std::min<int>(modes.rigid, 7)));
     BOOST_TEST(modes.rigid == 6, elements << " elements");
@@ -105,7 +106,8 @@ BOOST_AUTO_TEST_CASE(free_free_spatial_beam_has_six_rigid_modes) {
 
 BOOST_AUTO_TEST_CASE(long_supported_box_truss_is_not_refused) {
   // transporter3d's truss (supported: no rigid-body mode) at 4000 bays, 96k DOFs: its low
-  // flexible modes are far below 1e-10 max(K_ii)/max(M_ii) but are no mechanism.
+  // flexible modes are far below 1e-10 max(K_ii)/max(M_ii) but are no mechanism. (80k DOFs:
+  // the 96k counted six DOFs a node; the box truss has no Rx.)
   std::ifstream in(std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/transporter3d.json");
   nlohmann::json j = nlohmann::json::parse(in);
   const int bays = 4000;
@@ -120,8 +122,87 @@ BOOST_AUTO_TEST_CASE(long_supported_box_truss_is_not_refused) {
   // (The rails are given by longeron: they follow the bay count.)
   try {
     const Scene scene = parseScene(j.dump(), "transporter3d_4000.json");
-    BOOST_TEST(scene.model.structure.numDofs() > 90000);
+    // 4 longerons x (bays + 1) nodes x 5 DOFs (no Rx), less the 8 fixed ones.
+    BOOST_TEST(scene.model.structure.numDofs() == 20 * (bays + 1) - 8);
   } catch (const std::exception& e) {
     BOOST_ERROR("the 4000-bay supported truss was refused: " << e.what());
   }
+}
+
+BOOST_AUTO_TEST_CASE(rigid_body_count_follows_the_supports) {
+  // Independent count: the rigid motions a support set leaves free, by hand.
+  const BeamSection s = steel();
+  struct Case {
+    int dim;
+    BeamEnds ends;
+    int expected;
+  };
+  for (const Case& c : {Case{2, BeamEnds::FreeFree, 3}, Case{2, BeamEnds::PinnedPinned, 0}, Case{2, BeamEnds::ClampedFree, 0},
+                        Case{3, BeamEnds::FreeFree, 6}, Case{3, BeamEnds::PinnedPinned, 0}}) {
+    for (int elements : {10, 2000}) {
+      const FeModel b = makeBeam(c.dim, 10, elements, s, MassKind::Consistent, c.ends);
+      const RigidBodyModes rb = rigidBodyModes(b);
+      BOOST_TEST(rb.count() == c.expected, "dim " << c.dim << ", " << elements << " elements: " << rb.summary());
+      BOOST_TEST(rb.fields == (c.dim == 2 ? 3 : 6));
+      // The gap: what is not counted is far above the round-off bound (see rigid_body.cpp).
+      BOOST_TEST(rb.nearest_other > 1e6, rb.summary());
+    }
+  }
+  // Free-free 2D beam held at node 0 in Uy only: Ux translation and the rotation about node 0.
+  FeModel b = makeBeam(2, 10, 50, s, MassKind::Consistent, BeamEnds::FreeFree);
+  applySupports(b, {Support{0, {false, true, false, false, false, false}}});
+  BOOST_TEST(rigidBodyModes(b).count() == 2);
+  // The basis is strain free and orthonormal.
+  const RigidBodyModes rb = rigidBodyModes(b);
+  BOOST_TEST((rb.basis.transpose() * rb.basis - Eigen::Matrix2d::Identity()).norm() < 1e-14);
+  BOOST_TEST(rb.rigid_residual <= 1.0);
+}
+
+BOOST_AUTO_TEST_CASE(a_node_nothing_holds_is_a_zero_energy_mode_not_a_rigid_one) {
+  // A free-free beam plus a point mass at (5, 1) joined to nothing: K has two extra zero
+  // rows. Rigid motions move the mass too, so there are still 3 rigid-body modes; the mass's
+  // own two translations are zero-energy modes that are not rigid motions (a mechanism).
+  for (int elements : {20, 400}) {  // dense and sparse branches
+    FeModel b = makeBeam(2, 10, elements, steel(), MassKind::Consistent, BeamEnds::FreeFree);
+    const int n = b.numDofs(), node = b.numNodes();
+    b.nodes.conservativeResize(node + 1, 3);
+    b.nodes.row(node) << 5, 1, 0;
+    b.dof.conservativeResize(node + 1, 6);
+    b.dof.row(node).setConstant(-1);
+    b.dof(node, Ux) = n;
+    b.dof(node, Uy) = n + 1;
+    b.K.conservativeResize(n + 2, n + 2);
+    b.M.conservativeResize(n + 2, n + 2);
+    b.M.coeffRef(n, n) = b.M.coeffRef(n + 1, n + 1) = 100;
+    b.M.makeCompressed();
+    b.rigid_load.resize(0, 3);
+    BOOST_TEST(rigidBodyModes(b).count() == 3);
+    const Modes modes = lowestModes(b, 7);
+    BOOST_TEST(modes.rigid == 3);
+    BOOST_TEST(modes.zero_energy == 2, elements << " elements: " << modes.zero_energy << " zero-energy modes");
+    BOOST_TEST(modes.lambda(modes.firstFlexible()) > 0);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(modes_are_eigenpairs_and_M_orthonormal) {
+  // Residual of the defining equation (Spectra's test pattern) for the deflated sparse solve.
+  // Spectra stops when the operator's Ritz pairs satisfy ||K^-1 M x - theta x|| <= tol theta
+  // ||x|| (tol = 1e-12), i.e. ||K x - lambda M x|| <= tol ||K|| ||x||; forming K phi adds
+  // w eps || |K| |phi| || <= w eps ||K||_inf ||phi|| (w nonzeros per row). Rigid modes: only
+  // the round-off. ||K|| bounded by the largest absolute row sum.
+  const FeModel b = makeBeam(2, 10, 700, steel(), MassKind::Consistent, BeamEnds::FreeFree);
+  const Modes modes = lowestModes(b, 8);
+  const Eigen::MatrixXd I = modes.phi.transpose() * (b.M * modes.phi);
+  // M-orthonormality: Rayleigh-Ritz and the Cholesky of Z^T M Z, to a few eps kappa(M).
+  BOOST_TEST((I - Eigen::MatrixXd::Identity(8, 8)).cwiseAbs().maxCoeff() < 1e-10);
+  const Eigen::VectorXd row_sums = b.K.cwiseAbs() * Eigen::VectorXd::Ones(b.numDofs());
+  const double knorm = row_sums.maxCoeff();
+  for (int j = 0; j < 8; ++j) {
+    const Eigen::VectorXd Kp = b.K * modes.phi.col(j), Mp = b.M * modes.phi.col(j);
+    const double res = (Kp - modes.lambda(j) * Mp).norm();
+    const double bound = (1e-12 + maxNonzerosPerRow(b.K) * kEps) * knorm * modes.phi.col(j).norm();
+    BOOST_TEST(res <= bound, "mode " << j << ": residual " << res << ", bound " << bound);
+  }
+  BOOST_TEST(modes.lambda.head(3).cwiseAbs().maxCoeff() == 0.0);
+  BOOST_TEST(modes.rigid_source.find("from the geometry: 3 of 3") == 0u, modes.rigid_source);
 }

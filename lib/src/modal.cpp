@@ -1,36 +1,232 @@
 #include "flextrack/modal.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCore>
 #include <Eigen/SparseCholesky>
 #include <Spectra/MatOp/SparseSymMatProd.h>
-#include <Spectra/MatOp/SymShiftInvert.h>
 #include <Spectra/SymGEigsShiftSolver.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
+
+#include "flextrack/rigid_body.hpp"
 
 namespace flextrack {
 namespace {
 
-// Rayleigh-Ritz in the span of `basis`: returns M-orthonormal Ritz vectors sorted by
-// eigenvalue. Cleans up Spectra's output (degenerate rigid modes need not come M-orthogonal).
-void rayleighRitz(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
-                  const Eigen::MatrixXd& basis, Modes& out) {
+using SpMat = Eigen::SparseMatrix<double>;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// Rayleigh-Ritz in the span of `basis`: M-orthonormal Ritz vectors sorted by eigenvalue (cleans
+// up Spectra's output: close eigenvalues need not come M-orthogonal).
+void rayleighRitz(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& basis, Eigen::VectorXd& lambda,
+                  Eigen::MatrixXd& phi) {
   const Eigen::MatrixXd Kr = basis.transpose() * (K * basis);
   const Eigen::MatrixXd Mr = basis.transpose() * (M * basis);
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Kr + Kr.transpose()),
                                                                0.5 * (Mr + Mr.transpose()));
   if (es.info() != Eigen::Success) throw std::runtime_error("modal reduction: Rayleigh-Ritz step failed");
-  out.lambda = es.eigenvalues();
-  out.phi = basis * es.eigenvectors();  // eigenvectors are Mr-normalised -> phi^T M phi = I
+  lambda = es.eigenvalues();
+  phi = basis * es.eigenvectors();  // eigenvectors are Mr-normalised -> phi^T M phi = I
+}
+
+// Dense solve of the nf lowest flexible modes on V, an orthonormal basis of the Euclidean
+// complement of M Z (x = V y is M-orthogonal to the rigid modes Z).
+// K M-solve: eigenvalue errors are about eps * lambda_max, so when lambda_max / lambda_1
+// exceeds ~1e12 (a 5 mm element next to 4 m ones: tiny rotary masses on huge stiffnesses)
+// the lowest modes are lost in round-off. When V^T K V is positive definite (no mechanism)
+// solve M x = nu K x instead (nu = 1/lambda): its errors are eps * nu_max = eps / lambda_1,
+// so the lowest modes keep full accuracy.
+void denseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& MZ, int nf, Eigen::VectorXd& lambda,
+                   Eigen::MatrixXd& phi) {
+  const int n = static_cast<int>(K.rows()), r = static_cast<int>(MZ.cols());
+  Eigen::MatrixXd V;
+  if (r > 0) {
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(MZ);
+    V = (qr.householderQ() * Eigen::MatrixXd::Identity(n, n)).rightCols(n - r);
+  } else {
+    V = Eigen::MatrixXd::Identity(n, n);
+  }
+  Eigen::MatrixXd Kv = V.transpose() * (K * V), Mv = V.transpose() * (M * V);
+  Kv = 0.5 * (Kv + Kv.transpose()).eval();
+  Mv = 0.5 * (Mv + Mv.transpose()).eval();
+  const int nv = n - r;
+  const Eigen::LLT<Eigen::MatrixXd> llt(Kv);
+  if (llt.info() == Eigen::Success) {
+    // Kv = L L^T, C = L^-1 Mv L^-T, C y = nu y, x = L^-T y (x^T Kv x = 1, x^T Mv x = nu).
+    Eigen::MatrixXd C = llt.matrixL().solve(Mv);
+    C = llt.matrixL().solve(C.transpose()).eval();
+    C = 0.5 * (C + C.transpose()).eval();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C);  // nu ascending
+    // Only the nf largest nu are used; the smallest (the stiffest modes) may come out at
+    // round-off, eps * nu_max, even slightly negative: that is expected and harmless.
+    if (es.info() == Eigen::Success && es.eigenvalues()(nv - nf) > 0) {
+      lambda.resize(nf);
+      phi.resize(n, nf);
+      for (int j = 0; j < nf; ++j) {
+        const double nu = es.eigenvalues()(nv - 1 - j);  // largest nu = lowest lambda
+        lambda(j) = 1.0 / nu;
+        // phi = x / sqrt(nu): phi^T M phi = 1
+        phi.col(j) = V * (llt.matrixU().solve(es.eigenvectors().col(nv - 1 - j)) / std::sqrt(nu));
+      }
+      return;
+    }
+  }
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kv, Mv);
+  if (es.info() != Eigen::Success)
+    throw std::runtime_error("modal reduction: dense eigen-solve failed (is M positive definite?)");
+  lambda = es.eigenvalues().head(nf);
+  phi = V * es.eigenvectors().leftCols(nf);
+}
+
+// Spectra operator y = P (K - sigma M)_ff^-1 P^T x on the M-orthogonal complement of the
+// rigid modes Z (Z^T M Z = I; P = I - Z Z^T M): x is Euclidean-projected off M Z (so that
+// K y = x is consistent), the system is solved on the DOFs not `held` (held ones stay 0) and
+// the result is M-projected off Z. With sigma = 0 and the r held DOFs chosen so that Z is
+// nonsingular on them, the solution is K's exact inverse on the complement (any solution
+// of K y = x plus a rigid motion that zeroes the held DOFs): eigenvalues 1 / lambda of the
+// flexible modes, 0 for the rigid ones. With no DOF held and sigma < 0 it is the shifted
+// inverse, 1 / (lambda - sigma), deflated.
+class DeflatedShiftInvert {
+ public:
+  using Scalar = double;
+  DeflatedShiftInvert(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, const Eigen::MatrixXd& MZ,
+                      const std::vector<int>& held)
+      : K_(K), M_(M), Z_(Z), MZ_(MZ), row_(K.rows(), 0) {
+    for (int d : held) row_[d] = -1;
+    for (int i = 0, k = 0; i < static_cast<int>(row_.size()); ++i)
+      if (row_[i] >= 0) row_[i] = k++;
+    nf_ = static_cast<int>(K.rows() - held.size());
+    b_.resize(nf_);
+  }
+  Eigen::Index rows() const { return K_.rows(); }
+  Eigen::Index cols() const { return K_.rows(); }
+  bool ok() const { return ok_; }
+  void set_shift(double sigma) {
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(K_.nonZeros() + M_.nonZeros());
+    for (const SpMat* A : {&K_, &M_}) {
+      const double f = A == &K_ ? 1.0 : -sigma;
+      if (f == 0) continue;
+      for (int c = 0; c < A->outerSize(); ++c)
+        for (SpMat::InnerIterator it(*A, c); it; ++it)
+          if (row_[it.row()] >= 0 && row_[it.col()] >= 0) t.emplace_back(row_[it.row()], row_[it.col()], f * it.value());
+    }
+    SpMat A(nf_, nf_);
+    A.setFromTriplets(t.begin(), t.end());
+    ldlt_.compute(A);
+    ok_ = ldlt_.info() == Eigen::Success;
+  }
+  void perform_op(const double* x_in, double* y_out) const {
+    const Eigen::Map<const Eigen::VectorXd> x(x_in, K_.rows());
+    Eigen::Map<Eigen::VectorXd> y(y_out, K_.rows());
+    const Eigen::VectorXd xp = x - MZ_ * (Z_.transpose() * x);
+    for (int i = 0; i < static_cast<int>(row_.size()); ++i)
+      if (row_[i] >= 0) b_(row_[i]) = xp(i);
+    const Eigen::VectorXd yf = ldlt_.solve(b_);
+    for (int i = 0; i < static_cast<int>(row_.size()); ++i) y(i) = row_[i] >= 0 ? yf(row_[i]) : 0.0;
+    y -= Z_ * (MZ_.transpose() * y);
+  }
+
+ private:
+  const SpMat& K_;
+  const SpMat& M_;
+  const Eigen::MatrixXd& Z_;
+  const Eigen::MatrixXd& MZ_;
+  std::vector<int> row_;  // row of each DOF in the factorised block, -1 if held
+  int nf_ = 0;
+  mutable Eigen::VectorXd b_;
+  Eigen::SimplicialLDLT<SpMat> ldlt_;
+  bool ok_ = false;
+};
+
+// Sparse solve of the nf lowest flexible modes (Spectra shift-and-invert Lanczos, deflated).
+void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, const Eigen::MatrixXd& MZ, int nf,
+                    Eigen::VectorXd& lambda, Eigen::MatrixXd& phi) {
+  const int n = static_cast<int>(K.rows()), r = static_cast<int>(Z.cols());
+  // Hold r DOFs on which Z is best conditioned (column-pivoted QR of Z^T): K restricted to the
+  // others is positive definite unless there is a mechanism.
+  std::vector<int> held;
+  if (r > 0) {
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Z.transpose());
+    for (int j = 0; j < r; ++j) held.push_back(qr.colsPermutation().indices()(j));
+  }
+  const int ncv = std::min(n - r, std::max(2 * nf + 1, nf + 20));
+  // Start vector: fixed pseudo-random (repeatable), M-projected off the rigid modes.
+  Eigen::VectorXd v0(n);
+  for (int i = 0; i < n; ++i) v0(i) = std::sin(1.0 + 12.9898 * i) + 0.1;
+  v0 -= Z * (MZ.transpose() * v0);
+  auto solve = [&](const std::vector<int>& hold, double sigma) -> bool {
+    try {
+      DeflatedShiftInvert op(K, M, Z, MZ, hold);
+      Spectra::SparseSymMatProd<double> bop(M);
+      Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
+          geigs(op, bop, nf, ncv, sigma);
+      if (!op.ok()) return false;
+      geigs.init(v0.data());
+      geigs.compute(Spectra::SortRule::LargestMagn, 2000, 1e-12);
+      if (geigs.info() != Spectra::CompInfo::Successful) return false;
+      Eigen::MatrixXd vecs = geigs.eigenvectors();
+      if (!vecs.allFinite()) return false;
+      vecs -= Z * (MZ.transpose() * vecs);
+      rayleighRitz(K, M, vecs, lambda, phi);
+      return lambda.allFinite();
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
+  if (solve(held, 0.0)) return;
+  // A zero pivot (a DOF nothing holds, a mechanism): shift instead, sigma = -delta with
+  // K + delta M positive definite in floating point. The rigid modes are deflated, so delta
+  // only has to dominate the round-off of K in the zero-energy directions, about w eps
+  // max(K_ii) per unit of max(M_ii); 1e3 above that. (Only a refused model takes this path:
+  // convergence may be slower when delta is above the lowest flexible eigenvalues.)
+  double kmax = 0, mmax = 0;
+  for (int i = 0; i < n; ++i) {
+    kmax = std::max(kmax, std::abs(K.coeff(i, i)));
+    mmax = std::max(mmax, std::abs(M.coeff(i, i)));
+  }
+  const double delta = 1e3 * 64 * kEps * (mmax > 0 ? kmax / mmax : 1.0);
+  if (solve({}, -delta)) return;
+  throw std::runtime_error("modal reduction: Spectra shift-invert Lanczos did not converge for " + std::to_string(nf) +
+                           " flexible modes of a " + std::to_string(n) + "-DOF model");
+}
+
+// Zero-energy modes among the flexible ones: the Rayleigh quotient rho = phi^T K phi of a
+// mode with K phi = 0 is pure round-off. Each term phi_i (K phi)_i errs by at most
+// w eps |phi_i| (|K| |phi|)_i (w = most nonzeros per row); with random signs the sum errs by
+// about w eps || phi o (|K| |phi|) ||_2 (the root-sum-square rule; the worst case, all signs
+// alike, w eps |phi|^T |K| |phi|, would class the first mode of a 10000-element free beam as
+// zero energy: 1.7e-14 of |phi|^T |K| |phi| is its lambda at 5000 elements and it falls as
+// elements^-4). A mode at or below that floor is a mechanism; lambda is set to 0. A negative
+// lambda beyond it means K is not positive semidefinite.
+int classifyZeroEnergy(const SpMat& K, const Eigen::MatrixXd& phi, int first, Eigen::VectorXd& lambda) {
+  int w = 1;
+  for (int c = 0; c < K.outerSize(); ++c) w = std::max(w, static_cast<int>(K.outerIndexPtr()[c + 1] - K.outerIndexPtr()[c]));
+  const SpMat absK = K.cwiseAbs();
+  int count = 0;
+  for (int j = first; j < lambda.size(); ++j) {
+    const Eigen::VectorXd p = phi.col(j);
+    const double rho = p.dot(K * p);
+    const double floor = w * kEps * p.cwiseProduct(absK * p.cwiseAbs()).norm();
+    if (std::abs(rho) <= floor || std::abs(lambda(j)) <= floor) {
+      lambda(j) = 0;
+      ++count;
+    } else if (lambda(j) < 0) {
+      throw std::invalid_argument("stiffness: eigenvalue " + std::to_string(lambda(j)) +
+                                  " < 0, expected K positive semidefinite");
+    }
+  }
+  return count;
 }
 
 }  // namespace
 
-Modes lowestModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
-                  int m, double rigid_tol) {
+Modes lowestModes(const SpMat& K, const SpMat& M, int m, const Eigen::Ref<const Eigen::MatrixXd>& rigid) {
   const int n = static_cast<int>(K.rows());
   if (K.cols() != n || M.rows() != n || M.cols() != n)
     throw std::invalid_argument("lowestModes: K is " + std::to_string(K.rows()) + "x" + std::to_string(K.cols()) +
@@ -39,126 +235,53 @@ Modes lowestModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatri
   if (m < 1 || m > n)
     throw std::invalid_argument("modes: found " + std::to_string(m) + ", expected 1 <= modes <= " +
                                 std::to_string(n) + " (the number of free DOFs)");
+  if (rigid.rows() != n || rigid.cols() > n)
+    throw std::invalid_argument("lowestModes: rigid-body basis is " + std::to_string(rigid.rows()) + "x" +
+                                std::to_string(rigid.cols()) + ", expected " + std::to_string(n) + " rows");
+  // Rigid modes, M-orthonormal: Z = rigid L^-T with L L^T = rigid^T M rigid.
+  Eigen::MatrixXd Z = rigid;
+  const int r = static_cast<int>(Z.cols());
+  if (r > 0) {
+    const Eigen::MatrixXd G = Z.transpose() * (M * Z);
+    const Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (G + G.transpose()));
+    if (llt.info() != Eigen::Success)
+      throw std::invalid_argument("lowestModes: the rigid-body basis is rank deficient, expected independent columns");
+    Z = llt.matrixU().solve<Eigen::OnTheRight>(Z);  // Z U^-1 = Z L^-T
+  }
+  const Eigen::MatrixXd MZ = M * Z;
   Modes out;
-  bool k_definite = false;  // K proved positive definite (dense inverted solve): no rigid modes
-  // Scale of the spectrum for the shift and the rigid-mode threshold.
-  double kmax = 0, mmax = 0;
-  for (int i = 0; i < n; ++i) {
-    kmax = std::max(kmax, std::abs(K.coeff(i, i)));
-    mmax = std::max(mmax, std::abs(M.coeff(i, i)));
+  const int nf = std::max(0, std::min(m - r, n - r));
+  Eigen::VectorXd lf;
+  Eigen::MatrixXd pf;
+  if (nf > 0) {
+    if (n <= 600 || 3 * m > n) denseFlexible(K, M, MZ, nf, lf, pf);
+    else sparseFlexible(K, M, Z, MZ, nf, lf, pf);
   }
-  const double lambda_scale = mmax > 0 ? kmax / mmax : 1.0;
+  out.rigid = std::min(m, r);
+  out.lambda = Eigen::VectorXd::Zero(out.rigid + nf);
+  out.phi.resize(n, out.rigid + nf);
+  out.phi.leftCols(out.rigid) = Z.leftCols(out.rigid);
+  out.lambda.tail(nf) = lf;
+  out.phi.rightCols(nf) = pf;
+  out.zero_energy = classifyZeroEnergy(K, out.phi, out.rigid, out.lambda);
+  // Zeroed modes first (stable: the rigid ones keep their place).
+  std::vector<int> order(out.lambda.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return out.lambda(a) < out.lambda(b); });
+  const Eigen::VectorXd l = out.lambda;
+  const Eigen::MatrixXd p = out.phi;
+  for (int j = 0; j < static_cast<int>(order.size()); ++j) {
+    out.lambda(j) = l(order[j]);
+    out.phi.col(j) = p.col(order[j]);
+  }
+  out.rigid_source = "given (" + std::to_string(r) + " rigid-body modes)";
+  return out;
+}
 
-  if (n <= 600 || 3 * m > n) {
-    // Small problem: dense generalized solve (all modes), keep the lowest m.
-    const Eigen::MatrixXd Kd(K), Md(M);
-    // K M-solve: eigenvalue errors are about eps * lambda_max, so when lambda_max / lambda_1
-    // exceeds ~1e12 (a 5 mm element next to 4 m ones: tiny rotary masses on huge stiffnesses)
-    // the lowest modes are lost in round-off and even read as rigid. When K is positive
-    // definite (same test as the sparse branch), solve M x = nu K x instead (nu = 1/lambda):
-    // its errors are eps * nu_max = eps / lambda_1, so the lowest modes keep full accuracy.
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
-    const bool k_pd = ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() > 1e-13 * ldlt.vectorD().maxCoeff();
-    bool done = false;
-    if (k_pd) {
-      // K = L L^T, C = L^-1 M L^-T, C y = nu y, x = L^-T y (x^T K x = 1, x^T M x = nu).
-      const Eigen::LLT<Eigen::MatrixXd> llt(Kd);
-      if (llt.info() == Eigen::Success) {
-        Eigen::MatrixXd C = llt.matrixL().solve(Md);
-        C = llt.matrixL().solve(C.transpose()).eval();
-        C = 0.5 * (C + C.transpose()).eval();
-        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(C);  // nu ascending
-        // Only the m largest nu are used; the smallest (the stiffest modes) may come out at
-        // round-off, eps * nu_max, even slightly negative: that is expected and harmless.
-        if (es.info() == Eigen::Success && es.eigenvalues()(n - m) > 0) {
-          out.lambda.resize(m);
-          out.phi.resize(n, m);
-          for (int j = 0; j < m; ++j) {
-            const double nu = es.eigenvalues()(n - 1 - j);  // largest nu = lowest lambda
-            out.lambda(j) = 1.0 / nu;
-            // phi = x / sqrt(nu): phi^T M phi = 1
-            out.phi.col(j) = llt.matrixU().solve(es.eigenvectors().col(n - 1 - j)) / std::sqrt(nu);
-          }
-          done = true;
-          k_definite = true;
-        }
-      }
-    }
-    if (!done) {
-      Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kd, Md);
-      if (es.info() != Eigen::Success)
-        throw std::runtime_error("modal reduction: dense eigen-solve failed (is M positive definite?)");
-      out.lambda = es.eigenvalues().head(m);
-      out.phi = es.eigenvectors().leftCols(m);
-    }
-  } else {
-    // Shift-and-invert Lanczos (Spectra) about sigma <= 0. First try sigma = 0 (a supported
-    // structure: K is positive definite). A free structure has rigid-body modes, K is
-    // singular and the factorisation of K fails or is useless: shift to sigma = -delta with
-    // delta well below the first flexible eigenvalue but far above round-off of K
-    // (eps * lambda_max), retried once with delta from the first pass.
-    using OpType = Spectra::SymShiftInvert<double, Eigen::Sparse, Eigen::Sparse>;
-    using BOpType = Spectra::SparseSymMatProd<double>;
-    const int ncv = std::min(n, std::max(2 * m + 1, m + 20));
-    auto solve = [&](double sigma, Eigen::MatrixXd& vecs, Eigen::VectorXd& vals) -> bool {
-      try {
-        OpType op(K, M);
-        BOpType bop(M);
-        Spectra::SymGEigsShiftSolver<OpType, BOpType, Spectra::GEigsMode::ShiftInvert> geigs(op, bop, m, ncv, sigma);
-        geigs.init();
-        geigs.compute(Spectra::SortRule::LargestMagn, 2000, 1e-12);
-        if (geigs.info() != Spectra::CompInfo::Successful) return false;
-        vals = geigs.eigenvalues();
-        vecs = geigs.eigenvectors();
-        return vals.allFinite() && vecs.allFinite();
-      } catch (const std::exception&) {
-        return false;
-      }
-    };
-    Eigen::MatrixXd vecs;
-    Eigen::VectorXd vals;
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(K);
-    const bool k_pd = ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() > 1e-13 * ldlt.vectorD().maxCoeff();
-    bool ok = false;
-    if (k_pd) ok = solve(0.0, vecs, vals);
-    if (!ok) {
-      double delta = 1e-9 * lambda_scale;
-      ok = solve(-delta, vecs, vals);
-      if (ok) {
-        // If no computed eigenvalue is well above delta the flexible ones cluster at the
-        // shift and Lanczos separates them poorly: shift closer to zero.
-        const bool clustered = std::none_of(vals.data(), vals.data() + vals.size(),
-                                            [&](double v) { return v > 1e3 * delta; });
-        if (clustered) {
-          delta = std::max(1e-3 * vals.maxCoeff(), 1e-14 * lambda_scale);
-          ok = solve(-delta, vecs, vals);
-        }
-      }
-    }
-    if (!ok) throw std::runtime_error("modal reduction: Spectra shift-invert Lanczos did not converge for " +
-                                      std::to_string(m) + " modes of a " + std::to_string(n) + "-DOF model");
-    rayleighRitz(K, M, vecs, out);
-  }
-  // Rigid-body modes: eigenvalues at the round-off level of K (eps * lambda_scale, times a
-  // safety factor), or below rigid_tol^2 of the largest computed eigenvalue.
-  const double rigid_abs = 1e-10 * lambda_scale;
-  const double rigid_rel = rigid_tol * rigid_tol * out.lambda.maxCoeff();
-  out.rigid = 0;
-  // (The diagonal ratio lambda_scale can exceed the true lambda_1 by 1e14 when a 5 mm element
-  // sits next to 4 m ones, 12 EI / l^3 being huge: a K known to be positive definite has no
-  // rigid-body modes, whatever the thresholds say.)
-  for (int i = 0; i < out.lambda.size() && !k_definite; ++i) {
-    if (std::abs(out.lambda(i)) <= std::max(rigid_abs, rigid_rel) && out.lambda.maxCoeff() > 0) {
-      out.rigid++;
-      out.lambda(i) = 0;  // exact zero: a rigid mode has no strain energy
-    }
-  }
-  for (int i = 0; i < out.lambda.size(); ++i) {
-    if (out.lambda(i) < 0 && out.lambda(i) > -1e-8 * lambda_scale) out.lambda(i) = 0;
-    if (out.lambda(i) < 0)
-      throw std::invalid_argument("stiffness: eigenvalue " + std::to_string(out.lambda(i)) +
-                                  " < 0, expected K positive semidefinite");
-  }
+Modes lowestModes(const FeModel& model, int m) {
+  const RigidBodyModes rb = rigidBodyModes(model);
+  Modes out = lowestModes(model.K, model.M, m, rb.basis);
+  out.rigid_source = "from the geometry: " + rb.summary();
   return out;
 }
 

@@ -2,24 +2,12 @@
 
 #include <Eigen/Geometry>
 
+#include "flextrack/rigid_body.hpp"
+
 namespace flextrack::detail {
 namespace {
 
 const char* kAxis = "xyz";
-
-// Rigid-body field of a body over its free DOFs: translation t at every node (rotations 0), or
-// the infinitesimal rotation about axis a (translation a x X, nodal rotations a).
-Eigen::VectorXd rigidField(const FeModel& m, const Eigen::Vector3d& t, const Eigen::Vector3d& a) {
-  Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
-  for (int node = 0; node < m.numNodes(); ++node) {
-    const Eigen::Vector3d u = t + a.cross(Eigen::Vector3d(m.nodes.row(node).transpose()));
-    for (int c = 0; c < 3; ++c) {
-      if (m.dof(node, c) >= 0) r(m.dof(node, c)) = u(c);
-      if (m.dof(node, 3 + c) >= 0) r(m.dof(node, 3 + c)) = a(c);
-    }
-  }
-  return r;
-}
 
 }  // namespace
 
@@ -34,8 +22,8 @@ MomentumBalance::MomentumBalance(const ReducedModel& model) : model_(model) {
 
   for (int c = 0; c < dim; ++c) {
     const Eigen::Vector3d t = Eigen::Vector3d::Unit(c);
-    const Eigen::VectorXd M1r = s1.M * rigidField(s1, t, zero);
-    const Eigen::VectorXd M2r = s2.M * rigidField(s2, t, zero);
+    const Eigen::VectorXd M1r = s1.M * rigidBodyField(s1, t, zero);
+    const Eigen::VectorXd M2r = s2.M * rigidBodyField(s2, t, zero);
     lin_.push_back(LinearRows{phi1.transpose() * M1r, red.phiTilde2.transpose() * M2r, red.phi2n.transpose() * M2r});
   }
 
@@ -47,7 +35,7 @@ MomentumBalance::MomentumBalance(const ReducedModel& model) : model_(model) {
     const Eigen::Vector3d a = Eigen::Vector3d::Unit(ax);
     const Eigen::Vector3d h3 = ck.direction().cross(a);
     AngularRows r;
-    r.l1 = phi1.transpose() * (s1.M * rigidField(s1, zero, a));
+    r.l1 = phi1.transpose() * (s1.M * rigidBodyField(s1, zero, a));  // rotation about the origin
     r.lam_l1 = lam1.cwiseProduct(r.l1);
     r.d1_l1 = model.D1().transpose() * r.l1;
     r.r0.resize(nc);

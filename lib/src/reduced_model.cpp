@@ -91,7 +91,7 @@ ReducedModel::ReducedModel(ModelSpec spec)
     throw std::invalid_argument("loads.gravity: found a non-finite component, expected finite [m/s^2]");
 
   // Body 1: modal reduction, Eqs. (19)-(20).
-  modes1_ = lowestModes(s1.K, s1.M, spec_.structure_modes);
+  modes1_ = lowestModes(s1, spec_.structure_modes);  // rigid-body count from the geometry
   m1_ = static_cast<int>(modes1_.lambda.size());
 
   // Body 2: boundary coordinates retained, Eqs. (23)-(25).

@@ -15,6 +15,7 @@
 
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"
+#include "flextrack/rigid_body.hpp"
 
 namespace flextrack::detail {
 
@@ -132,10 +133,13 @@ DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes) {
 
 
 
-/// The number of rigid-body (zero-frequency) modes must match the supports: `rigid_body_modes`
-/// when given, else 0 for a structure with `supports` or a beam with supported ends. A
-/// mismatch is a mechanism (a missing support, a node held by nothing) or a support where none
-/// was meant. Free structures without the key are not checked.
+/// The number of rigid-body modes must match the supports: `rigid_body_modes` when given, else
+/// 0 for a structure with `supports` or a beam with supported ends. The count is that of the
+/// rigid motions the supports leave strain free (rigidBodyModes: the geometry, not the
+/// eigenvalues); a mismatch is a missing support or one where none was meant. Then no mode
+/// beyond them may have zero energy (a node or DOF that nothing holds, a truss that racks):
+/// the lowest few modes are computed and one at the round-off floor of its Rayleigh quotient
+/// is a mechanism. Free structures without the key are not checked.
 void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type) {
   int expected = -1;
   std::string why;
@@ -150,20 +154,32 @@ void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string
     why = "a beam with supported ends (pinned-pinned unless \"ends\" says otherwise)";
   }
   if (expected < 0) return;
+  const JsonValue& at = o.has("rigid_body_modes") ? o.at("rigid_body_modes") : o;
+  const RigidBodyModes rb = rigidBodyModes(m);
+  const int r = rb.count();
+  if (r != expected) {
+    std::ostringstream os;
+    os << "the structure has " << r << " rigid-body (zero-frequency) mode" << (r == 1 ? "" : "s") << ", expected "
+       << expected << " for " << why
+       << (r > expected ? ": a mechanism (supports that leave it free to move as a rigid body)" : ": more supports than meant")
+       << "; " << rb.summary();
+    at.failMessage(os.str());
+  }
   const int n = m.numDofs();
-  const int k = std::min(n, expected + 7);  // a body has at most 6 rigid-body modes: count them all
+  const int k = std::min(n, r + 6);  // the lowest 6 modes beyond the rigid ones
+  if (k <= r) return;
   Modes modes;
   try {
-    modes = lowestModes(m.K, m.M, k);
+    modes = lowestModes(m.K, m.M, k, rb.basis);
   } catch (const std::exception& e) {
-    o.failMessage(std::string("cannot count the structure's rigid-body modes: ") + e.what());
+    o.failMessage(std::string("cannot compute the structure's lowest modes: ") + e.what());
   }
-  if (modes.rigid != expected) {
-    const JsonValue& at = o.has("rigid_body_modes") ? o.at("rigid_body_modes") : o;
+  if (modes.zero_energy > 0) {
     std::ostringstream os;
-    os << "the structure has " << (modes.rigid == k && k < n ? "at least " : "") << modes.rigid
-       << " rigid-body (zero-frequency) mode" << (modes.rigid == 1 ? "" : "s") << ", expected " << expected << " for "
-       << why << (modes.rigid > expected ? ": a mechanism (a DOF or node that nothing restrains)" : ": more supports than meant");
+    os << "the structure has " << (modes.firstFlexible() == k && k < n ? "at least " : "") << modes.zero_energy
+       << " zero-energy mode" << (modes.zero_energy == 1 ? "" : "s") << " besides its " << r
+       << " rigid-body mode" << (r == 1 ? "" : "s") << " (strain energy at the round-off floor of K), expected none"
+       << ": a mechanism (a DOF or node that nothing restrains, or a truss that can rack)";
     at.failMessage(os.str());
   }
 }
@@ -452,16 +468,17 @@ int readModes(const JsonValue& o, const std::string& key, int fallback, int avai
 /// First flexible frequency of the structure [rad/s].
 double firstFlexibleOmega(const FeModel& m, const JsonValue& where) {
   const int n = m.numDofs();
-  const int k = std::min(n, 8);  // free-free 3D: 6 rigid modes, then the first flexible one
+  const RigidBodyModes rb = rigidBodyModes(m);
+  const int k = std::min(n, rb.count() + 2);  // the rigid ones, then the first flexible one
   Modes modes;
   try {
-    modes = lowestModes(m.K, m.M, k);
+    modes = lowestModes(m.K, m.M, k, rb.basis);
   } catch (const std::exception& e) {
     where.failMessage(std::string("cannot compute the structure's first frequency: ") + e.what());
   }
-  if (modes.rigid >= modes.lambda.size())
+  if (modes.firstFlexible() >= modes.lambda.size())
     where.failMessage("the structure has no flexible mode among its lowest " + std::to_string(k));
-  return std::sqrt(std::max(0.0, modes.lambda(modes.rigid)));
+  return std::sqrt(std::max(0.0, modes.lambda(modes.firstFlexible())));
 }
 
 // ---------------------------------------------------------------- motion helpers

@@ -141,7 +141,7 @@ struct Frequencies {
 
 Frequencies flexibleFrequencies(const flextrack::FeModel& model) {
   // 3 rigid modes (free-free, planar) + 3 flexible.
-  const flextrack::Modes modes = flextrack::lowestModes(model.K, model.M, 6);
+  const flextrack::Modes modes = flextrack::lowestModes(model, 6);
   Frequencies f;
   f.rigid = modes.rigid;
   if (modes.rigid != 3)
@@ -379,7 +379,7 @@ int main(int argc, char** argv) {
     // Shape of the first flexible mode on the rail (top chord): a beam-like truss has the
     // free-free beam's tip / midspan ratio 2 / -1.2147 = -1.6466 and equal tips.
     {
-      const flextrack::Modes modes = flextrack::lowestModes(model.K, model.M, 4);
+      const flextrack::Modes modes = flextrack::lowestModes(model, 4);
       const Eigen::VectorXd phi = modes.phi.col(3);
       auto uy = [&](int node) { return phi(model.dof(node, flextrack::Uy)); };
       const int left = p.bays + 1, right = 2 * p.bays + 1, mid = p.bays + 1 + p.bays / 2;

@@ -88,7 +88,7 @@ Args parseArgs(int argc, char** argv) {
 
 double firstFlexibleOmega(const ReducedModel& model) {
   const Modes& m = model.structureModes();
-  return m.rigid < m.lambda.size() ? std::sqrt(std::max(0.0, m.lambda(m.rigid))) : 0.0;
+  return m.firstFlexible() < m.lambda.size() ? std::sqrt(std::max(0.0, m.lambda(m.firstFlexible()))) : 0.0;
 }
 
 /// Static deflection at a rail-point probe, from the full FE structure model (independent of
@@ -165,11 +165,14 @@ int commandModes(const Args& a) {
   std::cout << "scene " << scene.path << "\n"
             << "structure (" << scene.structure_type << "): " << s1.numNodes() << " nodes, "
             << s1.numDofs() << " DOFs, " << model.m1() << " modes kept, " << m1.rigid
-            << " rigid-body\n";
+            << " rigid-body\n"
+            << "  rigid-body modes " << m1.rigid_source << "\n";
+  if (m1.zero_energy > 0)
+    std::cout << "  " << m1.zero_energy << " zero-energy mode(s) that are not rigid motions: a mechanism\n";
   std::cout << "   mode   omega [rad/s]        f [Hz]\n";
   const Eigen::VectorXd w1 = m1.omega();
   for (int j = 0; j < w1.size(); ++j)
-    std::printf("  %5d  %14.6g  %12.6g%s\n", j + 1, w1(j), w1(j) / (2 * kPi), j < m1.rigid ? "  rigid" : "");
+    std::printf("  %5d  %14.6g  %12.6g%s\n", j + 1, w1(j), w1(j) / (2 * kPi), j < m1.rigid ? "  rigid" : (j < m1.firstFlexible() ? "  zero energy" : ""));
   const VehicleReduction& red = model.vehicleReduction();
   std::cout << "vehicle (" << scene.vehicle_type << "): " << s2.numNodes() << " nodes, " << s2.numDofs()
             << " DOFs, " << model.contact().numWheels() << " wheels, n_c = " << model.nc()

@@ -2,12 +2,14 @@
 /// @file
 /// Model reduction of the two bodies (paper, Sec. III-B-2).
 ///  - Body 1: lowest m1 M-normalised modes, Eqs. (19)-(20); a free structure's rigid-body
-///    modes are kept (K singular: shift-and-invert about a negative shift).
+///    modes (counted from the geometry, rigid_body.hpp) are kept and the flexible modes are
+///    computed on their M-orthogonal complement.
 ///  - Body 2: boundary (contact) coordinates kept, Eq. (23); fixed-interface modes, Eq. (24);
 ///    constraint modes phi_2ib = -K_2ii^-1 K_2ib, Eq. (25).
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <string>
 #include <vector>
 
 #include "flextrack/fe_model.hpp"
@@ -16,19 +18,37 @@ namespace flextrack {
 
 /// Lowest eigenpairs of K x = lambda M x (M SPD, K symmetric PSD).
 struct Modes {
-  Eigen::VectorXd lambda;  ///< eigenvalues omega^2 [rad^2/s^2], ascending (rigid ones ~ 0)
+  Eigen::VectorXd lambda;  ///< eigenvalues omega^2 [rad^2/s^2], ascending (rigid ones exactly 0)
   Eigen::MatrixXd phi;     ///< n x m, phi^T M phi = I
-  int rigid = 0;           ///< number with omega below the rigid-mode threshold
+  /// The first `rigid` columns of phi span rigid-body motions (lambda exactly 0): the count
+  /// given to lowestModes (from the geometry, rigidBodyModes), never read off the eigenvalues.
+  int rigid = 0;
+  /// Modes after the rigid ones whose Rayleigh quotient phi^T K phi is at its own round-off
+  /// floor (set to lambda = 0): zero-energy modes that are not rigid motions, a mechanism.
+  int zero_energy = 0;
+  std::string rigid_source;  ///< how `rigid` was found, for reports
+  /// Index of the first flexible mode (== lambda.size() if none was computed).
+  int firstFlexible() const { return rigid + zero_energy; }
   Eigen::VectorXd omega() const { return lambda.cwiseMax(0.0).cwiseSqrt(); }
 };
 
-/// Lowest m modes. Dense (Eigen GeneralizedSelfAdjointEigenSolver) for small n, else
-/// Spectra's SymGEigsShiftSolver in shift-and-invert mode about `shift` (negative, so that
-/// K - shift M is positive definite even with rigid-body modes). A mode counts as rigid when
-/// omega < rigid_tol * omega_max_computed.
-/// @throws std::invalid_argument if m < 1 or m > n; std::runtime_error if the solver fails.
-Modes lowestModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
-                  int m, double rigid_tol = 1e-6);
+/// Lowest m modes when the rigid-body modes are known: `rigid` (n x r, any basis of them,
+/// K rigid = 0 to round-off) are returned first with lambda = 0, and the m - r flexible modes
+/// are computed on their M-orthogonal complement (deflated, so nothing is classified by a
+/// threshold and the lowest flexible modes keep their accuracy on fine meshes). Dense
+/// (Eigen) for small n, else Spectra's shift-and-invert Lanczos about 0 with r DOFs held to
+/// make the factorised block nonsingular (docs/theory.md, "Rigid-body modes"). Modes beyond
+/// the rigid ones at the round-off floor of their Rayleigh quotient are counted in
+/// zero_energy (a mechanism).
+/// @param m number of modes, 1 <= m <= n; r > m returns m rigid modes.
+/// @throws std::invalid_argument if m < 1 or m > n, the sizes disagree, or K has a negative
+///   eigenvalue beyond round-off; std::runtime_error if the solver fails.
+Modes lowestModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M, int m,
+                  const Eigen::Ref<const Eigen::MatrixXd>& rigid);
+
+/// Lowest m modes of a body: lowestModes(K, M, m, rigidBodyModes(model).basis), with
+/// Modes::rigid_source telling how the rigid count was found.
+Modes lowestModes(const FeModel& model, int m);
 
 /// Body-2 reduction with boundary coordinates retained (Eqs. 23-25).
 struct VehicleReduction {
