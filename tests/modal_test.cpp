@@ -49,7 +49,11 @@ double absEnergy(const Eigen::SparseMatrix<double>& K, const Eigen::VectorXd& ph
 /// Most nonzeros in one column of K (K symmetric: in one row).
 int maxNonzerosPerRow(const Eigen::SparseMatrix<double>& K) {
   int w = 0;
-  for (int c = 0; c < K.outerSize(); ++c) w = std::max(w, static_cast<int>(K.outerIndexPtr()[c + 1] - K.outerIndexPtr()[c]));
+  for (int c = 0; c < K.outerSize(); ++c) {
+    int nnz = 0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, c); it; ++it) ++nnz;
+    w = std::max(w, nnz);
+  }
   return w;
 }
 

@@ -206,7 +206,11 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
 // lambda beyond it means K is not positive semidefinite.
 int classifyZeroEnergy(const SpMat& K, const Eigen::MatrixXd& phi, int first, Eigen::VectorXd& lambda) {
   int w = 1;
-  for (int c = 0; c < K.outerSize(); ++c) w = std::max(w, static_cast<int>(K.outerIndexPtr()[c + 1] - K.outerIndexPtr()[c]));
+  for (int c = 0; c < K.outerSize(); ++c) {
+    int nnz = 0;
+    for (SpMat::InnerIterator it(K, c); it; ++it) ++nnz;
+    w = std::max(w, nnz);
+  }
   const SpMat absK = K.cwiseAbs();
   int count = 0;
   for (int j = first; j < lambda.size(); ++j) {

@@ -50,32 +50,37 @@ RigidBodyModes rigidBodyModes(const FeModel& model) {
   while (rank < k && svd_r.singularValues()(rank) > 100 * k * eps * svd_r.singularValues()(0)) ++rank;
   out.fields = rank;
   const Eigen::MatrixXd Q = svd_r.matrixU().leftCols(rank);
-  // Null space of K Q. An exact rigid motion q gives K q = 0 in exact arithmetic; computed,
-  // each entry of K q is a sum of at most w products (w = most nonzeros in a row) and errs by
-  // at most gamma_w (|K| |q|)_i (Higham, Sec. 3.5), so sigma_i(fl(K Q)) <= w eps || |K| |Q| ||_F
-  // for a rigid direction. Q carries a few eps of rounding per entry (coordinates, the SVD),
-  // which K multiplies in the same |K| |Q| pattern: tol = 10 w eps || |K| |Q| ||_F. A support
-  // makes K q the reactions -K_fs q_s: of the order of the stiffness next to the support
-  // times q_s ~ |q| / sqrt(nodes), 1e-3 ||K|| or more at 1e6 DOFs, ten orders above tol.
+  // Null space of K Q, tested row by row against the round-off of the product. An exact
+  // rigid motion q = Q v (|v| = 1) gives K q = 0 in exact arithmetic; computed, entry i is a
+  // sum of at most w products (w = most nonzeros in a row) and errs by at most
+  // gamma_w (|K| |Q| |v|)_i <= w eps d_i, d_i = (|K| |Q| 1)_i (Higham, Sec. 3.5). Q carries a few
+  // eps of rounding per entry (coordinates, the SVD), which K multiplies in the same pattern.
+  // So with the rows of K Q scaled by 1 / d_i, a rigid direction has every entry below
+  // w eps and a 2-norm below w eps sqrt(n): tol = 10 w eps sqrt(n). The scaling matters: a
+  // global ||K|| would compare a support's axial reaction EA / l with the bending stiffness
+  // 12 EI / l^3 of the finest elements, a ratio that falls as l^2 on a refined beam. A
+  // support makes the rows next to it the reactions -K_fs q_s, of the order of d_i there:
+  // scaled entries of order one, ten orders above tol at 1e6 DOFs. (Row scaling by positive
+  // factors does not change the null space.)
   const Eigen::SparseMatrix<double>& K = model.K;
-  int w = 0;
+  int w = 1;
   for (int col = 0; col < K.outerSize(); ++col) {
     int nnz = 0;
     for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it) ++nnz;
     w = std::max(w, nnz);
   }
-  const Eigen::MatrixXd KQ = K * Q;
-  const Eigen::MatrixXd absKQ = K.cwiseAbs() * Q.cwiseAbs();
-  const double tol = 10 * std::max(w, 1) * eps * absKQ.norm();
+  Eigen::MatrixXd KQ = K * Q;
+  const Eigen::VectorXd d = (K.cwiseAbs() * Q.cwiseAbs()).rowwise().sum();
+  for (int i = 0; i < n; ++i) KQ.row(i) *= d(i) > 0 ? 1.0 / d(i) : 0.0;  // d_i = 0: K q = 0 there
+  const double tol = 10 * w * eps * std::sqrt(static_cast<double>(n));
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd_k(KQ, Eigen::ComputeThinV);
   const Eigen::VectorXd& s = svd_k.singularValues();  // descending
   int first_null = rank;
   while (first_null > 0 && s(first_null - 1) <= tol) --first_null;
   const int r = rank - first_null;
   out.basis = Q * svd_k.matrixV().rightCols(r);
-  // (tol = 0 only for K = 0: every field is rigid, nothing to compare.)
-  if (r > 0) out.rigid_residual = tol > 0 ? s(first_null) / tol : 0;
-  if (first_null > 0) out.nearest_other = tol > 0 ? s(first_null - 1) / tol : std::numeric_limits<double>::infinity();
+  if (r > 0) out.rigid_residual = s(first_null) / tol;
+  if (first_null > 0) out.nearest_other = s(first_null - 1) / tol;
   return out;
 }
 

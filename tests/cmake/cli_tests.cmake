@@ -79,6 +79,25 @@ if(TARGET flextrack_cli)
   set_tests_properties(cli_modes_example1 PROPERTIES
     PASS_REGULAR_EXPRESSION "omega \\[rad/s\\].*\n +1 +35\\.756 +5\\.6907.*0 internal DOFs")
 
+  # Issue 9: the free-free steel beam (10 m, E 2.1e11, A 0.01, I 1e-5, rho 7850) at 1500
+  # elements has 3 rigid-body modes, counted from the geometry (the command says so), and its
+  # first flexible mode is the analytic 22.373 sqrt(EI / (rho A L^4)) = 36.5936 rad/s
+  # (Hermite FE error 2e-10, round-off 5e-6 at this size). Before the fix: 6 "rigid" modes.
+  file(WRITE ${FT_CLI_DIR}/free_beam_1500.json [=[
+{
+  "structure": {"type": "beam", "length": 10.0, "elements": 1500, "E": 2.1e11, "A": 0.01,
+                "I": 1e-5, "rho": 7850, "ends": "free-free", "modes": 5},
+  "vehicle": {"type": "point_mass", "mass": 100},
+  "motion": {"type": "constant_speed", "speed": 10},
+  "integrator": {"dt": 1e-3},
+  "time": {"end": 1.0}
+}
+]=])
+  add_test(NAME cli_modes_free_beam_fine_mesh
+    COMMAND $<TARGET_FILE:flextrack_cli> modes ${FT_CLI_DIR}/free_beam_1500.json)
+  set_tests_properties(cli_modes_free_beam_fine_mesh PROPERTIES
+    PASS_REGULAR_EXPRESSION "3 rigid-body\n  rigid-body modes from the geometry: 3 of 3 rigid-body fields strain free.*\n +3 +0 +0  rigid\n +4 +36\.593")
+
   # Modes of the 3D transporter: 6 fixed-interface vehicle modes listed, structure supported.
   add_test(NAME cli_modes_transporter3d
     COMMAND $<TARGET_FILE:flextrack_cli> modes ${FT_MODELS}/transporter3d.json)

@@ -37,9 +37,9 @@ struct RigidBodyModes {
 /// Rigid-body modes of `model` from its geometry: R = the rigid-body fields (dim translations,
 /// rotations about the axes through the centroid of the nodes: 1 in 2D, 3 in 3D) on the free
 /// DOFs, Q an orthonormal basis of their span, and the count r = dim null(K Q) from the
-/// singular values of K Q against the round-off bound of the product (see the .cpp). A support
-/// makes reactions of the order of the stiffness of the members next to it, far above that
-/// bound. Costs one sparse product with k <= 6 columns and an SVD of an n x k matrix.
+/// singular values of K Q, each row scaled by its round-off scale (|K| |Q| 1)_i, against the
+/// round-off bound of the product (derived in the .cpp). A support makes reactions of the
+/// order of that scale in the rows next to it, far above the bound. Costs one sparse product with k <= 6 columns and an SVD of an n x k matrix.
 /// Assumes the DOF map names global components (translations and rotations of the nodes).
 RigidBodyModes rigidBodyModes(const FeModel& model);
 
