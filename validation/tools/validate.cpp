@@ -93,7 +93,9 @@ Settings parse(int argc, char** argv) {
     s.conv_steps = {1000, 4000, 16000, 64000};
     s.simbody_acc = {1e-4, 1e-6};
     s.simbody_ref = 1e-9;
-    if (s.elements == 0) s.elements = 12;  // as quick: a 20-element mesh took 6 min per case
+    // The scene files' 40-element mesh (the paper's): since the constraint accessor fix a
+    // 40-element Simbody crossing takes ~40 s, not the 530-940 s that once made this 12.
+    if (s.elements == 0) s.elements = -1;
     s.series_n = {4, 8, 16, 32, 64};
     s.series_ref = 128;
   }
@@ -448,6 +450,9 @@ int main(int argc, char** argv) {
           "unconstrained structure is a coordinate), one custom rheonomic constraint per wheel with a multiplier per "
           "translation.\n\n" + sizes.markdown() + "\n";
     md += "### Headline\n\n";
+    md += "- Example 1 mesh: " + (S.elements > 0 ? std::to_string(S.elements) : std::string("40")) +
+          " beam elements" + (S.elements > 0 ? std::string(" (not the scene files' 40: the CI budget)") : std::string(" (the scene files' mesh)")) +
+          "; example 2: the calibrated truss of the scene files.\n";
     md += "- Worst reduced-vs-full-order deflection error at m1 = 8: " + num(worst8) + " (" + worst8_case + "); at m1 = 32: " +
           num(worst32) + " (" + worst32_case + ").\n";
     md += "- Speed-up over Simbody at equal error: table below (fastest reduced setting whose error against the Simbody "
