@@ -8,9 +8,21 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "energy_balance.hpp"
+#include "run_setup.hpp"
+#include "switch_points.hpp"
 #include "momentum.hpp"
 
 namespace flextrack {
+using detail::EnergyBalance;
+using detail::crossingTime;
+using detail::entersOrLeaves;
+using detail::noteDisplacedRailEnds;
+using detail::noteEntriesAndExits;
+using detail::ProbeRows;
+using detail::probeRows;
+using detail::initialDisplacement;
+using detail::refuseSlowExplicit;
 namespace {
 
 /// Eq. (62) with s(t) prescribed, as a SecondOrderSystem. evaluate() never throws (it may be
@@ -62,30 +74,6 @@ class ReducedSystem final : public SecondOrderSystem {
 
 const char* kAxis = "xyz";
 
-// Wheel w is on the structure on one side of a switch point and on rigid track on the other.
-bool entersOrLeaves(const Workspace& before, const Workspace& after, int w) {
-  const TrackZone zb = before.stencils[w].zone, za = after.stencils[w].zone;
-  return zb != za && (zb == TrackZone::Structure || za == TrackZone::Structure);
-}
-
-// Root of s(t) = s_e in [ta, tb] by bisection (s monotone there): 60 halvings reach the
-// double-precision resolution of any interval.
-double crossingTime(const MotionProfile& m, double s_e, double ta, double tb) {
-  double fa = m.s(ta) - s_e;
-  if (fa == 0) return ta;
-  for (int it = 0; it < 200 && tb - ta > 1e-15 * std::max(1.0, std::abs(tb)); ++it) {
-    const double tm = 0.5 * (ta + tb);
-    const double fm = m.s(tm) - s_e;
-    if ((fm > 0) == (fa > 0)) {
-      ta = tm;
-      fa = fm;
-    } else {
-      tb = tm;
-    }
-  }
-  return tb;
-}
-
 // The terms asked for, less those the model cannot have (their blocks are zero or absent).
 TermSet restrictTerms(const TermSet& asked, const TermSet& possible) {
   TermSet t = asked;
@@ -100,21 +88,6 @@ TermSet restrictTerms(const TermSet& asked, const TermSet& possible) {
   t.k_gamma_tilde = asked.k_gamma_tilde && possible.k_gamma_tilde;
   t.time_loads = possible.time_loads;  // loads are the scene's input
   return t;
-}
-
-// The work of the velocity updates, stated when it matters: more than 1e-3 of the peak
-// vibration energy (the energy balance itself is closed to ~1e-6 of it at the scenes' steps,
-// so such a share is the update's, not round-off or truncation).
-void noteJumpWork(RunResult& res) {
-  const double share = std::max(std::abs(res.work_jumps), res.jump_dissipation);
-  if (res.velocity_jumps == 0 || !(share > 1e-3 * res.vibration_energy_max)) return;
-  std::ostringstream os;
-  os << "the velocity updates at " << res.velocity_jumps << " switch points changed the kinetic energy by W_jumps = "
-     << res.work_jumps << " J (plastic loss " << res.jump_dissipation << " J, the rest the travel's impulsive work), "
-     << 100 * share / res.vibration_energy_max
-     << " % of the peak vibration energy: each is a plastic impulse where G_s jumps (docs/theory.md, \"Velocity "
-        "updates\"); on element boundaries it is an artefact of the axial interpolation";
-  res.notes.push_back(os.str());
 }
 
 }  // namespace
@@ -152,10 +125,6 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   const MotionProfile& motion = *run.motion;
   const int m1 = model.m1(), m2 = model.m2(), n = model.size(), nc = model.nc(), dim = model.dim();
   const ContactKinematics& ck = model.contact();
-  const FeModel& s1 = model.spec().structure;
-  const FeModel& s2 = model.spec().vehicle;
-  const Eigen::MatrixXd& phi1 = model.structureModes().phi;
-  const VehicleReduction& red = model.vehicleReduction();
 
   RunResult res;
   res.build_seconds = model.buildSeconds();
@@ -165,48 +134,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   res.integrator = integ->describe();
 
   // Probes: each a fixed linear functional of eta (precomputed rows, O(m) per sample).
-  struct ProbeRows {
-    Eigen::VectorXd r1, rc, rn;  // on eta_1, on q_2b (elastic part), on eta_2
-  };
-  std::vector<ProbeRows> prow;
   res.columns = {"t [s]", "tau [-]", "s [m]"};
-  for (size_t j = 0; j < run.probes.size(); ++j) {
-    const Probe& p = run.probes[j];
-    const std::string name = "output.probes[" + std::to_string(j) + "]";
-    ProbeRows r{Eigen::VectorXd::Zero(m1), Eigen::VectorXd::Zero(nc), Eigen::VectorXd::Zero(m2)};
-    if (p.component < 0 || p.component > 5)
-      throw std::invalid_argument(name + ".component: found " + std::to_string(p.component) + ", expected 0..5");
-    if (p.kind == Probe::Kind::StructureDof || p.kind == Probe::Kind::VehicleDof) {
-      const FeModel& body = p.kind == Probe::Kind::StructureDof ? s1 : s2;
-      if (p.node < 0 || p.node >= body.numNodes())
-        throw std::invalid_argument(name + ".node: found " + std::to_string(p.node) + ", expected a node in [0, " +
-                                    std::to_string(body.numNodes()) + ")");
-      const int d = body.dof(p.node, p.component);
-      if (d >= 0) {
-        if (p.kind == Probe::Kind::StructureDof) {
-          r.r1 = phi1.row(d).transpose();
-        } else {
-          r.rc = red.phiTilde2.row(d).transpose();
-          r.rn = red.phi2n.row(d).transpose();
-        }
-      }
-    } else {
-      if (p.rail < 0 || p.rail >= static_cast<int>(ck.rails().size()))
-        throw std::invalid_argument(name + ".rail: found " + std::to_string(p.rail) + ", expected a rail index");
-      const double L = ck.stations(p.rail).back();
-      if (!(p.position >= 0 && p.position <= L))
-        throw std::invalid_argument(name + ".position: found " + std::to_string(p.position) + " m, expected 0.." +
-                                    std::to_string(L) + " m along the rail");
-      if (p.component > 2) throw std::invalid_argument(name + ".component: rail points give translations only");
-      WheelStencil st;
-      ck.railPointStencil(p.rail, p.position, +1, st);
-      for (int c = 0; c < 12; ++c)
-        if (st.dof[c] >= 0) r.r1 += st.N(p.component, c) * phi1.row(st.dof[c]).transpose();
-    }
-    prow.push_back(std::move(r));
-    res.columns.push_back((p.label.empty() ? "probe" + std::to_string(j) : p.label) +
-                          (p.component > 2 ? " [rad]" : " [m]"));
-  }
+  const std::vector<ProbeRows> prow = probeRows(model, run, res.columns);
   if (run.wheel_forces)
     for (int k = 0; k < ck.numWheels(); ++k)
       for (int c = 0; c < dim; ++c) res.columns.push_back("F_w" + std::to_string(k) + "_" + kAxis[c] + " [N]");
@@ -242,61 +171,9 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     if (ck.zone(k, motion.s(t0)) == TrackZone::Beyond)
       throw std::invalid_argument("motion: wheel " + std::to_string(k) + " starts beyond all track at s = " +
                                   std::to_string(motion.s(t0)) + " m");
-  switch (run.initial.kind) {
-    case InitialState::Kind::Rest:
-      break;
-    case InitialState::Kind::Static: {
-      if (model.structureModes().rigid > 0)
-        throw std::invalid_argument("initial.type: 'static' needs a supported structure, found " +
-                                    std::to_string(model.structureModes().rigid) + " rigid-body modes");
-      evaluate(model, ws, motion.s(t0), 0.0, 0.0, t0, dir);
-      d0 = ws.K.partialPivLu().solve(ws.F);
-      break;
-    }
-    case InitialState::Kind::Mode: {
-      const int j = model.structureModes().rigid + run.initial.mode - 1;
-      if (run.initial.mode < 1 || j >= m1)
-        throw std::invalid_argument("initial.mode: found " + std::to_string(run.initial.mode) +
-                                    ", expected a flexible mode in 1.." +
-                                    std::to_string(m1 - model.structureModes().rigid) + " of the kept modes");
-      double peak = 0, signed_peak = 0;
-      for (int node = 0; node < s1.numNodes(); ++node)
-        for (int c = 0; c < 3; ++c) {
-          const int d = s1.dof(node, c);
-          if (d >= 0 && std::abs(phi1(d, j)) > peak) {
-            peak = std::abs(phi1(d, j));
-            signed_peak = phi1(d, j);
-          }
-        }
-      if (peak == 0) throw std::invalid_argument("initial.mode: the mode has no translation");
-      d0(j) = run.initial.amplitude / signed_peak;  // largest translation = +amplitude
-      break;
-    }
-  }
+  d0 = initialDisplacement(model, run, ws, dir);
 
-  // Explicit Runge-Kutta is only conditionally stable: its step must stay below about
-  // 2.8 / omega_max (the imaginary-axis stability limit of 4th/5th-order explicit pairs;
-  // 2 sqrt(2) for classical RK4). Refuse a run that would need more steps than allowed,
-  // naming the limit and the mode, instead of letting the adaptive control crawl.
-  if (run.integrator.kind == IntegratorKind::RungeKutta) {
-    evaluate(model, ws, motion.s(t0), sd0, motion.sDdot(t0), t0, dir);
-    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(ws.K, ws.M0, Eigen::EigenvaluesOnly);
-    const double lmax = es.info() == Eigen::Success ? es.eigenvalues().maxCoeff() : 0.0;
-    if (lmax > 0) {
-      const double wmax = std::sqrt(lmax);
-      const double h_stable = 2.8 / wmax;
-      const double steps = (run.t_end - t0) / h_stable;
-      if (steps > run.explicit_step_limit) {
-        std::ostringstream os;
-        os << "integrator.type: explicit Runge-Kutta needs steps below its stability limit " << h_stable
-           << " s, set by the highest mode kept (mode " << model.size() << " of the reduced system, omega = " << wmax
-           << " rad/s): about " << static_cast<long long>(steps) << " steps for this run, more than the limit "
-           << static_cast<long long>(run.explicit_step_limit)
-           << "; use generalized_alpha or bdf (unconditionally stable), or keep fewer modes";
-        throw std::invalid_argument(os.str());
-      }
-    }
-  }
+  if (run.integrator.kind == IntegratorKind::RungeKutta) refuseSlowExplicit(model, run, ws, dir);
 
   ReducedSystem sys(model, motion, res.terms);
   sys.side = dir;
@@ -310,23 +187,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   const int n_sub = fixed ? std::max(1, static_cast<int>(std::ceil(out_dt / run.integrator.dt - 1e-9))) : 1;
   const long n_out = std::max(1L, static_cast<long>(std::ceil((run.t_end - t0) / out_dt - 1e-9)));
 
-  std::string growth_message;
-  // Energy floor of the growth bound: the vehicle's travel kinetic energy 1/2 m v_max^2
-  // (m = p_s^T Mcc p_s, the vehicle mass along the track), so that the onset of a run from
-  // rest, where every energy is tiny, is not taken for growth.
-  double E_floor = 0;
-  const double m_travel = model.pdir().dot(model.MccP());  // the vehicle's mass along the track
-  {
-    double vmax = 0;
-    std::vector<double> ts = motion.breakpoints(run.t_start, run.t_end);
-    for (int i = 0; i <= 200; ++i) ts.push_back(run.t_start + (run.t_end - run.t_start) * i / 200);
-    for (double t : ts) vmax = std::max(vmax, std::abs(motion.sDot(t)));
-    E_floor = 0.5 * m_travel * vmax * vmax;
-  }
-  // E_scale: the growth stop's scale (total energies and works, the travel included, so that it
-  // does not fire on the exchange of a large travel energy); res.energy_scale: the balance's.
-  double E0 = 0, W_drive = 0, W_load = 0, W_damp = 0, W_jump = 0, E_scale = 0;
-  double P_prev = 0, Pd_prev = 0, Pl_prev = 0;
+  EnergyBalance energy(model, motion, run.t_start, run.t_end, fixed);
   // Angular momentum balance: L0, the integral of dL/dt (trapezoidal, on the power grid), the
   // jumps where a wheel enters or leaves the structure (the fixed track's impulse), and the
   // torque at the last sample.
@@ -358,53 +219,23 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
       row.segment(c + n_ang, n_ang) = row.segment(c, n_ang) - L0 - L_torque - L_jump;
       c += 2 * n_ang;
     }
-    const double E = rec.kinetic + rec.potential;
-    const double residual = (E - E0) - (W_drive + W_load - W_damp + W_jump);
+    const double residual = energy.residual(rec);
     if (run.energy) {
-      row(c++) = E;
-      row(c++) = W_drive;
-      row(c++) = W_jump;
+      row(c++) = rec.kinetic + rec.potential;
+      row(c++) = energy.driveWork();
+      row(c++) = energy.jumpWork();
       row(c++) = residual;
     }
     if (!row.allFinite() || !std::isfinite(residual)) return false;
-    E_scale = std::max({E_scale, std::abs(E - E0), std::abs(W_drive), std::abs(W_damp), rec.kinetic});
-    res.vibration_energy_max = std::max(res.vibration_energy_max, rec.vibration);
-    // The drive's work beyond the change of the travel's kinetic energy: what it exchanges with
-    // the vibration (and gravity), the travel itself left out.
-    const double sd_t = motion.sDot(t);
-    const double W_exchanged = W_drive - 0.5 * m_travel * (sd_t * sd_t - sd0 * sd0);
-    res.energy_scale = std::max({res.energy_scale, rec.vibration, std::abs(W_damp), std::abs(W_load),
-                                 std::abs(W_jump), std::abs(W_exchanged)});
-    {
-      // The balance is checked whether or not its columns are written: a run with
-      // "energy": false must not be trusted more than one with them.
-      const double r = std::abs(residual);
-      res.energy_balance_max = std::max(res.energy_balance_max, r);
-      // Growth bound: with fixed-step methods the powers are integrated every step, so an
-      // energy balance off by more than half the energy scale means the solution is growing
-      // (an unstable step) - stop instead of writing numbers that look right.
-      if (fixed && r > 0.5 * std::max(E_scale, E_floor)) {
-        std::ostringstream os;
-        os << "energy balance violated at t = " << t << " s (step " << integ->stats().steps << "): residual " << r
-           << " J against an energy scale of " << E_scale
-           << " J; the integration is unstable or the step is too large for the modes kept";
-        growth_message = os.str();
-        return false;
-      }
-    }
+    if (!energy.check(t, integ->stats().steps, rec)) return false;
     res.rows.push_back(std::move(row));
     return true;
   };
   double t_prev = t0;
-  auto accumulate = [&](double t) {  // trapezoidal rule on the powers over (t_prev, t]
+  auto accumulate = [&](double t) {  // trapezoidal rule on the powers and torques over (t_prev, t]
     const double h = t - t_prev;
     t_prev = t;
-    W_drive += 0.5 * h * (P_prev + rec.drive_power);
-    W_load += 0.5 * h * (Pl_prev + rec.load_power);
-    W_damp += 0.5 * h * (Pd_prev + rec.damping_power);
-    P_prev = rec.drive_power;
-    Pl_prev = rec.load_power;
-    Pd_prev = rec.damping_power;
+    energy.accumulate(t, rec);
     if (mom) {
       mom->torque(ws, rec, integ->d(), integ->v(), t, tau_now);
       L_torque += 0.5 * h * (tau_prev + tau_now);
@@ -422,10 +253,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
 
   const auto wall0 = std::chrono::steady_clock::now();
   sample(t0, dir);
-  E0 = rec.kinetic + rec.potential;
-  P_prev = rec.drive_power;
-  Pl_prev = rec.load_power;
-  Pd_prev = rec.damping_power;
+  energy.start(t0, rec);
   if (mom) {
     mom->angular(ws, rec, integ->d(), integ->v(), L0);
     restart_torque(t0);
@@ -491,9 +319,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         if (!ev.contact) {  // restart with the acceleration after the breakpoint
           integ->reset(integ->d(), integ->v());
           sample(te, sys.side);  // the powers after it (s'' jumped; F_c with it)
-          P_prev = rec.drive_power;
-          Pl_prev = rec.load_power;
-          Pd_prev = rec.damping_power;
+          energy.restart(rec);
           restart_torque(te);
           continue;
         }
@@ -518,40 +344,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
           if (enters_or_leaves) L_jump += L_after - L_before;
           restart_torque(te);
         };
-        // A wheel entering or leaving the structure where the rail end is not where the rigid
-        // track is (a free or moving structure): the wheel's position jumps by the mismatch and
-        // the fixed track takes (or gives) its transverse momentum. No impulse can remove a
-        // position jump: the run says so instead of carrying on silently.
-        {
-          const int nw = ck.numWheels(), per = ck.dim();
-          bool recovered = false;
-          Eigen::VectorXd q_b, qd_b;  // wheel positions and velocities behind the switch point
-          for (int w = 0; w < nw; ++w) {
-            if (!entersOrLeaves(ws_b, after, w)) continue;
-            const TrackZone za = after.stencils[w].zone;
-            if (!recovered) {
-              recover(model, ws_b, integ->d(), integ->v(), integ->a(), te, rec);
-              q_b = rec.q2b;
-              qd_b = rec.q2b_dot;
-              recover(model, after, integ->d(), integ->v(), integ->a(), te, rec);
-              recovered = true;
-            }
-            const double gap = (rec.q2b - q_b).segment(w * per, per).norm();
-            // Threshold: 1e-10 of the rail length, far above round-off of a supported end (0)
-            // and far below any displacement that matters.
-            const std::vector<double>& st = ck.stations(ck.wheels()[w].rail);
-            if (gap > 1e-10 * st.back()) {
-              std::ostringstream os;
-              os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
-                 << " s where the rail end is displaced by " << gap << " m from the rigid "
-                 << (za == TrackZone::Structure ? "approach" : "exit")
-                 << " track: the wheel jumps by that much and the fixed track takes its transverse velocity "
-                 << (rec.q2b_dot - qd_b).segment(w * per, per).norm()
-                 << " m/s (momentum is not conserved there; end the run before the wheel leaves a free structure)";
-              if (res.notes.size() < 50) res.notes.push_back(os.str());
-            }
-          }
-        }
+        noteDisplacedRailEnds(model, ws_b, after, integ->d(), integ->v(), integ->a(), te, rec, res.notes);
         if (!run.velocity_jumps) {
           sys.side = -side_before;
           if (mom) {
@@ -564,28 +357,18 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         Eigen::VectorXd v = integ->v();
         recover(model, ws_b, integ->d(), v, integ->a(), te, rec);
         const double ke_before = rec.kinetic;
-        res.jump_dissipation += velocityJump(model, ws_b, after, sd, integ->d(), v);
+        const double dissipated = velocityJump(model, ws_b, after, sd, integ->d(), v);
         const double jump = (v - integ->v()).norm();
         if (jump > 0) {
           res.velocity_jumps++;
           res.max_velocity_jump = std::max(res.max_velocity_jump, jump);
-          for (int w = 0; w < ck.numWheels(); ++w) {
-            if (entersOrLeaves(ws_b, after, w)) {
-              const TrackZone za = after.stencils[w].zone;
-              std::ostringstream os;
-              os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
-                 << " s: velocity update |delta eta'| = " << jump << " applied (momentum-consistent, plastic)";
-              if (res.notes.size() < 50) res.notes.push_back(os.str());
-            }
-          }
+          noteEntriesAndExits(model, ws_b, after, te, jump, res.notes);
         }
         sys.side = -side_before;
         integ->reset(integ->d(), v);
         sample(te, -side_before);
-        W_jump += rec.kinetic - ke_before;
-        P_prev = rec.drive_power;
-        Pl_prev = rec.load_power;
-        Pd_prev = rec.damping_power;
+        energy.jump(ke_before, rec.kinetic, dissipated);
+        energy.restart(rec);
         after_switch();
       }
       if (!res.ok) break;
@@ -601,8 +384,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     }
     if (!res.ok) break;
     if (!record(t_out)) {
-      if (!growth_message.empty()) {
-        fail(growth_message);
+      if (!energy.growthMessage().empty()) {
+        fail(energy.growthMessage());
         break;
       }
       std::ostringstream os;
@@ -613,9 +396,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.stats = integ->stats();
-  if (res.energy_scale > 0) res.energy_balance_max /= res.energy_scale;
-  res.work_jumps = W_jump;
-  noteJumpWork(res);
+  energy.finish(res);
   return res;
 }
 

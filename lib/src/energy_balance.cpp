@@ -1,0 +1,101 @@
+#include "energy_balance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace flextrack::detail {
+
+EnergyBalance::EnergyBalance(const ReducedModel& model, const MotionProfile& motion, double t_start, double t_end,
+                             bool fixed)
+    : motion_(motion), fixed_(fixed) {
+  m_travel_ = model.pdir().dot(model.MccP());
+  sd0_ = motion.sDot(t_start);
+  double vmax = 0;
+  std::vector<double> ts = motion.breakpoints(t_start, t_end);
+  for (int i = 0; i <= 200; ++i) ts.push_back(t_start + (t_end - t_start) * i / 200);
+  for (double t : ts) vmax = std::max(vmax, std::abs(motion.sDot(t)));
+  E_floor_ = 0.5 * m_travel_ * vmax * vmax;
+}
+
+void EnergyBalance::start(double t0, const Recovered& rec) {
+  E0_ = rec.kinetic + rec.potential;
+  t_prev_ = t0;
+  restart(rec);
+}
+
+void EnergyBalance::restart(const Recovered& rec) {
+  P_prev_ = rec.drive_power;
+  Pl_prev_ = rec.load_power;
+  Pd_prev_ = rec.damping_power;
+}
+
+void EnergyBalance::accumulate(double t, const Recovered& rec) {
+  const double h = t - t_prev_;
+  t_prev_ = t;
+  W_drive_ += 0.5 * h * (P_prev_ + rec.drive_power);
+  W_load_ += 0.5 * h * (Pl_prev_ + rec.load_power);
+  W_damp_ += 0.5 * h * (Pd_prev_ + rec.damping_power);
+  restart(rec);
+}
+
+void EnergyBalance::jump(double kinetic_before, double kinetic_after, double dissipated) {
+  W_jump_ += kinetic_after - kinetic_before;
+  dissipated_ += dissipated;
+}
+
+double EnergyBalance::residual(const Recovered& rec) const {
+  const double E = rec.kinetic + rec.potential;
+  return (E - E0_) - (W_drive_ + W_load_ - W_damp_ + W_jump_);
+}
+
+bool EnergyBalance::check(double t, long steps, const Recovered& rec) {
+  const double E = rec.kinetic + rec.potential;
+  const double r = std::abs(residual(rec));
+  E_growth_ = std::max({E_growth_, std::abs(E - E0_), std::abs(W_drive_), std::abs(W_damp_), rec.kinetic});
+  vibration_max_ = std::max(vibration_max_, rec.vibration);
+  // The drive's work beyond the change of the travel's kinetic energy: what it exchanges with
+  // the vibration (and gravity), the travel itself left out.
+  const double sd = motion_.sDot(t);
+  const double W_exchanged = W_drive_ - 0.5 * m_travel_ * (sd * sd - sd0_ * sd0_);
+  scale_ = std::max({scale_, rec.vibration, std::abs(W_damp_), std::abs(W_load_), std::abs(W_jump_),
+                     std::abs(W_exchanged)});
+  // The balance is checked whether or not its columns are written: a run with "energy": false
+  // must not be trusted more than one with them.
+  residual_max_ = std::max(residual_max_, r);
+  // Growth bound: with fixed-step methods the powers are integrated every step, so an energy
+  // balance off by more than half the energy scale means the solution is growing (an unstable
+  // step) - stop instead of writing numbers that look right.
+  if (fixed_ && r > 0.5 * std::max(E_growth_, E_floor_)) {
+    std::ostringstream os;
+    os << "energy balance violated at t = " << t << " s (step " << steps << "): residual " << r
+       << " J against an energy scale of " << E_growth_
+       << " J; the integration is unstable or the step is too large for the modes kept";
+    growth_message_ = os.str();
+    return false;
+  }
+  return true;
+}
+
+void EnergyBalance::finish(RunResult& res) const {
+  res.energy_scale = scale_;
+  res.vibration_energy_max = vibration_max_;
+  res.energy_balance_max = scale_ > 0 ? residual_max_ / scale_ : residual_max_;
+  res.work_jumps = W_jump_;
+  res.jump_dissipation = dissipated_;
+  // The work of the velocity updates, stated when it matters: more than 1e-3 of the peak
+  // vibration energy (the energy balance itself is closed to ~1e-6 of it at the scenes' steps,
+  // so such a share is the update's, not round-off or truncation).
+  const double share = std::max(std::abs(W_jump_), dissipated_);
+  if (res.velocity_jumps == 0 || !(share > 1e-3 * vibration_max_)) return;
+  std::ostringstream os;
+  os << "the velocity updates at " << res.velocity_jumps << " switch points changed the kinetic energy by W_jumps = "
+     << W_jump_ << " J (plastic loss " << dissipated_ << " J, the rest the travel's impulsive work), "
+     << 100 * share / vibration_max_
+     << " % of the peak vibration energy: each is a plastic impulse where G_s jumps (docs/theory.md, \"Velocity "
+        "updates\"); on element boundaries it is an artefact of the axial interpolation";
+  res.notes.push_back(os.str());
+}
+
+}  // namespace flextrack::detail

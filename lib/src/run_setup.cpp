@@ -1,0 +1,129 @@
+#include "run_setup.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace flextrack::detail {
+
+std::vector<ProbeRows> probeRows(const ReducedModel& model, const RunSpec& run, std::vector<std::string>& columns) {
+  const int m1 = model.m1(), m2 = model.m2(), nc = model.nc();
+  const ContactKinematics& ck = model.contact();
+  const FeModel& s1 = model.spec().structure;
+  const FeModel& s2 = model.spec().vehicle;
+  const Eigen::MatrixXd& phi1 = model.structureModes().phi;
+  const VehicleReduction& red = model.vehicleReduction();
+  std::vector<ProbeRows> prow;
+  for (size_t j = 0; j < run.probes.size(); ++j) {
+    const Probe& p = run.probes[j];
+    const std::string name = "output.probes[" + std::to_string(j) + "]";
+    ProbeRows r{Eigen::VectorXd::Zero(m1), Eigen::VectorXd::Zero(nc), Eigen::VectorXd::Zero(m2)};
+    if (p.component < 0 || p.component > 5)
+      throw std::invalid_argument(name + ".component: found " + std::to_string(p.component) + ", expected 0..5");
+    if (p.kind == Probe::Kind::StructureDof || p.kind == Probe::Kind::VehicleDof) {
+      const FeModel& body = p.kind == Probe::Kind::StructureDof ? s1 : s2;
+      if (p.node < 0 || p.node >= body.numNodes())
+        throw std::invalid_argument(name + ".node: found " + std::to_string(p.node) + ", expected a node in [0, " +
+                                    std::to_string(body.numNodes()) + ")");
+      const int d = body.dof(p.node, p.component);
+      if (d >= 0) {
+        if (p.kind == Probe::Kind::StructureDof) {
+          r.r1 = phi1.row(d).transpose();
+        } else {
+          r.rc = red.phiTilde2.row(d).transpose();
+          r.rn = red.phi2n.row(d).transpose();
+        }
+      }
+    } else {
+      if (p.rail < 0 || p.rail >= static_cast<int>(ck.rails().size()))
+        throw std::invalid_argument(name + ".rail: found " + std::to_string(p.rail) + ", expected a rail index");
+      const double L = ck.stations(p.rail).back();
+      if (!(p.position >= 0 && p.position <= L))
+        throw std::invalid_argument(name + ".position: found " + std::to_string(p.position) + " m, expected 0.." +
+                                    std::to_string(L) + " m along the rail");
+      if (p.component > 2) throw std::invalid_argument(name + ".component: rail points give translations only");
+      WheelStencil st;
+      ck.railPointStencil(p.rail, p.position, +1, st);
+      for (int c = 0; c < 12; ++c)
+        if (st.dof[c] >= 0) r.r1 += st.N(p.component, c) * phi1.row(st.dof[c]).transpose();
+    }
+    prow.push_back(std::move(r));
+    columns.push_back((p.label.empty() ? "probe" + std::to_string(j) : p.label) +
+                          (p.component > 2 ? " [rad]" : " [m]"));
+  }
+  return prow;
+}
+
+Eigen::VectorXd initialDisplacement(const ReducedModel& model, const RunSpec& run, Workspace& ws, int dir) {
+  const int m1 = model.m1();
+  const FeModel& s1 = model.spec().structure;
+  const Eigen::MatrixXd& phi1 = model.structureModes().phi;
+  const MotionProfile& motion = *run.motion;
+  const double t0 = run.t_start;
+  Eigen::VectorXd d0 = Eigen::VectorXd::Zero(model.size());
+  switch (run.initial.kind) {
+    case InitialState::Kind::Rest:
+      break;
+    case InitialState::Kind::Static: {
+      if (model.structureModes().rigid > 0)
+        throw std::invalid_argument("initial.type: 'static' needs a supported structure, found " +
+                                    std::to_string(model.structureModes().rigid) + " rigid-body modes");
+      evaluate(model, ws, motion.s(t0), 0.0, 0.0, t0, dir);
+      d0 = ws.K.partialPivLu().solve(ws.F);
+      break;
+    }
+    case InitialState::Kind::Mode: {
+      const int j = model.structureModes().rigid + run.initial.mode - 1;
+      if (run.initial.mode < 1 || j >= m1)
+        throw std::invalid_argument("initial.mode: found " + std::to_string(run.initial.mode) +
+                                    ", expected a flexible mode in 1.." +
+                                    std::to_string(m1 - model.structureModes().rigid) + " of the kept modes");
+      double peak = 0, signed_peak = 0;
+      for (int node = 0; node < s1.numNodes(); ++node)
+        for (int c = 0; c < 3; ++c) {
+          const int d = s1.dof(node, c);
+          if (d >= 0 && std::abs(phi1(d, j)) > peak) {
+            peak = std::abs(phi1(d, j));
+            signed_peak = phi1(d, j);
+          }
+        }
+      if (peak == 0) throw std::invalid_argument("initial.mode: the mode has no translation");
+      d0(j) = run.initial.amplitude / signed_peak;  // largest translation = +amplitude
+      break;
+    }
+  }
+
+  return d0;
+}
+
+void refuseSlowExplicit(const ReducedModel& model, const RunSpec& run, Workspace& ws, int dir) {
+  const MotionProfile& motion = *run.motion;
+  const double t0 = run.t_start, sd0 = motion.sDot(t0);
+  // Explicit Runge-Kutta is only conditionally stable: its step must stay below about
+  // 2.8 / omega_max (the imaginary-axis stability limit of 4th/5th-order explicit pairs;
+  // 2 sqrt(2) for classical RK4). Refuse a run that would need more steps than allowed,
+  // naming the limit and the mode, instead of letting the adaptive control crawl.
+  {
+    evaluate(model, ws, motion.s(t0), sd0, motion.sDdot(t0), t0, dir);
+    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(ws.K, ws.M0, Eigen::EigenvaluesOnly);
+    const double lmax = es.info() == Eigen::Success ? es.eigenvalues().maxCoeff() : 0.0;
+    if (lmax > 0) {
+      const double wmax = std::sqrt(lmax);
+      const double h_stable = 2.8 / wmax;
+      const double steps = (run.t_end - t0) / h_stable;
+      if (steps > run.explicit_step_limit) {
+        std::ostringstream os;
+        os << "integrator.type: explicit Runge-Kutta needs steps below its stability limit " << h_stable
+           << " s, set by the highest mode kept (mode " << model.size() << " of the reduced system, omega = " << wmax
+           << " rad/s): about " << static_cast<long long>(steps) << " steps for this run, more than the limit "
+           << static_cast<long long>(run.explicit_step_limit)
+           << "; use generalized_alpha or bdf (unconditionally stable), or keep fewer modes";
+        throw std::invalid_argument(os.str());
+      }
+    }
+  }
+
+}
+
+}  // namespace flextrack::detail

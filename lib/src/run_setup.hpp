@@ -1,0 +1,34 @@
+#pragma once
+// The parts of a run that are set up once before the time loop (simulate() in simulation.cpp):
+// probe rows, the initial displacement, the refusal of explicit Runge-Kutta on stiff systems.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/simulation.hpp"
+
+namespace flextrack::detail {
+
+/// A probe as a fixed linear functional of the state: value = r1 . eta_1 + rc . (q_2b - s p_s)
+/// + rn . eta_2.
+struct ProbeRows {
+  Eigen::VectorXd r1, rc, rn;  ///< on eta_1, on q_2b (elastic part), on eta_2
+};
+
+/// One ProbeRows per run.probes entry; appends each probe's column name (with its unit) to
+/// `columns`. @throws std::invalid_argument naming output.probes[j] and the bad field.
+std::vector<ProbeRows> probeRows(const ReducedModel& model, const RunSpec& run, std::vector<std::string>& columns);
+
+/// eta at t_start for run.initial (Rest, Static, Mode); `ws` is scratch, `dir` the side of the
+/// one-sided limits (the travel direction). @throws std::invalid_argument on an initial state
+/// the model cannot have.
+Eigen::VectorXd initialDisplacement(const ReducedModel& model, const RunSpec& run, Workspace& ws, int dir);
+
+/// Explicit Runge-Kutta is only conditionally stable: refuse a run that would need more than
+/// run.explicit_step_limit steps at its stability limit. @throws std::invalid_argument naming
+/// the limit, the mode and the advice.
+void refuseSlowExplicit(const ReducedModel& model, const RunSpec& run, Workspace& ws, int dir);
+
+}  // namespace flextrack::detail

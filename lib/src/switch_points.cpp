@@ -1,0 +1,77 @@
+#include "switch_points.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace flextrack::detail {
+
+bool entersOrLeaves(const Workspace& before, const Workspace& after, int w) {
+  const TrackZone zb = before.stencils[w].zone, za = after.stencils[w].zone;
+  return zb != za && (zb == TrackZone::Structure || za == TrackZone::Structure);
+}
+
+double crossingTime(const MotionProfile& m, double s_e, double ta, double tb) {
+  double fa = m.s(ta) - s_e;
+  if (fa == 0) return ta;
+  for (int it = 0; it < 200 && tb - ta > 1e-15 * std::max(1.0, std::abs(tb)); ++it) {
+    const double tm = 0.5 * (ta + tb);
+    const double fm = m.s(tm) - s_e;
+    if ((fm > 0) == (fa > 0)) {
+      ta = tm;
+      fa = fm;
+    } else {
+      tb = tm;
+    }
+  }
+  return tb;
+}
+
+void noteDisplacedRailEnds(const ReducedModel& model, const Workspace& before, const Workspace& after,
+                           const Eigen::VectorXd& eta, const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot,
+                           double te, Recovered& rec, std::vector<std::string>& notes) {
+  const ContactKinematics& ck = model.contact();
+  const Workspace& ws_b = before;
+  const int nw = ck.numWheels(), per = ck.dim();
+  bool recovered = false;
+  Eigen::VectorXd q_b, qd_b;  // wheel positions and velocities behind the switch point
+  for (int w = 0; w < nw; ++w) {
+    if (!entersOrLeaves(ws_b, after, w)) continue;
+    const TrackZone za = after.stencils[w].zone;
+    if (!recovered) {
+      recover(model, ws_b, eta, eta_dot, eta_ddot, te, rec);
+      q_b = rec.q2b;
+      qd_b = rec.q2b_dot;
+      recover(model, after, eta, eta_dot, eta_ddot, te, rec);
+      recovered = true;
+    }
+    const double gap = (rec.q2b - q_b).segment(w * per, per).norm();
+    // Threshold: 1e-10 of the rail length, far above round-off of a supported end (0)
+    // and far below any displacement that matters.
+    const std::vector<double>& st = ck.stations(ck.wheels()[w].rail);
+    if (gap > 1e-10 * st.back()) {
+      std::ostringstream os;
+      os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
+         << " s where the rail end is displaced by " << gap << " m from the rigid "
+         << (za == TrackZone::Structure ? "approach" : "exit")
+         << " track: the wheel jumps by that much and the fixed track takes its transverse velocity "
+         << (rec.q2b_dot - qd_b).segment(w * per, per).norm()
+         << " m/s (momentum is not conserved there; end the run before the wheel leaves a free structure)";
+      if (notes.size() < 50) notes.push_back(os.str());
+    }
+  }
+}
+
+void noteEntriesAndExits(const ReducedModel& model, const Workspace& before, const Workspace& after, double te,
+                         double jump, std::vector<std::string>& notes) {
+  for (int w = 0; w < model.contact().numWheels(); ++w) {
+    if (!entersOrLeaves(before, after, w)) continue;
+    const TrackZone za = after.stencils[w].zone;
+    std::ostringstream os;
+    os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
+       << " s: velocity update |delta eta'| = " << jump << " applied (momentum-consistent, plastic)";
+    if (notes.size() < 50) notes.push_back(os.str());
+  }
+}
+
+}  // namespace flextrack::detail
