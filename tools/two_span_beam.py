@@ -13,7 +13,7 @@ M (docs/scene-format.md, type "matrix_market").
                                   [-12, -6h, 12, -6h], [6h, 2h^2, -6h, 4h^2]]
 on each element's DOFs (Uy_a, Rz_a, Uy_b, Rz_b), h = L / N.
 
-Files written to OUTDIR (default: reference_models/ next to this tools/ directory):
+Files written to OUTDIR (default: reference_models/two_span/):
   two_span_M.mtx, two_span_K.mtx   Matrix Market "coordinate real symmetric" (lower triangle)
   two_span_mesh.json               nodes, the DOF map, the line elements (the rail)
 
@@ -70,7 +70,7 @@ def main():
     p.add_argument("--EI", type=float, default=2.1e9, help="bending stiffness [N m^2] (default 2.1e9)")
     p.add_argument("--mass-per-length", type=float, default=1000.0, help="m [kg/m] (default 1000)")
     here = os.path.dirname(os.path.abspath(__file__))
-    p.add_argument("--outdir", default=os.path.join(here, "..", "reference_models"))
+    p.add_argument("--outdir", default=os.path.join(here, "..", "reference_models", "two_span"))
     a = p.parse_args()
     if a.span <= 0 or a.elements_per_span < 1 or a.EI <= 0 or a.mass_per_length <= 0:
         p.error("span, EI, mass per length must be > 0 and elements per span >= 1")
