@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+#include "flextrack/errors.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 
@@ -92,4 +93,28 @@ BOOST_AUTO_TEST_CASE(two_span_rho_l_without_ux_dofs) {
   BOOST_TEST(scene.scales.structure_mass == 2 * kSpan * kMass, boost::test_tools::tolerance(1e-12));
   // mu = m / (rho l): 2 x 10 t over 40 t.
   BOOST_TEST(scene.scales.mu == 0.5, boost::test_tools::tolerance(1e-12));
+}
+
+// The scene may give rho l itself (structure.rho_l): it replaces the computed value in mu and
+// the reports say where it came from; a non-positive value is an error naming the field.
+BOOST_AUTO_TEST_CASE(rho_l_given_by_the_scene) {
+  json j = sceneJson();
+  j["structure"]["rho_l"] = 35000.0;
+  const Scene scene = parseScene(j.dump(), model("two_span.json"));
+  BOOST_TEST(scene.scales.structure_mass == 35000.0);
+  BOOST_TEST(scene.scales.structure_mass_source == "structure.rho_l");
+  BOOST_TEST(scene.scales.mu == 20000.0 / 35000.0, boost::test_tools::tolerance(1e-12));
+  j["structure"]["rho_l"] = 0.0;
+  try {
+    parseScene(j.dump(), model("two_span.json"));
+    BOOST_FAIL("structure.rho_l = 0 was accepted");
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    BOOST_TEST_INFO(msg);
+    BOOST_TEST(msg.find("structure.rho_l: found 0") != std::string::npos);
+    BOOST_TEST(msg.find("> 0") != std::string::npos);
+  }
+  // Computed: the source names the axis (no Ux DOFs: y).
+  const Scene computed = loadScene(model("two_span.json"));
+  BOOST_TEST(computed.scales.structure_mass_source.find("unit rigid translation along y") != std::string::npos);
 }

@@ -149,6 +149,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
   spec.rails = readRails(root.find("rails"), root, spec.structure, sinfo, geo);
   sc.length = geo[0].length;
   sc.structure_mass = sinfo.total_mass;
+  sc.structure_mass_source = sinfo.mass_source;
   const Eigen::Vector3d e = geo[0].direction;
 
   // ---- loads (gravity first: the vehicle's weights and mast direction need it)

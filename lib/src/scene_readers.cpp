@@ -73,12 +73,23 @@ MassKind readMassKind(const JsonValue& o) {
   return v->choice({"consistent", "lumped"}) == "lumped" ? MassKind::Lumped : MassKind::Consistent;
 }
 
-/// Total translational mass along x of a model over its free DOFs: r^T M r with r = 1 on Ux.
-double totalMass(const FeModel& m) {
-  Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
-  for (int n = 0; n < m.numNodes(); ++n)
-    if (m.dof(n, Ux) >= 0) r(m.dof(n, Ux)) = 1;
-  return r.dot(m.M * r);
+/// Total translational mass: r^T M r over the unit rigid translations, the largest over the axes.
+double totalMass(const FeModel& m, int* axis) {
+  double best = 0;
+  int best_axis = 0;
+  for (int c = 0; c < m.dim; ++c) {
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
+    for (int n = 0; n < m.numNodes(); ++n)
+      if (m.dof(n, c) >= 0) r(m.dof(n, c)) = 1;
+    const double mass = r.dot(m.M * r);
+    // Strictly larger: along x unless another axis carries more (a model without Ux DOFs).
+    if (mass > best * (1 + 1e-12)) {
+      best = mass;
+      best_axis = c;
+    }
+  }
+  if (axis) *axis = best_axis;
+  return best;
 }
 
 std::string resolvePath(const std::string& scene_path, const JsonValue& v) {
@@ -207,7 +218,8 @@ void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string
 FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
   const JsonValue type_v = o.at("type", "\"beam\", \"planar_truss\", \"box_truss\" or \"matrix_market\"");
   info.type = type_v.choice({"beam", "planar_truss", "box_truss", "matrix_market"});
-  const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses", "rigid_body_modes"};
+  const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses", "rigid_body_modes",
+                                        "rho_l"};
   auto keys = [&](std::vector<std::string> extra) {
     extra.insert(extra.end(), common.begin(), common.end());
     o.requireKeys(extra);
@@ -244,6 +256,7 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     if (auto v = o.find("direction")) dir = v->vector3(dim == 2);
     m = wrap(o, [&] { return makeBeam(dim, length, elements, section, readMassKind(o), ends, start, dir); });
     info.total_mass = section.massPerLength() * length;
+    info.mass_source = "mass per length x length of the beam";
   } else if (info.type == "planar_truss") {
     keys({"bays", "bay_length", "depth", "chord", "web", "web_as_beams", "mass"});
     info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
@@ -253,7 +266,6 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     const BeamSection chord = readSection(o.at("chord", "a section object"), 2, false);
     const BeamSection web = readSection(o.at("web", "a section object"), 2, !web_beams);
     m = wrap(o, [&] { return makePlanarTruss(info.bays, bay, depth, chord, web, readMassKind(o), web_beams); });
-    info.total_mass = totalMass(m);
   } else if (info.type == "box_truss") {
     keys({"bays", "bay_length", "width", "longeron", "web", "mass"});
     info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
@@ -262,7 +274,6 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     const BeamSection lon = readSection(o.at("longeron", "a section object"), 3, false);
     const BeamSection web = readSection(o.at("web", "a section object"), 3, true);
     m = wrap(o, [&] { return makeBoxTruss(info.bays, bay, width, lon, web, readMassKind(o)); });
-    info.total_mass = totalMass(m);
   } else {
     keys({"mass", "stiffness", "mesh", "damping_matrix", "gravity_load"});
     m = readMatrixMarketBody(scene_path, o);  // rigid_load from the full M, before the supports
@@ -278,10 +289,19 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
       if (e.has("rotary_inertia")) e.at("rotary_inertia").nonNegative();
       wrap(e, [&] { addNodalMass(m, node, mass, rot); });
     }
-    // A beam keeps rho l of the member itself (Eq. 83); trusses count every mass.
-    if (info.type != "beam") info.total_mass = totalMass(m);
   }
-  if (info.type == "matrix_market") info.total_mass = totalMass(m);
+  // A beam keeps rho l of the member itself (Eq. 83); the others count every mass, the nodal
+  // masses included. The scene may give rho l itself (structure.rho_l).
+  if (info.type != "beam") {
+    int axis = 0;
+    info.total_mass = totalMass(m, &axis);
+    info.mass_source = std::string("r^T M r, the mass of a unit rigid translation along ") + "xyz"[axis] +
+                       " of the unsupported structure";
+  }
+  if (auto v = o.find("rho_l")) {
+    info.total_mass = v->positive();
+    info.mass_source = "structure.rho_l";
+  }
 
   if (auto sup = o.find("supports")) {
     std::vector<Support> supports;

@@ -29,6 +29,7 @@ inline const std::vector<std::string> kComponentNames{"Ux", "Uy", "Uz", "Rx", "R
 struct StructureInfo {
   std::string type;
   double total_mass = 0;  // rho l of the unsupported structure [kg]
+  std::string mass_source;  // how total_mass was found (SceneScales::structure_mass_source)
   int bays = 0;           // trusses
 };
 
@@ -58,8 +59,11 @@ BeamSection readSection(const JsonValue& v, int dim, bool bending_optional);
 
 MassKind readMassKind(const JsonValue& o);
 
-/// Total translational mass along x of a model over its free DOFs: r^T M r with r = 1 on Ux.
-double totalMass(const FeModel& m);
+/// Total translational mass of a model over its free DOFs: r^T M r with r the unit rigid
+/// translation along an axis (1 on that axis's DOFs), the largest over the axes (a model
+/// with every translation DOF gives the same value along each; one without Ux DOFs, a
+/// bending-only beam, gives it along y). `axis` (optional) receives that axis (0, 1, 2).
+double totalMass(const FeModel& m, int* axis = nullptr);
 
 std::string resolvePath(const std::string& scene_path, const JsonValue& v);
 

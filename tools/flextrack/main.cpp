@@ -148,11 +148,12 @@ std::string fmt(double x, int digits = 6) {
 void printScales(const Scene& scene, const ReducedModel& model) {
   const SceneScales& s = scene.scales;
   const double w1 = firstFlexibleOmega(model);
-  std::cout << "  l = " << fmt(s.length) << " m, rho l = " << fmt(s.structure_mass)
-            << " kg, omega_1 = " << fmt(w1) << " rad/s\n";
+  std::cout << "  l = " << fmt(s.length) << " m, rho l = " << fmt(s.structure_mass) << " kg ("
+            << s.structure_mass_source << "), omega_1 = " << fmt(w1) << " rad/s\n";
   if (s.length > 0 && w1 > 0 && s.speed != 0)
     std::cout << "  alpha = pi v/(omega_1 l) = " << fmt(kPi * std::abs(s.speed) / (w1 * s.length))
-              << ", mu = m/(rho l) = " << fmt(s.mu) << ", gamma = b/l = " << fmt(s.gamma)
+              << ", mu = m/(rho l) = " << (s.structure_mass > 0 || s.nondimensional ? fmt(s.mu) : "undefined")
+              << ", gamma = b/l = " << fmt(s.gamma)
               << (scene.moving_force ? " (moving force: inertia dropped)" : "") << "\n";
 }
 
@@ -204,7 +205,8 @@ int commandRun(const Args& a) {
   const SceneScales& s = scene.scales;
   const double w1 = firstFlexibleOmega(model);
   extra.texts = {{"structure", scene.structure_type}, {"vehicle", scene.vehicle_type},
-                 {"moving_force", scene.moving_force ? "true" : "false"}};
+                 {"moving_force", scene.moving_force ? "true" : "false"},
+                 {"rho_l_source", s.structure_mass_source}};
   extra.numbers = {{"l [m]", s.length}, {"rho_l [kg]", s.structure_mass}, {"omega_1 [rad/s]", w1},
                    {"v [m/s]", s.speed}, {"m [kg]", s.vehicle_mass}, {"b [m]", s.wheel_spacing},
                    {"mu", s.mu}, {"gamma", s.gamma}, {"m1", double(model.m1())}, {"m2", double(model.m2())},

@@ -25,6 +25,10 @@ namespace flextrack {
 struct SceneScales {
   double length = 0;           ///< l: length of rail 0 [m]
   double structure_mass = 0;   ///< rho l: total mass of the unsupported structure [kg]
+  /// How rho l was found, for reports: "mass per length x length" (beam), "r^T M r along y"
+  /// (the mass of a unit rigid translation of the unsupported structure, the largest over the
+  /// axes: a model without Ux DOFs takes it from Uy), or "structure.rho_l" (given).
+  std::string structure_mass_source;
   double omega1 = 0;           ///< first flexible structure frequency [rad/s] (0 = not computed)
   double speed = 0;            ///< v: constant (or cruise) speed [m/s], 0 if none
   double vehicle_mass = 0;     ///< m: total vehicle mass [kg] (weight mass for moving forces)
