@@ -196,6 +196,9 @@ const std::vector<BadInput> kCases = {
      {{"/motion", R"({"type": "trapezoidal", "distance": 5, "v_max": 10, "accel": 5, "decel": 5})"},
       {"/time/end", "\"exit\""}},
      "", 2, {"time.end", "the motion never takes wheel 0 off the structure (it must reach s = 10 m)"}},
+    // A negative speed from s0 = 0 runs away from the structure: the message names the speed.
+    {"negative_speed_never_on_structure", kBeam, {{"/motion/speed", "-10.0"}, {"/time/end", "\"exit\""}}, "", 2,
+     {"motion.speed", "found -10", "runs backwards", "never reaches the structure"}},
     {"static_on_free_structure", kBeam, {{"/structure/ends", "\"free-free\""}, {"/initial/type", "\"static\""}}, "", 2,
      {"initial.type", "'static' needs a supported structure, found 3 rigid-body modes"}, "", "", false},
     // -- runs that cannot be trusted: exit 1, partial history kept under the incomplete name

@@ -14,7 +14,9 @@
 #include <string>
 
 #include "flextrack/matrix_market.hpp"
+#include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
+#include "flextrack/simulation.hpp"
 
 using namespace flextrack;
 using json = nlohmann::json;
@@ -527,4 +529,48 @@ BOOST_AUTO_TEST_CASE(frame_vehicle_rejects_bad_geometry) {
   f = frameSpec();
   f.wheelbase = -1;
   BOOST_CHECK_THROW(makeFrameVehicle(f), std::invalid_argument);
+}
+
+// A vehicle may run backwards from past the far end. The wheel set {0, -2.5, -10.5, -13} m is
+// its own mirror image (x -> -13 - x), and the pinned-pinned beam is symmetric about
+// midspan: starting at s0 = l + 14.01 with v = -20 m/s is the mirror image of starting at
+// s0 = -1.01 with v = +20 m/s, so "exit" (every wheel past sigma = 0) comes at the same time,
+// (l + 14.01) / 20 s, and the midspan deflection histories agree. They differ by the
+// round-off of the mirrored assembly and contact stencils and of the switch times (bisection
+// to ~1e-15 s): 1e-9 of the peak deflection leaves a margin of ~1e3 over that (measured:
+// < 1e-13 m on a peak of 0.09 m). The 0.01 m keeps the switch points off the step grid:
+// a switch point on a grid point falls, by round-off, at the end of one step in one run and
+// just before it in the other; the generalized-alpha restart there then differs by ~1e-7
+// of the deflection, a time-discretisation difference, not a fault of the backward run.
+BOOST_AUTO_TEST_CASE(backward_from_the_far_end_mirrors_the_forward_run) {
+  json j = json::parse(R"({
+    "structure": {"type": "beam", "length": 30.0, "elements": 15, "E": 2.1e11, "A": 0.1,
+                  "I": 0.05, "mass_per_length": 5000.0, "modes": 8, "damping": {"modal_ratio": 0.02}},
+    "vehicle": {"type": "wheels", "masses": [20000, 20000, 20000, 20000], "offsets": [0, -2.5, -10.5, -13]},
+    "motion": {"type": "constant_speed", "speed": 20.0, "s0": -1.01},
+    "loads": {"gravity": [0.0, -9.81]},
+    "initial": {"type": "static"},
+    "integrator": {"dt": 2e-3},
+    "time": {"end": "exit"},
+    "output": {"probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
+  })");
+  const Scene fwd = parseScene(j.dump(), "forward.json");
+  j["motion"]["speed"] = -20.0;
+  j["motion"]["s0"] = 44.01;
+  const Scene bwd = parseScene(j.dump(), "backward.json");
+  BOOST_TEST(fwd.run.t_end == 44.01 / 20.0, boost::test_tools::tolerance(1e-9));
+  BOOST_TEST(bwd.run.t_end == 44.01 / 20.0, boost::test_tools::tolerance(1e-9));
+  const RunResult rf = simulate(ReducedModel(fwd.model), fwd.run);
+  const RunResult rb = simulate(ReducedModel(bwd.model), bwd.run);
+  BOOST_REQUIRE(rf.ok);
+  BOOST_REQUIRE(rb.ok);
+  BOOST_REQUIRE(rf.rows.size() == rb.rows.size());
+  double peak = 0, diff = 0;
+  for (std::size_t i = 0; i < rf.rows.size(); ++i) {
+    peak = std::max(peak, std::abs(rf.rows[i](3)));
+    diff = std::max(diff, std::abs(rf.rows[i](3) - rb.rows[i](3)));
+  }
+  BOOST_TEST_INFO("peak " << peak << " m, largest difference " << diff << " m");
+  BOOST_TEST(peak > 1e-3);  // 80 t on a 30 m span: ~ 1 cm, not nothing
+  BOOST_TEST(diff <= 1e-9 * peak);
 }

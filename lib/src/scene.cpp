@@ -397,6 +397,9 @@ Scene parseScene(const std::string& text, const std::string& path) {
   // ---- motion
   std::optional<JsonValue> mo = root.find("motion");
   double speed_for_tau = 0;
+  // The field that sets the direction of travel, for messages about a backward motion.
+  std::optional<JsonValue> travel_v;
+  std::string travel_field = "motion";
   if (nd_alpha) sc.speed = *nd_alpha * sc.omega1 * sc.length / kPi;  // Eq. (82)
   if (!mo) {
     if (!nd_alpha) root.at("motion", "an object (or nondimensional.alpha for a constant speed)");
@@ -419,6 +422,10 @@ Scene parseScene(const std::string& text, const std::string& path) {
       }
       sc.speed = v;
       speed_for_tau = std::abs(v);
+      if (mo->has("speed")) {
+        travel_v = mo->at("speed");
+        travel_field = "motion.speed = " + fmt(v) + " m/s";
+      }
       run.motion = makeConstantSpeed(mo->number("s0", 0.0), v);
     } else if (mt == "constant_acceleration") {
       mo->requireKeys({"type", "s0", "v0", "accel"});
@@ -426,6 +433,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
       const double a = mo->at("accel", "acceleration [m/s^2]").number();
       run.motion = makeConstantAcceleration(mo->number("s0", 0.0), v0, a);
       speed_for_tau = std::abs(v0);
+      travel_v = mo->has("v0") ? mo->at("v0") : mo->at("accel");
+      travel_field = "motion.v0 = " + fmt(v0) + " m/s with motion.accel = " + fmt(a) + " m/s^2";
     } else if (mt == "trapezoidal") {
       mo->requireKeys({"type", "distance", "v_max", "accel", "decel", "t_start", "s0"});
       const double dist = mo->positive("distance"), vmax = mo->positive("v_max");
@@ -444,6 +453,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
         if (!(t(i) > t(i - 1))) mo->at("t").array()[i].fail("a time greater than the previous one");
       run.motion = wrap(*mo, [&] { return makeTabulated(t, s, mo->boolean("monotone", false)); });
       speed_for_tau = std::abs(s(s.size() - 1) - s(0)) / (t(t.size() - 1) - t(0));
+      travel_v = mo->at("s");
+      travel_field = "motion.s (from " + fmt(s(0)) + " to " + fmt(s(s.size() - 1)) + " m)";
     }
   }
   run.tau_length = sc.length;
@@ -457,11 +468,27 @@ Scene parseScene(const std::string& text, const std::string& path) {
   if (end_v.json().is_string()) {
     end_v.choice({"exit"});
     scene.end_at_exit = true;
-    // The last wheel has left: every wheel past the end of its rail.
+    // The last wheel has left: every wheel past the end of its rail, or, for a vehicle that
+    // runs backwards (from past the far end), past its start.
+    const bool backward = run.motion->sDot(run.t_start) < 0;
+    if (backward) {
+      bool reaches = false;
+      for (std::size_t k = 0; k < spec.wheels.size(); ++k)
+        reaches = reaches || run.motion->s(run.t_start) + offsets[k] > 0;
+      if (!reaches) {
+        const std::string m = "the vehicle runs backwards (rail coordinate decreasing) from s = " +
+                              fmt(run.motion->s(run.t_start)) + " m, where every wheel is at or before the start "
+                              "of its rail: it never reaches the structure (rail 0 runs from 0 to " +
+                              fmt(geo[0].length) + " m); give a positive speed, or start past the far end "
+                              "(motion.s0) to run backwards across it";
+        if (travel_v) travel_v->fail("a motion towards the structure: " + m);
+        end_v.failMessage(m);
+      }
+    }
     double t_exit = run.t_start;
     for (std::size_t k = 0; k < spec.wheels.size(); ++k) {
-      const double target = geo[spec.wheels[k].rail].length - offsets[k];
-      const double t = timeToReach(*run.motion, run.t_start, target);
+      const double target = backward ? -offsets[k] : geo[spec.wheels[k].rail].length - offsets[k];
+      const double t = timeToReach(*run.motion, run.t_start, target, backward ? -1 : +1);
       if (t < 0)
         end_v.failMessage("the motion never takes wheel " + std::to_string(k) +
                           " off the structure (it must reach s = " + fmt(target) + " m)");

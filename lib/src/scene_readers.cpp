@@ -535,14 +535,15 @@ void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, d
 }
 
 /// First time after t0 with s(t) >= target (the motion assumed non-decreasing), or -1.
-double timeToReach(const MotionProfile& mp, double t0, double target) {
-  if (mp.s(t0) >= target) return t0;
+double timeToReach(const MotionProfile& mp, double t0, double target, int direction) {
+  auto reached = [&](double t) { return direction * mp.s(t) >= direction * target; };
+  if (reached(t0)) return t0;
   double lo = t0, hi = t0;
   double h = 1e-3;
   bool found = false;
   for (int k = 0; k < 60; ++k) {
     hi = t0 + h;
-    if (mp.s(hi) >= target) {
+    if (reached(hi)) {
       found = true;
       break;
     }
@@ -552,7 +553,7 @@ double timeToReach(const MotionProfile& mp, double t0, double target) {
   if (!found) return -1;
   for (int k = 0; k < 200 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++k) {
     const double mid = 0.5 * (lo + hi);
-    (mp.s(mid) >= target ? hi : lo) = mid;
+    (reached(mid) ? hi : lo) = mid;
   }
   return hi;
 }

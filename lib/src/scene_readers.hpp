@@ -105,6 +105,7 @@ double firstFlexibleOmega(const FeModel& m, const JsonValue& where);
 void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, double& s_max);
 
 /// First time after t0 with s(t) >= target (the motion assumed non-decreasing), or -1.
-double timeToReach(const MotionProfile& mp, double t0, double target);
+/// direction -1: the first time with s(t) <= target (a motion assumed non-increasing).
+double timeToReach(const MotionProfile& mp, double t0, double target, int direction = +1);
 
 }  // namespace flextrack::detail
