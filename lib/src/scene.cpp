@@ -18,6 +18,7 @@
 
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"
+#include "scene_checks.hpp"
 #include "scene_json.hpp"
 #include "scene_readers.hpp"
 
@@ -626,6 +627,11 @@ Scene parseScene(const std::string& text, const std::string& path) {
   if (nd_alpha) sc.alpha = *nd_alpha;
   if (nd_mu) sc.mu = *nd_mu;
   if (nd_gamma) sc.gamma = *nd_gamma;
+
+  // ---- plausibility notes (the run is still made)
+  SceneCheckInput check{offsets, {}, travel_field};
+  for (const RailGeometry& g : geo) check.rail_lengths.push_back(g.length);
+  addSceneNotes(scene, check);
   return scene;
 }
 

@@ -31,6 +31,20 @@ if(TARGET flextrack_cli)
   "output": {"samples": 100, "probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
 }
 ]=])
+  # Offsets of the wrong sign (issue 14): the run completes (exit 0) with a warning on stderr
+  # that names the wheels and where they start, and the same note in the summary.
+  file(WRITE ${FT_CLI_DIR}/positive_offsets.json [=[
+{
+  "structure": {"type": "beam", "length": 30.0, "elements": 15, "E": 2.1e11, "A": 0.1,
+                "I": 0.05, "mass_per_length": 5000.0, "modes": 6},
+  "vehicle": {"type": "wheels", "masses": [20000, 20000, 20000], "offsets": [0, 2.5, 10.5]},
+  "motion": {"type": "constant_speed", "speed": 20},
+  "loads": {"gravity": [0, -9.81]},
+  "initial": {"type": "static"},
+  "integrator": {"dt": 2e-3},
+  "time": {"end": "exit"}
+}
+]=])
   # Malformed JSON: exit 2 with line and column.
   file(WRITE ${FT_CLI_DIR}/malformed.json "{\n  \"structure\": {\n    \"type\": \"beam\",,\n  }\n}\n")
 
@@ -61,6 +75,10 @@ if(TARGET flextrack_cli)
 
   add_test(NAME cli_failed_run_exits_1
     COMMAND sh -c "d='${FT_CLI_DIR}/fails_out'; rm -rf \"$d\"; mkdir -p \"$d\"; echo stale > \"$d/history.csv\"; out=$(\"$0\" run '${FT_CLI_DIR}/fails.json' --out \"$d\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 1 && echo \"$out\" | grep -q 'run failed' && test -s \"$d/history.incomplete.csv\" && test ! -e \"$d/history.csv\" && grep -q '\"complete\": false' \"$d/summary.json\""
+            $<TARGET_FILE:flextrack_cli>)
+
+  add_test(NAME cli_warning_positive_offsets
+    COMMAND sh -c "d='${FT_CLI_DIR}/positive_offsets_out'; rm -rf \"$d\"; \"$0\" run '${FT_CLI_DIR}/positive_offsets.json' --out \"$d\" > \"$d.log\" 2> \"$d.err\"; rc=$?; cat \"$d.log\" \"$d.err\"; test $rc -eq 0 && grep -q 'flextrack: warning: .*positive_offsets.json: 2 wheels start on the structure .*wheel 1 at rail coordinate 2.5 m, wheel 2 at rail coordinate 10.5 m' \"$d.err\" && grep -q 'vehicle.offsets \\[0, -2.5, -10.5\\]' \"$d.err\" && grep -q 'wheel 1 at rail coordinate 2.5 m' \"$d/summary.json\" && grep -q '\"complete\": true' \"$d/summary.json\""
             $<TARGET_FILE:flextrack_cli>)
 
   add_test(NAME cli_malformed_json_exits_2

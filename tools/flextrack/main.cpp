@@ -25,6 +25,7 @@
 
 #include "flextrack/errors.hpp"
 #include "flextrack/output.hpp"
+#include "flextrack/plausibility.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
@@ -34,6 +35,9 @@ namespace {
 using namespace flextrack;
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2;
+/// A wheel whose normal contact force falls below this fraction of its static value is
+/// reported (wheelForceNotes): at 10 % the contact is close to being lost.
+constexpr double kWheelForceFraction = 0.1;
 
 const char* kUsage =
     "usage:\n"
@@ -157,8 +161,14 @@ void printScales(const Scene& scene, const ReducedModel& model) {
               << (scene.moving_force ? " (moving force: inertia dropped)" : "") << "\n";
 }
 
+/// Plausibility warnings: one line each on stderr (the caller also puts them in the summary).
+void warn(const std::string& scene_path, const std::vector<std::string>& notes) {
+  for (const std::string& n : notes) std::cerr << "flextrack: warning: " << scene_path << ": " << n << "\n";
+}
+
 int commandModes(const Args& a) {
   const Scene scene = loadScene(a.scene);
+  warn(scene.path, scene.notes);
   const ReducedModel model(scene.model);
   const Modes& m1 = model.structureModes();
   const FeModel& s1 = scene.model.structure;
@@ -198,7 +208,12 @@ int commandRun(const Args& a) {
             << scene.vehicle_type << " (" << scene.model.vehicle.numDofs() << " DOFs, " << model.m2()
             << " modes), t = " << fmt(scene.run.t_start) << " .. " << fmt(scene.run.t_end) << " s\n";
   printScales(scene, model);
-  const RunResult result = simulate(model, scene.run);
+  RunResult result = simulate(model, scene.run);
+  // Plausibility warnings (the scene's, then the wheel forces'): in the summary's notes, on
+  // stdout with the other notes and on stderr.
+  std::vector<std::string> warnings = scene.notes;
+  for (std::string& n : wheelForceNotes(scene, result, kWheelForceFraction)) warnings.push_back(std::move(n));
+  result.notes.insert(result.notes.begin(), warnings.begin(), warnings.end());
 
   SummaryExtra extra;
   extra.scene = scene.path;
@@ -279,6 +294,7 @@ int commandRun(const Args& a) {
                 << " at t = " << fmt(m.t) << " s\n";
   }
   for (const std::string& l : static_lines) std::cout << l << "\n";
+  warn(scene.path, warnings);
   if (!result.ok) {
     std::cerr << "flextrack: run failed: " << result.message << " (" << a.scene << ")\n";
     return kExitRunFailed;

@@ -51,6 +51,10 @@ struct Scene {
   std::vector<double> wheel_weights;
   bool moving_force = false;    ///< wheel inertia dropped, weights kept as nodal loads
   bool end_at_exit = false;     ///< time.end was "exit"
+  /// Plausibility warnings on a scene that reads (docs/scene-format.md, "Warnings"): nothing
+  /// loads the structure, wheels that start on it, a vehicle that never reaches it, rho l = 0.
+  /// The run is still made; the CLI prints each on stderr and puts it in the summary's notes.
+  std::vector<std::string> notes;
 };
 
 /// Read and validate a scene file. Relative file paths inside it (Matrix Market matrices) are

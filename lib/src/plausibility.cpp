@@ -1,0 +1,207 @@
+// Plausibility checks (flextrack/plausibility.hpp, scene_checks.hpp): notes on runs that
+// complete but may mean little. Each note names its cause and the values behind it.
+
+#include "flextrack/plausibility.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "scene_checks.hpp"
+#include "scene_readers.hpp"
+
+namespace flextrack {
+
+namespace {
+
+std::string num(double x, int digits = 6) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
+
+std::string list(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+  return s + "]";
+}
+
+/// The motion runs backwards (rail coordinate decreasing) at the start of the run.
+bool backward(const MotionProfile& m, double t0, double t1) {
+  const double v = m.sDot(t0);
+  return v < 0 || (v == 0 && m.s(t1) < m.s(t0));
+}
+
+void noExcitation(Scene& scene) {
+  const ModelSpec& spec = scene.model;
+  const InitialState& in = scene.run.initial;
+  const bool at_rest = in.kind != InitialState::Kind::Mode || in.amplitude == 0;
+  if (spec.gravity.norm() > 0 || !spec.loads.empty() || !at_rest) return;
+  const char* start = in.kind == InitialState::Kind::Rest     ? "\"rest\""
+                      : in.kind == InitialState::Kind::Static ? "\"static\""
+                                                              : "\"mode\" with amplitude 0";
+  std::string n = std::string("nothing loads the structure: no loads.gravity, no loads.nodal, and initial.type ") +
+                  start + " (it starts undeformed and at rest): the response is identically zero";
+  if (!scene.run.motion->constantSpeed())
+    n += " but for the along-rail inertia forces of the accelerating vehicle";
+  scene.notes.push_back(n + " (add \"loads\": {\"gravity\": [0, -9.81]} for the vehicle's weight)");
+}
+
+void wheelsStartOn(Scene& scene, const detail::SceneCheckInput& in) {
+  const ModelSpec& spec = scene.model;
+  const double t0 = scene.run.t_start, s0 = scene.run.motion->s(t0);
+  std::ostringstream on;
+  std::vector<int> which;
+  for (std::size_t k = 0; k < spec.wheels.size(); ++k) {
+    const int r = spec.wheels[k].rail;
+    const double L = in.rail_lengths[r], sigma = s0 + in.offsets[k];
+    if (sigma > 1e-9 * L && sigma < L * (1 - 1e-9)) {
+      on << (which.empty() ? "" : ", ") << "wheel " << k << " at rail coordinate " << num(sigma) << " m";
+      if (in.rail_lengths.size() > 1) on << " of rail " << r;
+      which.push_back(static_cast<int>(k));
+    }
+  }
+  if (which.empty()) return;
+  std::ostringstream n;
+  n << (which.size() == 1 ? "a wheel starts" : std::to_string(which.size()) + " wheels start")
+    << " on the structure at time.start = " << num(t0) << " s (s = " << num(s0) << " m): " << on.str()
+    << " (rail 0 runs from 0 to " << num(in.rail_lengths[0]) << " m; a wheel is at rail coordinate s + its offset)";
+  bool positive = false;
+  for (double o : in.offsets) positive = positive || o > 0;
+  if (positive && !backward(*scene.run.motion, t0, scene.run.t_end) && scene.vehicle_type == "wheels") {
+    std::vector<double> flipped;
+    for (double o : in.offsets) flipped.push_back(o > 0 ? -o : o);
+    n << "; the wheel offsets " << list(in.offsets) << " are positive, ahead of the reference point: a vehicle "
+      << "that drives on from the approach has offsets <= 0 (vehicle.offsets " << list(flipped) << ")";
+  }
+  if (scene.run.initial.kind == InitialState::Kind::Rest && spec.gravity.norm() > 0)
+    n << "; initial.type \"rest\" applies their weight at once (a step load; \"static\" starts from the deflected state)";
+  scene.notes.push_back(n.str());
+}
+
+void neverOn(Scene& scene, const detail::SceneCheckInput& in) {
+  const ModelSpec& spec = scene.model;
+  const RunSpec& run = scene.run;
+  double s_lo = 0, s_hi = 0;
+  detail::motionRange(*run.motion, run.t_start, run.t_end, s_lo, s_hi);
+  for (std::size_t k = 0; k < spec.wheels.size(); ++k) {
+    const double L = in.rail_lengths[spec.wheels[k].rail];
+    if (s_hi + in.offsets[k] > 0 && s_lo + in.offsets[k] < L) return;  // on the rail at some time
+  }
+  std::ostringstream n;
+  n << "no wheel is on the structure during the run (t = " << num(run.t_start) << " .. " << num(run.t_end)
+    << " s, s from " << num(run.motion->s(run.t_start)) << " to " << num(run.motion->s(run.t_end))
+    << " m; rail 0 runs from 0 to " << num(in.rail_lengths[0]) << " m): ";
+  if (backward(*run.motion, run.t_start, run.t_end))
+    n << in.travel_field << " runs the vehicle backwards, away from the structure (give a positive speed, "
+      << "or start the vehicle past the far end to run it backwards across)";
+  else
+    n << "the vehicle does not reach it before time.end = " << num(run.t_end) << " s";
+  scene.notes.push_back(n.str());
+}
+
+void massUndefined(Scene& scene) {
+  if (scene.scales.structure_mass > 0) return;
+  scene.notes.push_back("rho l = 0 (" + scene.scales.structure_mass_source +
+                        "): the structure's mass for mu = m / (rho l) is zero along every translation axis, so "
+                        "mu is undefined; give it as structure.rho_l [kg]");
+}
+
+}  // namespace
+
+namespace detail {
+
+void addSceneNotes(Scene& scene, const SceneCheckInput& in) {
+  noExcitation(scene);
+  wheelsStartOn(scene, in);
+  neverOn(scene, in);
+  massUndefined(scene);
+}
+
+}  // namespace detail
+
+std::vector<double> staticWheelLoads(const Scene& scene) {
+  const ModelSpec& spec = scene.model;
+  if (spec.gravity.norm() == 0) return {};
+  if (!scene.wheel_weights.empty()) return scene.wheel_weights;
+  // A flexible vehicle on rigid rails: K u = f + R with the wheel translations c held (u_c = 0),
+  // so u_i = K_ii^-1 f_i and the force of the vehicle on the rails is -R_c = f_c - K_ci u_i.
+  const FeModel& v = spec.vehicle;
+  const int n = v.numDofs(), dim = v.dim;
+  std::vector<int> part(n, -1);  // index among the internal DOFs, or -1 for a wheel DOF
+  for (const Wheel& w : spec.wheels)
+    for (int c = 0; c < dim; ++c)
+      if (v.dof(w.node, c) >= 0) part[v.dof(w.node, c)] = -2;
+  int ni = 0;
+  for (int i = 0; i < n; ++i)
+    if (part[i] == -1) part[i] = ni++;
+  const Eigen::VectorXd f = gravityLoad(v, spec.gravity);
+  Eigen::VectorXd fi(ni);
+  std::vector<Eigen::Triplet<double>> kii;
+  for (int i = 0; i < n; ++i)
+    if (part[i] >= 0) fi(part[i]) = f(i);
+  for (int col = 0; col < v.K.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(v.K, col); it; ++it)
+      if (part[it.row()] >= 0 && part[it.col()] >= 0) kii.emplace_back(part[it.row()], part[it.col()], it.value());
+  Eigen::VectorXd ui = Eigen::VectorXd::Zero(ni);
+  if (ni > 0) {
+    Eigen::SparseMatrix<double> Kii(ni, ni);
+    Kii.setFromTriplets(kii.begin(), kii.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(Kii);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) return {};
+    ui = ldlt.solve(fi);
+  }
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < n; ++i)
+    if (part[i] >= 0) u(i) = ui(part[i]);
+  const Eigen::VectorXd load = f - v.K * u;  // on the wheel DOFs: the force on the rails
+  const Eigen::Vector3d gdir = spec.gravity.normalized();
+  std::vector<double> out;
+  for (const Wheel& w : spec.wheels) {
+    double N = 0;
+    for (int c = 0; c < dim; ++c)
+      if (v.dof(w.node, c) >= 0) N += load(v.dof(w.node, c)) * gdir(c);
+    out.push_back(N);
+  }
+  return out;
+}
+
+std::vector<std::string> wheelForceNotes(const Scene& scene, const RunResult& result, double fraction) {
+  std::vector<std::string> notes;
+  const std::vector<double> W = staticWheelLoads(scene);
+  if (W.empty() || result.rows.empty()) return notes;
+  const Eigen::Vector3d gdir = scene.model.gravity.normalized();
+  const int dim = scene.model.structure.dim;
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(result.columns.begin(), result.columns.end(), name);
+    return it == result.columns.end() ? -1 : static_cast<int>(it - result.columns.begin());
+  };
+  for (std::size_t k = 0; k < W.size(); ++k) {
+    if (!(W[k] > 0)) continue;
+    std::vector<int> cols;
+    for (int c = 0; c < dim; ++c) cols.push_back(column("F_w" + std::to_string(k) + "_" + "xyz"[c] + " [N]"));
+    if (std::find(cols.begin(), cols.end(), -1) != cols.end()) return notes;  // no wheel force columns
+    double lowest = INFINITY, t_low = 0, s_low = 0;
+    for (const Eigen::VectorXd& row : result.rows) {
+      double N = 0;  // F_c is the force of the vehicle on the structure: > 0 along g in compression
+      for (int c = 0; c < dim; ++c) N += row(cols[c]) * gdir(c);
+      if (N < lowest) {
+        lowest = N;
+        t_low = row(0);
+        s_low = row(2);
+      }
+    }
+    if (lowest >= fraction * W[k]) continue;
+    notes.push_back("wheel " + std::to_string(k) + ": the normal contact force falls to " + num(lowest) + " N, " +
+                    num(100 * lowest / W[k], 3) + " % of its static value " + num(W[k]) + " N, at t = " +
+                    num(t_low) + " s (s = " + num(s_low) + " m), below " + num(100 * fraction, 3) +
+                    " %: the contact is " + (lowest < 0 ? "lost, the rail pulls the wheel down" : "nearly lost") +
+                    " (the model keeps every wheel on its rail, no lift-off, so near that time the results are " +
+                    "not those of a real vehicle)");
+  }
+  return notes;
+}
+
+}  // namespace flextrack

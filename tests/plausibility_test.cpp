@@ -1,0 +1,180 @@
+// Plausibility warnings (flextrack/plausibility.hpp, Scene::notes): runs that complete but
+// may mean little get a note naming the cause. Each case checks the note's text (the field,
+// the wheel, the values) and a control scene without the mistake that gets no note, so that
+// no check passes by saying something always.
+
+#define BOOST_TEST_MODULE plausibility
+#include <boost/test/unit_test.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "flextrack/plausibility.hpp"
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/scene.hpp"
+#include "flextrack/simulation.hpp"
+
+using namespace flextrack;
+using json = nlohmann::json;
+
+namespace {
+
+/// The issue's bridge: a 30 m simply supported span crossed by a 4-axle locomotive
+/// (4 x 20 t, axles at 0, -2.5, -10.5, -13 m behind the first) at 20 m/s, from the static state.
+json bridge() {
+  return json::parse(R"({
+    "structure": {"type": "beam", "length": 30.0, "elements": 15, "E": 2.1e11, "A": 0.1,
+                  "I": 0.05, "mass_per_length": 5000.0, "modes": 8, "damping": {"modal_ratio": 0.02}},
+    "vehicle": {"type": "wheels", "masses": [20000, 20000, 20000, 20000], "offsets": [0, -2.5, -10.5, -13]},
+    "motion": {"type": "constant_speed", "speed": 20.0},
+    "loads": {"gravity": [0.0, -9.81]},
+    "initial": {"type": "static"},
+    "integrator": {"dt": 2e-3},
+    "time": {"end": "exit"},
+    "output": {"probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
+  })");
+}
+
+std::string joined(const std::vector<std::string>& notes) {
+  std::string s;
+  for (const std::string& n : notes) s += n + "\n";
+  return s;
+}
+
+void checkHas(const std::vector<std::string>& notes, const std::vector<std::string>& fragments) {
+  const std::string all = joined(notes);
+  for (const std::string& f : fragments) {
+    BOOST_TEST_INFO("notes: " << all << "expected to contain: " << f);
+    BOOST_CHECK(all.find(f) != std::string::npos);
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(control_scene_has_no_notes) {
+  const Scene s = parseScene(bridge().dump(), "bridge.json");
+  BOOST_TEST_INFO(joined(s.notes));
+  BOOST_TEST(s.notes.empty());
+}
+
+// Offsets [0, 2.5, 10.5, 13] instead of [0, -2.5, -10.5, -13]: three wheels start on the span.
+BOOST_AUTO_TEST_CASE(positive_offsets_say_which_wheel_starts_where) {
+  json j = bridge();
+  j["vehicle"]["offsets"] = {0, 2.5, 10.5, 13};
+  j["initial"]["type"] = "rest";
+  const Scene s = parseScene(j.dump(), "bridge.json");
+  BOOST_REQUIRE(s.notes.size() == 1u);
+  checkHas(s.notes, {"3 wheels start on the structure at time.start = 0 s (s = 0 m)",
+                     "wheel 1 at rail coordinate 2.5 m", "wheel 2 at rail coordinate 10.5 m",
+                     "wheel 3 at rail coordinate 13 m", "rail 0 runs from 0 to 30 m",
+                     "the wheel offsets [0, 2.5, 10.5, 13] are positive",
+                     "vehicle.offsets [0, -2.5, -10.5, -13]", "initial.type \"rest\" applies their weight at once"});
+  // Wheel 0 at sigma = 0 (the support) is not "on": it is where a vehicle that drives on starts.
+  BOOST_TEST(joined(s.notes).find("wheel 0") == std::string::npos);
+}
+
+// Without gravity and loads, from rest, nothing excites the structure: the note says so and
+// the run shows it (the midspan deflection is exactly zero at every sample).
+BOOST_AUTO_TEST_CASE(no_gravity_no_loads_is_identically_zero) {
+  json j = bridge();
+  j.erase("loads");
+  j["initial"]["type"] = "rest";
+  j["time"] = {{"end", 0.5}};
+  const Scene s = parseScene(j.dump(), "bridge.json");
+  BOOST_REQUIRE(s.notes.size() == 1u);
+  checkHas(s.notes, {"nothing loads the structure: no loads.gravity, no loads.nodal, and initial.type \"rest\"",
+                     "the response is identically zero"});
+  const RunResult r = simulate(ReducedModel(s.model), s.run);
+  BOOST_REQUIRE(r.ok);
+  double peak = 0;
+  for (const Eigen::VectorXd& row : r.rows) peak = std::max(peak, std::abs(row(3)));
+  BOOST_TEST(peak == 0.0);
+  // Control: an initial mode shape is an excitation, no note.
+  j["initial"] = {{"type", "mode"}, {"mode", 1}, {"amplitude", 0.01}};
+  BOOST_TEST(parseScene(j.dump(), "bridge.json").notes.empty());
+}
+
+// A negative speed with a numeric end from s0 = 0 runs away from the span: the note names the
+// speed; from past the far end the same speed crosses the span and there is no note.
+BOOST_AUTO_TEST_CASE(negative_speed_away_from_the_structure_names_the_speed) {
+  json j = bridge();
+  j["motion"]["speed"] = -20.0;
+  j["time"] = {{"end", 1.0}};
+  const Scene s = parseScene(j.dump(), "bridge.json");
+  BOOST_REQUIRE(s.notes.size() == 1u);
+  checkHas(s.notes, {"no wheel is on the structure during the run (t = 0 .. 1 s, s from 0 to -20 m",
+                     "motion.speed = -20 m/s runs the vehicle backwards, away from the structure"});
+  j["motion"]["s0"] = 45.0;  // wheels at 45 .. 32 m, beyond the 30 m span; at t = 1 s, 25 .. 12 m
+  BOOST_TEST(parseScene(j.dump(), "bridge.json").notes.empty());
+  // A forward run that ends before the first wheel arrives: the note names time.end.
+  j = bridge();
+  j["motion"]["s0"] = -30.0;
+  j["time"] = {{"end", 1.0}};
+  checkHas(parseScene(j.dump(), "bridge.json").notes, {"the vehicle does not reach it before time.end = 1 s"});
+}
+
+// The static wheel loads: rigid wheel masses carry their weights; the two-wheel sprung
+// Matrix Market vehicle of tests/bad_inputs (wheels held, body on springs) carries its whole
+// weight on the wheels: their sum is the total weight (vertical equilibrium), sum m g.
+BOOST_AUTO_TEST_CASE(static_wheel_loads_balance_the_weight) {
+  const Scene s = parseScene(bridge().dump(), "bridge.json");
+  const std::vector<double> W = staticWheelLoads(s);
+  BOOST_REQUIRE(W.size() == 4u);
+  for (double w : W) BOOST_TEST(w == 20000 * 9.81, boost::test_tools::tolerance(1e-12));
+  const std::string data = std::string(FLEXTRACK_SOURCE_DIR) + "/tests/bad_inputs/";
+  json j = bridge();
+  j["vehicle"] = {{"type", "matrix_market"}, {"mass", data + "vehicle2_M.mtx"},
+                  {"stiffness", data + "vehicle2_K.mtx"}, {"mesh", data + "vehicle2_mesh.json"},
+                  {"wheels", json::array({{{"node", 0}}, {{"node", 1}}})}, {"modes", 1}};
+  const Scene mm = parseScene(j.dump(), "bridge.json");
+  const std::vector<double> Wm = staticWheelLoads(mm);
+  BOOST_REQUIRE(Wm.size() == 2u);
+  // r^T M r along y over the whole vehicle = its mass; the static loads carry all of it.
+  // Tolerance: one LDLT solve of a 2-DOF K_ii, round-off ~1e-15 relative.
+  BOOST_TEST(Wm[0] > 0);
+  BOOST_TEST(Wm[1] > 0);
+  BOOST_TEST(Wm[0] + Wm[1] == mm.scales.vehicle_mass * 9.81, boost::test_tools::tolerance(1e-12));
+}
+
+// A light mass on a beam that vibrates in its first mode with amplitude A: the contact point
+// accelerates by up to A omega_1^2 = 0.05 m x (50.3 rad/s)^2 = 126 m/s^2 >> g, so the contact
+// force swings far below zero. The note names the wheel, the lowest force (equal to the
+// history's lowest normal force, computed here from the F_w columns) and its fraction.
+// Control: from the static state (initial.type "static") the beam does not vibrate but for
+// the moving mass's own excitation (mu = 0.13, alpha = 0.06: the force stays within a few %
+// of m g, 967 .. 1006 N when this test was written), far above 10 %: no note. (A start from
+// "mode" with amplitude 0 is no control: it releases the self weight from the undeformed
+// beam, a free vibration of 5 mm, 5e-3 omega_1^2 = 12.6 m/s^2 > g, and the contact is lost.)
+BOOST_AUTO_TEST_CASE(wheel_force_below_a_tenth_of_static_is_noted) {
+  json j = json::parse(R"({
+    "structure": {"type": "beam", "length": 10.0, "elements": 10, "E": 2.0e11, "A": 0.01,
+                  "I": 1.0e-4, "rho": 7800.0, "modes": 6},
+    "vehicle": {"type": "point_mass", "mass": 100.0},
+    "motion": {"type": "constant_speed", "speed": 10.0},
+    "loads": {"gravity": [0.0, -9.81]},
+    "initial": {"type": "mode", "mode": 1, "amplitude": 0.05},
+    "integrator": {"dt": 1e-3},
+    "time": {"end": "exit"}
+  })");
+  const Scene s = parseScene(j.dump(), "beam.json");
+  BOOST_TEST(s.notes.empty());
+  const RunResult r = simulate(ReducedModel(s.model), s.run);
+  BOOST_REQUIRE(r.ok);
+  const std::vector<std::string> notes = wheelForceNotes(s, r, 0.1);
+  BOOST_REQUIRE(notes.size() == 1u);
+  const int cy = static_cast<int>(std::find(r.columns.begin(), r.columns.end(), "F_w0_y [N]") - r.columns.begin());
+  BOOST_REQUIRE(cy < static_cast<int>(r.columns.size()));
+  double lowest = INFINITY;  // normal force along g = (0, -9.81): -F_y
+  for (const Eigen::VectorXd& row : r.rows) lowest = std::min(lowest, -row(cy));
+  BOOST_TEST(lowest < 0);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "falls to %.6g N, %.3g %% of its static value 981 N", lowest, 100 * lowest / 981.0);
+  checkHas(notes, {"wheel 0: the normal contact force", buf, "below 10 %", "the contact is lost"});
+  j["initial"] = {{"type", "static"}};
+  const Scene calm = parseScene(j.dump(), "beam.json");
+  BOOST_TEST(wheelForceNotes(calm, simulate(ReducedModel(calm.model), calm.run), 0.1).empty());
+}
