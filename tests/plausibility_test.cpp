@@ -75,6 +75,10 @@ BOOST_AUTO_TEST_CASE(positive_offsets_say_which_wheel_starts_where) {
                      "vehicle.offsets [0, -2.5, -10.5, -13]", "initial.type \"rest\" applies their weight at once"});
   // Wheel 0 at sigma = 0 (the support) is not "on": it is where a vehicle that drives on starts.
   BOOST_TEST(joined(s.notes).find("wheel 0") == std::string::npos);
+  // Control: the whole vehicle parked on the span (s0 = 5 m: wheels at 5 .. 18 m) is deliberate.
+  j["motion"]["s0"] = 5.0;
+  j["time"] = {{"end", 1.0}};
+  BOOST_TEST(parseScene(j.dump(), "bridge.json").notes.empty());
 }
 
 // Without gravity and loads, from rest, nothing excites the structure: the note says so and

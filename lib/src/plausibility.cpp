@@ -63,7 +63,10 @@ void wheelsStartOn(Scene& scene, const detail::SceneCheckInput& in) {
       which.push_back(static_cast<int>(k));
     }
   }
-  if (which.empty()) return;
+  // A vehicle wholly on the structure is parked there on purpose (a start from rest on the
+  // span); one that straddles the entrance, some wheels on and some not, is the signature of
+  // offsets of the wrong sign (the leading wheel at the entrance, the others ahead of it).
+  if (which.empty() || which.size() == spec.wheels.size()) return;
   std::ostringstream n;
   n << (which.size() == 1 ? "a wheel starts" : std::to_string(which.size()) + " wheels start")
     << " on the structure at time.start = " << num(t0) << " s (s = " << num(s0) << " m): " << on.str()

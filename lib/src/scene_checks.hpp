@@ -19,8 +19,8 @@ struct SceneCheckInput {
 };
 
 /// Append to scene.notes: nothing loads the structure (no gravity, no nodal loads, at rest:
-/// the response is identically zero); wheels that start on the structure (each with its rail
-/// coordinate); no wheel on the structure during the run (a backward motion named by its
+/// the response is identically zero); a vehicle that starts partly on the structure (each
+/// wheel on it with its rail coordinate; a vehicle wholly on it is taken as parked there); no wheel on the structure during the run (a backward motion named by its
 /// field); rho l = 0 (mu undefined).
 void addSceneNotes(Scene& scene, const SceneCheckInput& in);
 
