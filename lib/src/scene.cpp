@@ -469,32 +469,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
   if (end_v.json().is_string()) {
     end_v.choice({"exit"});
     scene.end_at_exit = true;
-    // The last wheel has left: every wheel past the end of its rail, or, for a vehicle that
-    // runs backwards (from past the far end), past its start.
-    const bool backward = run.motion->sDot(run.t_start) < 0;
-    if (backward) {
-      bool reaches = false;
-      for (std::size_t k = 0; k < spec.wheels.size(); ++k)
-        reaches = reaches || run.motion->s(run.t_start) + offsets[k] > 0;
-      if (!reaches) {
-        const std::string m = "the vehicle runs backwards (rail coordinate decreasing) from s = " +
-                              fmt(run.motion->s(run.t_start)) + " m, where every wheel is at or before the start "
-                              "of its rail: it never reaches the structure (rail 0 runs from 0 to " +
-                              fmt(geo[0].length) + " m); give a positive speed, or start past the far end "
-                              "(motion.s0) to run backwards across it";
-        if (travel_v) travel_v->fail("a motion towards the structure: " + m);
-        end_v.failMessage(m);
-      }
-    }
-    double t_exit = run.t_start;
-    for (std::size_t k = 0; k < spec.wheels.size(); ++k) {
-      const double target = backward ? -offsets[k] : geo[spec.wheels[k].rail].length - offsets[k];
-      const double t = timeToReach(*run.motion, run.t_start, target, backward ? -1 : +1);
-      if (t < 0)
-        end_v.failMessage("the motion never takes wheel " + std::to_string(k) +
-                          " off the structure (it must reach s = " + fmt(target) + " m)");
-      t_exit = std::max(t_exit, t);
-    }
+    // The last wheel has left: past the end of its rail (backwards: past its start).
+    const double t_exit = exitTime(*run.motion, run.t_start, spec.wheels, offsets, geo, end_v, travel_v);
     const double after = tv.has("after") ? tv.at("after").nonNegative() : 0.0;
     run.t_end = t_exit + after;
     if (!(run.t_end > run.t_start))

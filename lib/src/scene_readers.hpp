@@ -108,4 +108,13 @@ void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, d
 /// direction -1: the first time with s(t) <= target (a motion assumed non-increasing).
 double timeToReach(const MotionProfile& mp, double t0, double target, int direction = +1);
 
+/// time.end "exit": the first time every wheel has passed the end of its rail, or, for a
+/// motion running backwards at t0 (s' < 0), the start of its rail (scene_exit.cpp).
+/// @throws InputError at `travel_v` (the field that sets the direction, when known) or
+///   `end_v` when a backward motion starts with every wheel at or before its rail, at `end_v`
+///   when the motion never takes a wheel off the structure.
+double exitTime(const MotionProfile& motion, double t0, const std::vector<Wheel>& wheels,
+                const std::vector<double>& offsets, const std::vector<RailGeometry>& geo,
+                const JsonValue& end_v, const std::optional<JsonValue>& travel_v);
+
 }  // namespace flextrack::detail

@@ -52,7 +52,7 @@ struct Scene {
   bool moving_force = false;    ///< wheel inertia dropped, weights kept as nodal loads
   bool end_at_exit = false;     ///< time.end was "exit"
   /// Plausibility warnings on a scene that reads (docs/scene-format.md, "Warnings"): nothing
-  /// loads the structure, wheels that start on it, a vehicle that never reaches it, rho l = 0.
+  /// loads the structure, a vehicle that starts partly on it, one that never reaches it, rho l = 0.
   /// The run is still made; the CLI prints each on stderr and puts it in the summary's notes.
   std::vector<std::string> notes;
 };

@@ -1,0 +1,41 @@
+// time.end "exit" (scene_readers.hpp): the time at which the last wheel leaves the structure,
+// forwards (past the end of its rail) or, for a vehicle running backwards from past the far
+// end, past the start of its rail.
+
+#include <algorithm>
+#include <string>
+
+#include "scene_readers.hpp"
+
+namespace flextrack::detail {
+
+double exitTime(const MotionProfile& motion, double t0, const std::vector<Wheel>& wheels,
+                const std::vector<double>& offsets, const std::vector<RailGeometry>& geo,
+                const JsonValue& end_v, const std::optional<JsonValue>& travel_v) {
+  const bool backward = motion.sDot(t0) < 0;
+  if (backward) {
+    bool reaches = false;
+    for (std::size_t k = 0; k < wheels.size(); ++k) reaches = reaches || motion.s(t0) + offsets[k] > 0;
+    if (!reaches) {
+      const std::string m = "the vehicle runs backwards (rail coordinate decreasing) from s = " + fmt(motion.s(t0)) +
+                            " m, where every wheel is at or before the start of its rail: it never reaches the "
+                            "structure (rail 0 runs from 0 to " + fmt(geo[0].length) +
+                            " m); give a positive speed, or start past the far end (motion.s0) to run backwards "
+                            "across it";
+      if (travel_v) travel_v->fail("a motion towards the structure: " + m);
+      end_v.failMessage(m);
+    }
+  }
+  double t_exit = t0;
+  for (std::size_t k = 0; k < wheels.size(); ++k) {
+    const double target = backward ? -offsets[k] : geo[wheels[k].rail].length - offsets[k];
+    const double t = timeToReach(motion, t0, target, backward ? -1 : +1);
+    if (t < 0)
+      end_v.failMessage("the motion never takes wheel " + std::to_string(k) + " off the structure (it must reach s = " +
+                        fmt(target) + " m)");
+    t_exit = std::max(t_exit, t);
+  }
+  return t_exit;
+}
+
+}  // namespace flextrack::detail
