@@ -10,6 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -181,4 +184,33 @@ BOOST_AUTO_TEST_CASE(wheel_force_below_a_tenth_of_static_is_noted) {
   j["initial"] = {{"type", "static"}};
   const Scene calm = parseScene(j.dump(), "beam.json");
   BOOST_TEST(wheelForceNotes(calm, simulate(ReducedModel(calm.model), calm.run), 0.1).empty());
+}
+
+// A structure without mass on any translation (rotations only: every r^T M r is 0) has
+// rho l = 0: the note says how rho l was computed and to give structure.rho_l; with it given,
+// no note.
+BOOST_AUTO_TEST_CASE(rho_l_zero_is_noted) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "flextrack_plausibility_rot";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "M.mtx") << "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n1 1 1.0\n2 2 1.0\n";
+  std::ofstream(dir / "K.mtx") << "%%MatrixMarket matrix coordinate real symmetric\n2 2 3\n1 1 1000.0\n2 1 -1000.0\n2 2 1000.0\n";
+  std::ofstream(dir / "mesh.json")
+      << R"({"dim": 2, "nodes": [[0, 0], [10, 0]], "dofs": [[0, "Rz", 0], [1, "Rz", 1]], "elements": [[0, 1, "beam"]]})";
+  json j = json::parse(R"({
+    "structure": {"type": "matrix_market", "mass": "M.mtx", "stiffness": "K.mtx", "mesh": "mesh.json", "modes": 1},
+    "vehicle": {"type": "point_mass", "mass": 100.0},
+    "rails": [{"elements": [0]}],
+    "motion": {"type": "constant_speed", "speed": 10.0},
+    "loads": {"gravity": [0.0, -9.81]},
+    "integrator": {"dt": 1e-3},
+    "time": {"end": 0.5}
+  })");
+  const std::string path = (dir / "s.json").string();
+  const Scene s = parseScene(j.dump(), path);
+  BOOST_TEST(s.scales.structure_mass == 0.0);
+  BOOST_REQUIRE(s.notes.size() == 1u);
+  checkHas(s.notes, {"rho l = 0 (r^T M r, the mass of a unit rigid translation", "mu is undefined",
+                     "give it as structure.rho_l [kg]"});
+  j["structure"]["rho_l"] = 50.0;
+  BOOST_TEST(parseScene(j.dump(), path).notes.empty());
 }
