@@ -16,4 +16,13 @@ if(TARGET flextrack_cli)
     COMMAND $<TARGET_FILE:flextrack_cli> modes ${PROJECT_SOURCE_DIR}/reference_models/two_span.json)
   set_tests_properties(cli_modes_two_span PROPERTIES
     PASS_REGULAR_EXPRESSION "0 rigid-body.*\n +1 +35\\.7563 .*\n +2 +55\\.8587 .*rho l = 40000 kg \\(r\\^T M r, the mass of a unit rigid translation along y")
+
+  # The run: gravity from the full M before the supports. The static self-weight deflection at
+  # midspan of one of two equal continuous spans (each span pinned-clamped under a uniform
+  # load) is q L^4 / (192 EI) = 9810 x 20^4 / (192 x 2.1e9) = 0.00389286 m, exact at the nodes
+  # for Hermite elements with the consistent load; the run completes with no warning.
+  add_test(NAME cli_run_two_span
+    COMMAND sh -c "d='${FT_OWN_DIR}_run'; rm -rf \"$d\"; \"$0\" run '${PROJECT_SOURCE_DIR}/reference_models/two_span.json' --out \"$d\" > \"$d.log\" 2> \"$d.err\"; rc=$?; cat \"$d.log\" \"$d.err\"; test $rc -eq 0 && grep -q 'span1_mid: static deflection self-weight -0.00389286 m' \"$d.log\" && grep -q 'span2_mid: static deflection self-weight -0.00389286 m' \"$d.log\" && ! grep -q warning \"$d.err\" && grep -q '\"complete\": true' \"$d/summary.json\""
+            $<TARGET_FILE:flextrack_cli>)
+  set_tests_properties(cli_run_two_span PROPERTIES TIMEOUT 60)
 endif()
