@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "flextrack/errors.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
@@ -211,6 +212,20 @@ BOOST_AUTO_TEST_CASE(rho_l_zero_is_noted) {
   BOOST_REQUIRE(s.notes.size() == 1u);
   checkHas(s.notes, {"rho l = 0 (r^T M r, the mass of a unit rigid translation", "mu is undefined",
                      "give it as structure.rho_l [kg]"});
+  // A nondimensional mu on it is an error naming mu and the cause (it was "vehicle:
+  // makeWheelSet: mass 0 must be positive and finite, got 0").
+  json nd = j;
+  nd["vehicle"] = {{"type", "wheels"}, {"count", 2}};
+  nd["nondimensional"] = {{"mu", 0.2}, {"gamma", 0.1}};
+  try {
+    parseScene(nd.dump(), path);
+    BOOST_FAIL("nondimensional.mu with rho l = 0 was accepted");
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    BOOST_TEST_INFO(msg);
+    BOOST_TEST(msg.find("nondimensional.mu: mu = m / (rho l) needs the structure's rho l, which is 0") != std::string::npos);
+    BOOST_TEST(msg.find("give structure.rho_l") != std::string::npos);
+  }
   j["structure"]["rho_l"] = 50.0;
   BOOST_TEST(parseScene(j.dump(), path).notes.empty());
 }

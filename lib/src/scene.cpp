@@ -209,6 +209,9 @@ Scene parseScene(const std::string& text, const std::string& path) {
     std::vector<double> masses, offsets;
     std::vector<int> wheel_rails;
     const double rho_l = sinfo.total_mass;
+    if (nd_mu && !(rho_l > 0))
+      nd->at("mu").failMessage("mu = m / (rho l) needs the structure's rho l, which is 0 (" + sinfo.mass_source +
+                               "): give structure.rho_l [kg]");
     if (vtype == "point_mass") {
       if (nd_mu) {
         ndConflict("mass", "mu");
