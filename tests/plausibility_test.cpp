@@ -146,6 +146,21 @@ BOOST_AUTO_TEST_CASE(static_wheel_loads_balance_the_weight) {
   BOOST_TEST(Wm[0] > 0);
   BOOST_TEST(Wm[1] > 0);
   BOOST_TEST(Wm[0] + Wm[1] == mm.scales.vehicle_mass * 9.81, boost::test_tools::tolerance(1e-12));
+  // The frame vehicle of the transporter (4 wheels, 3D beams, a payload on a mast and arm):
+  // the four reactions carry its whole weight. With r the unit translation along g, K r = 0
+  // (free-free vehicle), so the wheel sum r_c^T (f - K u) is r^T f = m |g| minus r_i^T of the
+  // residual f_i - K_ii u_i of the LDLT solve, which is at round-off: 3e-15 relative measured,
+  // 1e-12 allowed.
+  const Scene tr = loadScene(std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/transporter3d.json");
+  const std::vector<double> Wt = staticWheelLoads(tr);
+  BOOST_REQUIRE(Wt.size() == 4u);
+  double sum = 0;
+  for (double w : Wt) {
+    BOOST_TEST(w > 0);
+    sum += w;
+  }
+  BOOST_TEST_INFO("sum " << sum << " N, weight " << tr.scales.vehicle_mass * tr.model.gravity.norm() << " N");
+  BOOST_TEST(sum == tr.scales.vehicle_mass * tr.model.gravity.norm(), boost::test_tools::tolerance(1e-12));
 }
 
 // A light mass on a beam that vibrates in its first mode with amplitude A: the contact point
