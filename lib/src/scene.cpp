@@ -18,6 +18,7 @@
 
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"
+#include "scene_checks.hpp"
 #include "scene_json.hpp"
 #include "scene_readers.hpp"
 
@@ -149,6 +150,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
   spec.rails = readRails(root.find("rails"), root, spec.structure, sinfo, geo);
   sc.length = geo[0].length;
   sc.structure_mass = sinfo.total_mass;
+  sc.structure_mass_source = sinfo.mass_source;
   const Eigen::Vector3d e = geo[0].direction;
 
   // ---- loads (gravity first: the vehicle's weights and mast direction need it)
@@ -207,6 +209,9 @@ Scene parseScene(const std::string& text, const std::string& path) {
     std::vector<double> masses, offsets;
     std::vector<int> wheel_rails;
     const double rho_l = sinfo.total_mass;
+    if (nd_mu && !(rho_l > 0))
+      nd->at("mu").failMessage("mu = m / (rho l) needs the structure's rho l, which is 0 (" + sinfo.mass_source +
+                               "): give structure.rho_l [kg]");
     if (vtype == "point_mass") {
       if (nd_mu) {
         ndConflict("mass", "mu");
@@ -396,6 +401,9 @@ Scene parseScene(const std::string& text, const std::string& path) {
   // ---- motion
   std::optional<JsonValue> mo = root.find("motion");
   double speed_for_tau = 0;
+  // The field that sets the direction of travel, for messages about a backward motion.
+  std::optional<JsonValue> travel_v;
+  std::string travel_field = "motion";
   if (nd_alpha) sc.speed = *nd_alpha * sc.omega1 * sc.length / kPi;  // Eq. (82)
   if (!mo) {
     if (!nd_alpha) root.at("motion", "an object (or nondimensional.alpha for a constant speed)");
@@ -418,6 +426,10 @@ Scene parseScene(const std::string& text, const std::string& path) {
       }
       sc.speed = v;
       speed_for_tau = std::abs(v);
+      if (mo->has("speed")) {
+        travel_v = mo->at("speed");
+        travel_field = "motion.speed = " + fmt(v) + " m/s";
+      }
       run.motion = makeConstantSpeed(mo->number("s0", 0.0), v);
     } else if (mt == "constant_acceleration") {
       mo->requireKeys({"type", "s0", "v0", "accel"});
@@ -425,6 +437,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
       const double a = mo->at("accel", "acceleration [m/s^2]").number();
       run.motion = makeConstantAcceleration(mo->number("s0", 0.0), v0, a);
       speed_for_tau = std::abs(v0);
+      travel_v = mo->has("v0") ? mo->at("v0") : mo->at("accel");
+      travel_field = "motion.v0 = " + fmt(v0) + " m/s with motion.accel = " + fmt(a) + " m/s^2";
     } else if (mt == "trapezoidal") {
       mo->requireKeys({"type", "distance", "v_max", "accel", "decel", "t_start", "s0"});
       const double dist = mo->positive("distance"), vmax = mo->positive("v_max");
@@ -443,6 +457,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
         if (!(t(i) > t(i - 1))) mo->at("t").array()[i].fail("a time greater than the previous one");
       run.motion = wrap(*mo, [&] { return makeTabulated(t, s, mo->boolean("monotone", false)); });
       speed_for_tau = std::abs(s(s.size() - 1) - s(0)) / (t(t.size() - 1) - t(0));
+      travel_v = mo->at("s");
+      travel_field = "motion.s (from " + fmt(s(0)) + " to " + fmt(s(s.size() - 1)) + " m)";
     }
   }
   run.tau_length = sc.length;
@@ -456,16 +472,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
   if (end_v.json().is_string()) {
     end_v.choice({"exit"});
     scene.end_at_exit = true;
-    // The last wheel has left: every wheel past the end of its rail.
-    double t_exit = run.t_start;
-    for (std::size_t k = 0; k < spec.wheels.size(); ++k) {
-      const double target = geo[spec.wheels[k].rail].length - offsets[k];
-      const double t = timeToReach(*run.motion, run.t_start, target);
-      if (t < 0)
-        end_v.failMessage("the motion never takes wheel " + std::to_string(k) +
-                          " off the structure (it must reach s = " + fmt(target) + " m)");
-      t_exit = std::max(t_exit, t);
-    }
+    // The last wheel has left: past the end of its rail (backwards: past its start).
+    const double t_exit = exitTime(*run.motion, run.t_start, spec.wheels, offsets, geo, end_v, travel_v);
     const double after = tv.has("after") ? tv.at("after").nonNegative() : 0.0;
     run.t_end = t_exit + after;
     if (!(run.t_end > run.t_start))
@@ -598,6 +606,11 @@ Scene parseScene(const std::string& text, const std::string& path) {
   if (nd_alpha) sc.alpha = *nd_alpha;
   if (nd_mu) sc.mu = *nd_mu;
   if (nd_gamma) sc.gamma = *nd_gamma;
+
+  // ---- plausibility notes (the run is still made)
+  SceneCheckInput check{offsets, {}, travel_field};
+  for (const RailGeometry& g : geo) check.rail_lengths.push_back(g.length);
+  addSceneNotes(scene, check);
   return scene;
 }
 

@@ -29,6 +29,7 @@ inline const std::vector<std::string> kComponentNames{"Ux", "Uy", "Uz", "Rx", "R
 struct StructureInfo {
   std::string type;
   double total_mass = 0;  // rho l of the unsupported structure [kg]
+  std::string mass_source;  // how total_mass was found (SceneScales::structure_mass_source)
   int bays = 0;           // trusses
 };
 
@@ -58,8 +59,11 @@ BeamSection readSection(const JsonValue& v, int dim, bool bending_optional);
 
 MassKind readMassKind(const JsonValue& o);
 
-/// Total translational mass along x of a model over its free DOFs: r^T M r with r = 1 on Ux.
-double totalMass(const FeModel& m);
+/// Total translational mass of a model over its free DOFs: r^T M r with r the unit rigid
+/// translation along an axis (1 on that axis's DOFs), the largest over the axes (a model
+/// with every translation DOF gives the same value along each; one without Ux DOFs, a
+/// bending-only beam, gives it along y). `axis` (optional) receives that axis (0, 1, 2).
+double totalMass(const FeModel& m, int* axis = nullptr);
 
 std::string resolvePath(const std::string& scene_path, const JsonValue& v);
 
@@ -101,6 +105,16 @@ double firstFlexibleOmega(const FeModel& m, const JsonValue& where);
 void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, double& s_max);
 
 /// First time after t0 with s(t) >= target (the motion assumed non-decreasing), or -1.
-double timeToReach(const MotionProfile& mp, double t0, double target);
+/// direction -1: the first time with s(t) <= target (a motion assumed non-increasing).
+double timeToReach(const MotionProfile& mp, double t0, double target, int direction = +1);
+
+/// time.end "exit": the first time every wheel has passed the end of its rail, or, for a
+/// motion running backwards at t0 (s' < 0), the start of its rail (scene_exit.cpp).
+/// @throws InputError at `travel_v` (the field that sets the direction, when known) or
+///   `end_v` when a backward motion starts with every wheel at or before its rail, at `end_v`
+///   when the motion never takes a wheel off the structure.
+double exitTime(const MotionProfile& motion, double t0, const std::vector<Wheel>& wheels,
+                const std::vector<double>& offsets, const std::vector<RailGeometry>& geo,
+                const JsonValue& end_v, const std::optional<JsonValue>& travel_v);
 
 }  // namespace flextrack::detail

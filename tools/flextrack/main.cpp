@@ -25,6 +25,7 @@
 
 #include "flextrack/errors.hpp"
 #include "flextrack/output.hpp"
+#include "flextrack/plausibility.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
@@ -34,6 +35,9 @@ namespace {
 using namespace flextrack;
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2;
+/// A wheel whose normal contact force falls below this fraction of its static value is
+/// reported (wheelForceNotes): at 10 % the contact is close to being lost.
+constexpr double kWheelForceFraction = 0.1;
 
 const char* kUsage =
     "usage:\n"
@@ -148,16 +152,23 @@ std::string fmt(double x, int digits = 6) {
 void printScales(const Scene& scene, const ReducedModel& model) {
   const SceneScales& s = scene.scales;
   const double w1 = firstFlexibleOmega(model);
-  std::cout << "  l = " << fmt(s.length) << " m, rho l = " << fmt(s.structure_mass)
-            << " kg, omega_1 = " << fmt(w1) << " rad/s\n";
+  std::cout << "  l = " << fmt(s.length) << " m, rho l = " << fmt(s.structure_mass) << " kg ("
+            << s.structure_mass_source << "), omega_1 = " << fmt(w1) << " rad/s\n";
   if (s.length > 0 && w1 > 0 && s.speed != 0)
     std::cout << "  alpha = pi v/(omega_1 l) = " << fmt(kPi * std::abs(s.speed) / (w1 * s.length))
-              << ", mu = m/(rho l) = " << fmt(s.mu) << ", gamma = b/l = " << fmt(s.gamma)
+              << ", mu = m/(rho l) = " << (s.structure_mass > 0 || s.nondimensional ? fmt(s.mu) : "undefined")
+              << ", gamma = b/l = " << fmt(s.gamma)
               << (scene.moving_force ? " (moving force: inertia dropped)" : "") << "\n";
+}
+
+/// Plausibility warnings: one line each on stderr (the caller also puts them in the summary).
+void warn(const std::string& scene_path, const std::vector<std::string>& notes) {
+  for (const std::string& n : notes) std::cerr << "flextrack: warning: " << scene_path << ": " << n << "\n";
 }
 
 int commandModes(const Args& a) {
   const Scene scene = loadScene(a.scene);
+  warn(scene.path, scene.notes);
   const ReducedModel model(scene.model);
   const Modes& m1 = model.structureModes();
   const FeModel& s1 = scene.model.structure;
@@ -197,14 +208,20 @@ int commandRun(const Args& a) {
             << scene.vehicle_type << " (" << scene.model.vehicle.numDofs() << " DOFs, " << model.m2()
             << " modes), t = " << fmt(scene.run.t_start) << " .. " << fmt(scene.run.t_end) << " s\n";
   printScales(scene, model);
-  const RunResult result = simulate(model, scene.run);
+  RunResult result = simulate(model, scene.run);
+  // Plausibility warnings (the scene's, then the wheel forces'): in the summary's notes, on
+  // stdout with the other notes and on stderr.
+  std::vector<std::string> warnings = scene.notes;
+  for (std::string& n : wheelForceNotes(scene, result, kWheelForceFraction)) warnings.push_back(std::move(n));
+  result.notes.insert(result.notes.begin(), warnings.begin(), warnings.end());
 
   SummaryExtra extra;
   extra.scene = scene.path;
   const SceneScales& s = scene.scales;
   const double w1 = firstFlexibleOmega(model);
   extra.texts = {{"structure", scene.structure_type}, {"vehicle", scene.vehicle_type},
-                 {"moving_force", scene.moving_force ? "true" : "false"}};
+                 {"moving_force", scene.moving_force ? "true" : "false"},
+                 {"rho_l_source", s.structure_mass_source}};
   extra.numbers = {{"l [m]", s.length}, {"rho_l [kg]", s.structure_mass}, {"omega_1 [rad/s]", w1},
                    {"v [m/s]", s.speed}, {"m [kg]", s.vehicle_mass}, {"b [m]", s.wheel_spacing},
                    {"mu", s.mu}, {"gamma", s.gamma}, {"m1", double(model.m1())}, {"m2", double(model.m2())},
@@ -277,6 +294,7 @@ int commandRun(const Args& a) {
                 << " at t = " << fmt(m.t) << " s\n";
   }
   for (const std::string& l : static_lines) std::cout << l << "\n";
+  warn(scene.path, warnings);
   if (!result.ok) {
     std::cerr << "flextrack: run failed: " << result.message << " (" << a.scene << ")\n";
     return kExitRunFailed;

@@ -25,6 +25,10 @@ namespace flextrack {
 struct SceneScales {
   double length = 0;           ///< l: length of rail 0 [m]
   double structure_mass = 0;   ///< rho l: total mass of the unsupported structure [kg]
+  /// How rho l was found, for reports: "mass per length x length" (beam), "r^T M r along y"
+  /// (the mass of a unit rigid translation of the unsupported structure, the largest over the
+  /// axes: a model without Ux DOFs takes it from Uy), or "structure.rho_l" (given).
+  std::string structure_mass_source;
   double omega1 = 0;           ///< first flexible structure frequency [rad/s] (0 = not computed)
   double speed = 0;            ///< v: constant (or cruise) speed [m/s], 0 if none
   double vehicle_mass = 0;     ///< m: total vehicle mass [kg] (weight mass for moving forces)
@@ -47,6 +51,10 @@ struct Scene {
   std::vector<double> wheel_weights;
   bool moving_force = false;    ///< wheel inertia dropped, weights kept as nodal loads
   bool end_at_exit = false;     ///< time.end was "exit"
+  /// Plausibility warnings on a scene that reads (docs/scene-format.md, "Warnings"): nothing
+  /// loads the structure, a vehicle that starts partly on it, one that never reaches it, rho l = 0.
+  /// The run is still made; the CLI prints each on stderr and puts it in the summary's notes.
+  std::vector<std::string> notes;
 };
 
 /// Read and validate a scene file. Relative file paths inside it (Matrix Market matrices) are
