@@ -8,7 +8,6 @@
 // dependency (Boost.Program_options would need a find_package in the top CMakeLists.txt,
 // which this tool does not own, for ~40 lines of parsing).
 
-#include <Eigen/SparseCholesky>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -28,6 +27,7 @@
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
+#include "flextrack/static_response.hpp"
 
 namespace {
 
@@ -89,54 +89,6 @@ Args parseArgs(int argc, char** argv) {
 double firstFlexibleOmega(const ReducedModel& model) {
   const Modes& m = model.structureModes();
   return m.firstFlexible() < m.lambda.size() ? std::sqrt(std::max(0.0, m.lambda(m.firstFlexible()))) : 0.0;
-}
-
-/// Static deflection at a rail-point probe, from the full FE structure model (independent of
-/// the modal truncation): self weight alone, and the vehicle's wheel weights alone with the
-/// vehicle centred on the probe (wheels off the rail carry nothing to it).
-struct StaticDeflection {
-  bool available = false;
-  double self_weight = 0;  ///< [m]
-  double vehicle = 0;      ///< [m]
-};
-
-StaticDeflection staticDeflection(const Scene& scene, const ReducedModel& model, const Probe& p) {
-  StaticDeflection out;
-  const ModelSpec& spec = scene.model;
-  if (p.kind != Probe::Kind::RailPoint || scene.wheel_weights.empty() || spec.gravity.norm() == 0 ||
-      model.structureModes().rigid > 0)
-    return out;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(spec.structure.K);
-  if (ldlt.info() != Eigen::Success) return out;
-  const ContactKinematics& ck = model.contact();
-  auto at = [&](int rail, double sigma, WheelStencil& st) { ck.railPointStencil(rail, sigma, +1, st); };
-  WheelStencil probe;
-  at(p.rail, p.position, probe);
-  auto probeValue = [&](const Eigen::VectorXd& u) {
-    double w = 0;
-    for (int c = 0; c < 12; ++c)
-      if (probe.dof[c] >= 0) w += probe.N(p.component, c) * u(probe.dof[c]);
-    return w;
-  };
-  const Eigen::VectorXd f_self = gravityLoad(spec.structure, spec.gravity);
-  out.self_weight = probeValue(ldlt.solve(f_self));
-  double mean_offset = 0;
-  for (int k = 0; k < ck.numWheels(); ++k) mean_offset += ck.offset(k) / ck.numWheels();
-  Eigen::VectorXd f_v = Eigen::VectorXd::Zero(spec.structure.numDofs());
-  const Eigen::Vector3d gdir = spec.gravity.normalized();
-  for (int k = 0; k < ck.numWheels(); ++k) {
-    const int rail = spec.wheels[k].rail;
-    const double sigma = p.position + ck.offset(k) - mean_offset;
-    if (sigma < 0 || sigma > ck.stations(rail).back()) continue;
-    WheelStencil st;
-    at(rail, sigma, st);
-    const Eigen::Vector3d w = scene.wheel_weights[k] * gdir;
-    for (int c = 0; c < 12; ++c)
-      if (st.dof[c] >= 0) f_v(st.dof[c]) += st.N.col(c).dot(w);
-  }
-  out.vehicle = probeValue(ldlt.solve(f_v));
-  out.available = std::isfinite(out.self_weight) && std::isfinite(out.vehicle) && out.vehicle != 0;
-  return out;
 }
 
 std::string fmt(double x, int digits = 6) {
@@ -227,27 +179,33 @@ int commandRun(const Args& a) {
                                               vertical_suffix) == 0)))
       extra.force_columns.push_back(c);
 
-  // Static deflection ratios of rail-point probes (before writing, so they go in the summary).
+  // Static response of rail-point probes and the DAF (before writing, so they go in the
+  // summary): influence lines from the full FE stiffness (static_response.hpp).
   std::vector<std::string> static_lines;
+  const StaticResponse statics(model, scene.wheel_weights);
   for (std::size_t j = 0; j < np; ++j) {
-    const StaticDeflection sd = staticDeflection(scene, model, scene.run.probes[j]);
-    if (!sd.available || result.rows.empty() || !result.ok) continue;  // ratios of a full run only
-    double peak = 0, peak_rel = 0;
-    for (const Eigen::VectorXd& row : result.rows) {
-      peak = std::max(peak, std::abs(row(3 + j)));
-      peak_rel = std::max(peak_rel, std::abs(row(3 + j) - sd.self_weight));
-    }
+    const ProbeStatics st = statics.probe(scene.run.probes[j]);
+    if (!st.available || result.rows.empty() || !result.ok) continue;  // ratios of a full run only
+    const int col = static_cast<int>(3 + j);
+    const double daf = dynamicAmplification(result, col, st);
     const std::string& lab = scene.run.probes[j].label;
-    extra.numbers.push_back({lab + ": static self-weight [m]", sd.self_weight});
-    extra.numbers.push_back({lab + ": static vehicle at probe [m]", sd.vehicle});
-    extra.numbers.push_back({lab + ": max|w - w_self| / |w_vehicle,static|", peak_rel / std::abs(sd.vehicle)});
-    extra.numbers.push_back({lab + ": max|w| / |w_self + w_vehicle,static|",
-                             peak / std::abs(sd.self_weight + sd.vehicle)});
-    static_lines.push_back("  " + lab + ": static deflection self-weight " + fmt(sd.self_weight) +
-                           " m, vehicle at the probe " + fmt(sd.vehicle) +
-                           " m; dynamic ratio max|w - w_self|/|w_vehicle| = " +
-                           fmt(peak_rel / std::abs(sd.vehicle), 4) + ", max|w|/|w_static total| = " +
-                           fmt(peak / std::abs(sd.self_weight + sd.vehicle), 4));
+    if (st.self_weight_applied) extra.numbers.push_back({lab + ": static self-weight [m]", st.self_weight});
+    extra.numbers.push_back({lab + ": static vehicle envelope [m]", st.envelope});
+    extra.numbers.push_back({lab + ": static vehicle envelope at s [m]", st.envelope_s});
+    extra.numbers.push_back({lab + ": DAF max|w - w_self| / max_s|w_vehicle,static(s)|", daf});
+    std::string line = "  " + lab + ": static deflection ";
+    if (st.self_weight_applied) line += "self-weight " + fmt(st.self_weight) + " m, ";
+    else line += "(no self weight applied), ";
+    line += "vehicle envelope " + fmt(st.envelope) + " m (vehicle at s = " + fmt(st.envelope_s) +
+            " m); DAF max|w - w_self|/max_s|w_vehicle(s)| = " + fmt(daf, 4);
+    if (st.self_weight_applied) {
+      double peak = 0;
+      for (const Eigen::VectorXd& row : result.rows) peak = std::max(peak, std::abs(row(col)));
+      const double total = peak / std::abs(st.self_weight + st.envelope);
+      extra.numbers.push_back({lab + ": max|w| / |w_self + w_vehicle envelope|", total});
+      line += ", max|w|/|w_self + envelope| = " + fmt(total, 4);
+    }
+    static_lines.push_back(line);
   }
 
   const std::string csv = writeHistoryCsv(a.out, result);

@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// Static response at rail-point probes, for the dynamic amplification factor (DAF) and the
+/// adequacy check of the modal truncation (docs/theory.md, "Static response, DAF and the
+/// adequacy of the kept modes"). Post-processing only: nothing here is used per step.
+///
+/// Influence line by Maxwell-Betti reciprocity (K symmetric): the static displacement at a
+/// probe P due to a force F d at the rail point sigma is
+///   w_P(sigma) = e_P^T K^-1 N(sigma)^T d F = F d^T N(sigma) u_P,   u_P = K^-1 e_P,
+/// where e_P = N_P^T (row `component` of the probe's Hermite stencil) is the load vector of a
+/// unit force at the probe and N(sigma) the same stencil at sigma. ONE sparse LDLT of the full
+/// FE stiffness and ONE solve per probe give w_P for every position of every wheel, with the
+/// shape functions of the contact (no other discretisation). The same with the kept modes,
+///   u_P,red = phi Lambda^-1 phi^T e_P (flexible modes), gives the reduced model's static
+/// deflection.
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/simulation.hpp"
+
+namespace flextrack {
+
+/// Static deflections at one rail-point probe [m], along the probe's component.
+struct ProbeStatics {
+  bool available = false;
+  std::string reason;               ///< why not, when !available
+  bool self_weight_applied = false; ///< gravity acts on the structure (loads.gravity_on_structure)
+  double self_weight = 0;           ///< under the structure's self weight (0 if not applied)
+  /// The static influence-line envelope: the vehicle's static deflection (its wheel weights
+  /// along gravity, wheels off the structure carry nothing to it) of largest magnitude over
+  /// every vehicle position s, with its sign, and the s where it occurs.
+  double envelope = 0;
+  double envelope_s = 0;
+  /// The reduced model's (kept modes') static deflection with the vehicle at envelope_s.
+  double reduced = 0;
+  /// |reduced - envelope| / |envelope|: the share of the static response the kept modes miss.
+  double reducedError() const;
+};
+
+/// Factorises the full FE stiffness of the structure once; then probe() costs one solve.
+class StaticResponse {
+ public:
+  /// @param wheel_weights the static weight of each wheel [N] (along the gravity direction),
+  ///   Scene::wheel_weights; empty: the vehicle's wheel loads are unknown (no envelope).
+  StaticResponse(const ReducedModel& model, std::vector<double> wheel_weights);
+  ~StaticResponse();
+  StaticResponse(const StaticResponse&) = delete;
+  StaticResponse& operator=(const StaticResponse&) = delete;
+
+  /// Static deflections at a probe (available only for a rail-point probe of a supported
+  /// structure under gravity, with the wheel weights known).
+  ProbeStatics probe(const Probe& p) const;
+
+  /// The vehicle's static deflection at the probe with the vehicle at s, from an influence
+  /// vector u (u_P of the file comment). Exposed for tests.
+  double vehicleAt(const Eigen::VectorXd& u, double s) const;
+
+ private:
+  const ReducedModel& model_;
+  std::vector<double> weights_;
+  std::string reason_;  ///< non-empty: no probe is available, and why
+  std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> ldlt_;
+  Eigen::VectorXd u_self_;  ///< K^-1 F_self (empty if the self weight is not applied)
+};
+
+/// DAF of a probe column of a run: max over the rows of |w(t) - w_self| / |envelope|, the
+/// dynamic response over the crossing against the largest static response over all vehicle
+/// positions (0 if `st` is not available or the run has no rows).
+double dynamicAmplification(const RunResult& result, int column, const ProbeStatics& st);
+
+}  // namespace flextrack

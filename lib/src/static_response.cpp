@@ -1,0 +1,162 @@
+// Static influence lines at rail-point probes (reciprocity, static_response.hpp), their
+// envelope over every vehicle position, and the reduced model's static deflection.
+
+#include "flextrack/static_response.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace flextrack {
+
+namespace {
+
+/// e_P: the load vector of a unit force along the probe's component at its rail point.
+Eigen::VectorXd probeLoad(const ReducedModel& model, const Probe& p) {
+  WheelStencil st;
+  model.contact().railPointStencil(p.rail, p.position, +1, st);
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(model.spec().structure.numDofs());
+  for (int c = 0; c < 12; ++c)
+    if (st.dof[c] >= 0) e(st.dof[c]) += st.N(p.component, c);
+  return e;
+}
+
+/// The vehicle positions at which some wheel crosses a rail station (sorted, distinct): between
+/// two of them every wheel's contribution to an influence line is one cubic in s (a Hermite
+/// cubic of xi, linear in s) or zero.
+std::vector<double> breakpoints(const ContactKinematics& ck) {
+  std::vector<double> s;
+  double span = 0;
+  for (int k = 0; k < ck.numWheels(); ++k) {
+    const std::vector<double>& st = ck.stations(ck.wheels()[k].rail);
+    span = std::max(span, st.back());
+    for (double x : st) s.push_back(x - ck.offset(k));
+  }
+  std::sort(s.begin(), s.end());
+  const double tol = 1e-12 * span;
+  s.erase(std::unique(s.begin(), s.end(), [&](double a, double b) { return b - a <= tol; }), s.end());
+  return s;
+}
+
+}  // namespace
+
+double ProbeStatics::reducedError() const {
+  return envelope != 0 ? std::abs(reduced - envelope) / std::abs(envelope) : 0.0;
+}
+
+StaticResponse::StaticResponse(const ReducedModel& model, std::vector<double> wheel_weights)
+    : model_(model), weights_(std::move(wheel_weights)) {
+  const ModelSpec& spec = model.spec();
+  if (spec.gravity.norm() == 0) {
+    reason_ = "no gravity: the vehicle has no static weight";
+  } else if (weights_.empty() || static_cast<int>(weights_.size()) != model.contact().numWheels()) {
+    reason_ = "the wheel loads of this vehicle type are not known statically (point_mass and wheels vehicles only)";
+  } else if (model.structureModes().rigid > 0) {
+    reason_ = "the structure is free (rigid-body modes): it has no static deflection";
+  }
+  if (!reason_.empty()) return;
+  ldlt_ = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(spec.structure.K);
+  if (ldlt_->info() != Eigen::Success) {
+    reason_ = "the structure's stiffness could not be factorised (singular: a mechanism?)";
+    return;
+  }
+  if (spec.structure_gravity) u_self_ = ldlt_->solve(gravityLoad(spec.structure, spec.gravity));
+}
+
+StaticResponse::~StaticResponse() = default;
+
+double StaticResponse::vehicleAt(const Eigen::VectorXd& u, double s) const {
+  const ContactKinematics& ck = model_.contact();
+  const Eigen::Vector3d d = model_.spec().gravity.normalized();
+  WheelStencil st;
+  double w = 0;
+  for (int k = 0; k < ck.numWheels(); ++k) {
+    ck.railPointStencil(ck.wheels()[k].rail, ck.sigma(k, s), +1, st);
+    if (st.zone != TrackZone::Structure) continue;  // on the rigid track: nothing to the structure
+    for (int c = 0; c < 12; ++c)
+      if (st.dof[c] >= 0) w += weights_[k] * d.dot(st.N.col(c)) * u(st.dof[c]);
+  }
+  return w;
+}
+
+ProbeStatics StaticResponse::probe(const Probe& p) const {
+  ProbeStatics out;
+  if (p.kind != Probe::Kind::RailPoint) {
+    out.reason = "not a rail-point probe";
+    return out;
+  }
+  if (!reason_.empty()) {
+    out.reason = reason_;
+    return out;
+  }
+  const Eigen::VectorXd e = probeLoad(model_, p);
+  const Eigen::VectorXd u = ldlt_->solve(e);
+  if (!u.allFinite()) {
+    out.reason = "the static solve gave a non-finite deflection";
+    return out;
+  }
+  out.self_weight_applied = u_self_.size() > 0;
+  if (out.self_weight_applied) out.self_weight = e.dot(u_self_);
+
+  // Envelope: between breakpoints w(s) is a cubic; fit it through 4 values and take its
+  // stationary points, so the maximum is exact (not sampled).
+  const std::vector<double> s = breakpoints(model_.contact());
+  Eigen::Matrix4d W;  // the cubic through t = 1/8, 3/8, 5/8, 7/8 of an interval
+  for (int j = 0; j < 4; ++j)
+    for (int c = 0; c < 4; ++c) W(j, c) = std::pow(0.125 + 0.25 * j, c);
+  const Eigen::FullPivLU<Eigen::Matrix4d> Wlu(W);
+  for (std::size_t i = 0; i + 1 < s.size(); ++i) {
+    const double a = s[i], h = s[i + 1] - s[i];
+    Eigen::Vector4d f;
+    // Interior points only (the stencil at a breakpoint takes the element ahead, which is the
+    // right one at a but not at b); the cubic gives the end values as limits.
+    for (int j = 0; j < 4; ++j) f(j) = vehicleAt(u, a + h * (0.125 + 0.25 * j));
+    const Eigen::Vector4d cf = Wlu.solve(f);
+    auto poly = [&](double t) { return cf(0) + t * (cf(1) + t * (cf(2) + t * cf(3))); };
+    std::vector<double> ts = {0.0, 1.0};
+    // Stationary points: cf1 + 2 cf2 t + 3 cf3 t^2 = 0.
+    const double A = 3 * cf(3), B = 2 * cf(2), C = cf(1);
+    const double scale = std::abs(A) + std::abs(B) + std::abs(C);
+    if (std::abs(A) > 1e-12 * scale) {
+      const double disc = B * B - 4 * A * C;
+      if (disc >= 0) {
+        const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+        if (q != 0) ts.push_back(C / q);
+        ts.push_back(q / A);
+      }
+    } else if (std::abs(B) > 1e-12 * scale) {
+      ts.push_back(-C / B);
+    }
+    for (double t : ts) {
+      if (!(t >= 0 && t <= 1)) continue;
+      const double w = poly(t);
+      if (std::abs(w) > std::abs(out.envelope)) {
+        out.envelope = w;
+        out.envelope_s = a + h * t;
+      }
+    }
+  }
+  if (out.envelope == 0) {
+    out.reason = "the vehicle's weight gives no static deflection at the probe";
+    return out;
+  }
+
+  // The reduced model: the flexible kept modes (a zero-energy mode carries no static load).
+  const Modes& m = model_.structureModes();
+  Eigen::VectorXd u_red = Eigen::VectorXd::Zero(e.size());
+  for (int j = m.firstFlexible(); j < m.lambda.size(); ++j)
+    if (m.lambda(j) > 0) u_red += m.phi.col(j) * (m.phi.col(j).dot(e) / m.lambda(j));
+  out.reduced = vehicleAt(u_red, out.envelope_s);
+  out.available = std::isfinite(out.envelope) && std::isfinite(out.self_weight) && std::isfinite(out.reduced);
+  if (!out.available) out.reason = "non-finite static deflection";
+  return out;
+}
+
+double dynamicAmplification(const RunResult& result, int column, const ProbeStatics& st) {
+  if (!st.available || result.rows.empty()) return 0;
+  double peak = 0;
+  for (const Eigen::VectorXd& row : result.rows) peak = std::max(peak, std::abs(row(column) - st.self_weight));
+  return peak / std::abs(st.envelope);
+}
+
+}  // namespace flextrack

@@ -1,0 +1,216 @@
+// Static response at the probes and the dynamic amplification factor (issue 14, item 1):
+//  - a single moving force on a simply supported beam against the classical series solution,
+//    with and without the structure's self weight, through the `flextrack run` command line
+//    (FLEXTRACK_CLI, set by tests/cmake/static_response.cmake) and its summary.json;
+//  - the static influence-line envelope of a 4-axle vehicle against a hand computation from
+//    the closed-form deflection of a simply supported beam.
+
+#define BOOST_TEST_MODULE static_response
+#include <boost/test/unit_test.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/scene.hpp"
+#include "flextrack/static_response.hpp"
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The beam of the moving-force cases: L = 10 m, EI = 2e11 x 1e-4 = 2e7 N m^2,
+// rho A = 7800 x 0.01 = 78 kg/m; the force P = 1000 kg x 9.81 m/s^2.
+constexpr double kL = 10.0, kEI = 2.0e7, kRhoA = 78.0, kP = 1000.0 * 9.81;
+
+/// The series solution of the undamped simply supported beam under a force P moving at v
+/// (Fryba, "Vibration of solids and structures under moving loads", Eq. 1.29): while the force
+/// is on the beam (0 <= t <= L/v),
+///   w(x, t) = (2 P / (rho A L)) sum_j sin(j pi x / L) / (omega_j^2 - Omega_j^2)
+///             (sin Omega_j t - (Omega_j / omega_j) sin omega_j t),
+/// omega_j = (j pi / L)^2 sqrt(EI / rho A), Omega_j = j pi v / L. Returns the largest |w(L/2, t)|
+/// over the crossing, sampled at 20000 instants (the first mode, the dominant one, has at most
+/// a few periods in the crossing: the sampling error is below (2 pi x 4 / 20000)^2 / 8 = 2e-6).
+/// 400 terms: the neglected tail is below (2 / pi^4) sum_{j > 400} j^-4 x 48 < 1e-8 of the
+/// static value (the dynamic terms decay as fast as the static ones for Omega_j << omega_j).
+double seriesMidspanPeak(double v) {
+  const double T = kL / v;
+  double peak = 0;
+  for (int i = 0; i <= 20000; ++i) {
+    const double t = T * i / 20000.0;
+    double w = 0;
+    for (int j = 1; j <= 400; ++j) {
+      const double wj = std::pow(j * kPi / kL, 2) * std::sqrt(kEI / kRhoA), Wj = j * kPi * v / kL;
+      w += std::sin(j * kPi / 2) / (wj * wj - Wj * Wj) * (std::sin(Wj * t) - Wj / wj * std::sin(wj * t));
+    }
+    peak = std::max(peak, std::abs(2 * kP / (kRhoA * kL) * w));
+  }
+  return peak;
+}
+
+std::string cli() {
+  const char* p = std::getenv("FLEXTRACK_CLI");
+  BOOST_REQUIRE_MESSAGE(p != nullptr, "FLEXTRACK_CLI is not set (tests/cmake/static_response.cmake)");
+  return p;
+}
+
+/// Run `flextrack run` on a scene text; return its summary.json and stderr.
+json runCli(const std::string& name, const std::string& scene, std::string* err = nullptr) {
+  const fs::path dir = fs::path(FLEXTRACK_BINARY_DIR) / "static_response_test" / name;
+  fs::create_directories(dir);
+  const fs::path file = dir / "scene.json";
+  std::ofstream(file) << scene;
+  const std::string cmd = cli() + " run " + file.string() + " --out " + (dir / "out").string() + " > " +
+                          (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
+  const int rc = std::system(cmd.c_str());
+  std::ifstream es(dir / "stderr.txt");
+  std::stringstream ss;
+  ss << es.rdbuf();
+  if (err) *err = ss.str();
+  BOOST_REQUIRE_MESSAGE(rc == 0, name << ": flextrack run failed: " << ss.str());
+  std::ifstream in(dir / "out" / "summary.json");
+  return json::parse(in);
+}
+
+/// The scene_info number whose key starts with `prefix`.
+double info(const json& summary, const std::string& prefix) {
+  for (const auto& [k, v] : summary.at("scene_info").items())
+    if (k.rfind(prefix, 0) == 0) return v.get<double>();
+  BOOST_FAIL("summary.json has no scene_info key starting with \"" << prefix << "\"");
+  return 0;
+}
+
+/// A moving force (P = 1000 kg x g) crossing the beam at v; with or without the self weight.
+std::string movingForceScene(double v, bool self_weight) {
+  return R"({
+  "structure": {"type": "beam", "length": 10.0, "elements": 20, "E": 2.0e11, "A": 0.01,
+                "I": 1.0e-4, "rho": 7800.0, "modes": 16},
+  "vehicle": {"type": "point_mass", "mass": 1000.0, "inertia": false},
+  "motion": {"type": "constant_speed", "speed": )" +
+         std::to_string(v) + R"(},
+  "loads": {"gravity": [0.0, -9.81], "gravity_on_structure": )" +
+         (self_weight ? "true" : "false") + R"(},
+  "initial": {"type": "static"},
+  "integrator": {"type": "generalized_alpha", "dt": 2e-5},
+  "time": {"end": "exit"},
+  "output": {"dt": 2e-5, "probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
+})";
+}
+
+/// The summary's DAF at midspan against the series: the speed gives alpha = pi v / (omega_1 L)
+/// = 0.5 (omega_1 = (pi / L)^2 sqrt(EI / rho A) = 49.97 rad/s, v = 79.5 m/s), where the
+/// DAF of the undamped beam is about 1.7 (Fryba, Table 1.1).
+/// Tolerance 2e-3, the sum of: modal truncation (16 kept modes hold the bending modes j <= 13
+/// or so; the odd j >= 15 carry at most (2 / pi^4) sum_{odd j >= 15} j^-4 x 48 < 3e-5 of the
+/// static value); time integration (generalized alpha, second order, dt omega_1 = 1e-3: a
+/// relative phase error ~ (dt omega)^2 / 12, below 1e-6 for the first mode and below 1e-4 for
+/// mode 9); the output sampling of the peak (dt = 2e-5, error below (omega_1 dt)^2 / 8); and
+/// the frequencies of the 20-element mesh (cubic Hermite elements: relative error in omega_j of
+/// order (j / 20)^4 / 700, below 1e-4 for the modes that carry 99.9% of the response).
+void checkDaf(bool self_weight) {
+  const double omega1 = std::pow(kPi / kL, 2) * std::sqrt(kEI / kRhoA);
+  const double v = 0.5 * omega1 * kL / kPi;
+  const double w_static = kP * kL * kL * kL / (48 * kEI);
+  const double daf_series = seriesMidspanPeak(v) / w_static;
+  const json s = runCli(self_weight ? "daf_self_weight" : "daf_no_self_weight", movingForceScene(v, self_weight));
+  const double daf = info(s, "mid: DAF");
+  BOOST_TEST_MESSAGE((self_weight ? "with" : "without") << " self weight: DAF series " << daf_series
+                                                        << ", summary " << daf);
+  BOOST_TEST(daf == daf_series, boost::test_tools::tolerance(2e-3));
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(daf_moving_force_without_self_weight) { checkDaf(false); }
+BOOST_AUTO_TEST_CASE(daf_moving_force_with_self_weight) { checkDaf(true); }
+
+namespace {
+
+// The 4-axle case: a 30 m simply supported beam (30 elements), EI = 2e11 x 0.05 = 1e10 N m^2,
+// a locomotive of two bogies with unequal axle masses; probe at x = 12 m (a node).
+constexpr double kL4 = 30.0, kEI4 = 1.0e10, kXp = 12.0, kG = 9.81;
+const double kMass4[4] = {22000.0, 22000.0, 16000.0, 16000.0};  // [kg]
+const double kOff4[4] = {0.0, -2.5, -10.0, -12.5};               // [m]
+
+/// Static deflection at x of a simply supported beam under P at a (downward positive):
+/// P b x (L^2 - b^2 - x^2) / (6 EI L) for x <= a (b = L - a), and the mirror image for x > a.
+double pointLoadDeflection(double P, double a, double x) {
+  if (a < 0 || a > kL4) return 0;  // off the beam: nothing
+  if (x > a) return pointLoadDeflection(P, kL4 - a, kL4 - x);
+  const double b = kL4 - a;
+  return P * b * x * (kL4 * kL4 - b * b - x * x) / (6 * kEI4 * kL4);
+}
+
+double handVehicle(double s) {
+  double w = 0;
+  for (int k = 0; k < 4; ++k) w += pointLoadDeflection(kMass4[k] * kG, s + kOff4[k], kXp);
+  return w;
+}
+
+}  // namespace
+
+// The static influence-line envelope of a 4-axle vehicle at a probe against a hand computation:
+// the closed-form deflection summed over the axles on the beam, maximised over the vehicle
+// position by a scan (1 mm steps over every position with a wheel on the beam) refined by golden
+// section. The envelope is not the vehicle centred on the probe (the heavy bogie leads): the
+// centred value is printed and checked to be smaller, so the check cannot pass with it.
+BOOST_AUTO_TEST_CASE(four_axle_envelope_against_hand_computation) {
+  const std::string text = R"({
+  "structure": {"type": "beam", "length": 30.0, "elements": 30, "E": 2.0e11, "A": 0.5,
+                "I": 0.05, "rho": 7800.0, "modes": 12},
+  "vehicle": {"type": "wheels", "masses": [22000, 22000, 16000, 16000],
+              "offsets": [0.0, -2.5, -10.0, -12.5]},
+  "motion": {"type": "constant_speed", "speed": 20.0},
+  "loads": {"gravity": [0.0, -9.81]},
+  "integrator": {"type": "generalized_alpha", "dt": 1e-3},
+  "time": {"end": "exit"},
+  "output": {"probes": [{"label": "p12", "rail": 0, "position": 12.0}]}
+})";
+  const flextrack::Scene scene = flextrack::parseScene(text, "four_axle.json");
+  const flextrack::ReducedModel model(scene.model);
+  const flextrack::StaticResponse statics(model, scene.wheel_weights);
+  const flextrack::ProbeStatics st = statics.probe(scene.run.probes.at(0));
+  BOOST_REQUIRE_MESSAGE(st.available, st.reason);
+  // Self weight: q x (L^3 - 2 L x^2 + x^3) / (24 EI), q = rho A g; work-equivalent loads on
+  // Hermite elements give it exactly at the nodes (same round-off bound as below).
+  BOOST_TEST(st.self_weight_applied);
+  const double q = 7800.0 * 0.5 * kG;
+  BOOST_TEST(st.self_weight == -q * kXp * (std::pow(kL4, 3) - 2 * kL4 * kXp * kXp + std::pow(kXp, 3)) / (24 * kEI4),
+             boost::test_tools::tolerance(1e-6));
+
+  // Hand computation: scan, then golden section on the best bracket.
+  double best_s = 0, best = 0;
+  for (double s = 0; s <= kL4 + 12.5; s += 1e-3)
+    if (handVehicle(s) > best) best = handVehicle(s), best_s = s;
+  double lo = best_s - 1e-3, hi = best_s + 1e-3;
+  const double r = 0.5 * (std::sqrt(5.0) - 1);
+  for (int i = 0; i < 100; ++i) {
+    const double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo);
+    (handVehicle(x1) > handVehicle(x2) ? hi : lo) = handVehicle(x1) > handVehicle(x2) ? x2 : x1;
+  }
+  best_s = 0.5 * (lo + hi);
+  best = handVehicle(best_s);
+  double mean_offset = 0;
+  for (double o : kOff4) mean_offset += o / 4;
+  const double centred = handVehicle(kXp - mean_offset);
+  BOOST_TEST_MESSAGE("4-axle envelope at x = 12 m: library " << st.envelope << " m at s = " << st.envelope_s
+                                                             << " m; hand " << -best << " m at s = " << best_s
+                                                             << " m; vehicle centred on the probe " << -centred << " m");
+  // Gravity is -y: the deflection is negative. Hermite beam elements are exact at the nodes for
+  // point loads and the influence line of a nodal probe is a cubic between nodes, so the library
+  // is exact up to the round-off of the solve (cond(K) ~ 1e9 x 1e-16): 1e-6 leaves a margin of
+  // 1e3. The position of a smooth maximum is determined to sqrt(relative round-off) ~ 1e-4 of
+  // the span: 0.01 m.
+  BOOST_TEST(st.envelope == -best, boost::test_tools::tolerance(1e-6));
+  BOOST_TEST(std::abs(st.envelope_s - best_s) < 0.01);
+  BOOST_TEST(best > centred * 1.001);
+}
