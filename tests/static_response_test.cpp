@@ -11,18 +11,13 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/static_response.hpp"
+#include "common/cli_run.hpp"
 
-using json = nlohmann::json;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -57,38 +52,6 @@ double seriesMidspanPeak(double v) {
   return peak;
 }
 
-std::string cli() {
-  const char* p = std::getenv("FLEXTRACK_CLI");
-  BOOST_REQUIRE_MESSAGE(p != nullptr, "FLEXTRACK_CLI is not set (tests/cmake/static_response.cmake)");
-  return p;
-}
-
-/// Run `flextrack run` on a scene text; return its summary.json and stderr.
-json runCli(const std::string& name, const std::string& scene, std::string* err = nullptr) {
-  const fs::path dir = fs::path(FLEXTRACK_BINARY_DIR) / "static_response_test" / name;
-  fs::create_directories(dir);
-  const fs::path file = dir / "scene.json";
-  std::ofstream(file) << scene;
-  const std::string cmd = cli() + " run " + file.string() + " --out " + (dir / "out").string() + " > " +
-                          (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
-  const int rc = std::system(cmd.c_str());
-  std::ifstream es(dir / "stderr.txt");
-  std::stringstream ss;
-  ss << es.rdbuf();
-  if (err) *err = ss.str();
-  BOOST_REQUIRE_MESSAGE(rc == 0, name << ": flextrack run failed: " << ss.str());
-  std::ifstream in(dir / "out" / "summary.json");
-  return json::parse(in);
-}
-
-/// The scene_info number whose key starts with `prefix`.
-double info(const json& summary, const std::string& prefix) {
-  for (const auto& [k, v] : summary.at("scene_info").items())
-    if (k.rfind(prefix, 0) == 0) return v.get<double>();
-  BOOST_FAIL("summary.json has no scene_info key starting with \"" << prefix << "\"");
-  return 0;
-}
-
 /// A moving force (P = 1000 kg x g) crossing the beam at v; with or without the self weight.
 std::string movingForceScene(double v, bool self_weight) {
   return R"({
@@ -121,8 +84,11 @@ void checkDaf(bool self_weight) {
   const double v = 0.5 * omega1 * kL / kPi;
   const double w_static = kP * kL * kL * kL / (48 * kEI);
   const double daf_series = seriesMidspanPeak(v) / w_static;
-  const json s = runCli(self_weight ? "daf_self_weight" : "daf_no_self_weight", movingForceScene(v, self_weight));
-  const double daf = info(s, "mid: DAF");
+  const cli_run::Result r =
+      cli_run::run("static_response_test", self_weight ? "daf_self_weight" : "daf_no_self_weight",
+                   movingForceScene(v, self_weight));
+  BOOST_REQUIRE_MESSAGE(r.exit_code == 0, "flextrack run failed: " << r.err);
+  const double daf = cli_run::info(r.summary, "mid: DAF");
   BOOST_TEST_MESSAGE((self_weight ? "with" : "without") << " self weight: DAF series " << daf_series
                                                         << ", summary " << daf);
   BOOST_TEST(daf == daf_series, boost::test_tools::tolerance(2e-3));

@@ -187,7 +187,9 @@ std::string writeSummaryJson(const std::string& dir, const RunResult& r, const S
   j["energy_balance_max"] = r.energy_balance_max;
   j["energy_scale [J]"] = r.energy_scale;
   j["vibration_energy_max [J]"] = r.vibration_energy_max;
-  j["notes"] = r.notes;
+  std::vector<std::string> notes = r.notes;
+  notes.insert(notes.end(), extra.notes.begin(), extra.notes.end());
+  j["notes"] = notes;
   json info = json::object();
   for (const auto& [k, v] : extra.numbers) {
     requireFinite(v, "scene_info." + k);

@@ -34,6 +34,9 @@ namespace {
 using namespace flextrack;
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2;
+/// The reduced model's static deflection at a probe may differ from the full FE one by this
+/// share before the summary notes it (issue 14 item 2): 1 %.
+constexpr double kStaticAdequacyTolerance = 0.01;
 
 const char* kUsage =
     "usage:\n"
@@ -206,7 +209,17 @@ int commandRun(const Args& a) {
       line += ", max|w|/|w_self + envelope| = " + fmt(total, 4);
     }
     static_lines.push_back(line);
+    // Adequacy of the kept modes where it is cheap: the reduced model's static deflection
+    // under the same load against the full FE one (theory.md, "Static response, DAF ...").
+    extra.numbers.push_back({lab + ": static vehicle envelope, kept modes [m]", st.reduced});
+    if (st.reducedError() > kStaticAdequacyTolerance)
+      extra.notes.push_back("probe " + lab + ": the kept modes give a static deflection of " + fmt(st.reduced, 4) +
+                            " m under the vehicle at s = " + fmt(st.envelope_s, 4) + " m, the full FE model " +
+                            fmt(st.envelope, 4) + " m: they miss " + fmt(100 * st.reducedError(), 3) +
+                            " % of the static response (too few modes, or modes the wheel loads do not excite:"
+                            " see the mode kinds of `flextrack modes`)");
   }
+  for (const std::string& n : extra.notes) std::cerr << "flextrack: warning: " << n << "\n";
 
   const std::string csv = writeHistoryCsv(a.out, result);
   const std::string summary = writeSummaryJson(a.out, result, extra);
@@ -225,6 +238,7 @@ int commandRun(const Args& a) {
     std::cout << "energy balance residual (max, relative to the vibration energy and work exchanged, "
               << fmt(result.energy_scale) << " J): " << fmt(result.energy_balance_max) << "\n";
   for (const std::string& n : result.notes) std::cout << "note: " << n << "\n";
+  for (const std::string& n : extra.notes) std::cout << "note: " << n << "\n";
   const std::vector<ColumnMaximum> maxima = columnMaxima(result);
   for (const ColumnMaximum& m : maxima) {
     const bool probe = std::find(extra.probe_columns.begin(), extra.probe_columns.end(), m.column) !=

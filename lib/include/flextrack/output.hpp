@@ -31,6 +31,7 @@ struct SummaryExtra {
   std::vector<std::pair<std::string, std::string>> texts;  ///< "structure", "vehicle", ...
   std::vector<std::string> probe_columns;  ///< columns to plot as displacements
   std::vector<std::string> force_columns;  ///< columns to plot as wheel forces
+  std::vector<std::string> notes;          ///< appended to the run's notes (checks of the caller)
 };
 
 /// Write `contents` to `path` atomically: path + ".tmp" then rename.

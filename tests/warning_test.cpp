@@ -1,0 +1,59 @@
+// Warnings, end to end through `flextrack run` (FLEXTRACK_CLI, tests/cmake/cli_summary.cmake):
+// a run that completes but whose result is doubtful exits 0, writes a note in summary.json
+// and prints a "warning:" line on stderr that names the cause. Each case below also runs a
+// sound variant of the same scene and checks that it gets no such warning.
+
+#define BOOST_TEST_MODULE warning
+#include <boost/test/unit_test.hpp>
+
+#include <string>
+
+#include "common/cli_run.hpp"
+
+namespace {
+
+/// The midspan probe of a 10 m simply supported beam under a 1000 kg moving mass; `E` and `I`
+/// as given (EI = E I), A = 0.01 m^2, rho = 7800 kg/m^3.
+std::string beamScene(const std::string& E, const std::string& I, const std::string& modes) {
+  return R"({
+  "structure": {"type": "beam", "length": 10.0, "elements": 20, "E": )" + E + R"(, "A": 0.01,
+                "I": )" + I + R"(, "rho": 7800.0, "modes": )" + modes + R"(},
+  "vehicle": {"type": "point_mass", "mass": 1000.0},
+  "motion": {"type": "constant_speed", "speed": 20.0},
+  "loads": {"gravity": [0.0, -9.81]},
+  "integrator": {"type": "generalized_alpha", "dt": 1e-3},
+  "time": {"end": "exit"},
+  "output": {"samples": 100, "probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
+})";
+}
+
+bool notesContain(const nlohmann::json& summary, const std::string& text) {
+  for (const auto& n : summary.at("notes"))
+    if (n.get<std::string>().find(text) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+// Issue 14 item 2: E = 1 and I = EI (a units slip) makes the beam axially soft: every one of the
+// 10 kept modes is axial, the vehicle's vertical weight excites none of them, and the midspan
+// maximum is ~1e-37 m while the full FE static deflection is P L^3 / (48 EI) = 9810 x 1000 /
+// (48 x 2e7) = 10 mm. The kept modes' static deflection at the probe is compared with the full
+// one: a difference above 1 % is a note and a stderr warning naming the probe and the modes.
+BOOST_AUTO_TEST_CASE(kept_modes_that_miss_the_static_response) {
+  const cli_run::Result bad = cli_run::run("warning_test", "axial_modes", beamScene("1.0", "2.0e7", "10"));
+  BOOST_TEST_MESSAGE("E = 1, I = 2e7: exit " << bad.exit_code << ", stderr: " << bad.err);
+  BOOST_REQUIRE_EQUAL(bad.exit_code, 0);
+  BOOST_TEST(bad.err.find("warning") != std::string::npos);
+  BOOST_TEST(bad.err.find("probe mid") != std::string::npos);
+  BOOST_TEST(bad.err.find("kept modes") != std::string::npos);
+  BOOST_TEST(notesContain(bad.summary, "kept modes give a static deflection"));
+
+  // The same beam with E = 2e11, I = 1e-4 (the same EI): 10 kept modes hold the bending ones
+  // that carry the static midspan deflection to within (2 / pi^4) sum_{odd n >= 9} n^-4 x 48
+  // ~ 3e-4 even with a few axial modes among them: no warning.
+  const cli_run::Result good = cli_run::run("warning_test", "steel", beamScene("2.0e11", "1.0e-4", "10"));
+  BOOST_REQUIRE_EQUAL(good.exit_code, 0);
+  BOOST_TEST(good.err.find("kept modes") == std::string::npos);
+  BOOST_TEST(!notesContain(good.summary, "kept modes give"));
+}
