@@ -165,6 +165,12 @@ const std::vector<BadInput> kCases = {
     // -- modes
     {"more_modes_than_dofs", kBeam, {{"/structure/modes", "1000"}}, "", 2,
      {"structure.modes", "found 1000", "at most 30 (structure has 30 DOFs"}},
+    {"modes_kind_misspelt", kBeam, {{"/structure/modes", R"({"count": 4, "kind": "transversal"})"}}, "", 2,
+     {"structure.modes.kind", "transversal", "did you mean \"transverse\""}},
+    {"modes_kind_not_in_a_planar_model", kBeam, {{"/structure/modes", R"({"count": 2, "kind": "lateral"})"}}, "", 2,
+     {"structure.modes.kind", "found 0 lateral mode(s) among the lowest 30", "expected count = 2"}, "", "", false},
+    {"modes_count_missing", kBeam, {{"/structure/modes", R"({"kind": "transverse"})"}}, "", 2,
+     {"structure.modes.count", "missing"}},
     {"vehicle_more_modes_than_internal_dofs", kMatrixMarket, {{"/vehicle/modes", "3"}}, "", 2,
      {"vehicle.modes", "found 3", "at most 2 (vehicle (internal DOFs) has 2 DOFs"}},
     {"initial_mode_not_kept", kBeam, {{"/initial", R"({"type": "mode", "mode": 9, "amplitude": 0.01})"}}, "", 2,

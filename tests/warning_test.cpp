@@ -57,3 +57,18 @@ BOOST_AUTO_TEST_CASE(kept_modes_that_miss_the_static_response) {
   BOOST_TEST(good.err.find("kept modes") == std::string::npos);
   BOOST_TEST(!notesContain(good.summary, "kept modes give"));
 }
+
+// The remedy the warning points to: the same units-slip beam keeping the 10 lowest transverse
+// modes ("modes": {"count": 10, "kind": "transverse"}) carries the static response (EI is
+// right), so no warning; the summary says which modes were kept.
+BOOST_AUTO_TEST_CASE(modes_by_kind_carry_the_static_response) {
+  const cli_run::Result r = cli_run::run("warning_test", "axial_modes_by_kind",
+                                         beamScene("1.0", "2.0e7", R"({"count": 10, "kind": "transverse"})"));
+  BOOST_REQUIRE_EQUAL(r.exit_code, 0);
+  BOOST_TEST(r.err.find("kept modes") == std::string::npos, r.err);
+  BOOST_TEST(r.summary.at("scene_info").at("structure_mode_kinds").get<std::string>() ==
+             "transverse transverse transverse transverse transverse transverse transverse transverse transverse "
+             "transverse");
+  BOOST_TEST(r.out.find("10 modes: 10 transverse") != std::string::npos, r.out);
+}
+

@@ -91,7 +91,12 @@ ReducedModel::ReducedModel(ModelSpec spec)
     throw std::invalid_argument("loads.gravity: found a non-finite component, expected finite [m/s^2]");
 
   // Body 1: modal reduction, Eqs. (19)-(20).
-  modes1_ = lowestModes(s1, spec_.structure_modes);  // rigid-body count from the geometry
+  const TrackFrame frame = trackFrame(s1.dim, contact_.direction(), spec_.gravity);
+  modes1_ = spec_.structure_mode_kinds.empty()
+                ? lowestModes(s1, spec_.structure_modes)  // rigid-body count from the geometry
+                : lowestModesOfKinds(s1, spec_.structure_modes, spec_.structure_mode_kinds, frame);
+  kinds1_ = modeKinds(s1, modes1_, frame);
+  shares1_ = modeShares(s1, modes1_, frame);
   m1_ = static_cast<int>(modes1_.lambda.size());
 
   // Body 2: boundary coordinates retained, Eqs. (23)-(25).

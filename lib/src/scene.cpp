@@ -141,7 +141,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
   spec.structure = readStructure(path, st, sinfo);
   scene.structure_type = sinfo.type;
   const int dim = spec.structure.dim;
-  spec.structure_modes = readModes(st, "modes", 10, spec.structure.numDofs(), "structure");
+  readStructureModes(st, spec);
   if (auto d = st.find("damping")) spec.structure_damping = readDamping(*d, spec.structure, spec.structure_modes, true);
 
   // ---- rails

@@ -485,6 +485,27 @@ int readModes(const JsonValue& o, const std::string& key, int fallback, int avai
   return k;
 }
 
+void readStructureModes(const JsonValue& st, ModelSpec& spec) {
+  const int available = spec.structure.numDofs();
+  const auto v = st.find("modes");
+  if (!v || !v->json().is_object()) {
+    spec.structure_modes = readModes(st, "modes", 10, available, "structure");
+    return;
+  }
+  v->requireKeys({"count", "kind"});
+  spec.structure_modes = v->at("count", "an integer >= 1").integerAtLeast(1);
+  if (spec.structure_modes > available)
+    v->at("count").fail("at most " + std::to_string(available) + " (structure has " + std::to_string(available) +
+                        " DOFs available for modes)");
+  const JsonValue k = v->at("kind", "\"axial\", \"transverse\", \"lateral\", \"torsion\" or a list of them");
+  std::vector<JsonValue> names = k.json().is_array() ? k.array(1) : std::vector<JsonValue>{k};
+  for (const JsonValue& n : names) {
+    ModeKind kind;
+    parseModeKind(n.choice({"axial", "transverse", "lateral", "torsion"}), kind);
+    spec.structure_mode_kinds.push_back(kind);
+  }
+}
+
 /// First flexible frequency of the structure [rad/s].
 double firstFlexibleOmega(const FeModel& m, const JsonValue& where) {
   const int n = m.numDofs();

@@ -94,6 +94,11 @@ std::function<double(double)> readTimeFunction(const JsonValue& v);
 int readModes(const JsonValue& o, const std::string& key, int fallback, int available,
               const std::string& what);
 
+/// structure.modes: an integer (the lowest m1 modes), or {"count": N, "kind": K or [K, ...]}
+/// (the rigid modes and the lowest N flexible modes of kinds K, mode_kinds.hpp). Fills
+/// spec.structure_modes and spec.structure_mode_kinds.
+void readStructureModes(const JsonValue& structure, ModelSpec& spec);
+
 /// First flexible frequency of the structure [rad/s].
 double firstFlexibleOmega(const FeModel& m, const JsonValue& where);
 

@@ -100,6 +100,20 @@ std::string fmt(double x, int digits = 6) {
   return buf;
 }
 
+/// "8 transverse, 2 axial": the kinds of the kept structure modes, most frequent first.
+std::string kindCounts(const ReducedModel& model) {
+  std::vector<std::pair<int, std::string>> counts;
+  for (ModeKind k : {ModeKind::Rigid, ModeKind::ZeroEnergy, ModeKind::Transverse, ModeKind::Lateral,
+                     ModeKind::Torsion, ModeKind::Axial}) {
+    const auto& kinds = model.structureModeKinds();
+    const int n = static_cast<int>(std::count(kinds.begin(), kinds.end(), k));
+    if (n > 0) counts.push_back({n, modeKindName(k)});
+  }
+  std::string out;
+  for (const auto& [n, name] : counts) out += (out.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+  return out;
+}
+
 void printScales(const Scene& scene, const ReducedModel& model) {
   const SceneScales& s = scene.scales;
   const double w1 = firstFlexibleOmega(model);
@@ -124,10 +138,15 @@ int commandModes(const Args& a) {
             << "  rigid-body modes " << m1.rigid_source << "\n";
   if (m1.zero_energy > 0)
     std::cout << "  " << m1.zero_energy << " zero-energy mode(s) that are not rigid motions: a mechanism\n";
-  std::cout << "   mode   omega [rad/s]        f [Hz]\n";
+  std::cout << "   mode   omega [rad/s]        f [Hz]  kind          kinetic energy share: axial transverse lateral torsion\n";
   const Eigen::VectorXd w1 = m1.omega();
+  const std::vector<ModeKind>& kinds = model.structureModeKinds();
+  const std::vector<ModeShares>& shares = model.structureModeShares();
   for (int j = 0; j < w1.size(); ++j)
-    std::printf("  %5d  %14.6g  %12.6g%s\n", j + 1, w1(j), w1(j) / (2 * kPi), j < m1.rigid ? "  rigid" : (j < m1.firstFlexible() ? "  zero energy" : ""));
+    std::printf("  %5d  %14.6g  %12.6g  %-12s  %5.3f %5.3f %5.3f %5.3f\n", j + 1, w1(j), w1(j) / (2 * kPi),
+                modeKindName(kinds[j]), shares[j].axial, shares[j].transverse, shares[j].lateral, shares[j].torsion);
+  std::cout << "  kinds: " << kindCounts(model) << " (\"modes\": {\"count\": N, \"kind\": \"transverse\"} keeps only\n"
+            << "  the modes the wheel loads excite; scene-format.md)\n";
   const VehicleReduction& red = model.vehicleReduction();
   std::cout << "vehicle (" << scene.vehicle_type << "): " << s2.numNodes() << " nodes, " << s2.numDofs()
             << " DOFs, " << model.contact().numWheels() << " wheels, n_c = " << model.nc()
@@ -148,7 +167,8 @@ int commandRun(const Args& a) {
   const Scene scene = loadScene(a.scene);
   const ReducedModel model(scene.model);
   std::cout << "scene " << scene.path << ": structure " << scene.structure_type << " ("
-            << scene.model.structure.numDofs() << " DOFs, " << model.m1() << " modes), vehicle "
+            << scene.model.structure.numDofs() << " DOFs, " << model.m1() << " modes: " << kindCounts(model)
+            << "), vehicle "
             << scene.vehicle_type << " (" << scene.model.vehicle.numDofs() << " DOFs, " << model.m2()
             << " modes), t = " << fmt(scene.run.t_start) << " .. " << fmt(scene.run.t_end) << " s\n";
   printScales(scene, model);
@@ -160,6 +180,14 @@ int commandRun(const Args& a) {
   const double w1 = firstFlexibleOmega(model);
   extra.texts = {{"structure", scene.structure_type}, {"vehicle", scene.vehicle_type},
                  {"moving_force", scene.moving_force ? "true" : "false"}};
+  std::string kinds;
+  for (ModeKind k : model.structureModeKinds()) kinds += (kinds.empty() ? "" : " ") + std::string(modeKindName(k));
+  extra.texts.push_back({"structure_mode_kinds", kinds});
+  extra.texts.push_back({"structure_modes_kept", scene.model.structure_mode_kinds.empty()
+                                                     ? "the lowest " + std::to_string(model.m1())
+                                                     : "the rigid ones and the lowest " +
+                                                           std::to_string(scene.model.structure_modes) +
+                                                           " flexible ones of the requested kinds"});
   extra.numbers = {{"l [m]", s.length}, {"rho_l [kg]", s.structure_mass}, {"omega_1 [rad/s]", w1},
                    {"v [m/s]", s.speed}, {"m [kg]", s.vehicle_mass}, {"b [m]", s.wheel_spacing},
                    {"mu", s.mu}, {"gamma", s.gamma}, {"m1", double(model.m1())}, {"m2", double(model.m2())},

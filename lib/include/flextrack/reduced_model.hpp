@@ -18,6 +18,7 @@
 #include "flextrack/contact.hpp"
 #include "flextrack/fe_model.hpp"
 #include "flextrack/modal.hpp"
+#include "flextrack/mode_kinds.hpp"
 
 namespace flextrack {
 
@@ -49,7 +50,10 @@ struct NodalLoad {
 /// Everything that defines the reduced model (built once).
 struct ModelSpec {
   FeModel structure;                 ///< body 1 (supports already applied)
-  int structure_modes = 10;          ///< m1
+  int structure_modes = 10;          ///< m1 (with structure_mode_kinds: flexible modes of those kinds)
+  /// Empty: keep the lowest structure_modes modes. Else keep the rigid ones and the lowest
+  /// structure_modes flexible modes of these kinds (lowestModesOfKinds, mode_kinds.hpp).
+  std::vector<ModeKind> structure_mode_kinds;
   DampingSpec structure_damping;
   FeModel vehicle;                   ///< body 2
   int vehicle_modes = 0;             ///< m2 (fixed-interface modes kept)
@@ -103,6 +107,9 @@ class ReducedModel {
   const ModelSpec& spec() const { return spec_; }
   const ContactKinematics& contact() const { return contact_; }
   const Modes& structureModes() const { return modes1_; }
+  /// What dominates each kept structure mode (mode_kinds.hpp), in the track frame.
+  const std::vector<ModeKind>& structureModeKinds() const { return kinds1_; }
+  const std::vector<ModeShares>& structureModeShares() const { return shares1_; }
   const VehicleReduction& vehicleReduction() const { return red2_; }
   /// Terms that may be non-zero for this model whatever the motion (the run narrows them).
   const TermSet& modelTerms() const { return model_terms_; }
@@ -135,6 +142,8 @@ class ReducedModel {
   ModelSpec spec_;
   ContactKinematics contact_;
   Modes modes1_;
+  std::vector<ModeKind> kinds1_;
+  std::vector<ModeShares> shares1_;
   VehicleReduction red2_;
   TermSet model_terms_;
   int m1_ = 0, m2_ = 0, nc_ = 0;

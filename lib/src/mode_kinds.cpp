@@ -1,0 +1,158 @@
+// Mode kinds by kinetic-energy share in the track frame (mode_kinds.hpp).
+
+#include "flextrack/mode_kinds.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace flextrack {
+
+namespace {
+/// lowestModesOfKinds widens its search (3 count + 6, doubled) up to this many modes.
+constexpr int kMaxModesSearched = 400;
+}  // namespace
+
+const char* modeKindName(ModeKind kind) {
+  switch (kind) {
+    case ModeKind::Rigid: return "rigid";
+    case ModeKind::ZeroEnergy: return "zero_energy";
+    case ModeKind::Axial: return "axial";
+    case ModeKind::Transverse: return "transverse";
+    case ModeKind::Lateral: return "lateral";
+    case ModeKind::Torsion: return "torsion";
+  }
+  return "?";
+}
+
+bool parseModeKind(const std::string& name, ModeKind& kind) {
+  for (ModeKind k : {ModeKind::Axial, ModeKind::Transverse, ModeKind::Lateral, ModeKind::Torsion})
+    if (name == modeKindName(k)) {
+      kind = k;
+      return true;
+    }
+  return false;
+}
+
+TrackFrame trackFrame(int dim, const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity) {
+  TrackFrame f;
+  f.along = travel.normalized();
+  if (dim == 2) {
+    f.normal = Eigen::Vector3d(-f.along.y(), f.along.x(), 0);
+  } else {
+    Eigen::Vector3d n = -gravity + gravity.dot(f.along) * f.along;  // -g without its part along the track
+    if (!(n.norm() > 1e-6 * gravity.norm()) || gravity.norm() == 0) {
+      const Eigen::Vector3d ref = std::abs(f.along.y()) > 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
+      n = ref - ref.dot(f.along) * f.along;
+    }
+    f.normal = n.normalized();
+  }
+  f.lateral = f.along.cross(f.normal);
+  return f;
+}
+
+ModeKind ModeShares::dominant() const {
+  ModeKind k = ModeKind::Axial;
+  double best = axial;
+  if (transverse > best) best = transverse, k = ModeKind::Transverse;
+  if (lateral > best) best = lateral, k = ModeKind::Lateral;
+  if (torsion > best) best = torsion, k = ModeKind::Torsion;
+  return k;
+}
+
+std::vector<ModeShares> modeShares(const FeModel& body, const Modes& m, const TrackFrame& frame) {
+  const int n_modes = static_cast<int>(m.phi.cols());
+  std::vector<ModeShares> out(n_modes);
+  const Eigen::VectorXd diag = body.M.diagonal();
+  for (int node = 0; node < body.numNodes(); ++node) {
+    // Mean diagonal mass of the node's free translations and rotations.
+    double mt = 0, mr = 0;
+    int nt = 0, nr = 0;
+    for (int c = 0; c < 6; ++c) {
+      const int d = body.dof(node, c);
+      if (d < 0) continue;
+      (c < 3 ? mt : mr) += diag(d);
+      ++(c < 3 ? nt : nr);
+    }
+    if (nt > 0) mt /= nt;
+    if (nr > 0) mr /= nr;
+    for (int j = 0; j < n_modes; ++j) {
+      Eigen::Vector3d u = Eigen::Vector3d::Zero(), r = Eigen::Vector3d::Zero();
+      for (int c = 0; c < 6; ++c) {
+        const int d = body.dof(node, c);
+        if (d >= 0) (c < 3 ? u(c) : r(c - 3)) = m.phi(d, j);
+      }
+      ModeShares& s = out[j];
+      s.axial += mt * std::pow(u.dot(frame.along), 2);
+      s.transverse += mt * std::pow(u.dot(frame.normal), 2) + mr * std::pow(r.dot(frame.lateral), 2);
+      s.lateral += mt * std::pow(u.dot(frame.lateral), 2) + mr * std::pow(r.dot(frame.normal), 2);
+      s.torsion += mr * std::pow(r.dot(frame.along), 2);
+    }
+  }
+  for (ModeShares& s : out) {
+    const double total = s.axial + s.transverse + s.lateral + s.torsion;
+    if (total > 0) {
+      s.axial /= total;
+      s.transverse /= total;
+      s.lateral /= total;
+      s.torsion /= total;
+    }
+  }
+  return out;
+}
+
+std::vector<ModeKind> modeKinds(const FeModel& body, const Modes& m, const TrackFrame& frame) {
+  const std::vector<ModeShares> shares = modeShares(body, m, frame);
+  std::vector<ModeKind> out(shares.size());
+  for (std::size_t j = 0; j < shares.size(); ++j) {
+    const int i = static_cast<int>(j);
+    out[j] = i < m.rigid ? ModeKind::Rigid : (i < m.firstFlexible() ? ModeKind::ZeroEnergy : shares[j].dominant());
+  }
+  return out;
+}
+
+Modes lowestModesOfKinds(const FeModel& body, int count, const std::vector<ModeKind>& kinds,
+                         const TrackFrame& frame) {
+  const int n = body.numDofs();
+  const int cap = std::min(n, std::max(3 * count + 6, kMaxModesSearched));
+  int computed = std::min(n, 3 * count + 6);
+  Modes all;
+  std::vector<int> keep;
+  int found = 0;
+  for (;;) {
+    all = lowestModes(body, computed);
+    const std::vector<ModeKind> kind = modeKinds(body, all, frame);
+    keep.clear();
+    found = 0;
+    for (int j = 0; j < all.firstFlexible(); ++j) keep.push_back(j);
+    for (int j = all.firstFlexible(); j < static_cast<int>(kind.size()) && found < count; ++j)
+      if (std::find(kinds.begin(), kinds.end(), kind[j]) != kinds.end()) {
+        keep.push_back(j);
+        ++found;
+      }
+    if (found == count || computed >= cap) break;
+    computed = std::min(cap, 2 * computed);  // too few of the kind among them: widen
+  }
+  if (found < count) {
+    std::string names;
+    for (ModeKind k : kinds) names += (names.empty() ? "" : " or ") + std::string(modeKindName(k));
+    throw std::invalid_argument("structure.modes.kind: found " + std::to_string(found) + " " + names +
+                                " mode(s) among the lowest " + std::to_string(computed) +
+                                " modes of the structure, expected count = " +
+                                std::to_string(count) + " (ask for fewer, or for more kinds)");
+  }
+  Modes out;
+  out.rigid = all.rigid;
+  out.zero_energy = all.zero_energy;
+  out.rigid_source = all.rigid_source;
+  out.lambda.resize(keep.size());
+  out.phi.resize(all.phi.rows(), keep.size());
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    out.lambda(i) = all.lambda(keep[i]);
+    out.phi.col(i) = all.phi.col(keep[i]);
+  }
+  return out;
+}
+
+}  // namespace flextrack
