@@ -370,3 +370,17 @@ BOOST_AUTO_TEST_CASE(one_evaluation_per_step) {
     BOOST_TEST(s.rejected == 0);
   }
 }
+
+// Issue 14 item 5: the method's description prints its parameters with the fewest digits that
+// give the number back (0.9, not 0.90000000000000002), and still exactly.
+BOOST_AUTO_TEST_CASE(the_description_prints_numbers_in_shortest_exact_form) {
+  const std::string d = makeIntegrator(alphaOptions(0.9, 1e-3))->describe();
+  BOOST_TEST_MESSAGE("describe(): " << d);
+  BOOST_TEST(d.find("rho_inf=0.9 ") != std::string::npos, d);
+  BOOST_TEST(d.find("dt=0.001") != std::string::npos, d);
+  BOOST_TEST(d.find("0000000") == std::string::npos, d);
+  // alpha_m = (2 rho - 1) / (rho + 1) = 0.8 / 1.9: no short form; the printed one reads back.
+  const std::size_t at = d.find("alpha_m=");
+  BOOST_REQUIRE(at != std::string::npos);
+  BOOST_TEST(std::stod(d.substr(at + 8)) == (2 * 0.9 - 1) / (0.9 + 1));
+}

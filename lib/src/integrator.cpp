@@ -1,5 +1,6 @@
 // makeIntegrator: option validation and dispatch; helpers shared by the integrators.
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -16,9 +17,10 @@ namespace flextrack {
 namespace detail {
 
 std::string formatDouble(double x) {
+  // The shortest form that reads back to the same double (0.9, not 0.90000000000000002).
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, r.ptr);
 }
 
 void checkState(int n, const Eigen::VectorXd& d, const Eigen::VectorXd& v, const char* who) {
