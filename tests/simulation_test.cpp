@@ -448,3 +448,30 @@ BOOST_AUTO_TEST_CASE(the_growth_stop_does_not_depend_on_writing_the_energy_colum
   BOOST_TEST(without.message.find("energy balance violated") != std::string::npos, without.message);
   BOOST_TEST(without.rows.size() == with.rows.size());
 }
+
+// Issue 14 item 5: a velocity-update note only when the jump matters. A 100 kg mass starts
+// 1 m before a beam at rest with no self weight (gravity on the vehicle only): the beam is
+// flat where the wheel enters, so the update there is round-off (|delta eta'| was noted at
+// 1e-19); it leaves a vibrating beam, where the update is physical (the wheel's vertical
+// velocity s' w_x jumps to 0 on the rigid exit track) and is noted.
+BOOST_AUTO_TEST_CASE(velocity_update_notes_only_when_the_jump_matters) {
+  ModelSpec spec = pointMassOnBeam(20, 8, 100.0, -1.0, 2.0, 2.0);
+  spec.gravity = Eigen::Vector3d(0, -9.81, 0);
+  spec.structure_gravity = false;
+  const ReducedModel model(spec);
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, 10.0);
+  run.integrator.dt = 1e-4;
+  run.t_end = 1.15;  // the wheel leaves at t = 1.1 s
+  const RunResult res = simulate(model, run);
+  BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+  bool enters = false, leaves = false;
+  for (const std::string& n : res.notes) {
+    BOOST_TEST_MESSAGE("note: " << n);
+    enters = enters || n.find("enters the structure") != std::string::npos;
+    leaves = leaves || n.find("leaves the structure") != std::string::npos;
+  }
+  BOOST_TEST(!enters);
+  BOOST_TEST(leaves);
+}
+

@@ -72,3 +72,25 @@ BOOST_AUTO_TEST_CASE(modes_by_kind_carry_the_static_response) {
   BOOST_TEST(r.out.find("10 modes: 10 transverse") != std::string::npos, r.out);
 }
 
+// Issue 14 item 5: velocity updates are reported only when they matter. A moving force (wheel
+// mass 1e-9 of its weight's) on the steel beam: its updates at the 19 inner element boundaries
+// change the kinetic energy by round-off only (|delta eta'| ~ 4e-24 was reported as 19 velocity
+// jumps); a moving MASS leaving the vibrating beam loses kinetic energy to the plastic update
+// (its velocity is not in eta, so |delta eta'| is 0 there): that one is reported.
+BOOST_AUTO_TEST_CASE(velocity_updates_reported_only_when_they_matter) {
+  std::string force = beamScene("2.0e11", "1.0e-4", "10");
+  const std::string mass = R"("mass": 1000.0})";
+  force.replace(force.find(mass), mass.size(), R"("mass": 1000.0, "inertia": false})");
+  const cli_run::Result f = cli_run::run("warning_test", "moving_force_jumps", force);
+  BOOST_REQUIRE_EQUAL(f.exit_code, 0);
+  BOOST_TEST_MESSAGE("moving force: velocity_jumps " << f.summary.at("velocity_jumps").dump());
+  BOOST_TEST(f.summary.at("velocity_jumps").at("count").get<int>() == 0);
+  BOOST_TEST(f.out.find("velocity jumps:") == std::string::npos, f.out);
+
+  const cli_run::Result m = cli_run::run("warning_test", "moving_mass_jumps", beamScene("2.0e11", "1.0e-4", "10"));
+  BOOST_REQUIRE_EQUAL(m.exit_code, 0);
+  BOOST_TEST_MESSAGE("moving mass: velocity_jumps " << m.summary.at("velocity_jumps").dump());
+  BOOST_TEST(m.summary.at("velocity_jumps").at("count").get<int>() >= 1);
+  BOOST_TEST(m.out.find("leaves the structure") != std::string::npos, m.out);
+}
+

@@ -102,12 +102,19 @@ TermSet restrictTerms(const TermSet& asked, const TermSet& possible) {
   return t;
 }
 
+/// A velocity update matters (is counted and noted) when its energy effect, |Delta KE| plus
+/// its plastic loss, exceeds this share of the kinetic energy (the travel's included): below
+/// it the update is the round-off of its own solve (cond(M0) x 1e-16 ~ 1e-12 on the scenes).
+constexpr double kJumpEnergyShare = 1e-9;
+
 // The work of the velocity updates, stated when it matters: more than 1e-3 of the peak
 // vibration energy (the energy balance itself is closed to ~1e-6 of it at the scenes' steps,
-// so such a share is the update's, not round-off or truncation).
-void noteJumpWork(RunResult& res) {
+// so such a share is the update's, not round-off or truncation), and above the round-off of
+// the kinetic energy (an axially soft beam has next to no vibration energy to compare with).
+void noteJumpWork(RunResult& res, double ke_max) {
   const double share = std::max(std::abs(res.work_jumps), res.jump_dissipation);
-  if (res.velocity_jumps == 0 || !(share > 1e-3 * res.vibration_energy_max)) return;
+  if (res.velocity_jumps == 0 || !(share > 1e-3 * res.vibration_energy_max) || !(share > kJumpEnergyShare * ke_max))
+    return;
   std::ostringstream os;
   os << "the velocity updates at " << res.velocity_jumps << " switch points changed the kinetic energy by W_jumps = "
      << res.work_jumps << " J (plastic loss " << res.jump_dissipation << " J, the rest the travel's impulsive work), "
@@ -326,6 +333,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   // E_scale: the growth stop's scale (total energies and works, the travel included, so that it
   // does not fire on the exchange of a large travel energy); res.energy_scale: the balance's.
   double E0 = 0, W_drive = 0, W_load = 0, W_damp = 0, W_jump = 0, E_scale = 0;
+  double ke_max = 0;  // largest kinetic energy at a velocity update [J]
   double P_prev = 0, Pd_prev = 0, Pl_prev = 0;
   // Angular momentum balance: L0, the integral of dL/dt (trapezoidal, on the power grid), the
   // jumps where a wheel enters or leaves the structure (the fixed track's impulse), and the
@@ -564,9 +572,19 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         Eigen::VectorXd v = integ->v();
         recover(model, ws_b, integ->d(), v, integ->a(), te, rec);
         const double ke_before = rec.kinetic;
-        res.jump_dissipation += velocityJump(model, ws_b, after, sd, integ->d(), v);
+        const double dissipated = velocityJump(model, ws_b, after, sd, integ->d(), v);
+        res.jump_dissipation += dissipated;
         const double jump = (v - integ->v()).norm();
-        if (jump > 0) {
+        sys.side = -side_before;
+        integ->reset(integ->d(), v);
+        sample(te, -side_before);
+        const double dW = rec.kinetic - ke_before;
+        W_jump += dW;
+        ke_max = std::max({ke_max, ke_before, rec.kinetic});
+        // Counted and noted only when it matters: an energy effect above the round-off of the
+        // update (kJumpEnergyShare of the kinetic energy, travel included). |delta eta'| alone
+        // does not say it: a point-mass wheel's velocity is not in eta.
+        if (std::abs(dW) + dissipated > kJumpEnergyShare * std::max(ke_before, rec.kinetic)) {
           res.velocity_jumps++;
           res.max_velocity_jump = std::max(res.max_velocity_jump, jump);
           for (int w = 0; w < ck.numWheels(); ++w) {
@@ -574,15 +592,12 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
               const TrackZone za = after.stencils[w].zone;
               std::ostringstream os;
               os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
-                 << " s: velocity update |delta eta'| = " << jump << " applied (momentum-consistent, plastic)";
+                 << " s: velocity update (momentum-consistent, plastic) changed the kinetic energy by " << dW
+                 << " J (plastic loss " << dissipated << " J, |delta eta'| = " << jump << ")";
               if (res.notes.size() < 50) res.notes.push_back(os.str());
             }
           }
         }
-        sys.side = -side_before;
-        integ->reset(integ->d(), v);
-        sample(te, -side_before);
-        W_jump += rec.kinetic - ke_before;
         P_prev = rec.drive_power;
         Pl_prev = rec.load_power;
         Pd_prev = rec.damping_power;
@@ -615,7 +630,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   res.stats = integ->stats();
   if (res.energy_scale > 0) res.energy_balance_max /= res.energy_scale;
   res.work_jumps = W_jump;
-  noteJumpWork(res);
+  noteJumpWork(res, ke_max);
   return res;
 }
 
