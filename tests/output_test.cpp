@@ -160,6 +160,28 @@ BOOST_AUTO_TEST_CASE(summary_maxima_and_fields) {
   BOOST_TEST(j["plot"]["probes"][0].get<std::string>() == "mid [m]");
 }
 
+// Issue 14 item 5: the signed maximum and minimum of every column, with their times (a
+// deflection is negative, a wheel force may change sign: |max| alone hides which).
+// mid = -sin(pi t) on t = 0, 0.1, ..., 1: max 0 at t = 0 (-sin(pi) = -1.2e-16 < 0 at t = 1),
+// min -1 at t = 0.5; F = -1000 (1 + t^2): max -1000 at t = 0, min -2000 at t = 1.
+BOOST_AUTO_TEST_CASE(summary_signed_max_and_min) {
+  const fs::path dir = freshDir("summary_signed");
+  writeSummaryJson(dir.string(), sample(), {});
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  const nlohmann::json& mid = j["maxima"]["mid [m]"];
+  BOOST_TEST_INFO(j["maxima"].dump());
+  BOOST_REQUIRE(mid.contains("max"));
+  BOOST_TEST(mid["max"].get<double>() == 0.0);
+  BOOST_TEST(mid["t_max [s]"].get<double>() == 0.0);
+  BOOST_TEST(mid["min"].get<double>() == -1.0, boost::test_tools::tolerance(1e-15));
+  BOOST_TEST(mid["t_min [s]"].get<double>() == 0.5);
+  const nlohmann::json& f = j["maxima"]["F_w0_y [N]"];
+  BOOST_TEST(f["max"].get<double>() == -1000.0);
+  BOOST_TEST(f["t_max [s]"].get<double>() == 0.0);
+  BOOST_TEST(f["min"].get<double>() == -2000.0);
+  BOOST_TEST(f["t_min [s]"].get<double>() == 1.0);
+}
+
 BOOST_AUTO_TEST_CASE(atomic_write_replaces_whole_file) {
   const fs::path dir = freshDir("atomic");
   const std::string p = (dir / "a.txt").string();

@@ -86,12 +86,20 @@ std::vector<ColumnMaximum> columnMaxima(const RunResult& r) {
     m.column = r.columns[c];
     bool first = true;
     for (const Eigen::VectorXd& row : r.rows) {
-      const double a = std::abs(row(static_cast<int>(c)));
+      const double x = row(static_cast<int>(c)), a = std::abs(x);
       if (first || a > m.abs_max) {
         m.abs_max = a;
         m.t = row(0);
-        first = false;
       }
+      if (first || x > m.max) {
+        m.max = x;
+        m.t_max = row(0);
+      }
+      if (first || x < m.min) {
+        m.min = x;
+        m.t_min = row(0);
+      }
+      first = false;
     }
     out.push_back(m);
   }
@@ -173,7 +181,10 @@ std::string writeSummaryJson(const std::string& dir, const RunResult& r, const S
   json maxima = json::object();
   for (const ColumnMaximum& m : columnMaxima(r)) {
     requireFinite(m.abs_max, "maxima." + m.column);
-    maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t}};
+    requireFinite(m.max, "maxima." + m.column);
+    requireFinite(m.min, "maxima." + m.column);
+    maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t}, {"max", m.max}, {"t_max [s]", m.t_max},
+                        {"min", m.min}, {"t_min [s]", m.t_min}};
   }
   j["maxima"] = maxima;
   requireFinite(r.max_velocity_jump, "velocity_jumps.max_norm");

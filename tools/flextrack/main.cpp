@@ -274,7 +274,7 @@ int commandRun(const Args& a) {
     const bool force = m.column.rfind("F_w", 0) == 0;
     if (probe || force)
       std::cout << (result.ok ? "  max |" : "  max so far (partial run) |") << m.column << "| = " << fmt(m.abs_max)
-                << " at t = " << fmt(m.t) << " s\n";
+                << " at t = " << fmt(m.t) << " s (max " << fmt(m.max) << ", min " << fmt(m.min) << ")\n";
   }
   for (const std::string& l : static_lines) std::cout << l << "\n";
   if (!result.ok) {

@@ -13,11 +13,14 @@
 
 namespace flextrack {
 
-/// Largest |value| of one history column and the time of its first occurrence.
+/// Largest |value| of one history column and the time of its first occurrence, and its
+/// signed maximum and minimum with theirs.
 struct ColumnMaximum {
   std::string column;
   double abs_max = 0;
   double t = 0;  ///< [s]
+  double max = 0, t_max = 0;  ///< largest value, first time [s]
+  double min = 0, t_min = 0;  ///< smallest value, first time [s]
 };
 
 /// Maxima of every history column except the time column "t [s]" (t is column 0).
