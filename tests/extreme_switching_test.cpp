@@ -51,8 +51,10 @@ BOOST_AUTO_TEST_CASE(all_wheels_on_nodes) {
   const RunResult r = checkConverged("switch_all_wheels_on_nodes", "midspan [m]", 1e-6).coarse;
   // 4000 steps over 0.29 s: the wheels (0.5 m apart, 0.5 m elements) cross element
   // boundaries together, 40 times each on the beam (the front wheel from node 20 on: 20,
-  // the others more), and the run applies one velocity update per shared switch point.
-  BOOST_CHECK_GE(r.velocity_jumps, 20);
+  // the others more), and the run applies one velocity update per shared switch point
+  // (velocity_updates: all applied; velocity_jumps counts only those whose energy effect is
+  // above round-off, issue 14 item 5).
+  BOOST_CHECK_GE(r.velocity_updates, 20);
 }
 
 // Entering and leaving over supports where the self-weight sag has a slope (1.56e-3 rad): the

@@ -191,7 +191,7 @@ std::string writeSummaryJson(const std::string& dir, const RunResult& r, const S
   requireFinite(r.work_jumps, "velocity_jumps.work");
   requireFinite(r.jump_dissipation, "velocity_jumps.dissipated");
   // W_jumps: the kinetic energy the plastic velocity updates added (<= 0: removed) [J].
-  j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"max_norm", r.max_velocity_jump}, {"work [J]", r.work_jumps}, {"dissipated [J]", r.jump_dissipation}};
+  j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"updates_applied", r.velocity_updates}, {"max_norm", r.max_velocity_jump}, {"work [J]", r.work_jumps}, {"dissipated [J]", r.jump_dissipation}};
   requireFinite(r.energy_balance_max, "energy_balance_max");
   requireFinite(r.energy_scale, "energy_scale");
   requireFinite(r.vibration_energy_max, "vibration_energy_max");

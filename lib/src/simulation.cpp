@@ -575,6 +575,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         const double dissipated = velocityJump(model, ws_b, after, sd, integ->d(), v);
         res.jump_dissipation += dissipated;
         const double jump = (v - integ->v()).norm();
+        res.velocity_updates++;
         sys.side = -side_before;
         integ->reset(integ->d(), v);
         sample(te, -side_before);

@@ -70,8 +70,11 @@ struct RunResult {
   std::string integrator;             ///< describe()
   double wall_seconds = 0;            ///< integration loop only
   double build_seconds = 0;           ///< model precompute
-  long velocity_jumps = 0;            ///< switch points where the velocity update was applied
-  double max_velocity_jump = 0;       ///< largest |delta eta'| (2-norm)
+  /// Switch points where the velocity update mattered: its energy effect above round-off
+  /// (simulation.cpp, kJumpEnergyShare); the ones reported and noted.
+  long velocity_jumps = 0;
+  long velocity_updates = 0;          ///< switch points where a velocity update was applied (all)
+  double max_velocity_jump = 0;       ///< largest |delta eta'| (2-norm) among velocity_jumps
   /// max_t |E - E0 - W_drive - W_loads + W_damp - W_jumps| / energy_scale: the energy balance
   /// residual relative to the energy that takes part in the vibration (not to the kinetic
   /// energy of the rigid travel, which would hide a missing term).
