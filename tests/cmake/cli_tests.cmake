@@ -96,7 +96,7 @@ if(TARGET flextrack_cli)
   add_test(NAME cli_modes_free_beam_fine_mesh
     COMMAND $<TARGET_FILE:flextrack_cli> modes ${FT_CLI_DIR}/free_beam_1500.json)
   set_tests_properties(cli_modes_free_beam_fine_mesh PROPERTIES
-    PASS_REGULAR_EXPRESSION "3 rigid-body\n  rigid-body modes from the geometry: 3 of 3 rigid-body fields strain free.*\n +3 +0 +0  rigid\n +4 +36\.593")
+    PASS_REGULAR_EXPRESSION "3 rigid-body\n  rigid-body modes from the geometry: 3 of 3 rigid-body fields strain free.*\n +3 +0 +0  rigid +[0-9. ]+\n +4 +36\.593")
 
   # Modes of the 3D transporter: 6 fixed-interface vehicle modes listed, structure supported.
   add_test(NAME cli_modes_transporter3d
