@@ -528,3 +528,29 @@ BOOST_AUTO_TEST_CASE(frame_vehicle_rejects_bad_geometry) {
   f.wheelbase = -1;
   BOOST_CHECK_THROW(makeFrameVehicle(f), std::invalid_argument);
 }
+
+// Issue 14 item 5: axle loads as engineers get them from a load model, in kN or N, instead of
+// masses: m_k = F_k / |g|. 4 axles of 200, 200, 160, 160 kN under g = 9.81 m/s^2.
+BOOST_AUTO_TEST_CASE(axle_loads_in_kN_or_N) {
+  auto scene = [](const std::string& loads) {
+    return parseScene(R"({
+  "structure": {"type": "beam", "length": 30.0, "elements": 30, "E": 2.0e11, "A": 0.5, "I": 0.05,
+                "rho": 7800.0},
+  "vehicle": {"type": "wheels", "axle_loads": )" + loads + R"(, "offsets": [0, -2.5, -10, -12.5]},
+  "motion": {"type": "constant_speed", "speed": 20.0},
+  "loads": {"gravity": [0.0, -9.81]},
+  "integrator": {"dt": 1e-3},
+  "time": {"end": 0.1}
+})",
+                      "axle_loads.json");
+  };
+  const double kN[4] = {200, 200, 160, 160};
+  for (const std::string& loads : {std::string(R"({"kN": [200, 200, 160, 160]})"),
+                                   std::string(R"({"N": [200e3, 200e3, 160e3, 160e3]})")}) {
+    const Scene s = scene(loads);
+    BOOST_REQUIRE_EQUAL(s.wheel_weights.size(), 4u);
+    for (int k = 0; k < 4; ++k) BOOST_TEST(s.wheel_weights[k] == kN[k] * 1e3, boost::test_tools::tolerance(1e-12));
+    BOOST_TEST(s.scales.vehicle_mass == 720e3 / 9.81, boost::test_tools::tolerance(1e-12));
+  }
+}
+

@@ -202,7 +202,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
     if (vtype == "point_mass")
       ve.requireKeys({"type", "mass", "rail", "offset", "inertia", "modes", "damping"});
     else
-      ve.requireKeys({"type", "masses", "offsets", "rails", "count", "inertia", "modes", "damping"});
+      ve.requireKeys({"type", "masses", "axle_loads", "offsets", "rails", "count", "inertia", "modes", "damping"});
     bool inertia = ve.boolean("inertia", true);
     std::vector<double> masses, offsets;
     std::vector<int> wheel_rails;
@@ -237,8 +237,10 @@ Scene parseScene(const std::string& text, const std::string& path) {
         ndConflict("masses", "mu");
         const double total = (*nd_mu > 0 ? *nd_mu : *nd_load_mu) * rho_l;
         masses.assign(count, total / count);
+      } else if (ve.atMostOne({"masses", "axle_loads"}) == "axle_loads") {
+        masses = readAxleLoadMasses(ve.at("axle_loads"), count, spec.gravity.norm());
       } else {
-        const JsonValue mv = ve.at("masses", "wheel masses > 0 [kg]");
+        const JsonValue mv = ve.at("masses", "wheel masses > 0 [kg] (or axle_loads)");
         const std::vector<JsonValue> items = mv.array(1);
         if (static_cast<int>(items.size()) != count)
           mv.fail(std::to_string(count) + " masses (one per offset)");

@@ -506,6 +506,21 @@ void readStructureModes(const JsonValue& st, ModelSpec& spec) {
   }
 }
 
+std::vector<double> readAxleLoadMasses(const JsonValue& v, int count, double g) {
+  const nlohmann::json& j = v.json();
+  const std::string expected = R"({"kN": [loads...]} or {"N": [loads...]}, one load per wheel)";
+  if (!j.is_object() || j.size() != 1) v.fail(expected);
+  const std::string unit = j.begin().key();
+  if (unit != "kN" && unit != "N") v.fail("the unit \"kN\" or \"N\" as the key: " + expected);
+  if (!(g > 0)) v.failMessage("axle loads need loads.gravity (the wheel masses are load / |g|)");
+  const JsonValue lv = v.at(unit);
+  const std::vector<JsonValue> items = lv.array(1);
+  if (static_cast<int>(items.size()) != count) lv.fail(std::to_string(count) + " loads (one per offset)");
+  std::vector<double> masses;
+  for (const JsonValue& f : items) masses.push_back(f.positive() * (unit == "kN" ? 1e3 : 1.0) / g);
+  return masses;
+}
+
 /// First flexible frequency of the structure [rad/s].
 double firstFlexibleOmega(const FeModel& m, const JsonValue& where) {
   const int n = m.numDofs();

@@ -99,6 +99,10 @@ int readModes(const JsonValue& o, const std::string& key, int fallback, int avai
 /// spec.structure_modes and spec.structure_mode_kinds.
 void readStructureModes(const JsonValue& structure, ModelSpec& spec);
 
+/// vehicle.axle_loads = {"kN": [F...]} or {"N": [F...]}, one load per wheel: the wheel masses
+/// F / g [kg] (g = |loads.gravity|, which must be given).
+std::vector<double> readAxleLoadMasses(const JsonValue& v, int count, double g);
+
 /// First flexible frequency of the structure [rad/s].
 double firstFlexibleOmega(const FeModel& m, const JsonValue& where);
 
