@@ -475,3 +475,30 @@ BOOST_AUTO_TEST_CASE(velocity_update_notes_only_when_the_jump_matters) {
   BOOST_TEST(leaves);
 }
 
+// Issue 14 item 5: a wheel-force column says when its wheel is off the structure. The mass
+// starts 1 m before the beam (10 m/s: on it for 0.1 s < t < 1.1 s): on_w0 is 0 on the
+// approach, 1 on the beam, 0 on the exit track, and F_w0_y there is its weight on the rigid
+// track (m g = 981 N: no dynamics on the rigid track), which the 0 in on_w0 tells apart.
+BOOST_AUTO_TEST_CASE(wheel_columns_say_when_a_wheel_is_off_the_structure) {
+  ModelSpec spec = pointMassOnBeam(20, 8, 100.0, -1.0, 2.0, 2.0);
+  spec.gravity = Eigen::Vector3d(0, -9.81, 0);
+  const ReducedModel model(spec);
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, 10.0);
+  run.integrator.dt = 1e-3;
+  run.t_end = 1.2;
+  const RunResult res = simulate(model, run);
+  BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+  const int on = column(res, "on_w0"), fy = column(res, "F_w0_y");
+  for (const Eigen::VectorXd& row : res.rows) {
+    const double t = row(0);
+    BOOST_TEST_INFO("t = " << t);
+    if (t < 0.1 - 1e-9 || t > 1.1 + 1e-9) {
+      BOOST_TEST(row(on) == 0.0);
+      BOOST_TEST(std::abs(row(fy)) == 981.0, boost::test_tools::tolerance(1e-9));
+    } else if (t > 0.1 + 1e-9 && t < 1.1 - 1e-9) {
+      BOOST_TEST(row(on) == 1.0);
+    }
+  }
+}
+

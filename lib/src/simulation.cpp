@@ -217,6 +217,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   if (run.wheel_forces)
     for (int k = 0; k < ck.numWheels(); ++k)
       for (int c = 0; c < dim; ++c) res.columns.push_back("F_w" + std::to_string(k) + "_" + kAxis[c] + " [N]");
+  if (run.wheel_forces)  // 1: wheel k on the structure (F_wk is on it), 0: on the rigid track
+    for (int k = 0; k < ck.numWheels(); ++k) res.columns.push_back("on_w" + std::to_string(k) + " [-]");
   // Linear and angular momentum of both bodies and the angular-momentum balance
   // L - L0 - integral of dL/dt - jumps at the rail ends (momentum.hpp).
   std::unique_ptr<detail::MomentumBalance> mom;
@@ -359,6 +361,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     for (const ProbeRows& r : prow) row(c++) = r.r1.dot(eta.head(m1)) + r.rc.dot(q2b_el) + r.rn.dot(eta.tail(m2));
     if (run.wheel_forces)
       for (int k = 0; k < nc; ++k) row(c++) = rec.contact_force(k);
+    if (run.wheel_forces)
+      for (int k = 0; k < ck.numWheels(); ++k) row(c++) = ws.stencils[k].zone == TrackZone::Structure ? 1.0 : 0.0;
     if (mom) {
       mom->linear(rec, integ->v(), row.segment(c, n_lin));
       c += n_lin;
