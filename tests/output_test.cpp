@@ -209,3 +209,29 @@ BOOST_AUTO_TEST_CASE(gnuplot_png) {
   BOOST_CHECK_THROW(writePlot(dir.string(), "history.csv", {"nope [m]"}, {}, "x"), std::runtime_error);
   BOOST_CHECK_THROW(writePlot(dir.string(), "history.csv", {}, {}, "x"), std::invalid_argument);
 }
+
+// Issue 14 item 5: rotation probes ([rad]) get their own panel and axis, not "displacement [m]".
+BOOST_AUTO_TEST_CASE(rotation_probes_on_their_own_axis) {
+  if (!gnuplotAvailable()) {
+    BOOST_TEST_MESSAGE("gnuplot not on PATH: plot test skipped");
+    return;
+  }
+  const fs::path dir = freshDir("plot_rotation");
+  RunResult r = sample();
+  r.columns = {"t [s]", "tau [-]", "s [m]", "mid [m]", "end_rz [rad]"};
+  writeHistoryCsv(dir.string(), r);
+  writePlot(dir.string(), "history.csv", {"mid [m]", "end_rz [rad]"}, {}, "test");
+  std::vector<std::string> gp = lines(dir / "plot.gp");
+  // Each "plot" command follows its "set ylabel": pair them.
+  std::string label, displacement_plot, rotation_plot;
+  for (const std::string& l : gp) {
+    if (l.rfind("set ylabel", 0) == 0) label = l;
+    if (l.rfind("plot ", 0) == 0) (label.find("[rad]") != std::string::npos ? rotation_plot : displacement_plot) = l;
+  }
+  BOOST_TEST_INFO(dir / "plot.gp");
+  BOOST_TEST(displacement_plot.find("mid [m]") != std::string::npos);
+  BOOST_TEST(displacement_plot.find("end_rz") == std::string::npos);
+  BOOST_TEST(rotation_plot.find("end_rz [rad]") != std::string::npos);
+  BOOST_TEST(fs::exists(dir / "plot.png"));
+}
+

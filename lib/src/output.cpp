@@ -253,15 +253,19 @@ std::string writePlot(const std::string& dir, const std::string& history_file,
     }
   }
   const int x = tau_moves ? index("tau [-]") : index("t [s]");
+  // Rotation probes ([rad]) get their own panel: a rotation on a "displacement [m]" axis reads
+  // as metres.
+  std::vector<std::string> displacements, rotations;
+  for (const std::string& c : probe_columns)
+    (c.size() >= 5 && c.compare(c.size() - 5, 5, "[rad]") == 0 ? rotations : displacements).push_back(c);
+  const int panels = (displacements.empty() ? 0 : 1) + (rotations.empty() ? 0 : 1) + (force_columns.empty() ? 0 : 1);
   std::ostringstream gp;
   gp << "# flextrack plot: " << history_file << "\n"
-     << "set terminal pngcairo size 1000," << (probe_columns.empty() || force_columns.empty() ? 500 : 900)
-     << " noenhanced\n"
+     << "set terminal pngcairo size 1000," << 500 + 400 * (panels - 1) << " noenhanced\n"
      << "set output 'plot.png.tmp'\n"
      << "set datafile separator ','\n"
      << "set grid\nset key outside right\n";
-  const int panels = (probe_columns.empty() ? 0 : 1) + (force_columns.empty() ? 0 : 1);
-  if (panels == 2) gp << "set multiplot layout 2,1 title " << gnuplotQuote(title) << "\n";
+  if (panels > 1) gp << "set multiplot layout " << panels << ",1 title " << gnuplotQuote(title) << "\n";
   else gp << "set title " << gnuplotQuote(title) << "\n";
   auto panel = [&](const std::vector<std::string>& cols, const std::string& ylabel) {
     if (cols.empty()) return;
@@ -273,9 +277,10 @@ std::string writePlot(const std::string& dir, const std::string& history_file,
          << index(cols[i]) << " with lines lw 2 title " << gnuplotQuote(cols[i]);
     gp << "\n";
   };
-  panel(probe_columns, "displacement [m]");
-  panel(force_columns, "wheel force on the structure [N]");
-  if (panels == 2) gp << "unset multiplot\n";
+  panel(displacements, "displacement [m]");
+  panel(rotations, "rotation [rad]");
+  panel(force_columns, "wheel force [N] (on the structure while on_wK = 1, else on the rigid track)");
+  if (panels > 1) gp << "unset multiplot\n";
   gp << "set output\n";
   const fs::path script = fs::path(dir) / "plot.gp";
   writeFileAtomic(script.string(), gp.str());
