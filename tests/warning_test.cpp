@@ -94,3 +94,19 @@ BOOST_AUTO_TEST_CASE(velocity_updates_reported_only_when_they_matter) {
   BOOST_TEST(m.out.find("leaves the structure") != std::string::npos, m.out);
 }
 
+// Issue 14 item 1, the other way a DAF is meaningless: self weight on a structure that starts
+// at rest, undeformed (initial rest) drops it into a free vibration about its sag, which the
+// dynamic response then contains. The beam scene above has that (no "initial"): a note names
+// the initial state; the same scene with "initial": {"type": "static"} gets none.
+BOOST_AUTO_TEST_CASE(self_weight_released_from_rest) {
+  const cli_run::Result rest = cli_run::run("warning_test", "released_from_rest", beamScene("2.0e11", "1.0e-4", "10"));
+  BOOST_REQUIRE_EQUAL(rest.exit_code, 0);
+  BOOST_TEST(rest.err.find("warning: probe mid: the structure starts at rest") != std::string::npos, rest.err);
+  BOOST_TEST(rest.err.find("\"initial\": {\"type\": \"static\"}") != std::string::npos, rest.err);
+  std::string scene = beamScene("2.0e11", "1.0e-4", "10");
+  scene.replace(scene.find(R"("integrator")"), 0, R"("initial": {"type": "static"}, )");
+  const cli_run::Result st = cli_run::run("warning_test", "static_start", scene);
+  BOOST_REQUIRE_EQUAL(st.exit_code, 0);
+  BOOST_TEST(st.err.find("starts at rest") == std::string::npos, st.err);
+}
+

@@ -229,6 +229,11 @@ int commandRun(const Args& a) {
     else line += "(no self weight applied), ";
     line += "vehicle envelope " + fmt(st.envelope) + " m (vehicle at s = " + fmt(st.envelope_s) +
             " m); DAF max|w - w_self|/max_s|w_vehicle(s)| = " + fmt(daf, 4);
+    if (st.self_weight_applied && scene.run.initial.kind == InitialState::Kind::Rest)
+      extra.notes.push_back("probe " + lab + ": the structure starts at rest, undeformed, under its own weight "
+                            "(initial rest): it vibrates about its self-weight sag of " + fmt(st.self_weight, 4) +
+                            " m and the DAF includes that vibration; \"initial\": {\"type\": \"static\"} starts "
+                            "from the static equilibrium");
     if (st.self_weight_applied) {
       double peak = 0;
       for (const Eigen::VectorXd& row : result.rows) peak = std::max(peak, std::abs(row(col)));
