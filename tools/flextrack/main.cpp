@@ -163,6 +163,55 @@ int commandModes(const Args& a) {
   return kExitOk;
 }
 
+/// Static response at the rail-point probes (influence lines from the full FE stiffness,
+/// static_response.hpp): the summary's static deflections and DAF, the adequacy note of the
+/// kept modes, the note on a self weight released from rest. Returns the lines to print.
+std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedModel& model, const RunResult& result,
+                                           SummaryExtra& extra) {
+  std::vector<std::string> static_lines;
+  const StaticResponse statics(model, scene.wheel_weights);
+  for (std::size_t j = 0; j < scene.run.probes.size(); ++j) {
+    const ProbeStatics st = statics.probe(scene.run.probes[j]);
+    if (!st.available || result.rows.empty() || !result.ok) continue;  // ratios of a full run only
+    const int col = static_cast<int>(3 + j);
+    const double daf = dynamicAmplification(result, col, st);
+    const std::string& lab = scene.run.probes[j].label;
+    if (st.self_weight_applied) extra.numbers.push_back({lab + ": static self-weight [m]", st.self_weight});
+    extra.numbers.push_back({lab + ": static vehicle envelope [m]", st.envelope});
+    extra.numbers.push_back({lab + ": static vehicle envelope at s [m]", st.envelope_s});
+    extra.numbers.push_back({lab + ": DAF max|w - w_self| / max_s|w_vehicle,static(s)|", daf});
+    std::string line = "  " + lab + ": static deflection ";
+    if (st.self_weight_applied) line += "self-weight " + fmt(st.self_weight) + " m, ";
+    else line += "(no self weight applied), ";
+    line += "vehicle envelope " + fmt(st.envelope) + " m (vehicle at s = " + fmt(st.envelope_s) +
+            " m); DAF max|w - w_self|/max_s|w_vehicle(s)| = " + fmt(daf, 4);
+    if (st.self_weight_applied && scene.run.initial.kind == InitialState::Kind::Rest)
+      extra.notes.push_back("probe " + lab + ": the structure starts at rest, undeformed, under its own weight "
+                            "(initial rest): it vibrates about its self-weight sag of " + fmt(st.self_weight, 4) +
+                            " m and the DAF includes that vibration; \"initial\": {\"type\": \"static\"} starts "
+                            "from the static equilibrium");
+    if (st.self_weight_applied) {
+      double peak = 0;
+      for (const Eigen::VectorXd& row : result.rows) peak = std::max(peak, std::abs(row(col)));
+      const double total = peak / std::abs(st.self_weight + st.envelope);
+      extra.numbers.push_back({lab + ": max|w| / |w_self + w_vehicle envelope|", total});
+      line += ", max|w|/|w_self + envelope| = " + fmt(total, 4);
+    }
+    static_lines.push_back(line);
+    // Adequacy of the kept modes where it is cheap: the reduced model's static deflection
+    // under the same load against the full FE one (theory.md, "Static response, DAF ...").
+    extra.numbers.push_back({lab + ": static vehicle envelope, kept modes [m]", st.reduced});
+    if (st.reducedError() > kStaticAdequacyTolerance)
+      extra.notes.push_back("probe " + lab + ": the kept modes give a static deflection of " + fmt(st.reduced, 4) +
+                            " m under the vehicle at s = " + fmt(st.envelope_s, 4) + " m, the full FE model " +
+                            fmt(st.envelope, 4) + " m: they miss " + fmt(100 * st.reducedError(), 3) +
+                            " % of the static response (too few modes, or modes the wheel loads do not excite:"
+                            " see the mode kinds of `flextrack modes`)");
+  }
+
+  return static_lines;
+}
+
 int commandRun(const Args& a) {
   const Scene scene = loadScene(a.scene);
   const ReducedModel model(scene.model);
@@ -210,48 +259,8 @@ int commandRun(const Args& a) {
                                               vertical_suffix) == 0)))
       extra.force_columns.push_back(c);
 
-  // Static response of rail-point probes and the DAF (before writing, so they go in the
-  // summary): influence lines from the full FE stiffness (static_response.hpp).
-  std::vector<std::string> static_lines;
-  const StaticResponse statics(model, scene.wheel_weights);
-  for (std::size_t j = 0; j < np; ++j) {
-    const ProbeStatics st = statics.probe(scene.run.probes[j]);
-    if (!st.available || result.rows.empty() || !result.ok) continue;  // ratios of a full run only
-    const int col = static_cast<int>(3 + j);
-    const double daf = dynamicAmplification(result, col, st);
-    const std::string& lab = scene.run.probes[j].label;
-    if (st.self_weight_applied) extra.numbers.push_back({lab + ": static self-weight [m]", st.self_weight});
-    extra.numbers.push_back({lab + ": static vehicle envelope [m]", st.envelope});
-    extra.numbers.push_back({lab + ": static vehicle envelope at s [m]", st.envelope_s});
-    extra.numbers.push_back({lab + ": DAF max|w - w_self| / max_s|w_vehicle,static(s)|", daf});
-    std::string line = "  " + lab + ": static deflection ";
-    if (st.self_weight_applied) line += "self-weight " + fmt(st.self_weight) + " m, ";
-    else line += "(no self weight applied), ";
-    line += "vehicle envelope " + fmt(st.envelope) + " m (vehicle at s = " + fmt(st.envelope_s) +
-            " m); DAF max|w - w_self|/max_s|w_vehicle(s)| = " + fmt(daf, 4);
-    if (st.self_weight_applied && scene.run.initial.kind == InitialState::Kind::Rest)
-      extra.notes.push_back("probe " + lab + ": the structure starts at rest, undeformed, under its own weight "
-                            "(initial rest): it vibrates about its self-weight sag of " + fmt(st.self_weight, 4) +
-                            " m and the DAF includes that vibration; \"initial\": {\"type\": \"static\"} starts "
-                            "from the static equilibrium");
-    if (st.self_weight_applied) {
-      double peak = 0;
-      for (const Eigen::VectorXd& row : result.rows) peak = std::max(peak, std::abs(row(col)));
-      const double total = peak / std::abs(st.self_weight + st.envelope);
-      extra.numbers.push_back({lab + ": max|w| / |w_self + w_vehicle envelope|", total});
-      line += ", max|w|/|w_self + envelope| = " + fmt(total, 4);
-    }
-    static_lines.push_back(line);
-    // Adequacy of the kept modes where it is cheap: the reduced model's static deflection
-    // under the same load against the full FE one (theory.md, "Static response, DAF ...").
-    extra.numbers.push_back({lab + ": static vehicle envelope, kept modes [m]", st.reduced});
-    if (st.reducedError() > kStaticAdequacyTolerance)
-      extra.notes.push_back("probe " + lab + ": the kept modes give a static deflection of " + fmt(st.reduced, 4) +
-                            " m under the vehicle at s = " + fmt(st.envelope_s, 4) + " m, the full FE model " +
-                            fmt(st.envelope, 4) + " m: they miss " + fmt(100 * st.reducedError(), 3) +
-                            " % of the static response (too few modes, or modes the wheel loads do not excite:"
-                            " see the mode kinds of `flextrack modes`)");
-  }
+  // Static response of rail-point probes and the DAF (before writing, so they go in the summary).
+  const std::vector<std::string> static_lines = addStaticResponse(scene, model, result, extra);
   for (const std::string& n : extra.notes) std::cerr << "flextrack: warning: " << n << "\n";
 
   const std::string csv = writeHistoryCsv(a.out, result);
