@@ -160,6 +160,28 @@ BOOST_AUTO_TEST_CASE(summary_maxima_and_fields) {
   BOOST_TEST(j["plot"]["probes"][0].get<std::string>() == "mid [m]");
 }
 
+// Issue 14 item 5: the signed maximum and minimum of every column, with their times (a
+// deflection is negative, a wheel force may change sign: |max| alone hides which).
+// mid = -sin(pi t) on t = 0, 0.1, ..., 1: max 0 at t = 0 (-sin(pi) = -1.2e-16 < 0 at t = 1),
+// min -1 at t = 0.5; F = -1000 (1 + t^2): max -1000 at t = 0, min -2000 at t = 1.
+BOOST_AUTO_TEST_CASE(summary_signed_max_and_min) {
+  const fs::path dir = freshDir("summary_signed");
+  writeSummaryJson(dir.string(), sample(), {});
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  const nlohmann::json& mid = j["maxima"]["mid [m]"];
+  BOOST_TEST_INFO(j["maxima"].dump());
+  BOOST_REQUIRE(mid.contains("max"));
+  BOOST_TEST(mid["max"].get<double>() == 0.0);
+  BOOST_TEST(mid["t_max [s]"].get<double>() == 0.0);
+  BOOST_TEST(mid["min"].get<double>() == -1.0, boost::test_tools::tolerance(1e-15));
+  BOOST_TEST(mid["t_min [s]"].get<double>() == 0.5);
+  const nlohmann::json& f = j["maxima"]["F_w0_y [N]"];
+  BOOST_TEST(f["max"].get<double>() == -1000.0);
+  BOOST_TEST(f["t_max [s]"].get<double>() == 0.0);
+  BOOST_TEST(f["min"].get<double>() == -2000.0);
+  BOOST_TEST(f["t_min [s]"].get<double>() == 1.0);
+}
+
 BOOST_AUTO_TEST_CASE(atomic_write_replaces_whole_file) {
   const fs::path dir = freshDir("atomic");
   const std::string p = (dir / "a.txt").string();
@@ -187,3 +209,29 @@ BOOST_AUTO_TEST_CASE(gnuplot_png) {
   BOOST_CHECK_THROW(writePlot(dir.string(), "history.csv", {"nope [m]"}, {}, "x"), std::runtime_error);
   BOOST_CHECK_THROW(writePlot(dir.string(), "history.csv", {}, {}, "x"), std::invalid_argument);
 }
+
+// Issue 14 item 5: rotation probes ([rad]) get their own panel and axis, not "displacement [m]".
+BOOST_AUTO_TEST_CASE(rotation_probes_on_their_own_axis) {
+  if (!gnuplotAvailable()) {
+    BOOST_TEST_MESSAGE("gnuplot not on PATH: plot test skipped");
+    return;
+  }
+  const fs::path dir = freshDir("plot_rotation");
+  RunResult r = sample();
+  r.columns = {"t [s]", "tau [-]", "s [m]", "mid [m]", "end_rz [rad]"};
+  writeHistoryCsv(dir.string(), r);
+  writePlot(dir.string(), "history.csv", {"mid [m]", "end_rz [rad]"}, {}, "test");
+  std::vector<std::string> gp = lines(dir / "plot.gp");
+  // Each "plot" command follows its "set ylabel": pair them.
+  std::string label, displacement_plot, rotation_plot;
+  for (const std::string& l : gp) {
+    if (l.rfind("set ylabel", 0) == 0) label = l;
+    if (l.rfind("plot ", 0) == 0) (label.find("[rad]") != std::string::npos ? rotation_plot : displacement_plot) = l;
+  }
+  BOOST_TEST_INFO(dir / "plot.gp");
+  BOOST_TEST(displacement_plot.find("mid [m]") != std::string::npos);
+  BOOST_TEST(displacement_plot.find("end_rz") == std::string::npos);
+  BOOST_TEST(rotation_plot.find("end_rz [rad]") != std::string::npos);
+  BOOST_TEST(fs::exists(dir / "plot.png"));
+}
+

@@ -43,6 +43,7 @@ void EnergyBalance::accumulate(double t, const Recovered& rec) {
 void EnergyBalance::jump(double kinetic_before, double kinetic_after, double dissipated) {
   W_jump_ += kinetic_after - kinetic_before;
   dissipated_ += dissipated;
+  ke_max_ = std::max({ke_max_, kinetic_before, kinetic_after});
 }
 
 double EnergyBalance::residual(const Recovered& rec) const {
@@ -86,9 +87,10 @@ void EnergyBalance::finish(RunResult& res) const {
   res.jump_dissipation = dissipated_;
   // The work of the velocity updates, stated when it matters: more than 1e-3 of the peak
   // vibration energy (the energy balance itself is closed to ~1e-6 of it at the scenes' steps,
-  // so such a share is the update's, not round-off or truncation).
+  // so such a share is the update's, not round-off or truncation), and above the round-off of
+  // the kinetic energy (an axially soft beam has next to no vibration energy to compare with).
   const double share = std::max(std::abs(W_jump_), dissipated_);
-  if (res.velocity_jumps == 0 || !(share > 1e-3 * vibration_max_)) return;
+  if (res.velocity_jumps == 0 || !(share > 1e-3 * vibration_max_) || !(share > kJumpEnergyShare * ke_max_)) return;
   std::ostringstream os;
   os << "the velocity updates at " << res.velocity_jumps << " switch points changed the kinetic energy by W_jumps = "
      << W_jump_ << " J (plastic loss " << dissipated_ << " J, the rest the travel's impulsive work), "

@@ -12,6 +12,11 @@
 
 namespace flextrack::detail {
 
+/// A velocity update matters (is counted and noted) when its energy effect, |Delta KE| plus
+/// its plastic loss, exceeds this share of the kinetic energy (the travel's included): below
+/// it the update is the round-off of its own solve (cond(M0) x 1e-16 ~ 1e-12 on the scenes).
+constexpr double kJumpEnergyShare = 1e-9;
+
 class EnergyBalance {
  public:
   /// `fixed`: a fixed-step method, whose powers are integrated every step (the growth stop
@@ -50,6 +55,7 @@ class EnergyBalance {
   // a run from rest, where every energy is tiny, is not taken for growth.
   double E_floor_ = 0;
   double E0_ = 0, W_drive_ = 0, W_load_ = 0, W_damp_ = 0, W_jump_ = 0, dissipated_ = 0;
+  double ke_max_ = 0;  // largest kinetic energy at a velocity update [J]
   double P_prev_ = 0, Pd_prev_ = 0, Pl_prev_ = 0, t_prev_ = 0;
   // E_growth_: the growth stop's scale (total energies and works, the travel included, so that
   // it does not fire on the exchange of a large travel energy); scale_: the balance's.

@@ -86,12 +86,20 @@ std::vector<ColumnMaximum> columnMaxima(const RunResult& r) {
     m.column = r.columns[c];
     bool first = true;
     for (const Eigen::VectorXd& row : r.rows) {
-      const double a = std::abs(row(static_cast<int>(c)));
+      const double x = row(static_cast<int>(c)), a = std::abs(x);
       if (first || a > m.abs_max) {
         m.abs_max = a;
         m.t = row(0);
-        first = false;
       }
+      if (first || x > m.max) {
+        m.max = x;
+        m.t_max = row(0);
+      }
+      if (first || x < m.min) {
+        m.min = x;
+        m.t_min = row(0);
+      }
+      first = false;
     }
     out.push_back(m);
   }
@@ -173,21 +181,26 @@ std::string writeSummaryJson(const std::string& dir, const RunResult& r, const S
   json maxima = json::object();
   for (const ColumnMaximum& m : columnMaxima(r)) {
     requireFinite(m.abs_max, "maxima." + m.column);
-    maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t}};
+    requireFinite(m.max, "maxima." + m.column);
+    requireFinite(m.min, "maxima." + m.column);
+    maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t}, {"max", m.max}, {"t_max [s]", m.t_max},
+                        {"min", m.min}, {"t_min [s]", m.t_min}};
   }
   j["maxima"] = maxima;
   requireFinite(r.max_velocity_jump, "velocity_jumps.max_norm");
   requireFinite(r.work_jumps, "velocity_jumps.work");
   requireFinite(r.jump_dissipation, "velocity_jumps.dissipated");
   // W_jumps: the kinetic energy the plastic velocity updates added (<= 0: removed) [J].
-  j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"max_norm", r.max_velocity_jump}, {"work [J]", r.work_jumps}, {"dissipated [J]", r.jump_dissipation}};
+  j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"updates_applied", r.velocity_updates}, {"max_norm", r.max_velocity_jump}, {"work [J]", r.work_jumps}, {"dissipated [J]", r.jump_dissipation}};
   requireFinite(r.energy_balance_max, "energy_balance_max");
   requireFinite(r.energy_scale, "energy_scale");
   requireFinite(r.vibration_energy_max, "vibration_energy_max");
   j["energy_balance_max"] = r.energy_balance_max;
   j["energy_scale [J]"] = r.energy_scale;
   j["vibration_energy_max [J]"] = r.vibration_energy_max;
-  j["notes"] = r.notes;
+  std::vector<std::string> notes = r.notes;
+  notes.insert(notes.end(), extra.notes.begin(), extra.notes.end());
+  j["notes"] = notes;
   json info = json::object();
   for (const auto& [k, v] : extra.numbers) {
     requireFinite(v, "scene_info." + k);
@@ -240,15 +253,19 @@ std::string writePlot(const std::string& dir, const std::string& history_file,
     }
   }
   const int x = tau_moves ? index("tau [-]") : index("t [s]");
+  // Rotation probes ([rad]) get their own panel: a rotation on a "displacement [m]" axis reads
+  // as metres.
+  std::vector<std::string> displacements, rotations;
+  for (const std::string& c : probe_columns)
+    (c.size() >= 5 && c.compare(c.size() - 5, 5, "[rad]") == 0 ? rotations : displacements).push_back(c);
+  const int panels = (displacements.empty() ? 0 : 1) + (rotations.empty() ? 0 : 1) + (force_columns.empty() ? 0 : 1);
   std::ostringstream gp;
   gp << "# flextrack plot: " << history_file << "\n"
-     << "set terminal pngcairo size 1000," << (probe_columns.empty() || force_columns.empty() ? 500 : 900)
-     << " noenhanced\n"
+     << "set terminal pngcairo size 1000," << 500 + 400 * (panels - 1) << " noenhanced\n"
      << "set output 'plot.png.tmp'\n"
      << "set datafile separator ','\n"
      << "set grid\nset key outside right\n";
-  const int panels = (probe_columns.empty() ? 0 : 1) + (force_columns.empty() ? 0 : 1);
-  if (panels == 2) gp << "set multiplot layout 2,1 title " << gnuplotQuote(title) << "\n";
+  if (panels > 1) gp << "set multiplot layout " << panels << ",1 title " << gnuplotQuote(title) << "\n";
   else gp << "set title " << gnuplotQuote(title) << "\n";
   auto panel = [&](const std::vector<std::string>& cols, const std::string& ylabel) {
     if (cols.empty()) return;
@@ -260,9 +277,10 @@ std::string writePlot(const std::string& dir, const std::string& history_file,
          << index(cols[i]) << " with lines lw 2 title " << gnuplotQuote(cols[i]);
     gp << "\n";
   };
-  panel(probe_columns, "displacement [m]");
-  panel(force_columns, "wheel force on the structure [N]");
-  if (panels == 2) gp << "unset multiplot\n";
+  panel(displacements, "displacement [m]");
+  panel(rotations, "rotation [rad]");
+  panel(force_columns, "wheel force [N] (on the structure while on_wK = 1, else on the rigid track)");
+  if (panels > 1) gp << "unset multiplot\n";
   gp << "set output\n";
   const fs::path script = fs::path(dir) / "plot.gp";
   writeFileAtomic(script.string(), gp.str());

@@ -505,6 +505,42 @@ int readModes(const JsonValue& o, const std::string& key, int fallback, int avai
   return k;
 }
 
+void readStructureModes(const JsonValue& st, ModelSpec& spec) {
+  const int available = spec.structure.numDofs();
+  const auto v = st.find("modes");
+  if (!v || !v->json().is_object()) {
+    spec.structure_modes = readModes(st, "modes", 10, available, "structure");
+    return;
+  }
+  v->requireKeys({"count", "kind"});
+  spec.structure_modes = v->at("count", "an integer >= 1").integerAtLeast(1);
+  if (spec.structure_modes > available)
+    v->at("count").fail("at most " + std::to_string(available) + " (structure has " + std::to_string(available) +
+                        " DOFs available for modes)");
+  const JsonValue k = v->at("kind", "\"axial\", \"transverse\", \"lateral\", \"torsion\" or a list of them");
+  std::vector<JsonValue> names = k.json().is_array() ? k.array(1) : std::vector<JsonValue>{k};
+  for (const JsonValue& n : names) {
+    ModeKind kind;
+    parseModeKind(n.choice({"axial", "transverse", "lateral", "torsion"}), kind);
+    spec.structure_mode_kinds.push_back(kind);
+  }
+}
+
+std::vector<double> readAxleLoadMasses(const JsonValue& v, int count, double g) {
+  const nlohmann::json& j = v.json();
+  const std::string expected = R"({"kN": [loads...]} or {"N": [loads...]}, one load per wheel)";
+  if (!j.is_object() || j.size() != 1) v.fail(expected);
+  const std::string unit = j.begin().key();
+  if (unit != "kN" && unit != "N") v.fail("the unit \"kN\" or \"N\" as the key: " + expected);
+  if (!(g > 0)) v.failMessage("axle loads need loads.gravity (the wheel masses are load / |g|)");
+  const JsonValue lv = v.at(unit);
+  const std::vector<JsonValue> items = lv.array(1);
+  if (static_cast<int>(items.size()) != count) lv.fail(std::to_string(count) + " loads (one per offset)");
+  std::vector<double> masses;
+  for (const JsonValue& f : items) masses.push_back(f.positive() * (unit == "kN" ? 1e3 : 1.0) / g);
+  return masses;
+}
+
 /// First flexible frequency of the structure [rad/s].
 double firstFlexibleOmega(const FeModel& m, const JsonValue& where) {
   const int n = m.numDofs();

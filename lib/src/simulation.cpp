@@ -139,6 +139,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
   if (run.wheel_forces)
     for (int k = 0; k < ck.numWheels(); ++k)
       for (int c = 0; c < dim; ++c) res.columns.push_back("F_w" + std::to_string(k) + "_" + kAxis[c] + " [N]");
+  if (run.wheel_forces)  // 1: wheel k on the structure (F_wk is on it), 0: on the rigid track
+    for (int k = 0; k < ck.numWheels(); ++k) res.columns.push_back("on_w" + std::to_string(k) + " [-]");
   // Linear and angular momentum of both bodies and the angular-momentum balance
   // L - L0 - integral of dL/dt - jumps at the rail ends (momentum.hpp).
   std::unique_ptr<detail::MomentumBalance> mom;
@@ -212,6 +214,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
     for (const ProbeRows& r : prow) row(c++) = r.r1.dot(eta.head(m1)) + r.rc.dot(q2b_el) + r.rn.dot(eta.tail(m2));
     if (run.wheel_forces)
       for (int k = 0; k < nc; ++k) row(c++) = rec.contact_force(k);
+    if (run.wheel_forces)
+      for (int k = 0; k < ck.numWheels(); ++k) row(c++) = ws.stencils[k].zone == TrackZone::Structure ? 1.0 : 0.0;
     if (mom) {
       mom->linear(rec, integ->v(), row.segment(c, n_lin));
       c += n_lin;
@@ -359,16 +363,21 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run) {
         const double ke_before = rec.kinetic;
         const double dissipated = velocityJump(model, ws_b, after, sd, integ->d(), v);
         const double jump = (v - integ->v()).norm();
-        if (jump > 0) {
-          res.velocity_jumps++;
-          res.max_velocity_jump = std::max(res.max_velocity_jump, jump);
-          noteEntriesAndExits(model, ws_b, after, te, jump, res.notes);
-        }
+        res.velocity_updates++;
         sys.side = -side_before;
         integ->reset(integ->d(), v);
         sample(te, -side_before);
+        const double dW = rec.kinetic - ke_before;
         energy.jump(ke_before, rec.kinetic, dissipated);
         energy.restart(rec);
+        // Counted and noted only when it matters: an energy effect above the round-off of the
+        // update (kJumpEnergyShare of the kinetic energy, travel included). |delta eta'| alone
+        // does not say it: a point-mass wheel's velocity is not in eta.
+        if (std::abs(dW) + dissipated > detail::kJumpEnergyShare * std::max(ke_before, rec.kinetic)) {
+          res.velocity_jumps++;
+          res.max_velocity_jump = std::max(res.max_velocity_jump, jump);
+          noteEntriesAndExits(model, ws_b, after, te, dW, dissipated, jump, res.notes);
+        }
         after_switch();
       }
       if (!res.ok) break;

@@ -63,13 +63,14 @@ void noteDisplacedRailEnds(const ReducedModel& model, const Workspace& before, c
 }
 
 void noteEntriesAndExits(const ReducedModel& model, const Workspace& before, const Workspace& after, double te,
-                         double jump, std::vector<std::string>& notes) {
+                         double dW, double dissipated, double jump, std::vector<std::string>& notes) {
   for (int w = 0; w < model.contact().numWheels(); ++w) {
     if (!entersOrLeaves(before, after, w)) continue;
     const TrackZone za = after.stencils[w].zone;
     std::ostringstream os;
     os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
-       << " s: velocity update |delta eta'| = " << jump << " applied (momentum-consistent, plastic)";
+       << " s: velocity update (momentum-consistent, plastic) changed the kinetic energy by " << dW
+       << " J (plastic loss " << dissipated << " J, |delta eta'| = " << jump << ")";
     if (notes.size() < 50) notes.push_back(os.str());
   }
 }

@@ -28,8 +28,9 @@ void noteDisplacedRailEnds(const ReducedModel& model, const Workspace& before, c
                            const Eigen::VectorXd& eta, const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot,
                            double te, Recovered& rec, std::vector<std::string>& notes);
 
-/// A note per wheel that enters or leaves the structure at a velocity update of size `jump`.
+/// A note per wheel that enters or leaves the structure at a velocity update that changed the
+/// kinetic energy by dW with the plastic loss `dissipated` and |delta eta'| = `jump`.
 void noteEntriesAndExits(const ReducedModel& model, const Workspace& before, const Workspace& after, double te,
-                         double jump, std::vector<std::string>& notes);
+                         double dW, double dissipated, double jump, std::vector<std::string>& notes);
 
 }  // namespace flextrack::detail

@@ -8,7 +8,6 @@
 // dependency (Boost.Program_options would need a find_package in the top CMakeLists.txt,
 // which this tool does not own, for ~40 lines of parsing).
 
-#include <Eigen/SparseCholesky>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -29,6 +28,7 @@
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
+#include "flextrack/static_response.hpp"
 
 namespace {
 
@@ -38,6 +38,9 @@ constexpr int kExitOk = 0, kExitRunFailed = 1, kExitBadInput = 2;
 /// A wheel whose normal contact force falls below this fraction of its static value is
 /// reported (wheelForceNotes): at 10 % the contact is close to being lost.
 constexpr double kWheelForceFraction = 0.1;
+/// The reduced model's static deflection at a probe may differ from the full FE one by this
+/// share before the summary notes it (issue 14 item 2): 1 %.
+constexpr double kStaticAdequacyTolerance = 0.01;
 
 const char* kUsage =
     "usage:\n"
@@ -95,58 +98,24 @@ double firstFlexibleOmega(const ReducedModel& model) {
   return m.firstFlexible() < m.lambda.size() ? std::sqrt(std::max(0.0, m.lambda(m.firstFlexible()))) : 0.0;
 }
 
-/// Static deflection at a rail-point probe, from the full FE structure model (independent of
-/// the modal truncation): self weight alone, and the vehicle's wheel weights alone with the
-/// vehicle centred on the probe (wheels off the rail carry nothing to it).
-struct StaticDeflection {
-  bool available = false;
-  double self_weight = 0;  ///< [m]
-  double vehicle = 0;      ///< [m]
-};
-
-StaticDeflection staticDeflection(const Scene& scene, const ReducedModel& model, const Probe& p) {
-  StaticDeflection out;
-  const ModelSpec& spec = scene.model;
-  if (p.kind != Probe::Kind::RailPoint || scene.wheel_weights.empty() || spec.gravity.norm() == 0 ||
-      model.structureModes().rigid > 0)
-    return out;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(spec.structure.K);
-  if (ldlt.info() != Eigen::Success) return out;
-  const ContactKinematics& ck = model.contact();
-  auto at = [&](int rail, double sigma, WheelStencil& st) { ck.railPointStencil(rail, sigma, +1, st); };
-  WheelStencil probe;
-  at(p.rail, p.position, probe);
-  auto probeValue = [&](const Eigen::VectorXd& u) {
-    double w = 0;
-    for (int c = 0; c < 12; ++c)
-      if (probe.dof[c] >= 0) w += probe.N(p.component, c) * u(probe.dof[c]);
-    return w;
-  };
-  const Eigen::VectorXd f_self = gravityLoad(spec.structure, spec.gravity);
-  out.self_weight = probeValue(ldlt.solve(f_self));
-  double mean_offset = 0;
-  for (int k = 0; k < ck.numWheels(); ++k) mean_offset += ck.offset(k) / ck.numWheels();
-  Eigen::VectorXd f_v = Eigen::VectorXd::Zero(spec.structure.numDofs());
-  const Eigen::Vector3d gdir = spec.gravity.normalized();
-  for (int k = 0; k < ck.numWheels(); ++k) {
-    const int rail = spec.wheels[k].rail;
-    const double sigma = p.position + ck.offset(k) - mean_offset;
-    if (sigma < 0 || sigma > ck.stations(rail).back()) continue;
-    WheelStencil st;
-    at(rail, sigma, st);
-    const Eigen::Vector3d w = scene.wheel_weights[k] * gdir;
-    for (int c = 0; c < 12; ++c)
-      if (st.dof[c] >= 0) f_v(st.dof[c]) += st.N.col(c).dot(w);
-  }
-  out.vehicle = probeValue(ldlt.solve(f_v));
-  out.available = std::isfinite(out.self_weight) && std::isfinite(out.vehicle) && out.vehicle != 0;
-  return out;
-}
-
 std::string fmt(double x, int digits = 6) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.*g", digits, x);
   return buf;
+}
+
+/// "8 transverse, 2 axial": the kinds of the kept structure modes, most frequent first.
+std::string kindCounts(const ReducedModel& model) {
+  std::vector<std::pair<int, std::string>> counts;
+  for (ModeKind k : {ModeKind::Rigid, ModeKind::ZeroEnergy, ModeKind::Transverse, ModeKind::Lateral,
+                     ModeKind::Torsion, ModeKind::Axial}) {
+    const auto& kinds = model.structureModeKinds();
+    const int n = static_cast<int>(std::count(kinds.begin(), kinds.end(), k));
+    if (n > 0) counts.push_back({n, modeKindName(k)});
+  }
+  std::string out;
+  for (const auto& [n, name] : counts) out += (out.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+  return out;
 }
 
 void printScales(const Scene& scene, const ReducedModel& model) {
@@ -180,10 +149,15 @@ int commandModes(const Args& a) {
             << "  rigid-body modes " << m1.rigid_source << "\n";
   if (m1.zero_energy > 0)
     std::cout << "  " << m1.zero_energy << " zero-energy mode(s) that are not rigid motions: a mechanism\n";
-  std::cout << "   mode   omega [rad/s]        f [Hz]\n";
+  std::cout << "   mode   omega [rad/s]        f [Hz]  kind          kinetic energy share: axial transverse lateral torsion\n";
   const Eigen::VectorXd w1 = m1.omega();
+  const std::vector<ModeKind>& kinds = model.structureModeKinds();
+  const std::vector<ModeShares>& shares = model.structureModeShares();
   for (int j = 0; j < w1.size(); ++j)
-    std::printf("  %5d  %14.6g  %12.6g%s\n", j + 1, w1(j), w1(j) / (2 * kPi), j < m1.rigid ? "  rigid" : (j < m1.firstFlexible() ? "  zero energy" : ""));
+    std::printf("  %5d  %14.6g  %12.6g  %-12s  %5.3f %5.3f %5.3f %5.3f\n", j + 1, w1(j), w1(j) / (2 * kPi),
+                modeKindName(kinds[j]), shares[j].axial, shares[j].transverse, shares[j].lateral, shares[j].torsion);
+  std::cout << "  kinds: " << kindCounts(model) << " (\"modes\": {\"count\": N, \"kind\": \"transverse\"} keeps only\n"
+            << "  the modes the wheel loads excite; scene-format.md)\n";
   const VehicleReduction& red = model.vehicleReduction();
   std::cout << "vehicle (" << scene.vehicle_type << "): " << s2.numNodes() << " nodes, " << s2.numDofs()
             << " DOFs, " << model.contact().numWheels() << " wheels, n_c = " << model.nc()
@@ -200,11 +174,61 @@ int commandModes(const Args& a) {
   return kExitOk;
 }
 
+/// Static response at the rail-point probes (influence lines from the full FE stiffness,
+/// static_response.hpp): the summary's static deflections and DAF, the adequacy note of the
+/// kept modes, the note on a self weight released from rest. Returns the lines to print.
+std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedModel& model, const RunResult& result,
+                                           SummaryExtra& extra) {
+  std::vector<std::string> static_lines;
+  const StaticResponse statics(model, scene.wheel_weights);
+  for (std::size_t j = 0; j < scene.run.probes.size(); ++j) {
+    const ProbeStatics st = statics.probe(scene.run.probes[j]);
+    if (!st.available || result.rows.empty() || !result.ok) continue;  // ratios of a full run only
+    const int col = static_cast<int>(3 + j);
+    const double daf = dynamicAmplification(result, col, st);
+    const std::string& lab = scene.run.probes[j].label;
+    if (st.self_weight_applied) extra.numbers.push_back({lab + ": static self-weight [m]", st.self_weight});
+    extra.numbers.push_back({lab + ": static vehicle envelope [m]", st.envelope});
+    extra.numbers.push_back({lab + ": static vehicle envelope at s [m]", st.envelope_s});
+    extra.numbers.push_back({lab + ": DAF max|w - w_self| / max_s|w_vehicle,static(s)|", daf});
+    std::string line = "  " + lab + ": static deflection ";
+    if (st.self_weight_applied) line += "self-weight " + fmt(st.self_weight) + " m, ";
+    else line += "(no self weight applied), ";
+    line += "vehicle envelope " + fmt(st.envelope) + " m (vehicle at s = " + fmt(st.envelope_s) +
+            " m); DAF max|w - w_self|/max_s|w_vehicle(s)| = " + fmt(daf, 4);
+    if (st.self_weight_applied && scene.run.initial.kind == InitialState::Kind::Rest)
+      extra.notes.push_back("probe " + lab + ": the structure starts at rest, undeformed, under its own weight "
+                            "(initial rest): it vibrates about its self-weight sag of " + fmt(st.self_weight, 4) +
+                            " m and the DAF includes that vibration; \"initial\": {\"type\": \"static\"} starts "
+                            "from the static equilibrium");
+    if (st.self_weight_applied) {
+      double peak = 0;
+      for (const Eigen::VectorXd& row : result.rows) peak = std::max(peak, std::abs(row(col)));
+      const double total = peak / std::abs(st.self_weight + st.envelope);
+      extra.numbers.push_back({lab + ": max|w| / |w_self + w_vehicle envelope|", total});
+      line += ", max|w|/|w_self + envelope| = " + fmt(total, 4);
+    }
+    static_lines.push_back(line);
+    // Adequacy of the kept modes where it is cheap: the reduced model's static deflection
+    // under the same load against the full FE one (theory.md, "Static response, DAF ...").
+    extra.numbers.push_back({lab + ": static vehicle envelope, kept modes [m]", st.reduced});
+    if (st.reducedError() > kStaticAdequacyTolerance)
+      extra.notes.push_back("probe " + lab + ": the kept modes give a static deflection of " + fmt(st.reduced, 4) +
+                            " m under the vehicle at s = " + fmt(st.envelope_s, 4) + " m, the full FE model " +
+                            fmt(st.envelope, 4) + " m: they miss " + fmt(100 * st.reducedError(), 3) +
+                            " % of the static response (too few modes, or modes the wheel loads do not excite:"
+                            " see the mode kinds of `flextrack modes`)");
+  }
+
+  return static_lines;
+}
+
 int commandRun(const Args& a) {
   const Scene scene = loadScene(a.scene);
   const ReducedModel model(scene.model);
   std::cout << "scene " << scene.path << ": structure " << scene.structure_type << " ("
-            << scene.model.structure.numDofs() << " DOFs, " << model.m1() << " modes), vehicle "
+            << scene.model.structure.numDofs() << " DOFs, " << model.m1() << " modes: " << kindCounts(model)
+            << "), vehicle "
             << scene.vehicle_type << " (" << scene.model.vehicle.numDofs() << " DOFs, " << model.m2()
             << " modes), t = " << fmt(scene.run.t_start) << " .. " << fmt(scene.run.t_end) << " s\n";
   printScales(scene, model);
@@ -222,6 +246,14 @@ int commandRun(const Args& a) {
   extra.texts = {{"structure", scene.structure_type}, {"vehicle", scene.vehicle_type},
                  {"moving_force", scene.moving_force ? "true" : "false"},
                  {"rho_l_source", s.structure_mass_source}};
+  std::string kinds;
+  for (ModeKind k : model.structureModeKinds()) kinds += (kinds.empty() ? "" : " ") + std::string(modeKindName(k));
+  extra.texts.push_back({"structure_mode_kinds", kinds});
+  extra.texts.push_back({"structure_modes_kept", scene.model.structure_mode_kinds.empty()
+                                                     ? "the lowest " + std::to_string(model.m1())
+                                                     : "the rigid ones and the lowest " +
+                                                           std::to_string(scene.model.structure_modes) +
+                                                           " flexible ones of the requested kinds"});
   extra.numbers = {{"l [m]", s.length}, {"rho_l [kg]", s.structure_mass}, {"omega_1 [rad/s]", w1},
                    {"v [m/s]", s.speed}, {"m [kg]", s.vehicle_mass}, {"b [m]", s.wheel_spacing},
                    {"mu", s.mu}, {"gamma", s.gamma}, {"m1", double(model.m1())}, {"m2", double(model.m2())},
@@ -244,28 +276,9 @@ int commandRun(const Args& a) {
                                               vertical_suffix) == 0)))
       extra.force_columns.push_back(c);
 
-  // Static deflection ratios of rail-point probes (before writing, so they go in the summary).
-  std::vector<std::string> static_lines;
-  for (std::size_t j = 0; j < np; ++j) {
-    const StaticDeflection sd = staticDeflection(scene, model, scene.run.probes[j]);
-    if (!sd.available || result.rows.empty() || !result.ok) continue;  // ratios of a full run only
-    double peak = 0, peak_rel = 0;
-    for (const Eigen::VectorXd& row : result.rows) {
-      peak = std::max(peak, std::abs(row(3 + j)));
-      peak_rel = std::max(peak_rel, std::abs(row(3 + j) - sd.self_weight));
-    }
-    const std::string& lab = scene.run.probes[j].label;
-    extra.numbers.push_back({lab + ": static self-weight [m]", sd.self_weight});
-    extra.numbers.push_back({lab + ": static vehicle at probe [m]", sd.vehicle});
-    extra.numbers.push_back({lab + ": max|w - w_self| / |w_vehicle,static|", peak_rel / std::abs(sd.vehicle)});
-    extra.numbers.push_back({lab + ": max|w| / |w_self + w_vehicle,static|",
-                             peak / std::abs(sd.self_weight + sd.vehicle)});
-    static_lines.push_back("  " + lab + ": static deflection self-weight " + fmt(sd.self_weight) +
-                           " m, vehicle at the probe " + fmt(sd.vehicle) +
-                           " m; dynamic ratio max|w - w_self|/|w_vehicle| = " +
-                           fmt(peak_rel / std::abs(sd.vehicle), 4) + ", max|w|/|w_static total| = " +
-                           fmt(peak / std::abs(sd.self_weight + sd.vehicle), 4));
-  }
+  // Static response of rail-point probes and the DAF (before writing, so they go in the summary).
+  const std::vector<std::string> static_lines = addStaticResponse(scene, model, result, extra);
+  for (const std::string& n : extra.notes) std::cerr << "flextrack: warning: " << n << "\n";
 
   const std::string csv = writeHistoryCsv(a.out, result);
   const std::string summary = writeSummaryJson(a.out, result, extra);
@@ -284,6 +297,7 @@ int commandRun(const Args& a) {
     std::cout << "energy balance residual (max, relative to the vibration energy and work exchanged, "
               << fmt(result.energy_scale) << " J): " << fmt(result.energy_balance_max) << "\n";
   for (const std::string& n : result.notes) std::cout << "note: " << n << "\n";
+  for (const std::string& n : extra.notes) std::cout << "note: " << n << "\n";
   const std::vector<ColumnMaximum> maxima = columnMaxima(result);
   for (const ColumnMaximum& m : maxima) {
     const bool probe = std::find(extra.probe_columns.begin(), extra.probe_columns.end(), m.column) !=
@@ -291,7 +305,7 @@ int commandRun(const Args& a) {
     const bool force = m.column.rfind("F_w", 0) == 0;
     if (probe || force)
       std::cout << (result.ok ? "  max |" : "  max so far (partial run) |") << m.column << "| = " << fmt(m.abs_max)
-                << " at t = " << fmt(m.t) << " s\n";
+                << " at t = " << fmt(m.t) << " s (max " << fmt(m.max) << ", min " << fmt(m.min) << ")\n";
   }
   for (const std::string& l : static_lines) std::cout << l << "\n";
   warn(scene.path, warnings);
