@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/bridge_scene.hpp"
 #include "flextrack/errors.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/reduced_model.hpp"
@@ -29,19 +30,7 @@ namespace {
 
 /// The issue's bridge: a 30 m simply supported span crossed by a 4-axle locomotive
 /// (4 x 20 t, axles at 0, -2.5, -10.5, -13 m behind the first) at 20 m/s, from the static state.
-json bridge() {
-  return json::parse(R"({
-    "structure": {"type": "beam", "length": 30.0, "elements": 15, "E": 2.1e11, "A": 0.1,
-                  "I": 0.05, "mass_per_length": 5000.0, "modes": 8, "damping": {"modal_ratio": 0.02}},
-    "vehicle": {"type": "wheels", "masses": [20000, 20000, 20000, 20000], "offsets": [0, -2.5, -10.5, -13]},
-    "motion": {"type": "constant_speed", "speed": 20.0},
-    "loads": {"gravity": [0.0, -9.81]},
-    "initial": {"type": "static"},
-    "integrator": {"dt": 2e-3},
-    "time": {"end": "exit"},
-    "output": {"probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
-  })");
-}
+json bridge() { return flextrack::testing::bridgeScene(); }
 
 std::string joined(const std::vector<std::string>& notes) {
   std::string s;

@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/bridge_scene.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -543,17 +545,8 @@ BOOST_AUTO_TEST_CASE(frame_vehicle_rejects_bad_geometry) {
 // just before it in the other; the generalized-alpha restart there then differs by ~1e-7
 // of the deflection, a time-discretisation difference, not a fault of the backward run.
 BOOST_AUTO_TEST_CASE(backward_from_the_far_end_mirrors_the_forward_run) {
-  json j = json::parse(R"({
-    "structure": {"type": "beam", "length": 30.0, "elements": 15, "E": 2.1e11, "A": 0.1,
-                  "I": 0.05, "mass_per_length": 5000.0, "modes": 8, "damping": {"modal_ratio": 0.02}},
-    "vehicle": {"type": "wheels", "masses": [20000, 20000, 20000, 20000], "offsets": [0, -2.5, -10.5, -13]},
-    "motion": {"type": "constant_speed", "speed": 20.0, "s0": -1.01},
-    "loads": {"gravity": [0.0, -9.81]},
-    "initial": {"type": "static"},
-    "integrator": {"dt": 2e-3},
-    "time": {"end": "exit"},
-    "output": {"probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
-  })");
+  json j = flextrack::testing::bridgeScene();
+  j["motion"]["s0"] = -1.01;
   const Scene fwd = parseScene(j.dump(), "forward.json");
   j["motion"]["speed"] = -20.0;
   j["motion"]["s0"] = 44.01;
