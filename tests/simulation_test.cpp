@@ -35,6 +35,16 @@ ModelSpec pointMassOnBeam(int elements, int modes, double mass, double x0, doubl
   return spec;
 }
 
+// A run at constant speed v from s = 0 with generalized-alpha at step dt until t_end (the
+// defaults of RunSpec otherwise).
+RunSpec constantSpeedRun(double v, double dt, double t_end) {
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, v);
+  run.integrator.dt = dt;
+  run.t_end = t_end;
+  return run;
+}
+
 // Undamped pinned-pinned Euler-Bernoulli beam under a force -P entering at x = 0 at t = 0
 // with speed v (Fryba, "Vibration of solids and structures under moving loads", Ch. 1):
 // with phi_n = sin(n pi x / L), generalised mass rho A L / 2, forcing -P sin(Omega_n t),
@@ -330,10 +340,7 @@ BOOST_AUTO_TEST_CASE(mass_proportional_vehicle_damping_does_not_drag_on_the_trav
       spec.vehicle_damping.alpha = a;
     }
     const ReducedModel model(spec);
-    RunSpec run;
-    run.motion = makeConstantSpeed(0.0, v);
-    run.integrator.dt = 1e-3;
-    run.t_end = 1.0;
+    RunSpec run = constantSpeedRun(v, 1e-3, 1.0);
     const RunResult r = simulate(model, run);
     BOOST_REQUIRE_MESSAGE(r.ok, r.message);
     BOOST_TEST(!r.terms.k_alpha_tilde);
@@ -357,10 +364,7 @@ BOOST_AUTO_TEST_CASE(mass_proportional_vehicle_damping_does_not_drag_on_the_trav
 BOOST_AUTO_TEST_CASE(a_wheel_leaving_all_track_stops_the_run_with_its_name_and_time) {
   ModelSpec spec = pointMassOnBeam(4, 4, 10.0, 9.0, 0, 0.5);
   const ReducedModel model(spec);
-  RunSpec run;
-  run.motion = makeConstantSpeed(0.0, 5.0);
-  run.integrator.dt = 1e-3;
-  run.t_end = 1.0;
+  RunSpec run = constantSpeedRun(5.0, 1e-3, 1.0);
   const RunResult res = simulate(model, run);
   BOOST_TEST(!res.ok);
   BOOST_TEST(res.message.find("wheel 0") != std::string::npos);
@@ -483,10 +487,7 @@ BOOST_AUTO_TEST_CASE(wheel_columns_say_when_a_wheel_is_off_the_structure) {
   ModelSpec spec = pointMassOnBeam(20, 8, 100.0, -1.0, 2.0, 2.0);
   spec.gravity = Eigen::Vector3d(0, -9.81, 0);
   const ReducedModel model(spec);
-  RunSpec run;
-  run.motion = makeConstantSpeed(0.0, 10.0);
-  run.integrator.dt = 1e-3;
-  run.t_end = 1.2;
+  RunSpec run = constantSpeedRun(10.0, 1e-3, 1.2);
   const RunResult res = simulate(model, run);
   BOOST_REQUIRE_MESSAGE(res.ok, res.message);
   const int on = column(res, "on_w0"), fy = column(res, "F_w0_y");
