@@ -264,6 +264,28 @@ const std::vector<BadInput> kCases = {
     {"mm_K2ii_singular", kMatrixMarket,
      {{"/vehicle/stiffness", "\"@DATA@/vehicle2_K_singular.mtx\""}, {"/vehicle/mass", "\"@DATA@/vehicle2_M.mtx\""}}, "",
      2, {"vehicle: K_2ii (stiffness of the internal DOFs with the contact DOFs held) is singular", "expected the vehicle to be restrained"}, "", "", false},
+    // -- track irregularity (issue 12 item 2)
+    {"irregularity_table_not_increasing", kBeam,
+     {{"/track", R"({"irregularity": {"type": "table", "sigma": [0, 5, 4, 12], "r": [0, 0.001, 0, 0]}})"}}, "", 2,
+     {"track.irregularity.sigma[2]", "found 4", "expected a rail coordinate greater than the previous one, 5 m"}},
+    {"irregularity_negative_wavelength", kBeam,
+     {{"/track", R"({"irregularity": {"type": "harmonics", "components": [{"amplitude": 0.001, "wavelength": -2}]}})"}}, "", 2,
+     {"track.irregularity.components[0].wavelength", "found -2", "expected a number > 0"}},
+    {"irregularity_unknown_class", kBeam,
+     {{"/track", R"({"irregularity": {"type": "psd", "spectrum": "iso8608", "class": "Z"}})"}}, "", 2,
+     {"track.irregularity.class", "found \"Z\""}},
+    {"irregularity_unknown_spectrum", kBeam,
+     {{"/track", R"({"irregularity": {"type": "psd", "spectrum": "german_medium", "wavelength_min": 1, "wavelength_max": 80}})"}}, "", 2,
+     {"track.irregularity.spectrum", "found \"german_medium\"", "german_"}},
+    {"irregularity_table_shorter_than_run", kBeam,
+     {{"/track", R"({"irregularity": {"type": "table", "sigma": [0, 2, 4], "r": [0, 0.001, 0]}})"}}, "", 2,
+     {"track.irregularity.sigma", "the table covers sigma = 0 .. 4 m", "the profile is shorter than the run"}},
+    {"irregularity_file_bad_line", kBeam,
+     {{"/track", R"({"irregularity": {"type": "table", "file": "@DATA@/profile_bad_line.csv"}})"}}, "", 2,
+     {"line 4", "found \"five  0\"", "expected two numbers"}, kData + "/profile_bad_line.csv"},
+    {"irregularity_file_not_increasing", kBeam,
+     {{"/track", R"({"irregularity": {"type": "table", "file": "@DATA@/profile_not_increasing.csv"}})"}}, "", 2,
+     {"line 4", "found sigma = 4 m after 5 m", "expected strictly increasing"}, kData + "/profile_not_increasing.csv"},
 };
 
 // ---- helpers ------------------------------------------------------------------------------
