@@ -84,7 +84,7 @@ ModelSpec makeSpec(int dim, bool all_modes, int m1 = 0) {
 // Returns q'' and the multipliers F_c = -[M2 q2'' + D2 (q2' - s' r2) + K2 q2 - F2]_b (Eq. 9).
 struct FullModel {
   Eigen::MatrixXd Mb, Db, Kb, T, Ts, Tss;
-  Eigen::VectorXd Fb, pb, pbs, rb;
+  Eigen::VectorXd Fb, pb, pbs, pbss, rb;
   std::vector<int> b, i;
   int n1, n2;
 };
@@ -163,6 +163,30 @@ FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s
     f.pb(f.n1 + f.b[c]) = s * e;
     f.pbs(f.n1 + f.b[c]) = e;
   }
+  // A rail profile (docs/theory.md, "Track irregularity"): wheel k's contact point is lifted by
+  // r_v(sigma_k) along the track normal n (-g made perpendicular to the travel e; planar: the
+  // in-plane normal) and moved by r_l(sigma_k) along e x n, sigma_k = s + d_k: pbar gains r,
+  // pbar_s gains r', and pbar_ss = r''.
+  f.pbss = Eigen::VectorXd::Zero(n);
+  if (spec.irregularity) {
+    const Eigen::Vector3d e = ck.direction();
+    Eigen::Vector3d nn = dim == 2 ? Eigen::Vector3d(-e.y(), e.x(), 0) : Eigen::Vector3d(-spec.gravity + spec.gravity.dot(e) * e);
+    nn.normalize();
+    const Eigen::Vector3d l = e.cross(nn);
+    for (int k = 0; k < ck.numWheels(); ++k) {
+      const RailIrregularity& ri = spec.irregularity->rails[spec.wheels[k].rail];
+      const double sigma = ck.sigma(k, s);
+      ProfileValue v, h;
+      if (ri.vertical) v = ri.vertical->eval(sigma);
+      if (ri.lateral) h = ri.lateral->eval(sigma);
+      for (int c = 0; c < dim; ++c) {
+        const int row = f.n1 + f.b[k * dim + c];
+        f.pb(row) += v.r * nn(c) + h.r * l(c);
+        f.pbs(row) += v.r_s * nn(c) + h.r_s * l(c);
+        f.pbss(row) += v.r_ss * nn(c) + h.r_ss * l(c);
+      }
+    }
+  }
   return f;
 }
 
@@ -196,7 +220,7 @@ std::pair<double, double> compareWithFull(const ModelSpec& spec, const ReducedMo
   const Eigen::VectorXd qb = f.T * q + f.pb;
   const Eigen::VectorXd qbd = f.T * qd + sd * (f.Ts * q + f.pbs);
   const Eigen::MatrixXd Mq = f.T.transpose() * f.Mb * f.T;
-  const Eigen::VectorXd known = sd * 2 * f.Ts * qd + sdd * (f.Ts * q + f.pbs) + sd * sd * f.Tss * q;
+  const Eigen::VectorXd known = sd * 2 * f.Ts * qd + sdd * (f.Ts * q + f.pbs) + sd * sd * (f.Tss * q + f.pbss);
   const Eigen::VectorXd rhs = f.T.transpose() * (f.Fb - f.Kb * qb - f.Db * (qbd - sd * f.rb) - f.Mb * known);
   const Eigen::VectorXd qdd = Mq.ldlt().solve(rhs);
   // Reduced accelerations mapped to physical ones.
@@ -229,6 +253,68 @@ BOOST_AUTO_TEST_CASE(all_modes_reduced_model_equals_full_constrained_model) {
       const auto [acc, force] = compareWithFull(spec, model, ws, s, 3.0, -1.5, rng);
       BOOST_TEST(acc < 1e-8);
       BOOST_TEST(force < 1e-8);
+    }
+  }
+}
+
+// The same with a rail profile on every rail (issue 12 item 2): p = s e + r(s), so the full model
+// has pbar, pbar_s, pbar_ss of the profile, and the reduced model's K~0 r (the spring vehicles
+// are statically indeterminate on their wheels: Kcc != 0), s' K~_alpha r_s (Rayleigh vehicle
+// damping), s'' K~_beta p_s and s'^2 K~_gamma p_ss must reproduce it. Planar: a harmonic
+// vertical profile; spatial: a table (vertical) and a harmonic lateral profile on rail 0, a
+// harmonic on rail 1. Same tolerance as above.
+BOOST_AUTO_TEST_CASE(all_modes_reduced_model_with_a_rail_profile_equals_full_constrained_model) {
+  std::mt19937 rng(12);
+  for (int dim : {2, 3}) {
+    ModelSpec spec = makeSpec(dim, true);
+    // One wheel more than makeSpec's (3 in 2D, 4 in 3D on a point body): the spring vehicle is
+    // then statically indeterminate on its wheels, Kcc != 0, and K~0 r acts.
+    Eigen::MatrixX3d w(dim + 1, 3);
+    if (dim == 2)
+      w << 1.3, 0, 0, 2.1, 0, 0, 2.9, 0, 0;
+    else
+      w << 0.4, 0, 0, 1.7, 0, 0, 1.1, 1.0, 0, 0.3, 1.0, 0;
+    spec.vehicle = dim == 2 ? testing::springVehicle(2, w, Eigen::Vector3d(2.0, 0.8, 0), 4e5, 20, 300)
+                            : testing::springVehicle(3, w, Eigen::Vector3d(1.0, 0.5, 0.9), 4e5, 5, 60);
+    spec.wheels = dim == 2 ? std::vector<Wheel>{{0, 0}, {1, 0}, {2, 0}} : std::vector<Wheel>{{0, 0}, {1, 0}, {2, 1}, {3, 1}};
+    spec.vehicle_modes = spec.vehicle.numDofs() - dim * static_cast<int>(spec.wheels.size());
+    auto ti = std::make_shared<TrackIrregularity>();
+    auto h1 = std::make_shared<RailProfile>(RailProfile::harmonics({{3e-3, 1.7, 0.4}, {1e-3, 0.6, -1.0}}));
+    std::vector<double> x, y;
+    for (int i = 0; i <= 200; ++i) {
+      x.push_back(-4.0 + 0.06 * i);
+      y.push_back(2e-3 * std::cos(1.9 * x.back()) + 1e-3 * x.back() / 8);
+    }
+    auto tab = std::make_shared<RailProfile>(RailProfile::table(x, y));
+    if (dim == 2)
+      ti->rails = {RailIrregularity{h1, nullptr}};
+    else
+      ti->rails = {RailIrregularity{tab, std::make_shared<RailProfile>(RailProfile::harmonics({{2e-3, 0.9, 0.0}}))},
+                   RailIrregularity{h1, nullptr}};
+    spec.irregularity = ti;
+    const ReducedModel model(spec);
+    const TermSet& t = model.modelTerms();
+    BOOST_TEST(t.irregularity);
+    BOOST_TEST(t.k0_tilde_r);
+    BOOST_TEST(t.k_alpha_tilde);
+    BOOST_TEST(t.k_gamma_tilde);
+    Workspace ws(model);
+    for (double s : {-0.2, 0.35, 1.0, 2.2}) {
+      const auto [acc, force] = compareWithFull(spec, model, ws, s, 3.0, -1.5, rng);
+      BOOST_TEST(acc < 1e-8);
+      BOOST_TEST(force < 1e-8);
+    }
+    // Control: without any one of the profile's terms the accelerations or the contact forces
+    // differ (at s = 1.0, wheels on the structure) by far more than the tolerance (s' K~_alpha
+    // r_s is the smallest: the Rayleigh damping 0.2 M2 + 1e-4 K2 is light).
+    for (int drop = 0; drop < 4; ++drop) {
+      Workspace w(model);
+      bool& term = drop == 0 ? w.terms.k0_tilde_r : drop == 1 ? w.terms.k_alpha_tilde : drop == 2 ? w.terms.k_beta_tilde : w.terms.k_gamma_tilde;
+      term = false;
+      const auto [acc, force] = compareWithFull(spec, model, w, 1.0, 3.0, -1.5, rng);
+      BOOST_TEST_MESSAGE("dim " << dim << ", without profile term " << drop << ": accelerations off by " << acc
+                                << ", forces by " << force);
+      BOOST_TEST(std::max(acc, force) > 1e-6);
     }
   }
 }

@@ -327,7 +327,9 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
     model_terms_.irregularity = true;
     model_terms_.k_beta_tilde = true;                   // s'' Mcc r_s even where Mcc e = 0
     model_terms_.k_gamma_tilde = true;                  // s'^2 [B^T Mcc; Mnc] r_ss
-    model_terms_.k0_tilde_r = maxAbs(Kcc_) > 0;         // B^T Kcc r: zero for a statically determinate vehicle
+    // B^T Kcc r: zero for a statically determinate vehicle (Kcc = 0 to round-off, relative to
+    // the vehicle's stiffness scale as for K~0 p above).
+    model_terms_.k0_tilde_r = maxAbs(Kcc_) > tiny * (k2_scale + 1e-300);
     model_terms_.k_alpha_tilde = model_terms_.vehicle_contact_damping;  // s' [B^T Dcc; Dnc] r_s
   }
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
