@@ -226,6 +226,11 @@ BOOST_AUTO_TEST_CASE(psd_profile_is_repeatable_by_its_seed) {
   spec.seed = 8;
   const GeneratedProfile c = generatePsdProfile(spec);
   BOOST_TEST(a.samples != c.samples);
+  // The profile is periodic (period L_p >= 10 wavelength_max = 200 m here) and defined for
+  // every sigma: one period on, the same value (to the round-off of wrapping sigma, r' x 1e-13).
+  BOOST_TEST(a.period >= 200.0);
+  for (double x : {-37.1, 3.3, 150.0})
+    BOOST_TEST(std::abs(a.profile.eval(x).r - a.profile.eval(x + a.period).r) < 1e-12);
   // ISO 8608 class A: G_d(n0) = 16e-6 m^3, classes x4 each.
   BOOST_TEST(iso8608ClassG0(0) == 16e-6, boost::test_tools::tolerance(1e-15));
   BOOST_TEST(iso8608ClassG0(7) == 262144e-6, boost::test_tools::tolerance(1e-15));

@@ -403,3 +403,21 @@ BOOST_AUTO_TEST_CASE(daf_chart_moving_force_curve_matches_the_series) {
     BOOST_TEST(std::abs(got - expect) < 1e-3 * expect);
   }
 }
+
+// The track irregularity is part of the model (ModelSpec::irregularity): a sweep over the
+// profile's amplitude builds one model per profile (the structure's modes shared), and a
+// speed sweep over a random profile with a given period (`length`) shares one model, the
+// same profile at every speed.
+BOOST_AUTO_TEST_CASE(cases_on_different_tracks_do_not_share_a_model) {
+  const SweepPlan a = planSweep(parseStudy(R"({"scene": ")" + kModels + R"(/irregularity_beam.json",
+      "axes": [{"key": "track.irregularity.components.0.amplitude", "values": [0.001, 0.002, 0.003]}]})", "s.json"), 1);
+  BOOST_TEST(a.groups.size() == 3u);
+  BOOST_TEST(a.structures == 1u);
+  const SweepPlan b = planSweep(parseStudy(R"({"scene": ")" + kModels + R"(/irregularity_beam.json",
+      "axes": [{"key": "track.irregularity", "values": [{"type": "psd", "spectrum": "german_low", "wavelength_min": 1,
+                "wavelength_max": 20, "seed": 4, "length": 300}]},
+               {"key": "motion.speed", "values": [10, 20]}, {"key": "time.end", "values": [1.5]}]})", "s.json"), 1);
+  BOOST_TEST(b.groups.size() == 1u);
+  const Scene c0 = caseScene(b.study, 0), c1 = caseScene(b.study, 1);
+  BOOST_TEST(c0.model.irregularity->rails[0].vertical->eval(7.3).r == c1.model.irregularity->rails[0].vertical->eval(7.3).r);
+}

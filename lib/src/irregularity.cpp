@@ -74,8 +74,9 @@ RailProfile RailProfile::periodicSamples(double sigma0, double h, const std::vec
   const int status = gsl_interp_init(s->interp, p.x_.data(), p.y_.data(), n + 1);
   if (status != GSL_SUCCESS) throw std::invalid_argument(std::string("RailProfile: gsl_interp_init: ") + gsl_strerror(status));
   p.spline_ = s;
-  p.lo_ = p.x_.front();
-  p.hi_ = p.x_.back();
+  p.period_ = static_cast<double>(n) * h;
+  p.lo_ = -std::numeric_limits<double>::infinity();
+  p.hi_ = std::numeric_limits<double>::infinity();
   return p;
 }
 
@@ -107,6 +108,11 @@ ProfileValue RailProfile::eval(double sigma, std::size_t& cache) const {
       v.r_ss -= h.amplitude * k * k * sn;
     }
     return v;
+  }
+  if (period_ > 0) {  // wrap into the sampled period [x_0, x_0 + period)
+    double u = std::fmod(sigma - x_.front(), period_);
+    if (u < 0) u += period_;
+    sigma = std::min(x_.front() + u, x_.back());
   }
   if (!(sigma >= lo_ && sigma <= hi_))
     throw std::out_of_range("track irregularity: sigma = " + num(sigma) + " m is outside the profile (" + num(lo_) +

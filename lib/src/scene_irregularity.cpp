@@ -104,7 +104,7 @@ std::shared_ptr<const RailProfile> readProfile(const std::string& scene_path, co
     }
     p = wrap(v, [&] { return std::make_shared<const RailProfile>(RailProfile::harmonics(h)); });
   } else {
-    v.requireKeys({"type", "spectrum", "class", "wavelength_min", "wavelength_max", "seed"});
+    v.requireKeys({"type", "spectrum", "class", "wavelength_min", "wavelength_max", "seed", "length"});
     PsdSpec ps;
     ps.kind = readSpectrum(v.at("spectrum", "\"iso8608\", \"german_low\" or \"german_high\""), lateral);
     if (ps.kind == SpectrumKind::Iso8608) {
@@ -126,8 +126,19 @@ std::shared_ptr<const RailProfile> readProfile(const std::string& scene_path, co
       if (!s.json().is_number_unsigned()) s.fail("a non-negative integer seed");
       ps.seed = s.json().get<std::uint64_t>();
     }
-    ps.sigma_start = lo - 1.0;
-    ps.length = hi - lo + 2.0;
+    // Phases referred to sigma = 0 (the rail's first node); the period is `length` if given (the
+    // same profile for runs of any extent: a sweep over speeds), else the run's range + 2 m.
+    ps.sigma_start = 0.0;
+    const double need = hi - lo;
+    if (v.has("length")) {
+      ps.length = v.at("length").positive();
+      if (need > ps.length && need > 10 * ps.wavelength_max)
+        v.at("length").failMessage("the random profile repeats after " + fmt(std::max(ps.length, 10 * ps.wavelength_max)) +
+                                   " m, but the wheels on this rail run over sigma = " + fmt(lo) + " .. " + fmt(hi) +
+                                   " m during the run: the profile is shorter than the run");
+    } else {
+      ps.length = need + 2.0;
+    }
     p = wrap(v, [&] { return std::make_shared<const RailProfile>(generatePsdProfile(ps).profile); });
   }
   return p;

@@ -127,6 +127,25 @@ std::pair<std::uint64_t, std::uint64_t> modelDigest(const ModelSpec& s, const st
     d.pod(static_cast<bool>(l.shape));
   }
   d.text(loads_json);
+  // The track irregularity: the profiles themselves (a random one is generated per scene, and
+  // its period may depend on the run), so that cases on different tracks never share a model.
+  d.pod(static_cast<bool>(s.irregularity));
+  if (s.irregularity)
+    for (const RailIrregularity& r : s.irregularity->rails)
+      for (const std::shared_ptr<const RailProfile>& p : {r.vertical, r.lateral}) {
+        d.pod(static_cast<bool>(p));
+        if (!p) continue;
+        d.pod(p->period());
+        d.pod(p->tableSize());
+        for (double x : p->tableSigma()) d.pod(x);
+        for (double y : p->tableR()) d.pod(y);
+        d.pod(p->harmonicList().size());
+        for (const Harmonic& h : p->harmonicList()) {
+          d.pod(h.amplitude);
+          d.pod(h.wavelength);
+          d.pod(h.phase);
+        }
+      }
   return d.value();
 }
 
