@@ -457,3 +457,22 @@ BOOST_AUTO_TEST_CASE(spatial_transporter_uses_every_profile_term_and_the_energy_
     BOOST_TEST(c.energy_balance_max > 30 * a.energy_balance_max, "dropped term " << drop);
   }
 }
+
+// A profile alone (no gravity, no loads) excites the vehicle: no "nothing loads the
+// structure" warning, and the run is not identically zero.
+BOOST_AUTO_TEST_CASE(a_profile_alone_is_an_excitation) {
+  nlohmann::json j = profileScene();
+  j.erase("loads");
+  const Scene s = parseScene(j.dump(), "irr.json");
+  for (const std::string& n : s.notes) BOOST_TEST(n.find("nothing loads the structure") == std::string::npos, n);
+  const RunResult r = simulate(ReducedModel(s.model), s.run);
+  BOOST_REQUIRE(r.ok);
+  const int c = column(r, "midspan");
+  double peak = 0;
+  for (const Eigen::VectorXd& row : r.rows) peak = std::max(peak, std::abs(row(c)));
+  BOOST_TEST(peak > 1e-4);
+  j.erase("track");
+  bool warned = false;
+  for (const std::string& n : parseScene(j.dump(), "irr.json").notes) warned = warned || n.find("nothing loads the structure") == 0;
+  BOOST_TEST(warned);
+}

@@ -38,7 +38,8 @@ void noExcitation(Scene& scene) {
   const ModelSpec& spec = scene.model;
   const InitialState& in = scene.run.initial;
   const bool at_rest = in.kind != InitialState::Kind::Mode || in.amplitude == 0;
-  if (spec.gravity.norm() > 0 || !spec.loads.empty() || !at_rest) return;
+  // A track irregularity excites the vehicle (and through it the structure) by itself.
+  if (spec.gravity.norm() > 0 || !spec.loads.empty() || !at_rest || spec.irregularity) return;
   const char* start = in.kind == InitialState::Kind::Rest     ? "\"rest\""
                       : in.kind == InitialState::Kind::Static ? "\"static\""
                                                               : "\"mode\" with amplitude 0";
