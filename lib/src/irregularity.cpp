@@ -74,7 +74,7 @@ RailProfile RailProfile::periodicSamples(double sigma0, double h, const std::vec
   const int status = gsl_interp_init(s->interp, p.x_.data(), p.y_.data(), n + 1);
   if (status != GSL_SUCCESS) throw std::invalid_argument(std::string("RailProfile: gsl_interp_init: ") + gsl_strerror(status));
   p.spline_ = s;
-  p.period_ = static_cast<double>(n) * h;
+  // Periodic: defined for every sigma (a spline with an infinite range is the periodic one).
   p.lo_ = -std::numeric_limits<double>::infinity();
   p.hi_ = std::numeric_limits<double>::infinity();
   return p;
@@ -109,9 +109,10 @@ ProfileValue RailProfile::eval(double sigma, std::size_t& cache) const {
     }
     return v;
   }
-  if (period_ > 0) {  // wrap into the sampled period [x_0, x_0 + period)
-    double u = std::fmod(sigma - x_.front(), period_);
-    if (u < 0) u += period_;
+  if (std::isinf(lo_)) {  // periodic samples: wrap into the sampled period [x_0, x_0 + period)
+    const double period = x_.back() - x_.front();
+    double u = std::fmod(sigma - x_.front(), period);
+    if (u < 0) u += period;
     sigma = std::min(x_.front() + u, x_.back());
   }
   if (!(sigma >= lo_ && sigma <= hi_))

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "flextrack/study_sweep.hpp"
+#include "scene_readers.hpp"
 
 namespace flextrack {
 
@@ -96,7 +97,8 @@ void addDamping(Digest& d, const DampingSpec& s) {
 /// Digest of everything a ReducedModel is built from, but the rails' rigid approach and exit
 /// lengths (ModelGroup). The nodal loads' time functions are std::function objects that cannot
 /// be compared: the scene's "loads" section (their JSON) stands for them.
-std::pair<std::uint64_t, std::uint64_t> modelDigest(const ModelSpec& s, const std::string& loads_json) {
+std::pair<std::uint64_t, std::uint64_t> modelDigest(const ModelSpec& s, const std::string& loads_json,
+                                                    const std::string& track_json, double s_lo, double s_hi) {
   Digest d;
   addFeModel(d, s.structure);
   d.pod(s.structure_modes);
@@ -127,25 +129,14 @@ std::pair<std::uint64_t, std::uint64_t> modelDigest(const ModelSpec& s, const st
     d.pod(static_cast<bool>(l.shape));
   }
   d.text(loads_json);
-  // The track irregularity: the profiles themselves (a random one is generated per scene, and
-  // its period may depend on the run), so that cases on different tracks never share a model.
+  // The track irregularity: its JSON (track_json) and, for the profiles the reader generates
+  // over the run's rail coordinates (a random profile without `length`), the motion's range:
+  // with the vehicle (hashed above) they determine every profile, so that cases on different
+  // tracks never share a model.
   d.pod(static_cast<bool>(s.irregularity));
-  if (s.irregularity)
-    for (const RailIrregularity& r : s.irregularity->rails)
-      for (const std::shared_ptr<const RailProfile>& p : {r.vertical, r.lateral}) {
-        d.pod(static_cast<bool>(p));
-        if (!p) continue;
-        d.pod(p->period());
-        d.pod(p->tableSize());
-        for (double x : p->tableSigma()) d.pod(x);
-        for (double y : p->tableR()) d.pod(y);
-        d.pod(p->harmonicList().size());
-        for (const Harmonic& h : p->harmonicList()) {
-          d.pod(h.amplitude);
-          d.pod(h.wavelength);
-          d.pod(h.phase);
-        }
-      }
+  d.text(track_json);
+  d.pod(s_lo);
+  d.pod(s_hi);
   return d.value();
 }
 
@@ -175,8 +166,11 @@ CaseKey caseKey(const Study& st, std::size_t i) {
   const Scene scene = caseScene(st, i);
   const nlohmann::json doc = nlohmann::json::parse(caseSceneText(st, i));
   const std::string loads = doc.contains("loads") ? doc["loads"].dump() : std::string();
+  const std::string track = doc.contains("track") ? doc["track"].dump() : std::string();
+  double s_lo = 0, s_hi = 0;
+  if (scene.model.irregularity) detail::motionRange(*scene.run.motion, scene.run.t_start, scene.run.t_end, s_lo, s_hi);
   CaseKey k;
-  k.digest = modelDigest(scene.model, loads);
+  k.digest = modelDigest(scene.model, loads, track, s_lo, s_hi);
   k.structure = structureDigest(scene.model);
   for (const Rail& r : scene.model.rails) {
     k.approach.push_back(r.approach_length);

@@ -47,7 +47,7 @@ class RailProfile {
   /// @throws std::invalid_argument naming the harmonic.
   static RailProfile harmonics(std::vector<Harmonic> h);
   /// Periodic cubic spline through samples r_0..r_{n-1} of a periodic function at
-  /// sigma_0 + j h (j = 0..n-1, period n h); defined for every sigma (periodic extension).
+  /// sigma_0 + j h (j = 0..n-1, period n h); defined on [sigma_0, sigma_0 + n h].
   static RailProfile periodicSamples(double sigma0, double h, const std::vector<double>& r);
 
   /// Where the profile is defined [m] (harmonics: everywhere, -inf .. inf).
@@ -63,11 +63,7 @@ class RailProfile {
     return eval(sigma, c);
   }
   bool isTable() const { return static_cast<bool>(spline_); }
-  bool isPeriodic() const { return period_ > 0; }
-  double period() const { return period_; }  ///< [m], 0 if not periodic
   std::size_t tableSize() const { return x_.size(); }
-  const std::vector<double>& tableSigma() const { return x_; }
-  const std::vector<double>& tableR() const { return y_; }
   const std::vector<Harmonic>& harmonicList() const { return h_; }
 
  private:
@@ -76,7 +72,6 @@ class RailProfile {
   std::vector<double> x_, y_;
   std::vector<Harmonic> h_;
   double lo_ = 0, hi_ = 0;
-  double period_ = 0;  // periodic samples: the period; sigma is wrapped into [x_0, x_0 + period)
 };
 
 /// Displacement PSD models for random profiles. All are one-sided spectra G(n) in the
@@ -96,8 +91,8 @@ struct PsdSpec {
   double wavelength_min = 0;    ///< shortest wavelength kept [m] (> 0)
   double wavelength_max = 0;    ///< longest wavelength kept [m] (> wavelength_min)
   std::uint64_t seed = 1;       ///< std::mt19937_64 seed of the phases (portable: the engine is fully specified)
-  double sigma_start = 0;       ///< origin of the phases [m] (the profile is periodic, defined for every sigma)
-  double length = 0;            ///< the period is at least this [m] (and at least 10 wavelength_max)
+  double sigma_start = 0;       ///< first rail coordinate covered [m]
+  double length = 0;            ///< the profile covers sigma_start .. sigma_start + period, period >= length
 };
 
 /// ISO 8608 G_d(n0) of class c = 0..7 (A..H), the geometric mean of the class [m^3].
