@@ -445,4 +445,13 @@ BOOST_AUTO_TEST_CASE(cases_on_different_tracks_do_not_share_a_model) {
   BOOST_TEST(b.groups.size() == 1u);
   const Scene c0 = caseScene(b.study, 0), c1 = caseScene(b.study, 1);
   BOOST_TEST(c0.model.irregularity->rails[0].vertical->eval(7.3).r == c1.model.irregularity->rails[0].vertical->eval(7.3).r);
+  // Without `length` the profile's period is max(the run's range + 2 m, 10 wavelength_max)
+  // (17 m and 32 m here): the two speeds run on different profiles and must not share a model.
+  const SweepPlan c = planSweep(parseStudy(R"({"scene": ")" + kModels + R"(/irregularity_beam.json",
+      "axes": [{"key": "track.irregularity", "values": [{"type": "psd", "spectrum": "german_low", "wavelength_min": 0.5,
+                "wavelength_max": 1.5, "seed": 4}]},
+               {"key": "motion.speed", "values": [10, 20]}, {"key": "time.end", "values": [1.5]}]})", "s.json"), 1);
+  BOOST_TEST(c.groups.size() == 2u);
+  const Scene d0 = caseScene(c.study, 0), d1 = caseScene(c.study, 1);
+  BOOST_TEST(d0.model.irregularity->rails[0].vertical->eval(7.3).r != d1.model.irregularity->rails[0].vertical->eval(7.3).r);
 }

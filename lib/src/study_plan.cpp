@@ -130,7 +130,8 @@ std::pair<std::uint64_t, std::uint64_t> modelDigest(const ModelSpec& s, const st
   }
   d.text(loads_json);
   // The track irregularity: its JSON (track_json) and, for the profiles the reader generates
-  // over the run's rail coordinates (a random profile without `length`), the motion's range:
+  // over the run's rail coordinates (a random profile without `length`), the motion's range
+  // (0, 0 for the others: profileSpansTheRun):
   // with the vehicle (hashed above) they determine every profile, so that cases on different
   // tracks never share a model.
   d.pod(static_cast<bool>(s.irregularity));
@@ -162,13 +163,30 @@ struct CaseKey {
   std::vector<double> approach, exit;
 };
 
+/// A random profile without "length" is generated over the run's range (scene_irregularity.cpp:
+/// its period is the range + 2 m), so its model depends on the motion; tables, harmonics and
+/// random profiles of a given length do not.
+bool profileSpansTheRun(const nlohmann::json& j) {
+  if (j.is_object()) {
+    auto type = j.find("type");
+    if (type != j.end() && *type == "psd" && !j.contains("length")) return true;
+    for (const auto& [key, value] : j.items())
+      if (profileSpansTheRun(value)) return true;
+  } else if (j.is_array()) {
+    for (const auto& value : j)
+      if (profileSpansTheRun(value)) return true;
+  }
+  return false;
+}
+
 CaseKey caseKey(const Study& st, std::size_t i) {
   const Scene scene = caseScene(st, i);
   const nlohmann::json doc = nlohmann::json::parse(caseSceneText(st, i));
   const std::string loads = doc.contains("loads") ? doc["loads"].dump() : std::string();
   const std::string track = doc.contains("track") ? doc["track"].dump() : std::string();
   double s_lo = 0, s_hi = 0;
-  if (scene.model.irregularity) detail::motionRange(*scene.run.motion, scene.run.t_start, scene.run.t_end, s_lo, s_hi);
+  if (scene.model.irregularity && doc.contains("track") && profileSpansTheRun(doc["track"]))
+    detail::motionRange(*scene.run.motion, scene.run.t_start, scene.run.t_end, s_lo, s_hi);
   CaseKey k;
   k.digest = modelDigest(scene.model, loads, track, s_lo, s_hi);
   k.structure = structureDigest(scene.model);
