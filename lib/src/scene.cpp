@@ -22,6 +22,7 @@
 #include "scene_json.hpp"
 #include "scene_modal.hpp"
 #include "scene_readers.hpp"
+#include "structure_cache.hpp"
 
 namespace flextrack {
 
@@ -91,7 +92,9 @@ class DuplicateKeyCheck {
 
 }  // namespace
 
-Scene parseScene(const std::string& text, const std::string& path) {
+Scene parseScene(const std::string& text, const std::string& path) { return parseScene(text, path, nullptr); }
+
+Scene parseScene(const std::string& text, const std::string& path, StructureCache* cache) {
   json doc;
   try {
     doc = json::parse(text, DuplicateKeyCheck(path));
@@ -143,7 +146,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
   if (isModalStructure(st)) {
     readModalStructure(path, st, spec, sinfo);  // scene_modal.cpp: modes given, no K and M
   } else {
-    spec.structure = readStructure(path, st, sinfo);
+    spec.structure = StructureCacheAccess::readStructure(cache, path, st, sinfo);
     readStructureModes(st, spec);
   }
   scene.structure_type = sinfo.type;
@@ -186,7 +189,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
                         "vehicle inertia but keeps its weight");
     sc.nondimensional = true;
     if (nd_alpha) sc.omega1 = spec.structure_given ? givenFirstOmega(*spec.structure_given, *nd)
-                                                   : firstFlexibleOmega(spec.structure, *nd);
+                                                   : StructureCacheAccess::firstFlexibleOmega(
+                                                         cache, path, st, root.find("rails"), spec.structure, *nd);
   }
 
   // ---- vehicle

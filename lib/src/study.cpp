@@ -315,6 +315,7 @@ Study parseStudy(const std::string& text, const std::string& path) {
     canon["plots"].push_back(o);
   }
   st.canonical = canon.dump(2) + "\n";
+  st.structures = std::make_shared<StructureCache>();
   return st;
 }
 
@@ -353,6 +354,7 @@ Study loadSweepStudy(const std::string& dir) {
     throw InputError(path, "", std::string("not a study written by flextrack sweep: ") + e.what());
   }
   st.canonical = text;
+  st.structures = std::make_shared<StructureCache>();
   return st;
 }
 
@@ -403,7 +405,7 @@ std::string caseSceneText(const Study& st, std::size_t index) {
 Scene caseScene(const Study& st, std::size_t index) {
   const std::string text = caseSceneText(st, index);
   try {
-    return parseScene(text, st.scene_path);
+    return parseScene(text, st.scene_path, st.structures.get());
   } catch (const InputError& e) {
     // Name the axis whose key the scene reader refused, when the error is at or below it.
     const std::vector<std::size_t> vi = caseValueIndices(st, index);

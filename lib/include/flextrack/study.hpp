@@ -7,6 +7,7 @@
 /// the scene a user would write by hand.
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,9 @@ struct Study {
   /// The study as one canonical JSON text (base scene inlined): written to DIR/study.json and
   /// compared on --resume and --merge so that cases of another study are never mixed in.
   std::string canonical;
+  /// The structures the cases have read (parseStudy makes one; copies of the study share it;
+  /// nullptr: every case reads its structure): a sweep reads and checks each structure once.
+  std::shared_ptr<StructureCache> structures;
 };
 
 /// Read and check a study file (not its cases: validateStudy).
