@@ -19,6 +19,7 @@
 
 #include "flextrack/case_envelope.hpp"
 #include "flextrack/output.hpp"
+#include "flextrack/run_report.hpp"
 #include "flextrack/study.hpp"
 #include "flextrack/study_sweep.hpp"
 
@@ -219,7 +220,10 @@ BOOST_AUTO_TEST_CASE(envelope_agrees_with_column_maxima) {
   }
   const CaseEnvelope env = envelopeOf(r, Eigen::Vector3d(0, -9.81, 0), 2);
   const std::vector<ColumnMaximum> cm = columnMaxima(r);
-  BOOST_REQUIRE_EQUAL(env.columns.size(), 3u);
+  BOOST_REQUIRE_EQUAL(env.columns.size(), 5u);  // every column but t
+  BOOST_TEST(env.rows == 50);
+  BOOST_TEST(env.t_first == 0.0);
+  BOOST_TEST(env.t_last == 0.49);
   for (const ColumnEnvelope& e : env.columns) {
     const auto it = std::find_if(cm.begin(), cm.end(), [&](const ColumnMaximum& m) { return m.column == e.column; });
     BOOST_REQUIRE(it != cm.end());
@@ -227,11 +231,57 @@ BOOST_AUTO_TEST_CASE(envelope_agrees_with_column_maxima) {
     BOOST_TEST(e.t_max == it->t_max);
     BOOST_TEST(e.min == it->min);
     BOOST_TEST(e.s_min == 3 * it->t_min);
+    BOOST_TEST(e.abs_max == it->abs_max);
+    BOOST_TEST(e.t_abs == it->t);
   }
+  BOOST_REQUIRE_EQUAL(env.wheels.size(), 1u);
   // Normal force = F . g/|g| = -F_y: smallest where F_y is largest, 500 N of tension there.
   BOOST_TEST(env.has_wheel_force);
   BOOST_TEST(env.min_wheel_force == -cm[4].max);
   BOOST_TEST(env.liftOff());
+}
+
+// A sweep case keeps no rows: its summary, DAF, wheel-force notes and table row come from the
+// run loop's EnvelopeRecorder. Against the independent path, the history of the same run
+// (both recorders on one run, so that the wall time is the same): summary.json text equal,
+// report numbers and notes equal.
+BOOST_AUTO_TEST_CASE(a_summary_from_the_envelope_is_the_summary_from_the_history) {
+  // example1: gravity, wheel forces and a rail probe (DAF); extreme/heavy_mu10: a contact
+  // force that falls below 10 % (a wheel-force note); example2: no gravity (no wheels kept).
+  for (const std::string name : {"example1.json", "extreme/heavy_mu10.json", "example2_alpha0.2_mu1.json"}) {
+    const bool gravity = name != "example2_alpha0.2_mu1.json";
+    const Scene scene = loadScene(kModels + "/" + name);
+    const ReducedModel model(scene.model);
+    HistoryRecorder history;
+    EnvelopeRecorder extremes;
+    RunResult with_rows = simulate(model, scene.run, {&extremes, &history});
+    BOOST_REQUIRE_MESSAGE(with_rows.ok, with_rows.message);
+    BOOST_REQUIRE(with_rows.rows.size() > 100);
+    RunResult no_rows = with_rows;
+    no_rows.rows.clear();
+    const CaseEnvelope env = envelopeOf(extremes, no_rows.columns);
+    const CaseEnvelope from_rows = envelopeOf(with_rows, scene.model.gravity, scene.model.structure.dim);
+    BOOST_REQUIRE_EQUAL(env.wheels.size(), from_rows.wheels.size());
+    BOOST_TEST(env.wheels.empty() == !gravity);
+    for (std::size_t k = 0; k < env.wheels.size(); ++k) {
+      BOOST_TEST(env.wheels[k].min_normal == from_rows.wheels[k].min_normal);
+      BOOST_TEST(env.wheels[k].t == from_rows.wheels[k].t);
+    }
+    BOOST_TEST(env.min_wheel_force == from_rows.min_wheel_force);
+    const RunReport a = reportRun(scene, model, with_rows), b = reportRun(scene, model, no_rows, env);
+    BOOST_TEST(a.warnings == b.warnings);
+    BOOST_TEST(a.static_lines == b.static_lines);
+    BOOST_REQUIRE_EQUAL(a.extra.numbers.size(), b.extra.numbers.size());
+    bool has_daf = false;
+    for (std::size_t i = 0; i < a.extra.numbers.size(); ++i) {
+      BOOST_TEST(a.extra.numbers[i].first == b.extra.numbers[i].first);
+      BOOST_TEST(a.extra.numbers[i].second == b.extra.numbers[i].second);
+      has_daf = has_daf || a.extra.numbers[i].first.find("DAF") != std::string::npos;
+    }
+    BOOST_TEST(has_daf == gravity);  // both gravity scenes have a rail-point probe
+    if (name == "extreme/heavy_mu10.json") BOOST_TEST(!b.warnings.empty());  // the wheel-force notes
+    BOOST_TEST(summaryJsonText(with_rows, a.extra) == summaryJsonText(no_rows, b.extra, env));
+  }
 }
 
 BOOST_AUTO_TEST_CASE(sweep_rows_equal_separate_runs) {

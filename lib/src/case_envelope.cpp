@@ -1,4 +1,5 @@
-// Envelope of one run (case_envelope.hpp), from the full history of today's simulate().
+// Envelope of one run (case_envelope.hpp), from the rows of a history or from the run loop's
+// EnvelopeRecorder. Both reduce with ColumnEnvelope::add, so they agree to the bit.
 
 #include "flextrack/case_envelope.hpp"
 
@@ -8,26 +9,54 @@ namespace flextrack {
 
 namespace {
 
-int columnIndex(const RunResult& r, const std::string& name) {
-  const auto it = std::find(r.columns.begin(), r.columns.end(), name);
-  return it == r.columns.end() ? -1 : static_cast<int>(it - r.columns.begin());
+int columnIndex(const std::vector<std::string>& columns, const std::string& name) {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
+}
+
+/// The F_w columns of wheel k (x, y [, z]), or an empty list when one is missing.
+std::vector<int> wheelForceColumns(const std::vector<std::string>& columns, int k, int dim) {
+  std::vector<int> cols;
+  for (int c = 0; c < dim; ++c) {
+    cols.push_back(columnIndex(columns, "F_w" + std::to_string(k) + "_" + "xyz"[c] + " [N]"));
+    if (cols.back() < 0) return {};
+  }
+  return cols;
+}
+
+/// The smallest wheel force over the wheels (the first wheel on ties).
+void takeLowestWheel(CaseEnvelope& env) {
+  for (std::size_t k = 0; k < env.wheels.size(); ++k)
+    if (!env.has_wheel_force || env.wheels[k].min_normal < env.min_wheel_force) {
+      env.has_wheel_force = true;
+      env.min_wheel_force = env.wheels[k].min_normal;
+      env.t_min_wheel_force = env.wheels[k].t;
+      env.s_min_wheel_force = env.wheels[k].s;
+      env.min_force_wheel = static_cast<int>(k);
+    }
 }
 
 }  // namespace
 
+const ColumnEnvelope* CaseEnvelope::column(const std::string& name) const {
+  for (const ColumnEnvelope& e : columns)
+    if (e.column == name) return &e;
+  return nullptr;
+}
+
 CaseEnvelope envelopeOf(const RunResult& r, const Eigen::Vector3d& gravity, int dim) {
   CaseEnvelope env;
   if (r.rows.empty()) return env;
-  const int ct = columnIndex(r, "t [s]"), cs = columnIndex(r, "s [m]"), ctau = columnIndex(r, "tau [-]");
-  for (int c = 0; c < static_cast<int>(r.columns.size()); ++c) {
-    if (c == ct || c == cs || c == ctau) continue;
+  const int cs = columnIndex(r.columns, "s [m]");
+  env.rows = static_cast<long>(r.rows.size());
+  env.t_first = r.rows.front()(0);
+  env.t_last = r.rows.back()(0);
+  for (int c = 1; c < static_cast<int>(r.columns.size()); ++c) {
     ColumnEnvelope e;
     e.column = r.columns[c];
     bool first = true;
     for (const Eigen::VectorXd& row : r.rows) {
-      const double x = row(c), t = ct >= 0 ? row(ct) : 0.0, s = cs >= 0 ? row(cs) : 0.0;
-      if (first || x > e.max) e.max = x, e.t_max = t, e.s_max = s;
-      if (first || x < e.min) e.min = x, e.t_min = t, e.s_min = s;
+      e.add(row(c), row(0), cs >= 0 ? row(cs) : 0.0, first);
       first = false;
     }
     env.columns.push_back(e);
@@ -35,21 +64,33 @@ CaseEnvelope envelopeOf(const RunResult& r, const Eigen::Vector3d& gravity, int 
   if (!(gravity.norm() > 0)) return env;
   const Eigen::Vector3d gdir = gravity.normalized();
   for (int k = 0;; ++k) {
-    std::vector<int> cols;
-    for (int c = 0; c < dim; ++c) cols.push_back(columnIndex(r, "F_w" + std::to_string(k) + "_" + "xyz"[c] + " [N]"));
-    if (std::find(cols.begin(), cols.end(), -1) != cols.end()) break;
+    const std::vector<int> cols = wheelForceColumns(r.columns, k, dim);
+    if (cols.empty()) break;
+    WheelEnvelope w;
+    bool first = true;
     for (const Eigen::VectorXd& row : r.rows) {
       double N = 0;  // F_c is the force of the vehicle on the structure: > 0 along g in compression
       for (int c = 0; c < dim; ++c) N += row(cols[c]) * gdir(c);
-      if (!env.has_wheel_force || N < env.min_wheel_force) {
-        env.has_wheel_force = true;
-        env.min_wheel_force = N;
-        env.t_min_wheel_force = ct >= 0 ? row(ct) : 0.0;
-        env.s_min_wheel_force = cs >= 0 ? row(cs) : 0.0;
-        env.min_force_wheel = k;
-      }
+      if (first || N < w.min_normal) w = {N, row(0), cs >= 0 ? row(cs) : 0.0};
+      first = false;
     }
+    env.wheels.push_back(w);
   }
+  takeLowestWheel(env);
+  return env;
+}
+
+CaseEnvelope envelopeOf(const EnvelopeRecorder& rec, const std::vector<std::string>& columns) {
+  CaseEnvelope env;
+  if (rec.rows() == 0) return env;
+  env.rows = rec.rows();
+  env.t_first = rec.tFirst();
+  env.t_last = rec.tLast();
+  env.columns = rec.columns();
+  // The recorder has a wheel per contact (with gravity); the table keeps them when the history
+  // prints the wheel forces, as envelopeOf(RunResult) does.
+  if (columnIndex(columns, "F_w0_x [N]") >= 0) env.wheels = rec.wheels();
+  takeLowestWheel(env);
   return env;
 }
 

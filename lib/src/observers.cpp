@@ -28,29 +28,15 @@ void EnvelopeRecorder::begin(const ReducedModel& model, const RunSpec&, const st
   dim_ = model.dim();
   wheels_.assign(normal_.squaredNorm() > 0 ? model.contact().numWheels() : 0, WheelEnvelope{});
   rows_ = 0;
+  t_first_ = t_last_ = 0;
 }
 
 bool EnvelopeRecorder::record(const RunState& x, const Eigen::VectorXd& row) {
   const bool first = rows_ == 0;
   const double t = row(0), s = row(2);
-  for (std::size_t c = 0; c < columns_.size(); ++c) {
-    ColumnEnvelope& e = columns_[c];
-    const double v = row(static_cast<Eigen::Index>(c + 1)), a = std::abs(v);
-    if (first || a > e.abs_max) {
-      e.abs_max = a;
-      e.t_abs = t;
-    }
-    if (first || v > e.max) {
-      e.max = v;
-      e.t_max = t;
-      e.s_max = s;
-    }
-    if (first || v < e.min) {
-      e.min = v;
-      e.t_min = t;
-      e.s_min = s;
-    }
-  }
+  if (first) t_first_ = t;
+  t_last_ = t;
+  for (std::size_t c = 0; c < columns_.size(); ++c) columns_[c].add(row(static_cast<Eigen::Index>(c + 1)), t, s, first);
   for (std::size_t k = 0; k < wheels_.size(); ++k) {
     double N = 0;  // F_c is the force of the vehicle on the rail: > 0 along the normal in compression
     for (int c = 0; c < dim_; ++c) N += x.rec.contact_force(static_cast<Eigen::Index>(k) * dim_ + c) * normal_(c);

@@ -2,6 +2,8 @@
 
 #include "flextrack/output.hpp"
 
+#include "flextrack/case_envelope.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include "text_detail.hpp"
@@ -153,17 +155,22 @@ std::string writeHistoryCsv(const std::string& dir, const RunResult& r) {
 
 std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra) {
   checkShape(r);
+  // The maxima need no gravity: the wheels' normal forces are not part of the summary.
+  return summaryJsonText(r, extra, envelopeOf(r, Eigen::Vector3d::Zero(), 2));
+}
+
+std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const CaseEnvelope& env) {
   json j;
   j["complete"] = r.ok;
   j["message"] = r.message;
   if (!extra.scene.empty()) j["scene"] = extra.scene;
   j["history"] = r.ok ? "history.csv" : "history.incomplete.csv";
-  j["rows"] = r.rows.size();
-  if (!r.rows.empty()) {
-    requireFinite(r.rows.front()(0), "t_first");
-    requireFinite(r.rows.back()(0), "t_last");
-    j["t_first [s]"] = r.rows.front()(0);
-    j["t_last [s]"] = r.rows.back()(0);
+  j["rows"] = env.rows;
+  if (env.rows > 0) {
+    requireFinite(env.t_first, "t_first");
+    requireFinite(env.t_last, "t_last");
+    j["t_first [s]"] = env.t_first;
+    j["t_last [s]"] = env.t_last;
   }
   j["integrator"] = r.integrator;
   j["steps"] = r.stats.steps;
@@ -177,11 +184,11 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra) {
   j["build_peak_rss_mb"] = r.build_peak_rss / 1e6;
   j["terms"] = r.terms.names();
   json maxima = json::object();
-  for (const ColumnMaximum& m : columnMaxima(r)) {
+  for (const ColumnEnvelope& m : env.columns) {
     requireFinite(m.abs_max, "maxima." + m.column);
     requireFinite(m.max, "maxima." + m.column);
     requireFinite(m.min, "maxima." + m.column);
-    maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t}, {"max", m.max}, {"t_max [s]", m.t_max},
+    maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t_abs}, {"max", m.max}, {"t_max [s]", m.t_max},
                         {"min", m.min}, {"t_min [s]", m.t_min}};
   }
   j["maxima"] = maxima;
@@ -226,7 +233,13 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra) {
 }
 
 std::string writeSummaryJson(const std::string& dir, const RunResult& r, const SummaryExtra& extra) {
-  const std::string text = summaryJsonText(r, extra);  // throws before anything is written
+  checkShape(r);
+  return writeSummaryJson(dir, r, extra, envelopeOf(r, Eigen::Vector3d::Zero(), 2));
+}
+
+std::string writeSummaryJson(const std::string& dir, const RunResult& r, const SummaryExtra& extra,
+                             const CaseEnvelope& env) {
+  const std::string text = summaryJsonText(r, extra, env);  // throws before anything is written
   ensureDir(dir);
   const std::string path = (fs::path(dir) / "summary.json").string();
   writeFileAtomic(path, text);

@@ -173,30 +173,16 @@ std::vector<double> staticWheelLoads(const Scene& scene) {
 }
 
 std::vector<std::string> wheelForceNotes(const Scene& scene, const RunResult& result, double fraction) {
+  return wheelForceNotes(scene, envelopeOf(result, scene.model.gravity, scene.model.structure.dim), fraction);
+}
+
+std::vector<std::string> wheelForceNotes(const Scene& scene, const CaseEnvelope& env, double fraction) {
   std::vector<std::string> notes;
   const std::vector<double> W = staticWheelLoads(scene);
-  if (W.empty() || result.rows.empty()) return notes;
-  const Eigen::Vector3d gdir = scene.model.gravity.normalized();
-  const int dim = scene.model.structure.dim;
-  auto column = [&](const std::string& name) {
-    const auto it = std::find(result.columns.begin(), result.columns.end(), name);
-    return it == result.columns.end() ? -1 : static_cast<int>(it - result.columns.begin());
-  };
-  for (std::size_t k = 0; k < W.size(); ++k) {
+  if (W.empty() || env.rows == 0) return notes;
+  for (std::size_t k = 0; k < W.size() && k < env.wheels.size(); ++k) {
     if (!(W[k] > 0)) continue;
-    std::vector<int> cols;
-    for (int c = 0; c < dim; ++c) cols.push_back(column("F_w" + std::to_string(k) + "_" + "xyz"[c] + " [N]"));
-    if (std::find(cols.begin(), cols.end(), -1) != cols.end()) return notes;  // no wheel force columns
-    double lowest = INFINITY, t_low = 0, s_low = 0;
-    for (const Eigen::VectorXd& row : result.rows) {
-      double N = 0;  // F_c is the force of the vehicle on the structure: > 0 along g in compression
-      for (int c = 0; c < dim; ++c) N += row(cols[c]) * gdir(c);
-      if (N < lowest) {
-        lowest = N;
-        t_low = row(0);
-        s_low = row(2);
-      }
-    }
+    const double lowest = env.wheels[k].min_normal, t_low = env.wheels[k].t, s_low = env.wheels[k].s;
     if (lowest >= fraction * W[k]) continue;
     notes.push_back("wheel " + std::to_string(k) + ": the normal contact force falls to " + num(lowest) + " N, " +
                     num(100 * lowest / W[k], 3) + " % of its static value " + num(W[k]) + " N, at t = " +

@@ -26,15 +26,16 @@ std::string fmt(double x, int digits = 6) {
 /// static_response.hpp): the summary's static deflections and DAF, the adequacy note of the
 /// kept modes, the note on a self weight released from rest. Returns the lines to print.
 std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedModel& model, const RunResult& result,
-                                           SummaryExtra& extra) {
+                                           const CaseEnvelope& env, SummaryExtra& extra) {
   std::vector<std::string> static_lines;
   const StaticResponse statics(model, scene.wheel_weights);
   for (std::size_t j = 0; j < scene.run.probes.size(); ++j) {
     if (scene.run.probes[j].quantity != Probe::Quantity::Displacement) continue;  // a DAF of deflections only
     const ProbeStatics st = statics.probe(scene.run.probes[j]);
-    if (!st.available || result.rows.empty() || !result.ok) continue;  // ratios of a full run only
-    const int col = static_cast<int>(3 + j);
-    const double daf = dynamicAmplification(result, col, st);
+    if (!st.available || env.rows == 0 || !result.ok) continue;  // ratios of a full run only
+    const ColumnEnvelope* col = 3 + j < result.columns.size() ? env.column(result.columns[3 + j]) : nullptr;
+    if (!col) continue;
+    const double daf = dynamicAmplification(*col, st);
     const std::string& lab = scene.run.probes[j].label;
     if (st.self_weight_applied) extra.numbers.push_back({lab + ": static self-weight [m]", st.self_weight});
     extra.numbers.push_back({lab + ": static vehicle envelope [m]", st.envelope});
@@ -51,9 +52,7 @@ std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedMode
                             " m and the DAF includes that vibration; \"initial\": {\"type\": \"static\"} starts "
                             "from the static equilibrium");
     if (st.self_weight_applied) {
-      double peak = 0;
-      for (const Eigen::VectorXd& row : result.rows) peak = std::max(peak, std::abs(row(col)));
-      const double total = peak / std::abs(st.self_weight + st.envelope);
+      const double total = col->abs_max / std::abs(st.self_weight + st.envelope);
       extra.numbers.push_back({lab + ": max|w| / |w_self + w_vehicle envelope|", total});
       line += ", max|w|/|w_self + envelope| = " + fmt(total, 4);
     }
@@ -106,12 +105,16 @@ std::string kindCounts(const ReducedModel& model) {
 }
 
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result) {
+  return reportRun(scene, model, result, envelopeOf(result, scene.model.gravity, scene.model.structure.dim));
+}
+
+RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& env) {
   RunReport report;
   // Plausibility warnings (the scene's, then the wheel forces'): in the summary's notes, on
   // stdout with the other notes and on stderr.
   std::vector<std::string>& warnings = report.warnings;
   warnings = scene.notes;
-  for (std::string& n : wheelForceNotes(scene, result, kWheelForceFraction)) warnings.push_back(std::move(n));
+  for (std::string& n : wheelForceNotes(scene, env, kWheelForceFraction)) warnings.push_back(std::move(n));
   result.notes.insert(result.notes.begin(), warnings.begin(), warnings.end());
 
   SummaryExtra& extra = report.extra;
@@ -147,7 +150,7 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
       extra.force_columns.push_back(c);
 
   // Static response of rail-point probes and the DAF (before writing, so they go in the summary).
-  report.static_lines = addStaticResponse(scene, model, result, extra);
+  report.static_lines = addStaticResponse(scene, model, result, env, extra);
   return report;
 }
 

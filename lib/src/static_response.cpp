@@ -172,10 +172,9 @@ ProbeStatics StaticResponse::probe(const Probe& p) const {
   return out;
 }
 
-double dynamicAmplification(const RunResult& result, int column, const ProbeStatics& st) {
-  if (!st.available || result.rows.empty()) return 0;
-  double peak = 0;
-  for (const Eigen::VectorXd& row : result.rows) peak = std::max(peak, std::abs(row(column) - st.self_weight));
+double dynamicAmplification(const ColumnEnvelope& column, const ProbeStatics& st) {
+  if (!st.available) return 0;
+  const double peak = std::max(std::abs(column.max - st.self_weight), std::abs(column.min - st.self_weight));
   return peak / std::abs(st.envelope);
 }
 

@@ -29,16 +29,17 @@ struct Row {
 };
 
 /// The row of a case: axis values, envelope, DAF ratios, smallest wheel force, status.
-Row caseRow(const SweepPlan& plan, std::size_t index, const RunResult* result, const RunReport* report,
+Row caseRow(const SweepPlan& plan, std::size_t index, const CaseEnvelope* env_p, const RunReport* report,
             const Scene* scene, bool ok, const std::string& message) {
   const Study& st = plan.study;
   Row row;
   const std::vector<std::size_t> vi = caseValueIndices(st, index);
   row.add("case", std::to_string(index));
   for (std::size_t k = 0; k < st.axes.size(); ++k) row.add(st.axes[k].key, st.axes[k].values[vi[k]]);
-  if (result && scene) {
-    const CaseEnvelope env = envelopeOf(*result, scene->model.gravity, scene->model.structure.dim);
+  if (env_p && scene) {
+    const CaseEnvelope& env = *env_p;
     for (const ColumnEnvelope& e : env.columns) {
+      if (e.column == "tau [-]" || e.column == "s [m]") continue;  // the travel, not a response
       row.add(e.column + " max", e.max);
       row.add(e.column + " max t [s]", e.t_max);
       row.add(e.column + " max s [m]", e.s_max);
@@ -101,13 +102,19 @@ bool runCase(const SweepPlan& plan, std::size_t index, ModelCache& models, const
       message = error;
       row = caseRow(plan, index, nullptr, nullptr, nullptr, false, message);
     } else {
-      RunResult result = simulate(*model, scene.run);
-      RunReport report = reportRun(scene, *model, result);
+      // The envelope is all a case keeps unless the study asks for the histories.
+      HistoryRecorder history;
+      EnvelopeRecorder extremes;
+      std::vector<RunObserver*> observers{&extremes};
+      if (st.keep_histories) observers.push_back(&history);
+      RunResult result = simulate(*model, scene.run, observers);
+      const CaseEnvelope env = envelopeOf(extremes, result.columns);
+      RunReport report = reportRun(scene, *model, result, env);
       ok = result.ok;
       message = result.message;
-      writeSummaryJson(tmp.string(), result, report.extra);
+      writeSummaryJson(tmp.string(), result, report.extra, env);
       if (st.keep_histories) writeHistoryCsv(tmp.string(), result);
-      row = caseRow(plan, index, &result, &report, &scene, ok, message);
+      row = caseRow(plan, index, &env, &report, &scene, ok, message);
       probe_columns = report.extra.probe_columns;
     }
   } catch (const std::exception& e) {

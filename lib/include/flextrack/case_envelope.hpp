@@ -1,10 +1,13 @@
 #pragma once
 /// @file
-/// The envelope of one run, as a sweep tabulates it: for every history column its largest and
-/// smallest value with the time and the vehicle position s where each first occurs, and the
-/// smallest normal wheel contact force (negative: the rail would have to pull the wheel down,
-/// i.e. the wheel lifts off). Computed from a full RunResult history today; the one place to
-/// swap for an envelope-only observer of the run loop (issue 10 item 6).
+/// The envelope of one run: for every output column but the time its largest and smallest
+/// value (and largest |value|) with the time and the vehicle position s where each first
+/// occurs, the number of rows and the first and last time, and the smallest normal contact
+/// force of each wheel (negative: the rail would have to pull the wheel down, i.e. the wheel
+/// lifts off). What summary.json's maxima, the DAF, the wheel-force notes (reportRun) and a
+/// sweep's table row are made of. A sweep case takes it from an EnvelopeRecorder of the run
+/// loop (no history in memory); `flextrack run`, which keeps the history, from the rows. The
+/// two give the same doubles (tests/observers_test.cpp, tests/study_test.cpp).
 
 #include <Eigen/Core>
 #include <string>
@@ -15,26 +18,34 @@
 
 namespace flextrack {
 
-// ColumnEnvelope (one column's extremes, their times and s) is the run loop's, observers.hpp;
-// envelopeOf fills all but its abs_max and t_abs.
-
 /// Envelope of a run.
 struct CaseEnvelope {
-  std::vector<ColumnEnvelope> columns;  ///< every column but t, tau and s, in history order
-  /// The smallest normal contact force over every wheel and output time: F_c . g/|g| (the force
-  /// of the vehicle on the structure along gravity, > 0 in compression). Only with gravity and
-  /// wheel-force columns.
+  long rows = 0;                        ///< output rows seen
+  double t_first = 0, t_last = 0;       ///< their first and last time [s]
+  std::vector<ColumnEnvelope> columns;  ///< every column but "t [s]", in history order
+  /// The smallest normal contact force of each wheel over the output rows: F_c . g/|g| (the
+  /// force of the vehicle on the structure along gravity, > 0 in compression). Only with
+  /// gravity and wheel-force columns (output.wheel_forces); else empty.
+  std::vector<WheelEnvelope> wheels;
+  /// The smallest of those over every wheel (the first wheel on ties).
   bool has_wheel_force = false;
   double min_wheel_force = 0;       ///< [N]
   double t_min_wheel_force = 0;     ///< [s]
   double s_min_wheel_force = 0;     ///< [m]
   int min_force_wheel = -1;         ///< which wheel
   bool liftOff() const { return has_wheel_force && min_wheel_force < 0; }
+  /// The envelope of column `name`, or nullptr.
+  const ColumnEnvelope* column(const std::string& name) const;
 };
 
-/// Envelope of `result` (its rows so far if the run failed; empty if it has none).
+/// Envelope of `result`'s rows (its rows so far if the run failed; no rows: empty).
 /// @param gravity the scene's gravity [m/s^2] (ModelSpec::gravity), for the normal direction
 /// @param dim 2 or 3: wheel force columns F_w<k>_x, _y (, _z) [N]
 CaseEnvelope envelopeOf(const RunResult& result, const Eigen::Vector3d& gravity, int dim);
+
+/// Envelope kept by `recorder` during the run whose RunResult::columns are `columns`. The
+/// wheels' forces are the recorder's (the contact forces the F_w columns print), kept only
+/// when those columns are in the history, as envelopeOf(RunResult) does.
+CaseEnvelope envelopeOf(const EnvelopeRecorder& recorder, const std::vector<std::string>& columns);
 
 }  // namespace flextrack

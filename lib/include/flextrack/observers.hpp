@@ -22,6 +22,7 @@
 /// x is valid during the call only (references into the stepper's buffers).
 
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -106,6 +107,13 @@ struct ColumnEnvelope {
   double max = 0, t_max = 0, s_max = 0;  ///< largest value, its time [s] and vehicle position s [m]
   double min = 0, t_min = 0, s_min = 0;  ///< smallest value, its time and s
   double abs_max = 0, t_abs = 0;         ///< largest |value| and its time [s]
+  /// Take the value v of row (t, s) into account; `first`: the run's first row.
+  void add(double v, double t, double s, bool first) {
+    const double a = std::abs(v);
+    if (first || a > abs_max) abs_max = a, t_abs = t;
+    if (first || v > max) max = v, t_max = t, s_max = s;
+    if (first || v < min) min = v, t_min = t, s_min = s;
+  }
 };
 
 /// Smallest normal force of one wheel over the output rows (contactNormal()).
@@ -125,6 +133,8 @@ class EnvelopeRecorder final : public RunObserver {
   /// One per wheel; empty when the scene has no gravity (contactNormal() is zero).
   const std::vector<WheelEnvelope>& wheels() const { return wheels_; }
   long rows() const { return rows_; }
+  double tFirst() const { return t_first_; }  ///< time of the first row [s] (0 before any)
+  double tLast() const { return t_last_; }    ///< time of the last row [s]
 
  private:
   std::vector<ColumnEnvelope> columns_;
@@ -132,6 +142,7 @@ class EnvelopeRecorder final : public RunObserver {
   Eigen::Vector3d normal_ = Eigen::Vector3d::Zero();
   int dim_ = 2;
   long rows_ = 0;
+  double t_first_ = 0, t_last_ = 0;
 };
 
 }  // namespace flextrack

@@ -56,12 +56,22 @@ std::string writeHistoryCsv(const std::string& dir, const RunResult& result);
 /// Python module parses it). @throws std::invalid_argument on a non-finite number.
 std::string summaryJsonText(const RunResult& result, const SummaryExtra& extra);
 
+struct CaseEnvelope;  // case_envelope.hpp
+
+/// The same from the run's envelope (rows, first and last time, the per-column maxima) instead
+/// of its rows, for a run that kept none (a sweep case with an EnvelopeRecorder). The envelope
+/// of the rows gives the text of summaryJsonText(result, extra).
+std::string summaryJsonText(const RunResult& result, const SummaryExtra& extra, const CaseEnvelope& envelope);
+
 /// Write DIR/summary.json: "complete", "message", steps and solver counters, wall and build
 /// seconds, terms used, per-column maxima with times, velocity jumps, energy balance, notes,
 /// and `extra`. @return the path written.
 /// @throws std::invalid_argument on a non-finite number; std::runtime_error on I/O failure.
 std::string writeSummaryJson(const std::string& dir, const RunResult& result,
                              const SummaryExtra& extra);
+/// The same from the run's envelope (summaryJsonText(result, extra, envelope)).
+std::string writeSummaryJson(const std::string& dir, const RunResult& result, const SummaryExtra& extra,
+                             const CaseEnvelope& envelope);
 
 /// True if a `gnuplot` executable is on PATH.
 bool gnuplotAvailable();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "flextrack/case_envelope.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 
@@ -28,5 +29,8 @@ std::vector<double> staticWheelLoads(const Scene& scene);
 /// near that time. Empty when the run has no wheel force columns or no gravity.
 /// @param fraction threshold in (0, 1), e.g. 0.1 for 10 %.
 std::vector<std::string> wheelForceNotes(const Scene& scene, const RunResult& result, double fraction = 0.1);
+
+/// The same from the run's envelope (its wheels' smallest normal forces, case_envelope.hpp).
+std::vector<std::string> wheelForceNotes(const Scene& scene, const CaseEnvelope& envelope, double fraction = 0.1);
 
 }  // namespace flextrack

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "flextrack/case_envelope.hpp"
 #include "flextrack/output.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
@@ -47,5 +48,9 @@ std::string kindCounts(const ReducedModel& model);
 /// plausibility warnings at the front of result.notes.
 /// @throws std::invalid_argument as StaticResponse on an inconsistent model.
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result);
+
+/// The same from the run's envelope (a run that kept no rows: a sweep case); the envelope of
+/// result's rows (envelopeOf) gives reportRun(scene, model, result).
+RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& envelope);
 
 }  // namespace flextrack

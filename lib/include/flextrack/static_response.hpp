@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "flextrack/observers.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 #include "flextrack/sparse_cholesky.hpp"
@@ -72,7 +73,9 @@ class StaticResponse {
 
 /// DAF of a probe column of a run: max over the rows of |w(t) - w_self| / |envelope|, the
 /// dynamic response over the crossing against the largest static response over all vehicle
-/// positions (0 if `st` is not available or the run has no rows).
-double dynamicAmplification(const RunResult& result, int column, const ProbeStatics& st);
+/// positions (0 if `st` is not available). From the column's extremes: |w - w_self| is largest
+/// at the largest or the smallest w (rounded subtraction is monotone), so this is the maximum
+/// over the rows to the bit.
+double dynamicAmplification(const ColumnEnvelope& column, const ProbeStatics& st);
 
 }  // namespace flextrack
