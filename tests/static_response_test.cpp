@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <memory>
 #include <string>
+#include <thread>
 
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
@@ -179,4 +181,32 @@ BOOST_AUTO_TEST_CASE(four_axle_envelope_against_hand_computation) {
   BOOST_TEST(st.envelope == -best, boost::test_tools::tolerance(1e-6));
   BOOST_TEST(std::abs(st.envelope_s - best_s) < 0.01);
   BOOST_TEST(best > centred * 1.001);
+}
+
+// A StaticStiffness shared by several StaticResponse (the cases of a sweep on one model) is
+// factorised once, on first use, and gives each of them the ProbeStatics an own one gives,
+// to the bit; four threads using one at once get the same numbers (the solves serialised).
+BOOST_AUTO_TEST_CASE(a_shared_static_stiffness_is_factorised_once_and_gives_the_same_statics) {
+  const flextrack::Scene scene = flextrack::loadScene(std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/example1.json");
+  const flextrack::ReducedModel model(scene.model);
+  auto shared = std::make_shared<const flextrack::StaticStiffness>(model);
+  const flextrack::StaticResponse own(model, scene.wheel_weights);
+  std::vector<flextrack::ProbeStatics> got(4);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < 4; ++t)
+    pool.emplace_back([&, t] {
+      const flextrack::StaticResponse one(model, scene.wheel_weights, shared);
+      got[t] = one.probe(scene.run.probes.at(0));
+    });
+  for (std::thread& t : pool) t.join();
+  const flextrack::ProbeStatics ref = own.probe(scene.run.probes.at(0));
+  BOOST_REQUIRE_MESSAGE(ref.available, ref.reason);
+  for (const flextrack::ProbeStatics& g : got) {
+    BOOST_TEST(g.available);
+    BOOST_TEST(g.self_weight == ref.self_weight);
+    BOOST_TEST(g.envelope == ref.envelope);
+    BOOST_TEST(g.envelope_s == ref.envelope_s);
+    BOOST_TEST(g.reduced == ref.reduced);
+  }
+  BOOST_TEST(shared->factorisations() == 1);
 }

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,29 +66,36 @@ std::vector<ModeShares> modeShares(const FeModel& body, const Modes& m, const Tr
   const int n_modes = static_cast<int>(m.phi.cols());
   std::vector<ModeShares> out(n_modes);
   const Eigen::VectorXd diag = body.M.diagonal();
-  for (int node = 0; node < body.numNodes(); ++node) {
-    // Mean diagonal mass of the node's free translations and rotations.
-    double mt = 0, mr = 0;
+  // Per node: its DOF of each component and the mean diagonal mass of its free translations
+  // and rotations. Then one mode at a time, reading a column of phi in order (the sums over
+  // the nodes are formed in the same order as before, node by node).
+  const int nn = body.numNodes();
+  std::vector<std::array<int, 6>> dofs(nn);
+  std::vector<double> mt(nn, 0.0), mr(nn, 0.0);
+  for (int node = 0; node < nn; ++node) {
     int nt = 0, nr = 0;
     for (int c = 0; c < 6; ++c) {
-      const int d = body.dof(node, c);
+      const int d = dofs[node][c] = body.dof(node, c);
       if (d < 0) continue;
-      (c < 3 ? mt : mr) += diag(d);
+      (c < 3 ? mt[node] : mr[node]) += diag(d);
       ++(c < 3 ? nt : nr);
     }
-    if (nt > 0) mt /= nt;
-    if (nr > 0) mr /= nr;
-    for (int j = 0; j < n_modes; ++j) {
+    if (nt > 0) mt[node] /= nt;
+    if (nr > 0) mr[node] /= nr;
+  }
+  for (int j = 0; j < n_modes; ++j) {
+    const double* phi = m.phi.col(j).data();
+    ModeShares& s = out[j];
+    for (int node = 0; node < nn; ++node) {
       Eigen::Vector3d u = Eigen::Vector3d::Zero(), r = Eigen::Vector3d::Zero();
       for (int c = 0; c < 6; ++c) {
-        const int d = body.dof(node, c);
-        if (d >= 0) (c < 3 ? u(c) : r(c - 3)) = m.phi(d, j);
+        const int d = dofs[node][c];
+        if (d >= 0) (c < 3 ? u(c) : r(c - 3)) = phi[d];
       }
-      ModeShares& s = out[j];
-      s.axial += mt * std::pow(u.dot(frame.along), 2);
-      s.transverse += mt * std::pow(u.dot(frame.normal), 2) + mr * std::pow(r.dot(frame.lateral), 2);
-      s.lateral += mt * std::pow(u.dot(frame.lateral), 2) + mr * std::pow(r.dot(frame.normal), 2);
-      s.torsion += mr * std::pow(r.dot(frame.along), 2);
+      s.axial += mt[node] * std::pow(u.dot(frame.along), 2);
+      s.transverse += mt[node] * std::pow(u.dot(frame.normal), 2) + mr[node] * std::pow(r.dot(frame.lateral), 2);
+      s.lateral += mt[node] * std::pow(u.dot(frame.lateral), 2) + mr[node] * std::pow(r.dot(frame.normal), 2);
+      s.torsion += mr[node] * std::pow(r.dot(frame.along), 2);
     }
   }
   for (ModeShares& s : out) {
@@ -103,7 +111,10 @@ std::vector<ModeShares> modeShares(const FeModel& body, const Modes& m, const Tr
 }
 
 std::vector<ModeKind> modeKinds(const FeModel& body, const Modes& m, const TrackFrame& frame) {
-  const std::vector<ModeShares> shares = modeShares(body, m, frame);
+  return modeKinds(m, modeShares(body, m, frame));
+}
+
+std::vector<ModeKind> modeKinds(const Modes& m, const std::vector<ModeShares>& shares) {
   std::vector<ModeKind> out(shares.size());
   for (std::size_t j = 0; j < shares.size(); ++j) {
     const int i = static_cast<int>(j);

@@ -154,8 +154,8 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
                     ? lowestModes(s1, spec_.structure_modes)  // rigid-body count from the geometry
                     : lowestModesOfKinds(s1, spec_.structure_modes, spec_.structure_mode_kinds, frame);
     progressPhase("mode kinds and constant blocks");
-    kinds1_ = modeKinds(s1, modes1_, frame);
     shares1_ = modeShares(s1, modes1_, frame);
+    kinds1_ = modeKinds(modes1_, shares1_);
   }
   m1_ = static_cast<int>(modes1_.lambda.size());
 

@@ -26,9 +26,10 @@ std::string fmt(double x, int digits = 6) {
 /// static_response.hpp): the summary's static deflections and DAF, the adequacy note of the
 /// kept modes, the note on a self weight released from rest. Returns the lines to print.
 std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedModel& model, const RunResult& result,
-                                           const CaseEnvelope& env, SummaryExtra& extra) {
+                                           const CaseEnvelope& env, std::shared_ptr<const StaticStiffness> stiffness,
+                                           SummaryExtra& extra) {
   std::vector<std::string> static_lines;
-  const StaticResponse statics(model, scene.wheel_weights);
+  const StaticResponse statics(model, scene.wheel_weights, std::move(stiffness));
   for (std::size_t j = 0; j < scene.run.probes.size(); ++j) {
     if (scene.run.probes[j].quantity != Probe::Quantity::Displacement) continue;  // a DAF of deflections only
     const ProbeStatics st = statics.probe(scene.run.probes[j]);
@@ -108,7 +109,8 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
   return reportRun(scene, model, result, envelopeOf(result, scene.model.gravity, scene.model.structure.dim));
 }
 
-RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& env) {
+RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& env,
+                    std::shared_ptr<const StaticStiffness> stiffness) {
   RunReport report;
   // Plausibility warnings (the scene's, then the wheel forces'): in the summary's notes, on
   // stdout with the other notes and on stderr.
@@ -150,7 +152,7 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
       extra.force_columns.push_back(c);
 
   // Static response of rail-point probes and the DAF (before writing, so they go in the summary).
-  report.static_lines = addStaticResponse(scene, model, result, env, extra);
+  report.static_lines = addStaticResponse(scene, model, result, env, std::move(stiffness), extra);
   return report;
 }
 

@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
 
 namespace flextrack {
@@ -45,28 +46,73 @@ double ProbeStatics::reducedError() const {
   return envelope != 0 ? std::abs(reduced - envelope) / std::abs(envelope) : 0.0;
 }
 
-StaticResponse::StaticResponse(const ReducedModel& model, std::vector<double> wheel_weights)
-    : model_(model), weights_(std::move(wheel_weights)) {
-  const ModelSpec& spec = model.spec();
-  if (spec.gravity.norm() == 0) {
+struct StaticStiffness::Impl {
+  const ReducedModel& model;
+  std::once_flag once;
+  std::string reason;
+  SparseCholesky chol;  ///< of the full K (supported structure: positive definite)
+  Eigen::VectorXd u_self;  ///< K^-1 F_self (empty if the self weight is not applied)
+  std::mutex solve_mutex;
+  int factorisations = 0;
+
+  void factorise() {
+    const ModelSpec& spec = model.spec();
+    if (spec.gravity.norm() == 0) {
+      reason = "no gravity: the vehicle has no static weight";
+    } else if (model.structureModes().rigid > 0) {
+      reason = "the structure is free (rigid-body modes): it has no static deflection";
+    } else if (spec.structure_given) {
+      reason = "the structure is given by its modes (modal input): no stiffness matrix for the influence lines";
+    }
+    if (!reason.empty()) return;
+    const Eigen::SparseMatrix<double> lower = spec.structure.K.triangularView<Eigen::Lower>();
+    ++factorisations;
+    if (!chol.factorize(lower)) {
+      reason = "the structure's stiffness could not be factorised (not positive definite: a mechanism?)";
+      return;
+    }
+    if (spec.structure_gravity) {
+      u_self = gravityLoad(spec.structure, spec.gravity);
+      chol.solveInPlace(u_self);
+    }
+  }
+};
+
+StaticStiffness::StaticStiffness(const ReducedModel& model) : impl_(new Impl{model, {}, {}, {}, {}, {}, 0}) {}
+StaticStiffness::~StaticStiffness() = default;
+
+const std::string& StaticStiffness::reason() const {
+  std::call_once(impl_->once, [this] { impl_->factorise(); });
+  return impl_->reason;
+}
+
+void StaticStiffness::solveInPlace(Eigen::VectorXd& b) const {
+  if (!reason().empty()) throw std::logic_error("StaticStiffness::solveInPlace: " + impl_->reason);
+  std::lock_guard<std::mutex> lock(impl_->solve_mutex);
+  impl_->chol.solveInPlace(b);
+}
+
+const Eigen::VectorXd& StaticStiffness::selfWeight() const {
+  if (!reason().empty()) throw std::logic_error("StaticStiffness::selfWeight: " + impl_->reason);
+  return impl_->u_self;
+}
+
+int StaticStiffness::factorisations() const {
+  reason();
+  return impl_->factorisations;
+}
+
+StaticResponse::StaticResponse(const ReducedModel& model, std::vector<double> wheel_weights,
+                               std::shared_ptr<const StaticStiffness> stiffness)
+    : model_(model), weights_(std::move(wheel_weights)), stiffness_(std::move(stiffness)) {
+  // The vehicle's reasons first where the structure's do not come before them (no gravity).
+  if (model.spec().gravity.norm() == 0) {
     reason_ = "no gravity: the vehicle has no static weight";
   } else if (weights_.empty() || static_cast<int>(weights_.size()) != model.contact().numWheels()) {
     reason_ = "the wheel loads of this vehicle type are not known statically (point_mass and wheels vehicles only)";
-  } else if (model.structureModes().rigid > 0) {
-    reason_ = "the structure is free (rigid-body modes): it has no static deflection";
-  } else if (spec.structure_given) {
-    reason_ = "the structure is given by its modes (modal input): no stiffness matrix for the influence lines";
   }
   if (!reason_.empty()) return;
-  const Eigen::SparseMatrix<double> lower = spec.structure.K.triangularView<Eigen::Lower>();
-  if (!chol_.factorize(lower)) {
-    reason_ = "the structure's stiffness could not be factorised (not positive definite: a mechanism?)";
-    return;
-  }
-  if (spec.structure_gravity) {
-    u_self_ = gravityLoad(spec.structure, spec.gravity);
-    chol_.solveInPlace(u_self_);
-  }
+  if (!stiffness_) stiffness_ = std::make_shared<const StaticStiffness>(model);
 }
 
 StaticResponse::~StaticResponse() = default;
@@ -91,19 +137,21 @@ ProbeStatics StaticResponse::probe(const Probe& p) const {
     out.reason = "not a rail-point probe";
     return out;
   }
-  if (!reason_.empty()) {
-    out.reason = reason_;
+  const std::string& why = reason_.empty() ? stiffness_->reason() : reason_;
+  if (!why.empty()) {
+    out.reason = why;
     return out;
   }
   const Eigen::VectorXd e = probeLoad(model_, p);
   Eigen::VectorXd u = e;
-  chol_.solveInPlace(u);
+  stiffness_->solveInPlace(u);
   if (!u.allFinite()) {
     out.reason = "the static solve gave a non-finite deflection";
     return out;
   }
-  out.self_weight_applied = u_self_.size() > 0;
-  if (out.self_weight_applied) out.self_weight = e.dot(u_self_);
+  const Eigen::VectorXd& u_self = stiffness_->selfWeight();
+  out.self_weight_applied = u_self.size() > 0;
+  if (out.self_weight_applied) out.self_weight = e.dot(u_self);
 
   // Envelope: between breakpoints w(s) is a cubic; fit it through 4 values and take its
   // stationary points, so the maximum is exact (not sampled).

@@ -109,7 +109,7 @@ bool runCase(const SweepPlan& plan, std::size_t index, ModelCache& models, const
       if (st.keep_histories) observers.push_back(&history);
       RunResult result = simulate(*model, scene.run, observers);
       const CaseEnvelope env = envelopeOf(extremes, result.columns);
-      RunReport report = reportRun(scene, *model, result, env);
+      RunReport report = reportRun(scene, *model, result, env, models.statics(g));
       ok = result.ok;
       message = result.message;
       writeSummaryJson(tmp.string(), result, report.extra, env);

@@ -281,6 +281,7 @@ std::shared_ptr<const ReducedModel> ModelCache::acquire(std::size_t group, std::
       std::shared_ptr<const ReducedModel> donor = donors_[g.structure];
       if (donor) structure_lock.unlock();
       e.model = std::make_shared<const ReducedModel>(std::move(scene.model), donor.get());
+      e.statics = std::make_shared<const StaticStiffness>(*e.model);  // factorised on first use
       if (!donor) donors_[g.structure] = e.model;
       std::lock_guard<std::mutex> count(count_mutex_);
       ++built_;
@@ -293,10 +294,19 @@ std::shared_ptr<const ReducedModel> ModelCache::acquire(std::size_t group, std::
   return e.model;
 }
 
+std::shared_ptr<const StaticStiffness> ModelCache::statics(std::size_t group) {
+  Entry& e = *entries_.at(group);
+  std::lock_guard<std::mutex> lock(e.mutex);
+  return e.statics;
+}
+
 void ModelCache::release(std::size_t group) {
   Entry& e = *entries_.at(group);
   std::lock_guard<std::mutex> lock(e.mutex);
-  if (e.remaining > 0 && --e.remaining == 0) e.model.reset();
+  if (e.remaining > 0 && --e.remaining == 0) {
+    e.statics.reset();  // it refers to the model
+    e.model.reset();
+  }
 }
 
 std::size_t ModelCache::built() const {

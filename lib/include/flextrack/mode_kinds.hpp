@@ -52,6 +52,8 @@ std::vector<ModeShares> modeShares(const FeModel& body, const Modes& m, const Tr
 /// Kind of every mode: Rigid for the first m.rigid, ZeroEnergy for the next m.zero_energy,
 /// else the dominant share.
 std::vector<ModeKind> modeKinds(const FeModel& body, const Modes& m, const TrackFrame& frame);
+/// The same from the shares modeShares(body, m, frame) already gave.
+std::vector<ModeKind> modeKinds(const Modes& m, const std::vector<ModeShares>& shares);
 
 /// Modes chosen by kind: the rigid and zero-energy modes, then the lowest `count` flexible modes
 /// whose kind is among `kinds`, picked from the lowest min(n, 3 count + 6) modes of the body

@@ -6,6 +6,7 @@
 /// Shared by `flextrack run` and `flextrack sweep` so that a sweep case's summary.json is the
 /// one `flextrack run` writes for the same scene.
 
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
+#include "flextrack/static_response.hpp"
 
 namespace flextrack {
 
@@ -50,7 +52,9 @@ std::string kindCounts(const ReducedModel& model);
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result);
 
 /// The same from the run's envelope (a run that kept no rows: a sweep case); the envelope of
-/// result's rows (envelopeOf) gives reportRun(scene, model, result).
-RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& envelope);
+/// result's rows (envelopeOf) gives reportRun(scene, model, result). `stiffness`: the model's
+/// StaticStiffness when the caller shares one between runs (a sweep's cases), else nullptr.
+RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& envelope,
+                    std::shared_ptr<const StaticStiffness> stiffness = nullptr);
 
 }  // namespace flextrack

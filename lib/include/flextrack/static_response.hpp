@@ -45,12 +45,41 @@ struct ProbeStatics {
   double reducedError() const;
 };
 
-/// Factorises the full FE stiffness of the structure once; then probe() costs one solve.
+/// The structure's part of StaticResponse: the sparse Cholesky of the full FE stiffness and the
+/// self-weight deflection, made on first use (a run without rail-point probes never factorises)
+/// and then shared: the cases of a sweep on one model use one (ModelCache). Thread safe: the
+/// factorisation is made once, solves are serialised (the CHOLMOD workspace is per factor).
+class StaticStiffness {
+ public:
+  /// `model` must outlive this object.
+  explicit StaticStiffness(const ReducedModel& model);
+  ~StaticStiffness();
+  StaticStiffness(const StaticStiffness&) = delete;
+  StaticStiffness& operator=(const StaticStiffness&) = delete;
+  /// Why there is no static solution, "" when there is: no gravity, a free structure, modal
+  /// input, or a stiffness that would not factorise. Factorises on the first call.
+  const std::string& reason() const;
+  /// K^-1 b in place. @pre reason() is empty.
+  void solveInPlace(Eigen::VectorXd& b) const;
+  /// K^-1 F_self, empty if the self weight is not applied. @pre reason() is empty.
+  const Eigen::VectorXd& selfWeight() const;
+  /// Factorisations made (0 or 1), for tests of the sharing.
+  int factorisations() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Static deflections at the rail-point probes of one vehicle: probe() costs one solve with the
+/// structure's StaticStiffness.
 class StaticResponse {
  public:
   /// @param wheel_weights the static weight of each wheel [N] (along the gravity direction),
   ///   Scene::wheel_weights; empty: the vehicle's wheel loads are unknown (no envelope).
-  StaticResponse(const ReducedModel& model, std::vector<double> wheel_weights);
+  /// @param stiffness the model's StaticStiffness when one is shared, else nullptr (own one).
+  StaticResponse(const ReducedModel& model, std::vector<double> wheel_weights,
+                 std::shared_ptr<const StaticStiffness> stiffness = nullptr);
   ~StaticResponse();
   StaticResponse(const StaticResponse&) = delete;
   StaticResponse& operator=(const StaticResponse&) = delete;
@@ -66,9 +95,8 @@ class StaticResponse {
  private:
   const ReducedModel& model_;
   std::vector<double> weights_;
-  std::string reason_;  ///< non-empty: no probe is available, and why
-  SparseCholesky chol_;  ///< of the full K (supported structure: positive definite)
-  Eigen::VectorXd u_self_;  ///< K^-1 F_self (empty if the self weight is not applied)
+  std::string reason_;  ///< non-empty: no probe is available (the vehicle's part), and why
+  std::shared_ptr<const StaticStiffness> stiffness_;
 };
 
 /// DAF of a probe column of a run: max over the rows of |w(t) - w_self| / |envelope|, the

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "flextrack/reduced_model.hpp"
+#include "flextrack/static_response.hpp"
 #include "flextrack/study.hpp"
 
 namespace flextrack {
@@ -58,6 +59,9 @@ class ModelCache {
   ModelCache(const SweepPlan& plan, std::vector<std::size_t> cases_to_run);
   /// The model of `group`; empty with `error` set if it could not be built.
   std::shared_ptr<const ReducedModel> acquire(std::size_t group, std::string& error);
+  /// The static stiffness of `group`'s model (the influence lines of the DAF), shared by its
+  /// cases: factorised by the first case that needs it. Empty before acquire() built the model.
+  std::shared_ptr<const StaticStiffness> statics(std::size_t group);
   /// One case of `group` is done (the model is dropped after its last case).
   void release(std::size_t group);
   /// Models built so far (for reports and the reuse test).
@@ -69,6 +73,7 @@ class ModelCache {
   struct Entry {
     std::mutex mutex;
     std::shared_ptr<const ReducedModel> model;
+    std::shared_ptr<const StaticStiffness> statics;  ///< of model
     std::string error;
     bool tried = false;
     std::size_t remaining = 0;
