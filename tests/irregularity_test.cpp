@@ -13,6 +13,7 @@
 #include <numbers>
 
 #include "common/fixtures.hpp"
+#include "common/run_columns.hpp"
 #include "flextrack/errors.hpp"
 #include "flextrack/irregularity.hpp"
 #include "flextrack/scene.hpp"
@@ -24,13 +25,6 @@ using namespace flextrack;
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-int column(const RunResult& r, const std::string& stem) {
-  for (size_t c = 0; c < r.columns.size(); ++c)
-    if (r.columns[c].rfind(stem, 0) == 0) return static_cast<int>(c);
-  BOOST_FAIL("no column " + stem);
-  return -1;
-}
 
 // A planar sprung mass: wheel node 0 (mass mw) at (x0, 0) on the rail, body node 1 (mass M)
 // at (x0, 1), joined by springs kx (along x) and ky (along y). Held at the wheel, the body has

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "common/fixtures.hpp"
+#include "common/run_columns.hpp"
 #include "flextrack/simulation.hpp"
 
 using namespace flextrack;
@@ -15,13 +16,6 @@ using namespace flextrack;
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-int column(const RunResult& r, const std::string& stem) {
-  for (size_t c = 0; c < r.columns.size(); ++c)
-    if (r.columns[c].rfind(stem, 0) == 0) return static_cast<int>(c);
-  BOOST_FAIL("no column " + stem);
-  return -1;
-}
 
 // A point mass at x0 on a rail along the whole of a pinned-pinned testBeam2d (the common
 // scene of these tests).
