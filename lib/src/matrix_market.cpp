@@ -12,12 +12,14 @@
 
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -38,6 +40,22 @@ std::vector<std::string> tokens(const std::string& line) {
   std::string w;
   while (is >> w) t.push_back(w);
   return t;
+}
+
+/// The whitespace-separated fields of `line` as views into it, without allocating: at most
+/// `max` are stored in `out`; returns how many there are (possibly more than `max`). The data
+/// lines of a 1e6-DOF export are tens of millions: an istringstream per line was 14 MB/s.
+std::size_t fields(const std::string& line, std::string_view* out, std::size_t max) {
+  std::size_t n = 0, i = 0;
+  const std::size_t len = line.size();
+  for (;;) {
+    while (i < len && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (i == len) return n;
+    const std::size_t b = i;
+    while (i < len && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    if (n < max) out[n] = std::string_view(line.data() + b, i - b);
+    ++n;
+  }
 }
 
 bool blank(const std::string& line) {
@@ -77,18 +95,18 @@ class LineReader {
   int line_no_ = 0;
 };
 
-long long parseInt(const LineReader& r, const std::string& tok, const char* what) {
+long long parseInt(const LineReader& r, std::string_view tok, const char* what) {
   long long v = 0;
   const char* b = tok.data();
   const char* e = tok.data() + tok.size();
   if (b != e && *b == '+') ++b;
   const auto res = std::from_chars(b, e, v);
   if (res.ec != std::errc() || res.ptr != e)
-    r.fail(std::string("expected an integer ") + what + ", got '" + tok + "'");
+    r.fail(std::string("expected an integer ") + what + ", got '" + std::string(tok) + "'");
   return v;
 }
 
-double parseReal(const LineReader& r, const std::string& tok, bool integer_field) {
+double parseReal(const LineReader& r, std::string_view tok, bool integer_field) {
   if (integer_field) return static_cast<double>(parseInt(r, tok, "value (field 'integer')"));
   double v = 0;
   const char* b = tok.data();
@@ -96,9 +114,9 @@ double parseReal(const LineReader& r, const std::string& tok, bool integer_field
   if (b != e && *b == '+') ++b;
   const auto res = std::from_chars(b, e, v);
   if (res.ec == std::errc::result_out_of_range)
-    r.fail("value '" + tok + "' is out of the range of double (expected a finite real)");
-  if (res.ec != std::errc() || res.ptr != e) r.fail("expected a real value, got '" + tok + "'");
-  if (!std::isfinite(v)) r.fail("expected a finite real value, got '" + tok + "'");
+    r.fail("value '" + std::string(tok) + "' is out of the range of double (expected a finite real)");
+  if (res.ec != std::errc() || res.ptr != e) r.fail("expected a real value, got '" + std::string(tok) + "'");
+  if (!std::isfinite(v)) r.fail("expected a finite real value, got '" + std::string(tok) + "'");
   return v;
 }
 
@@ -163,24 +181,25 @@ Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
     if (static_cast<long long>(entries.size()) == count)
       r.fail("more entries than the " + std::to_string(count) + " announced at line " +
              std::to_string(size_line) + ", got '" + line + "'");
-    const auto t = tokens(line);
+    std::string_view t[3];
+    const std::size_t nt = fields(line, t, 3);
     Entry e{};
     e.line = r.lineNo();
     if (coordinate) {
-      if (t.size() != 3) r.fail("expected 'row col value', got '" + line + "'");
+      if (nt != 3) r.fail("expected 'row col value', got '" + line + "'");
       e.row = parseInt(r, t[0], "row index");
       e.col = parseInt(r, t[1], "column index");
       if (e.row < 1 || e.row > rows || e.col < 1 || e.col > cols)
-        r.fail("index (" + t[0] + ", " + t[1] + ") is out of range, expected rows 1.." +
+        r.fail("index (" + std::string(t[0]) + ", " + std::string(t[1]) + ") is out of range, expected rows 1.." +
                std::to_string(rows) + " and columns 1.." + std::to_string(cols));
       if (symmetric && e.row < e.col)
-        r.fail("entry (" + t[0] + ", " + t[1] +
+        r.fail("entry (" + std::string(t[0]) + ", " + std::string(t[1]) +
                ") is above the diagonal; a symmetric file stores the lower triangle (row >= col)");
       e.row -= 1;
       e.col -= 1;
       e.value = parseReal(r, t[2], integer);
     } else {
-      if (t.size() != 1) r.fail("expected one value per line (array format), got '" + line + "'");
+      if (nt != 1) r.fail("expected one value per line (array format), got '" + line + "'");
       e.row = ai;
       e.col = aj;
       e.value = parseReal(r, t[0], integer);

@@ -190,6 +190,24 @@ int measure(const std::string& dir, int m1, int steps) {
 
 }  // namespace
 
+/// `read DIR`: the time of each file's reader alone (readMatrixMarket of K and M, then the
+/// whole readFeModel with its mesh and checks), for the text readers' cost at size.
+int readOnly(const std::string& dir) {
+  Clock::time_point t = Clock::now();
+  const Eigen::SparseMatrix<double> K = readMatrixMarket(dir + "/K.mtx");
+  const double k_s = secondsSince(t);
+  t = Clock::now();
+  const Eigen::SparseMatrix<double> M = readMatrixMarket(dir + "/M.mtx");
+  const double m_s = secondsSince(t);
+  t = Clock::now();
+  const FeModel deck = readFeModel(dir + "/M.mtx", dir + "/K.mtx", dir + "/mesh.json");
+  const double all_s = secondsSince(t);
+  std::printf("read %s: K.mtx %.2f s (%ld nonzeros), M.mtx %.2f s (%ld), readFeModel %.2f s (%d DOFs), peak RSS %.2f GB\n",
+              dir.c_str(), k_s, static_cast<long>(K.nonZeros()), m_s, static_cast<long>(M.nonZeros()), all_s,
+              deck.numDofs(), peakRssBytes() / 1e9);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   try {
     setProgressSink([](const std::string& line) { std::cerr << line << std::endl; });
@@ -202,12 +220,13 @@ int main(int argc, char** argv) {
     if (a.size() >= 1 && a[0] == "generate") return generate(std::stol(opt("--dofs", "10000")), opt("--out", "deck"));
     if (a.size() >= 2 && a[0] == "measure")
       return measure(a[1], std::stoi(opt("--m1", "20")), std::stoi(opt("--steps", "500")));
+    if (a.size() >= 2 && a[0] == "read") return readOnly(a[1]);
     if (a.size() >= 1 && a[0] == "header") {
       std::printf("%9s %5s %9s %10s %12s %12s %12s\n", "DOFs", "m1", "read [s]", "read RSS", "build [s]", "peak RSS",
                   "step [us]");
       return 0;
     }
-    std::fprintf(stderr, "usage: bench_large generate --dofs N --out DIR | measure DIR --m1 M [--steps S] | header\n");
+    std::fprintf(stderr, "usage: bench_large generate --dofs N --out DIR | measure DIR --m1 M [--steps S] | read DIR | header\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_large: %s\n", e.what());
