@@ -200,11 +200,15 @@ int readOnly(const std::string& dir) {
   const Eigen::SparseMatrix<double> M = readMatrixMarket(dir + "/M.mtx");
   const double m_s = secondsSince(t);
   t = Clock::now();
+  const FeModel mesh = readMesh(dir + "/mesh.json");
+  const double mesh_s = secondsSince(t);
+  t = Clock::now();
   const FeModel deck = readFeModel(dir + "/M.mtx", dir + "/K.mtx", dir + "/mesh.json");
   const double all_s = secondsSince(t);
-  std::printf("read %s: K.mtx %.2f s (%ld nonzeros), M.mtx %.2f s (%ld), readFeModel %.2f s (%d DOFs), peak RSS %.2f GB\n",
-              dir.c_str(), k_s, static_cast<long>(K.nonZeros()), m_s, static_cast<long>(M.nonZeros()), all_s,
-              deck.numDofs(), peakRssBytes() / 1e9);
+  std::printf("read %s: K.mtx %.2f s (%ld nonzeros), M.mtx %.2f s (%ld), mesh.json %.2f s (%d nodes), readFeModel %.2f s "
+              "(%d DOFs; the rest is its checks: symmetry, Cholesky of M and of K + sigma M), peak RSS %.2f GB\n",
+              dir.c_str(), k_s, static_cast<long>(K.nonZeros()), m_s, static_cast<long>(M.nonZeros()), mesh_s,
+              mesh.numNodes(), all_s, deck.numDofs(), peakRssBytes() / 1e9);
   return 0;
 }
 
