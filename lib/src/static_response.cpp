@@ -47,6 +47,7 @@ double ProbeStatics::reducedError() const {
 }
 
 struct StaticStiffness::Impl {
+  explicit Impl(const ReducedModel& m) : model(m) {}
   const ReducedModel& model;
   std::once_flag once;
   std::string reason;
@@ -78,7 +79,7 @@ struct StaticStiffness::Impl {
   }
 };
 
-StaticStiffness::StaticStiffness(const ReducedModel& model) : impl_(new Impl{model, {}, {}, {}, {}, {}, 0}) {}
+StaticStiffness::StaticStiffness(const ReducedModel& model) : impl_(std::make_unique<Impl>(model)) {}
 StaticStiffness::~StaticStiffness() = default;
 
 const std::string& StaticStiffness::reason() const {
