@@ -5,10 +5,14 @@
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
+
+#include <nlohmann/json.hpp>
 
 #include "common/fixtures.hpp"
 #include "common/run_columns.hpp"
+#include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 
 using namespace flextrack;
@@ -497,3 +501,24 @@ BOOST_AUTO_TEST_CASE(wheel_columns_say_when_a_wheel_is_off_the_structure) {
   }
 }
 
+
+// A vehicle parked in static equilibrium (s' = 0 throughout, initial "static") on the 3D
+// transporter's truss: nothing moves, so the energy E = T + V stays E0 up to round-off and
+// every work term is zero. The growth stop compared the residual with half the energy scale
+// max(|E - E0|, |W|, T) and with 1/2 m v_max^2 = 0, both themselves round-off, and stopped the
+// run: "energy balance violated at t = 0.04 s (step 20): residual 2.84217e-14 J against an
+// energy scale of 2.84217e-14 J" (found by the contact-offset helper). The residual of a run
+// that stands still must be compared with the round-off of E itself.
+BOOST_AUTO_TEST_CASE(a_vehicle_parked_in_static_equilibrium_is_not_stopped_by_round_off) {
+  std::ifstream in(std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/transporter3d.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["motion"] = {{"type", "constant_speed"}, {"speed", 0.0}, {"s0", 10.4}};
+  j["time"] = {{"start", 0.0}, {"end", 0.1}};
+  const Scene scene = parseScene(j.dump(), std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/parked.json");
+  const ReducedModel model(scene.model);
+  const RunResult r = simulate(model, scene.run);
+  BOOST_TEST_MESSAGE("parked: " << r.message << ", energy balance " << r.energy_balance_max);
+  BOOST_TEST(r.ok);
+  BOOST_REQUIRE(!r.rows.empty());
+  BOOST_TEST(r.rows.back()(0) == 0.1);
+}

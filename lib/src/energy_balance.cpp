@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -68,7 +69,15 @@ bool EnergyBalance::check(double t, long steps, const Recovered& rec) {
   // Growth bound: with fixed-step methods the powers are integrated every step, so an energy
   // balance off by more than half the energy scale means the solution is growing (an unstable
   // step) - stop instead of writing numbers that look right.
-  if (fixed_ && r > 0.5 * std::max(E_growth_, E_floor_)) {
+  // Below the round-off of E itself no residual means growth: a vehicle parked in static
+  // equilibrium has E - E0 and every work term at round-off, and so the bound above (made of
+  // them, and of 1/2 m v_max^2 = 0). E and E0 are sums of the dot products of Recovered over at
+  // most n = m1 + m2 + n_c terms, each off by at most n eps of its terms' magnitude, which at
+  // static equilibrium is about 3 |E| (strain = half the work of the weights); with n up to a
+  // few hundred that is below 1e3 eps max(|E|, |E0|, the vibration energy).
+  E_round_ = std::max({E_round_, std::abs(E), std::abs(E0_), rec.vibration});
+  constexpr double kRoundoff = 1e3 * std::numeric_limits<double>::epsilon();
+  if (fixed_ && r > std::max(0.5 * std::max(E_growth_, E_floor_), kRoundoff * E_round_)) {
     std::ostringstream os;
     os << "energy balance violated at t = " << t << " s (step " << steps << "): residual " << r
        << " J against an energy scale of " << E_growth_

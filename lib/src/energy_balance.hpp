@@ -54,6 +54,7 @@ class EnergyBalance {
   // Floor of the growth bound: the travel's kinetic energy 1/2 m v_max^2, so that the onset of
   // a run from rest, where every energy is tiny, is not taken for growth.
   double E_floor_ = 0;
+  double E_round_ = 0;  ///< max over the run of |E|, |E0| and the vibration energy (round-off scale)
   double E0_ = 0, W_drive_ = 0, W_load_ = 0, W_damp_ = 0, W_jump_ = 0, dissipated_ = 0;
   double ke_max_ = 0;  // largest kinetic energy at a velocity update [J]
   double P_prev_ = 0, Pd_prev_ = 0, Pl_prev_ = 0, t_prev_ = 0;
