@@ -116,6 +116,7 @@ ContactKinematics::ContactKinematics(const FeModel& structure, const FeModel& ve
   }
   cross_e_ = crossMatrix(direction_);
   for (int k = 0; k < numWheels(); ++k) {
+    if (!wheels_[k].allConstrained(dim_)) all_constrained_ = false;
     const Wheel& w = wheels_[k];
     const std::string name = "vehicle.wheels[" + std::to_string(k) + "]";
     if (w.node < 0 || w.node >= vehicle.numNodes())
@@ -137,6 +138,51 @@ ContactKinematics::ContactKinematics(const FeModel& structure, const FeModel& ve
     }
     offset_.push_back(sig);
   }
+  checkConstraints();
+}
+
+// Per-wheel constrained components (Wheel::constrained; docs/theory.md, "Wheels that roll").
+void ContactKinematics::checkConstraints() const {
+  const char* axis = "xyz";
+  auto vec = [&](const Eigen::Vector3d& v) {
+    std::ostringstream os;
+    os << "(" << v(0) << ", " << v(1);
+    if (dim_ == 3) os << ", " << v(2);
+    os << ")";
+    return os.str();
+  };
+  // A direction component counts as zero (or one) to 1e-12: the rails' direction is a unit
+  // vector computed from node coordinates, exact for a track along an axis and off by
+  // round-off (~1e-16) otherwise; any real obliquity is far larger.
+  const double tol = 1e-12;
+  bool driven = false;
+  for (int k = 0; k < numWheels(); ++k) {
+    const Wheel& w = wheels_[k];
+    const std::string name = "vehicle.wheels[" + std::to_string(k) + "].constrain";
+    bool any = false, along = true;
+    for (int c = 0; c < dim_; ++c) {
+      if (w.constrained[c]) {
+        any = true;
+        continue;
+      }
+      const double ec = std::abs(direction_(c));
+      if (ec > tol) along = false;
+      if (ec > tol && std::abs(ec - 1) > tol)
+        throw std::invalid_argument(name + ": the " + std::string(1, axis[c]) +
+                                    " translation is left free, but the travel direction " + vec(direction_) +
+                                    " is neither along nor across that axis; expected free components along or "
+                                    "perpendicular to the track (constrain the " + std::string(1, axis[c]) +
+                                    " translation, or align the track with an axis)");
+    }
+    if (!any)
+      throw std::invalid_argument(name + ": found no constrained component, expected at least one (a wheel that "
+                                  "constrains nothing is not in contact)");
+    driven = driven || along;
+  }
+  if (!driven)
+    throw std::invalid_argument(
+        "vehicle.wheels[*].constrain: no wheel is constrained along the track (travel direction " + vec(direction_) +
+        "), expected at least one (the driven wheel): the motion s(t) is prescribed through it");
 }
 
 TrackZone ContactKinematics::zone(int wheel, double s) const {

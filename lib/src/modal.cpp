@@ -335,6 +335,7 @@ VehicleReduction reduceVehicle(const FeModel& vehicle, const std::vector<int>& b
   red.b = b;
   std::vector<char> is_b(n2, 0);
   for (int d : b) {
+    if (d == -1) continue;  // a free contact coordinate: a zero column (the DOF stays internal)
     if (d < 0 || d >= n2) throw std::invalid_argument("vehicle: contact DOF " + std::to_string(d) + " out of range");
     if (is_b[d]) throw std::invalid_argument("vehicle: contact DOF " + std::to_string(d) + " listed twice (two wheels on one node?)");
     is_b[d] = 1;
@@ -348,7 +349,8 @@ VehicleReduction reduceVehicle(const FeModel& vehicle, const std::vector<int>& b
                                 std::to_string(ni) + " (the vehicle's internal DOFs)");
   red.phiTilde2 = Eigen::MatrixXd::Zero(n2, nc);
   red.phi2n = Eigen::MatrixXd::Zero(n2, m2);
-  for (int c = 0; c < nc; ++c) red.phiTilde2(b[c], c) = 1.0;
+  for (int c = 0; c < nc; ++c)
+    if (b[c] >= 0) red.phiTilde2(b[c], c) = 1.0;
   if (ni == 0) {
     red.phi2ib.resize(0, nc);
     red.phi2ii.resize(0, 0);
@@ -365,7 +367,7 @@ VehicleReduction reduceVehicle(const FeModel& vehicle, const std::vector<int>& b
       Kii(r, c) = K(red.i[r], red.i[c]);
       Mii(r, c) = M(red.i[r], red.i[c]);
     }
-    for (int c = 0; c < nc; ++c) Kib(r, c) = K(red.i[r], b[c]);
+    for (int c = 0; c < nc; ++c) Kib(r, c) = b[c] >= 0 ? K(red.i[r], b[c]) : 0.0;  // free: phi2ib column 0
   }
   Eigen::LDLT<Eigen::MatrixXd> ldlt(Kii);
   const double kscale = Kii.diagonal().cwiseAbs().maxCoeff();

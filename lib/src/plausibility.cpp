@@ -137,7 +137,7 @@ std::vector<double> staticWheelLoads(const Scene& scene) {
   std::vector<int> part(n, -1);  // index among the internal DOFs, or -1 for a wheel DOF
   for (const Wheel& w : spec.wheels)
     for (int c = 0; c < dim; ++c)
-      if (v.dof(w.node, c) >= 0) part[v.dof(w.node, c)] = -2;
+      if (w.constrained[c] && v.dof(w.node, c) >= 0) part[v.dof(w.node, c)] = -2;  // held; a free component is internal
   int ni = 0;
   for (int i = 0; i < n; ++i)
     if (part[i] == -1) part[i] = ni++;
@@ -166,7 +166,7 @@ std::vector<double> staticWheelLoads(const Scene& scene) {
   for (const Wheel& w : spec.wheels) {
     double N = 0;
     for (int c = 0; c < dim; ++c)
-      if (v.dof(w.node, c) >= 0) N += load(v.dof(w.node, c)) * gdir(c);
+      if (w.constrained[c] && v.dof(w.node, c) >= 0) N += load(v.dof(w.node, c)) * gdir(c);
     out.push_back(N);
   }
   return out;

@@ -19,6 +19,10 @@ std::vector<int> contactDofs(const FeModel& vehicle, const std::vector<Wheel>& w
   for (size_t k = 0; k < wheels.size(); ++k) {
     const int node = wheels[k].node;
     for (int c = 0; c < vehicle.dim; ++c) {
+      if (!wheels[k].constrained[c]) {  // free along this axis: an internal DOF of body 2
+        b.push_back(-1);
+        continue;
+      }
       const int d = vehicle.dof(node, c);
       if (d < 0)
         throw std::invalid_argument("vehicle.wheels[" + std::to_string(k) + "]: node " + std::to_string(node) +
@@ -161,7 +165,19 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
 
   // Body 2: boundary coordinates retained, Eqs. (23)-(25).
   const std::vector<int> b = contactDofs(s2, spec_.wheels);
-  red2_ = reduceVehicle(s2, b, spec_.vehicle_modes);
+  if (contact_.allConstrained()) {
+    red2_ = reduceVehicle(s2, b, spec_.vehicle_modes);
+  } else {
+    try {
+      red2_ = reduceVehicle(s2, b, spec_.vehicle_modes);
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      if (what.find("K_2ii") == std::string::npos) throw;
+      throw std::invalid_argument(what + "; with wheel components left free (vehicle.wheels[*].constrain) the "
+                                  "vehicle itself must hold them: a free wheel needs a stiffness joining it to "
+                                  "a constrained one");
+    }
+  }
   m2_ = static_cast<int>(red2_.lambda2.size());
   nc_ = static_cast<int>(b.size());
 

@@ -208,9 +208,10 @@ Scene parseScene(const std::string& text, const std::string& path) {
   };
   if (vtype == "point_mass" || vtype == "wheels") {
     if (vtype == "point_mass")
-      ve.requireKeys({"type", "mass", "rail", "offset", "inertia", "modes", "damping"});
+      ve.requireKeys({"type", "mass", "rail", "offset", "inertia", "modes", "damping", "constrain"});
     else
-      ve.requireKeys({"type", "masses", "axle_loads", "offsets", "rails", "count", "inertia", "modes", "damping"});
+      ve.requireKeys({"type", "masses", "axle_loads", "offsets", "rails", "count", "inertia", "modes", "damping",
+                      "constrain"});
     bool inertia = ve.boolean("inertia", true);
     std::vector<double> masses, offsets;
     std::vector<int> wheel_rails;
@@ -279,6 +280,11 @@ Scene parseScene(const std::string& text, const std::string& path) {
       spec.wheels.push_back({k, wheel_rails[k]});
     }
     spec.vehicle = wrap(ve, [&] { return makeWheelSet(dim, mv, pos); });
+    if (auto cv = ve.find("constrain")) {  // wheels that roll: the rigid set's free components follow
+      const auto cs = readWheelConstraints(*cv, nw, dim, e, spec.gravity);
+      for (int k = 0; k < nw; ++k) spec.wheels[k].constrained = cs[k];
+      linkFreeWheels(spec.vehicle, spec.wheels);
+    }
     weight_mass = masses;
     if (!inertia) {
       if (spec.gravity.norm() == 0)
@@ -293,7 +299,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
   } else if (vtype == "frame") {
     ve.requireKeys({"type", "rails", "front_offset", "wheelbase", "elements_per_member", "chassis",
                     "mast", "mast_height", "arm_length", "payload_mass", "payload_inertia",
-                    "wheel_mass", "mass", "up", "modes", "damping"});
+                    "wheel_mass", "mass", "up", "modes", "damping", "constrain"});
     if (dim != 3) ve.at("type").failMessage("the frame vehicle is spatial: structure dim must be 3");
     if (nd_mu || nd_gamma)
       nd->failMessage("mu and gamma are not used with a frame vehicle (give its masses and wheelbase)");
@@ -336,6 +342,10 @@ Scene parseScene(const std::string& text, const std::string& path) {
     for (int k = 0; k < 4; ++k) vehicle_node_names["wheel" + std::to_string(k)] = fv.wheel_nodes[k];
     spec.wheels = {{fv.wheel_nodes[0], rl}, {fv.wheel_nodes[1], rr}, {fv.wheel_nodes[2], rl},
                    {fv.wheel_nodes[3], rr}};
+    if (auto cv = ve.find("constrain")) {  // the chassis holds the wheels' free components
+      const auto cs = readWheelConstraints(*cv, 4, dim, e, spec.gravity);
+      for (int k = 0; k < 4; ++k) spec.wheels[k].constrained = cs[k];
+    }
     sc.vehicle_mass = totalMass(spec.vehicle);
   } else {
     ve.requireKeys({"type", "mass", "stiffness", "mesh", "damping_matrix", "wheels", "modes", "damping"});
@@ -345,13 +355,23 @@ Scene parseScene(const std::string& text, const std::string& path) {
     if (spec.vehicle.dim != dim)
       ve.at("mesh").failMessage("vehicle dim " + std::to_string(spec.vehicle.dim) +
                                 " differs from the structure dim " + std::to_string(dim));
-    for (const JsonValue& w : ve.at("wheels", "a list of {\"node\", \"rail\"}").array(1)) {
-      w.requireKeys({"node", "rail"});
+    const JsonValue wv = ve.at("wheels", "a list of {\"node\", \"rail\"}");
+    const std::vector<JsonValue> wheel_items = wv.array(1);
+    const TrackFrame frame = trackFrame(dim, e, spec.gravity);
+    for (const JsonValue& w : wheel_items) {
+      w.requireKeys({"node", "rail", "constrain"});
       Wheel wh;
       wh.node = w.at("node").index(spec.vehicle.numNodes(), "a vehicle node");
       wh.rail = w.has("rail") ? railIndex(w.at("rail")) : 0;
+      if (auto cv = w.find("constrain")) wh.constrained = readWheelConstraint(*cv, dim, frame);
       spec.wheels.push_back(wh);
     }
+    std::vector<std::array<bool, 3>> cs;
+    for (const Wheel& wh : spec.wheels) cs.push_back(wh.constrained);
+    checkWheelConstraints(wv, cs, dim, e, [&](int k) {
+      const std::optional<JsonValue> c = wheel_items[k].find("constrain");
+      return c ? *c : wheel_items[k];
+    });
     sc.vehicle_mass = totalMass(spec.vehicle);
   }
   spec.vehicle.name = "vehicle";
@@ -366,7 +386,10 @@ Scene parseScene(const std::string& text, const std::string& path) {
                      ") is not on rail " + std::to_string(w.rail));
     offsets.push_back(d.dot(g.direction));
   }
-  const int n_c = dim * static_cast<int>(spec.wheels.size());
+  int n_c = 0;  // the constrained contact components; the free ones are internal DOFs
+  for (const Wheel& w : spec.wheels)
+    for (int c = 0; c < dim; ++c) n_c += w.constrained[c];
+  if (vtype == "wheels") n_c = spec.vehicle.numDofs();  // a rigid set: no fixed-interface modes (its links are not physical)
   spec.vehicle_modes =
       readModes(ve, "modes", 0, std::max(0, spec.vehicle.numDofs() - n_c), "vehicle (internal DOFs)");
   if (auto d = ve.find("damping")) spec.vehicle_damping = readDamping(*d, spec.vehicle, spec.vehicle_modes, false);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Core>
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -14,6 +15,7 @@
 #include "flextrack/contact.hpp"
 #include "flextrack/fe_model.hpp"
 #include "flextrack/irregularity.hpp"
+#include "flextrack/mode_kinds.hpp"
 #include "flextrack/motion.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "scene_json.hpp"
@@ -64,6 +66,22 @@ std::string fmt(double x);
 std::shared_ptr<const TrackIrregularity> readTrackIrregularity(const std::string& scene_path, const JsonValue& track,
                                                                int dim, const std::vector<double>& sigma_lo,
                                                                const std::vector<double>& sigma_hi);
+
+/// One wheel's "constrain" list (component names "along", "normal", "lateral" of the track
+/// frame, or "Ux", "Uy", "Uz") -> Wheel::constrained (scene_wheel_constraints.cpp).
+std::array<bool, 3> readWheelConstraint(const JsonValue& v, int dim, const TrackFrame& frame);
+/// The vehicle's "constrain": one list for every wheel, or one list (or null: all) per wheel;
+/// checked by checkWheelConstraints. @throws InputError naming the file, key and value.
+std::vector<std::array<bool, 3>> readWheelConstraints(const JsonValue& v, int count, int dim,
+                                                      const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity);
+/// A free component must be along or across the travel (else item(k) fails), and some wheel
+/// must be constrained along the travel (else `where` fails: s(t) would not be prescribed).
+void checkWheelConstraints(const JsonValue& where, const std::vector<std::array<bool, 3>>& constrained, int dim,
+                           const Eigen::Vector3d& travel, const std::function<JsonValue(int)>& item);
+/// A rigid wheel set (makeWheelSet) whose wheels leave components free: join each free
+/// component to the same component of the wheels that constrain it (its constraint mode is
+/// then their mean motion, a rigid translation; the stiffness does not enter).
+void linkFreeWheels(FeModel& wheel_set, const std::vector<Wheel>& wheels);
 
 /// Component name -> Component, valid in `dim`.
 int readComponent(const JsonValue& v, int dim);

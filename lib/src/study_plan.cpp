@@ -117,6 +117,9 @@ std::pair<std::uint64_t, std::uint64_t> modelDigest(const ModelSpec& s, const st
   for (const Wheel& w : s.wheels) {
     d.pod(w.node);
     d.pod(w.rail);
+    // Only a non-default constraint set enters (the digests of existing scenes stay as they were).
+    if (!w.allConstrained(3))
+      for (bool c : w.constrained) d.pod(c);
   }
   d.dense(s.gravity);
   d.pod(s.structure_gravity);

@@ -45,7 +45,12 @@ void noteDisplacedRailEnds(const ReducedModel& model, const Workspace& before, c
       recover(model, after, eta, eta_dot, eta_ddot, te, rec);
       recovered = true;
     }
-    const double gap = (rec.q2b - q_b).segment(w * per, per).norm();
+    // Only the constrained components carry the wheel: a component left free (a wheel rolling
+    // along the rail) is an internal vehicle DOF, and q2b there is the rail point's motion.
+    Eigen::VectorXd dq = (rec.q2b - q_b).segment(w * per, per), dv = (rec.q2b_dot - qd_b).segment(w * per, per);
+    for (int c = 0; c < per; ++c)
+      if (!ck.wheels()[w].constrained[c]) dq(c) = dv(c) = 0;
+    const double gap = dq.norm();
     // Threshold: 1e-10 of the rail length, far above round-off of a supported end (0)
     // and far below any displacement that matters.
     const std::vector<double>& st = ck.stations(ck.wheels()[w].rail);
@@ -55,7 +60,7 @@ void noteDisplacedRailEnds(const ReducedModel& model, const Workspace& before, c
          << " s where the rail end is displaced by " << gap << " m from the rigid "
          << (za == TrackZone::Structure ? "approach" : "exit")
          << " track: the wheel jumps by that much and the fixed track takes its transverse velocity "
-         << (rec.q2b_dot - qd_b).segment(w * per, per).norm()
+         << dv.norm()
          << " m/s (momentum is not conserved there; end the run before the wheel leaves a free structure)";
       if (notes.size() < 50) notes.push_back(os.str());
     }

@@ -33,6 +33,20 @@ struct Rail {
 struct Wheel {
   int node = 0;  ///< node index in the vehicle FeModel
   int rail = 0;  ///< index into the rail list
+  /// Which global translations (x, y, z) of the node the contact constrains, Eq. (63). All by
+  /// default. A component left free is not a contact coordinate: it stays in the vehicle's
+  /// internal set of the boundary-retained reduction (Eqs. 23-25), so no contact force acts
+  /// along it, e.g. a wheel that rolls freely along the rail (docs/theory.md, "Wheels that
+  /// roll"). A free component must be along or across the travel direction, every wheel must
+  /// constrain something, and at least one wheel must be constrained along the travel (the
+  /// driven wheel: s(t) is prescribed through it).
+  std::array<bool, 3> constrained{true, true, true};
+  /// true if every translation of a `dim`-dimensional model is constrained (the default).
+  bool allConstrained(int dim) const {
+    for (int c = 0; c < dim; ++c)
+      if (!constrained[c]) return false;
+    return true;
+  }
 };
 
 /// Where a rail coordinate sigma falls.
@@ -56,14 +70,23 @@ class ContactKinematics {
  public:
   /// @throws std::invalid_argument naming the rail/wheel if a rail is empty, not connected,
   ///   not in order, not collinear, made of Bar elements, if rails are not parallel (the
-  ///   vehicle translates rigidly along one direction), or if a wheel node is off its rail.
+  ///   vehicle translates rigidly along one direction), if a wheel node is off its rail, or
+  ///   (naming vehicle.wheels[k].constrain) if a wheel constrains nothing, leaves free a
+  ///   component oblique to the travel, or no wheel is constrained along the travel.
   ContactKinematics(const FeModel& structure, const FeModel& vehicle, std::vector<Rail> rails,
                     std::vector<Wheel> wheels);
 
   int dim() const { return dim_; }
   int numWheels() const { return static_cast<int>(wheels_.size()); }
-  /// Number of contact DOFs n_c = dim * wheels (translational compatibility, paper Sec. IV-B).
+  /// Number of contact coordinates n_c = dim * wheels (translational compatibility, paper
+  /// Sec. IV-B): the layout of every n_c-sized vector (wheel-major, dim per wheel). A wheel
+  /// component that is not constrained (Wheel::constrained) keeps its slot: its rows of G are
+  /// filled but the vehicle blocks give it no mass, stiffness or force (ReducedModel).
   int numContactDofs() const { return dim_ * numWheels(); }
+  /// Contact coordinate k * dim + c is constrained (Wheel::constrained of wheel k, axis c).
+  bool constrainedDof(int i) const { return wheels_[i / dim_].constrained[i % dim_]; }
+  /// Every component of every wheel is constrained (the paper's contact: no wheel rolls).
+  bool allConstrained() const { return all_constrained_; }
   /// Unit direction of travel e (all rails are parallel to it).
   const Eigen::Vector3d& direction() const { return direction_; }
   /// Rail coordinate of wheel k at vehicle position s: sigma = s + offset_k.
@@ -104,6 +127,8 @@ class ContactKinematics {
   std::vector<Eigen::Vector3d> origin_;
   Eigen::Vector3d direction_ = Eigen::Vector3d::UnitX();
   Eigen::Matrix3d cross_e_;  // [e]x, so that r x e = -[e]x r
+  bool all_constrained_ = true;
+  void checkConstraints() const;
 };
 
 }  // namespace flextrack

@@ -77,7 +77,9 @@ Modes lowestModes(const FeModel& model, int m);
 
 /// Body-2 reduction with boundary coordinates retained (Eqs. 23-25).
 struct VehicleReduction {
-  std::vector<int> b;        ///< body-2 DOF indices of the contact set (q_2b), wheel-major
+  /// body-2 DOF index of each contact coordinate (q_2b), wheel-major; -1 for a wheel component
+  /// left free (Wheel::constrained): that DOF is internal and its columns of phi2ib, phi~2 are 0
+  std::vector<int> b;
   std::vector<int> i;        ///< the internal DOFs (q_2i), ascending
   Eigen::MatrixXd phi2ib;    ///< n_2i x n_c, Eq. (25)
   Eigen::MatrixXd phi2ii;    ///< n_2i x m_2, Eq. (24), phi2ii^T M_2ii phi2ii = I
@@ -87,7 +89,8 @@ struct VehicleReduction {
   Eigen::MatrixXd phi2n;      ///< n_2 x m_2
 };
 
-/// Reduce body 2 keeping the DOFs `b`. m2 <= n_2i; m2 = 0 keeps only the constraint modes
+/// Reduce body 2 keeping the DOFs `b` (an entry -1: a contact coordinate that is not
+/// constrained, kept as a zero column so that the n_c layout stays wheel-major). m2 <= n_2i; m2 = 0 keeps only the constraint modes
 /// (a rigid vehicle or one whose internal dynamics are negligible). n_2i = 0 (point masses)
 /// is allowed. @throws std::invalid_argument naming the vehicle if K_2ii is singular (the
 /// vehicle must be restrained when its contact DOFs are held, READING_NOTES) or m2 > n_2i.

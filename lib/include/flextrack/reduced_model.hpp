@@ -251,9 +251,12 @@ void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, 
 
 /// Physical quantities recovered from (eta, eta', eta'') after evaluate() at the same s.
 struct Recovered {
-  Eigen::VectorXd q2b, q2b_dot, q2b_ddot;  ///< wheel displacements, velocities, accelerations
+  /// Wheel displacements, velocities, accelerations (Eq. 63: G q1b + p and its derivatives).
+  /// At a component the wheel leaves free (Wheel::constrained) this is the motion of the rail
+  /// point under the wheel, not the wheel's own (an internal DOF: probe the vehicle node).
+  Eigen::VectorXd q2b, q2b_dot, q2b_ddot;
   Eigen::VectorXd q2b_rel_dot;  ///< q2b' - s' p_s: wheel velocities relative to the rigid travel (damped)
-  Eigen::VectorXd contact_force;          ///< F_c (n_c): force of body 2 on body 1 [N], Eq. (9)
+  Eigen::VectorXd contact_force;          ///< F_c (n_c): force of body 2 on body 1 [N], Eq. (9); 0 at a free component
   double kinetic = 0, potential = 0;      ///< energies [J] (potential includes gravity)
   /// Vibration energy [J]: the kinetic energy relative to the rigid travel plus the elastic
   /// energy of both bodies (no gravity, no travel). The scale of the energy balance.

@@ -1,0 +1,315 @@
+// Wheels that roll along the rail (issue 12 item 1): per-wheel constrained components
+// (Wheel::constrained). A component left free is an internal DOF of the vehicle in the
+// boundary-retained reduction (Eqs. 23-25); the contact constrains only the others
+// (docs/theory.md, "Wheels that roll along the rail").
+#define BOOST_TEST_MODULE rolling_wheel
+#include <boost/test/unit_test.hpp>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "common/core_fixtures.hpp"
+#include "common/fixtures.hpp"
+#include "common/full_model.hpp"
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/scene.hpp"
+#include "flextrack/simulation.hpp"
+
+using namespace flextrack;
+
+namespace {
+
+std::vector<int> chain(const FeModel& m, const std::vector<int>& nodes) {
+  std::vector<int> out;
+  for (size_t i = 0; i + 1 < nodes.size(); ++i)
+    for (int e = 0; e < static_cast<int>(m.elements.size()); ++e) {
+      const Element& el = m.elements[e];
+      if ((el.a == nodes[i] && el.b == nodes[i + 1]) || (el.b == nodes[i] && el.a == nodes[i + 1])) out.push_back(e);
+    }
+  return out;
+}
+
+// An axial bar of stiffness k between the translations of nodes a and b of a vehicle.
+void addBar(FeModel& v, int a, int b, double k) {
+  const int dim = v.dim;
+  const Eigen::Vector3d d = (v.nodes.row(b) - v.nodes.row(a)).transpose();
+  const Eigen::VectorXd e = (d / d.norm()).head(dim);
+  Eigen::MatrixXd K = Eigen::MatrixXd(v.K);
+  for (int i = 0; i < dim; ++i)
+    for (int j = 0; j < dim; ++j) {
+      const double kij = k * e(i) * e(j);
+      K(v.dof(a, i), v.dof(a, j)) += kij;
+      K(v.dof(b, i), v.dof(b, j)) += kij;
+      K(v.dof(a, i), v.dof(b, j)) -= kij;
+      K(v.dof(b, i), v.dof(a, j)) -= kij;
+    }
+  v.K = K.sparseView();
+}
+
+// The scenes of reduced_model_test (pinned beam in 2D, free-free box truss in 3D, spring
+// vehicles, Rayleigh damping on both bodies so that K_alpha acts), with bars between the wheels
+// so that the vehicle holds a wheel left free along the track (a triangle in 2D, a tetrahedron
+// in 3D). 2D: wheel 1 rolls (constrains y only). 3D: wheel 1 rolls (y, z), wheel 2 constrains
+// only z (free along the track and laterally); wheel 0 is the driven one.
+ModelSpec rollingSpec(int dim, bool all_modes, int m1 = 0) {
+  ModelSpec spec;
+  if (dim == 2) {
+    spec.structure = makeBeam(2, 6.0, 6, testBeamSection(), MassKind::Consistent, BeamEnds::PinnedPinned);
+    Rail r;
+    r.elements = chain(spec.structure, {0, 1, 2, 3, 4, 5, 6});
+    r.approach_length = r.exit_length = 3;
+    spec.rails = {r};
+    Eigen::MatrixX3d w(2, 3);
+    w << 1.3, 0, 0, 2.9, 0, 0;
+    spec.vehicle = testing::springVehicle(2, w, Eigen::Vector3d(2.0, 0.8, 0), 4e5, 20, 300);
+    addBar(spec.vehicle, 0, 1, 6e5);
+    spec.wheels = {Wheel{0, 0}, Wheel{1, 0}};
+    spec.wheels[1].constrained = {false, true, true};
+    spec.gravity = Eigen::Vector3d(0, -9.81, 0);
+  } else {
+    BeamSection lon = testBeamSection();
+    lon.A = 2e-3;
+    lon.Iz = lon.Iy = 2e-6;
+    lon.J = 4e-6;
+    BeamSection web = lon;
+    web.A = 1e-3;
+    spec.structure = makeBoxTruss(3, 1.0, 1.0, lon, web, MassKind::Consistent);
+    const int nb = 4;
+    Rail r0, r1;
+    r0.elements = chain(spec.structure, {0, 1, 2, 3});
+    r1.elements = chain(spec.structure, {nb, nb + 1, nb + 2, nb + 3});
+    r0.approach_length = r0.exit_length = r1.approach_length = r1.exit_length = 3;
+    spec.rails = {r0, r1};
+    Eigen::MatrixX3d w(3, 3);
+    w << 0.4, 0, 0, 1.7, 0, 0, 1.1, 1.0, 0;
+    spec.vehicle = testing::springVehicle(3, w, Eigen::Vector3d(1.0, 0.5, 0.9), 4e5, 5, 60);
+    addBar(spec.vehicle, 0, 1, 3e5);
+    addBar(spec.vehicle, 1, 2, 3e5);
+    addBar(spec.vehicle, 0, 2, 3e5);
+    spec.wheels = {Wheel{0, 0}, Wheel{1, 0}, Wheel{2, 1}};
+    spec.wheels[1].constrained = {false, true, true};
+    spec.wheels[2].constrained = {false, false, true};
+    spec.gravity = Eigen::Vector3d(0.3, -1.0, -9.81);
+  }
+  int constrained = 0;
+  for (const Wheel& w : spec.wheels)
+    for (int c = 0; c < dim; ++c) constrained += w.constrained[c];
+  spec.structure_modes = all_modes ? spec.structure.numDofs() : m1;
+  spec.vehicle_modes = all_modes ? spec.vehicle.numDofs() - constrained : 0;
+  spec.structure_damping.kind = DampingSpec::Kind::Rayleigh;
+  spec.structure_damping.alpha = 0.05;
+  spec.structure_damping.beta = 2e-5;
+  spec.vehicle_damping.kind = DampingSpec::Kind::Rayleigh;
+  spec.vehicle_damping.alpha = 0.2;
+  spec.vehicle_damping.beta = 1e-4;
+  return spec;
+}
+
+}  // namespace
+
+// (c) With all modes of both bodies the reduced model with the reduced constraint set equals
+// the full Lagrange-multiplier model whose constraint rows are only the constrained components
+// (tests/common/full_model.cpp: a free component is one more internal DOF q2i there). Tolerance
+// as reduced_model_test: both sides solve systems with cond(M) ~ 1e4 and mix O(1e3) stiffness
+// terms; 1e-8 of the largest acceleration (force) is ~1e4 eps (force scale / mass scale) with
+// margin. The reduced model's contact force at a free component is 0 exactly: its columns of
+// phi~2 are zero, so every block that forms F_c has zero rows there (0 times finite values).
+BOOST_AUTO_TEST_CASE(all_modes_reduced_model_with_rolling_wheels_equals_full_model) {
+  std::mt19937 rng(21);
+  for (int dim : {2, 3}) {
+    const ModelSpec spec = rollingSpec(dim, true);
+    const ReducedModel model(spec);
+    BOOST_TEST(!model.contact().allConstrained());
+    // The free components are internal: n_2i = n_2 - (constrained components).
+    const int free = dim == 2 ? 1 : 3;
+    BOOST_TEST(static_cast<int>(model.vehicleReduction().i.size()) ==
+               spec.vehicle.numDofs() - (dim * static_cast<int>(spec.wheels.size()) - free));
+    Workspace ws(model);
+    for (double s : {-0.2, 0.35, 1.0, 2.2}) {
+      const auto c = testing::compareWithFull(spec, model, ws, s, 3.0, -1.5, rng);
+      BOOST_TEST_MESSAGE("dim " << dim << ", s = " << s << ": accelerations " << c.acc << ", forces " << c.force
+                                << ", free-component force " << c.free_force);
+      BOOST_TEST(c.acc < 1e-8);
+      BOOST_TEST(c.force < 1e-8);
+      BOOST_TEST(c.free_force == 0.0);
+    }
+  }
+}
+
+// The same reduced constraint set with the wheels' free components constrained is a different
+// system: the comparison above can fail. Here the all-constrained model of the same vehicle
+// differs from its rolling version in the accelerations of the structure by far more than
+// the tolerance (the along-track forces at the rolling wheels are gone).
+BOOST_AUTO_TEST_CASE(constraining_the_rolling_wheels_changes_the_dynamics) {
+  for (int dim : {2, 3}) {
+    ModelSpec rolling = rollingSpec(dim, false, 8), held = rolling;
+    for (Wheel& w : held.wheels) w.constrained = {true, true, true};
+    const ReducedModel a(rolling), b(held);
+    Workspace wa(a), wb(b);
+    evaluate(a, wa, 1.0, 3.0, -1.5, 0.0, +1);
+    evaluate(b, wb, 1.0, 3.0, -1.5, 0.0, +1);
+    // At rest (eta = 0) the structure's accelerations M0^-1 F differ through the drive reaction
+    // s'' Mcc p_s carried by different wheels.
+    const Eigen::VectorXd xa = wa.M0.ldlt().solve(wa.F).head(8), xb = wb.M0.ldlt().solve(wb.F).head(8);
+    BOOST_TEST_MESSAGE("dim " << dim << ": structure accelerations differ by " << (xa - xb).norm() / xb.norm());
+    BOOST_TEST((xa - xb).norm() > 1e-6 * xb.norm());
+  }
+}
+
+// (b) The plastic velocity update at a node (issue 9 item 5) where only a wheel that rolls
+// crosses: the axial rows of G_s jump there (linear axial interpolation), but the wheel's
+// along-track velocity is an internal vehicle DOF, not tied to the rail's strain, so there is
+// nothing to update. Before (the same wheel constrained along the track) the update dissipated
+// `loss_held` > 0; now the loss and |delta eta'| are round-off: the bending rows of G_s agree on
+// both sides of a node to ~eps / l (Hermite is C1), so delta eta' ~ eps relative to the update
+// of the constrained wheel and the loss (quadratic in it) ~ eps^2: bounds 1e-12 and 1e-20.
+BOOST_AUTO_TEST_CASE(a_rolling_wheel_crossing_a_node_needs_no_velocity_update) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> nd;
+  ModelSpec rolling = rollingSpec(2, true);
+  // Wheel 0 (at x = 1.3) crosses node 2 of the 1 m elements at s = 0.7: let it roll and drive
+  // through wheel 1.
+  rolling.wheels[0].constrained = {false, true, true};
+  rolling.wheels[1].constrained = {true, true, true};
+  ModelSpec held = rolling;
+  held.wheels[0].constrained = {true, true, true};
+  held.vehicle_modes = held.vehicle.numDofs() - 4;
+  const double s = 0.7, sd = 4.0;
+  double loss[2], jump[2];
+  for (int k = 0; k < 2; ++k) {
+    const ReducedModel model(k == 0 ? held : rolling);
+    Workspace before(model), after(model);
+    evaluate(model, before, s, sd, 0.0, 0.0, -1);
+    evaluate(model, after, s, sd, 0.0, 0.0, +1);
+    const int n = model.size();
+    rng.seed(3);
+    Eigen::VectorXd eta(model.m1() + 10), eta_d(model.m1() + 10);
+    for (int i = 0; i < eta.size(); ++i) {
+      eta(i) = 1e-3 * nd(rng);
+      eta_d(i) = 1e-2 * nd(rng);
+    }
+    eta.conservativeResize(n);  // the same structure state in both models
+    eta_d.conservativeResize(n);
+    const Eigen::VectorXd eta_d0 = eta_d;
+    loss[k] = velocityJump(model, before, after, sd, eta, eta_d);
+    jump[k] = (eta_d - eta_d0).norm();
+  }
+  BOOST_TEST_MESSAGE("velocity update at a node: wheel held along the track |delta eta'| " << jump[0] << ", loss "
+                                                                                            << loss[0] << " J; rolling "
+                                                                                            << jump[1] << ", " << loss[1]
+                                                                                            << " J");
+  BOOST_TEST(loss[0] > 0);
+  BOOST_TEST(jump[1] < 1e-12 * jump[0]);
+  BOOST_TEST(loss[1] < 1e-20 * loss[0]);
+}
+
+// The library refuses constraint sets that do not define a contact, naming the key.
+BOOST_AUTO_TEST_CASE(bad_constraint_sets_are_refused_naming_the_key) {
+  auto message = [](const ModelSpec& spec) {
+    try {
+      const ReducedModel m(spec);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  auto contains = [](const std::string& text, const std::string& part) {
+    BOOST_TEST_INFO(text);
+    BOOST_TEST(text.find(part) != std::string::npos);
+  };
+  ModelSpec none = rollingSpec(2, false, 4);
+  none.wheels[0].constrained = {false, true, true};
+  const std::string m1 = message(none);
+  contains(m1, "vehicle.wheels[*].constrain");
+  contains(m1, "no wheel is constrained along the track");
+  ModelSpec nothing = rollingSpec(2, false, 4);
+  nothing.wheels[1].constrained = {false, false, true};
+  const std::string m2 = message(nothing);
+  contains(m2, "vehicle.wheels[1].constrain");
+  contains(m2, "found no constrained component");
+  // A wheel free along the track that nothing in the vehicle holds: K_2ii singular, and the
+  // message points at the key.
+  ModelSpec loose = rollingSpec(2, false, 4);
+  Eigen::MatrixX3d w(2, 3);
+  w << 1.3, 0, 0, 2.9, 0, 0;
+  loose.vehicle = makeWheelSet(2, Eigen::Vector2d(100, 100), w);
+  loose.vehicle_damping = DampingSpec{};
+  const std::string m3 = message(loose);
+  contains(m3, "K_2ii");
+  contains(m3, "vehicle.wheels[*].constrain");
+}
+
+// (a) A two-wheel rigid vehicle (type "wheels", the paper's example-1 vehicle) on a pinned beam
+// whose rail is its axis, accelerating at a = 2 m/s^2 from 5 m/s, wheel 1 left free along the
+// track ("constrain": [["along", "normal"], ["normal"]]):
+// - the axial force at wheel 1 is zero at every output time (exactly: no constraint there);
+// - the driven wheel 0 carries the whole drive reaction: with the transverse modes only (a
+//   straight beam's bending modes have no axial motion) F_w0_x = -(m0 + m1) a, against -m0 a
+//   and -m1 a at the two wheels when both are held; round-off of the eigen-solve leaves axial
+//   components ~1e-15 in the bending modes, so 1e-9 relative is a wide bound;
+// - the vertical response (midspan deflection, vertical wheel forces) is that of the held
+//   vehicle: on a straight beam bending and axial motion decouple, and the two models differ
+//   only in the along-track rows. Bound 1e-10 of the peak: the runs differ through those
+//   round-off axial components only (~1e-15 relative per step, a few hundred steps).
+BOOST_AUTO_TEST_CASE(two_wheel_rigid_vehicle_with_a_rolling_wheel_on_a_beam) {
+  const std::string base = R"({
+    "structure": {"type": "beam", "length": 10.0, "elements": 10, "E": 2.0e11, "A": 0.01,
+                  "I": 1.0e-4, "rho": 7800.0, "modes": {"count": 6, "kind": "transverse"},
+                  "damping": {"modal_ratio": 0.01}},
+    "vehicle": {"type": "wheels", "masses": [600.0, 400.0], "offsets": [0.0, -2.5] @C@},
+    "rails": [{"along": "beam"}],
+    "motion": {"type": "constant_acceleration", "v0": 5.0, "accel": 2.0},
+    "loads": {"gravity": [0.0, -9.81]},
+    "integrator": {"type": "generalized_alpha", "dt": 1e-3},
+    "time": {"start": 0.0, "end": 1.5},
+    "output": {"samples": 60, "probes": [{"label": "mid", "rail": 0, "fraction": 0.5}], "energy": true}
+  })";
+  auto run = [&](const std::string& constrain) {
+    std::string text = base;
+    text.replace(text.find("@C@"), 3, constrain);
+    const Scene scene = parseScene(text, "rolling.json");
+    const ReducedModel model(scene.model);
+    RunResult r = simulate(model, scene.run);
+    BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+    return r;
+  };
+  const RunResult held = run(""), rolling = run(R"(, "constrain": [["along", "normal"], ["normal"]])");
+  auto col = [](const RunResult& r, const std::string& name) {
+    const auto it = std::find(r.columns.begin(), r.columns.end(), name);
+    BOOST_REQUIRE_MESSAGE(it != r.columns.end(), name);
+    return static_cast<int>(it - r.columns.begin());
+  };
+  const double m0 = 600, m1 = 400, a = 2.0;
+  double peak_mid = 0, peak_fy = 0, d_mid = 0, d_fy = 0, worst_x0 = 0, worst_x1 = 0, worst_held = 0, free_x = 0;
+  BOOST_REQUIRE(held.rows.size() == rolling.rows.size());
+  for (std::size_t i = 0; i < held.rows.size(); ++i) {
+    const Eigen::VectorXd &h = held.rows[i], &r = rolling.rows[i];
+    peak_mid = std::max(peak_mid, std::abs(h(col(held, "mid [m]"))));
+    d_mid = std::max(d_mid, std::abs(h(col(held, "mid [m]")) - r(col(rolling, "mid [m]"))));
+    for (const char* f : {"F_w0_y [N]", "F_w1_y [N]"}) {
+      peak_fy = std::max(peak_fy, std::abs(h(col(held, f))));
+      d_fy = std::max(d_fy, std::abs(h(col(held, f)) - r(col(rolling, f))));
+    }
+    free_x = std::max(free_x, std::abs(r(col(rolling, "F_w1_x [N]"))));
+    worst_x0 = std::max(worst_x0, std::abs(r(col(rolling, "F_w0_x [N]")) + (m0 + m1) * a));
+    worst_held = std::max({worst_held, std::abs(h(col(held, "F_w0_x [N]")) + m0 * a),
+                           std::abs(h(col(held, "F_w1_x [N]")) + m1 * a)});
+    (void)worst_x1;
+  }
+  BOOST_TEST_MESSAGE("rolling wheel: max |F_w1_x| " << free_x << " N; driven wheel off -(m0+m1) a by " << worst_x0
+                                                    << " N; held wheels off -m_k a by " << worst_held
+                                                    << " N; midspan differs by " << d_mid << " of " << peak_mid
+                                                    << " m, vertical forces by " << d_fy << " of " << peak_fy << " N");
+  BOOST_TEST(peak_mid > 0);
+  BOOST_TEST(free_x == 0.0);
+  BOOST_TEST(worst_x0 < 1e-9 * (m0 + m1) * a);
+  BOOST_TEST(worst_held < 1e-9 * (m0 + m1) * a);
+  BOOST_TEST(d_mid < 1e-10 * peak_mid);
+  BOOST_TEST(d_fy < 1e-10 * peak_fy);
+  // The energy balance closes as well as for the held vehicle (the integrator's O(dt^2) error,
+  // the same step): within twice its residual.
+  BOOST_TEST_MESSAGE("energy balance: held " << held.energy_balance_max << ", rolling " << rolling.energy_balance_max);
+  BOOST_TEST(rolling.energy_balance_max <= 2 * held.energy_balance_max + 1e-12);
+}
