@@ -5,8 +5,11 @@
 #define BOOST_TEST_MODULE rolling_wheel
 #include <boost/test/unit_test.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <Eigen/Dense>
 #include <cmath>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -312,4 +315,54 @@ BOOST_AUTO_TEST_CASE(two_wheel_rigid_vehicle_with_a_rolling_wheel_on_a_beam) {
   // the same step): within twice its residual.
   BOOST_TEST_MESSAGE("energy balance: held " << held.energy_balance_max << ", rolling " << rolling.energy_balance_max);
   BOOST_TEST(rolling.energy_balance_max <= 2 * held.energy_balance_max + 1e-12);
+}
+
+// (b) On the example-2 truss (reference_models/example2_alpha0.4_mu1.json: free-free, coarse
+// chords with large axial strain, where issue 9 item 5 found the axial velocity updates) a
+// two-wheel rigid vehicle (mu = 1 split on two wheels, 2.5 bays apart) rides the top chord,
+// both wheels on the truss from start to end, so every switch point is a rail node crossing.
+// Held along the track, every crossing of either wheel fires a plastic update that matters
+// (dE_kin + W_loss above 1e-9 of the kinetic energy, RunResult::velocity_jumps); with the rear
+// wheel rolling, its crossings fire none (the update is exactly zero there, test above): the
+// count falls to the driven wheel's crossings. The driven wheel keeps its own (it carries the
+// along-track inertia of the whole rigid vehicle; docs/theory.md).
+BOOST_AUTO_TEST_CASE(on_the_example2_truss_a_rolling_wheel_fires_no_axial_velocity_update) {
+  std::ifstream in(std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/example2_alpha0.4_mu1.json");
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["nondimensional"]["gamma"] = 0.125;  // 3.81 m = 2.5 bays: the wheels never cross nodes together
+  j["vehicle"] = {{"type", "wheels"}, {"count", 2}};
+  j["motion"]["s0"] = 4.0;   // rear wheel at sigma = 0.19 m: on the truss
+  j["time"]["end"] = 10.0;   // front wheel at sigma = 4 + 2.561 * 10 = 29.6 m < 30.48 m
+  auto run = [&](bool rolling, long& driven_crossings, long& all_crossings) {
+    nlohmann::json k = j;
+    if (rolling) k["vehicle"]["constrain"] = nlohmann::json::parse(R"([["along", "normal"], ["normal"]])");
+    const Scene scene = parseScene(k.dump(), "example2_two_wheels.json");
+    const ReducedModel model(scene.model);
+    RunResult r = simulate(model, scene.run);
+    BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+    // The node crossings of each wheel over the run, from the rail stations.
+    const ContactKinematics& ck = model.contact();
+    const double s0 = scene.run.motion->s(scene.run.t_start), s1 = scene.run.motion->s(scene.run.t_end);
+    driven_crossings = all_crossings = 0;
+    for (double se : ck.switchPoints(s0, s1))
+      for (int w = 0; w < 2; ++w)
+        for (double st : ck.stations(0))
+          if (std::abs(ck.sigma(w, se) - st) < 1e-9) {
+            ++all_crossings;
+            if (w == 0) ++driven_crossings;
+          }
+    return r;
+  };
+  long d_held = 0, a_held = 0, d_roll = 0, a_roll = 0;
+  const RunResult held = run(false, d_held, a_held), rolling = run(true, d_roll, a_roll);
+  BOOST_TEST_MESSAGE("example-2 truss, two wheels: " << a_held << " node crossings (" << d_held
+                     << " of the driven wheel); held: " << held.velocity_jumps << " updates that matter, W_jumps "
+                     << held.work_jumps << " J, loss " << held.jump_dissipation << " J, largest |d eta'| "
+                     << held.max_velocity_jump << "; rear wheel rolling: " << rolling.velocity_jumps << ", "
+                     << rolling.work_jumps << " J, " << rolling.jump_dissipation << " J, " << rolling.max_velocity_jump);
+  BOOST_TEST(a_held == a_roll);
+  BOOST_TEST(a_held > d_held);
+  BOOST_TEST(held.velocity_updates == a_held);
+  BOOST_TEST(held.velocity_jumps == a_held);
+  BOOST_TEST(rolling.velocity_jumps == d_roll);
 }
