@@ -126,6 +126,15 @@ void warn(const std::string& scene_path, const std::vector<std::string>& notes) 
   for (const std::string& n : notes) std::cerr << "flextrack: warning: " << scene_path << ": " << n << "\n";
 }
 
+
+// Rolling wheels (Wheel::constrained): how many contact components are left free, for `modes`.
+std::string freeContactNote(const flextrack::ReducedModel& model) {
+  if (model.contact().allConstrained()) return "";
+  int free = 0;
+  for (int c = 0; c < model.nc(); ++c) free += !model.contact().constrainedDof(c);
+  return "of them " + std::to_string(free) + " free (rolling wheels: internal), ";
+}
+
 int commandModes(const Args& a) {
   const Scene scene = loadScene(a.scene);
   warn(scene.path, scene.notes);
@@ -153,8 +162,8 @@ int commandModes(const Args& a) {
             << "  the modes the wheel loads excite; scene-format.md)\n";
   const VehicleReduction& red = model.vehicleReduction();
   std::cout << "vehicle (" << scene.vehicle_type << "): " << s2.numNodes() << " nodes, " << s2.numDofs()
-            << " DOFs, " << model.contact().numWheels() << " wheels, n_c = " << model.nc()
-            << " contact DOFs, " << red.i.size() << " internal DOFs, " << model.m2()
+            << " DOFs, " << model.contact().numWheels() << " wheels, n_c = " << model.nc() << " contact DOFs, "
+            << freeContactNote(model) << red.i.size() << " internal DOFs, " << model.m2()
             << " fixed-interface modes kept\n";
   if (red.lambda2.size() > 0) {
     std::cout << "   mode   omega [rad/s]        f [Hz]   (fixed-interface: wheels held)\n";
