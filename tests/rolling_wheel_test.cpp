@@ -366,3 +366,62 @@ BOOST_AUTO_TEST_CASE(on_the_example2_truss_a_rolling_wheel_fires_no_axial_veloci
   BOOST_TEST(held.velocity_jumps == a_held);
   BOOST_TEST(rolling.velocity_jumps == d_roll);
 }
+
+// A conservation law on a run: a free-free planar beam (3 rigid modes), no gravity, loads or
+// damping, constant speed, the triangle vehicle of rollingSpec (wheels 1 m apart, body 0.8 m
+// above, a bar between the wheels) with its rear wheel rolling, both wheels on the beam
+// throughout. No external force or torque acts on the pair, so P and L are constants of the
+// motion of the reduced model (docs/theory.md, "Momentum": with the free component internal,
+// phi~2 of the rigid fields is still the vehicle's rigid motion, and F_c = 0 there). As in
+// momentum_test, generalized-alpha (rho_inf = 1) conserves L only to its truncation error:
+// second order, a ratio 4 per halving of the step (3..5 for the pre-asymptotic mix of modes),
+// and below 1e-6 of (vehicle mass x speed x rail length) at 6000 steps (momentum_test's bound).
+BOOST_AUTO_TEST_CASE(free_free_beam_with_a_rolling_wheel_conserves_momentum) {
+  ModelSpec spec;
+  spec.structure = makeBeam(2, 10.0, 10, testBeamSection(), MassKind::Consistent, BeamEnds::FreeFree);
+  spec.structure_modes = 8;
+  Eigen::MatrixX3d w(2, 3);
+  w << 1.0, 0, 0, 2.0, 0, 0;
+  spec.vehicle = testing::springVehicle(2, w, Eigen::Vector3d(1.5, 0.8, 0), 2e5, 20.0, 300.0);
+  addBar(spec.vehicle, 0, 1, 2e5);
+  spec.vehicle_modes = 3;  // n2 = 6, 3 constrained components
+  spec.wheels = {Wheel{0, 0}, Wheel{1, 0}};
+  spec.wheels[1].constrained = {false, true, true};
+  spec.rails = {wholeBeamRail(spec.structure, 0, 0)};
+  const ReducedModel model(spec);
+  BOOST_REQUIRE(model.structureModes().rigid == 3);
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, 2.0);
+  run.integrator.kind = IntegratorKind::GeneralizedAlpha;
+  run.integrator.rho_inf = 1.0;
+  run.initial.kind = InitialState::Kind::Mode;
+  run.initial.amplitude = 0.01;
+  run.t_end = 3.0;
+  run.momentum = true;
+  auto drift = [&](int steps, double& dP) {
+    RunSpec r = run;
+    r.integrator.dt = r.t_end / steps;
+    const RunResult res = simulate(model, r);
+    BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+    double dL = 0;
+    dP = 0;
+    for (size_t c = 0; c < res.columns.size(); ++c)
+      for (const Eigen::VectorXd& row : res.rows) {
+        const double change = std::abs(row(c) - res.rows.front()(c));
+        if (res.columns[c] == "L_z [N m s]") dL = std::max(dL, change);
+        if (res.columns[c].rfind("P_", 0) == 0) dP = std::max(dP, change);
+      }
+    return dL;
+  };
+  double dP_coarse = 0, dP_fine = 0;
+  const double coarse = drift(3000, dP_coarse), fine = drift(6000, dP_fine);
+  const double scale = 340.0 * 2.0 * 10.0, p_scale = 340.0 * 2.0;
+  BOOST_TEST_MESSAGE("free-free beam, rear wheel rolling: |L_z - L0| max " << coarse << " / " << fine
+                     << " N m s at 3000 / 6000 steps (scale " << scale << "), |P - P0| " << dP_coarse << " / "
+                     << dP_fine << " N s");
+  BOOST_TEST(coarse / fine > 3.0);
+  BOOST_TEST(coarse / fine < 5.0);
+  BOOST_TEST(fine < 1e-6 * scale);
+  // P: the same truncation-error bound relative to the vehicle's momentum m v.
+  BOOST_TEST(dP_fine < 1e-6 * p_scale);
+}
