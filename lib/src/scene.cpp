@@ -355,23 +355,8 @@ Scene parseScene(const std::string& text, const std::string& path) {
     if (spec.vehicle.dim != dim)
       ve.at("mesh").failMessage("vehicle dim " + std::to_string(spec.vehicle.dim) +
                                 " differs from the structure dim " + std::to_string(dim));
-    const JsonValue wv = ve.at("wheels", "a list of {\"node\", \"rail\"}");
-    const std::vector<JsonValue> wheel_items = wv.array(1);
-    const TrackFrame frame = trackFrame(dim, e, spec.gravity);
-    for (const JsonValue& w : wheel_items) {
-      w.requireKeys({"node", "rail", "constrain"});
-      Wheel wh;
-      wh.node = w.at("node").index(spec.vehicle.numNodes(), "a vehicle node");
-      wh.rail = w.has("rail") ? railIndex(w.at("rail")) : 0;
-      if (auto cv = w.find("constrain")) wh.constrained = readWheelConstraint(*cv, dim, frame);
-      spec.wheels.push_back(wh);
-    }
-    std::vector<std::array<bool, 3>> cs;
-    for (const Wheel& wh : spec.wheels) cs.push_back(wh.constrained);
-    checkWheelConstraints(wv, cs, dim, e, [&](int k) {
-      const std::optional<JsonValue> c = wheel_items[k].find("constrain");
-      return c ? *c : wheel_items[k];
-    });
+    spec.wheels = readVehicleWheels(ve.at("wheels", "a list of {\"node\", \"rail\"}"), spec.vehicle.numNodes(),
+                                    static_cast<int>(geo.size()), dim, e, spec.gravity);
     sc.vehicle_mass = totalMass(spec.vehicle);
   }
   spec.vehicle.name = "vehicle";

@@ -78,6 +78,9 @@ std::vector<std::array<bool, 3>> readWheelConstraints(const JsonValue& v, int co
 /// must be constrained along the travel (else `where` fails: s(t) would not be prescribed).
 void checkWheelConstraints(const JsonValue& where, const std::vector<std::array<bool, 3>>& constrained, int dim,
                            const Eigen::Vector3d& travel, const std::function<JsonValue(int)>& item);
+/// The matrix_market vehicle's "wheels": [{"node", "rail", "constrain"}], checked as above.
+std::vector<Wheel> readVehicleWheels(const JsonValue& wv, int vehicle_nodes, int rails, int dim,
+                                     const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity);
 /// A rigid wheel set (makeWheelSet) whose wheels leave components free: join each free
 /// component to the same component of the wheels that constrain it (its constraint mode is
 /// then their mean motion, a rigid translation; the stiffness does not enter).

@@ -96,6 +96,28 @@ void checkWheelConstraints(const JsonValue& where, const std::vector<std::array<
                "prescribed");
 }
 
+std::vector<Wheel> readVehicleWheels(const JsonValue& wv, int vehicle_nodes, int rails, int dim,
+                                     const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity) {
+  const std::vector<JsonValue> items = wv.array(1);
+  const TrackFrame frame = trackFrame(dim, travel, gravity);
+  std::vector<Wheel> wheels;
+  for (const JsonValue& w : items) {
+    w.requireKeys({"node", "rail", "constrain"});
+    Wheel wh;
+    wh.node = w.at("node").index(vehicle_nodes, "a vehicle node");
+    wh.rail = w.has("rail") ? w.at("rail").index(rails, "a rail") : 0;
+    if (auto cv = w.find("constrain")) wh.constrained = readWheelConstraint(*cv, dim, frame);
+    wheels.push_back(wh);
+  }
+  std::vector<std::array<bool, 3>> cs;
+  for (const Wheel& wh : wheels) cs.push_back(wh.constrained);
+  checkWheelConstraints(wv, cs, dim, travel, [&](int k) {
+    const std::optional<JsonValue> c = items[k].find("constrain");
+    return c ? *c : items[k];
+  });
+  return wheels;
+}
+
 void linkFreeWheels(FeModel& wheel_set, const std::vector<Wheel>& wheels) {
   // A rigid vehicle's wheels move together: each wheel component left free is joined by a
   // spring to the same component of every wheel that constrains it. Its constraint mode
