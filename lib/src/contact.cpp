@@ -5,16 +5,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "contact_offset.hpp"
+
 namespace flextrack {
 namespace {
 
 std::string railName(int r) { return "rails[" + std::to_string(r) + "]"; }
-
-Eigen::Matrix3d crossMatrix(const Eigen::Vector3d& e) {
-  Eigen::Matrix3d X;
-  X << 0, -e.z(), e.y(), e.z(), 0, -e.x(), -e.y(), e.x(), 0;
-  return X;
-}
 
 }  // namespace
 
@@ -109,12 +105,17 @@ ContactKinematics::ContactKinematics(const FeModel& structure, const FeModel& ve
     }
     Eigen::Matrix<int, Eigen::Dynamic, 6> dofs(nodes.size(), 6);
     for (size_t j = 0; j < nodes.size(); ++j) dofs.row(j) = structure.dof.row(nodes[j]);
+    detail::checkOffset(r, rail.offset, e, dim_, dofs);
     rail_nodes_.push_back(std::move(nodes));
     stations_.push_back(std::move(st));
     origin_.push_back(x0);
     rail_dof_.push_back(std::move(dofs));
   }
-  cross_e_ = crossMatrix(direction_);
+  cross_e_ = detail::crossMatrix(direction_);
+  for (const Rail& rail : rails_) {
+    has_offset_.push_back(rail.offset.isZero(0.0) ? 0 : 1);
+    offset_cross_.push_back(-detail::crossMatrix(rail.offset));
+  }
   for (int k = 0; k < numWheels(); ++k) {
     const Wheel& w = wheels_[k];
     const std::string name = "vehicle.wheels[" + std::to_string(k) + "]";
@@ -125,14 +126,15 @@ ContactKinematics::ContactKinematics(const FeModel& structure, const FeModel& ve
       throw std::invalid_argument(name + ".rail: found " + std::to_string(w.rail) + ", expected a rail in [0, " +
                                   std::to_string(rails_.size()) + ")");
     const Eigen::Vector3d X = vehicle.nodes.row(w.node).transpose();
-    const Eigen::Vector3d rel = X - origin_[w.rail];
+    const Eigen::Vector3d rel = X - origin_[w.rail] - rails_[w.rail].offset;  // from the running line
     const double sig = rel.dot(direction_);
     const double off = (rel - sig * direction_).norm();
     const double L = stations_[w.rail].back();
     if (off > 1e-9 * std::max(1.0, L)) {
       std::ostringstream os;
       os << name << ": node " << w.node << " is " << off << " m off the line of rail " << w.rail
-         << ", expected the contact node on the rail line";
+         << ", expected the contact node on the rail line"
+         << (has_offset_[w.rail] ? " (the beam axis moved by the rail's offset)" : "");
       throw std::invalid_argument(os.str());
     }
     offset_.push_back(sig);
@@ -218,6 +220,7 @@ void ContactKinematics::fill(int r, double sig, int side, WheelStencil& out) con
   put(out.N, N1, N2, H1, H3, H2, H4);
   put(out.N_s, dN1 / l, dN2 / l, dH1 / l, dH3 / l, dH2 / l, dH4 / l);
   put(out.N_ss, 0, 0, ddH1 / (l * l), ddH3 / (l * l), ddH2 / (l * l), ddH4 / (l * l));
+  if (has_offset_[r]) addOffset(r, l, xi, out);  // G gains theta x offset (contact_offset.cpp)
   for (int c = 0; c < 6; ++c) {
     out.dof[c] = rail_dof_[r](j, c);
     out.dof[6 + c] = rail_dof_[r](j + 1, c);

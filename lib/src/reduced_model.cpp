@@ -83,6 +83,7 @@ std::vector<std::string> TermSet::names() const {
   if (k_alpha_tilde) n.push_back("s'K~_alpha r_s");
   if (k_beta_tilde) n.push_back("s''K~_beta p_s");
   if (k_gamma_tilde) n.push_back("s'^2K~_gamma p_ss");
+  if (contact_offset) n.push_back("G offset theta x c");
   if (vehicle_modes) n.push_back("eta_2");
   if (time_loads) n.push_back("F_e(t)");
   return n;
@@ -320,6 +321,8 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
   model_terms_.time_loads = !spec_.loads.empty();
   // Track irregularity: p = s e + r(s), p_s = e + r_s, p_ss = r_ss (docs/theory.md, "Track
   // irregularity"). Without one, nothing below is on and the run is the straight-rail run.
+  for (int r = 0; r < static_cast<int>(spec_.rails.size()); ++r)
+    model_terms_.contact_offset = model_terms_.contact_offset || contact_.hasOffset(r);
   profile_normal_ = frame.normal;
   profile_lateral_ = frame.lateral;
   if (spec_.irregularity) {

@@ -167,6 +167,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
     if (dim == 2 && spec.gravity.z() != 0) g.fail("gz = 0 for a planar (dim 2) model");
   }
   if (loads_v) spec.structure_gravity = loads_v->boolean("gravity_on_structure", true);
+  readRailOffsets(root, spec.structure, spec.gravity, spec.rails, geo);  // the track frame needs gravity
 
   // ---- nondimensional parameters
   std::optional<JsonValue> nd = root.find("nondimensional");
@@ -199,7 +200,7 @@ Scene parseScene(const std::string& text, const std::string& path) {
   std::map<std::string, int> vehicle_node_names;  // frame vehicle: "payload", "mast_base", ...
   auto railIndex = [&](const JsonValue& v) { return v.index(static_cast<int>(geo.size()), "a rail"); };
   auto onRail = [&](int rail, double offset) -> Eigen::Vector3d {
-    return geo[rail].origin + offset * geo[rail].direction;
+    return geo[rail].origin + geo[rail].offset + offset * geo[rail].direction;  // on the running line
   };
   auto ndConflict = [&](const char* si_key, const char* nd_key) {
     if (ve.has(si_key))
@@ -360,10 +361,12 @@ Scene parseScene(const std::string& text, const std::string& path) {
   for (std::size_t k = 0; k < spec.wheels.size(); ++k) {
     const Wheel& w = spec.wheels[k];
     const RailGeometry& g = geo[w.rail];
-    const Eigen::Vector3d d = spec.vehicle.nodes.row(w.node).transpose() - g.origin;
+    const Eigen::Vector3d d = spec.vehicle.nodes.row(w.node).transpose() - g.origin - g.offset;
     if ((d - d.dot(g.direction) * g.direction).norm() > 1e-9 * g.length)
       ve.failMessage("wheel " + std::to_string(k) + " (vehicle node " + std::to_string(w.node) +
-                     ") is not on rail " + std::to_string(w.rail));
+                     ") is not on rail " + std::to_string(w.rail) +
+                     (g.offset.isZero(0.0) ? "" : " (its running line: the beam axis moved by rails[" +
+                                                      std::to_string(w.rail) + "].offset)"));
     offsets.push_back(d.dot(g.direction));
   }
   const int n_c = dim * static_cast<int>(spec.wheels.size());

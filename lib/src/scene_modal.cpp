@@ -300,7 +300,12 @@ json modalScene(const std::string& scene_text, const Scene& scene, int m1, const
   if (old_st.contains("damping")) st["damping"] = old_st["damping"];
   if (scene.scales.structure_mass > 0) st["rho_l"] = scene.scales.structure_mass;
   sc["structure"] = st;
-  sc["rails"] = k.rails;
+  // The rails on the kept mesh, with their contact offsets (rails[r].offset) as given.
+  json rails = k.rails;
+  if (sc.contains("rails") && sc["rails"].is_array())
+    for (std::size_t r = 0; r < rails.size() && r < sc["rails"].size(); ++r)
+      if (sc["rails"][r].contains("offset")) rails[r]["offset"] = sc["rails"][r]["offset"];
+  sc["rails"] = rails;
   auto renumber = [&](json& item) {
     if (item.contains("node") && item["node"].is_number_integer()) item["node"] = k.new_node.at(item["node"].get<int>());
   };

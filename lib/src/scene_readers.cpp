@@ -383,7 +383,7 @@ std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonV
   const JsonValue& rv = rails_v ? *rails_v : *holder;
   std::vector<Rail> rails;
   for (const JsonValue& r : rv.array(1)) {
-    r.requireKeys({"elements", "nodes", "path", "along", "chord", "longeron", "approach", "exit", "beam"});
+    r.requireKeys({"elements", "nodes", "path", "along", "chord", "longeron", "approach", "exit", "beam", "offset"});
     const std::string how = r.exactlyOne({"elements", "nodes", "path", "along", "chord", "longeron"});
     const JsonValue hv = r.at(how);
     std::vector<int> els;

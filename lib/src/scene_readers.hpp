@@ -44,6 +44,7 @@ struct RailGeometry {
   Eigen::Vector3d origin, direction;
   double length = 0;
   std::optional<double> approach, exit;  // given, else automatic
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // contact offset (Rail::offset), from readRailOffsets
 };
 
 /// Rethrow a library std::invalid_argument as an InputError at `where`.
@@ -141,6 +142,12 @@ std::vector<int> elementsOfPath(const FeModel& m, const std::vector<int>& path, 
 std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonValue& root,
                             FeModel& m, StructureInfo& info,
                             std::vector<RailGeometry>& geo);
+
+/// rails[r].offset = {"normal": h, "lateral": e} [m] (scene_rail_offset.cpp): the running line of
+/// each rail in the track frame of `gravity` (mode_kinds.hpp, trackFrame), into rails[r].offset
+/// and geo[r].offset as a global vector. Needs gravity, so it runs after loads.gravity is read.
+void readRailOffsets(const JsonValue& root, const FeModel& structure, const Eigen::Vector3d& gravity,
+                     std::vector<Rail>& rails, std::vector<RailGeometry>& geo);
 
 std::function<double(double)> readTimeFunction(const JsonValue& v);
 

@@ -112,6 +112,12 @@ std::pair<std::uint64_t, std::uint64_t> modelDigest(const ModelSpec& s, const st
   for (const Rail& r : s.rails) {
     d.pod(r.elements.size());
     for (int e : r.elements) d.pod(e);
+    // The contact offset (only when there is one: the digests of scenes without stay as they were).
+    if (!r.offset.isZero(0.0)) {
+      d.dense(r.offset);
+      d.pod(r.offset_slope);
+      d.pod(r.offset_curvature);
+    }
   }
   d.pod(s.wheels.size());
   for (const Wheel& w : s.wheels) {

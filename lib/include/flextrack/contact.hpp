@@ -26,10 +26,23 @@ struct Rail {
   std::vector<int> elements;   ///< indices into FeModel::elements, in travel order
   double approach_length = 0;  ///< rigid track before the first node [m]
   double exit_length = 0;      ///< rigid track after the last node [m]
+  /// Contact offset (issue 12 item 3): the running line of the rail relative to the beam axis
+  /// of its elements [m], global components, perpendicular to the rail (a rail on the upper
+  /// face of a chord, or beside it). A wheel touches the point axis + offset, which the
+  /// rail's rotation theta moves by theta x offset: G gains -[offset]x Theta(s), Theta the
+  /// interpolated rotation (docs/theory.md, "Contact offset"). Zero: the wheels run on the
+  /// beam axis (the paper's rails) and nothing of the offset is computed.
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  /// For tests only: leave the offset's share out of G_s (offset_slope = false) or G_ss
+  /// (offset_curvature = false). That kinematics is inconsistent (G_s is then not dG/ds), which
+  /// the energy balance must detect. true in every real model.
+  bool offset_slope = true;
+  bool offset_curvature = true;
 };
 
 /// A contact node of body 2 on a rail. Its position along the rail at s = 0 is taken from the
-/// vehicle's node coordinates (the node must lie on the rail line).
+/// vehicle's node coordinates (the node must lie on the rail line: the beam axis moved by the
+/// rail's offset).
 struct Wheel {
   int node = 0;  ///< node index in the vehicle FeModel
   int rail = 0;  ///< index into the rail list
@@ -56,7 +69,9 @@ class ContactKinematics {
  public:
   /// @throws std::invalid_argument naming the rail/wheel if a rail is empty, not connected,
   ///   not in order, not collinear, made of Bar elements, if rails are not parallel (the
-  ///   vehicle translates rigidly along one direction), or if a wheel node is off its rail.
+  ///   vehicle translates rigidly along one direction), if a wheel node is off its rail, or
+  ///   if a rail's offset is not finite, has a component along the rail or (planar) out of the
+  ///   plane, or sits on a rail none of whose nodes has a free rotational DOF.
   ContactKinematics(const FeModel& structure, const FeModel& vehicle, std::vector<Rail> rails,
                     std::vector<Wheel> wheels);
 
@@ -75,6 +90,8 @@ class ContactKinematics {
   const std::vector<double>& stations(int rail) const { return stations_[rail]; }
   /// Body-1 node indices of a rail, in order (size = elements + 1).
   const std::vector<int>& railNodes(int rail) const { return rail_nodes_[rail]; }
+  /// true if the rail has a contact offset (Rail::offset non-zero).
+  bool hasOffset(int rail) const { return has_offset_[rail] != 0; }
 
   /// Fill the stencil of wheel k at s. At an element boundary the element being entered is
   /// used: `side` = +1 takes the element ahead of the boundary, -1 the one behind (paper, end
@@ -104,6 +121,9 @@ class ContactKinematics {
   std::vector<Eigen::Vector3d> origin_;
   Eigen::Vector3d direction_ = Eigen::Vector3d::UnitX();
   Eigen::Matrix3d cross_e_;  // [e]x, so that r x e = -[e]x r
+  std::vector<char> has_offset_;              // per rail: Rail::offset != 0
+  std::vector<Eigen::Matrix3d> offset_cross_; // per rail: -[offset]x, theta x c = -[c]x theta
+  void addOffset(int r, double l, double xi, WheelStencil& out) const;  // contact_offset.cpp
 };
 
 }  // namespace flextrack

@@ -107,6 +107,9 @@ struct TermSet {
   /// A track irregularity: p(s) = s e + r(s), the profile evaluated at the wheels per step.
   bool irregularity = false;
   bool k0_tilde_r = false;       ///< K~0 r = B^T Kcc r (a vehicle strained by the profile's differences between wheels)
+  /// A contact offset on some rail (Rail::offset): G, G_s, G_ss gain theta x offset (set by the
+  /// model; the terms of Eq. 62 are the same, with the offset inside B, B_s, B_ss).
+  bool contact_offset = false;
   /// Names of the terms in use, e.g. {"M0", "D0", "2s'D_alpha", "s'^2K_gamma"}.
   std::vector<std::string> names() const;
 };
