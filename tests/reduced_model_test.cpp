@@ -142,7 +142,12 @@ FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s
   for (int d = 0; d < f.n2; ++d)
     if (!isb[d]) f.i.push_back(d);
   Eigen::MatrixXd G, Gs, Gss;
-  testing::denseG(ck, f.n1, s, side, G, Gs, Gss);
+  bool offset = false;
+  for (const Rail& r : spec.rails) offset = offset || !r.offset.isZero(0.0);
+  if (offset)  // G, G_s, G_ss with the contact offset, independently of the library's offset code
+    testing::denseGOffsetReference(s1, s2, spec.rails, spec.wheels, s, side, G, Gs, Gss);
+  else
+    testing::denseG(ck, f.n1, s, side, G, Gs, Gss);
   const int nq = f.n1 + static_cast<int>(f.i.size());
   f.T = Eigen::MatrixXd::Zero(n, nq);
   f.Ts = f.T;
@@ -316,6 +321,59 @@ BOOST_AUTO_TEST_CASE(all_modes_reduced_model_with_a_rail_profile_equals_full_con
                                 << ", forces by " << force);
       BOOST_TEST(std::max(acc, force) > 1e-6);
     }
+  }
+}
+
+// The same with a contact offset on every rail (issue 12 item 3): the wheels run on a line off
+// the beam axis and the full model's G, G_s, G_ss are built independently of the library's
+// offset code (testing::denseGOffsetReference: axis interpolation + theta x c, derivatives by
+// exact polynomial differentiation). Planar beam, offset along the normal (the axial row gains
+// -h theta_z); the spatial box truss of makeSpec (longerons without twist: bending rotations
+// only), offsets above and beside both longerons; a spatial beam with its twist, wheel set on a
+// rail above and beside the axis (torsion couples to the vertical and lateral rows). Same
+// tolerance as above: the polynomial derivatives add round-off ~ 320 eps / (12 h^2) = 6e-11
+// (h = 0.01 m) relative to G_ss ~ 12 / l^2, well below it. Control: without the offset's share
+// of G_s (Rail::offset_slope) the reduced model differs by far more.
+BOOST_AUTO_TEST_CASE(all_modes_reduced_model_with_a_contact_offset_equals_full_constrained_model) {
+  std::mt19937 rng(13);
+  for (int variant = 0; variant < 3; ++variant) {
+    ModelSpec spec = makeSpec(variant == 0 ? 2 : 3, true);
+    if (variant == 0) {
+      spec.rails[0].offset = Eigen::Vector3d(0, 0.35, 0);
+    } else if (variant == 1) {
+      spec.rails[0].offset = Eigen::Vector3d(0, 0.1, 0.25);
+      spec.rails[1].offset = Eigen::Vector3d(0, -0.15, 0.3);
+    } else {
+      spec.structure = makeBeam(3, 6.0, 6, testBeamSection(), MassKind::Consistent, BeamEnds::PinnedPinned);
+      Rail r;
+      r.elements = chain(spec.structure, {0, 1, 2, 3, 4, 5, 6});
+      r.approach_length = r.exit_length = 3;
+      r.offset = Eigen::Vector3d(0, -0.3, 0.4);
+      spec.rails = {r};
+      Eigen::MatrixX3d w(2, 3);
+      w << 1.3, 0, 0, 2.9, 0, 0;
+      spec.vehicle = makeWheelSet(3, Eigen::Vector2d(300, 200), w);
+      spec.wheels = {Wheel{0, 0}, Wheel{1, 0}};
+      spec.structure_modes = spec.structure.numDofs();
+      spec.vehicle_modes = 0;
+    }
+    for (const Wheel& w : spec.wheels) spec.vehicle.nodes.row(w.node) += spec.rails[w.rail].offset.transpose();
+    const ReducedModel model(spec);
+    BOOST_TEST(model.modelTerms().contact_offset);
+    Workspace ws(model);
+    for (double s : {-0.2, 0.35, 1.0, 2.2}) {
+      const auto [acc, force] = compareWithFull(spec, model, ws, s, 3.0, -1.5, rng);
+      BOOST_TEST_MESSAGE("offset variant " << variant << ", s = " << s << ": accelerations " << acc << ", forces " << force);
+      BOOST_TEST(acc < 1e-8);
+      BOOST_TEST(force < 1e-8);
+    }
+    ModelSpec dropped = spec;
+    for (Rail& r : dropped.rails) r.offset_slope = false;
+    const ReducedModel wrong(dropped);
+    Workspace w(wrong);
+    const auto [acc, force] = compareWithFull(spec, wrong, w, 1.0, 3.0, -1.5, rng);
+    BOOST_TEST_MESSAGE("offset variant " << variant << " without the offset in G_s: accelerations " << acc << ", forces " << force);
+    BOOST_TEST(std::max(acc, force) > 1e-6);
   }
 }
 
