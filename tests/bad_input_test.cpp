@@ -252,6 +252,18 @@ const std::vector<BadInput> kCases = {
      "", 2, {"line 19", "expected a finite real value, got 'inf'", "(the file given as structure.gravity_load in "}, "bad_inf_gravity_load.mtx"},
     {"gravity_load_on_a_beam", kBeam, {{"/structure/gravity_load", "\"@DATA@/beam4_gravity_load.mtx\""}}, "", 2,
      {"structure.gravity_load", "unknown key \"gravity_load\""}},
+    // -- contact offset (issue 12 item 3)
+    {"rail_offset_inf", kBeam, {{"/rails/0/offset", R"({"normal": 1e999})"}}, "", 2,
+     {"line ", "found 1e999, expected a finite number (it overflows a double)"}},
+    {"rail_offset_lateral_on_a_planar_model", kBeam, {{"/rails/0/offset", R"({"normal": 0.2, "lateral": 0.1})"}}, "", 2,
+     {"rails[0].offset.lateral", "found 0.1", "expected 0 on a planar (dim 2) model"}},
+    {"rail_offset_not_an_object", kBeam, {{"/rails/0/offset", "[0, 0.2, 0]"}}, "", 2,
+     {"rails[0].offset", "found [0,0.2,0]", "expected an object {\"normal\": h, \"lateral\": e}"}},
+    {"rail_offset_without_rotations", kTruss,
+     {{"/structure/supports", R"([{"node": 0, "fix": ["Ux", "Uy", "Rz"]}, {"node": 1, "fix": ["Rz"]}, {"node": 2, "fix": ["Rz"]},
+                                  {"node": 3, "fix": ["Rz"]}, {"node": 4, "fix": ["Uy", "Rz"]}])"},
+      {"/rails/0/offset", R"({"normal": 0.2})"}}, "", 2,
+     {"rails[0].offset", "found {\"normal\":0.2}", "no node of rail 0 has a free rotational DOF"}},
     // -- rigid-body modes that do not match the supports
     {"rigid_modes_mechanism", kBeam,
      {{"/structure/ends", "\"free-free\""}, {"/structure/supports", R"([{"node": 0, "fix": ["Uy"]}])"}}, "", 2,

@@ -11,6 +11,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "common/fixtures.hpp"
@@ -306,4 +307,40 @@ BOOST_AUTO_TEST_CASE(scene_offset_places_the_wheel_on_the_running_line) {
   j["rails"][0]["offset"] = {{"normal", "high"}};
   m = error(j);
   BOOST_TEST(m.find("offset.json:rails[0].offset.normal: found \"high\"") != std::string::npos, m);
+}
+
+// The library refuses what a ModelSpec built in code can hold and the scene cannot: a
+// non-finite offset, one along the rail, one out of the plane of a planar model, one on a rail
+// without rotations, and a wheel that is not on the running line; each message names the rail's
+// key and the value.
+BOOST_AUTO_TEST_CASE(bad_offsets_are_refused_with_the_rail_key_and_value) {
+  auto message = [](const FeModel& beam, const Eigen::Vector3d& c, const Eigen::Vector3d& wheel) {
+    Rail rail = wholeBeamRail(beam, 1.0, 1.0);
+    rail.offset = c;
+    try {
+      ContactKinematics ck(beam, oneNode(beam.dim, wheel), {rail}, {Wheel{0, 0}});
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const FeModel b3 = makeBeam(3, 4.0, 4, section3d(), MassKind::Consistent, BeamEnds::PinnedPinned);
+  const FeModel b2 = makeBeam(2, 4.0, 4, section3d(), MassKind::Consistent, BeamEnds::PinnedPinned);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::string m = message(b3, Eigen::Vector3d(0, nan, 0.1), Eigen::Vector3d(0.5, 0, 0.1));
+  BOOST_TEST(m.find("rails[0].offset: found [0, nan, 0.1] m, expected finite components") != std::string::npos, m);
+  m = message(b3, Eigen::Vector3d(0.05, 0, 0.1), Eigen::Vector3d(0.5, 0, 0.1));
+  BOOST_TEST(m.find("rails[0].offset: found [0.05, 0, 0.1] m, expected an offset perpendicular to the rail") != std::string::npos, m);
+  m = message(b2, Eigen::Vector3d(0, 0.1, 0.1), Eigen::Vector3d(0.5, 0.1, 0));
+  BOOST_TEST(m.find("rails[0].offset: found [0, 0.1, 0.1] m, expected no out-of-plane") != std::string::npos, m);
+  m = message(b3, Eigen::Vector3d(0, 0.1, 0.2), Eigen::Vector3d(0.5, 0, 0));  // the wheel on the axis
+  BOOST_TEST(m.find("vehicle.wheels[0]: node 0 is 0.223607 m off the line of rail 0") != std::string::npos, m);
+  BOOST_TEST(m.find("moved by the rail's offset") != std::string::npos, m);
+  FeModel stiff = b3;  // every rotation of the rail's nodes fixed
+  std::vector<Support> fix;
+  for (int n = 0; n < stiff.numNodes(); ++n) fix.push_back(Support{n, {false, false, false, true, true, true}});
+  applySupports(stiff, fix);
+  m = message(stiff, Eigen::Vector3d(0, 0.1, 0.2), Eigen::Vector3d(0.5, 0.1, 0.2));
+  BOOST_TEST(m.find("rails[0].offset: found [0, 0.1, 0.2] m, but no node of rail 0 has a free rotational DOF") != std::string::npos, m);
+  BOOST_TEST(message(b3, Eigen::Vector3d(0, 0.1, 0.2), Eigen::Vector3d(0.5, 0.1, 0.2)) == "no error");
 }
