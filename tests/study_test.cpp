@@ -455,3 +455,16 @@ BOOST_AUTO_TEST_CASE(cases_on_different_tracks_do_not_share_a_model) {
   const Scene d0 = caseScene(c.study, 0), d1 = caseScene(c.study, 1);
   BOOST_TEST(d0.model.irregularity->rails[0].vertical->eval(7.3).r != d1.model.irregularity->rails[0].vertical->eval(7.3).r);
 }
+
+// A sweep over a rail's contact offset (issue 12 item 3) builds one model per offset, all on the
+// structure's one eigen-solve (the offset changes G, not the structure). The offset is hashed in
+// the model digest; the wheel nodes, which sit on the running line, move with it too.
+BOOST_AUTO_TEST_CASE(cases_with_different_contact_offsets_do_not_share_a_model) {
+  const SweepPlan a = planSweep(parseStudy(R"({"scene": ")" + kModels + R"(/transporter3d_offset.json",
+      "axes": [{"key": "rails.0.offset.normal", "values": [0.15, 0.3]}, {"key": "time.end", "values": [2.0]}]})", "s.json"), 1);
+  BOOST_TEST(a.groups.size() == 2u);
+  BOOST_TEST(a.structures == 1u);
+  const Scene c0 = caseScene(a.study, 0), c1 = caseScene(a.study, 1);
+  BOOST_TEST(c0.model.rails[0].offset.z() == 0.15);
+  BOOST_TEST(c1.model.rails[0].offset.z() == 0.3);
+}
