@@ -120,6 +120,18 @@ BOOST_AUTO_TEST_CASE(box_truss_crossing_from_its_modes) {
   expectSameCrossing(boxTrussScene(), "box_truss");
 }
 
+BOOST_AUTO_TEST_CASE(box_truss_crossing_with_a_contact_offset_from_its_modes) {
+  // The rails' contact offsets (issue 12 item 3) are carried into the modal scene: the same
+  // crossing with the wheels above and beside the longerons' axes.
+  json j = boxTrussScene();
+  j["rails"][0]["offset"] = {{"normal", 0.12}, {"lateral", -0.05}};
+  j["rails"][1]["offset"] = {{"normal", 0.12}};
+  const fs::path dir = tempDir("box_truss_offset");
+  const Scene modal = writeAndRead(j, "box_truss_offset", dir);
+  BOOST_TEST(modal.model.rails[0].offset.isApprox(Eigen::Vector3d(0, 0.05, 0.12)));
+  expectSameCrossing(j, "box_truss_offset");
+}
+
 BOOST_AUTO_TEST_CASE(modal_masses_scale_the_shapes) {
   // The same modes given with modal masses mu_j != 1 (shapes times sqrt(mu_j), projections
   // too): read back they are normalised by 1/sqrt(mu_j). sqrt(mu) times 1/sqrt(mu) is 1 within
