@@ -304,3 +304,23 @@ BOOST_AUTO_TEST_CASE(the_track_irregularity_does_not_allocate_per_step) {
   BOOST_TEST(r.terms.k_alpha_tilde);
   BOOST_TEST(guard.during == 0);
 }
+
+// The contact offset (issue 12 item 3) adds fixed-size 3 x 3 work to each wheel stencil: no
+// allocation in evaluate and recover.
+BOOST_AUTO_TEST_CASE(the_contact_offset_does_not_allocate_per_step) {
+  ModelSpec spec = scene();
+  spec.rails[0].offset = Eigen::Vector3d(0, 0.2, 0);
+  for (const Wheel& w : spec.wheels) spec.vehicle.nodes.row(w.node) += spec.rails[0].offset.transpose();
+  const ReducedModel model(spec);
+  BOOST_TEST(model.modelTerms().contact_offset);
+  Workspace ws(model);
+  Recovered rec(model);
+  const Eigen::VectorXd eta = Eigen::VectorXd::Constant(model.size(), 1e-3);
+  AllocationWindow window;
+  for (double s : {0.3, 2.5, 7.7, 0.31}) {
+    evaluate(model, ws, s, 12.0, 0.8, 0.1, +1);
+    recover(model, ws, eta, eta, eta, 0.1, rec);
+  }
+  BOOST_TEST(window.count() == 0);
+  BOOST_TEST(ws.B_s.norm() > 0);
+}
