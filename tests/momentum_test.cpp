@@ -151,6 +151,40 @@ BOOST_AUTO_TEST_CASE(spatial_free_free_truss_conserves_all_three_components) {
   BOOST_TEST(fine.L < 1e-5 * scale);
 }
 
+// With a contact offset (issue 12 item 3) on a free-free 3D beam (twist included): the rail
+// point the wheel touches is X_axis + c, and a rigid rotation a moves it by a x (X_axis + c)
+// (Theta reproduces rigid rotations), the wheel's own motion: the contact torques still cancel
+// and L is conserved to the integrator's second-order error, as without the offset.
+BOOST_AUTO_TEST_CASE(free_free_beam_with_a_contact_offset_conserves_angular_momentum) {
+  // Two rails on the same elements (a load line above and beside the axis on each side; a
+  // vehicle on one line would be a mechanism about it) and a three-wheel vehicle.
+  ModelSpec spec;
+  spec.structure = makeBeam(3, 10.0, 10, testBeamSection(), MassKind::Consistent, BeamEnds::FreeFree);
+  spec.structure_modes = 16;
+  Rail r0 = wholeBeamRail(spec.structure, 0, 0), r1 = r0;
+  r0.offset = Eigen::Vector3d(0, -0.2, 0.3);
+  r1.offset = Eigen::Vector3d(0, 0.25, 0.3);
+  spec.rails = {r0, r1};
+  Eigen::MatrixX3d wheels(3, 3);
+  wheels << 1.0, -0.2, 0.3, 2.0, -0.2, 0.3, 1.5, 0.25, 0.3;
+  spec.vehicle = testing::springVehicle(3, wheels, Eigen::Vector3d(1.5, 0.1, 1.1), 2e5, 20.0, 300.0);
+  spec.vehicle_modes = 3;
+  spec.wheels = {Wheel{0, 0}, Wheel{1, 0}, Wheel{2, 1}};
+  const ReducedModel model(spec);
+  BOOST_REQUIRE(model.structureModes().rigid == 6);
+  const RunSpec run = freeRun(makeConstantSpeed(0.0, 2.0), 3.0);
+  const Drift coarse = drift(model, run, 3000), fine = drift(model, run, 6000);
+  const double scale = 360.0 * 2.0 * 10.0;  // vehicle mass x speed x rail length
+  BOOST_TEST_MESSAGE("free-free 3D beam with offset: |L - L0| max " << coarse.L << " / " << fine.L << " N m s (scale "
+                                                                     << scale << "), |P - P0| " << fine.P);
+  // As the planar and box-truss cases: second order (3..5 per halving; measured 7.8e-3 ->
+  // 1.9e-3 N m s, 4.1), and small against the scale (1e-5: the bound of the spatial case;
+  // measured 2.6e-7).
+  BOOST_TEST(coarse.L / fine.L > 3.0);
+  BOOST_TEST(coarse.L / fine.L < 5.0);
+  BOOST_TEST(fine.L < 1e-5 * scale);
+}
+
 // Accelerating on the free-free beam: the only torque left is the drive term
 // s'' h.(Mcc q_2b + Mnc^T eta_2), the moment of the along-track traction about the displaced
 // vehicle, which the linearized equations apply at the undisplaced rail point. L changes by
