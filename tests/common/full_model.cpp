@@ -63,7 +63,12 @@ FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s
   for (int d = 0; d < f.n2; ++d)
     if (!isb[d]) f.i.push_back(d);
   Eigen::MatrixXd G, Gs, Gss;
-  testing::denseG(ck, f.n1, s, side, G, Gs, Gss);
+  bool offset = false;
+  for (const Rail& r : spec.rails) offset = offset || !r.offset.isZero(0.0);
+  if (offset)  // G, G_s, G_ss with the contact offset, independently of the library's offset code
+    testing::denseGOffsetReference(s1, s2, spec.rails, spec.wheels, s, side, G, Gs, Gss);
+  else
+    testing::denseG(ck, f.n1, s, side, G, Gs, Gss);
   const int nq = f.n1 + static_cast<int>(f.i.size());
   f.T = Eigen::MatrixXd::Zero(n, nq);
   f.Ts = f.T;
