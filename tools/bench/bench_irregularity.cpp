@@ -15,6 +15,8 @@
 #include <flextrack/irregularity.hpp>
 #include <flextrack/reduced_model.hpp>
 
+#include "evaluate_timing.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -76,22 +78,7 @@ std::shared_ptr<TrackIrregularity> harmonics(int n) {
 
 // Median seconds per evaluate() over `repeats` batches of `steps` calls, s sweeping 0 .. L.
 double timeEvaluate(const ReducedModel& model, int steps, int repeats) {
-  Workspace ws(model);
-  std::vector<double> batch;
-  double sink = 0;
-  for (int r = 0; r <= repeats; ++r) {
-    const auto t0 = Clock::now();
-    for (int i = 0; i < steps; ++i) {
-      const double s = kL * (i + 0.5) / steps;
-      evaluate(model, ws, s, 20.0, 0.0, 0.0, +1);
-      sink += ws.F(0);
-    }
-    const double dt = std::chrono::duration<double>(Clock::now() - t0).count() / steps;
-    if (r > 0) batch.push_back(dt);  // the first batch warms up
-  }
-  std::nth_element(batch.begin(), batch.begin() + batch.size() / 2, batch.end());
-  if (sink == 12345.678) std::puts("");  // keep the loop
-  return batch[batch.size() / 2];
+  return bench::timeEvaluate(model, kL, 20.0, 0.0, steps, repeats);
 }
 
 }  // namespace

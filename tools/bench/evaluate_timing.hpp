@@ -1,0 +1,36 @@
+#pragma once
+// The timing loop of the per-evaluate benchmarks (bench_irregularity, bench_offset): the
+// median seconds per flextrack::evaluate() over `repeats` batches of `steps` calls at
+// successive s from 0 to `length` (a first batch warms up and is dropped).
+
+#include <flextrack/reduced_model.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+namespace flextrack::bench {
+
+inline double timeEvaluate(const ReducedModel& model, double length, double s_dot, double s_ddot, int steps,
+                           int repeats) {
+  using Clock = std::chrono::steady_clock;
+  Workspace ws(model);
+  std::vector<double> batch;
+  double sink = 0;
+  for (int r = 0; r <= repeats; ++r) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < steps; ++i) {
+      const double s = length * (i + 0.5) / steps;
+      evaluate(model, ws, s, s_dot, s_ddot, 0.0, +1);
+      sink += ws.F(0);
+    }
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count() / steps;
+    if (r > 0) batch.push_back(dt);  // the first batch warms up
+  }
+  std::nth_element(batch.begin(), batch.begin() + batch.size() / 2, batch.end());
+  if (sink == 12345.678) std::puts("");  // keep the loop
+  return batch[batch.size() / 2];
+}
+
+}  // namespace flextrack::bench
