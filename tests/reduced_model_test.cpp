@@ -68,12 +68,7 @@ ModelSpec makeSpec(int dim, bool all_modes, int m1 = 0) {
   const int n2i = spec.vehicle.numDofs() - dim * static_cast<int>(spec.wheels.size());
   spec.structure_modes = all_modes ? spec.structure.numDofs() : m1;
   spec.vehicle_modes = all_modes ? n2i : 0;
-  spec.structure_damping.kind = DampingSpec::Kind::Rayleigh;
-  spec.structure_damping.alpha = 0.05;
-  spec.structure_damping.beta = 2e-5;
-  spec.vehicle_damping.kind = DampingSpec::Kind::Rayleigh;  // general: K_alpha, K~_alpha do not vanish
-  spec.vehicle_damping.alpha = 0.2;
-  spec.vehicle_damping.beta = 1e-4;
+  testing::setRayleighDamping(spec);  // general: K_alpha, K~_alpha do not vanish
   return spec;
 }
 

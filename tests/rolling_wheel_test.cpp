@@ -101,12 +101,7 @@ ModelSpec rollingSpec(int dim, bool all_modes, int m1 = 0) {
     for (int c = 0; c < dim; ++c) constrained += w.constrained[c];
   spec.structure_modes = all_modes ? spec.structure.numDofs() : m1;
   spec.vehicle_modes = all_modes ? spec.vehicle.numDofs() - constrained : 0;
-  spec.structure_damping.kind = DampingSpec::Kind::Rayleigh;
-  spec.structure_damping.alpha = 0.05;
-  spec.structure_damping.beta = 2e-5;
-  spec.vehicle_damping.kind = DampingSpec::Kind::Rayleigh;
-  spec.vehicle_damping.alpha = 0.2;
-  spec.vehicle_damping.beta = 1e-4;
+  testing::setRayleighDamping(spec);
   return spec;
 }
 

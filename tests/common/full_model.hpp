@@ -41,6 +41,17 @@ FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s
 struct Comparison {
   double acc = 0, force = 0, free_force = 0;
 };
+/// Rayleigh damping on both bodies as the full-model tests use it (structure alpha 0.05,
+/// beta 2e-5; vehicle alpha 0.2, beta 1e-4): every damping block of Eq. (62) non-zero.
+inline void setRayleighDamping(ModelSpec& spec) {
+  spec.structure_damping.kind = DampingSpec::Kind::Rayleigh;
+  spec.structure_damping.alpha = 0.05;
+  spec.structure_damping.beta = 2e-5;
+  spec.vehicle_damping.kind = DampingSpec::Kind::Rayleigh;
+  spec.vehicle_damping.alpha = 0.2;
+  spec.vehicle_damping.beta = 1e-4;
+}
+
 Comparison compareWithFull(const ModelSpec& spec, const ReducedModel& model, Workspace& ws, double s, double sd,
                            double sdd, std::mt19937& rng);
 
