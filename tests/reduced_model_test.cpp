@@ -14,57 +14,16 @@
 
 using namespace flextrack;
 using flextrack::testing::buildFull;
+using flextrack::testing::chain;
 using flextrack::testing::compareWithFull;
 using flextrack::testing::FullModel;
 
 namespace {
 
-// Chain of the elements joining consecutive nodes along x among `nodes` (for rails).
-std::vector<int> chain(const FeModel& m, const std::vector<int>& nodes) {
-  std::vector<int> out;
-  for (size_t i = 0; i + 1 < nodes.size(); ++i)
-    for (int e = 0; e < static_cast<int>(m.elements.size()); ++e) {
-      const Element& el = m.elements[e];
-      if ((el.a == nodes[i] && el.b == nodes[i + 1]) || (el.b == nodes[i] && el.a == nodes[i + 1])) out.push_back(e);
-    }
-  return out;
-}
-
 // A planar scene: pinned-pinned beam of 6 elements, spring vehicle on 2 wheels; or a spatial
 // one: free-free box truss of 3 bays, spring vehicle with 3 wheels on two longerons.
 ModelSpec makeSpec(int dim, bool all_modes, int m1 = 0) {
-  ModelSpec spec;
-  if (dim == 2) {
-    spec.structure = makeBeam(2, 6.0, 6, testBeamSection(), MassKind::Consistent, BeamEnds::PinnedPinned);
-    Rail r;
-    r.elements = chain(spec.structure, {0, 1, 2, 3, 4, 5, 6});
-    r.approach_length = r.exit_length = 3;
-    spec.rails = {r};
-    Eigen::MatrixX3d w(2, 3);
-    w << 1.3, 0, 0, 2.9, 0, 0;
-    spec.vehicle = testing::springVehicle(2, w, Eigen::Vector3d(2.0, 0.8, 0), 4e5, 20, 300);
-    spec.wheels = {Wheel{0, 0}, Wheel{1, 0}};
-    spec.gravity = Eigen::Vector3d(0, -9.81, 0);
-  } else {
-    BeamSection lon = testBeamSection();
-    lon.A = 2e-3;
-    lon.Iz = lon.Iy = 2e-6;
-    lon.J = 4e-6;
-    BeamSection web = lon;
-    web.A = 1e-3;
-    spec.structure = makeBoxTruss(3, 1.0, 1.0, lon, web, MassKind::Consistent);
-    const int nb = 4;
-    Rail r0, r1;
-    r0.elements = chain(spec.structure, {0, 1, 2, 3});
-    r1.elements = chain(spec.structure, {nb, nb + 1, nb + 2, nb + 3});
-    r0.approach_length = r0.exit_length = r1.approach_length = r1.exit_length = 3;
-    spec.rails = {r0, r1};
-    Eigen::MatrixX3d w(3, 3);
-    w << 0.4, 0, 0, 1.7, 0, 0, 1.1, 1.0, 0;
-    spec.vehicle = testing::springVehicle(3, w, Eigen::Vector3d(1.0, 0.5, 0.9), 4e5, 5, 60);
-    spec.wheels = {Wheel{0, 0}, Wheel{1, 0}, Wheel{2, 1}};
-    spec.gravity = Eigen::Vector3d(0.3, -1.0, -9.81);  // any load vector, Eq. (40)
-  }
+  ModelSpec spec = testing::fullModelScene(dim);
   const int n2i = spec.vehicle.numDofs() - dim * static_cast<int>(spec.wheels.size());
   spec.structure_modes = all_modes ? spec.structure.numDofs() : m1;
   spec.vehicle_modes = all_modes ? n2i : 0;

@@ -41,6 +41,15 @@ FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s
 struct Comparison {
   double acc = 0, force = 0, free_force = 0;
 };
+/// Chain of the elements joining consecutive nodes along x among `nodes` (for rails).
+std::vector<int> chain(const FeModel& m, const std::vector<int>& nodes);
+
+/// The scenes of the full-model comparisons, without their modes and damping: planar, a
+/// pinned-pinned beam of 6 elements with a spring vehicle on 2 wheels; spatial, a free-free box
+/// truss of 3 bays with a spring vehicle on 3 wheels over two longerons (gravity any load
+/// vector, Eq. 40).
+ModelSpec fullModelScene(int dim);
+
 /// Rayleigh damping on both bodies as the full-model tests use it (structure alpha 0.05,
 /// beta 2e-5; vehicle alpha 0.2, beta 1e-4): every damping block of Eq. (62) non-zero.
 inline void setRayleighDamping(ModelSpec& spec) {
