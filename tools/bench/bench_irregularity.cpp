@@ -76,21 +76,17 @@ std::shared_ptr<TrackIrregularity> harmonics(int n) {
   return ti;
 }
 
+}  // namespace
+
 // Median seconds per evaluate() over `repeats` batches of `steps` calls, s sweeping 0 .. L.
 double timeEvaluate(const ReducedModel& model, int steps, int repeats) {
   return bench::timeEvaluate(model, kL, 20.0, 0.0, steps, repeats);
 }
 
-}  // namespace
-
 int main(int argc, char** argv) {
-  int steps = 20000, repeats = 11;
-  double check = 0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--steps")) steps = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--check")) check = std::atof(argv[i + 1]);
-  }
+  const bench::TimingOptions opt = bench::timingOptions(argc, argv);
+  const int steps = opt.steps, repeats = opt.repeats;
+  const double check = opt.check;
   struct Case {
     std::string name;
     std::shared_ptr<TrackIrregularity> irr;

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <vector>
 
 namespace flextrack::bench {
@@ -31,6 +33,23 @@ inline double timeEvaluate(const ReducedModel& model, double length, double s_do
   std::nth_element(batch.begin(), batch.begin() + batch.size() / 2, batch.end());
   if (sink == 12345.678) std::puts("");  // keep the loop
   return batch[batch.size() / 2];
+}
+
+/// The options of those benchmarks: --steps N (calls a batch), --repeats R (batches),
+/// --check RATIO (exit 1 when a ratio the benchmark checks exceeds it; 0: no check).
+struct TimingOptions {
+  int steps = 20000, repeats = 11;
+  double check = 0;
+};
+
+inline TimingOptions timingOptions(int argc, char** argv) {
+  TimingOptions o;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--steps")) o.steps = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--repeats")) o.repeats = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--check")) o.check = std::atof(argv[i + 1]);
+  }
+  return o;
 }
 
 }  // namespace flextrack::bench
