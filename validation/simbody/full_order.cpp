@@ -75,8 +75,12 @@ bool isDiagonal(const Eigen::SparseMatrix<double>& A) {
 }
 
 Eigen::VectorXd gravityVector(const FeModel& m, const Eigen::Vector3d& g) {
-  // F = M r, r = g on every translational DOF (rotations: 0), so coupling terms of a
-  // consistent M are kept.
+  // The FE input's own rigid-translation load when it has one (FeModel::rigid_load: the mass
+  // matrix of the UNSUPPORTED model times a unit translation, restricted to the free DOFs; for a
+  // consistent mass it is the work-equivalent load of the distributed weight). M r over the
+  // free DOFs alone would leave out what the consistent mass couples into the supported DOFs'
+  // neighbours. Without it: F = M r, r = g on every translational DOF (rotations: 0).
+  if (m.rigid_load.rows() == m.numDofs()) return m.rigid_load * g;
   Eigen::VectorXd r = Eigen::VectorXd::Zero(m.numDofs());
   for (int node = 0; node < m.numNodes(); ++node)
     for (int c = 0; c < 3; ++c)

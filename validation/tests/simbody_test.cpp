@@ -49,6 +49,11 @@ FeModel pinnedBeam(const BeamData& b, int ne, bool lumped) {
     m.dof(i, 5) = n++;
   }
   Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n, n), M = K;
+  // The unsupported beam's mass matrix (3 DOFs per node, the supports not yet removed) for
+  // rigid_load: its rigid-translation load M_full r, of which the supported model keeps the
+  // free rows. (M r over the free DOFs alone leaves out the weight that the consistent mass
+  // couples into the supported DOFs' neighbours.)
+  Eigen::MatrixXd Mfull = Eigen::MatrixXd::Zero(3 * nn, 3 * nn);
   const double EA = b.E * b.A, EI = b.EI(), me = b.mpl() * l;
   for (int e = 0; e < ne; ++e) {
     m.elements.push_back({e, e + 1, flextrack::ElementKind::Beam});
@@ -74,9 +79,22 @@ FeModel pinnedBeam(const BeamData& b, int ne, bool lumped) {
     for (int r = 0; r < 6; ++r)
       for (int c = 0; c < 6; ++c)
         if (idx[r] >= 0 && idx[c] >= 0) { K(idx[r], idx[c]) += ke(r, c); M(idx[r], idx[c]) += mk(r, c); }
+    const int full[6] = {3 * e, 3 * e + 1, 3 * e + 2, 3 * e + 3, 3 * e + 4, 3 * e + 5};
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) Mfull(full[r], full[c]) += mk(r, c);
   }
   m.K = K.sparseView();
   m.M = M.sparseView();
+  m.rigid_load = Eigen::MatrixX3d::Zero(n, 3);
+  for (int dir = 0; dir < 2; ++dir) {
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(3 * nn);
+    for (int i = 0; i < nn; ++i) r(3 * i + dir) = 1;
+    const Eigen::VectorXd f = Mfull * r;
+    const int comp[3] = {0, 1, 5};
+    for (int i = 0; i < nn; ++i)
+      for (int c = 0; c < 3; ++c)
+        if (m.dof(i, comp[c]) >= 0) m.rigid_load(m.dof(i, comp[c]), dir) = f(3 * i + c);
+  }
   return m;
 }
 
@@ -175,6 +193,36 @@ BOOST_AUTO_TEST_CASE(parked_mass_static_deflection_matches_beam_formula) {
       BOOST_TEST(st.constraint_error <= 1e-9 * wmax);
     }
   }
+}
+
+BOOST_AUTO_TEST_CASE(beam_weight_and_parked_mass_static_deflection_matches_beam_formula) {
+  // The beam's own weight under gravity (consistent mass): the load is the rigid-translation
+  // load of the unsupported beam, i.e. the work-equivalent load of the uniform weight q = rho A g
+  // per length, for which Hermite elements again give exact nodal displacements. With a mass m
+  // parked at x = a: w(x) = the uniform-load deflection plus the point-load deflection.
+  const BeamData b;
+  const int ne = 10;
+  const double g = 9.81, m = 500.0, a = 4.5;
+  const FeModel beam = pinnedBeam(b, ne, false);
+  FullOrderScene sc = oneWheelScene(beam, m, 0.0);
+  parkAt(sc, a);
+  sc.gravity = Eigen::Vector3d(0, -g, 0);
+  const double tol_udot = 1e-9;  // [m/s^2], as in the test above
+  const FullOrderStatic st = solveStaticFullOrder(sc, 0.0, tol_udot);
+  BOOST_TEST(st.residual_acceleration <= tol_udot);
+  const double q = b.mpl() * g, L = b.L;
+  auto uniform = [&](double x) { return -q * x * (L * L * L - 2 * L * x * x + x * x * x) / (24 * b.EI()); };
+  const double wmax = std::abs(uniform(L / 2) + pointLoadDeflection(b, -m * g, a, L / 2));
+  // Tolerance: the argument of the test above (exact nodal values, rounding of a 31 x 31 solve
+  // with condition ~1e6, the Newton stop), 1e-9 of the peak. The load of M r over the free DOFs
+  // alone would be off by the support rows' share: 0.41 % at midspan here (3.4e-4 m).
+  for (int node = 1; node < ne; ++node) {
+    const double x = node * L / ne, expected = uniform(x) + pointLoadDeflection(b, -m * g, a, x);
+    BOOST_TEST(std::abs(st.structure_q[beam.dof(node, 1)] - expected) <= 1e-9 * wmax,
+               "node " << node << ": " << st.structure_q[beam.dof(node, 1)] << " vs " << expected);
+  }
+  // The wheel carries the parked mass's weight alone (the beam's weight goes to the supports).
+  BOOST_TEST(std::abs(st.contact_forces[0].y() + m * g) <= 1e-9 * m * g);
 }
 
 // ---- free vibration ---------------------------------------------------------------------------
