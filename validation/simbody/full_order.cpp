@@ -256,6 +256,11 @@ struct Shared {
   BodyCoords b1, b2;
   std::vector<RailGeometry> rails;
   std::vector<std::array<int, 3>> wheel_dofs;  // vehicle physical DOFs of the wheel translations
+  // The constraint equations: one per constrained translation (wheel, global component), in
+  // wheel order; row_of[3 k + c] is the equation of component c of wheel k, -1 if left free.
+  struct Row { int wheel, comp; };
+  std::vector<Row> rows;
+  std::vector<int> row_of;
   Eigen::Matrix<int, Eigen::Dynamic, 6> dof1;  // structure DOF map
   std::function<double(double)> s, s_dot, s_ddot;
   // Per constrained mobilizer of the contact constraint (filled after realizeModel): its index
@@ -364,7 +369,7 @@ class FeForces : public SimTK::Force::Custom::Implementation {
 class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
  public:
   ContactConstraint(SimTK::SimbodyMatterSubsystem& matter, const Shared* sh)
-      : Implementation(matter, sh->dim * sh->n_wheels, 0, 0), sh_(sh) {
+      : Implementation(matter, static_cast<int>(sh->rows.size()), 0, 0), sh_(sh) {
     // Constrained coordinates: nodal -> the DOFs of the rail nodes (and wheel DOFs); modal ->
     // every coordinate of the body (each physical DOF is a combination of all of them). Each
     // mobilizer is added exactly once; cm1_/cm2_ map coordinate -> constrained mobilizer.
@@ -379,8 +384,7 @@ class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
             if (sh->dof1(node, c) >= 0) need1[sh->dof1(node, c)] = 1;
     if (sh->b2.modal) std::fill(need2.begin(), need2.end(), 1);
     else
-      for (const auto& wd : sh->wheel_dofs)
-        for (int c = 0; c < sh->dim; ++c) need2[wd[c]] = 1;
+      for (const Shared::Row& r : sh->rows) need2[sh->wheel_dofs[r.wheel][r.comp]] = 1;
     for (int i = 0; i < sh->b1.n; ++i)
       if (need1[i]) cm1_[i] = addConstrainedMobilizer(matter.getMobilizedBody(sh->b1.mobod[i]));
     for (int i = 0; i < sh->b2.n; ++i)
@@ -397,7 +401,7 @@ class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
       const WheelKin w = sh_->kin(k, state.getTime());
       Eigen::Matrix<double, 12, 1> uab; nodal(w, z1_, uab);
       const Eigen::Vector3d r = w.S * uab + w.p;
-      for (int c = 0; c < sh_->dim; ++c) perr[k * sh_->dim + c] = sh_->b2.phys(sh_->wheel_dofs[k][c], z2_) - r[c];
+      forRows(k, [&](int j, int c) { perr[j] = sh_->b2.phys(sh_->wheel_dofs[k][c], z2_) - r[c]; });
     }
   }
   void calcPositionDotErrors(const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
@@ -413,7 +417,7 @@ class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
       Eigen::Matrix<double, 12, 1> uab, uabd; nodal(w, z1_, uab); nodal(w, zd1_, uabd);
       // d/dt (S u + p) = S u-dot + s-dot (S' u + e)
       const Eigen::Vector3d r = w.S * uabd + w.sdot * (w.S1 * uab + w.e);
-      for (int c = 0; c < sh_->dim; ++c) pverr[k * sh_->dim + c] = sh_->b2.phys(sh_->wheel_dofs[k][c], zd2_) - r[c];
+      forRows(k, [&](int j, int c) { pverr[j] = sh_->b2.phys(sh_->wheel_dofs[k][c], zd2_) - r[c]; });
     }
   }
   void calcPositionDotDotErrors(const SimTK::State& state, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
@@ -434,7 +438,7 @@ class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
       // d2/dt2 (S u + p) = S u-ddot + 2 s-dot S' u-dot + (s-dot^2 S'' + s-ddot S') u + s-ddot e
       const Eigen::Vector3d r = w.S * uabdd + 2 * w.sdot * (w.S1 * uabd) +
                                 (w.sdot * w.sdot * w.S2 + w.sddot * w.S1) * uab + w.sddot * w.e;
-      for (int c = 0; c < sh_->dim; ++c) paerr[k * sh_->dim + c] = sh_->b2.phys(sh_->wheel_dofs[k][c], zdd2_) - r[c];
+      forRows(k, [&](int j, int c) { paerr[j] = sh_->b2.phys(sh_->wheel_dofs[k][c], zdd2_) - r[c]; });
     }
   }
   void addInPositionConstraintForces(const SimTK::State& state, const SimTK::Array_<SimTK::Real>& mult,
@@ -443,17 +447,23 @@ class ContactConstraint : public SimTK::Constraint::Custom::Implementation {
     // q-forces = (d perr / d z)^T lambda (Simbody applies minus these).
     for (int k = 0; k < sh_->n_wheels; ++k) {
       const WheelKin w = sh_->kin(k, state.getTime());
-      for (int c = 0; c < sh_->dim; ++c) {
-        const double lam = mult[k * sh_->dim + c];
+      forRows(k, [&](int row, int c) {
+        const double lam = mult[row];
         addPhys(sh_->b2, cm2_, sh_->wheel_dofs[k][c], lam, state, qForces);
-        if (!w.on) continue;
+        if (!w.on) return;
         for (int j = 0; j < 12; ++j)
           if (w.dofs[j] >= 0 && w.S(c, j) != 0.0) addPhys(sh_->b1, cm1_, w.dofs[j], -lam * w.S(c, j), state, qForces);
-      }
+      });
     }
   }
 
  private:
+  // f(equation, component) for each constrained component of wheel k.
+  template <class F>
+  void forRows(int k, F f) const {
+    for (int c = 0; c < sh_->dim; ++c)
+      if (const int j = sh_->row_of[3 * k + c]; j >= 0) f(j, c);
+  }
   // Fill the coordinate vectors of both bodies (constrained ones only; others are 0 and
   // never read: nodal rows touch rail/wheel DOFs only).
   template <class Get>
@@ -506,6 +516,11 @@ struct Model {
         if (wd[c] < 0) fail("wheel_nodes[" + std::to_string(k) + "] = " + std::to_string(node) + " has no translational DOF " + std::to_string(c));
       }
       sh.wheel_dofs.push_back(wd);
+      for (int c = 0; c < 3; ++c) {
+        const bool held = c < sh.dim && (sc.wheel_constrained.empty() || sc.wheel_constrained[k][c]);
+        sh.row_of.push_back(held ? static_cast<int>(sh.rows.size()) : -1);
+        if (held) sh.rows.push_back({k, c});
+      }
       sh.rails.push_back(buildRail(sc.structure, sc.rails[k], sc.vehicle.nodes.row(node).transpose(), k));
     }
     // One slider on Ground per coordinate: q = z, q-dot = u.
@@ -551,6 +566,9 @@ struct Model {
     if (sc.rails.size() != sc.wheel_nodes.size())
       fail("rails has " + std::to_string(sc.rails.size()) + " entries, wheel_nodes " + std::to_string(sc.wheel_nodes.size()));
     if (!sc.s || !sc.s_dot || !sc.s_ddot) fail("motion s, s_dot, s_ddot must all be set");
+    if (!sc.wheel_constrained.empty() && sc.wheel_constrained.size() != sc.wheel_nodes.size())
+      fail("wheel_constrained has " + std::to_string(sc.wheel_constrained.size()) + " entries, wheel_nodes " +
+           std::to_string(sc.wheel_nodes.size()) + " (give one per wheel, or none: all held)");
     for (size_t k = 0; k < sc.wheel_nodes.size(); ++k)
       if (sc.wheel_nodes[k] < 0 || sc.wheel_nodes[k] >= sc.vehicle.numNodes())
         fail("wheel_nodes[" + std::to_string(k) + "] = " + std::to_string(sc.wheel_nodes[k]) + " is not a vehicle node");
@@ -592,7 +610,8 @@ struct Model {
       for (int j = 0; j < 12; ++j) if (w.dofs[j] >= 0) { uab[j] = q1[w.dofs[j]]; uabd[j] = u1[w.dofs[j]]; }
       const Eigen::Vector3d r = w.S * uab + w.p;
       const Eigen::Vector3d rd = w.S * uabd + w.sdot * (w.S1 * uab + w.e);
-      for (int c = 0; c < sh.dim; ++c) { q2[sh.wheel_dofs[k][c]] = r[c]; u2[sh.wheel_dofs[k][c]] = rd[c]; }
+      for (int c = 0; c < sh.dim; ++c)
+        if (sh.row_of[3 * k + c] >= 0) { q2[sh.wheel_dofs[k][c]] = r[c]; u2[sh.wheel_dofs[k][c]] = rd[c]; }
     }
     const Eigen::VectorXd z1 = sh.b1.toCoordinates(q1), zd1 = sh.b1.toCoordinates(u1);
     const Eigen::VectorXd z2 = sh.b2.toCoordinates(q2), zd2 = sh.b2.toCoordinates(u2);
@@ -603,7 +622,7 @@ struct Model {
   // Velocity-constraint Jacobian A (m x nu, coordinate order [z1, z2]) and c: velocity error
   // = A z-dot + c.
   void velocityConstraint(const SimTK::State& st, Eigen::MatrixXd& A, Eigen::VectorXd& c) const {
-    const int m = sh.dim * sh.n_wheels, n1 = sh.b1.n;
+    const int m = static_cast<int>(sh.rows.size()), n1 = sh.b1.n;
     A.setZero(m, nu()); c.setZero(m);
     Eigen::VectorXd z1, z2; getZ(st, z1, z2, false);
     for (int k = 0; k < sh.n_wheels; ++k) {
@@ -612,7 +631,8 @@ struct Model {
       for (int j = 0; j < 12; ++j) if (w.dofs[j] >= 0) uab[j] = sh.b1.phys(w.dofs[j], z1);
       const Eigen::Vector3d cc = -w.sdot * (w.S1 * uab + w.e);
       for (int ci = 0; ci < sh.dim; ++ci) {
-        const int row = k * sh.dim + ci;
+        const int row = sh.row_of[3 * k + ci];
+        if (row < 0) continue;
         c[row] = cc[ci];
         const int jw = sh.wheel_dofs[k][ci];
         if (sh.b2.modal) A.row(row).segment(n1, sh.b2.n) += sh.b2.Phi.row(jw); else A(row, n1 + jw) += 1;
@@ -736,7 +756,10 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
     // Off the rails the multiplier is the force on the rigid track: the structure gets 0.
     for (int k = 0; k < nw; ++k) {
       const bool on = sh.kin(k, copy.getTime()).on;
-      for (int c = 0; c < dim; ++c) fc[k](recorded, c) = on ? lam[k * dim + c] : 0.0;
+      for (int c = 0; c < dim; ++c) {
+        const int j = sh.row_of[3 * k + c];
+        fc[k](recorded, c) = on && j >= 0 ? lam[j] : 0.0;
+      }
     }
     cerr[recorded] = maxAbs(copy.getQErr());
     ++recorded;
@@ -861,7 +884,7 @@ FullOrderStatic solveStaticFullOrder(const FullOrderScene& scene, double t, doub
   model.setInitial(scene, t);
   SimTK::State& st = model.state;
   st.updU() = 0;  // static: u = 0 (a parked vehicle: s-dot = 0, no rheonomic velocity terms)
-  const int n = model.nu(), m = sh.dim * sh.n_wheels;
+  const int n = model.nu(), m = static_cast<int>(sh.rows.size());
   auto setZ = [&](const Eigen::VectorXd& z) {
     for (int i = 0; i < sh.b1.n; ++i) st.updQ()[sh.b1.q_index[i]] = z[i];
     for (int i = 0; i < sh.b2.n; ++i) st.updQ()[sh.b2.q_index[i]] = z[sh.b1.n + i];
@@ -910,7 +933,8 @@ FullOrderStatic solveStaticFullOrder(const FullOrderScene& scene, double t, doub
   const SimTK::Vector lam = model.contact.getMultipliersAsVector(st);
   for (int k = 0; k < sh.n_wheels; ++k) {
     Eigen::Vector3d f = Eigen::Vector3d::Zero();
-    for (int c = 0; c < sh.dim; ++c) f[c] = lam[k * sh.dim + c];
+    for (int c = 0; c < sh.dim; ++c)
+      if (const int j = sh.row_of[3 * k + c]; j >= 0) f[c] = lam[j];
     out.contact_forces.push_back(f);
   }
   out.constraint_error = maxAbs(st.getQErr());

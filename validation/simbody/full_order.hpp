@@ -18,7 +18,8 @@
 ///    order; the contact rows become G(s) Phi.
 ///  - Elastic, damping and external (gravity) forces: one Force::Custom applying the
 ///    mobility forces F - K z - D z-dot in the chosen coordinates z.
-///  - Contacts: one Constraint::Custom (rheonomic, holonomic) with dim equations per wheel,
+///  - Contacts: one Constraint::Custom (rheonomic, holonomic), one equation per held wheel
+///    translation (FullOrderScene::wheel_constrained; all dim of them by default),
 ///    q_2b = G(s) q_1b + p(s), Eq. (1), G from Hermite (bending) and linear (axial)
 ///    interpolation over the rail element under the wheel, G = 0 off the rails (rigid
 ///    approach/exit track, q_2b = p(s)).
@@ -32,6 +33,7 @@
 #include <flextrack/fe_model.hpp>
 
 #include <Eigen/Core>
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -75,6 +77,10 @@ struct FullOrderScene {
   FeModel vehicle;    ///< body 2, same dim (point masses at wheel nodes, or flexible with K)
   std::vector<int> wheel_nodes;     ///< vehicle nodes in contact, one per rail
   std::vector<FullOrderRail> rails;  ///< rails[k]: the rail of wheel_nodes[k]
+  /// Which global translations (x, y, z) of wheel k the contact holds (one entry per wheel, or
+  /// empty: every translation of every wheel). A free component has no constraint equation and
+  /// no multiplier (contact force 0): e.g. a wheel that rolls along the rail.
+  std::vector<std::array<bool, 3>> wheel_constrained;
   std::function<double(double)> s;      ///< s(t) [m]
   std::function<double(double)> s_dot;  ///< ds/dt [m/s]
   std::function<double(double)> s_ddot; ///< d2s/dt2 [m/s^2]

@@ -1,0 +1,316 @@
+// Wheels held or rolling along the rail (issue 12 item 1) against the Simbody full-order model
+// and against a third, dense computation: a flexible triangle vehicle on a pinned beam under
+// gravity, every mode of both bodies kept in flextrack, so the only differences left are the
+// integrators' errors. The Simbody model (FullOrderScene::wheel_constrained) holds only the
+// constrained components by Lagrange multipliers; the dense reference (parked vehicle) is the
+// exact modal solution on the null space of the constraint. The three share only the FE input.
+#define BOOST_TEST_MODULE rolling_simbody
+#include <boost/test/unit_test.hpp>
+
+#include "simbody/full_order.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/simulation.hpp"
+
+using namespace flextrack;
+using namespace flextrack::validation;
+
+namespace {
+
+// Two wheels at x = 1.3 and 2.9 m and a 300 kg body at (2.0, 0.8) m joined by three bars (the
+// wheels to the body, 4e5 N/m, and to each other, 6e5 N/m); 20 kg at each wheel; lumped.
+FeModel triangleVehicle() {
+  FeModel v;
+  v.dim = 2;
+  v.name = "triangle vehicle";
+  v.nodes.resize(3, 3);
+  v.nodes << 1.3, 0, 0, 2.9, 0, 0, 2.0, 0.8, 0;
+  v.dof = Eigen::Matrix<int, Eigen::Dynamic, 6>::Constant(3, 6, -1);
+  for (int n = 0; n < 3; ++n)
+    for (int c = 0; c < 2; ++c) v.dof(n, c) = 2 * n + c;
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(6, 6), M = Eigen::MatrixXd::Zero(6, 6);
+  auto bar = [&](int a, int b, double k) {
+    const Eigen::Vector2d d = (v.nodes.row(b) - v.nodes.row(a)).head<2>().transpose().normalized();
+    const Eigen::Matrix2d ke = k * d * d.transpose();
+    K.block<2, 2>(2 * a, 2 * a) += ke;
+    K.block<2, 2>(2 * b, 2 * b) += ke;
+    K.block<2, 2>(2 * a, 2 * b) -= ke;
+    K.block<2, 2>(2 * b, 2 * a) -= ke;
+  };
+  bar(0, 2, 4e5);
+  bar(1, 2, 4e5);
+  bar(0, 1, 6e5);
+  M.diagonal() << 20, 20, 20, 20, 300, 300;
+  v.K = K.sparseView();
+  v.M = M.sparseView();
+  return v;
+}
+
+// A pinned 6 m aluminium beam, 6 consistent-mass elements (pinned-roller: Ux held at x = 0).
+FeModel beam() {
+  BeamSection sec;
+  sec.E = 70e9;
+  sec.A = 0.01;
+  sec.Iz = sec.Iy = 8.33e-6;
+  sec.J = 2 * 8.33e-6;
+  sec.G = 26e9;
+  sec.rho = 2700;
+  return makeBeam(2, 6.0, 6, sec, MassKind::Consistent, BeamEnds::PinnedPinned);
+}
+
+const Eigen::Vector3d kGravity(0, -9.81, 0);
+constexpr std::array<bool, 3> kHeld{true, true, true};
+constexpr std::array<bool, 3> kRolling{false, true, true};  // free along the track (x)
+
+// The scene both models are given: wheel 0 (x = 1.3 m) driven, wheel 1 held or rolling; the
+// vehicle at speed v from rest, undeformed, under gravity.
+struct Scene {
+  FeModel structure = beam(), vehicle = triangleVehicle();
+  std::array<bool, 3> rear = kHeld;
+  double v = 5.0, t_end = 0.5;
+  bool damped = true;  // 2 % modal damping of the structure
+};
+
+ReducedModel reducedModel(const Scene& sc) {
+  ModelSpec spec;
+  spec.structure = sc.structure;
+  Rail rail;
+  for (int e = 0; e < 6; ++e) rail.elements.push_back(e);
+  rail.approach_length = rail.exit_length = 3;
+  spec.rails = {rail};
+  spec.vehicle = sc.vehicle;
+  spec.wheels = {Wheel{0, 0}, Wheel{1, 0}};
+  spec.wheels[1].constrained = sc.rear;
+  spec.gravity = kGravity;
+  spec.structure_modes = spec.structure.numDofs();  // all modes of both bodies
+  spec.vehicle_modes = sc.rear[0] ? 2 : 3;          // the rolling wheel's x is an internal DOF
+  if (sc.damped) spec.structure_damping.kind = DampingSpec::Kind::Modal;
+  spec.structure_damping.ratio = 0.02;
+  return ReducedModel(spec);
+}
+
+constexpr int kSamples = 50;
+const int kMidNode = 3;
+
+RunResult runFlextrack(const ReducedModel& model, const Scene& sc, double dt) {
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, sc.v);
+  run.integrator.kind = IntegratorKind::GeneralizedAlpha;
+  run.integrator.rho_inf = 0.9;
+  run.integrator.dt = dt;
+  run.t_end = sc.t_end;
+  run.output_dt = sc.t_end / kSamples;
+  Probe p;
+  p.kind = Probe::Kind::StructureDof;
+  p.node = kMidNode;
+  p.component = 1;
+  p.label = "mid";
+  run.probes = {p};
+  RunResult res = simulate(model, run);
+  BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+  BOOST_REQUIRE(res.rows.size() == static_cast<size_t>(kSamples + 1));
+  return res;
+}
+
+FullOrderResult runSimbody(const Scene& sc, double accuracy) {
+  FullOrderScene f;
+  f.structure = sc.structure;
+  f.vehicle = sc.vehicle;
+  f.wheel_nodes = {0, 1};
+  f.wheel_constrained = {kHeld, sc.rear};
+  FullOrderRail fr;
+  for (int e = 0; e < 6; ++e) fr.elements.push_back(e);
+  fr.offset = 1.3;
+  f.rails.push_back(fr);
+  fr.offset = 2.9;
+  f.rails.push_back(fr);
+  const double v = sc.v;
+  f.s = [v](double t) { return v * t; };
+  f.s_dot = [v](double) { return v; };
+  f.s_ddot = [](double) { return 0.0; };
+  f.gravity = kGravity;
+  if (sc.damped) f.structure_damping.kind = FullOrderDamping::Kind::Modal;
+  f.structure_damping.zeta = 0.02;
+  FullOrderOptions o;
+  o.integrator = "rkm";
+  o.accuracy = accuracy;
+  for (int i = 0; i <= kSamples; ++i) o.output_times.push_back(i * sc.t_end / kSamples);
+  o.probes = {sc.structure.dof(kMidNode, 1)};
+  const FullOrderResult r = runFullOrder(f, o);
+  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  BOOST_REQUIRE(r.times.size() == kSamples + 1);
+  return r;
+}
+
+int column(const RunResult& r, const std::string& name) {
+  for (size_t c = 0; c < r.columns.size(); ++c)
+    if (r.columns[c] == name) return static_cast<int>(c);
+  BOOST_FAIL("no column " + name);
+  return -1;
+}
+
+// flextrack (dt and dt/2) against a reference sampled at the same times, per quantity.
+// Tolerance: flextrack's error at dt/2 by step halving (second order: |x(dt) - x(dt/2)| / 3),
+// times 3 for the pre-asymptotic mix of modes; plus the reference's own error, given relative
+// to the peak (Simbody's rkm at accuracy 1e-9 relative per step, accumulating at most linearly
+// over its ~1e3 steps: 1e-6 of the peak).
+struct Quantity {
+  std::string column;
+  std::function<double(int)> reference;
+};
+void compare(const RunResult& a, const RunResult& b, const std::vector<Quantity>& qs, double ref_rel) {
+  for (const Quantity& q : qs) {
+    const int c = column(b, q.column);
+    double peak = 0, diff = 0, est = 0;
+    for (int i = 0; i <= kSamples; ++i) {
+      peak = std::max(peak, std::abs(b.rows[i](c)));
+      diff = std::max(diff, std::abs(b.rows[i](c) - q.reference(i)));
+      est = std::max(est, std::abs(a.rows[i](c) - b.rows[i](c)) / 3);
+    }
+    BOOST_TEST_MESSAGE(q.column << ": flextrack - reference " << diff << " of peak " << peak
+                                << ", flextrack's error estimate " << est);
+    BOOST_TEST(peak > 0);
+    BOOST_TEST(diff <= 3 * est + ref_rel * peak, q.column << ": " << diff << " > " << 3 * est + ref_rel * peak);
+  }
+}
+
+std::vector<Quantity> simbodyQuantities(const FullOrderResult& s, bool rear_axial) {
+  // Simbody's contact_forces are the forces of each wheel ON the structure, as flextrack's F_c.
+  std::vector<Quantity> qs = {
+      {"mid [m]", [&s](int i) { return s.probes(i, 0); }},
+      {"F_w0_x [N]", [&s](int i) { return s.contact_forces[0](i, 0); }},
+      {"F_w0_y [N]", [&s](int i) { return s.contact_forces[0](i, 1); }},
+      {"F_w1_y [N]", [&s](int i) { return s.contact_forces[1](i, 1); }},
+  };
+  if (rear_axial) qs.push_back({"F_w1_x [N]", [&s](int i) { return s.contact_forces[1](i, 0); }});
+  return qs;
+}
+
+}  // namespace
+
+// Both wheels held. Before the full-order model took the beam's weight from rigid_load, this
+// differed by 5.6e-4 m of 0.058 m at midspan (1 %) against an error estimate of 1.5e-7 m.
+BOOST_AUTO_TEST_CASE(held_wheels_of_a_flexible_vehicle_match_the_full_order_model) {
+  const Scene sc;
+  const ReducedModel model = reducedModel(sc);
+  const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
+  const FullOrderResult s = runSimbody(sc, 1e-9);
+  BOOST_TEST(s.num_constraints == 4);
+  compare(a, b, simbodyQuantities(s, true), 1e-6);
+}
+
+// The rear wheel rolls (free along the track): 3 multipliers in Simbody, and in both models no
+// axial force at the rolling wheel, exactly (no equation carries one).
+BOOST_AUTO_TEST_CASE(rolling_wheel_matches_the_full_order_model) {
+  Scene sc;
+  sc.rear = kRolling;
+  const ReducedModel model = reducedModel(sc);
+  const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
+  const FullOrderResult s = runSimbody(sc, 1e-9);
+  BOOST_TEST(s.num_constraints == 3);
+  compare(a, b, simbodyQuantities(s, false), 1e-6);
+  const int fx = column(b, "F_w1_x [N]");
+  for (int i = 0; i <= kSamples; ++i) {
+    BOOST_TEST(b.rows[i](fx) == 0.0);
+    BOOST_TEST(s.contact_forces[1](i, 0) == 0.0);
+  }
+  // Control: rolling changes the response (the held run's axial wheel forces are ~3 kN).
+  Scene held = sc;
+  held.rear = kHeld;
+  const RunResult h = runFlextrack(reducedModel(held), held, 5e-5);
+  const int mid = column(b, "mid [m]");
+  double change = 0, peak = 0;
+  for (int i = 0; i <= kSamples; ++i) {
+    change = std::max(change, std::abs(h.rows[i](mid) - b.rows[i](mid)));
+    peak = std::max(peak, std::abs(b.rows[i](mid)));
+  }
+  BOOST_TEST_MESSAGE("holding the rear wheel changes midspan by " << change << " of " << peak);
+  BOOST_TEST(change > 1e-3 * peak);
+}
+
+// Parked vehicle (v = 0), no damping, from rest: the exact solution of the constrained FE
+// system, q = Z y with Z the null space of the constraint A q = 0 (the constrained rows only),
+// (Z'MZ) y'' + (Z'KZ) y = Z'F, y = sum_i phi_i (phi_i' Z'F / w_i^2)(1 - cos w_i t), F the
+// weight (the beam's from its unsupported mass: rigid_load). Against Simbody and flextrack.
+BOOST_AUTO_TEST_CASE(parked_vehicle_matches_the_dense_constrained_solution) {
+  for (const std::array<bool, 3>& rear : {kHeld, kRolling}) {
+    Scene sc;
+    sc.rear = rear;
+    sc.v = 0;
+    sc.damped = false;
+    const FeModel& S = sc.structure;
+    const FeModel& V = sc.vehicle;
+    const int n1 = S.numDofs(), n2 = V.numDofs(), n = n1 + n2;
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n), K = M;
+    M.topLeftCorner(n1, n1) = Eigen::MatrixXd(S.M);
+    K.topLeftCorner(n1, n1) = Eigen::MatrixXd(S.K);
+    M.bottomRightCorner(n2, n2) = Eigen::MatrixXd(V.M);
+    K.bottomRightCorner(n2, n2) = Eigen::MatrixXd(V.K);
+    Eigen::VectorXd F(n);
+    BOOST_REQUIRE(S.rigid_load.rows() == n1);
+    F.head(n1) = S.rigid_load * kGravity;
+    F.tail(n2) = V.M * Eigen::VectorXd(Eigen::Vector2d(0, kGravity.y()).replicate(3, 1));
+    // Constraint rows: wheel displacement = rail point (linear axial, Hermite transverse shape
+    // functions of the element under the wheel, written here again), for held components.
+    std::vector<Eigen::RowVectorXd> rows;
+    const double xw[2] = {1.3, 2.9};
+    for (int w = 0; w < 2; ++w) {
+      const int e = static_cast<int>(std::floor(xw[w]));  // 1 m elements
+      const double xi = xw[w] - e, x2 = xi * xi, x3 = x2 * xi;
+      for (int c = 0; c < 2; ++c) {
+        if (!(w == 0 ? kHeld : rear)[c]) continue;
+        Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
+        auto put = [&](int node, int comp, double val) {
+          if (S.dof(node, comp) >= 0) r(S.dof(node, comp)) += val;
+        };
+        if (c == 0) {
+          put(e, 0, 1 - xi);
+          put(e + 1, 0, xi);
+        } else {
+          put(e, 1, 1 - 3 * x2 + 2 * x3);
+          put(e, 5, xi - 2 * x2 + x3);
+          put(e + 1, 1, 3 * x2 - 2 * x3);
+          put(e + 1, 5, -x2 + x3);
+        }
+        r(n1 + V.dof(w, c)) = -1;
+        rows.push_back(r);
+      }
+    }
+    Eigen::MatrixXd A(rows.size(), n);
+    for (size_t i = 0; i < rows.size(); ++i) A.row(i) = rows[i];
+    const Eigen::MatrixXd Z = Eigen::FullPivLU<Eigen::MatrixXd>(A).kernel();
+    const Eigen::MatrixXd Mr = Z.transpose() * M * Z, Kr = Z.transpose() * K * Z;
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kr, Mr);
+    const Eigen::VectorXd fr = Z.transpose() * F;
+    const int mid = S.dof(kMidNode, 1);
+    auto dense = [&](int i) {
+      const double t = i * sc.t_end / kSamples;
+      Eigen::VectorXd y = Eigen::VectorXd::Zero(Z.cols());
+      for (int k = 0; k < Z.cols(); ++k) {
+        const double w2 = es.eigenvalues()(k);
+        y += es.eigenvectors().col(k) * (es.eigenvectors().col(k).dot(fr) / w2) * (1 - std::cos(std::sqrt(w2) * t));
+      }
+      return (Z * y)(mid);
+    };
+    BOOST_TEST_MESSAGE((rear[0] ? "held" : "rolling") << ": " << rows.size() << " constraint rows");
+    const ReducedModel model = reducedModel(sc);
+    const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
+    // The dense solution is exact up to rounding (a 24 x 24 eigen problem, ~1e-12 relative).
+    compare(a, b, {{"mid [m]", dense}}, 1e-10);
+    // Accuracy 1e-8 (undamped, the top modes bound rkm's step: 1e-9 takes 9 s for the two).
+    const FullOrderResult s = runSimbody(sc, 1e-8);
+    double diff = 0, peak = 0;
+    for (int i = 0; i <= kSamples; ++i) {
+      diff = std::max(diff, std::abs(s.probes(i, 0) - dense(i)));
+      peak = std::max(peak, std::abs(dense(i)));
+    }
+    BOOST_TEST_MESSAGE("Simbody - dense " << diff << " of peak " << peak);
+    BOOST_TEST(diff <= 1e-5 * peak);  // the allowance above at 1e-8 per step (measured 3e-8)
+  }
+}
