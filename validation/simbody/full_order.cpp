@@ -2,17 +2,12 @@
 //
 // Notation: z = Simbody coordinates of one body (nodal: z = q; modal: q = Phi z), q = absolute
 // FE displacements, sigma = rail coordinate of a wheel = s + d_k, e = unit rail direction.
-// Rail kinematics of one wheel on the rail element (alpha, beta) of length l_e, xi = (sigma -
-// sigma_alpha) / l_e, written frame-free (equivalent to Eqs. (66)-(75) with C^gamma, and to
-// READING_NOTES item 4: transverse y uses +theta_z, transverse z uses -theta_y):
-//   t(xi) = E [(1-xi) t_a + xi t_b] + P [H1 t_a + H3 t_b] + l_e [H2 (r_a x e) + H4 (r_b x e)]
-//   E = e e^T (axial, linear, Eq. 73), P = I - E (bending, cubic Hermite, Eqs. 74-75),
-//   H1 = 1 - 3xi^2 + 2xi^3, H2 = xi - 2xi^2 + xi^3, H3 = 3xi^2 - 2xi^3, H4 = -xi^2 + xi^3.
-// (r x e = theta_z z x x = theta_z y for e = x: +theta_z on y; theta_y y x x = -theta_y z.)
-// Contact equation per wheel (Eq. 1): q_w - S(sigma) u_ab - p(sigma) = 0, p = (sigma -
+// Rail kinematics S(sigma): full_order_rail.cpp. Contact equation per held wheel translation
+// (Eq. 1): q_w - S(sigma) u_ab - p(sigma) = 0, p = (sigma -
 // sigma_w0) e, sigma_w0 the rail coordinate of the wheel node's reference position.
 
 #include "simbody/full_order.hpp"
+#include "simbody/full_order_rail.hpp"
 #include "harness/cpu_time.hpp"
 
 #include <cstdio>
@@ -40,7 +35,12 @@
 namespace flextrack::validation {
 namespace {
 
-using Mat3x12 = Eigen::Matrix<double, 3, 12>;
+using detail::Mat3x12;
+using detail::RailGeometry;
+using detail::WheelKin;
+using detail::buildRail;
+using detail::railKinematics;
+
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("runFullOrder: " + what); }
 
@@ -180,76 +180,6 @@ BodyCoords buildCoords(const FeModel& m, FullOrderCoordinates choice, const Full
   return b;
 }
 
-// ---- rails --------------------------------------------------------------------------------
-
-struct RailGeometry {
-  std::vector<int> nodes;      // chain n0 .. nE (structure nodes)
-  std::vector<double> sigma;   // rail coordinate of each chain node
-  std::vector<double> le;      // element lengths
-  Eigen::Vector3d origin, e;
-  double length = 0;
-  double offset = 0;           // d_k
-  double sigma_w0 = 0;         // rail coordinate of the wheel's reference position
-};
-
-RailGeometry buildRail(const FeModel& st, const FullOrderRail& rail, const Eigen::Vector3d& wheel_pos, int k) {
-  const std::string who = "rails[" + std::to_string(k) + "]";
-  if (rail.elements.empty()) fail(who + " has no elements");
-  RailGeometry g;
-  g.offset = rail.offset;
-  const int ne = static_cast<int>(st.elements.size());
-  auto elem = [&](int i) -> const Element& {
-    const int id = rail.elements[i];
-    if (id < 0 || id >= ne) fail(who + ".elements[" + std::to_string(i) + "] = " + std::to_string(id) + " is not an element of the structure (" + std::to_string(ne) + ")");
-    const Element& el = st.elements[id];
-    if (el.kind != ElementKind::Beam) fail(who + ".elements[" + std::to_string(i) + "] is a Bar; rails must be Beam elements");
-    return el;
-  };
-  // Orientation of the chain: the first node of element 0 is the one not shared with element 1.
-  const Element& e0 = elem(0);
-  int start = e0.a;
-  if (rail.elements.size() > 1) {
-    const Element& e1 = elem(1);
-    if (e0.a == e1.a || e0.a == e1.b) start = e0.b;
-  }
-  g.nodes.push_back(start);
-  for (size_t i = 0; i < rail.elements.size(); ++i) {
-    const Element& el = elem(static_cast<int>(i));
-    const int cur = g.nodes.back();
-    int next;
-    if (el.a == cur) next = el.b;
-    else if (el.b == cur) next = el.a;
-    else fail(who + ".elements[" + std::to_string(i) + "] does not continue the chain at node " + std::to_string(cur));
-    g.nodes.push_back(next);
-  }
-  g.origin = st.nodes.row(g.nodes.front()).transpose();
-  const Eigen::Vector3d span = st.nodes.row(g.nodes.back()).transpose() - g.origin;
-  if (span.norm() <= 0) fail(who + " has zero length");
-  g.e = span.normalized();
-  g.sigma.push_back(0);
-  for (size_t i = 0; i + 1 < g.nodes.size(); ++i) {
-    const Eigen::Vector3d d = st.nodes.row(g.nodes[i + 1]).transpose() - st.nodes.row(g.nodes[i]).transpose();
-    const double l = d.norm();
-    if (!(l > 0)) fail(who + " element " + std::to_string(i) + " has zero length");
-    if ((d / l - g.e).norm() > 1e-9)
-      fail(who + " is not straight at element " + std::to_string(i) + " (the track must be rectilinear, Sec. IV.A)");
-    g.le.push_back(l);
-    g.sigma.push_back(g.sigma.back() + l);
-  }
-  g.length = g.sigma.back();
-  g.sigma_w0 = (wheel_pos - g.origin).dot(g.e);
-  return g;
-}
-
-// Kinematics of one wheel at one instant.
-struct WheelKin {
-  bool on = false;
-  std::array<int, 12> dofs{};  // structure physical DOFs [t_a, r_a, t_b, r_b], -1 = none
-  Mat3x12 S, S1, S2;           // S(sigma), dS/dsigma, d2S/dsigma2 (global components)
-  Eigen::Vector3d p, e;        // p(sigma), dp/dsigma
-  double sdot = 0, sddot = 0;
-};
-
 struct Shared {
   int dim = 2;
   int n_wheels = 0;
@@ -272,59 +202,8 @@ struct Shared {
   std::vector<SimTK::QIndex> cm_q;
   std::vector<SimTK::UIndex> cm_u;
 
-  // Element selection: a wheel exactly on a node is on the element being entered (the one
-  // ahead in the direction of s-dot; s-dot = 0 counts as forward). Off [0, L]: rigid track.
   WheelKin kin(int k, double t) const {
-    WheelKin w;
-    const RailGeometry& g = rails[k];
-    const double sigma = s(t) + g.offset;
-    w.sdot = s_dot(t);
-    w.sddot = s_ddot(t);
-    w.e = g.e;
-    w.p = (sigma - g.sigma_w0) * g.e;
-    w.S.setZero(); w.S1.setZero(); w.S2.setZero();
-    w.dofs.fill(-1);
-    const bool fwd = w.sdot >= 0;
-    const int ne = static_cast<int>(g.le.size());
-    int el = -1;
-    if (fwd ? (sigma >= 0 && sigma < g.length) : (sigma > 0 && sigma <= g.length)) {
-      // sigma_i <= sigma < sigma_{i+1} (forward) or sigma_i < sigma <= sigma_{i+1} (backward)
-      auto it = fwd ? std::upper_bound(g.sigma.begin(), g.sigma.end(), sigma)
-                    : std::lower_bound(g.sigma.begin(), g.sigma.end(), sigma);
-      el = std::clamp(static_cast<int>(it - g.sigma.begin()) - 1, 0, ne - 1);
-    }
-    if (el < 0) return w;
-    w.on = true;
-    const double l = g.le[el];
-    const double xi = (sigma - g.sigma[el]) / l;
-    const int a = g.nodes[el], b = g.nodes[el + 1];
-    for (int c = 0; c < 6; ++c) { w.dofs[c] = dof1(a, c); w.dofs[6 + c] = dof1(b, c); }
-    const Eigen::Matrix3d E = g.e * g.e.transpose();
-    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - E;
-    Eigen::Matrix3d R;  // R r = r x e = -[e x] r
-    R << 0, g.e.z(), -g.e.y(),
-        -g.e.z(), 0, g.e.x(),
-         g.e.y(), -g.e.x(), 0;
-    const double x2 = xi * xi, x3 = x2 * xi;
-    const double H1 = 1 - 3 * x2 + 2 * x3, H2 = xi - 2 * x2 + x3, H3 = 3 * x2 - 2 * x3, H4 = -x2 + x3;
-    const double H1p = -6 * xi + 6 * x2, H2p = 1 - 4 * xi + 3 * x2, H3p = 6 * xi - 6 * x2, H4p = -2 * xi + 3 * x2;
-    const double H1pp = -6 + 12 * xi, H2pp = -4 + 6 * xi, H3pp = 6 - 12 * xi, H4pp = -2 + 6 * xi;
-    // value
-    w.S.block<3, 3>(0, 0) = (1 - xi) * E + H1 * P;
-    w.S.block<3, 3>(0, 3) = l * H2 * R;
-    w.S.block<3, 3>(0, 6) = xi * E + H3 * P;
-    w.S.block<3, 3>(0, 9) = l * H4 * R;
-    // d/dsigma = (1/l) d/dxi
-    w.S1.block<3, 3>(0, 0) = (-E + H1p * P) / l;
-    w.S1.block<3, 3>(0, 3) = H2p * R;
-    w.S1.block<3, 3>(0, 6) = (E + H3p * P) / l;
-    w.S1.block<3, 3>(0, 9) = H4p * R;
-    // d2/dsigma2 = (1/l^2) d2/dxi2 (axial part linear: 0)
-    w.S2.block<3, 3>(0, 0) = H1pp / (l * l) * P;
-    w.S2.block<3, 3>(0, 3) = H2pp / l * R;
-    w.S2.block<3, 3>(0, 6) = H3pp / (l * l) * P;
-    w.S2.block<3, 3>(0, 9) = H4pp / l * R;
-    return w;
+    return railKinematics(rails[k], dof1, s(t) + rails[k].offset, s_dot(t), s_ddot(t));
   }
 };
 

@@ -62,6 +62,11 @@ struct FullOrderRail {
   /// s = 0 [m]; at time t the wheel is at sigma = s(t) + offset. Off [0, rail length] the wheel
   /// runs on the rigid approach/exit track.
   double offset = 0;
+  /// Contact offset: the rail's running line relative to the beam axis of its elements [m],
+  /// global components, perpendicular to the rail (a rail on top of or beside a chord). The
+  /// wheel touches the point of the rotating cross-section at this offset (its motion along
+  /// the rail is measured along the axis). Zero: the wheel runs on the beam axis.
+  Eigen::Vector3d contact_offset = Eigen::Vector3d::Zero();
 };
 
 /// Coordinates used for one body.

@@ -17,52 +17,17 @@
 
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
+#include "flextrack_vs_reference.hpp"
+#include "wheel_scenes.hpp"
 
 using namespace flextrack;
 using namespace flextrack::validation;
+using flextrack_validation::compare::column;
+using flextrack_validation::compare::Quantity;
+using flextrack_validation::scenes::beam;
+using flextrack_validation::scenes::triangleVehicle;
 
 namespace {
-
-// Two wheels at x = 1.3 and 2.9 m and a 300 kg body at (2.0, 0.8) m joined by three bars (the
-// wheels to the body, 4e5 N/m, and to each other, 6e5 N/m); 20 kg at each wheel; lumped.
-FeModel triangleVehicle() {
-  FeModel v;
-  v.dim = 2;
-  v.name = "triangle vehicle";
-  v.nodes.resize(3, 3);
-  v.nodes << 1.3, 0, 0, 2.9, 0, 0, 2.0, 0.8, 0;
-  v.dof = Eigen::Matrix<int, Eigen::Dynamic, 6>::Constant(3, 6, -1);
-  for (int n = 0; n < 3; ++n)
-    for (int c = 0; c < 2; ++c) v.dof(n, c) = 2 * n + c;
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(6, 6), M = Eigen::MatrixXd::Zero(6, 6);
-  auto bar = [&](int a, int b, double k) {
-    const Eigen::Vector2d d = (v.nodes.row(b) - v.nodes.row(a)).head<2>().transpose().normalized();
-    const Eigen::Matrix2d ke = k * d * d.transpose();
-    K.block<2, 2>(2 * a, 2 * a) += ke;
-    K.block<2, 2>(2 * b, 2 * b) += ke;
-    K.block<2, 2>(2 * a, 2 * b) -= ke;
-    K.block<2, 2>(2 * b, 2 * a) -= ke;
-  };
-  bar(0, 2, 4e5);
-  bar(1, 2, 4e5);
-  bar(0, 1, 6e5);
-  M.diagonal() << 20, 20, 20, 20, 300, 300;
-  v.K = K.sparseView();
-  v.M = M.sparseView();
-  return v;
-}
-
-// A pinned 6 m aluminium beam, 6 consistent-mass elements (pinned-roller: Ux held at x = 0).
-FeModel beam() {
-  BeamSection sec;
-  sec.E = 70e9;
-  sec.A = 0.01;
-  sec.Iz = sec.Iy = 8.33e-6;
-  sec.J = 2 * 8.33e-6;
-  sec.G = 26e9;
-  sec.rho = 2700;
-  return makeBeam(2, 6.0, 6, sec, MassKind::Consistent, BeamEnds::PinnedPinned);
-}
 
 const Eigen::Vector3d kGravity(0, -9.81, 0);
 constexpr std::array<bool, 3> kHeld{true, true, true};
@@ -148,38 +113,6 @@ FullOrderResult runSimbody(const Scene& sc, double accuracy) {
   return r;
 }
 
-int column(const RunResult& r, const std::string& name) {
-  for (size_t c = 0; c < r.columns.size(); ++c)
-    if (r.columns[c] == name) return static_cast<int>(c);
-  BOOST_FAIL("no column " + name);
-  return -1;
-}
-
-// flextrack (dt and dt/2) against a reference sampled at the same times, per quantity.
-// Tolerance: flextrack's error at dt/2 by step halving (second order: |x(dt) - x(dt/2)| / 3),
-// times 3 for the pre-asymptotic mix of modes; plus the reference's own error, given relative
-// to the peak (Simbody's rkm at accuracy 1e-9 relative per step, accumulating at most linearly
-// over its ~1e3 steps: 1e-6 of the peak).
-struct Quantity {
-  std::string column;
-  std::function<double(int)> reference;
-};
-void compare(const RunResult& a, const RunResult& b, const std::vector<Quantity>& qs, double ref_rel) {
-  for (const Quantity& q : qs) {
-    const int c = column(b, q.column);
-    double peak = 0, diff = 0, est = 0;
-    for (int i = 0; i <= kSamples; ++i) {
-      peak = std::max(peak, std::abs(b.rows[i](c)));
-      diff = std::max(diff, std::abs(b.rows[i](c) - q.reference(i)));
-      est = std::max(est, std::abs(a.rows[i](c) - b.rows[i](c)) / 3);
-    }
-    BOOST_TEST_MESSAGE(q.column << ": flextrack - reference " << diff << " of peak " << peak
-                                << ", flextrack's error estimate " << est);
-    BOOST_TEST(peak > 0);
-    BOOST_TEST(diff <= 3 * est + ref_rel * peak, q.column << ": " << diff << " > " << 3 * est + ref_rel * peak);
-  }
-}
-
 std::vector<Quantity> simbodyQuantities(const FullOrderResult& s, bool rear_axial) {
   // Simbody's contact_forces are the forces of each wheel ON the structure, as flextrack's F_c.
   std::vector<Quantity> qs = {
@@ -202,7 +135,7 @@ BOOST_AUTO_TEST_CASE(held_wheels_of_a_flexible_vehicle_match_the_full_order_mode
   const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
   const FullOrderResult s = runSimbody(sc, 1e-9);
   BOOST_TEST(s.num_constraints == 4);
-  compare(a, b, simbodyQuantities(s, true), 1e-6);
+  flextrack_validation::compare::againstReference(a, b, simbodyQuantities(s, true), 1e-6);
 }
 
 // The rear wheel rolls (free along the track): 3 multipliers in Simbody, and in both models no
@@ -214,7 +147,7 @@ BOOST_AUTO_TEST_CASE(rolling_wheel_matches_the_full_order_model) {
   const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
   const FullOrderResult s = runSimbody(sc, 1e-9);
   BOOST_TEST(s.num_constraints == 3);
-  compare(a, b, simbodyQuantities(s, false), 1e-6);
+  flextrack_validation::compare::againstReference(a, b, simbodyQuantities(s, false), 1e-6);
   const int fx = column(b, "F_w1_x [N]");
   for (int i = 0; i <= kSamples; ++i) {
     BOOST_TEST(b.rows[i](fx) == 0.0);
@@ -302,7 +235,7 @@ BOOST_AUTO_TEST_CASE(parked_vehicle_matches_the_dense_constrained_solution) {
     const ReducedModel model = reducedModel(sc);
     const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
     // The dense solution is exact up to rounding (a 24 x 24 eigen problem, ~1e-12 relative).
-    compare(a, b, {{"mid [m]", dense}}, 1e-10);
+    flextrack_validation::compare::againstReference(a, b, {{"mid [m]", dense}}, 1e-10);
     // Accuracy 1e-8 (undamped, the top modes bound rkm's step: 1e-9 takes 9 s for the two).
     const FullOrderResult s = runSimbody(sc, 1e-8);
     double diff = 0, peak = 0;
