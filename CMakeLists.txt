@@ -69,6 +69,14 @@ flextrack_use_cholmod(flextrack)
 target_link_libraries(flextrack PUBLIC Eigen3::Eigen Threads::Threads PRIVATE GSL::gsl nlohmann_json::nlohmann_json)
 set_target_properties(flextrack PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(flextrack PRIVATE -Wall -Wextra)
+# The library's ~60 translation units each parse Eigen, nlohmann-json and Spectra and
+# instantiate the same templates; compiled 8 to a unit they build in about half the CPU time
+# (7 of them: 29.5 s apart, 12.2 s together), which the CI's two builds (Release, sanitizers)
+# need. Off for a developer who wants one file recompiled alone.
+option(FLEXTRACK_UNITY_BUILD "Compile the library's sources 8 to a translation unit" ON)
+if(FLEXTRACK_UNITY_BUILD)
+  set_target_properties(flextrack PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 if(FLEXTRACK_NO_MALLOC_CHECK)
   target_compile_definitions(flextrack PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 endif()

@@ -149,6 +149,10 @@ LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledM
   return lm;
 }
 
+void failAtLine(const std::string& file, int line, const std::string& message) {
+  throw InputError(file, line > 0 ? "line " + std::to_string(line) : "", message);
+}
+
 void setLabelledGravity(LabelledModel& lm, const std::vector<LabelledEntry>& load, const std::string& file) {
   FeModel& m = lm.model;
   Eigen::MatrixX3d F = Eigen::MatrixX3d::Zero(m.numDofs(), 3);

@@ -75,6 +75,10 @@ void setLabelledGravity(LabelledModel& lm, const std::vector<LabelledEntry>& loa
 /// Component names Ux..Rz.
 const char* componentName(int c);
 
+/// Throws InputError(file, "line N", message) (no location for line <= 0): the FE readers'
+/// error for a fault at a line of their file.
+[[noreturn]] void failAtLine(const std::string& file, int line, const std::string& message);
+
 /// NASTRAN DMIG punch (read_dmig.cpp): the symmetric DMIG matrices `k_name`, `m_name` (IFO 6
 /// or 1, real) from `punch`, node coordinates from the GRID cards of `grid_files` (the bulk
 /// data file; the punch file's own GRID cards count too), and, when `load_name` is not empty,

@@ -14,21 +14,16 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "fe_labelled.hpp"
+#include "text_detail.hpp"
 
 namespace flextrack {
 
 namespace {
 
+using detail::num;
+
 using nlohmann::json;
-
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
-const char* const kComponentNames[6] = {"Ux", "Uy", "Uz", "Rx", "Ry", "Rz"};
 
 // JSON accessors that name the path and the value on failure.
 class Mesh {
@@ -240,7 +235,7 @@ void readMeshInto(FeModel& model, const std::string& mesh_path) {
     const std::string cname = d[1].get<std::string>();
     int comp = -1;
     for (int c = 0; c < 6; ++c)
-      if (cname == kComponentNames[c]) comp = c;
+      if (cname == detail::componentName(c)) comp = c;
     const bool planar_ok = comp == Ux || comp == Uy || comp == Rz;
     if (comp < 0 || (dim == 2 && !planar_ok))
       mesh.fail(at(w, 1), "component \"" + cname + "\" is not valid, expected " +
@@ -336,7 +331,7 @@ void writeFeModel(const FeModel& model, const std::string& mass_path, const std:
       if (model.dof(k, c) >= 0) byIndex[model.dof(k, c)] = {k, c};
   json dofs = json::array();
   for (int i = 0; i < model.numDofs(); ++i)
-    dofs.push_back({byIndex[i].first, kComponentNames[std::max(byIndex[i].second, 0)], i});
+    dofs.push_back({byIndex[i].first, detail::componentName(std::max(byIndex[i].second, 0)), i});
   root["dofs"] = dofs;
   json els = json::array();
   for (const Element& e : model.elements)

@@ -10,18 +10,15 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include "text_detail.hpp"
 
 namespace flextrack {
 
 namespace {
+
+using detail::num;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(10);
-  os << x;
-  return os.str();
-}
 }  // namespace
 
 struct RailProfile::Spline {
@@ -40,8 +37,8 @@ RailProfile RailProfile::table(const std::vector<double>& sigma, const std::vect
     if (!std::isfinite(sigma[i])) throw std::invalid_argument("sigma[" + std::to_string(i) + "]: found a non-finite value");
     if (!std::isfinite(r[i])) throw std::invalid_argument("r[" + std::to_string(i) + "]: found a non-finite value");
     if (i > 0 && !(sigma[i] > sigma[i - 1]))
-      throw std::invalid_argument("sigma[" + std::to_string(i) + "]: found " + num(sigma[i]) +
-                                  " after " + num(sigma[i - 1]) + ", expected strictly increasing rail coordinates");
+      throw std::invalid_argument("sigma[" + std::to_string(i) + "]: found " + num(sigma[i], 10) +
+                                  " after " + num(sigma[i - 1], 10) + ", expected strictly increasing rail coordinates");
   }
   RailProfile p;
   p.x_ = sigma;
@@ -85,7 +82,7 @@ RailProfile RailProfile::harmonics(std::vector<Harmonic> h) {
   for (std::size_t j = 0; j < h.size(); ++j) {
     const std::string w = "components[" + std::to_string(j) + "]";
     if (!(h[j].wavelength > 0) || !std::isfinite(h[j].wavelength))
-      throw std::invalid_argument(w + ".wavelength: found " + num(h[j].wavelength) + ", expected a wavelength > 0 [m]");
+      throw std::invalid_argument(w + ".wavelength: found " + num(h[j].wavelength, 10) + ", expected a wavelength > 0 [m]");
     if (!std::isfinite(h[j].amplitude)) throw std::invalid_argument(w + ".amplitude: found a non-finite value");
     if (!std::isfinite(h[j].phase)) throw std::invalid_argument(w + ".phase: found a non-finite value");
   }
@@ -116,8 +113,8 @@ ProfileValue RailProfile::eval(double sigma, std::size_t& cache) const {
     sigma = std::min(x_.front() + u, x_.back());
   }
   if (!(sigma >= lo_ && sigma <= hi_))
-    throw std::out_of_range("track irregularity: sigma = " + num(sigma) + " m is outside the profile (" + num(lo_) +
-                            " .. " + num(hi_) + " m)");
+    throw std::out_of_range("track irregularity: sigma = " + num(sigma, 10) + " m is outside the profile (" + num(lo_, 10) +
+                            " .. " + num(hi_, 10) + " m)");
   // A gsl_interp_accel is {cache, miss_count, hit_count}: the caller keeps the cache, so a
   // const profile is shared by any number of workspaces and threads.
   gsl_interp_accel acc{cache, 0, 0};
@@ -181,12 +178,12 @@ double psdBandVariance(const PsdSpec& spec, double n_lo, double n_hi) {
 
 GeneratedProfile generatePsdProfile(const PsdSpec& spec) {
   if (!(spec.wavelength_min > 0) || !std::isfinite(spec.wavelength_min))
-    throw std::invalid_argument("wavelength_min: found " + num(spec.wavelength_min) + ", expected a wavelength > 0 [m]");
+    throw std::invalid_argument("wavelength_min: found " + num(spec.wavelength_min, 10) + ", expected a wavelength > 0 [m]");
   if (!(spec.wavelength_max > spec.wavelength_min) || !std::isfinite(spec.wavelength_max))
-    throw std::invalid_argument("wavelength_max: found " + num(spec.wavelength_max) +
-                                ", expected a wavelength > wavelength_min = " + num(spec.wavelength_min) + " m");
+    throw std::invalid_argument("wavelength_max: found " + num(spec.wavelength_max, 10) +
+                                ", expected a wavelength > wavelength_min = " + num(spec.wavelength_min, 10) + " m");
   if (!(spec.length > 0) || !std::isfinite(spec.length) || !std::isfinite(spec.sigma_start))
-    throw std::invalid_argument("psd profile: length " + num(spec.length) + " m, expected > 0");
+    throw std::invalid_argument("psd profile: length " + num(spec.length, 10) + " m, expected > 0");
   if (spec.kind == SpectrumKind::Iso8608) iso8608ClassG0(spec.iso_class);  // range check
   GeneratedProfile g;
   // Period: at least the requested length and 10 longest wavelengths (dn <= n_min / 10).
@@ -196,7 +193,7 @@ GeneratedProfile generatePsdProfile(const PsdSpec& spec) {
   std::size_t n = 64;
   while (static_cast<double>(n) < 32 * period_min / spec.wavelength_min) n *= 2;
   if (n > (std::size_t(1) << 26))
-    throw std::invalid_argument("psd profile: " + num(period_min) + " m at wavelength_min " + num(spec.wavelength_min) +
+    throw std::invalid_argument("psd profile: " + num(period_min, 10) + " m at wavelength_min " + num(spec.wavelength_min, 10) +
                                 " m needs more than 2^26 samples; shorten the run or raise wavelength_min");
   g.period = period_min;
   g.spacing = g.period / static_cast<double>(n);

@@ -10,7 +10,6 @@
 
 #include "flextrack/errors.hpp"
 
-
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -120,7 +119,7 @@ double parseReal(const LineReader& r, std::string_view tok, bool integer_field) 
   return v;
 }
 
-struct Entry {
+struct MatrixEntry {
   long long row, col;
   double value;
   int line;
@@ -174,7 +173,7 @@ Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
   }
   const int size_line = r.lineNo();
 
-  std::vector<Entry> entries;
+  std::vector<MatrixEntry> entries;
   entries.reserve(static_cast<std::size_t>(std::min<long long>(count, 50000000)));
   long long ai = 0, aj = 0;  // array position (0-based), column by column
   while (r.nextData(line)) {
@@ -183,7 +182,7 @@ Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
              std::to_string(size_line) + ", got '" + line + "'");
     std::string_view t[3];
     const std::size_t nt = fields(line, t, 3);
-    Entry e{};
+    MatrixEntry e{};
     e.line = r.lineNo();
     if (coordinate) {
       if (nt != 3) r.fail("expected 'row col value', got '" + line + "'");
@@ -215,9 +214,9 @@ Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
            std::to_string(count) + " were announced at line " + std::to_string(size_line));
 
   if (coordinate) {
-    std::vector<const Entry*> order(entries.size());
+    std::vector<const MatrixEntry*> order(entries.size());
     for (std::size_t k = 0; k < entries.size(); ++k) order[k] = &entries[k];
-    std::sort(order.begin(), order.end(), [](const Entry* a, const Entry* b) {
+    std::sort(order.begin(), order.end(), [](const MatrixEntry* a, const MatrixEntry* b) {
       return a->col != b->col ? a->col < b->col : a->row < b->row;
     });
     for (std::size_t k = 1; k < order.size(); ++k)
@@ -230,7 +229,7 @@ Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
 
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(entries.size() * (symmetric ? 2 : 1));
-  for (const Entry& e : entries) {
+  for (const MatrixEntry& e : entries) {
     if (e.value == 0) continue;
     trip.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value);
     if (symmetric && e.row != e.col)

@@ -9,10 +9,13 @@
 #include <string>
 
 #include "flextrack/modal.hpp"
+#include "text_detail.hpp"
 
 namespace flextrack {
 
 namespace {
+
+using detail::num;
 
 /// M-orthonormality to this (lowestModes reaches ~1e-14; a changed M shows far above it).
 constexpr double kOrthonormalityTolerance = 1e-8;
@@ -24,12 +27,6 @@ constexpr double kStiffnessTolerance = 1e-8;
 /// on a fine mesh this floor exceeds kStiffnessTolerance lambda for the lowest modes (K p
 /// cancels), and nothing computed from K can check them more closely. Factor 10 over the bound.
 constexpr double kRoundoffFactor = 10;
-
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
 
 }  // namespace
 
@@ -53,9 +50,9 @@ void checkModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<
   for (Eigen::Index j = 0; j < m; ++j) {
     if (j < zero && modes.lambda(j) != 0)
       throw std::invalid_argument(pre + "eigenvalue " + std::to_string(j + 1) + " of a zero mode is " +
-                                  num(modes.lambda(j)) + ", expected 0");
+                                  num(modes.lambda(j), 3) + ", expected 0");
     if (modes.lambda(j) < 0)
-      throw std::invalid_argument(pre + "eigenvalue " + std::to_string(j + 1) + " is " + num(modes.lambda(j)) +
+      throw std::invalid_argument(pre + "eigenvalue " + std::to_string(j + 1) + " is " + num(modes.lambda(j), 3) +
                                   ", expected >= 0");
     if (j > 0 && modes.lambda(j) < modes.lambda(j - 1))
       throw std::invalid_argument(pre + "eigenvalues not ascending at mode " + std::to_string(j + 1));
@@ -63,8 +60,8 @@ void checkModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<
   const Eigen::MatrixXd Mphi = M * modes.phi;
   const double ortho = (modes.phi.transpose() * Mphi - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff();
   if (!(ortho <= kOrthonormalityTolerance))
-    throw std::invalid_argument(pre + "max |phi^T M phi - I| = " + num(ortho) + ", expected <= " +
-                                num(kOrthonormalityTolerance) + " (modes of another mass matrix?)");
+    throw std::invalid_argument(pre + "max |phi^T M phi - I| = " + num(ortho, 3) + ", expected <= " +
+                                num(kOrthonormalityTolerance, 3) + " (modes of another mass matrix?)");
   // phi^T K phi = diag(lambda): the reduced stiffness the model is built on (Eqs. 19-20).
   int w = 1;
   for (int c = 0; c < K.outerSize(); ++c) {
@@ -84,7 +81,7 @@ void checkModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<
                            kRoundoffFactor * w * eps * Q(i, j);
       if (!(std::abs(D(i, j) - expected) <= bound))
         throw std::invalid_argument(pre + "(phi^T K phi)(" + std::to_string(i + 1) + ", " + std::to_string(j + 1) +
-                                    ") = " + num(D(i, j)) + ", expected " + num(expected) + " to " + num(bound) +
+                                    ") = " + num(D(i, j), 3) + ", expected " + num(expected, 3) + " to " + num(bound, 3) +
                                     " (modes of another stiffness?)");
     }
 }

@@ -3,11 +3,10 @@
 #include <Eigen/Geometry>
 
 #include "flextrack/rigid_body.hpp"
+#include "text_detail.hpp"
 
 namespace flextrack::detail {
 namespace {
-
-const char* kAxis = "xyz";
 
 }  // namespace
 
@@ -72,13 +71,13 @@ MomentumBalance::MomentumBalance(const ReducedModel& model) : model_(model) {
 
 std::vector<std::string> MomentumBalance::linearNames() const {
   std::vector<std::string> n;
-  for (int c = 0; c < numLinear(); ++c) n.push_back(std::string("P_") + kAxis[c] + " [N s]");
+  for (int c = 0; c < numLinear(); ++c) n.push_back(std::string("P_") + kAxisNames[c] + " [N s]");
   return n;
 }
 
 std::vector<std::string> MomentumBalance::angularNames() const {
   std::vector<std::string> n;
-  for (int ax : axis_) n.push_back(std::string("L_") + kAxis[ax] + " [N m s]");
+  for (int ax : axis_) n.push_back(std::string("L_") + kAxisNames[ax] + " [N m s]");
   return n;
 }
 

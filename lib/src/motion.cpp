@@ -10,16 +10,13 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include "text_detail.hpp"
 
 namespace flextrack {
 
 namespace {
 
-std::string num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
+using detail::num;
 
 void requireFinite(double x, const char* who, const char* name) {
   if (!std::isfinite(x)) {

@@ -10,22 +10,11 @@
 #include <fstream>
 
 #include "flextrack/errors.hpp"
+#include "text_detail.hpp"
 
 namespace flextrack::detail {
 
 namespace {
-
-std::string trim(const std::string& s) {
-  const auto a = s.find_first_not_of(" \t");
-  if (a == std::string::npos) return "";
-  const auto b = s.find_last_not_of(" \t");
-  return s.substr(a, b - a + 1);
-}
-
-std::string upper(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return s;
-}
 
 std::string column(const std::string& l, std::size_t from, std::size_t width) {
   return from < l.size() ? trim(l.substr(from, width)) : "";

@@ -22,14 +22,11 @@ namespace flextrack {
 
 namespace {
 
+using detail::num;
+using detail::shellQuote;
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", x);
-  return buf;
-}
 
 void checkShape(const RunResult& r) {
   for (std::size_t i = 0; i < r.rows.size(); ++i)
@@ -46,14 +43,14 @@ void checkFinite(const RunResult& r) {
       if (!std::isfinite(r.rows[i](c)))
         throw std::invalid_argument(
             "history row " + std::to_string(i) + " (t = " +
-            (std::isfinite(r.rows[i](0)) ? num(r.rows[i](0)) : std::string("?")) + " s), column \"" +
-            r.columns[c] + "\": found " + num(r.rows[i](c)) +
+            (std::isfinite(r.rows[i](0)) ? num(r.rows[i](0), 12) : std::string("?")) + " s), column \"" +
+            r.columns[c] + "\": found " + num(r.rows[i](c), 12) +
             ", expected a finite value; no history written");
 }
 
 void requireFinite(double x, const std::string& what) {
   if (!std::isfinite(x))
-    throw std::invalid_argument("summary field " + what + ": found " + num(x) +
+    throw std::invalid_argument("summary field " + what + ": found " + num(x, 12) +
                                 ", expected a finite value; no summary written");
 }
 
@@ -64,14 +61,6 @@ void ensureDir(const std::string& dir) {
     throw std::runtime_error(dir + ": cannot create the output directory" +
                              (ec ? " (" + ec.message() + ")" : std::string()));
 }
-
-/// Quote for /bin/sh: 'text' with embedded ' as '\''.
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 
 }  // namespace
 

@@ -11,20 +11,17 @@
 
 #include "scene_checks.hpp"
 #include "scene_readers.hpp"
+#include "text_detail.hpp"
 
 namespace flextrack {
 
 namespace {
 
-std::string num(double x, int digits = 6) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
+using detail::num;
 
 std::string list(const std::vector<double>& v) {
   std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i], 6);
   return s + "]";
 }
 
@@ -59,7 +56,7 @@ void wheelsStartOn(Scene& scene, const detail::SceneCheckInput& in) {
     const int r = spec.wheels[k].rail;
     const double L = in.rail_lengths[r], sigma = s0 + in.offsets[k];
     if (sigma > 1e-9 * L && sigma < L * (1 - 1e-9)) {
-      on << (which.empty() ? "" : ", ") << "wheel " << k << " at rail coordinate " << num(sigma) << " m";
+      on << (which.empty() ? "" : ", ") << "wheel " << k << " at rail coordinate " << num(sigma, 6) << " m";
       if (in.rail_lengths.size() > 1) on << " of rail " << r;
       which.push_back(static_cast<int>(k));
     }
@@ -70,8 +67,8 @@ void wheelsStartOn(Scene& scene, const detail::SceneCheckInput& in) {
   if (which.empty() || which.size() == spec.wheels.size()) return;
   std::ostringstream n;
   n << (which.size() == 1 ? "a wheel starts" : std::to_string(which.size()) + " wheels start")
-    << " on the structure at time.start = " << num(t0) << " s (s = " << num(s0) << " m): " << on.str()
-    << " (rail 0 runs from 0 to " << num(in.rail_lengths[0]) << " m; a wheel is at rail coordinate s + its offset)";
+    << " on the structure at time.start = " << num(t0, 6) << " s (s = " << num(s0, 6) << " m): " << on.str()
+    << " (rail 0 runs from 0 to " << num(in.rail_lengths[0], 6) << " m; a wheel is at rail coordinate s + its offset)";
   bool positive = false;
   for (double o : in.offsets) positive = positive || o > 0;
   if (positive && !backward(*scene.run.motion, t0, scene.run.t_end) && scene.vehicle_type == "wheels") {
@@ -95,14 +92,14 @@ void neverOn(Scene& scene, const detail::SceneCheckInput& in) {
     if (s_hi + in.offsets[k] > 0 && s_lo + in.offsets[k] < L) return;  // on the rail at some time
   }
   std::ostringstream n;
-  n << "no wheel is on the structure during the run (t = " << num(run.t_start) << " .. " << num(run.t_end)
-    << " s, s from " << num(run.motion->s(run.t_start)) << " to " << num(run.motion->s(run.t_end))
-    << " m; rail 0 runs from 0 to " << num(in.rail_lengths[0]) << " m): ";
+  n << "no wheel is on the structure during the run (t = " << num(run.t_start, 6) << " .. " << num(run.t_end, 6)
+    << " s, s from " << num(run.motion->s(run.t_start), 6) << " to " << num(run.motion->s(run.t_end), 6)
+    << " m; rail 0 runs from 0 to " << num(in.rail_lengths[0], 6) << " m): ";
   if (backward(*run.motion, run.t_start, run.t_end))
     n << in.travel_field << " runs the vehicle backwards, away from the structure (give a positive speed, "
       << "or start the vehicle past the far end to run it backwards across)";
   else
-    n << "the vehicle does not reach it before time.end = " << num(run.t_end) << " s";
+    n << "the vehicle does not reach it before time.end = " << num(run.t_end, 6) << " s";
   scene.notes.push_back(n.str());
 }
 
@@ -184,9 +181,9 @@ std::vector<std::string> wheelForceNotes(const Scene& scene, const CaseEnvelope&
     if (!(W[k] > 0)) continue;
     const double lowest = env.wheels[k].min_normal, t_low = env.wheels[k].t, s_low = env.wheels[k].s;
     if (lowest >= fraction * W[k]) continue;
-    notes.push_back("wheel " + std::to_string(k) + ": the normal contact force falls to " + num(lowest) + " N, " +
-                    num(100 * lowest / W[k], 3) + " % of its static value " + num(W[k]) + " N, at t = " +
-                    num(t_low) + " s (s = " + num(s_low) + " m), below " + num(100 * fraction, 3) +
+    notes.push_back("wheel " + std::to_string(k) + ": the normal contact force falls to " + num(lowest, 6) + " N, " +
+                    num(100 * lowest / W[k], 3) + " % of its static value " + num(W[k], 6) + " N, at t = " +
+                    num(t_low, 6) + " s (s = " + num(s_low, 6) + " m), below " + num(100 * fraction, 3) +
                     " %: the contact is " + (lowest < 0 ? "lost, the rail pulls the wheel down" : "nearly lost") +
                     " (the model keeps every wheel on its rail, no lift-off, so near that time the results are " +
                     "not those of a real vehicle)");

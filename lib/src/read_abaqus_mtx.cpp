@@ -30,10 +30,6 @@ namespace flextrack::detail {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& file, int line, const std::string& message) {
-  throw InputError(file, "line " + std::to_string(line), message);
-}
-
 long long integerField(const std::string& f, const std::string& file, int line, const std::string& what) {
   long long v = 0;
   std::size_t used = 0;
@@ -43,7 +39,7 @@ long long integerField(const std::string& f, const std::string& file, int line, 
   } catch (const std::exception&) {
     ok = false;
   }
-  if (!ok || used != f.size()) fail(file, line, what + " is '" + f + "'; expected an integer");
+  if (!ok || used != f.size()) failAtLine(file, line, what + " is '" + f + "'; expected an integer");
   return v;
 }
 
@@ -52,7 +48,7 @@ double realField(const std::string& f, const std::string& file, int line, const 
   char* end = nullptr;
   const double v = std::strtod(f.c_str(), &end);
   if (f.empty() || errno != 0 || end != f.c_str() + f.size() || !std::isfinite(v))
-    fail(file, line, what + " is '" + f + "'; expected a finite number");
+    failAtLine(file, line, what + " is '" + f + "'; expected a finite number");
   return v;
 }
 
@@ -68,11 +64,11 @@ LabelledMatrix readMatrixInput(const std::string& path, const std::string& what)
     const std::string t = trim(l);
     if (t.empty() || t.rfind("**", 0) == 0) continue;
     if (t[0] == '*')
-      fail(path, line_no, "a keyword line '" + t + "'; expected data lines only (node, DOF, node, DOF, value)");
+      failAtLine(path, line_no, "a keyword line '" + t + "'; expected data lines only (node, DOF, node, DOF, value)");
     std::vector<std::string> f = splitCommas(t);
     if (f.size() == 6 && f[5].empty()) f.pop_back();  // a trailing comma
     if (f.size() != 5)
-      fail(path, line_no, "'" + t + "' has " + std::to_string(f.size()) +
+      failAtLine(path, line_no, "'" + t + "' has " + std::to_string(f.size()) +
                               " fields; expected 5: row node, row DOF, column node, column DOF, value");
     LabelledEntry e;
     e.line = line_no;
@@ -81,14 +77,14 @@ LabelledMatrix readMatrixInput(const std::string& path, const std::string& what)
       DofLabel& d = s == 0 ? e.row : e.col;
       d.node = integerField(f[2 * s], path, line_no, side + " node");
       if (d.node <= 0)
-        fail(path, line_no, side + " node " + std::to_string(d.node) +
+        failAtLine(path, line_no, side + " node " + std::to_string(d.node) +
                                 ": an internal node (a Lagrange multiplier or an element-internal DOF, "
                                 "written with a non-positive label), which has no coordinates; flextrack reads "
                                 "nodal DOFs only: export the model without them (no hybrid elements, kinematic "
                                 "couplings)");
       const long long dof = integerField(f[2 * s + 1], path, line_no, side + " DOF");
       if (dof < 1 || dof > 6)
-        fail(path, line_no, side + " DOF " + std::to_string(dof) + " of node " + std::to_string(d.node) +
+        failAtLine(path, line_no, side + " DOF " + std::to_string(dof) + " of node " + std::to_string(d.node) +
                                 ": an unknown DOF code; expected 1-6 (1-3 translations, 4-6 rotations)");
       d.component = static_cast<int>(dof - 1);
     }
@@ -123,9 +119,9 @@ void readNodes(const std::string& path, NodeTable& nodes) {
       if (in_node) {
         const std::string sys = parameter(t, "SYSTEM");
         if (!sys.empty() && sys != "R")
-          fail(path, line_no, "*NODE with SYSTEM=" + sys + ": only rectangular coordinates (SYSTEM=R) are read");
+          failAtLine(path, line_no, "*NODE with SYSTEM=" + sys + ": only rectangular coordinates (SYSTEM=R) are read");
         if (!parameter(t, "INPUT").empty())
-          fail(path, line_no, "*NODE with INPUT=: give the file holding the node lines as structure.input");
+          failAtLine(path, line_no, "*NODE with INPUT=: give the file holding the node lines as structure.input");
       }
       continue;
     }
@@ -133,7 +129,7 @@ void readNodes(const std::string& path, NodeTable& nodes) {
     std::vector<std::string> f = splitCommas(t);
     while (!f.empty() && f.back().empty() && f.size() > 4) f.pop_back();
     if (f.size() < 2 || f.size() > 4)
-      fail(path, line_no, "*NODE line '" + t + "': expected label, x, y[, z]");
+      failAtLine(path, line_no, "*NODE line '" + t + "': expected label, x, y[, z]");
     const long long label = integerField(f[0], path, line_no, "the node label");
     Eigen::Vector3d x = Eigen::Vector3d::Zero();
     for (std::size_t k = 1; k < f.size(); ++k)
@@ -141,7 +137,7 @@ void readNodes(const std::string& path, NodeTable& nodes) {
         x(static_cast<int>(k) - 1) = realField(f[k], path, line_no, std::string("coordinate ") + "xyz"[k - 1]);
     const auto [it, fresh] = nodes.try_emplace(label, NodeCoordinates{x, path, line_no});
     if (!fresh)
-      fail(path, line_no, "node " + std::to_string(label) + " is defined again (first on line " +
+      failAtLine(path, line_no, "node " + std::to_string(label) + " is defined again (first on line " +
                               std::to_string(it->second.line) +
                               "); an input file with parts repeats labels: use a flat input file (no *PART), "
                               "as the matrix output numbers the nodes");

@@ -54,10 +54,6 @@ namespace flextrack::detail {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& file, int line, const std::string& message) {
-  throw InputError(file, line > 0 ? "line " + std::to_string(line) : "", message);
-}
-
 // Lines of a file, one at a time (a Harwell-Boeing file of a 1e6-DOF model has some 1e8 lines),
 // with their numbers.
 class LineReader {
@@ -87,7 +83,7 @@ long long headerInt(const std::string& l, std::size_t from, const std::string& f
   long long v = 0;
   const std::string f = columns(l, from, 14);
   if (fortranInteger(f, v) == FieldRead::Bad)
-    fail(file, line, what + " (columns " + std::to_string(from + 1) + "-" + std::to_string(from + 14) + ") is '" +
+    failAtLine(file, line, what + " (columns " + std::to_string(from + 1) + "-" + std::to_string(from + 14) + ") is '" +
                          trim(f) + "'; expected an integer (I14)");
   return v;
 }
@@ -119,7 +115,7 @@ Mapping readMapping(const std::string& path) {
   for (char c : upper(k < L.size() ? L[k] : ""))
     if (c != ' ' && c != '\t') head += c;
   if (head != "MATRIXEQNNODEDOF")
-    fail(path, static_cast<int>(k) + 1,
+    failAtLine(path, static_cast<int>(k) + 1,
          "'" + (k < L.size() ? trim(L[k]) : std::string()) +
              "': expected the header line 'Matrix Eqn   Node   DOF' of an HBMAT mapping file");
   std::map<DofLabel, int> seen;
@@ -144,23 +140,23 @@ Mapping readMapping(const std::string& path) {
       p = b == std::string::npos ? t.size() : b;
     }
     if (f.size() != 3)
-      fail(path, ln, "'" + t + "' has " + std::to_string(f.size()) + " fields; expected 3: equation, node, DOF label");
+      failAtLine(path, ln, "'" + t + "' has " + std::to_string(f.size()) + " fields; expected 3: equation, node, DOF label");
     long long eq = 0, node = 0;
     if (fortranInteger(f[0], eq) != FieldRead::Ok || eq < 1)
-      fail(path, ln, "the equation number is '" + f[0] + "'; expected an integer >= 1");
+      failAtLine(path, ln, "the equation number is '" + f[0] + "'; expected an integer >= 1");
     if (fortranInteger(f[1], node) != FieldRead::Ok || node < 1)
-      fail(path, ln, "the node number of equation " + f[0] + " is '" + f[1] + "'; expected a node number >= 1");
+      failAtLine(path, ln, "the node number of equation " + f[0] + " is '" + f[1] + "'; expected a node number >= 1");
     const int c = dofComponent(upper(f[2]));
     if (c < 0)
-      fail(path, ln, "the DOF label of equation " + f[0] + " (node " + f[1] + ") is '" + f[2] +
+      failAtLine(path, ln, "the DOF label of equation " + f[0] + " (node " + f[1] + ") is '" + f[2] +
                          "': not a structural DOF flextrack reads; expected UX, UY, UZ, ROTX, ROTY or ROTZ (export a "
                          "structural model without thermal, pressure, warping or other DOFs)");
     const auto [at, first] = eq_line.emplace(eq, ln);
-    if (!first) fail(path, ln, "equation " + f[0] + " is given again (first on line " + std::to_string(at->second) + ")");
+    if (!first) failAtLine(path, ln, "equation " + f[0] + " is given again (first on line " + std::to_string(at->second) + ")");
     const DofLabel d{node, c};
     const auto [it, fresh] = seen.emplace(d, ln);
     if (!fresh)
-      fail(path, ln, "node " + f[1] + " " + upper(f[2]) + " is equation " + f[0] + " and also the equation on line " +
+      failAtLine(path, ln, "node " + f[1] + " " + upper(f[2]) + " is equation " + f[0] + " and also the equation on line " +
                          std::to_string(it->second) + "; expected one equation per DOF");
     records.push_back({eq, d, ln});
     if (eq > last.first) last = {eq, ln};
@@ -192,7 +188,7 @@ void checkBlockLines(long long lines, long long count, const FortranFormat& fmt,
   const int per = fmt.valuesPerRecord();
   const long long need = (count + per - 1) / per;
   if (need != lines)
-    fail(path, 2, crd + " = " + std::to_string(lines) + " lines, but " + std::to_string(count) + " " + block +
+    failAtLine(path, 2, crd + " = " + std::to_string(lines) + " lines, but " + std::to_string(count) + " " + block +
                       " in " + fmt.text + " (" + std::to_string(per) + " per line) take " + std::to_string(need) +
                       " lines; expected the counts of lines 2 and 3 to agree");
 }
@@ -218,7 +214,7 @@ void readBlock(LineReader& r, const HbHeader& h, long long lines, long long coun
   std::string l;
   for (long long row = 0; row < lines; ++row) {
     if (!r.next(l))
-      fail(path, r.line(), "the file ends inside the " + block + " (line " + std::to_string(row + 1) + " of " +
+      failAtLine(path, r.line(), "the file ends inside the " + block + " (line " + std::to_string(row + 1) + " of " +
                                std::to_string(lines) + "); expected TOTCRD = " + std::to_string(h.totcrd) +
                                " data lines after the " + std::to_string(h.lines) + "-line header");
     const std::vector<std::string> f = recordFields(l, fmt);
@@ -226,11 +222,11 @@ void readBlock(LineReader& r, const HbHeader& h, long long lines, long long coun
       const std::string& t = f[static_cast<std::size_t>(c)];
       if (k < count) put(k, t, *value_fields[static_cast<std::size_t>(c)], r.line(), c + 1);
       else if (!trim(t).empty())
-        fail(path, r.line(), "field " + std::to_string(c + 1) + " '" + trim(t) + "' is past the last of the " +
+        failAtLine(path, r.line(), "field " + std::to_string(c + 1) + " '" + trim(t) + "' is past the last of the " +
                                  std::to_string(count) + " " + block + "; expected blanks");
     }
     if (hasTextPastRecord(l, fmt))
-      fail(path, r.line(), "text past column " + std::to_string(fmt.recordWidth()) + " ('" +
+      failAtLine(path, r.line(), "text past column " + std::to_string(fmt.recordWidth()) + " ('" +
                                trim(l.substr(static_cast<std::size_t>(fmt.recordWidth()))) +
                                "'): the line holds more than " + fmt.text + " reads; expected the layout of the format");
   }
@@ -247,7 +243,7 @@ void checkType(const std::string& l, const std::string& path) {
   else if (type[1] == 'U') why = "an unsymmetric matrix (HBMAT writes the whole matrix of an unsymmetric .full file)";
   else if (type[1] != 'S') why = "not a symmetric matrix ('" + type.substr(1, 1) + "')";
   else why = "elemental (unassembled) storage";
-  fail(path, 3, "MXTYPE is '" + trim(columns(l, 0, 3)) + "': " + why +
+  failAtLine(path, 3, "MXTYPE is '" + trim(columns(l, 0, 3)) + "': " + why +
                     "; expected RSA (real symmetric assembled, the lower triangle by columns), as HBMAT writes the "
                     "stiffness and mass of a structure");
 }
@@ -259,13 +255,13 @@ void checkRhs(const std::string& l4, const std::string& l5, const HbHeader& h, c
   const std::string t = upper(columns(l5, 0, 3)) + "   ";
   const long long nrhs = headerInt(l5, 14, path, 5, "NRHS");
   if (t[0] != 'F')
-    fail(path, 5, "RHSTYP is '" + trim(columns(l5, 0, 3)) +
+    failAtLine(path, 5, "RHSTYP is '" + trim(columns(l5, 0, 3)) +
                       "'; only full right-hand sides (F) are read past: write the matrix without them (HBMAT, ..., "
                       "Rhs = NO)");
   if (!rhsfmt.allOf(FortranField::Kind::Real))
-    fail(path, 4, "RHSFMT is '" + rhsfmt.text + "'; expected a real format such as (3E26.16)");
+    failAtLine(path, 4, "RHSFMT is '" + rhsfmt.text + "'; expected a real format such as (3E26.16)");
   const long long vectors = nrhs * (1 + (t[1] == 'G') + (t[2] == 'X'));  // with starting guesses, solutions
-  if (nrhs < 1) fail(path, 5, "NRHS = " + std::to_string(nrhs) + "; expected >= 1 when RHSCRD > 0");
+  if (nrhs < 1) failAtLine(path, 5, "NRHS = " + std::to_string(nrhs) + "; expected >= 1 when RHSCRD > 0");
   checkBlockLines(h.rhscrd, vectors * h.nrow, rhsfmt, path, "right-hand-side values", "RHSCRD");
 }
 
@@ -273,7 +269,7 @@ HbHeader readHbHeader(LineReader& r, const std::string& path) {
   std::string L[5];
   for (int k = 0; k < 4; ++k)
     if (!r.next(L[k]))
-      fail(path, 0, "has " + std::to_string(k) +
+      failAtLine(path, 0, "has " + std::to_string(k) +
                         " lines; a Harwell-Boeing file starts with a header of 4 or 5 lines (title, line counts, "
                         "type and sizes, formats)");
   HbHeader h;
@@ -284,10 +280,10 @@ HbHeader readHbHeader(LineReader& r, const std::string& path) {
   h.rhscrd = headerInt(L[1], 56, path, 2, "RHSCRD");
   for (const auto& [name, v] : {std::pair<const char*, long long>{"PTRCRD", h.ptrcrd}, {"INDCRD", h.indcrd},
                                 {"VALCRD", h.valcrd}, {"RHSCRD", h.rhscrd}})
-    if (v < 0) fail(path, 2, std::string(name) + " = " + std::to_string(v) + "; expected a line count >= 0");
+    if (v < 0) failAtLine(path, 2, std::string(name) + " = " + std::to_string(v) + "; expected a line count >= 0");
   const long long sum = h.ptrcrd + h.indcrd + h.valcrd + h.rhscrd;
   if (h.totcrd != sum)
-    fail(path, 2, "TOTCRD = " + std::to_string(h.totcrd) + " but PTRCRD + INDCRD + VALCRD + RHSCRD = " +
+    failAtLine(path, 2, "TOTCRD = " + std::to_string(h.totcrd) + " but PTRCRD + INDCRD + VALCRD + RHSCRD = " +
                       std::to_string(sum) + "; expected the total of the blocks' lines");
   checkType(L[2], path);
   h.nrow = headerInt(L[2], 14, path, 3, "NROW");
@@ -295,28 +291,28 @@ HbHeader readHbHeader(LineReader& r, const std::string& path) {
   h.nnz = headerInt(L[2], 42, path, 3, "NNZERO");
   const long long neltvl = headerInt(L[2], 56, path, 3, "NELTVL");
   if (h.nrow < 1 || h.nrow != h.ncol)
-    fail(path, 3, "NROW = " + std::to_string(h.nrow) + ", NCOL = " + std::to_string(h.ncol) +
+    failAtLine(path, 3, "NROW = " + std::to_string(h.nrow) + ", NCOL = " + std::to_string(h.ncol) +
                       "; expected a square matrix (NROW = NCOL >= 1)");
-  if (h.nrow > 100000000) fail(path, 3, "NROW = " + std::to_string(h.nrow) + " is implausibly large");
+  if (h.nrow > 100000000) failAtLine(path, 3, "NROW = " + std::to_string(h.nrow) + " is implausibly large");
   const long long tri = h.nrow * (h.nrow + 1) / 2;
   if (h.nnz < 1 || h.nnz > tri || h.nnz > 2000000000)
-    fail(path, 3, "NNZERO = " + std::to_string(h.nnz) + "; expected 1.." + std::to_string(std::min(tri, 2000000000LL)) +
+    failAtLine(path, 3, "NNZERO = " + std::to_string(h.nnz) + "; expected 1.." + std::to_string(std::min(tri, 2000000000LL)) +
                       " (the lower triangle of " + std::to_string(h.nrow) + " x " + std::to_string(h.nrow) + ")");
-  if (neltvl != 0) fail(path, 3, "NELTVL = " + std::to_string(neltvl) + "; expected 0 (an assembled matrix)");
+  if (neltvl != 0) failAtLine(path, 3, "NELTVL = " + std::to_string(neltvl) + "; expected 0 (an assembled matrix)");
   h.ptrfmt = parseFortranFormat(trim(columns(L[3], 0, 16)), path, 4, "PTRFMT (columns 1-16)");
   h.indfmt = parseFortranFormat(trim(columns(L[3], 16, 16)), path, 4, "INDFMT (columns 17-32)");
   h.valfmt = parseFortranFormat(trim(columns(L[3], 32, 20)), path, 4, "VALFMT (columns 33-52)");
   if (!h.ptrfmt.allOf(FortranField::Kind::Integer))
-    fail(path, 4, "PTRFMT is '" + h.ptrfmt.text + "'; expected an integer format such as (16I5)");
+    failAtLine(path, 4, "PTRFMT is '" + h.ptrfmt.text + "'; expected an integer format such as (16I5)");
   if (!h.indfmt.allOf(FortranField::Kind::Integer))
-    fail(path, 4, "INDFMT is '" + h.indfmt.text + "'; expected an integer format such as (16I5)");
+    failAtLine(path, 4, "INDFMT is '" + h.indfmt.text + "'; expected an integer format such as (16I5)");
   if (!h.valfmt.allOf(FortranField::Kind::Real))
-    fail(path, 4, "VALFMT is '" + h.valfmt.text + "'; expected a real format such as (3E26.16)");
+    failAtLine(path, 4, "VALFMT is '" + h.valfmt.text + "'; expected a real format such as (3E26.16)");
   checkBlockLines(h.ptrcrd, h.ncol + 1, h.ptrfmt, path, "column pointers", "PTRCRD");
   checkBlockLines(h.indcrd, h.nnz, h.indfmt, path, "row indices", "INDCRD");
   checkBlockLines(h.valcrd, h.nnz, h.valfmt, path, "values", "VALCRD");
   if (h.rhscrd > 0) {
-    if (!r.next(L[4])) fail(path, 0, "RHSCRD > 0 but the file has no line 5 (RHSTYP, NRHS, NRHSIX)");
+    if (!r.next(L[4])) failAtLine(path, 0, "RHSCRD > 0 but the file has no line 5 (RHSTYP, NRHS, NRHSIX)");
     checkRhs(L[3], L[4], h, path);
     h.lines = 5;
   }
@@ -326,14 +322,14 @@ HbHeader readHbHeader(LineReader& r, const std::string& path) {
 // The column pointers: 1, non-decreasing, NNZERO + 1.
 void checkPointers(const std::vector<long long>& ptr, const HbHeader& h, const std::string& path) {
   const int line = h.lines + 1;
-  if (ptr[0] != 1) fail(path, line, "the first column pointer is " + std::to_string(ptr[0]) + "; expected 1");
+  if (ptr[0] != 1) failAtLine(path, line, "the first column pointer is " + std::to_string(ptr[0]) + "; expected 1");
   for (std::size_t j = 0; j + 1 < ptr.size(); ++j)
     if (ptr[j + 1] < ptr[j])
-      fail(path, line, "column pointer " + std::to_string(j + 2) + " = " + std::to_string(ptr[j + 1]) +
+      failAtLine(path, line, "column pointer " + std::to_string(j + 2) + " = " + std::to_string(ptr[j + 1]) +
                            " is less than pointer " + std::to_string(j + 1) + " = " + std::to_string(ptr[j]) +
                            "; expected non-decreasing pointers");
   if (ptr.back() != h.nnz + 1)
-    fail(path, line, "the last column pointer is " + std::to_string(ptr.back()) + " but NNZERO + 1 = " +
+    failAtLine(path, line, "the last column pointer is " + std::to_string(ptr.back()) + " but NNZERO + 1 = " +
                          std::to_string(h.nnz + 1) + "; expected the counts to agree");
 }
 
@@ -346,7 +342,7 @@ void checkMappingCovers(const Mapping& m, const HbHeader& h, const std::string& 
                            ") is missing; expected one line 'equation node DOF' for each of equations 1.." +
                            std::to_string(h.nrow));
   if (static_cast<long long>(m.line.size()) > h.nrow)
-    fail(m.path, m.line.back(), "equation " + std::to_string(m.line.size()) + " is past NROW = " +
+    failAtLine(m.path, m.line.back(), "equation " + std::to_string(m.line.size()) + " is past NROW = " +
                                     std::to_string(h.nrow) + " of " + path +
                                     "; expected the mapping written with that matrix (HBMAT ..., Mapping = YES)");
 }
@@ -362,7 +358,7 @@ LabelledMatrix readHarwellBoeing(const std::string& path, const Mapping& m, cons
   readBlock(r, h, h.ptrcrd, h.ncol + 1, h.ptrfmt, path, "column pointers",
             [&](long long k, const std::string& f, const FortranField&, int line, int field) {
               if (fortranInteger(f, ptr[static_cast<std::size_t>(k)]) != FieldRead::Ok)
-                fail(path, line, "column pointer " + std::to_string(k + 1) + " (field " + std::to_string(field) +
+                failAtLine(path, line, "column pointer " + std::to_string(k + 1) + " (field " + std::to_string(field) +
                                      ") is '" + trim(f) + "'; expected an integer");
             });
   checkPointers(ptr, h, path);
@@ -372,14 +368,14 @@ LabelledMatrix readHarwellBoeing(const std::string& path, const Mapping& m, cons
             [&](long long k, const std::string& f, const FortranField&, int line, int field) {
               long long i = 0;
               if (fortranInteger(f, i) != FieldRead::Ok)
-                fail(path, line, "row index " + std::to_string(k + 1) + " (field " + std::to_string(field) +
+                failAtLine(path, line, "row index " + std::to_string(k + 1) + " (field " + std::to_string(field) +
                                      ") is '" + trim(f) + "'; expected an integer");
               while (ptr[static_cast<std::size_t>(col + 1)] - 1 <= k) ++col;
               if (i < 1 || i > h.nrow)
-                fail(path, line, "row index " + std::to_string(k + 1) + " is " + std::to_string(i) +
+                failAtLine(path, line, "row index " + std::to_string(k + 1) + " is " + std::to_string(i) +
                                      "; expected 1..NROW = " + std::to_string(h.nrow));
               if (i < col + 1)
-                fail(path, line, "row index " + std::to_string(k + 1) + " is " + std::to_string(i) + " in column " +
+                failAtLine(path, line, "row index " + std::to_string(k + 1) + " is " + std::to_string(i) + " in column " +
                                      std::to_string(col + 1) +
                                      ": above the diagonal; an RSA matrix stores its lower triangle (row >= column)");
               ind[static_cast<std::size_t>(k)] = static_cast<int>(i);
@@ -394,7 +390,7 @@ LabelledMatrix readHarwellBoeing(const std::string& path, const Mapping& m, cons
             [&](long long k, const std::string& f, const FortranField& fd, int line, int field) {
               double v = 0;
               if (fortranReal(f, fd, v) != FieldRead::Ok)
-                fail(path, line, "value " + std::to_string(k + 1) + " (field " + std::to_string(field) + " of " +
+                failAtLine(path, line, "value " + std::to_string(k + 1) + " (field " + std::to_string(field) + " of " +
                                      h.valfmt.text + ") is '" + trim(f) + "'; expected a finite real");
               while (ptr[static_cast<std::size_t>(col + 1)] - 1 <= k) ++col;
               const int i = ind[static_cast<std::size_t>(k)];
@@ -404,11 +400,11 @@ LabelledMatrix readHarwellBoeing(const std::string& path, const Mapping& m, cons
   std::string l;
   for (long long k = 0; k < h.rhscrd; ++k)
     if (!r.next(l))
-      fail(path, r.line(), "the file ends inside the right-hand side; expected TOTCRD = " + std::to_string(h.totcrd) +
+      failAtLine(path, r.line(), "the file ends inside the right-hand side; expected TOTCRD = " + std::to_string(h.totcrd) +
                                " data lines after the " + std::to_string(h.lines) + "-line header");
   while (r.next(l))
     if (!trim(l).empty())
-      fail(path, r.line(), "more data than TOTCRD = " + std::to_string(h.totcrd) + " lines after the " +
+      failAtLine(path, r.line(), "more data than TOTCRD = " + std::to_string(h.totcrd) + " lines after the " +
                                std::to_string(h.lines) + "-line header; expected the counts to agree");
   return A;
 }
@@ -432,7 +428,7 @@ LabelledModel readAnsysHbmat(const std::string& stiffness, const std::string& ma
   if (!one_mapping)
     for (std::size_t e = 0; e < std::min(mk.dof.size(), mm.dof.size()); ++e)
       if (mk.line[e] && mm.line[e] && !(mk.dof[e] == mm.dof[e]))
-        fail(m_mapping, mm.line[e],
+        failAtLine(m_mapping, mm.line[e],
              "equation " + std::to_string(e + 1) + " is node " + std::to_string(mm.dof[e].node) + " " +
                  componentName(mm.dof[e].component) + " but in " + k_mapping + " (line " + std::to_string(mk.line[e]) +
                  ") node " + std::to_string(mk.dof[e].node) + " " + componentName(mk.dof[e].component) +

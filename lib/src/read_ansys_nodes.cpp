@@ -13,17 +13,13 @@ namespace flextrack::detail {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& file, int line, const std::string& message) {
-  throw InputError(file, "line " + std::to_string(line), message);
-}
-
 // A command line without its "!" comment.
 std::string command(const std::string& l) { return trim(l.substr(0, l.find('!'))); }
 
 void addNode(NodeTable& nodes, long long label, const Eigen::Vector3d& x, const std::string& path, int line) {
   const auto [it, fresh] = nodes.try_emplace(label, NodeCoordinates{x, path, line});
   if (!fresh && (it->second.x - x).norm() != 0)
-    fail(path, line, "node " + std::to_string(label) + " is defined again with other coordinates (first on line " +
+    failAtLine(path, line, "node " + std::to_string(label) + " is defined again with other coordinates (first on line " +
                          std::to_string(it->second.line) + ")");
 }
 
@@ -31,7 +27,7 @@ void checkRotations(const double th[3], long long label, const std::string& path
   static const char* const names[3] = {"THXY", "THYZ", "THZX"};
   for (int k = 0; k < 3; ++k)
     if (th[k] != 0)
-      fail(path, line, "node " + std::to_string(label) + " has " + names[k] + " = " + num(th[k]) +
+      failAtLine(path, line, "node " + std::to_string(label) + " has " + names[k] + " = " + num(th[k]) +
                            ": a rotated nodal coordinate system, in which its DOFs (UX ... ROTZ) of the matrices are "
                            "given; only nodes in the global Cartesian directions are read (NROTAT them back before "
                            "WRFULL)");
@@ -43,8 +39,8 @@ std::size_t readNblock(const std::vector<std::string>& L, std::size_t k, const s
   const std::vector<std::string> a = splitCommas(command(L[k]));
   long long ndsel = -1;
   if (a.size() > 4 && !a[4].empty() && fortranInteger(a[4], ndsel) != FieldRead::Ok)
-    fail(path, cmd_line, "NBLOCK field 5 (NDSEL, the number of nodes written) is '" + a[4] + "'; expected an integer");
-  if (k + 1 >= L.size()) fail(path, cmd_line, "NBLOCK without its format line");
+    failAtLine(path, cmd_line, "NBLOCK field 5 (NDSEL, the number of nodes written) is '" + a[4] + "'; expected an integer");
+  if (k + 1 >= L.size()) failAtLine(path, cmd_line, "NBLOCK without its format line");
   const FortranFormat fmt = parseFortranFormat(trim(L[k + 1]), path, cmd_line + 1, "the NBLOCK format");
   // The leading integer fields (node, and with Solkey = SOLID the solid entity and line
   // location), then up to six reals X, Y, Z, THXY, THYZ, THZX.
@@ -55,7 +51,7 @@ std::size_t readNblock(const std::vector<std::string>& L, std::size_t k, const s
   while (ints < vf.size() && vf[ints]->kind == FortranField::Kind::Integer) ++ints;
   const std::size_t reals = vf.size() - ints;
   if (ints < 1 || reals < 1 || reals > 6 || ints > 3)
-    fail(path, cmd_line + 1, "the NBLOCK format '" + fmt.text +
+    failAtLine(path, cmd_line + 1, "the NBLOCK format '" + fmt.text +
                                  "' has " + std::to_string(ints) + " integer and " + std::to_string(reals) +
                                  " real fields; expected 1 or 3 integers (node[, solid entity, line location]) then "
                                  "X, Y, Z[, THXY, THYZ, THZX], e.g. (3i9,6e21.13e3)");
@@ -72,21 +68,21 @@ std::size_t readNblock(const std::vector<std::string>& L, std::size_t k, const s
     long long label = 0;
     const FieldRead r = fortranInteger(f[0], label);
     if (r != FieldRead::Ok)
-      fail(path, ln, "the NBLOCK node number (field 1, " + fmt.text + ") is '" + trim(f[0]) +
+      failAtLine(path, ln, "the NBLOCK node number (field 1, " + fmt.text + ") is '" + trim(f[0]) +
                          "'; expected an integer (or -1 to end the block)");
     if (label == -1) {
       ++i;
       break;
     }
-    if (label < 1) fail(path, ln, "the NBLOCK node number is " + std::to_string(label) + "; expected >= 1");
+    if (label < 1) failAtLine(path, ln, "the NBLOCK node number is " + std::to_string(label) + "; expected >= 1");
     if (hasTextPastRecord(L[i], fmt))
-      fail(path, ln, "text past column " + std::to_string(fmt.recordWidth()) + " of the NBLOCK format " + fmt.text);
+      failAtLine(path, ln, "text past column " + std::to_string(fmt.recordWidth()) + " of the NBLOCK format " + fmt.text);
     double v[6] = {0, 0, 0, 0, 0, 0};
     static const char* const names[6] = {"X", "Y", "Z", "THXY", "THYZ", "THZX"};
     for (std::size_t c = 0; c < reals; ++c) {
       const std::string& s = f[ints + c];
       if (fortranReal(s, *vf[ints + c], v[c]) == FieldRead::Bad)
-        fail(path, ln, std::string("node ") + std::to_string(label) + ": " + names[c] + " (field " +
+        failAtLine(path, ln, std::string("node ") + std::to_string(label) + ": " + names[c] + " (field " +
                            std::to_string(ints + c + 1) + " of " + fmt.text + ") is '" + trim(s) +
                            "'; expected a real");
     }
@@ -95,7 +91,7 @@ std::size_t readNblock(const std::vector<std::string>& L, std::size_t k, const s
     ++count;
   }
   if (ndsel >= 0 && count != ndsel)
-    fail(path, cmd_line, "NBLOCK gives NDSEL = " + std::to_string(ndsel) + " nodes but " + std::to_string(count) +
+    failAtLine(path, cmd_line, "NBLOCK gives NDSEL = " + std::to_string(ndsel) + " nodes but " + std::to_string(count) +
                              " node records follow; expected the counts to agree");
   return i;
 }
@@ -127,20 +123,20 @@ void readAnsysNodes(const std::string& path, NodeTable& nodes) {
     } else if (name == "N") {
       long long label = 0;
       if (a.size() < 2 || fortranInteger(a[1], label) != FieldRead::Ok || label < 1)
-        fail(path, ln, "N command '" + c + "': NODE (field 2) is '" + (a.size() > 1 ? a[1] : "") +
+        failAtLine(path, ln, "N command '" + c + "': NODE (field 2) is '" + (a.size() > 1 ? a[1] : "") +
                            "'; expected a node number >= 1 (numbers only: parameters and expressions are not "
                            "evaluated)");
       if (active_csys != "0")
-        fail(path, ln, "N " + std::to_string(label) + " is given in the active coordinate system " + active_csys +
+        failAtLine(path, ln, "N " + std::to_string(label) + " is given in the active coordinate system " + active_csys +
                            " (set on line " + std::to_string(csys_line) +
                            "); only global Cartesian coordinates (CSYS,0) are read");
-      if (a.size() > 8) fail(path, ln, "N command '" + c + "' has more than 8 fields");
+      if (a.size() > 8) failAtLine(path, ln, "N command '" + c + "' has more than 8 fields");
       double v[6] = {0, 0, 0, 0, 0, 0};
       static const char* const names[6] = {"X", "Y", "Z", "THXY", "THYZ", "THZX"};
       const FortranField free_field{FortranField::Kind::Real, 0, 0, 0, 1};
       for (std::size_t f = 2; f < a.size(); ++f)
         if (fortranReal(a[f], free_field, v[f - 2]) == FieldRead::Bad)
-          fail(path, ln, "N " + std::to_string(label) + ": " + names[f - 2] + " (field " + std::to_string(f + 1) +
+          failAtLine(path, ln, "N " + std::to_string(label) + ": " + names[f - 2] + " (field " + std::to_string(f + 1) +
                              ") is '" + a[f] + "'; expected a number (parameters and expressions are not evaluated)");
       checkRotations(v + 3, label, path, ln);
       addNode(nodes, label, Eigen::Vector3d(v[0], v[1], v[2]), path, ln);

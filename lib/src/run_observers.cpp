@@ -1,10 +1,10 @@
 #include "run_observers.hpp"
 
 #include <cmath>
+#include "text_detail.hpp"
 
 namespace flextrack::detail {
 namespace {
-const char* kAxis = "xyz";
 }  // namespace
 
 // ---- probes and wheel forces
@@ -15,7 +15,7 @@ ProbeColumns::ProbeColumns(const ReducedModel& model, const RunSpec& run)
   const int nw = model.contact().numWheels();
   if (wheel_forces_)
     for (int k = 0; k < nw; ++k)
-      for (int c = 0; c < model.dim(); ++c) names_.push_back("F_w" + std::to_string(k) + "_" + kAxis[c] + " [N]");
+      for (int c = 0; c < model.dim(); ++c) names_.push_back("F_w" + std::to_string(k) + "_" + kAxisNames[c] + " [N]");
   if (wheel_forces_)  // 1: wheel k on the structure (F_wk is on it), 0: on the rigid track
     for (int k = 0; k < nw; ++k) names_.push_back("on_w" + std::to_string(k) + " [-]");
   // Track irregularity: the profile under each wheel, r_wK (vertical) and r_lat_wK (lateral).

@@ -9,18 +9,14 @@
 
 #include "flextrack/plausibility.hpp"
 #include "flextrack/static_response.hpp"
+#include "text_detail.hpp"
+#include <numbers>
 
 namespace flextrack {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-std::string fmt(double x, int digits = 6) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-  return buf;
-}
+using detail::num;
 
 /// Static response at the rail-point probes (influence lines from the full FE stiffness,
 /// static_response.hpp): the summary's static deflections and DAF, the adequacy note of the
@@ -43,28 +39,28 @@ std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedMode
     extra.numbers.push_back({lab + ": static vehicle envelope at s [m]", st.envelope_s});
     extra.numbers.push_back({lab + ": DAF max|w - w_self| / max_s|w_vehicle,static(s)|", daf});
     std::string line = "  " + lab + ": static deflection ";
-    if (st.self_weight_applied) line += "self-weight " + fmt(st.self_weight) + " m, ";
+    if (st.self_weight_applied) line += "self-weight " + num(st.self_weight, 6) + " m, ";
     else line += "(no self weight applied), ";
-    line += "vehicle envelope " + fmt(st.envelope) + " m (vehicle at s = " + fmt(st.envelope_s) +
-            " m); DAF max|w - w_self|/max_s|w_vehicle(s)| = " + fmt(daf, 4);
+    line += "vehicle envelope " + num(st.envelope, 6) + " m (vehicle at s = " + num(st.envelope_s, 6) +
+            " m); DAF max|w - w_self|/max_s|w_vehicle(s)| = " + num(daf, 4);
     if (st.self_weight_applied && scene.run.initial.kind == InitialState::Kind::Rest)
       extra.notes.push_back("probe " + lab + ": the structure starts at rest, undeformed, under its own weight "
-                            "(initial rest): it vibrates about its self-weight sag of " + fmt(st.self_weight, 4) +
+                            "(initial rest): it vibrates about its self-weight sag of " + num(st.self_weight, 4) +
                             " m and the DAF includes that vibration; \"initial\": {\"type\": \"static\"} starts "
                             "from the static equilibrium");
     if (st.self_weight_applied) {
       const double total = col->abs_max / std::abs(st.self_weight + st.envelope);
       extra.numbers.push_back({lab + ": max|w| / |w_self + w_vehicle envelope|", total});
-      line += ", max|w|/|w_self + envelope| = " + fmt(total, 4);
+      line += ", max|w|/|w_self + envelope| = " + num(total, 4);
     }
     static_lines.push_back(line);
     // Adequacy of the kept modes where it is cheap: the reduced model's static deflection
     // under the same load against the full FE one (theory.md, "Static response, DAF ...").
     extra.numbers.push_back({lab + ": static vehicle envelope, kept modes [m]", st.reduced});
     if (st.reducedError() > kStaticAdequacyTolerance)
-      extra.notes.push_back("probe " + lab + ": the kept modes give a static deflection of " + fmt(st.reduced, 4) +
-                            " m under the vehicle at s = " + fmt(st.envelope_s, 4) + " m, the full FE model " +
-                            fmt(st.envelope, 4) + " m: they miss " + fmt(100 * st.reducedError(), 3) +
+      extra.notes.push_back("probe " + lab + ": the kept modes give a static deflection of " + num(st.reduced, 4) +
+                            " m under the vehicle at s = " + num(st.envelope_s, 4) + " m, the full FE model " +
+                            num(st.envelope, 4) + " m: they miss " + num(100 * st.reducedError(), 3) +
                             " % of the static response (too few modes, or modes the wheel loads do not excite:"
                             " see the mode kinds of `flextrack modes`)");
   }
@@ -87,7 +83,7 @@ std::vector<std::pair<std::string, double>> sceneNumbers(const Scene& scene, con
       {"v [m/s]", s.speed}, {"m [kg]", s.vehicle_mass}, {"b [m]", s.wheel_spacing},
       {"mu", s.mu}, {"gamma", s.gamma}, {"m1", double(model.m1())}, {"m2", double(model.m2())},
       {"rigid_modes", double(model.structureModes().rigid)}};
-  if (s.length > 0 && w1 > 0) out.push_back({"alpha", kPi * std::abs(s.speed) / (w1 * s.length)});
+  if (s.length > 0 && w1 > 0) out.push_back({"alpha", std::numbers::pi * std::abs(s.speed) / (w1 * s.length)});
   return out;
 }
 

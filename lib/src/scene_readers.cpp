@@ -16,16 +16,11 @@
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"
 #include "flextrack/rigid_body.hpp"
+#include "text_detail.hpp"
 
 namespace flextrack::detail {
 
 using json = nlohmann::json;
-std::string fmt(double x) {
-  std::ostringstream os;
-  os.precision(12);
-  os << x;
-  return os.str();
-}
 
 /// Component name -> Component, valid in `dim`.
 int readComponent(const JsonValue& v, int dim) {
@@ -34,7 +29,6 @@ int readComponent(const JsonValue& v, int dim) {
   return static_cast<int>(std::find(kComponentNames.begin(), kComponentNames.end(), c) -
                           kComponentNames.begin());
 }
-
 
 BeamSection readSection(const JsonValue& v, int dim, bool bending_optional) {
   v.requireKeys({"E", "A", "I", "Iz", "Iy", "J", "G", "rho", "mass_per_length",
@@ -115,7 +109,6 @@ FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o) 
   return m;
 }
 
-
 DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure) {
   if (structure)
     v.requireKeys({"modal_ratio", "modal_ratios", "rayleigh", "matrix", "rigid_body_modes"});
@@ -150,8 +143,6 @@ DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool
 }
 
 // ---------------------------------------------------------------- structure
-
-
 
 /// The number of rigid-body modes must match the supports: `rigid_body_modes` when given, else
 /// 0 for a structure with `supports` or a beam with supported ends. The count is that of the
@@ -320,8 +311,6 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
 }
 
 // ---------------------------------------------------------------- rails
-
-
 
 /// Element chain -> node chain, checking connectivity.
 std::vector<int> chainNodes(const FeModel& m, const std::vector<int>& elements, const JsonValue& where) {

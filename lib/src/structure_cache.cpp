@@ -13,7 +13,9 @@
 
 namespace flextrack {
 
-namespace {
+// A named namespace (not an anonymous one): StructureCache::Impl, declared in the header, has
+// members of these types (GCC's -Wsubobject-linkage in a unity build).
+namespace structure_cache_detail {
 
 /// One cached value, computed under its own lock: a second thread that needs the same
 /// structure waits for the first read instead of repeating it.
@@ -64,7 +66,10 @@ struct ReadStructure {
   detail::StructureInfo info;
 };
 
-}  // namespace
+}  // namespace structure_cache_detail
+
+using structure_cache_detail::ReadStructure;
+using structure_cache_detail::Table;
 
 struct StructureCache::Impl {
   Table<ReadStructure> structures;

@@ -20,6 +20,8 @@ namespace flextrack {
 
 namespace {
 
+using detail::shellQuote;
+
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
@@ -38,14 +40,6 @@ struct RowData {
   std::map<std::string, std::string> cells;
   std::vector<std::string> probe_columns;
 };
-
-
-/// Quote for /bin/sh: 'text' with embedded ' as '\''.
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 std::string fileStem(const std::string& column) {
   std::string out;

@@ -1,6 +1,7 @@
 #pragma once
 // Private helpers for error messages and for the text the library writes.
 #include <cctype>
+#include <cstdio>
 #include <cstddef>
 #include <sstream>
 #include <string>
@@ -34,13 +35,23 @@ inline std::vector<std::string> splitCommas(const std::string& l) {
   return out;
 }
 
-/// A double with all its digits, for messages that quote the value found.
-inline std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
+/// A double in %g style with `digits` significant digits (all 17 by default, for messages that
+/// quote the value found; fewer for figures a person reads).
+inline std::string num(double v, int digits = 17) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
 }
+
+/// Quote for /bin/sh: 'text' with embedded ' as '\''.
+inline std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// The names of the global axes by index: kAxisNames[c] for c = 0, 1, 2.
+inline constexpr const char* kAxisNames = "xyz";
 
 /// `text` shortened to about `limit` characters for a message, keeping what identifies it. A
 /// text with a path separator ('/' or '\') keeps its head, an ellipsis and its whole last
