@@ -20,7 +20,9 @@ foreach(src ${FLEXTRACK_TESTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${SPECTRA_INCLUDE_DIR})
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
     FLEXTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  add_test(NAME ${name} COMMAND ${name})
+  if(NOT name STREQUAL "extreme_bdf_test")  # one ctest test per case: cmake/slow.cmake
+    add_test(NAME ${name} COMMAND ${name})
+  endif()
 endforeach()
 
 # Extra test scripts (CLI, consumer build) live in tests/cmake/*.cmake and are included here.
