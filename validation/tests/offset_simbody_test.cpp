@@ -11,8 +11,6 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "flextrack/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
 #include "flextrack_vs_reference.hpp"
 #include "wheel_scenes.hpp"
 
@@ -23,88 +21,9 @@ namespace sc = flextrack_validation::scenes;
 
 namespace {
 
-constexpr int kSamples = 50;
-constexpr int kMidNode = 3;
-constexpr double kSpeed = 5.0, kEnd = 0.5;
-
-struct Case {
-  FeModel structure, vehicle;
-  Eigen::Vector3d offset;          // running line from the beam axis [m], global
-  Eigen::Vector3d gravity;
-  std::vector<double> wheel_x;     // the wheels' rail coordinates at s = 0
-  std::vector<std::pair<int, std::string>> probes;  // (component at midspan, label)
-};
-
-ReducedModel reducedModel(const Case& c) {
-  ModelSpec spec;
-  spec.structure = c.structure;
-  Rail rail;
-  for (int e = 0; e < 6; ++e) rail.elements.push_back(e);
-  rail.approach_length = rail.exit_length = 3;
-  rail.offset = c.offset;
-  spec.rails = {rail};
-  spec.vehicle = c.vehicle;
-  for (int k = 0; k < static_cast<int>(c.wheel_x.size()); ++k) spec.wheels.push_back(Wheel{k, 0});
-  spec.gravity = c.gravity;
-  spec.structure_modes = spec.structure.numDofs();  // all modes of both bodies
-  spec.vehicle_modes = spec.vehicle.numDofs() - c.structure.dim * static_cast<int>(c.wheel_x.size());
-  spec.structure_damping.kind = DampingSpec::Kind::Modal;
-  spec.structure_damping.ratio = 0.02;
-  return ReducedModel(spec);
-}
-
-RunResult runFlextrack(const ReducedModel& model, const Case& c, double dt) {
-  RunSpec run;
-  run.motion = makeConstantSpeed(0.0, kSpeed);
-  run.integrator.kind = IntegratorKind::GeneralizedAlpha;
-  run.integrator.rho_inf = 0.9;
-  run.integrator.dt = dt;
-  run.t_end = kEnd;
-  run.output_dt = kEnd / kSamples;
-  for (const auto& [comp, label] : c.probes) {
-    Probe p;
-    p.kind = Probe::Kind::StructureDof;
-    p.node = kMidNode;
-    p.component = comp;
-    p.label = label;
-    run.probes.push_back(p);
-  }
-  RunResult res = simulate(model, run);
-  BOOST_REQUIRE_MESSAGE(res.ok, res.message);
-  BOOST_REQUIRE(res.rows.size() == static_cast<size_t>(kSamples + 1));
-  return res;
-}
-
-FullOrderResult runSimbody(const Case& c, double accuracy) {
-  FullOrderScene f;
-  f.structure = c.structure;
-  f.vehicle = c.vehicle;
-  for (int k = 0; k < static_cast<int>(c.wheel_x.size()); ++k) {
-    f.wheel_nodes.push_back(k);
-    FullOrderRail fr;
-    for (int e = 0; e < 6; ++e) fr.elements.push_back(e);
-    fr.offset = c.wheel_x[k];
-    fr.contact_offset = c.offset;
-    f.rails.push_back(fr);
-  }
-  f.s = [](double t) { return kSpeed * t; };
-  f.s_dot = [](double) { return kSpeed; };
-  f.s_ddot = [](double) { return 0.0; };
-  f.gravity = c.gravity;
-  f.structure_damping.kind = FullOrderDamping::Kind::Modal;
-  f.structure_damping.zeta = 0.02;
-  FullOrderOptions o;
-  o.integrator = "rkm";
-  o.accuracy = accuracy;
-  for (int i = 0; i <= kSamples; ++i) o.output_times.push_back(i * kEnd / kSamples);
-  for (const auto& [comp, label] : c.probes) o.probes.push_back(c.structure.dof(kMidNode, comp));
-  const FullOrderResult r = runFullOrder(f, o);
-  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
-  BOOST_REQUIRE(r.times.size() == kSamples + 1);
-  BOOST_TEST_MESSAGE("Simbody: " << r.steps << " steps, " << r.events.size() << " velocity jumps, "
-                                 << r.num_constraints << " multipliers");
-  return r;
-}
+using sc::WheelCase;
+using Case = WheelCase;
+constexpr int kSamples = WheelCase::kSamples;
 
 // Every probe and every wheel force component of the model's dimension.
 std::vector<Quantity> quantities(const Case& c, const FullOrderResult& s) {
@@ -123,19 +42,19 @@ std::vector<Quantity> quantities(const Case& c, const FullOrderResult& s) {
 // Both runs, and the same runs without the offset: the offset must change the response well
 // beyond the tolerance, or the comparison would not test it.
 void check(const Case& c) {
-  const ReducedModel model = reducedModel(c);
+  const ReducedModel model = sc::reducedModel(c);
   BOOST_REQUIRE(model.modelTerms().contact_offset);
-  const RunResult a = runFlextrack(model, c, 1e-4), b = runFlextrack(model, c, 5e-5);
+  const RunResult a = sc::runFlextrack(model, c, 1e-4), b = sc::runFlextrack(model, c, 5e-5);
   // Simbody's allowance: rkm at accuracy 1e-8 relative per step, accumulating at most linearly
   // over its ~1e3 steps between jumps: 1e-5 of the peak (1e-9: 12.3 s for this program instead
   // of 9.5 s, and no difference printed moves by more than 1 %, e.g. 2.77e-7 vs 2.76e-7 rad
   // for the twist).
-  const FullOrderResult s = runSimbody(c, 1e-8);
+  const FullOrderResult s = sc::runSimbody(c, 1e-8);
   flextrack_validation::compare::againstReference(a, b, quantities(c, s), 1e-5);
   Case plain = c;
   plain.offset.setZero();
   plain.vehicle.nodes.rowwise() -= c.offset.transpose();
-  const RunResult p = runFlextrack(reducedModel(plain), plain, 5e-5);
+  const RunResult p = sc::runFlextrack(sc::reducedModel(plain), plain, 5e-5);
   double change = 0, peak = 0;
   for (int i = 0; i <= kSamples; ++i) {
     change = std::max(change, (p.rows[i] - b.rows[i]).cwiseAbs().maxCoeff());

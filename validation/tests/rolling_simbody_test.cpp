@@ -26,6 +26,10 @@ using flextrack_validation::compare::column;
 using flextrack_validation::compare::Quantity;
 using flextrack_validation::scenes::beam;
 using flextrack_validation::scenes::triangleVehicle;
+using flextrack_validation::scenes::WheelCase;
+using flextrack_validation::scenes::reducedModel;
+using flextrack_validation::scenes::runFlextrack;
+using flextrack_validation::scenes::runSimbody;
 
 namespace {
 
@@ -33,85 +37,20 @@ const Eigen::Vector3d kGravity(0, -9.81, 0);
 constexpr std::array<bool, 3> kHeld{true, true, true};
 constexpr std::array<bool, 3> kRolling{false, true, true};  // free along the track (x)
 
-// The scene both models are given: wheel 0 (x = 1.3 m) driven, wheel 1 held or rolling; the
-// vehicle at speed v from rest, undeformed, under gravity.
-struct Scene {
-  FeModel structure = beam(), vehicle = triangleVehicle();
-  std::array<bool, 3> rear = kHeld;
-  double v = 5.0, t_end = 0.5;
-  bool damped = true;  // 2 % modal damping of the structure
-};
-
-ReducedModel reducedModel(const Scene& sc) {
-  ModelSpec spec;
-  spec.structure = sc.structure;
-  Rail rail;
-  for (int e = 0; e < 6; ++e) rail.elements.push_back(e);
-  rail.approach_length = rail.exit_length = 3;
-  spec.rails = {rail};
-  spec.vehicle = sc.vehicle;
-  spec.wheels = {Wheel{0, 0}, Wheel{1, 0}};
-  spec.wheels[1].constrained = sc.rear;
-  spec.gravity = kGravity;
-  spec.structure_modes = spec.structure.numDofs();  // all modes of both bodies
-  spec.vehicle_modes = sc.rear[0] ? 2 : 3;          // the rolling wheel's x is an internal DOF
-  if (sc.damped) spec.structure_damping.kind = DampingSpec::Kind::Modal;
-  spec.structure_damping.ratio = 0.02;
-  return ReducedModel(spec);
+// The case both models are given: the triangle vehicle on the planar beam, wheel 0 (x = 1.3 m)
+// driven, wheel 1 held or rolling; at 5 m/s from rest, undeformed, under gravity.
+WheelCase triangleCase(const std::array<bool, 3>& rear) {
+  WheelCase c;
+  c.structure = beam(2);
+  c.vehicle = triangleVehicle();
+  c.wheel_x = {1.3, 2.9};
+  c.constrained = {kHeld, rear};
+  c.gravity = kGravity;
+  c.probes = {{Uy, "mid"}};
+  return c;
 }
 
-constexpr int kSamples = 50;
-const int kMidNode = 3;
-
-RunResult runFlextrack(const ReducedModel& model, const Scene& sc, double dt) {
-  RunSpec run;
-  run.motion = makeConstantSpeed(0.0, sc.v);
-  run.integrator.kind = IntegratorKind::GeneralizedAlpha;
-  run.integrator.rho_inf = 0.9;
-  run.integrator.dt = dt;
-  run.t_end = sc.t_end;
-  run.output_dt = sc.t_end / kSamples;
-  Probe p;
-  p.kind = Probe::Kind::StructureDof;
-  p.node = kMidNode;
-  p.component = 1;
-  p.label = "mid";
-  run.probes = {p};
-  RunResult res = simulate(model, run);
-  BOOST_REQUIRE_MESSAGE(res.ok, res.message);
-  BOOST_REQUIRE(res.rows.size() == static_cast<size_t>(kSamples + 1));
-  return res;
-}
-
-FullOrderResult runSimbody(const Scene& sc, double accuracy) {
-  FullOrderScene f;
-  f.structure = sc.structure;
-  f.vehicle = sc.vehicle;
-  f.wheel_nodes = {0, 1};
-  f.wheel_constrained = {kHeld, sc.rear};
-  FullOrderRail fr;
-  for (int e = 0; e < 6; ++e) fr.elements.push_back(e);
-  fr.offset = 1.3;
-  f.rails.push_back(fr);
-  fr.offset = 2.9;
-  f.rails.push_back(fr);
-  const double v = sc.v;
-  f.s = [v](double t) { return v * t; };
-  f.s_dot = [v](double) { return v; };
-  f.s_ddot = [](double) { return 0.0; };
-  f.gravity = kGravity;
-  if (sc.damped) f.structure_damping.kind = FullOrderDamping::Kind::Modal;
-  f.structure_damping.zeta = 0.02;
-  FullOrderOptions o;
-  o.integrator = "rkm";
-  o.accuracy = accuracy;
-  for (int i = 0; i <= kSamples; ++i) o.output_times.push_back(i * sc.t_end / kSamples);
-  o.probes = {sc.structure.dof(kMidNode, 1)};
-  const FullOrderResult r = runFullOrder(f, o);
-  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
-  BOOST_REQUIRE(r.times.size() == kSamples + 1);
-  return r;
-}
+constexpr int kSamples = WheelCase::kSamples;
 
 std::vector<Quantity> simbodyQuantities(const FullOrderResult& s, bool rear_axial) {
   // Simbody's contact_forces are the forces of each wheel ON the structure, as flextrack's F_c.
@@ -130,7 +69,7 @@ std::vector<Quantity> simbodyQuantities(const FullOrderResult& s, bool rear_axia
 // Both wheels held. Before the full-order model took the beam's weight from rigid_load, this
 // differed by 5.6e-4 m of 0.058 m at midspan (1 %) against an error estimate of 1.5e-7 m.
 BOOST_AUTO_TEST_CASE(held_wheels_of_a_flexible_vehicle_match_the_full_order_model) {
-  const Scene sc;
+  const WheelCase sc = triangleCase(kHeld);
   const ReducedModel model = reducedModel(sc);
   const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
   const FullOrderResult s = runSimbody(sc, 1e-9);
@@ -141,8 +80,7 @@ BOOST_AUTO_TEST_CASE(held_wheels_of_a_flexible_vehicle_match_the_full_order_mode
 // The rear wheel rolls (free along the track): 3 multipliers in Simbody, and in both models no
 // axial force at the rolling wheel, exactly (no equation carries one).
 BOOST_AUTO_TEST_CASE(rolling_wheel_matches_the_full_order_model) {
-  Scene sc;
-  sc.rear = kRolling;
+  const WheelCase sc = triangleCase(kRolling);
   const ReducedModel model = reducedModel(sc);
   const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
   const FullOrderResult s = runSimbody(sc, 1e-9);
@@ -154,8 +92,7 @@ BOOST_AUTO_TEST_CASE(rolling_wheel_matches_the_full_order_model) {
     BOOST_TEST(s.contact_forces[1](i, 0) == 0.0);
   }
   // Control: rolling changes the response (the held run's axial wheel forces are ~3 kN).
-  Scene held = sc;
-  held.rear = kHeld;
+  const WheelCase held = triangleCase(kHeld);
   const RunResult h = runFlextrack(reducedModel(held), held, 5e-5);
   const int mid = column(b, "mid [m]");
   double change = 0, peak = 0;
@@ -173,9 +110,8 @@ BOOST_AUTO_TEST_CASE(rolling_wheel_matches_the_full_order_model) {
 // weight (the beam's from its unsupported mass: rigid_load). Against Simbody and flextrack.
 BOOST_AUTO_TEST_CASE(parked_vehicle_matches_the_dense_constrained_solution) {
   for (const std::array<bool, 3>& rear : {kHeld, kRolling}) {
-    Scene sc;
-    sc.rear = rear;
-    sc.v = 0;
+    WheelCase sc = triangleCase(rear);
+    sc.speed = 0;
     sc.damped = false;
     const FeModel& S = sc.structure;
     const FeModel& V = sc.vehicle;
@@ -221,7 +157,7 @@ BOOST_AUTO_TEST_CASE(parked_vehicle_matches_the_dense_constrained_solution) {
     const Eigen::MatrixXd Mr = Z.transpose() * M * Z, Kr = Z.transpose() * K * Z;
     const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Kr, Mr);
     const Eigen::VectorXd fr = Z.transpose() * F;
-    const int mid = S.dof(kMidNode, 1);
+    const int mid = S.dof(WheelCase::kMidNode, 1);
     auto dense = [&](int i) {
       const double t = i * sc.t_end / kSamples;
       Eigen::VectorXd y = Eigen::VectorXd::Zero(Z.cols());

@@ -1,10 +1,20 @@
 #pragma once
-// FE models shared by the harness tests of wheels (rolling_simbody_test, offset_simbody_test):
-// a small flexible vehicle and a short beam, assembled from flextrack's FE input types only.
+// Shared by the harness tests of wheels (rolling_simbody_test, offset_simbody_test): a small
+// flexible vehicle, a short beam, and one wheel case run both ways, through flextrack with every
+// mode kept and through the Simbody full-order model, sampled at the same output times.
+
+#include <boost/test/unit_test.hpp>
 
 #include <Eigen/Core>
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "flextrack/fe_model.hpp"
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/simulation.hpp"
+#include "simbody/full_order.hpp"
 
 namespace flextrack_validation::scenes {
 
@@ -50,6 +60,106 @@ inline flextrack::FeModel beam(int dim = 2) {
   sec.G = 26e9;
   sec.rho = 2700;
   return makeBeam(dim, 6.0, 6, sec, MassKind::Consistent, BeamEnds::PinnedPinned);
+}
+
+/// A crossing of one rail along the 6 elements of `structure` at constant speed from rest.
+struct WheelCase {
+  flextrack::FeModel structure, vehicle;
+  std::vector<double> wheel_x;  ///< vehicle node k is wheel k, at this rail coordinate at s = 0
+  std::vector<std::array<bool, 3>> constrained;  ///< per wheel (empty: every translation held)
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< running line from the beam axis [m]
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
+  double speed = 5.0, t_end = 0.5;
+  bool damped = true;  ///< 2 % modal damping of the structure
+  std::vector<std::pair<int, std::string>> probes;  ///< (component at kMidNode, output label)
+  static constexpr int kSamples = 50;
+  static constexpr int kMidNode = 3;
+  std::array<bool, 3> held(int k) const { return constrained.empty() ? std::array<bool, 3>{true, true, true} : constrained[k]; }
+};
+
+/// flextrack's model of the case with every mode of both bodies.
+inline flextrack::ReducedModel reducedModel(const WheelCase& c) {
+  using namespace flextrack;
+  ModelSpec spec;
+  spec.structure = c.structure;
+  Rail rail;
+  for (int e = 0; e < 6; ++e) rail.elements.push_back(e);
+  rail.approach_length = rail.exit_length = 3;
+  rail.offset = c.offset;
+  spec.rails = {rail};
+  spec.vehicle = c.vehicle;
+  int held = 0;
+  for (int k = 0; k < static_cast<int>(c.wheel_x.size()); ++k) {
+    Wheel w{k, 0};
+    w.constrained = c.held(k);
+    for (int d = 0; d < c.structure.dim; ++d) held += w.constrained[d];
+    spec.wheels.push_back(w);
+  }
+  spec.gravity = c.gravity;
+  spec.structure_modes = spec.structure.numDofs();
+  spec.vehicle_modes = spec.vehicle.numDofs() - held;  // a free wheel component is internal
+  if (c.damped) spec.structure_damping.kind = DampingSpec::Kind::Modal;
+  spec.structure_damping.ratio = 0.02;
+  return ReducedModel(spec);
+}
+
+/// flextrack's crossing (generalized-alpha, rho_inf 0.9, step dt), kSamples + 1 output rows.
+inline flextrack::RunResult runFlextrack(const flextrack::ReducedModel& model, const WheelCase& c, double dt) {
+  using namespace flextrack;
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.0, c.speed);
+  run.integrator.kind = IntegratorKind::GeneralizedAlpha;
+  run.integrator.rho_inf = 0.9;
+  run.integrator.dt = dt;
+  run.t_end = c.t_end;
+  run.output_dt = c.t_end / WheelCase::kSamples;
+  for (const auto& [comp, label] : c.probes) {
+    Probe p;
+    p.kind = Probe::Kind::StructureDof;
+    p.node = WheelCase::kMidNode;
+    p.component = comp;
+    p.label = label;
+    run.probes.push_back(p);
+  }
+  RunResult res = simulate(model, run);
+  BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+  BOOST_REQUIRE(res.rows.size() == static_cast<size_t>(WheelCase::kSamples + 1));
+  return res;
+}
+
+/// The Simbody full-order model's crossing (rkm at `accuracy`), at flextrack's output times.
+inline flextrack::validation::FullOrderResult runSimbody(const WheelCase& c, double accuracy) {
+  using namespace flextrack::validation;
+  FullOrderScene f;
+  f.structure = c.structure;
+  f.vehicle = c.vehicle;
+  for (int k = 0; k < static_cast<int>(c.wheel_x.size()); ++k) {
+    f.wheel_nodes.push_back(k);
+    f.wheel_constrained.push_back(c.held(k));
+    FullOrderRail fr;
+    for (int e = 0; e < 6; ++e) fr.elements.push_back(e);
+    fr.offset = c.wheel_x[k];
+    fr.contact_offset = c.offset;
+    f.rails.push_back(fr);
+  }
+  const double v = c.speed;
+  f.s = [v](double t) { return v * t; };
+  f.s_dot = [v](double) { return v; };
+  f.s_ddot = [](double) { return 0.0; };
+  f.gravity = c.gravity;
+  if (c.damped) f.structure_damping.kind = FullOrderDamping::Kind::Modal;
+  f.structure_damping.zeta = 0.02;
+  FullOrderOptions o;
+  o.integrator = "rkm";
+  o.accuracy = accuracy;
+  for (int i = 0; i <= WheelCase::kSamples; ++i) o.output_times.push_back(i * c.t_end / WheelCase::kSamples);
+  for (const auto& pr : c.probes) o.probes.push_back(c.structure.dof(WheelCase::kMidNode, pr.first));
+  const FullOrderResult r = runFullOrder(f, o);
+  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  BOOST_REQUIRE(r.times.size() == WheelCase::kSamples + 1);
+  BOOST_TEST_MESSAGE("Simbody: " << r.steps << " steps, " << r.events.size() << " velocity jumps, "
+                                 << r.num_constraints << " multipliers");
+  return r;
 }
 
 }  // namespace flextrack_validation::scenes
