@@ -64,28 +64,30 @@ std::vector<Quantity> simbodyQuantities(const FullOrderResult& s, bool rear_axia
   return qs;
 }
 
+// flextrack at 1e-4 and 5e-5 s against Simbody (rkm, 1e-9) on the case, every quantity; the
+// finer flextrack run and Simbody's are returned for further checks.
+std::pair<RunResult, FullOrderResult> compareCrossings(const WheelCase& c, int multipliers) {
+  const ReducedModel model = reducedModel(c);
+  const RunResult a = runFlextrack(model, c, 1e-4), b = runFlextrack(model, c, 5e-5);
+  const FullOrderResult s = runSimbody(c, 1e-9);
+  BOOST_TEST(s.num_constraints == multipliers);
+  flextrack_validation::compare::againstReference(a, b, simbodyQuantities(s, c.held(1)[0]), 1e-6);
+  return {b, s};
+}
+
 }  // namespace
 
 // Both wheels held. Before the full-order model took the beam's weight from rigid_load, this
 // differed by 5.6e-4 m of 0.058 m at midspan (1 %) against an error estimate of 1.5e-7 m.
 BOOST_AUTO_TEST_CASE(held_wheels_of_a_flexible_vehicle_match_the_full_order_model) {
-  const WheelCase sc = triangleCase(kHeld);
-  const ReducedModel model = reducedModel(sc);
-  const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
-  const FullOrderResult s = runSimbody(sc, 1e-9);
-  BOOST_TEST(s.num_constraints == 4);
-  flextrack_validation::compare::againstReference(a, b, simbodyQuantities(s, true), 1e-6);
+  compareCrossings(triangleCase(kHeld), 4);
 }
 
 // The rear wheel rolls (free along the track): 3 multipliers in Simbody, and in both models no
 // axial force at the rolling wheel, exactly (no equation carries one).
 BOOST_AUTO_TEST_CASE(rolling_wheel_matches_the_full_order_model) {
   const WheelCase sc = triangleCase(kRolling);
-  const ReducedModel model = reducedModel(sc);
-  const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
-  const FullOrderResult s = runSimbody(sc, 1e-9);
-  BOOST_TEST(s.num_constraints == 3);
-  flextrack_validation::compare::againstReference(a, b, simbodyQuantities(s, false), 1e-6);
+  const auto [b, s] = compareCrossings(sc, 3);
   const int fx = column(b, "F_w1_x [N]");
   for (int i = 0; i <= kSamples; ++i) {
     BOOST_TEST(b.rows[i](fx) == 0.0);
