@@ -19,6 +19,7 @@
 #include "flextrack/motion.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "scene_json.hpp"
+#include "text_detail.hpp"
 
 namespace flextrack::detail {
 
@@ -59,7 +60,7 @@ auto wrap(const JsonValue& where, F&& f) -> decltype(f()) {
   }
 }
 
-std::string fmt(double x);
+inline std::string fmt(double x) { return num(x, 12); }
 
 /// The "track" object: its "irregularity" (scene_irregularity.cpp), or null. sigma_lo/hi: per
 /// rail, the rail coordinates the wheels visit during the run (tables must cover them; PSD
