@@ -47,5 +47,7 @@ foreach(src ${VAL_TESTS})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ${VAL_LIBS} Boost::unit_test_framework)
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK FLEXTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # tests/common's header-only helpers (run_columns.hpp), shared with the unit tests.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   add_test(NAME ${name} COMMAND ${name})
 endforeach()

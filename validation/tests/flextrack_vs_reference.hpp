@@ -11,16 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "common/run_columns.hpp"
 #include "flextrack/simulation.hpp"
 
 namespace flextrack_validation::compare {
 
-inline int column(const flextrack::RunResult& r, const std::string& name) {
-  for (size_t c = 0; c < r.columns.size(); ++c)
-    if (r.columns[c] == name) return static_cast<int>(c);
-  BOOST_FAIL("no column " + name);
-  return -1;
-}
+using flextrack::column;  // tests/common/run_columns.hpp
 
 /// One output column of flextrack and the reference's value at sample i.
 struct Quantity {

@@ -14,6 +14,7 @@
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 #include "series/series.hpp"
+#include "common/run_columns.hpp"
 
 namespace fs = flextrack_validation::series;
 using namespace flextrack;
@@ -22,13 +23,6 @@ namespace {
 
 constexpr double L = 20, EI = 2.1e11 * 0.01, rhoA = 1000, g = 9.81, m = 4000, v = 25, a = 0.002, lambda = 5;
 constexpr int kModes = 12;
-
-int column(const RunResult& r, const std::string& name) {
-  for (std::size_t c = 0; c < r.columns.size(); ++c)
-    if (r.columns[c] == name) return static_cast<int>(c);
-  BOOST_FAIL("no column " + name);
-  return -1;
-}
 
 struct Compared {
   double w_peak = 0, w_diff = 0;      // midspan deflection: series peak, largest difference [m]
