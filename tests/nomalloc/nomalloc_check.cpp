@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <cmath>
+#include <initializer_list>
 #include <memory>
 #include <new>
 
@@ -68,6 +69,19 @@ class AllocationWindow {
     return g_allocations.load();
   }
 };
+
+// Allocations counted over evaluate() and recover() at the rail positions `at` (s' = 12, s'' = 0.8,
+// t = 0.1), after the workspace, the recovered buffers and eta were made.
+long evaluateRecoverAllocations(const ReducedModel& model, Workspace& ws, Recovered& rec,
+                                std::initializer_list<double> at) {
+  const Eigen::VectorXd eta = Eigen::VectorXd::Constant(model.size(), 1e-3);
+  AllocationWindow window;
+  for (double s : at) {
+    evaluate(model, ws, s, 12.0, 0.8, 0.1, +1);
+    recover(model, ws, eta, eta, eta, 0.1, rec);
+  }
+  return window.count();
+}
 
 }  // namespace
 
@@ -181,13 +195,7 @@ BOOST_AUTO_TEST_CASE(evaluate_and_recover_do_not_allocate) {
   const ReducedModel model(scene());
   Workspace ws(model);
   Recovered rec(model);
-  const Eigen::VectorXd eta = Eigen::VectorXd::Constant(model.size(), 1e-3);
-  AllocationWindow window;
-  for (double s : {0.3, 2.5, 7.7}) {
-    evaluate(model, ws, s, 12.0, 0.8, 0.1, +1);
-    recover(model, ws, eta, eta, eta, 0.1, rec);
-  }
-  BOOST_TEST(window.count() == 0);
+  BOOST_TEST(evaluateRecoverAllocations(model, ws, rec, {0.3, 2.5, 7.7}) == 0);
   BOOST_TEST(ws.M0.allFinite());
   BOOST_TEST(rec.contact_force.norm() > 0);
 }
@@ -281,14 +289,8 @@ BOOST_AUTO_TEST_CASE(the_track_irregularity_does_not_allocate_per_step) {
   {
     Workspace ws(model);
     Recovered rec(model);
-    const Eigen::VectorXd eta = Eigen::VectorXd::Constant(model.size(), 1e-3);
     ws.terms.k_gamma_tilde = ws.terms.k_beta_tilde = ws.terms.k_alpha_tilde = true;
-    AllocationWindow window;
-    for (double s : {0.3, 2.5, 7.7, 0.31}) {
-      evaluate(model, ws, s, 12.0, 0.8, 0.1, +1);
-      recover(model, ws, eta, eta, eta, 0.1, rec);
-    }
-    BOOST_TEST(window.count() == 0);
+    BOOST_TEST(evaluateRecoverAllocations(model, ws, rec, {0.3, 2.5, 7.7, 0.31}) == 0);
     BOOST_TEST(ws.r.norm() > 0);
   }
   RunSpec run;
@@ -315,12 +317,6 @@ BOOST_AUTO_TEST_CASE(the_contact_offset_does_not_allocate_per_step) {
   BOOST_TEST(model.modelTerms().contact_offset);
   Workspace ws(model);
   Recovered rec(model);
-  const Eigen::VectorXd eta = Eigen::VectorXd::Constant(model.size(), 1e-3);
-  AllocationWindow window;
-  for (double s : {0.3, 2.5, 7.7, 0.31}) {
-    evaluate(model, ws, s, 12.0, 0.8, 0.1, +1);
-    recover(model, ws, eta, eta, eta, 0.1, rec);
-  }
-  BOOST_TEST(window.count() == 0);
+  BOOST_TEST(evaluateRecoverAllocations(model, ws, rec, {0.3, 2.5, 7.7, 0.31}) == 0);
   BOOST_TEST(ws.B_s.norm() > 0);
 }
