@@ -86,6 +86,42 @@ BOOST_AUTO_TEST_CASE(solve_matches_a_dense_cholesky) {
   }
 }
 
+BOOST_AUTO_TEST_CASE(a_block_solve_matches_the_column_solves_and_a_dense_cholesky) {
+  for (SparseCholesky::Backend be : backends()) {
+    const FeModel t = supportedBoxTruss(6);
+    const SpMat A = t.K + 1e3 * t.M;
+    SparseCholesky chol(be);
+    BOOST_TEST_MESSAGE("backend: " << SparseCholesky::name(be));
+    BOOST_REQUIRE(chol.factorize(lower(A)));
+    const int n = static_cast<int>(A.rows()), p = 5;
+    Eigen::MatrixXd B(n, p);
+    for (int j = 0; j < p; ++j)
+      for (int i = 0; i < n; ++i) B(i, j) = std::cos(0.7 * i + 1.3 * j) + 0.1 * j;
+    Eigen::MatrixXd X = B;
+    chol.solveBlockInPlace(X);
+    const Eigen::MatrixXd Ad(A);
+    const Eigen::MatrixXd Xd = Ad.llt().solve(B);
+    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Ad).eigenvalues();
+    const double cond = ev.maxCoeff() / ev.minCoeff();
+    for (int j = 0; j < p; ++j) {
+      // Against the dense Cholesky: the backward-error bound of the test above, per column.
+      BOOST_TEST((X.col(j) - Xd.col(j)).norm() <= 8 * n * kEps * cond * Xd.col(j).norm());
+      // Against the single-vector solve after the block one (CHOLMOD reallocates its workspace
+      // from p columns to 1): the same triangular solves, so the same result up to the order of
+      // the BLAS-3 kernel's sums, again within the backward-error bound.
+      Eigen::VectorXd x = B.col(j);
+      chol.solveInPlace(x);
+      BOOST_TEST((X.col(j) - x).norm() <= 8 * n * kEps * cond * x.norm());
+    }
+    // A block inside a larger matrix (leading dimension > n) leaves the rest untouched.
+    Eigen::MatrixXd big = Eigen::MatrixXd::Constant(n + 3, p, 7.0);
+    big.topRows(n) = B;
+    chol.solveBlockInPlace(big.topRows(n));
+    BOOST_TEST((big.topRows(n) - X).norm() <= 8 * n * kEps * cond * X.norm());
+    BOOST_TEST((big.bottomRows(3).array() == 7.0).all());
+  }
+}
+
 BOOST_AUTO_TEST_CASE(an_indefinite_matrix_is_a_failed_factorisation) {
   for (SparseCholesky::Backend be : backends()) {
     BOOST_TEST_MESSAGE("backend: " << SparseCholesky::name(be));

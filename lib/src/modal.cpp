@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "block_lanczos.hpp"
 #include "flextrack/progress.hpp"
 #include "flextrack/rigid_body.hpp"
 #include "flextrack/sparse_cholesky.hpp"
@@ -122,6 +123,8 @@ class DeflatedShiftInvert {
   }
   long solves() const { return solves_; }
   void set_shift(double sigma) {
+    if (chol_.ok() && sigma == sigma_) return;  // factorised already (Spectra calls this again)
+    sigma_ = sigma;
     progressPhase("factorising K" + std::string(sigma != 0 ? " - sigma M" : "_ff") + " (" + std::to_string(nf_) +
                   " DOFs, " + SparseCholesky::backend() + ")");
     const SpMat A = lowerCombination(K_, 1.0, M_, -sigma, row_);  // freed once factorised
@@ -141,6 +144,23 @@ class DeflatedShiftInvert {
     ++solves_;
     progressTick([this] { return "Lanczos, " + std::to_string(solves_) + " solves"; });
   }
+  /// The same operator on a block: Y = P (K - sigma M)_ff^-1 P^T X for X = M V (n x p,
+  /// overwritten), with one block solve through the factor.
+  void applyBlock(Eigen::MatrixXd& X, Eigen::MatrixXd& Y) const {
+    const Eigen::Index n = K_.rows(), p = X.cols();
+    if (Z_.cols() > 0) X -= MZ_ * (Z_.transpose() * X);
+    B_.resize(nf_, p);
+    for (Eigen::Index k = 0; k < p; ++k)
+      for (int i = 0; i < static_cast<int>(row_.size()); ++i)
+        if (row_[i] >= 0) B_(row_[i], k) = X(i, k);
+    chol_.solveBlockInPlace(B_);
+    Y.resize(n, p);
+    for (Eigen::Index k = 0; k < p; ++k)
+      for (int i = 0; i < static_cast<int>(row_.size()); ++i) Y(i, k) = row_[i] >= 0 ? B_(row_[i], k) : 0.0;
+    if (Z_.cols() > 0) Y -= Z_ * (MZ_.transpose() * Y);
+    solves_ += p;
+    progressTick([this] { return "block Lanczos, " + std::to_string(solves_) + " solves"; });
+  }
 
  private:
   const SpMat& K_;
@@ -150,7 +170,9 @@ class DeflatedShiftInvert {
   std::vector<int> row_;  // row of each DOF in the factorised block, -1 if held
   int nf_ = 0;
   mutable Eigen::VectorXd b_, xp_;
+  mutable Eigen::MatrixXd B_;
   mutable long solves_ = 0;
+  double sigma_ = 0;
   SparseCholesky chol_;
 };
 
@@ -173,27 +195,66 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
   for (int i = 0; i < n; ++i) v0(i) = std::sin(1.0 + 12.9898 * i) + 0.1;
   v0 -= Z * (MZ.transpose() * v0);
   int bad_dof = -1;
+  // The block method (block_lanczos.hpp) unless FLEXTRACK_EIGENSOLVER=spectra; its basis holds
+  // as many vectors as Spectra's (about 2 nf), so the peak memory is the same; the block size p
+  // is FLEXTRACK_LANCZOS_BLOCK (default 8). Should it fail (a rank-deficient block, no
+  // convergence), Spectra's single-vector Lanczos runs on the same factorisation.
+  const int p = lanczosBlockSize();
+  const int ncv_block = std::min(n - r, std::max(nf + 3 * p, 2 * nf + p));
+  const bool use_block = eigenMethod() == EigenMethod::Block && ncv_block >= nf + 2 * p;
+  Eigen::MatrixXd start;
+  if (use_block) {
+    start = startBlock(n, p);
+    start.col(0) = v0;  // Spectra's start vector first
+    start -= Z * (MZ.transpose() * start);
+  }
   auto solve = [&](const std::vector<int>& hold, double sigma) -> SolveStatus {
     Eigen::MatrixXd vecs;
     {
       // Scoped: the factor and the Lanczos basis (n x ncv) are freed before Rayleigh-Ritz.
       DeflatedShiftInvert op(K, M, Z, MZ, hold);
-      Spectra::SparseSymMatProd<double> bop(M);
-      Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
-          geigs(op, bop, nf, ncv, sigma);
+      op.set_shift(sigma);
       if (!op.ok()) {
         bad_dof = op.failedDof();
         return SolveStatus::NotPositiveDefinite;
       }
-      try {
-        geigs.init(v0.data());
-        geigs.compute(Spectra::SortRule::LargestMagn, 2000, 1e-12);
-      } catch (const std::exception&) {
-        return SolveStatus::Failed;
+      if (use_block) {
+        // Same convergence test and tolerance as the Spectra call below: a Ritz pair of the
+        // shift-invert operator is accepted when ||Op y - theta y||_M <= 1e-12 theta. For a
+        // symmetric operator the Ritz value is then within that residual of an eigenvalue
+        // (relative 1e-12 on theta = 1 / (lambda - sigma), so on lambda too), and within
+        // residual^2 / gap when the gap to the rest of the spectrum is larger; the final
+        // Rayleigh-Ritz on K and M below recomputes lambda from the vectors anyway.
+        const BlockLanczosResult br = blockLanczos(
+            M, [&op](Eigen::MatrixXd& X, Eigen::MatrixXd& Y) { op.applyBlock(X, Y); }, start, nf, ncv_block, 1e-12, 50);
+        std::ostringstream os;
+        os.precision(2);
+        os << "block Lanczos (p = " << p << "): " << br.solves << " solves in " << br.block_solves << " blocks, "
+           << br.restarts << " restarts, max Ritz residual " << br.max_residual;
+        lastSparseSolve() = SparseSolveInfo{br.converged, br.solves, br.restarts};
+        if (br.converged) {
+          vecs = br.vectors;
+          progressPhase("Rayleigh-Ritz (" + os.str() + ")");
+        } else {
+          progressPhase(os.str() + ": not converged, Spectra's Lanczos instead");
+        }
       }
-      if (geigs.info() != Spectra::CompInfo::Successful) return SolveStatus::Failed;
-      vecs = geigs.eigenvectors();
-      progressPhase("Rayleigh-Ritz (" + std::to_string(op.solves()) + " solves)");
+      if (vecs.size() == 0) {
+        Spectra::SparseSymMatProd<double> bop(M);
+        Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, Spectra::SparseSymMatProd<double>,
+                                     Spectra::GEigsMode::ShiftInvert>
+            geigs(op, bop, nf, ncv, sigma);  // set_shift again: the factor is kept (same sigma)
+        try {
+          geigs.init(v0.data());
+          geigs.compute(Spectra::SortRule::LargestMagn, 2000, 1e-12);
+        } catch (const std::exception&) {
+          return SolveStatus::Failed;
+        }
+        if (geigs.info() != Spectra::CompInfo::Successful) return SolveStatus::Failed;
+        vecs = geigs.eigenvectors();
+        lastSparseSolve() = SparseSolveInfo{false, op.solves(), 0};
+        progressPhase("Rayleigh-Ritz (" + std::to_string(op.solves()) + " solves)");
+      }
     }
     if (!vecs.allFinite()) return SolveStatus::Failed;
     vecs -= Z * (MZ.transpose() * vecs);

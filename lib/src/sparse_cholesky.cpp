@@ -80,18 +80,22 @@ struct CholmodFactor {
     return true;
   }
 
-  void solveInPlace(Eigen::Ref<Eigen::VectorXd> b) const {
+  /// The p columns of `b` (n x p, leading dimension `ld`) replaced by A^-1 b.
+  void solveInPlace(double* b, Eigen::Index n, Eigen::Index p, Eigen::Index ld) const {
     cholmod_dense B{};
-    B.nrow = static_cast<size_t>(b.size());
-    B.ncol = 1;
-    B.nzmax = B.nrow;
-    B.d = B.nrow;
-    B.x = b.data();
+    B.nrow = static_cast<size_t>(n);
+    B.ncol = static_cast<size_t>(p);
+    B.nzmax = static_cast<size_t>(ld * p);
+    B.d = static_cast<size_t>(ld);
+    B.x = b;
     B.xtype = CHOLMOD_REAL;
     B.dtype = CHOLMOD_DOUBLE;
     if (!cholmod_solve2(CHOLMOD_A, L, &B, nullptr, &X, nullptr, &Y, &E, &c))
       throw std::runtime_error("CHOLMOD solve failed (status " + std::to_string(c.status) + ")");
-    b = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X->x), b.size());
+    // X is n x p with leading dimension X->d (solve2 reallocates it when p changes).
+    const double* x = static_cast<const double*>(X->x);
+    for (Eigen::Index j = 0; j < p; ++j)
+      std::copy(x + j * static_cast<Eigen::Index>(X->d), x + j * static_cast<Eigen::Index>(X->d) + n, b + j * ld);
   }
 };
 
@@ -172,9 +176,19 @@ bool SparseCholesky::factorize(const SpMat& lower) {
 void SparseCholesky::solveInPlace(Eigen::Ref<Eigen::VectorXd> b) const {
   if (!ok_) throw std::logic_error("SparseCholesky::solveInPlace: no successful factorisation");
 #ifdef FLEXTRACK_HAVE_CHOLMOD
-  if (impl_->backend == Backend::Cholmod) return impl_->cholmod->solveInPlace(b);
+  if (impl_->backend == Backend::Cholmod) return impl_->cholmod->solveInPlace(b.data(), b.size(), 1, b.size());
 #endif
   b = impl_->llt.solve(b).eval();
+}
+
+void SparseCholesky::solveBlockInPlace(Eigen::Ref<Eigen::MatrixXd> B) const {
+  if (!ok_) throw std::logic_error("SparseCholesky::solveInPlace: no successful factorisation");
+  if (B.cols() == 0) return;
+#ifdef FLEXTRACK_HAVE_CHOLMOD
+  if (impl_->backend == Backend::Cholmod)
+    return impl_->cholmod->solveInPlace(B.data(), B.rows(), B.cols(), B.outerStride());
+#endif
+  B = impl_->llt.solve(B).eval();
 }
 
 SparseCholesky::~SparseCholesky() = default;

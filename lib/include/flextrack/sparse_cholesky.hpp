@@ -46,6 +46,10 @@ class SparseCholesky {
   long failedColumn() const { return failed_column_; }
   /// x = A^-1 b in place (b of size n). No allocation after the first call with CHOLMOD.
   void solveInPlace(Eigen::Ref<Eigen::VectorXd> b) const;
+  /// X = A^-1 B in place for a block of right-hand sides (B n x p, column-major, contiguous):
+  /// one pass through the factor for all p columns (CHOLMOD's supernodal solve takes the block
+  /// to its BLAS-3 kernels), which is what makes a block eigensolver pay on a large factor.
+  void solveBlockInPlace(Eigen::Ref<Eigen::MatrixXd> B) const;
   /// Nonzeros of the factor L (after fill), for memory reports.
   long factorNonZeros() const { return factor_nnz_; }
   /// The backend this object factorises with (never Default).
