@@ -130,6 +130,10 @@ BOOST_AUTO_TEST_CASE(lowest_modes_block_and_spectra_agree) {
     spectra = lowestModes(t.K, t.M, m, Eigen::MatrixXd(n, 0));
     BOOST_TEST(!lastSparseSolve().block);
   }
+  const Eigen::VectorXd spectra_ritz = lastSparseSolve().ritz_lambda;
+  BOOST_REQUIRE(spectra_ritz.size() == m);
+  {
+  }
   for (const char* p : {"1", "5", "8"}) {
     const Env bs("FLEXTRACK_LANCZOS_BLOCK", p);
     lastSparseSolve() = SparseSolveInfo{};
@@ -137,6 +141,13 @@ BOOST_AUTO_TEST_CASE(lowest_modes_block_and_spectra_agree) {
     BOOST_TEST_MESSAGE("p " << p << ": " << lastSparseSolve().solves << " solves, " << lastSparseSolve().restarts
                             << " restarts");
     BOOST_TEST(lastSparseSolve().block);  // not the Spectra fallback
+    // The two Lanczos' Ritz values: each within 1e-12 relative of an eigenvalue (its
+    // convergence test), so within 2e-12 of each other; 1e-11 for the round-off of 1 / theta.
+    const Eigen::VectorXd ritz = lastSparseSolve().ritz_lambda;
+    BOOST_REQUIRE(ritz.size() == m);
+    for (int j = 0; j < m; ++j)
+      BOOST_TEST(std::abs(ritz(j) - spectra_ritz(j)) <= 1e-11 * spectra_ritz(j),
+                 "p " << p << " Ritz value " << j << ": block " << ritz(j) << " spectra " << spectra_ritz(j));
     for (int j = 0; j < m; ++j) {
       // Both converge to 1e-12 relative on 1/lambda; the Rayleigh-Ritz step leaves round-off
       // of w eps |phi|^T |K| |phi| / lambda (<= 1e-11 here, printed by sparse_cholesky_test).
@@ -179,13 +190,13 @@ BOOST_AUTO_TEST_CASE(a_bad_method_or_block_size_is_an_error_naming_the_variable)
       return std::string(e.what()).find("FLEXTRACK_EIGENSOLVER: found \"arpack\"") != std::string::npos;
     });
   }
-  for (const char* v : {"0", "65", "8x"}) {
+  for (const char* v : {"0", "65", "4x"}) {
     const Env env("FLEXTRACK_LANCZOS_BLOCK", v);
     BOOST_CHECK_EXCEPTION(lanczosBlockSize(), std::invalid_argument, [v](const std::invalid_argument& e) {
       return std::string(e.what()).find(std::string("FLEXTRACK_LANCZOS_BLOCK: found \"") + v + "\"") !=
              std::string::npos;
     });
   }
-  BOOST_TEST(lanczosBlockSize() == 8);
+  BOOST_TEST(lanczosBlockSize() == 4);
   BOOST_TEST((eigenMethod() == EigenMethod::Block));
 }

@@ -68,12 +68,12 @@ EigenMethod eigenMethod() {
 
 int lanczosBlockSize() {
   const char* e = std::getenv("FLEXTRACK_LANCZOS_BLOCK");
-  if (!e || !*e) return 8;
+  if (!e || !*e) return 4;
   char* end = nullptr;
   const long p = std::strtol(e, &end, 10);
   if (*end != '\0' || p < 1 || p > 64)
     throw std::invalid_argument(std::string("FLEXTRACK_LANCZOS_BLOCK: found \"") + e +
-                                "\", expected an integer from 1 to 64 (or unset: 8)");
+                                "\", expected an integer from 1 to 64 (or unset: 4)");
   return static_cast<int>(p);
 }
 
@@ -189,7 +189,9 @@ BlockLanczosResult blockLanczos(const SpMat& M, const std::function<void(Eigen::
       if (all) {
         res.converged = true;
         res.theta = theta.tail(nev).reverse();
-        res.vectors = Q.leftCols(k) * S.rightCols(nev).rowwise().reverse();
+        const Eigen::MatrixXd Sn = S.rightCols(nev).rowwise().reverse();
+        res.vectors.resize(n, nev);
+        res.vectors.noalias() = Q.leftCols(k) * Sn;  // no n x nev temporary
         return res;
       }
     }

@@ -25,7 +25,7 @@ void sparseTimesBlock(const Eigen::SparseMatrix<double>& A, const Eigen::Ref<con
 /// @throws std::invalid_argument for another value.
 enum class EigenMethod { Block, Spectra };
 EigenMethod eigenMethod();
-/// Block size p of the block Lanczos: FLEXTRACK_LANCZOS_BLOCK (1..64), default 8.
+/// Block size p of the block Lanczos: FLEXTRACK_LANCZOS_BLOCK (1..64), default 4.
 /// @throws std::invalid_argument for another value.
 int lanczosBlockSize();
 
@@ -39,6 +39,10 @@ struct SparseSolveInfo {
   bool block = false;  ///< the block Lanczos converged and its vectors were used
   long solves = 0;     ///< right-hand sides solved
   int restarts = 0;
+  /// The Ritz values of the shift-invert operator as eigenvalues, 1 / theta + sigma, ascending:
+  /// accurate to the Lanczos tolerance, unlike phi^T K phi after the Rayleigh-Ritz step, whose
+  /// round-off on a long soft structure (docs/benchmarks.md) can be far larger.
+  Eigen::VectorXd ritz_lambda;
 };
 SparseSolveInfo& lastSparseSolve();
 

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "block_lanczos.hpp"
@@ -27,13 +28,24 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // up Spectra's output: close eigenvalues need not come M-orthogonal).
 void rayleighRitz(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& basis, Eigen::VectorXd& lambda,
                   Eigen::MatrixXd& phi) {
-  const Eigen::MatrixXd Kr = basis.transpose() * (K * basis);
-  const Eigen::MatrixXd Mr = basis.transpose() * (M * basis);
+  // basis^T K basis and basis^T M basis by blocks of 16 columns: one pass over K and M per
+  // block (sparseTimesBlock) instead of one per column, and an n x 16 temporary instead of n x m.
+  const Eigen::Index m = basis.cols(), n = basis.rows(), chunk = 16;
+  Eigen::MatrixXd Kr(m, m), Mr(m, m), tmp(n, std::min(chunk, m));
+  for (Eigen::Index j = 0; j < m; j += chunk) {
+    const Eigen::Index c = std::min(chunk, m - j);
+    sparseTimesBlock(K, basis.middleCols(j, c), tmp.leftCols(c));
+    Kr.middleCols(j, c).noalias() = basis.transpose() * tmp.leftCols(c);
+    sparseTimesBlock(M, basis.middleCols(j, c), tmp.leftCols(c));
+    Mr.middleCols(j, c).noalias() = basis.transpose() * tmp.leftCols(c);
+  }
+  tmp.resize(0, 0);
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Kr + Kr.transpose()),
                                                                0.5 * (Mr + Mr.transpose()));
   if (es.info() != Eigen::Success) throw std::runtime_error("modal reduction: Rayleigh-Ritz step failed");
   lambda = es.eigenvalues();
-  phi = basis * es.eigenvectors();  // eigenvectors are Mr-normalised -> phi^T M phi = I
+  phi.resize(n, m);
+  phi.noalias() = basis * es.eigenvectors();  // Mr-normalised -> phi^T M phi = I; no n x m temporary
 }
 
 // Dense solve of the nf lowest flexible modes on V, an orthonormal basis of the Euclidean
@@ -197,7 +209,7 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
   int bad_dof = -1;
   // The block method (block_lanczos.hpp) unless FLEXTRACK_EIGENSOLVER=spectra; its basis holds
   // as many vectors as Spectra's (about 2 nf), so the peak memory is the same; the block size p
-  // is FLEXTRACK_LANCZOS_BLOCK (default 8). Should it fail (a rank-deficient block, no
+  // is FLEXTRACK_LANCZOS_BLOCK (default 4). Should it fail (a rank-deficient block, no
   // convergence), Spectra's single-vector Lanczos runs on the same factorisation.
   const int p = lanczosBlockSize();
   const int ncv_block = std::min(n - r, std::max(nf + 3 * p, 2 * nf + p));
@@ -225,15 +237,16 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
         // (relative 1e-12 on theta = 1 / (lambda - sigma), so on lambda too), and within
         // residual^2 / gap when the gap to the rest of the spectrum is larger; the final
         // Rayleigh-Ritz on K and M below recomputes lambda from the vectors anyway.
-        const BlockLanczosResult br = blockLanczos(
+        BlockLanczosResult br = blockLanczos(
             M, [&op](Eigen::MatrixXd& X, Eigen::MatrixXd& Y) { op.applyBlock(X, Y); }, start, nf, ncv_block, 1e-12, 50);
         std::ostringstream os;
         os.precision(2);
         os << "block Lanczos (p = " << p << "): " << br.solves << " solves in " << br.block_solves << " blocks, "
            << br.restarts << " restarts, max Ritz residual " << br.max_residual;
-        lastSparseSolve() = SparseSolveInfo{br.converged, br.solves, br.restarts};
+        lastSparseSolve() = SparseSolveInfo{br.converged, br.solves, br.restarts,
+                                            (br.theta.array().inverse() + sigma).matrix()};
         if (br.converged) {
-          vecs = br.vectors;
+          vecs = std::move(br.vectors);  // no copy of n x nf
           progressPhase("Rayleigh-Ritz (" + os.str() + ")");
         } else {
           progressPhase(os.str() + ": not converged, Spectra's Lanczos instead");
@@ -252,12 +265,14 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
         }
         if (geigs.info() != Spectra::CompInfo::Successful) return SolveStatus::Failed;
         vecs = geigs.eigenvectors();
-        lastSparseSolve() = SparseSolveInfo{false, op.solves(), 0};
+        Eigen::VectorXd ritz = geigs.eigenvalues();  // lambda = 1 / theta + sigma, descending theta
+        std::sort(ritz.data(), ritz.data() + ritz.size());
+        lastSparseSolve() = SparseSolveInfo{false, op.solves(), 0, ritz};
         progressPhase("Rayleigh-Ritz (" + std::to_string(op.solves()) + " solves)");
       }
     }
     if (!vecs.allFinite()) return SolveStatus::Failed;
-    vecs -= Z * (MZ.transpose() * vecs);
+    if (r > 0) vecs -= Z * (MZ.transpose() * vecs);  // (with r = 0 the product is an n x nf temporary of zeros)
     rayleighRitz(K, M, vecs, lambda, phi);
     return lambda.allFinite() ? SolveStatus::Converged : SolveStatus::Failed;
   };

@@ -22,6 +22,8 @@
 #include <flextrack/simulation.hpp>
 #include <flextrack/sparse_cholesky.hpp>
 
+#include "../../lib/src/block_lanczos.hpp"  // lastSparseSolve(): the Ritz values, for --modes-out
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -110,7 +112,7 @@ class ReducedSystem final : public SecondOrderSystem {
   const MotionProfile& motion_;
 };
 
-int measure(const std::string& dir, int m1, int steps) {
+int measure(const std::string& dir, int m1, int steps, const std::string& modes_out) {
   int bays = 0;
   {
     std::ifstream in(dir + "/rails.json");
@@ -182,6 +184,17 @@ int measure(const std::string& dir, int m1, int steps) {
     if (r > 0) per_step.push_back(secondsSince(start) / steps);
   }
   if (!integrator->d().allFinite()) throw std::runtime_error("non-finite state");
+  if (!modes_out.empty()) {
+    // lambda and the (pruned) mode shapes, to compare two eigensolvers' modes (docs/benchmarks.md).
+    std::ofstream os(modes_out);
+    const Modes& md = model.structureModes();
+    const Eigen::MatrixXd& rows = model.phi1b();  // phi_1 at the rail DOFs (the rest is pruned)
+    os.precision(17);
+    // Line 2: lambda after Rayleigh-Ritz (phi^T K phi); line 3: the Lanczos Ritz values.
+    os << md.lambda.size() << ' ' << rows.rows() << '\n' << md.lambda.transpose() << '\n'
+       << lastSparseSolve().ritz_lambda.transpose() << '\n' << rows << '\n';
+    if (!os) throw std::runtime_error("cannot write " + modes_out);
+  }
   std::printf("%9d %5d %9.2f %10s %12.2f %12s %12.2f   omega_1 %.4g rad/s  (%s)\n", model.spec().structure.numDofs(),
               model.m1(), read_s, formatBytes(read_rss).c_str(), build_s, formatBytes(build_rss).c_str(),
               1e6 * median(per_step), std::sqrt(model.structureModes().lambda(0)), SparseCholesky::backend());
@@ -223,14 +236,14 @@ int main(int argc, char** argv) {
     };
     if (a.size() >= 1 && a[0] == "generate") return generate(std::stol(opt("--dofs", "10000")), opt("--out", "deck"));
     if (a.size() >= 2 && a[0] == "measure")
-      return measure(a[1], std::stoi(opt("--m1", "20")), std::stoi(opt("--steps", "500")));
+      return measure(a[1], std::stoi(opt("--m1", "20")), std::stoi(opt("--steps", "500")), opt("--modes-out", ""));
     if (a.size() >= 2 && a[0] == "read") return readOnly(a[1]);
     if (a.size() >= 1 && a[0] == "header") {
       std::printf("%9s %5s %9s %10s %12s %12s %12s\n", "DOFs", "m1", "read [s]", "read RSS", "build [s]", "peak RSS",
                   "step [us]");
       return 0;
     }
-    std::fprintf(stderr, "usage: bench_large generate --dofs N --out DIR | measure DIR --m1 M [--steps S] | read DIR | header\n");
+    std::fprintf(stderr, "usage: bench_large generate --dofs N --out DIR | measure DIR --m1 M [--steps S] [--modes-out FILE] | read DIR | header\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_large: %s\n", e.what());
