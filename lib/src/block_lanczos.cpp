@@ -189,9 +189,13 @@ BlockLanczosResult blockLanczos(const SpMat& M, const std::function<void(Eigen::
       if (all) {
         res.converged = true;
         res.theta = theta.tail(nev).reverse();
+        // The Ritz vectors in place in Q, whose storage then shrinks to n x nev (realloc: Eigen's
+        // conservativeResize keeps a column-major matrix's leading columns): no second n x nev
+        // matrix beside the basis (0.4 GB at 1e6 DOFs and 50 modes).
         const Eigen::MatrixXd Sn = S.rightCols(nev).rowwise().reverse();
-        res.vectors.resize(n, nev);
-        res.vectors.noalias() = Q.leftCols(k) * Sn;  // no n x nev temporary
+        multiplyInPlace(Q, k, Sn);
+        Q.conservativeResize(n, nev);
+        res.vectors.swap(Q);
         return res;
       }
     }

@@ -242,7 +242,8 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
         std::ostringstream os;
         os.precision(2);
         os << "block Lanczos (p = " << p << "): " << br.solves << " solves in " << br.block_solves << " blocks, "
-           << br.restarts << " restarts, max Ritz residual " << br.max_residual;
+           << br.restarts << " restarts, max Ritz residual " << br.max_residual << "; peak RSS "
+           << formatBytes(peakRssBytes());
         lastSparseSolve() = SparseSolveInfo{br.converged, br.solves, br.restarts,
                                             (br.theta.array().inverse() + sigma).matrix()};
         if (br.converged) {
