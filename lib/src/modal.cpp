@@ -190,7 +190,56 @@ class DeflatedShiftInvert {
 
 enum class SolveStatus { Converged, NotPositiveDefinite, Failed };
 
-// Sparse solve of the nf lowest flexible modes (Spectra shift-and-invert Lanczos, deflated).
+// The nf Ritz vectors of the block Lanczos on the factorised operator, or an empty matrix if it
+// did not converge. Same convergence test and tolerance as the Spectra call (spectraVectors):
+// a Ritz pair of the shift-invert operator is accepted when ||Op y - theta y||_M <= 1e-12
+// theta. For a symmetric operator the Ritz value is then within that residual of an eigenvalue
+// (relative 1e-12 on theta = 1 / (lambda - sigma), so on lambda too), and within residual^2 /
+// gap when the gap to the rest of the spectrum is larger; the final Rayleigh-Ritz on K and M
+// recomputes lambda from the vectors anyway.
+Eigen::MatrixXd blockVectors(const DeflatedShiftInvert& op, const SpMat& M, const Eigen::MatrixXd& start, int nf,
+                             int ncv, double sigma) {
+  BlockLanczosResult br = blockLanczos(
+      M, [&op](Eigen::MatrixXd& X, Eigen::MatrixXd& Y) { op.applyBlock(X, Y); }, start, nf, ncv, 1e-12, 50);
+  std::ostringstream os;
+  os.precision(2);
+  os << "block Lanczos (p = " << start.cols() << "): " << br.solves << " solves in " << br.block_solves
+     << " blocks, " << br.restarts << " restarts, max Ritz residual " << br.max_residual << "; peak RSS "
+     << formatBytes(peakRssBytes());
+  lastSparseSolve() =
+      SparseSolveInfo{br.converged, br.solves, br.restarts, (br.theta.array().inverse() + sigma).matrix()};
+  if (!br.converged) {
+    progressPhase(os.str() + ": not converged, Spectra's Lanczos instead");
+    return Eigen::MatrixXd();
+  }
+  progressPhase("Rayleigh-Ritz (" + os.str() + ")");
+  return std::move(br.vectors);  // no copy of n x nf
+}
+
+// Spectra's single-vector shift-invert Lanczos on the factorised operator (its set_shift keeps
+// the factor: same sigma). false if it failed.
+bool spectraVectors(DeflatedShiftInvert& op, const SpMat& M, const Eigen::VectorXd& v0, int nf, int ncv, double sigma,
+                    Eigen::MatrixXd& vecs) {
+  Spectra::SparseSymMatProd<double> bop(M);
+  Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
+      geigs(op, bop, nf, ncv, sigma);
+  try {
+    geigs.init(v0.data());
+    geigs.compute(Spectra::SortRule::LargestMagn, 2000, 1e-12);
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (geigs.info() != Spectra::CompInfo::Successful) return false;
+  vecs = geigs.eigenvectors();
+  Eigen::VectorXd ritz = geigs.eigenvalues();  // lambda = 1 / theta + sigma, descending theta
+  std::sort(ritz.data(), ritz.data() + ritz.size());
+  lastSparseSolve() = SparseSolveInfo{false, op.solves(), 0, ritz};
+  progressPhase("Rayleigh-Ritz (" + std::to_string(op.solves()) + " solves)");
+  return true;
+}
+
+// Sparse solve of the nf lowest flexible modes (block shift-and-invert Lanczos, Spectra's as the
+// fallback; deflated).
 void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, const Eigen::MatrixXd& MZ, int nf,
                     Eigen::VectorXd& lambda, Eigen::MatrixXd& phi) {
   const int n = static_cast<int>(K.rows()), r = static_cast<int>(Z.cols());
@@ -230,47 +279,8 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
         bad_dof = op.failedDof();
         return SolveStatus::NotPositiveDefinite;
       }
-      if (use_block) {
-        // Same convergence test and tolerance as the Spectra call below: a Ritz pair of the
-        // shift-invert operator is accepted when ||Op y - theta y||_M <= 1e-12 theta. For a
-        // symmetric operator the Ritz value is then within that residual of an eigenvalue
-        // (relative 1e-12 on theta = 1 / (lambda - sigma), so on lambda too), and within
-        // residual^2 / gap when the gap to the rest of the spectrum is larger; the final
-        // Rayleigh-Ritz on K and M below recomputes lambda from the vectors anyway.
-        BlockLanczosResult br = blockLanczos(
-            M, [&op](Eigen::MatrixXd& X, Eigen::MatrixXd& Y) { op.applyBlock(X, Y); }, start, nf, ncv_block, 1e-12, 50);
-        std::ostringstream os;
-        os.precision(2);
-        os << "block Lanczos (p = " << p << "): " << br.solves << " solves in " << br.block_solves << " blocks, "
-           << br.restarts << " restarts, max Ritz residual " << br.max_residual << "; peak RSS "
-           << formatBytes(peakRssBytes());
-        lastSparseSolve() = SparseSolveInfo{br.converged, br.solves, br.restarts,
-                                            (br.theta.array().inverse() + sigma).matrix()};
-        if (br.converged) {
-          vecs = std::move(br.vectors);  // no copy of n x nf
-          progressPhase("Rayleigh-Ritz (" + os.str() + ")");
-        } else {
-          progressPhase(os.str() + ": not converged, Spectra's Lanczos instead");
-        }
-      }
-      if (vecs.size() == 0) {
-        Spectra::SparseSymMatProd<double> bop(M);
-        Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, Spectra::SparseSymMatProd<double>,
-                                     Spectra::GEigsMode::ShiftInvert>
-            geigs(op, bop, nf, ncv, sigma);  // set_shift again: the factor is kept (same sigma)
-        try {
-          geigs.init(v0.data());
-          geigs.compute(Spectra::SortRule::LargestMagn, 2000, 1e-12);
-        } catch (const std::exception&) {
-          return SolveStatus::Failed;
-        }
-        if (geigs.info() != Spectra::CompInfo::Successful) return SolveStatus::Failed;
-        vecs = geigs.eigenvectors();
-        Eigen::VectorXd ritz = geigs.eigenvalues();  // lambda = 1 / theta + sigma, descending theta
-        std::sort(ritz.data(), ritz.data() + ritz.size());
-        lastSparseSolve() = SparseSolveInfo{false, op.solves(), 0, ritz};
-        progressPhase("Rayleigh-Ritz (" + std::to_string(op.solves()) + " solves)");
-      }
+      if (use_block) vecs = blockVectors(op, M, start, nf, ncv_block, sigma);
+      if (vecs.size() == 0 && !spectraVectors(op, M, v0, nf, ncv, sigma, vecs)) return SolveStatus::Failed;
     }
     if (!vecs.allFinite()) return SolveStatus::Failed;
     if (r > 0) vecs -= Z * (MZ.transpose() * vecs);  // (with r = 0 the product is an n x nf temporary of zeros)
