@@ -45,7 +45,8 @@ struct GivenModes {
 /// K rigid = 0 to round-off) are returned first with lambda = 0, and the m - r flexible modes
 /// are computed on their M-orthogonal complement (deflated, so nothing is classified by a
 /// threshold and the lowest flexible modes keep their accuracy on fine meshes). Dense
-/// (Eigen) for small n, else Spectra's shift-and-invert Lanczos about 0 with r DOFs held to
+/// (Eigen) for small n, else a block shift-and-invert Lanczos (Spectra's single-vector one as
+/// its fallback, or with FLEXTRACK_EIGENSOLVER=spectra; docs/theory.md) about 0 with r DOFs held to
 /// make the factorised block nonsingular (docs/theory.md, "Rigid-body modes"). Modes beyond
 /// the rigid ones at the round-off floor of their Rayleigh quotient are counted in
 /// zero_energy (a mechanism).
