@@ -10,8 +10,10 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
+#include "block_lanczos.hpp"
 #include "flextrack/progress.hpp"
 #include "flextrack/rigid_body.hpp"
 #include "flextrack/sparse_cholesky.hpp"
@@ -26,13 +28,24 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // up Spectra's output: close eigenvalues need not come M-orthogonal).
 void rayleighRitz(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& basis, Eigen::VectorXd& lambda,
                   Eigen::MatrixXd& phi) {
-  const Eigen::MatrixXd Kr = basis.transpose() * (K * basis);
-  const Eigen::MatrixXd Mr = basis.transpose() * (M * basis);
+  // basis^T K basis and basis^T M basis by blocks of 16 columns: one pass over K and M per
+  // block (sparseTimesBlock) instead of one per column, and an n x 16 temporary instead of n x m.
+  const Eigen::Index m = basis.cols(), n = basis.rows(), chunk = 16;
+  Eigen::MatrixXd Kr(m, m), Mr(m, m), tmp(n, std::min(chunk, m));
+  for (Eigen::Index j = 0; j < m; j += chunk) {
+    const Eigen::Index c = std::min(chunk, m - j);
+    sparseTimesBlock(K, basis.middleCols(j, c), tmp.leftCols(c));
+    Kr.middleCols(j, c).noalias() = basis.transpose() * tmp.leftCols(c);
+    sparseTimesBlock(M, basis.middleCols(j, c), tmp.leftCols(c));
+    Mr.middleCols(j, c).noalias() = basis.transpose() * tmp.leftCols(c);
+  }
+  tmp.resize(0, 0);
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Kr + Kr.transpose()),
                                                                0.5 * (Mr + Mr.transpose()));
   if (es.info() != Eigen::Success) throw std::runtime_error("modal reduction: Rayleigh-Ritz step failed");
   lambda = es.eigenvalues();
-  phi = basis * es.eigenvectors();  // eigenvectors are Mr-normalised -> phi^T M phi = I
+  phi.resize(n, m);
+  phi.noalias() = basis * es.eigenvectors();  // Mr-normalised -> phi^T M phi = I; no n x m temporary
 }
 
 // Dense solve of the nf lowest flexible modes on V, an orthonormal basis of the Euclidean
@@ -122,6 +135,8 @@ class DeflatedShiftInvert {
   }
   long solves() const { return solves_; }
   void set_shift(double sigma) {
+    if (chol_.ok() && sigma == sigma_) return;  // factorised already (Spectra calls this again)
+    sigma_ = sigma;
     progressPhase("factorising K" + std::string(sigma != 0 ? " - sigma M" : "_ff") + " (" + std::to_string(nf_) +
                   " DOFs, " + SparseCholesky::backend() + ")");
     const SpMat A = lowerCombination(K_, 1.0, M_, -sigma, row_);  // freed once factorised
@@ -141,6 +156,23 @@ class DeflatedShiftInvert {
     ++solves_;
     progressTick([this] { return "Lanczos, " + std::to_string(solves_) + " solves"; });
   }
+  /// The same operator on a block: Y = P (K - sigma M)_ff^-1 P^T X for X = M V (n x p,
+  /// overwritten), with one block solve through the factor.
+  void applyBlock(Eigen::MatrixXd& X, Eigen::MatrixXd& Y) const {
+    const Eigen::Index n = K_.rows(), p = X.cols();
+    if (Z_.cols() > 0) X -= MZ_ * (Z_.transpose() * X);
+    B_.resize(nf_, p);
+    for (Eigen::Index k = 0; k < p; ++k)
+      for (int i = 0; i < static_cast<int>(row_.size()); ++i)
+        if (row_[i] >= 0) B_(row_[i], k) = X(i, k);
+    chol_.solveBlockInPlace(B_);
+    Y.resize(n, p);
+    for (Eigen::Index k = 0; k < p; ++k)
+      for (int i = 0; i < static_cast<int>(row_.size()); ++i) Y(i, k) = row_[i] >= 0 ? B_(row_[i], k) : 0.0;
+    if (Z_.cols() > 0) Y -= Z_ * (MZ_.transpose() * Y);
+    solves_ += p;
+    progressTick([this] { return "block Lanczos, " + std::to_string(solves_) + " solves"; });
+  }
 
  private:
   const SpMat& K_;
@@ -150,13 +182,64 @@ class DeflatedShiftInvert {
   std::vector<int> row_;  // row of each DOF in the factorised block, -1 if held
   int nf_ = 0;
   mutable Eigen::VectorXd b_, xp_;
+  mutable Eigen::MatrixXd B_;
   mutable long solves_ = 0;
+  double sigma_ = 0;
   SparseCholesky chol_;
 };
 
 enum class SolveStatus { Converged, NotPositiveDefinite, Failed };
 
-// Sparse solve of the nf lowest flexible modes (Spectra shift-and-invert Lanczos, deflated).
+// The nf Ritz vectors of the block Lanczos on the factorised operator, or an empty matrix if it
+// did not converge. Same convergence test and tolerance as the Spectra call (spectraVectors):
+// a Ritz pair of the shift-invert operator is accepted when ||Op y - theta y||_M <= 1e-12
+// theta. For a symmetric operator the Ritz value is then within that residual of an eigenvalue
+// (relative 1e-12 on theta = 1 / (lambda - sigma), so on lambda too), and within residual^2 /
+// gap when the gap to the rest of the spectrum is larger; the final Rayleigh-Ritz on K and M
+// recomputes lambda from the vectors anyway.
+Eigen::MatrixXd blockVectors(const DeflatedShiftInvert& op, const SpMat& M, const Eigen::MatrixXd& start, int nf,
+                             int ncv, double sigma) {
+  BlockLanczosResult br = blockLanczos(
+      M, [&op](Eigen::MatrixXd& X, Eigen::MatrixXd& Y) { op.applyBlock(X, Y); }, start, nf, ncv, 1e-12, 50);
+  std::ostringstream os;
+  os.precision(2);
+  os << "block Lanczos (p = " << start.cols() << "): " << br.solves << " solves in " << br.block_solves
+     << " blocks, " << br.restarts << " restarts, max Ritz residual " << br.max_residual << "; peak RSS "
+     << formatBytes(peakRssBytes());
+  lastSparseSolve() =
+      SparseSolveInfo{br.converged, br.solves, br.restarts, (br.theta.array().inverse() + sigma).matrix()};
+  if (!br.converged) {
+    progressPhase(os.str() + ": not converged, Spectra's Lanczos instead");
+    return Eigen::MatrixXd();
+  }
+  progressPhase("Rayleigh-Ritz (" + os.str() + ")");
+  return std::move(br.vectors);  // no copy of n x nf
+}
+
+// Spectra's single-vector shift-invert Lanczos on the factorised operator (its set_shift keeps
+// the factor: same sigma). false if it failed.
+bool spectraVectors(DeflatedShiftInvert& op, const SpMat& M, const Eigen::VectorXd& v0, int nf, int ncv, double sigma,
+                    Eigen::MatrixXd& vecs) {
+  Spectra::SparseSymMatProd<double> bop(M);
+  Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
+      geigs(op, bop, nf, ncv, sigma);
+  try {
+    geigs.init(v0.data());
+    geigs.compute(Spectra::SortRule::LargestMagn, 2000, 1e-12);
+  } catch (const std::exception&) {
+    return false;
+  }
+  if (geigs.info() != Spectra::CompInfo::Successful) return false;
+  vecs = geigs.eigenvectors();
+  Eigen::VectorXd ritz = geigs.eigenvalues();  // lambda = 1 / theta + sigma, descending theta
+  std::sort(ritz.data(), ritz.data() + ritz.size());
+  lastSparseSolve() = SparseSolveInfo{false, op.solves(), 0, ritz};
+  progressPhase("Rayleigh-Ritz (" + std::to_string(op.solves()) + " solves)");
+  return true;
+}
+
+// Sparse solve of the nf lowest flexible modes (block shift-and-invert Lanczos, Spectra's as the
+// fallback; deflated).
 void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, const Eigen::MatrixXd& MZ, int nf,
                     Eigen::VectorXd& lambda, Eigen::MatrixXd& phi) {
   const int n = static_cast<int>(K.rows()), r = static_cast<int>(Z.cols());
@@ -173,30 +256,34 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
   for (int i = 0; i < n; ++i) v0(i) = std::sin(1.0 + 12.9898 * i) + 0.1;
   v0 -= Z * (MZ.transpose() * v0);
   int bad_dof = -1;
+  // The block method (block_lanczos.hpp) unless FLEXTRACK_EIGENSOLVER=spectra; its basis holds
+  // as many vectors as Spectra's (about 2 nf), so the peak memory is the same; the block size p
+  // is FLEXTRACK_LANCZOS_BLOCK (default 4). Should it fail (a rank-deficient block, no
+  // convergence), Spectra's single-vector Lanczos runs on the same factorisation.
+  const int p = lanczosBlockSize();
+  const int ncv_block = std::min(n - r, std::max(nf + 3 * p, 2 * nf + p));
+  const bool use_block = eigenMethod() == EigenMethod::Block && ncv_block >= nf + 2 * p;
+  Eigen::MatrixXd start;
+  if (use_block) {
+    start = startBlock(n, p);
+    start.col(0) = v0;  // Spectra's start vector first
+    start -= Z * (MZ.transpose() * start);
+  }
   auto solve = [&](const std::vector<int>& hold, double sigma) -> SolveStatus {
     Eigen::MatrixXd vecs;
     {
       // Scoped: the factor and the Lanczos basis (n x ncv) are freed before Rayleigh-Ritz.
       DeflatedShiftInvert op(K, M, Z, MZ, hold);
-      Spectra::SparseSymMatProd<double> bop(M);
-      Spectra::SymGEigsShiftSolver<DeflatedShiftInvert, Spectra::SparseSymMatProd<double>, Spectra::GEigsMode::ShiftInvert>
-          geigs(op, bop, nf, ncv, sigma);
+      op.set_shift(sigma);
       if (!op.ok()) {
         bad_dof = op.failedDof();
         return SolveStatus::NotPositiveDefinite;
       }
-      try {
-        geigs.init(v0.data());
-        geigs.compute(Spectra::SortRule::LargestMagn, 2000, 1e-12);
-      } catch (const std::exception&) {
-        return SolveStatus::Failed;
-      }
-      if (geigs.info() != Spectra::CompInfo::Successful) return SolveStatus::Failed;
-      vecs = geigs.eigenvectors();
-      progressPhase("Rayleigh-Ritz (" + std::to_string(op.solves()) + " solves)");
+      if (use_block) vecs = blockVectors(op, M, start, nf, ncv_block, sigma);
+      if (vecs.size() == 0 && !spectraVectors(op, M, v0, nf, ncv, sigma, vecs)) return SolveStatus::Failed;
     }
     if (!vecs.allFinite()) return SolveStatus::Failed;
-    vecs -= Z * (MZ.transpose() * vecs);
+    if (r > 0) vecs -= Z * (MZ.transpose() * vecs);  // (with r = 0 the product is an n x nf temporary of zeros)
     rayleighRitz(K, M, vecs, lambda, phi);
     return lambda.allFinite() ? SolveStatus::Converged : SolveStatus::Failed;
   };
