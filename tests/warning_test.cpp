@@ -110,3 +110,33 @@ BOOST_AUTO_TEST_CASE(self_weight_released_from_rest) {
   BOOST_TEST(st.err.find("starts at rest") == std::string::npos, st.err);
 }
 
+
+// Modes the model cannot know (modeRoundoffNotes, tests/mode_roundoff_test.cpp): a 100 m pinned
+// beam, r = sqrt(I / A) = 1 m deep, in 16,000 elements of 6.25 mm. K in double precision then
+// cancels to a share of lambda_1 (its round-off floor is 57 % of it, and lambda_1 is 27 % below
+// the closed form). The run completes and says so, naming mode 1; the same beam in 1000
+// elements (floor 2.5e-5 of lambda_1) gets no such note.
+BOOST_AUTO_TEST_CASE(modes_at_the_round_off_of_k_are_reported) {
+  auto scene = [](int elements) {
+    return R"({
+  "structure": {"type": "beam", "length": 100.0, "elements": )" + std::to_string(elements) + R"(, "E": 2.0e11,
+                "A": 0.01, "I": 0.01, "rho": 7800.0, "modes": 4},
+  "vehicle": {"type": "point_mass", "mass": 1000.0},
+  "motion": {"type": "constant_speed", "speed": 50.0},
+  "loads": {"gravity": [0.0, -9.81]},
+  "initial": {"type": "static"},
+  "integrator": {"type": "generalized_alpha", "dt": 1e-2},
+  "time": {"end": "exit"},
+  "output": {"samples": 20, "probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
+})";
+  };
+  const cli_run::Result bad = cli_run::run("warning_test", "roundoff_modes", scene(16000));
+  BOOST_REQUIRE_EQUAL(bad.exit_code, 0);
+  BOOST_TEST(bad.err.find("warning") != std::string::npos, bad.err);
+  BOOST_TEST(bad.err.find("structure modes 1, 2 of the 4 kept") != std::string::npos, bad.err);
+  BOOST_TEST(notesContain(bad.summary, "the round-off floor of K phi in double precision"));
+  const cli_run::Result good = cli_run::run("warning_test", "coarse_beam", scene(1000));
+  BOOST_REQUIRE_EQUAL(good.exit_code, 0);
+  BOOST_TEST(good.err.find("round-off") == std::string::npos, good.err);
+  BOOST_TEST(!notesContain(good.summary, "round-off floor of K phi"));
+}

@@ -240,8 +240,9 @@ bool spectraVectors(DeflatedShiftInvert& op, const SpMat& M, const Eigen::Vector
 
 // Sparse solve of the nf lowest flexible modes (block shift-and-invert Lanczos, Spectra's as the
 // fallback; deflated).
+// spread: |lambda - the Lanczos Ritz values| (Modes::lambda_spread), empty if the solver gave none.
 void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, const Eigen::MatrixXd& MZ, int nf,
-                    Eigen::VectorXd& lambda, Eigen::MatrixXd& phi) {
+                    Eigen::VectorXd& lambda, Eigen::MatrixXd& phi, Eigen::VectorXd& spread) {
   const int n = static_cast<int>(K.rows()), r = static_cast<int>(Z.cols());
   // Hold r DOFs on which Z is best conditioned (column-pivoted QR of Z^T): K restricted to the
   // others is positive definite unless there is a mechanism.
@@ -285,6 +286,10 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
     if (!vecs.allFinite()) return SolveStatus::Failed;
     if (r > 0) vecs -= Z * (MZ.transpose() * vecs);  // (with r = 0 the product is an n x nf temporary of zeros)
     rayleighRitz(K, M, vecs, lambda, phi);
+    // Both ascending: the Rayleigh-Ritz step rotates the vectors within their span only.
+    const Eigen::VectorXd& ritz = lastSparseSolve().ritz_lambda;
+    if (ritz.size() == lambda.size()) spread = (lambda - ritz).cwiseAbs();
+    else spread.resize(0);
     return lambda.allFinite() ? SolveStatus::Converged : SolveStatus::Failed;
   };
   const SolveStatus held_status = solve(held, 0.0);
@@ -324,7 +329,9 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
 // zero energy: 1.7e-14 of |phi|^T |K| |phi| is its lambda at 5000 elements and it falls as
 // elements^-4). A mode at or below that floor is a mechanism; lambda is set to 0. A negative
 // lambda beyond it means K is not positive semidefinite.
-int classifyZeroEnergy(const SpMat& K, const Eigen::MatrixXd& phi, int first, Eigen::VectorXd& lambda) {
+// floor(j) is that round-off floor of mode j (0 for j < first).
+int classifyZeroEnergy(const SpMat& K, const Eigen::MatrixXd& phi, int first, Eigen::VectorXd& lambda,
+                       Eigen::VectorXd& floor) {
   int w = 1;
   for (int c = 0; c < K.outerSize(); ++c) {
     int nnz = 0;
@@ -332,12 +339,13 @@ int classifyZeroEnergy(const SpMat& K, const Eigen::MatrixXd& phi, int first, Ei
     w = std::max(w, nnz);
   }
   const SpMat absK = K.cwiseAbs();
+  floor = Eigen::VectorXd::Zero(lambda.size());
   int count = 0;
   for (int j = first; j < lambda.size(); ++j) {
     const Eigen::VectorXd p = phi.col(j);
     const double rho = p.dot(K * p);
-    const double floor = w * kEps * p.cwiseProduct(absK * p.cwiseAbs()).norm();
-    if (std::abs(rho) <= floor || std::abs(lambda(j)) <= floor) {
+    floor(j) = w * kEps * p.cwiseProduct(absK * p.cwiseAbs()).norm();
+    if (std::abs(rho) <= floor(j) || std::abs(lambda(j)) <= floor(j)) {
       lambda(j) = 0;
       ++count;
     } else if (lambda(j) < 0) {
@@ -375,15 +383,19 @@ Modes lowestModes(const SpMat& K, const SpMat& M, int m, const Eigen::Ref<const 
   const Eigen::MatrixXd MZ = M * Z;
   Modes out;
   const int nf = std::max(0, std::min(m - r, n - r));
-  Eigen::VectorXd lf;
+  Eigen::VectorXd lf, spread;
   Eigen::MatrixXd pf;
   if (nf > 0) {
     if (n <= 600 || 3 * m > n) denseFlexible(K, M, MZ, nf, lf, pf);
-    else sparseFlexible(K, M, Z, MZ, nf, lf, pf);
+    else sparseFlexible(K, M, Z, MZ, nf, lf, pf, spread);
   }
   out.rigid = std::min(m, r);
   out.lambda = Eigen::VectorXd::Zero(out.rigid + nf);
   out.lambda.tail(nf) = lf;
+  if (nf > 0 && spread.size() == nf) {
+    out.lambda_spread = Eigen::VectorXd::Zero(out.rigid + nf);
+    out.lambda_spread.tail(nf) = spread;
+  }
   if (out.rigid == 0) {
     out.phi.swap(pf);  // no copy of an n x m matrix (gigabytes at 1e6 DOFs)
   } else {
@@ -392,16 +404,18 @@ Modes lowestModes(const SpMat& K, const SpMat& M, int m, const Eigen::Ref<const 
     out.phi.rightCols(nf) = pf;
     pf.resize(0, 0);
   }
-  out.zero_energy = classifyZeroEnergy(K, out.phi, out.rigid, out.lambda);
+  out.zero_energy = classifyZeroEnergy(K, out.phi, out.rigid, out.lambda, out.lambda_roundoff);
   // Zeroed modes first (stable: the rigid ones keep their place).
   std::vector<int> order(out.lambda.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return out.lambda(a) < out.lambda(b); });
   if (!std::is_sorted(order.begin(), order.end())) {  // only with zero-energy modes
-    const Eigen::VectorXd l = out.lambda;
+    const Eigen::VectorXd l = out.lambda, f = out.lambda_spread, fl = out.lambda_roundoff;
     const Eigen::MatrixXd p = out.phi;
     for (int j = 0; j < static_cast<int>(order.size()); ++j) {
       out.lambda(j) = l(order[j]);
+      out.lambda_roundoff(j) = fl(order[j]);
+      if (f.size() > 0) out.lambda_spread(j) = f(order[j]);
       out.phi.col(j) = p.col(order[j]);
     }
   }

@@ -158,9 +158,13 @@ Modes lowestModesOfKinds(const FeModel& body, int count, const std::vector<ModeK
   out.zero_energy = all.zero_energy;
   out.rigid_source = all.rigid_source;
   out.lambda.resize(keep.size());
+  if (all.lambda_spread.size() == all.lambda.size()) out.lambda_spread.resize(keep.size());
+  if (all.lambda_roundoff.size() == all.lambda.size()) out.lambda_roundoff.resize(keep.size());
   out.phi.resize(all.phi.rows(), keep.size());
   for (std::size_t i = 0; i < keep.size(); ++i) {
     out.lambda(i) = all.lambda(keep[i]);
+    if (out.lambda_spread.size() > 0) out.lambda_spread(i) = all.lambda_spread(keep[i]);
+    if (out.lambda_roundoff.size() > 0) out.lambda_roundoff(i) = all.lambda_roundoff(keep[i]);
     out.phi.col(i) = all.phi.col(keep[i]);
   }
   return out;

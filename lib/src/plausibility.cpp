@@ -191,4 +191,39 @@ std::vector<std::string> wheelForceNotes(const Scene& scene, const CaseEnvelope&
   return notes;
 }
 
+std::vector<std::string> modeRoundoffNotes(const Modes& modes, double tolerance) {
+  const Eigen::Index m = modes.lambda.size();
+  if (modes.lambda_roundoff.size() != m) return {};
+  const bool spread_known = modes.lambda_spread.size() == m;
+  std::vector<int> bad;
+  double floor = 0, spread = 0;
+  for (int j = modes.firstFlexible(); j < m; ++j) {
+    if (!(modes.lambda(j) > 0)) continue;
+    const double share = modes.lambda_roundoff(j) / modes.lambda(j);
+    if (share <= tolerance) continue;
+    bad.push_back(j);
+    floor = std::max(floor, share);
+    if (spread_known) spread = std::max(spread, modes.lambda_spread(j) / modes.lambda(j));
+  }
+  if (bad.empty()) return {};
+  const Eigen::VectorXd omega = modes.omega();
+  const bool one = bad.size() == 1;
+  std::ostringstream os;
+  os << "structure mode" << (one ? " " : "s ");
+  for (std::size_t i = 0; i < bad.size() && i < 5; ++i) os << (i ? ", " : "") << bad[i] + 1;
+  if (bad.size() > 5) os << ", ... (" << bad.size() << " in all)";
+  os << " of the " << m << " kept (omega " << num(omega(bad.front()), 4);
+  if (!one) os << " .. " << num(omega(bad.back()), 4);
+  os << " rad/s): the round-off floor of K phi in double precision is " << num(100 * floor, 2) << " % of "
+     << (one ? "its" : "their") << " omega^2";
+  if (spread_known)
+    os << " (the eigen-solver's two estimates, the Lanczos Ritz value and phi^T K phi, differ by up to "
+       << num(100 * spread, 2) << " %)";
+  os << "; past 1 % the actual error can be of the floor's size or far larger. K cancels to about eps times the top"
+        " of its spectrum, and the lowest modes of a model with many short elements along a long or deep span come"
+        " near that. The tool cannot vouch for results that depend on "
+     << (one ? "this mode" : "these modes") << "; check them on a model with fewer, longer elements along the span";
+  return {os.str()};
+}
+
 }  // namespace flextrack

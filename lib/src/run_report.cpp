@@ -113,6 +113,7 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
   std::vector<std::string>& warnings = report.warnings;
   warnings = scene.notes;
   for (std::string& n : wheelForceNotes(scene, env, kWheelForceFraction)) warnings.push_back(std::move(n));
+  for (std::string& n : modeRoundoffNotes(model.structureModes())) warnings.push_back(std::move(n));
   result.notes.insert(result.notes.begin(), warnings.begin(), warnings.end());
 
   SummaryExtra& extra = report.extra;

@@ -195,9 +195,14 @@ int measure(const std::string& dir, int m1, int steps, const std::string& modes_
        << lastSparseSolve().ritz_lambda.transpose() << '\n' << rows << '\n';
     if (!os) throw std::runtime_error("cannot write " + modes_out);
   }
-  std::printf("%9d %5d %9.2f %10s %12.2f %12s %12.2f   omega_1 %.4g rad/s  (%s)\n", model.spec().structure.numDofs(),
-              model.m1(), read_s, formatBytes(read_rss).c_str(), build_s, formatBytes(build_rss).c_str(),
-              1e6 * median(per_step), std::sqrt(model.structureModes().lambda(0)), SparseCholesky::backend());
+  // lambda_1's round-off floor and the spread of its two estimates as shares of it
+  // (Modes::lambda_roundoff, lambda_spread): near 1 the model does not know its first frequency.
+  const Modes& md = model.structureModes();
+  auto share = [&](const Eigen::VectorXd& v) { return v.size() > 0 && md.lambda(0) > 0 ? v(0) / md.lambda(0) : 0.0; };
+  std::printf("%9d %5d %9.2f %10s %12.2f %12s %12.2f   omega_1 %.4g rad/s, lambda_1 floor %.2g spread %.2g  (%s)\n",
+              model.spec().structure.numDofs(), model.m1(), read_s, formatBytes(read_rss).c_str(), build_s,
+              formatBytes(build_rss).c_str(), 1e6 * median(per_step), std::sqrt(md.lambda(0)),
+              share(md.lambda_roundoff), share(md.lambda_spread), SparseCholesky::backend());
   return 0;
 }
 

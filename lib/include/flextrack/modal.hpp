@@ -26,6 +26,26 @@ struct Modes {
   /// Modes after the rigid ones whose Rayleigh quotient phi^T K phi is at its own round-off
   /// floor (set to lambda = 0): zero-energy modes that are not rigid motions, a mechanism.
   int zero_energy = 0;
+  /// Per mode, how far two estimates of its lambda disagree [rad^2/s^2]: the eigenvalue of the
+  /// factorised shift-invert operator (the Lanczos Ritz value 1 / theta + sigma) and the
+  /// Rayleigh quotient phi^T K phi of the final Rayleigh-Ritz step, which is stored in lambda.
+  /// In a well-conditioned model they agree to round-off; on the lowest modes of a long,
+  /// slender one both carry the round-off of K in double precision (about eps times the top
+  /// of the spectrum) and spread apart: lambda_spread(j) / lambda(j) measures (from below)
+  /// how little the model knows mode j (modeRoundoffNotes, plausibility.hpp). 0 for the rigid
+  /// modes; empty when not measured (the dense solve of a small model, n <= 600, which is
+  /// backward stable; modal input; modes read back).
+  Eigen::VectorXd lambda_spread;
+  /// Per mode, the round-off floor of its Rayleigh quotient phi^T K phi [rad^2/s^2], the one
+  /// the zero-energy test uses: w eps || phi o (|K| |phi|) ||_2 (w the most nonzeros of a
+  /// column of K; 0 for the rigid modes). Every evaluation of K phi in double precision cancels
+  /// to about this level, so lambda_roundoff(j) / lambda(j) bounds how well the model knows
+  /// mode j. Measured on pinned beams against the closed form (tests/mode_roundoff_test.cpp):
+  /// 4.6x to 550x the actual error of lambda_1 while below 1 % (the large factors on slender
+  /// beams), and of the error's order beyond (0.27x to 2.1x on deep beams with very short
+  /// elements, whose lambda_1 was off by 27 % and 138 %), while lambda_spread fell 3.7x to 550x
+  /// below the error there. Empty when not known (modal input).
+  Eigen::VectorXd lambda_roundoff;
   std::string rigid_source;  ///< how `rigid` was found, for reports
   /// Index of the first flexible mode (== lambda.size() if none was computed).
   int firstFlexible() const { return rigid + zero_energy; }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "flextrack/case_envelope.hpp"
+#include "flextrack/modal.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 
@@ -32,5 +33,20 @@ std::vector<std::string> wheelForceNotes(const Scene& scene, const RunResult& re
 
 /// The same from the run's envelope (its wheels' smallest normal forces, case_envelope.hpp).
 std::vector<std::string> wheelForceNotes(const Scene& scene, const CaseEnvelope& envelope, double fraction = 0.1);
+
+/// A kept structure mode whose round-off floor (Modes::lambda_roundoff) exceeds this share of
+/// its omega^2 is noted: 1 %, i.e. its frequency possibly off by 0.5 % or more from round-off
+/// alone. Below 1 % the floor lay 4.6x to 550x above the actual error on the pinned beams of
+/// tests/mode_roundoff_test.cpp; past it the error was 0.27x to 2.1x the floor there and about
+/// 30x it on the 1e6-DOF benchmark deck (docs/theory.md): a note means the tool cannot vouch
+/// for the mode, whatever the floor's value.
+constexpr double kModeRoundoffTolerance = 0.01;
+
+/// One note naming the kept structure modes whose floor lambda_roundoff(j) / lambda(j) exceeds
+/// `tolerance`: their numbers, frequencies, the largest floor and spread (lambda_spread) and
+/// the cause (K in double precision cancels to about eps times the top of its spectrum, which
+/// the lowest modes of a model with many short elements along a long or deep span approach).
+/// Empty when there are none or the floors are not known (modal input).
+std::vector<std::string> modeRoundoffNotes(const Modes& modes, double tolerance = kModeRoundoffTolerance);
 
 }  // namespace flextrack
