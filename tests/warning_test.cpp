@@ -135,6 +135,10 @@ BOOST_AUTO_TEST_CASE(modes_at_the_round_off_of_k_are_reported) {
   BOOST_TEST(bad.err.find("warning") != std::string::npos, bad.err);
   BOOST_TEST(bad.err.find("structure modes 1, 2 of the 4 kept") != std::string::npos, bad.err);
   BOOST_TEST(notesContain(bad.summary, "the round-off floor of K phi in double precision"));
+  // `flextrack modes` lists the same modes and gives the same warning.
+  const cli_run::Result listed = cli_run::run("warning_test", "roundoff_modes_listed", scene(16000), "modes");
+  BOOST_REQUIRE_EQUAL(listed.exit_code, 0);
+  BOOST_TEST(listed.err.find("structure modes 1, 2 of the 4 kept") != std::string::npos, listed.err);
   const cli_run::Result good = cli_run::run("warning_test", "coarse_beam", scene(1000));
   BOOST_REQUIRE_EQUAL(good.exit_code, 0);
   BOOST_TEST(good.err.find("round-off") == std::string::npos, good.err);

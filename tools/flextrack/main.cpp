@@ -27,6 +27,7 @@
 #include "flextrack/errors.hpp"
 #include "flextrack/modal_input.hpp"
 #include "flextrack/output.hpp"
+#include "flextrack/plausibility.hpp"
 #include "flextrack/progress.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/run_report.hpp"
@@ -151,6 +152,7 @@ int commandModes(const Args& a) {
             << " (sparse Cholesky: " << SparseCholesky::backend() << ")\n";
   if (m1.zero_energy > 0)
     std::cout << "  " << m1.zero_energy << " zero-energy mode(s) that are not rigid motions: a mechanism\n";
+  warn(scene.path, modeRoundoffNotes(m1));  // as `run` does, for the modes this listing shows
   std::cout << "   mode   omega [rad/s]        f [Hz]  kind          kinetic energy share: axial transverse lateral torsion\n";
   const Eigen::VectorXd w1 = m1.omega();
   const std::vector<ModeKind>& kinds = model.structureModeKinds();
