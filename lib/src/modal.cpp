@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstring>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -427,6 +428,49 @@ Modes lowestModes(const FeModel& model, int m) {
   const RigidBodyModes rb = rigidBodyModes(model);
   Modes out = lowestModes(model.K, model.M, m, rb.basis);
   out.rigid_source = "from the geometry: " + rb.summary();
+  return out;
+}
+
+std::uint64_t matrixFingerprint(const SpMat& K, const SpMat& M) {
+  // splitmix64's finaliser over every 64-bit word (sizes, outer and inner indices, values):
+  // a changed entry, pattern or size changes the result except with probability ~2^-64.
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  auto mix = [&h](std::uint64_t x) {
+    h ^= x + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    h ^= h >> 30;
+    h *= 0xbf58476d1ce4e5b9ULL;
+    h ^= h >> 27;
+    h *= 0x94d049bb133111ebULL;
+    h ^= h >> 31;
+  };
+  for (const SpMat* A : {&K, &M}) {
+    SpMat c = *A;  // compressed, so that the arrays are the matrix and nothing else
+    c.makeCompressed();
+    mix(static_cast<std::uint64_t>(c.rows()));
+    mix(static_cast<std::uint64_t>(c.cols()));
+    mix(static_cast<std::uint64_t>(c.nonZeros()));
+    for (Eigen::Index j = 0; j <= c.outerSize(); ++j) mix(static_cast<std::uint64_t>(c.outerIndexPtr()[j]));
+    for (Eigen::Index k = 0; k < c.nonZeros(); ++k) {
+      std::uint64_t bits;
+      std::memcpy(&bits, c.valuePtr() + k, sizeof bits);
+      mix(bits ^ (static_cast<std::uint64_t>(c.innerIndexPtr()[k]) << 1));
+    }
+  }
+  return h;
+}
+
+Modes leadingModes(const Modes& modes, int m) {
+  const int have = static_cast<int>(modes.lambda.size());
+  if (m < 1 || m > have)
+    throw std::invalid_argument("leadingModes: " + std::to_string(m) + " modes asked of " + std::to_string(have));
+  Modes out;
+  out.lambda = modes.lambda.head(m);
+  out.phi = modes.phi.leftCols(m);
+  out.rigid = std::min(modes.rigid, m);
+  out.zero_energy = std::min(modes.zero_energy, m - out.rigid);
+  if (modes.lambda_spread.size() == have) out.lambda_spread = modes.lambda_spread.head(m);
+  if (modes.lambda_roundoff.size() == have) out.lambda_roundoff = modes.lambda_roundoff.head(m);
+  out.rigid_source = modes.rigid_source;
   return out;
 }
 

@@ -132,6 +132,19 @@ ReducedModel::ReducedModel(ModelSpec spec, Modes structure_modes)
   build(&structure_modes, nullptr);
 }
 
+namespace {
+
+/// spec.structure_solved when the build may take its modes (ModelSpec::structure_solved).
+const SolvedModes* reusableModes(const ModelSpec& spec) {
+  const SolvedModes* s = spec.structure_solved.get();
+  if (!s || !spec.structure_mode_kinds.empty() || s->modes.lambda.size() < spec.structure_modes ||
+      s->modes.phi.rows() != spec.structure.numDofs())
+    return nullptr;
+  return s->fingerprint == matrixFingerprint(spec.structure.K, spec.structure.M) ? s : nullptr;
+}
+
+}  // namespace
+
 void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor) {
   const auto t_start = std::chrono::steady_clock::now();
   const ProgressScope progress("flextrack: build");
@@ -154,6 +167,10 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
       modes1_ = *given;
     else if (modal_input)
       modes1_ = givenModes(*modal_input, spec_);
+    else if (const SolvedModes* solved = reusableModes(spec_)) {
+      modes1_ = leadingModes(solved->modes, spec_.structure_modes);  // solved by the scene's check
+      modes_reused_ = true;
+    }
     else
       modes1_ = spec_.structure_mode_kinds.empty()
                     ? lowestModes(s1, spec_.structure_modes)  // rigid-body count from the geometry

@@ -148,6 +148,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
   } else {
     spec.structure = StructureCacheAccess::readStructure(cache, path, st, sinfo);
     readStructureModes(st, spec);
+    spec.structure_solved = sinfo.solved;  // the build's modes, when the check solved enough of them
   }
   scene.structure_type = sinfo.type;
   const int dim = spec.structure.dim;

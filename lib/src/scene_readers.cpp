@@ -151,7 +151,7 @@ DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool
 /// beyond them may have zero energy (a node or DOF that nothing holds, a truss that racks):
 /// the lowest few modes are computed and one at the round-off floor of its Rayleigh quotient
 /// is a mechanism. Free structures without the key are not checked.
-void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type) {
+std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type) {
   int expected = -1;
   std::string why;
   if (auto r = o.find("rigid_body_modes")) {
@@ -164,7 +164,7 @@ void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string
     expected = 0;
     why = "a beam with supported ends (pinned-pinned unless \"ends\" says otherwise)";
   }
-  if (expected < 0) return;
+  if (expected < 0) return nullptr;
   const JsonValue& at = o.has("rigid_body_modes") ? o.at("rigid_body_modes") : o;
   const RigidBodyModes rb = rigidBodyModes(m);
   const int r = rb.count();
@@ -177,14 +177,20 @@ void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string
     at.failMessage(os.str());
   }
   const int n = m.numDofs();
-  const int k = std::min(n, r + 6);  // the lowest 6 modes beyond the rigid ones
-  if (k <= r) return;
-  Modes modes;
+  // The lowest 6 modes beyond the rigid ones, or as many as the scene keeps ("modes": N) if
+  // more: the build then takes them instead of solving again (SolvedModes).
+  int keep = 0;
+  if (auto v = o.find("modes"); v && v->json().is_number_integer()) keep = v->json().get<int>();
+  const int k = std::min(n, std::max(r + 6, keep));
+  if (k <= r) return nullptr;
+  auto solved = std::make_shared<SolvedModes>();
+  Modes& modes = solved->modes;
   try {
     modes = lowestModes(m.K, m.M, k, rb.basis);
   } catch (const std::exception& e) {
     o.failMessage(std::string("cannot compute the structure's lowest modes: ") + e.what());
   }
+  modes.rigid_source = "from the geometry: " + rb.summary();  // as lowestModes(FeModel, m) says
   if (modes.zero_energy > 0) {
     std::ostringstream os;
     os << "the structure has " << (modes.firstFlexible() == k && k < n ? "at least " : "") << modes.zero_energy
@@ -193,6 +199,8 @@ void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string
        << ": a mechanism (a DOF or node that nothing restrains, or a truss that can rack)";
     at.failMessage(os.str());
   }
+  solved->fingerprint = matrixFingerprint(m.K, m.M);
+  return solved;
 }
 
 FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
@@ -306,7 +314,7 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     wrap(*sup, [&] { applySupports(m, supports); });
   }
   if (m.numDofs() < 1) o.failMessage("the structure has no free DOFs left after the supports");
-  checkRigidBodyModes(m, o, info.type);
+  info.solved = checkRigidBodyModes(m, o, info.type);
   return m;
 }
 

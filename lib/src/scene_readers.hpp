@@ -40,6 +40,9 @@ struct StructureInfo {
   /// (ascending); the scene names nodes by these labels. Empty for the other types.
   std::vector<long long> node_labels;
   std::string labels_file;  // the file the labels come from, for messages
+  /// The lowest modes the mechanism check solved (checkRigidBodyModes), for the build to reuse
+  /// (ModelSpec::structure_solved); null when the check did not run.
+  std::shared_ptr<const SolvedModes> solved;
 };
 
 struct RailGeometry {
@@ -149,7 +152,7 @@ DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool
 /// when given, else 0 for a structure with `supports` or a beam with supported ends. A
 /// mismatch is a mechanism (a missing support, a node held by nothing) or a support where none
 /// was meant. Free structures without the key are not checked.
-void checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type);
+std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type);
 
 FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info);
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,23 @@ void checkModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<
 /// Lowest m modes of a body: lowestModes(K, M, m, rigidBodyModes(model).basis), with
 /// Modes::rigid_source telling how the rigid count was found.
 Modes lowestModes(const FeModel& model, int m);
+
+/// A 64-bit fingerprint of K and M (sizes, sparsity pattern and values, bit for bit), to tell
+/// whether modes solved earlier belong to these matrices. One pass over their nonzeros.
+std::uint64_t matrixFingerprint(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M);
+
+/// The lowest modes of a structure solved before its ReducedModel is built (the scene reader's
+/// mechanism check solves them anyway; ModelSpec::structure_solved), with the fingerprint of
+/// the K and M they were solved for: at 1e6 DOFs a second solve costs a factorisation and a
+/// Lanczos run (docs/benchmarks.md).
+struct SolvedModes {
+  Modes modes;                   ///< lowestModes(model, k) for some k
+  std::uint64_t fingerprint = 0; ///< matrixFingerprint(model.K, model.M)
+};
+
+/// The first m of `modes` (m <= modes.lambda.size()): what lowestModes(model, m) returns but
+/// for the solver's tolerance (the Lanczos ran for more vectors).
+Modes leadingModes(const Modes& modes, int m);
 
 /// Body-2 reduction with boundary coordinates retained (Eqs. 23-25).
 struct VehicleReduction {

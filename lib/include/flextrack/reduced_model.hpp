@@ -75,6 +75,11 @@ struct ModelSpec {
   /// of computed from structure.K, M; `structure` then holds only the partial mesh the modes
   /// are given on (K empty, M the diagonal masses used for the mode kinds).
   std::shared_ptr<const GivenModes> structure_given;
+  /// The structure's lowest modes solved already (by the scene reader's mechanism check). The
+  /// build takes its first structure_modes of them instead of solving again when they are
+  /// enough, no structure_mode_kinds are asked for, and their fingerprint is that of
+  /// structure.K, M (matrixFingerprint: a structure changed after the solve is solved anew).
+  std::shared_ptr<const SolvedModes> structure_solved;
   std::vector<int> phi1_rows;  ///< body-1 DOFs kept besides the rail DOFs (with prune_phi1)
   /// Track irregularity (irregularity.hpp): one entry per rail, or null for straight rails
   /// (then p(s) = s p_s and nothing of it is computed).
@@ -142,6 +147,9 @@ class ReducedModel {
   const ModelSpec& spec() const { return spec_; }
   const ContactKinematics& contact() const { return contact_; }
   const Modes& structureModes() const { return modes1_; }
+  /// true when the build took the structure's modes from ModelSpec::structure_solved (the
+  /// scene reader's eigen-solve) instead of solving again.
+  bool structureModesReused() const { return modes_reused_; }
   /// What dominates each kept structure mode (mode_kinds.hpp), in the track frame.
   const std::vector<ModeKind>& structureModeKinds() const { return kinds1_; }
   const std::vector<ModeShares>& structureModeShares() const { return shares1_; }
@@ -202,6 +210,7 @@ class ReducedModel {
   ModelSpec spec_;
   ContactKinematics contact_;
   Modes modes1_;
+  bool modes_reused_ = false;
   std::vector<ModeKind> kinds1_;
   std::vector<ModeShares> shares1_;
   VehicleReduction red2_;
