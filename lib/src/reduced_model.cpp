@@ -170,16 +170,19 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
     else if (const SolvedModes* solved = reusableModes(spec_)) {
       modes1_ = leadingModes(solved->modes, spec_.structure_modes);  // solved by the scene's check
       modes_reused_ = true;
-    }
-    else
+    } else {
       modes1_ = spec_.structure_mode_kinds.empty()
                     ? lowestModes(s1, spec_.structure_modes)  // rigid-body count from the geometry
                     : lowestModesOfKinds(s1, spec_.structure_modes, spec_.structure_mode_kinds, frame);
+    }
     progressPhase("mode kinds and constant blocks");
     shares1_ = modeShares(s1, modes1_, frame);
     kinds1_ = modeKinds(modes1_, shares1_);
   }
   m1_ = static_cast<int>(modes1_.lambda.size());
+  // The model's copy of the spec lets go of the solved modes: it keeps its own m1 columns only
+  // (the n x k matrix is 400 MB at 1e6 DOFs and 50 modes).
+  spec_.structure_solved.reset();
 
   // Body 2: boundary coordinates retained, Eqs. (23)-(25).
   const std::vector<int> b = contactDofs(s2, spec_.wheels);

@@ -193,6 +193,7 @@ int commandRun(const Args& a) {
   scene.model.prune_phi1 = true;
   scene.model.phi1_rows = phi1RowsForRun(scene.model.structure, scene.run);
   const ReducedModel model(scene.model);
+  scene.model.structure_solved.reset();  // the build has its modes: free the scene's n x m1 copy
   std::cout << "scene " << scene.path << ": structure " << scene.structure_type << " ("
             << scene.model.structure.numDofs() << " DOFs, " << model.m1() << " modes: " << kindCounts(model)
             << "), vehicle "
