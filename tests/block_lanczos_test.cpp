@@ -20,21 +20,6 @@ using SpMat = Eigen::SparseMatrix<double>;
 namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// A supported 3D box truss of `bays` bays (as sparse_cholesky_test: 20 (bays + 1) - 8 DOFs).
-FeModel supportedBoxTruss(int bays) {
-  BeamSection longeron = testBeamSection();
-  BeamSection web = testBeamSection();
-  web.A = 2e-3;
-  FeModel t = makeBoxTruss(bays, 1.0, 1.0, longeron, web, MassKind::Consistent);
-  auto fix = [](int node, std::initializer_list<int> comps) {
-    Support s;
-    s.node = node;
-    for (int c : comps) s.fixed[c] = true;
-    return s;
-  };
-  applySupports(t, {fix(0, {Ux, Uy, Uz}), fix(bays + 1, {Uy, Uz}), fix(bays, {Uy, Uz}), fix(2 * bays + 1, {Uz})});
-  return t;
-}
 
 // All eigenvalues of K x = lambda M x, ascending, by the dense K-M solve: errors of order
 // n eps lambda_max (the tests below compare the lowest ones only where that is small).

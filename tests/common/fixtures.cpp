@@ -1,5 +1,7 @@
 #include "common/fixtures.hpp"
 
+#include <initializer_list>
+
 namespace flextrack {
 
 BeamSection testBeamSection() {
@@ -28,6 +30,21 @@ FeModel testTruss2d(int bays) {
   web.A = 1e-3;
   web.Iz = 0;  // bars: no bending
   return makePlanarTruss(bays, 1.0, 1.0, chord, web, MassKind::Consistent, false);
+}
+
+FeModel supportedBoxTruss(int bays) {
+  BeamSection longeron = testBeamSection();
+  BeamSection web = testBeamSection();
+  web.A = 2e-3;
+  FeModel t = makeBoxTruss(bays, 1.0, 1.0, longeron, web, MassKind::Consistent);
+  auto fix = [](int node, std::initializer_list<int> comps) {
+    Support s;
+    s.node = node;
+    for (int c : comps) s.fixed[c] = true;
+    return s;
+  };
+  applySupports(t, {fix(0, {Ux, Uy, Uz}), fix(bays + 1, {Uy, Uz}), fix(bays, {Uy, Uz}), fix(2 * bays + 1, {Uz})});
+  return t;
 }
 
 Rail wholeBeamRail(const FeModel& beam, double approach, double exit) {

@@ -21,6 +21,12 @@ FeModel testBeam2d(int elements);
 /// consistent mass. See makePlanarTruss for the numbering.
 FeModel testTruss2d(int bays);
 
+/// A supported 3D box truss of `bays` bays of 1 m (makeBoxTruss, testBeamSection() longerons,
+/// webs with A = 2e-3 m^2, consistent mass; 5 DOFs a node): pinned at node 0, held in y, z at
+/// nodes bays and bays + 1 and in z at 2 bays + 1, which leaves 20 (bays + 1) - 8 DOFs free
+/// and no rigid-body mode.
+FeModel supportedBoxTruss(int bays);
+
 /// A rail along all elements of a beam (in element order), with rigid approach and exit track.
 Rail wholeBeamRail(const FeModel& beam, double approach, double exit);
 
