@@ -149,7 +149,11 @@ int commandModes(const Args& a) {
             << " rigid-body\n"
             << "  rigid-body modes " << m1.rigid_source << "\n"
             << "  build " << fmt(model.buildSeconds(), 4) << " s, peak RSS " << formatBytes(model.buildPeakRss())
-            << " (sparse Cholesky: " << SparseCholesky::backend() << ")\n";
+            << " (sparse Cholesky: " << SparseCholesky::backend() << ")"
+            << (model.structureModesReused() ? "; the structure's modes were solved while reading the scene (its "
+                                               "mechanism check) and the build took them"
+                                             : "")
+            << "\n";
   if (m1.zero_energy > 0)
     std::cout << "  " << m1.zero_energy << " zero-energy mode(s) that are not rigid motions: a mechanism\n";
   warn(scene.path, modeRoundoffNotes(m1));  // as `run` does, for the modes this listing shows
