@@ -119,8 +119,9 @@ void checkPositiveDefinite(const Eigen::SparseMatrix<double>& M, const std::stri
 
 // K (or D) positive semidefinite: K + sigma M positive definite, sigma = 1e-8 max K_ii / M_ii
 // (matrix_market.hpp explains the test).
+// factorise = false: the diagonal checks only (readFeModel's factorise_stiffness).
 void checkSemidefinite(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M,
-                       const std::string& file, const char* name) {
+                       const std::string& file, const char* name, bool factorise = true) {
   double ratio = 0;
   for (int i = 0; i < K.rows(); ++i) {
     const double kii = K.coeff(i, i);
@@ -138,6 +139,7 @@ void checkSemidefinite(const Eigen::SparseMatrix<double>& K, const Eigen::Sparse
                                      "off-diagonal entries");
     return;
   }
+  if (!factorise) return;
   const double sigma = 1e-8 * ratio;
   const Eigen::SparseMatrix<double> shifted = K + sigma * M;
   long dof = -1;
@@ -161,7 +163,7 @@ Eigen::MatrixX3d rigidTranslationLoad(const FeModel& model) {
 }  // namespace
 
 FeModel readFeModel(const std::string& mass_path, const std::string& stiffness_path,
-                    const std::string& mesh_path, const std::string& damping_path) {
+                    const std::string& mesh_path, const std::string& damping_path, bool factorise_stiffness) {
   FeModel model;
   model.M = readMatrixMarket(mass_path);
   model.K = readMatrixMarket(stiffness_path);
@@ -169,7 +171,7 @@ FeModel readFeModel(const std::string& mass_path, const std::string& stiffness_p
   readMeshInto(model, mesh_path);
   const int n = static_cast<int>((model.dof.array() >= 0).count());  // the mesh's DOFs (M may differ)
   checkSquare(model.M, mass_path, "M", n);  // against the mesh's DOF count; then K, D against M
-  checkFeMatrices(model, mass_path, stiffness_path, damping_path);
+  checkFeMatrices(model, mass_path, stiffness_path, damping_path, factorise_stiffness);
   return model;
 }
 
@@ -282,7 +284,7 @@ void readMeshInto(FeModel& model, const std::string& mesh_path) {
 }
 
 void checkFeMatrices(FeModel& model, const std::string& mass_path, const std::string& stiffness_path,
-                     const std::string& damping_path) {
+                     const std::string& damping_path, bool factorise_stiffness) {
   const int n = static_cast<int>(model.M.rows());
   checkSquare(model.M, mass_path, "M", n);
   checkSquare(model.K, stiffness_path, "K", n);
@@ -291,7 +293,7 @@ void checkFeMatrices(FeModel& model, const std::string& mass_path, const std::st
   checkSymmetric(model.K, stiffness_path, "K");
   if (model.D) checkSymmetric(*model.D, damping_path, "D");
   checkPositiveDefinite(model.M, mass_path);
-  checkSemidefinite(model.K, model.M, stiffness_path, "K");
+  checkSemidefinite(model.K, model.M, stiffness_path, "K", factorise_stiffness);
   if (model.D) checkSemidefinite(*model.D, model.M, damping_path, "D");
   model.rigid_load = rigidTranslationLoad(model);
 }

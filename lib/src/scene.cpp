@@ -357,7 +357,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
     ve.requireKeys({"type", "mass", "stiffness", "mesh", "damping_matrix", "wheels", "modes", "damping"});
     if (nd_mu || nd_gamma)
       nd->failMessage("mu and gamma are not used with a matrix_market vehicle");
-    spec.vehicle = readMatrixMarketBody(path, ve);
+    spec.vehicle = readMatrixMarketBody(path, ve, false);
     if (spec.vehicle.dim != dim)
       ve.at("mesh").failMessage("vehicle dim " + std::to_string(spec.vehicle.dim) +
                                 " differs from the structure dim " + std::to_string(dim));

@@ -95,14 +95,16 @@ std::string resolvePath(const std::string& scene_path, const JsonValue& v) {
   return fp.string();
 }
 
-FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o) {
+FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o, bool structure) {
   const std::string mass = resolvePath(scene_path, o.at("mass", "a Matrix Market file"));
   const std::string stiffness = resolvePath(scene_path, o.at("stiffness", "a Matrix Market file"));
   const std::string mesh = resolvePath(scene_path, o.at("mesh", "a JSON mesh file"));
   std::string damping;
   if (o.has("damping_matrix")) damping = resolvePath(scene_path, o.at("damping_matrix"));
   // readFeModel's InputError already names the matrix/mesh file and the entry.
-  FeModel m = readFeModel(mass, stiffness, mesh, damping);
+  // A structure's K is tested by the factorisation of its eigen-solve (the mechanism check or
+  // the build, lowestModes), not by a second one here.
+  FeModel m = readFeModel(mass, stiffness, mesh, damping, !structure);
   // Unit-acceleration loads for matrices exported already constrained (readFeModel's M r
   // cannot rebuild the coupling to DOFs that are not in the file).
   if (auto v = o.find("gravity_load")) readGravityLoadFile(m, scene_path, *v);
@@ -269,7 +271,7 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     m = readImportedStructure(scene_path, o, info);  // scene_import.cpp: node labels in info
   } else {
     keys({"mass", "stiffness", "mesh", "damping_matrix", "gravity_load"});
-    m = readMatrixMarketBody(scene_path, o);  // rigid_load from the full M, before the supports
+    m = readMatrixMarketBody(scene_path, o, true);  // rigid_load from the full M, before the supports
   }
   m.name = "structure";
 

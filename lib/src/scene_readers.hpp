@@ -106,7 +106,9 @@ double totalMass(const FeModel& m, int* axis = nullptr);
 
 std::string resolvePath(const std::string& scene_path, const JsonValue& v);
 
-FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o);
+/// `structure`: a structure, whose eigen-solve tests K (readFeModel's factorise_stiffness =
+/// false); a vehicle's K is factorised by the reader.
+FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o, bool structure);
 
 /// readGravityLoad from the Matrix Market file named by `v` (a path relative to the scene),
 /// its errors naming the scene field too.

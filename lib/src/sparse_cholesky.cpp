@@ -3,6 +3,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -152,7 +153,14 @@ SparseCholesky::SparseCholesky(Backend b) : impl_(std::make_unique<Impl>()) {
 
 SparseCholesky::Backend SparseCholesky::backendUsed() const { return impl_->backend; }
 
+namespace {
+std::atomic<long> g_factorizations{0};
+}  // namespace
+
+long SparseCholesky::factorizationsAttempted() { return g_factorizations.load(); }
+
 bool SparseCholesky::factorize(const SpMat& lower) {
+  ++g_factorizations;
   if (lower.rows() != lower.cols())
     throw std::invalid_argument("SparseCholesky: matrix is " + std::to_string(lower.rows()) + "x" +
                                 std::to_string(lower.cols()) + ", expected square");

@@ -47,9 +47,15 @@ void writeMatrixMarket(const std::string& path, const Eigen::SparseMatrix<double
 /// gravity load. This is the consistent load only if the files hold the UNCONSTRAINED model:
 /// from a matrix exported already constrained the coupling M_fs is gone and cannot be rebuilt;
 /// give the load with readGravityLoad instead.
+/// factorise_stiffness = false leaves out the Cholesky of K + sigma M (K's diagonal is still
+/// checked), for a caller whose eigen-solve factorises K anyway and refuses a K that is not
+/// positive semidefinite (lowestModes, modal.hpp; its test is stricter: K_ff with the rigid
+/// modes held must be positive definite, else K + delta M with delta far below sigma): the scene
+/// reader for a structure, which saves one factorisation of a large model (docs/benchmarks.md).
 /// @throws InputError as described; std::runtime_error from readMatrixMarket.
 FeModel readFeModel(const std::string& mass_path, const std::string& stiffness_path,
-                    const std::string& mesh_path, const std::string& damping_path = "");
+                    const std::string& mesh_path, const std::string& damping_path = "",
+                    bool factorise_stiffness = true);
 
 /// The checks readFeModel makes on a model's matrices, for readers of other formats (NASTRAN
 /// DMIG, Abaqus matrix output): M, K (and D) square of one size, symmetric, M positive
@@ -57,8 +63,9 @@ FeModel readFeModel(const std::string& mass_path, const std::string& stiffness_p
 /// then rigid_load = M r (the unit rigid translations over the model's Ux, Uy, Uz DOFs) with M
 /// as it is, the consistent gravity load when M is the unconstrained matrix (see readFeModel).
 /// @throws InputError as readFeModel.
+/// factorise_stiffness as readFeModel's.
 void checkFeMatrices(FeModel& model, const std::string& mass_path, const std::string& stiffness_path,
-                     const std::string& damping_path = "");
+                     const std::string& damping_path = "", bool factorise_stiffness = true);
 
 /// Only the mesh of readFeModel's format (nodes, DOF map, elements; the same checks and
 /// messages), no matrices: M and K are n x n with no entries. For models given by their modes

@@ -63,6 +63,9 @@ class SparseCholesky {
   static const char* name(Backend backend);
   /// name(defaultBackend()): the backend a default-constructed SparseCholesky uses.
   static const char* backend();
+  /// Factorisations attempted by every SparseCholesky of the process so far (each factorize
+  /// call): tests count the factorisations of a large model that a run makes.
+  static long factorizationsAttempted();
 
  private:
   struct Impl;
