@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "collocation.hpp"
 #include "flextrack/integrator.hpp"
 #include "generalized_alpha.hpp"
 #include "gsl_integrator.hpp"
@@ -107,10 +108,17 @@ std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
                                                                     : Method::Rkf45;
       return std::make_unique<detail::GslIntegrator>(method, o.dt, o.rtol, o.atol, o.max_steps);
     }
+    case IntegratorKind::Gauss:
+    case IntegratorKind::Radau: {
+      require(o.stages >= 1 && o.stages <= 5, "stages", o.stages, "a whole number in 1..5");
+      return std::make_unique<detail::CollocationIntegrator>(
+          o.kind == IntegratorKind::Gauss ? detail::CollocationFamily::Gauss : detail::CollocationFamily::Radau,
+          o.stages, o.dt);
+    }
   }
   throw std::invalid_argument("makeIntegrator: IntegratorOptions::kind = " +
                               std::to_string(static_cast<int>(o.kind)) +
-                              ", expected one of GeneralizedAlpha, Newmark, RungeKutta, Bdf, RungeKutta8");
+                              ", expected one of GeneralizedAlpha, Newmark, RungeKutta, Bdf, RungeKutta8, Gauss, Radau");
 }
 
 }  // namespace flextrack

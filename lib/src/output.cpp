@@ -166,6 +166,7 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
   j["rejected_steps"] = r.stats.rejected;
   j["evaluations"] = r.stats.evaluations;
   j["factorizations"] = r.stats.factorizations;
+  if (r.stats.iterations > 0) j["iterations"] = r.stats.iterations;  // collocation only
   requireFinite(r.wall_seconds, "wall_seconds");
   requireFinite(r.build_seconds, "build_seconds");
   j["wall_seconds"] = r.wall_seconds;

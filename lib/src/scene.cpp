@@ -514,15 +514,24 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
   // ---- integrator
   const JsonValue iv = root.at("integrator", "an object with at least \"dt\" or \"steps\"");
   iv.requireKeys({"type", "dt", "steps", "rho_inf", "beta", "gamma", "rtol", "atol", "max_steps",
-                  "velocity_jumps"});
+                  "stages", "velocity_jumps"});
   IntegratorOptions& io = run.integrator;
   if (auto t = iv.find("type")) {
-    const std::string k = t->choice({"generalized_alpha", "newmark", "rk45", "rk8pd", "bdf"});
+    const std::string k = t->choice({"generalized_alpha", "newmark", "rk45", "rk8pd", "bdf", "gauss", "radau"});
     io.kind = k == "generalized_alpha" ? IntegratorKind::GeneralizedAlpha
               : k == "newmark"         ? IntegratorKind::Newmark
               : k == "rk45"            ? IntegratorKind::RungeKutta
               : k == "rk8pd"           ? IntegratorKind::RungeKutta8
+              : k == "gauss"           ? IntegratorKind::Gauss
+              : k == "radau"           ? IntegratorKind::Radau
                                        : IntegratorKind::Bdf;
+  }
+  if (iv.has("stages")) {
+    if (io.kind != IntegratorKind::Gauss && io.kind != IntegratorKind::Radau)
+      iv.at("stages").failMessage("\"stages\" is only used with \"type\": \"gauss\" or \"radau\"");
+    const JsonValue sv = iv.at("stages");
+    io.stages = static_cast<int>(sv.integerAtLeast(1));
+    if (io.stages > 5) sv.fail("a number of stages in 1..5");
   }
   const std::string dk = iv.exactlyOne({"dt", "steps"});
   if (dk == "dt") io.dt = iv.at("dt").positive();

@@ -50,6 +50,11 @@ struct Settings {
   // refuses the all-modes rows of the truss (1000 allowed) and of the 40-element beam (120
   // modes, 2.9e5 rad/s), where an explicit method is the wrong tool, which is the guard's point.
   double rk8pd_work = 2e9;
+  // Gauss-Legendre collocation (implicit, A-stable, order 2 gauss_stages) rows with every mode
+  // kept: steps over the run. Its step is not bounded by the top FE frequency, so these are the
+  // rows that reach Simbody's tightest errors on the 40-element mesh (issue 10).
+  int gauss_stages = 3;
+  std::vector<int> gauss_steps = {250, 1000};
   std::vector<int> conv_steps = {2000, 4000, 8000};  // all-modes convergence rows
   std::vector<double> simbody_acc = {1e-6};          // Simbody timing rows (the last one also in the convergence table)
   double simbody_ref = 1e-8;        // Simbody reference accuracy
@@ -188,8 +193,8 @@ Errors compare(const h::Prepared& p, const h::History& x, const h::History& ref,
 struct TimingRow {
   std::string method, setting;
   double seconds = 0, error = 0;
-  int kind = 0;  // 0 reduced (generalized-alpha), 1 Simbody, 2 series, 3 reduced rk8pd (for the plot)
-  bool reduced() const { return kind == 0 || kind == 3; }
+  int kind = 0;  // 0 reduced (generalized-alpha), 1 Simbody, 2 series, 3 reduced rk8pd, 4 reduced Gauss (for the plot)
+  bool reduced() const { return kind == 0 || kind == 3 || kind == 4; }
   int m1 = 0;
 };
 
@@ -407,6 +412,23 @@ int main(int argc, char** argv) {
                                      std::to_string(r.steps) + " steps)", r.seconds,
                                  compare(p, r, ref, S.force_margin).defl, 3, m});
           }
+        // All modes with the Gauss-Legendre collocation integrator (fixed step, implicit).
+        for (int st : S.gauss_steps) {
+          flextrack::IntegratorOptions io = p.scene.run.integrator;
+          io.kind = flextrack::IntegratorKind::Gauss;
+          io.stages = S.gauss_stages;
+          io.dt = span / st;
+          const std::string name = "gauss" + std::to_string(2 * S.gauss_stages);
+          const h::History r = timed(S.repeats, [&] { return h::runReduced(p, p.dofs, io); });
+          if (!r.ok) {
+            pass = false;
+            cs.notes += name + " steps=" + std::to_string(st) + " failed: " + r.message + ". ";
+            continue;
+          }
+          cs.timing.push_back({"reduced " + name, name + " m1=" + m1Name(-1, p.dofs) + " steps=" + std::to_string(st) +
+                                   " (" + std::to_string(r.steps) + " steps)", r.seconds,
+                               compare(p, r, ref, S.force_margin).defl, 4, -1});
+        }
         const int sim_repeats = S.simbody_repeats;
         for (double a : S.simbody_acc) {
           // One repeat: the convergence run at this accuracy is that repeat (no second run).
@@ -434,6 +456,7 @@ int main(int argc, char** argv) {
                        "f='timing_" + c.name + ".csv'\n"
                        "plot f u ($1==0?$2:1/0):3 t 'reduced (m1, gen-alpha steps)' w p pt 7, "
                        "f u ($1==3?$2:1/0):3 t 'reduced (m1, rk8pd tolerance)' w p pt 13 ps 1.5, "
+                       "f u ($1==4?$2:1/0):3 t 'reduced (all modes, Gauss collocation steps)' w p pt 11 ps 1.5, "
                        "f u ($1==1?$2:1/0):3 t 'Simbody full order (accuracy)' w p pt 5 ps 1.5, "
                        "f u ($1==2?$2:1/0):3 t 'series (N modes)' w p pt 9 ps 1.5\n");
       }

@@ -34,11 +34,14 @@ struct IntegratorStats {
   long rejected = 0;         ///< rejected steps (adaptive only)
   long evaluations = 0;      ///< calls of SecondOrderSystem::evaluate
   long factorizations = 0;   ///< dense LU/LDLT factorizations
+  long iterations = 0;       ///< stage-equation iterations (collocation: simplified Newton)
 };
 
 /// RungeKutta: GSL rkf45; RungeKutta8: GSL rk8pd (Prince-Dormand 8(9), for tight tolerances on
-/// the smooth reduced ODE); Bdf: GSL msbdf.
-enum class IntegratorKind { GeneralizedAlpha, Newmark, RungeKutta, Bdf, RungeKutta8 };
+/// the smooth reduced ODE); Bdf: GSL msbdf; Gauss, Radau: fixed-step implicit collocation
+/// Runge-Kutta (Gauss-Legendre, order 2s, A-stable; Radau IIA, order 2s-1, L-stable) with
+/// IntegratorOptions::stages stages: high order at any step, whatever the highest mode kept.
+enum class IntegratorKind { GeneralizedAlpha, Newmark, RungeKutta, Bdf, RungeKutta8, Gauss, Radau };
 
 /// Options for makeIntegrator. Fixed-step methods use dt; adaptive ones use rtol/atol and dt as
 /// the initial step: Runge-Kutta (both orders), |err_i| <= atol + rtol |y_i| on y = [d; v]; BDF, the same
@@ -53,6 +56,7 @@ struct IntegratorOptions {
   double rtol = 1e-8;        ///< adaptive relative tolerance
   double atol = 1e-10;       ///< adaptive absolute tolerance
   long max_steps = 100000000;  ///< adaptive: per advanceTo call
+  int stages = 3;            ///< Gauss / Radau: stages s in 1..5 (order 2s / 2s-1)
   /// Generalized-alpha/Newmark with a time-varying M. false: the force-interpolated form
   /// (1-alpha_m)(M a)_{n+1} + alpha_m (M a)_n + (1-alpha_f) R_{n+1} + alpha_f R_n = 0, which is
   /// only first order when M varies and alpha_m != alpha_f. true: the form of Arnold & Bruls

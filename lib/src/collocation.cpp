@@ -1,0 +1,311 @@
+// The collocation Runge-Kutta integrator (collocation.hpp).
+
+#include "collocation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "integrator_detail.hpp"
+
+namespace flextrack::detail {
+
+namespace {
+
+using cd = std::complex<double>;
+
+// Relative change of the stages, in displacement units over the step, below which the
+// iteration has nothing left to do: a few ulps (the stages' own rounding is eps).
+constexpr double kRoundOff = 4 * std::numeric_limits<double>::epsilon();
+// Stop when the predicted remaining change kappa / (1 - kappa) |dA| is below this (relative):
+// 10x the rounding of the stage sums, so that the iteration error stays below round-off.
+constexpr double kIterationTol = 1e-14;
+// A step whose changes stagnate (kappa >= 0.9) below this relative size is at its round-off
+// floor (cancellation in F - K D of stiff quasi-static coordinates): accepted.
+constexpr double kStagnationFloor = 1e-12;
+// Kept factors are reused for a step within this relative difference of theirs: the iteration
+// matrix is then off by 2e-3 relative, which costs a contraction of about 2e-3 per iteration.
+constexpr double kSameStep = 1e-3;
+
+double maxAbs(const Eigen::MatrixXd& x) { return x.size() ? x.cwiseAbs().maxCoeff() : 0.0; }
+
+}  // namespace
+
+CollocationIntegrator::CollocationIntegrator(CollocationFamily family, int stages, double dt)
+    : tab_(makeCollocationTableau(family, stages)), dt_(dt) {}
+
+std::string CollocationIntegrator::describe() const {
+  const bool gauss = tab_.family == CollocationFamily::Gauss;
+  return std::string(gauss ? "Gauss-Legendre" : "Radau IIA") + " collocation s=" + std::to_string(tab_.s) +
+         " (order " + std::to_string(tab_.order()) + (gauss ? ", A-stable, symplectic" : ", L-stable") +
+         ") dt=" + formatDouble(dt_);
+}
+
+void CollocationIntegrator::requireInitialized(const char* what) const {
+  if (system_ == nullptr)
+    throw std::logic_error(std::string("CollocationIntegrator::") + what + ": called before initialize()");
+}
+
+void CollocationIntegrator::initialize(SecondOrderSystem& system, double t0, const Eigen::VectorXd& d0,
+                                       const Eigen::VectorXd& v0) {
+  const int n = system.size();
+  if (n <= 0)
+    throw std::invalid_argument("CollocationIntegrator::initialize: system size must be > 0, got " + std::to_string(n));
+  if (!std::isfinite(t0))
+    throw std::invalid_argument("CollocationIntegrator::initialize: t0 must be finite, got " + formatDouble(t0));
+  checkState(n, d0, v0, "CollocationIntegrator::initialize");
+  system_ = nullptr;
+  n_ = n;
+  t_ = t0;
+  const int s = tab_.s;
+  for (Eigen::VectorXd* x : {&d_, &v_, &a_, &d_new_, &v_new_, &g_, &w_, &F_, &rhs_}) x->setZero(n);
+  for (std::vector<Eigen::MatrixXd>* X : {&Ms_, &Cs_, &Ks_}) X->assign(s, Eigen::MatrixXd::Zero(n, n));
+  for (Eigen::MatrixXd* X : {&Fs_, &A_, &V_, &D_, &R_, &dA_, &A_guess_, &A_prev_}) X->setZero(n, s);
+  for (Eigen::MatrixXd* X : {&Mf_, &Cf_, &Kf_, &P_, &M_, &C_, &K_}) X->setZero(n, n);
+  Pc_.setZero(n, n);
+  gc_.setZero(n);
+  wc_.setZero(n);
+  int n_real = 0, n_complex = 0;
+  for (int k : tab_.solved) (tab_.partner[k] == k ? n_real : n_complex)++;
+  for (Factors& f : factors_) {
+    f = Factors{};
+    f.real.assign(n_real, Eigen::PartialPivLU<Eigen::MatrixXd>(n));
+    f.complex.assign(n_complex, Eigen::PartialPivLU<Eigen::MatrixXcd>(n));
+  }
+  ldlt_M_ = Eigen::LDLT<Eigen::MatrixXd>(n);
+  stats_ = IntegratorStats{};
+  have_prev_ = false;
+  d_ = d0;
+  v_ = v0;
+  system_ = &system;
+  if (!eomAcceleration()) {
+    system_ = nullptr;
+    throw std::invalid_argument("CollocationIntegrator: the initial acceleration at t=" + formatDouble(t0) +
+                                " is not finite (expected M symmetric positive definite and finite M, C, K, F)");
+  }
+}
+
+void CollocationIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) {
+  requireInitialized("reset");
+  checkState(n_, d, v, "CollocationIntegrator::reset");
+  d_new_ = d_, v_new_ = v_, rhs_ = a_;
+  d_ = d, v_ = v;
+  if (!eomAcceleration()) {
+    d_.swap(d_new_), v_.swap(v_new_), a_.swap(rhs_);
+    throw std::invalid_argument("CollocationIntegrator::reset: the acceleration at t=" + formatDouble(t_) +
+                                " is not finite (expected M symmetric positive definite)");
+  }
+  have_prev_ = false;  // a restart: the last step's stages are no guess across a jump
+}
+
+bool CollocationIntegrator::eomAcceleration() {
+  system_->evaluate(t_, M_, C_, K_, F_);
+  ++stats_.evaluations;
+  ldlt_M_.compute(M_);
+  ++stats_.factorizations;
+  if (ldlt_M_.info() != Eigen::Success || !(ldlt_M_.vectorD().array() > 0).all()) {
+    a_.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return false;
+  }
+  rhs_ = F_;
+  rhs_.noalias() -= C_ * v_;
+  rhs_.noalias() -= K_ * d_;
+  a_ = ldlt_M_.solve(rhs_);
+  return a_.allFinite();
+}
+
+void CollocationIntegrator::factorize(Factors& f, double h) {
+  // The frozen matrices: the b-weighted averages of the stage matrices (sum b = 1).
+  Mf_ = tab_.b[0] * Ms_[0];
+  Cf_ = tab_.b[0] * Cs_[0];
+  Kf_ = tab_.b[0] * Ks_[0];
+  for (int i = 1; i < tab_.s; ++i) {
+    Mf_ += tab_.b[i] * Ms_[i];
+    Cf_ += tab_.b[i] * Cs_[i];
+    Kf_ += tab_.b[i] * Ks_[i];
+  }
+  int r = 0, c = 0;
+  for (int k : tab_.solved) {
+    const cd hl = h * tab_.lambda[k];
+    if (tab_.partner[k] == k) {
+      const double x = hl.real();
+      P_ = Mf_ + x * Cf_ + (x * x) * Kf_;
+      f.real[r++].compute(P_);
+    } else {
+      Pc_ = Mf_.cast<cd>() + hl * Cf_.cast<cd>() + (hl * hl) * Kf_.cast<cd>();
+      f.complex[c++].compute(Pc_);
+    }
+    ++stats_.factorizations;
+  }
+  f.h = h;
+  f.valid = true;
+  f.stale = false;
+}
+
+CollocationIntegrator::Factors& CollocationIntegrator::factorsFor(double h, bool& refactored) {
+  refactored = false;
+  for (Factors& f : factors_)
+    if (f.valid && !f.stale && std::abs(f.h - h) <= kSameStep * h) {
+      f.used = stats_.steps + 1;
+      return f;
+    }
+  // A matching stale set is replaced in place; else the least recently used one.
+  Factors* target = nullptr;
+  for (Factors& f : factors_)
+    if (f.valid && std::abs(f.h - h) <= kSameStep * h) target = &f;
+  if (!target) target = factors_[0].used <= factors_[1].used ? &factors_[0] : &factors_[1];
+  factorize(*target, h);
+  target->used = stats_.steps + 1;
+  refactored = true;
+  return *target;
+}
+
+void CollocationIntegrator::residualAndStages(double h) {
+  const int s = tab_.s;
+  // V_i = v0 + h sum_j a_ij A_j, D_i = d0 + h c_i v0 + h^2 sum_j (a^2)_ij A_j, and the residual
+  // R_i = F_i - M_i A_i - C_i V_i - K_i D_i.
+  for (int i = 0; i < s; ++i) {
+    V_.col(i) = v_;
+    D_.col(i) = d_ + (h * tab_.c[i]) * v_;
+    for (int j = 0; j < s; ++j) {
+      V_.col(i) += (h * tab_.a(i, j)) * A_.col(j);
+      D_.col(i) += (h * h * tab_.a2(i, j)) * A_.col(j);
+    }
+    R_.col(i) = Fs_.col(i);
+    R_.col(i).noalias() -= Ms_[i] * A_.col(i);
+    R_.col(i).noalias() -= Cs_[i] * V_.col(i);
+    R_.col(i).noalias() -= Ks_[i] * D_.col(i);
+  }
+}
+
+CollocationIntegrator::Outcome CollocationIntegrator::iterate(Factors& f, double h) {
+  const int s = tab_.s;
+  double prev = 0;
+  contraction_ = 0;
+  for (int it = 1; it <= kMaxIterations; ++it) {
+    residualAndStages(h);
+    ++stats_.iterations;
+    // dA = (T (x) I) blockdiag(P_k)^-1 (T^-1 (x) I) R.
+    dA_.setZero();
+    int r = 0, c = 0;
+    for (int k : tab_.solved) {
+      if (tab_.partner[k] == k) {
+        g_.setZero();
+        for (int i = 0; i < s; ++i) g_ += tab_.Tinv(k, i).real() * R_.col(i);
+        w_ = f.real[r++].solve(g_);
+        for (int i = 0; i < s; ++i) dA_.col(i) += tab_.T(i, k).real() * w_;
+      } else {
+        gc_.setZero();
+        for (int i = 0; i < s; ++i) gc_ += tab_.Tinv(k, i) * R_.col(i).cast<cd>();
+        wc_ = f.complex[c++].solve(gc_);
+        // The partner's solution is the conjugate: the pair adds 2 Re(T_ik w_k).
+        for (int i = 0; i < s; ++i) dA_.col(i) += 2.0 * (tab_.T(i, k) * wc_).real();
+      }
+    }
+    A_ += dA_;
+    if (!dA_.allFinite()) return Outcome::Failed;
+    // The change as a share of the stages' displacement over the step.
+    const double scale = maxAbs(D_) + h * maxAbs(V_) + h * h * maxAbs(A_) + std::numeric_limits<double>::min();
+    const double e = h * h * maxAbs(dA_) / scale;
+    if (e <= kRoundOff) return Outcome::Converged;
+    if (it > 1) {
+      const double kappa = e / prev;
+      contraction_ = std::max(contraction_, std::min(kappa, 1.0));
+      if (kappa >= 0.9) return e <= kStagnationFloor ? Outcome::Converged : Outcome::Slow;
+      if (kappa / (1 - kappa) * e <= kIterationTol) return Outcome::Converged;
+    }
+    prev = e;
+  }
+  return Outcome::Slow;
+}
+
+void CollocationIntegrator::initialGuess(double h) {
+  const int s = tab_.s;
+  // The acceleration polynomial of the last step (degree s - 1 through its stages), continued
+  // to this step's nodes; the acceleration at t() after a restart or when this step is much
+  // longer than the last (a far extrapolation of a short step is no guess).
+  if (!have_prev_ || h > 3 * h_prev_) {
+    for (int i = 0; i < s; ++i) A_.col(i) = a_;
+    return;
+  }
+  for (int i = 0; i < s; ++i) {
+    const double x = 1 + tab_.c[i] * h / h_prev_;  // in units of the last step from its start
+    A_.col(i).setZero();
+    for (int j = 0; j < s; ++j) {
+      double l = 1;
+      for (int m = 0; m < s; ++m)
+        if (m != j) l *= (x - tab_.c[m]) / (tab_.c[j] - tab_.c[m]);
+      A_.col(i) += l * A_prev_.col(j);
+    }
+  }
+}
+
+bool CollocationIntegrator::step(double h, double t_next) {
+  const int s = tab_.s;
+  for (int i = 0; i < s; ++i) {
+    const double ti = tab_.c[i] == 1.0 ? t_next : t_ + tab_.c[i] * h;
+    system_->evaluate(ti, Ms_[i], Cs_[i], Ks_[i], Fs_.col(i));
+  }
+  stats_.evaluations += s;
+  initialGuess(h);
+  A_guess_ = A_;
+  bool refactored = false;
+  Factors* f = &factorsFor(h, refactored);
+  Outcome out = iterate(*f, h);
+  if (out != Outcome::Converged && !refactored) {
+    // Kept factors from earlier steps: refactorize from this step's matrices, start again.
+    f->stale = true;
+    f = &factorsFor(h, refactored);
+    A_ = A_guess_;
+    out = iterate(*f, h);
+  }
+  if (out != Outcome::Converged) return false;
+  if (contraction_ > kRefreshContraction) f->stale = true;
+  v_new_ = v_;
+  d_new_ = d_ + h * v_;
+  for (int j = 0; j < s; ++j) {
+    v_new_ += (h * tab_.b[j]) * A_.col(j);
+    d_new_ += (h * h * tab_.ba[j]) * A_.col(j);
+  }
+  if (!d_new_.allFinite() || !v_new_.allFinite()) return false;
+  d_.swap(d_new_);
+  v_.swap(v_new_);
+  A_prev_ = A_;
+  h_prev_ = h;
+  have_prev_ = true;
+  t_ = t_next;
+  if (tab_.family == CollocationFamily::Radau) a_ = A_.col(s - 1);  // the equation of motion at t_
+  ++stats_.steps;
+  return true;
+}
+
+StepStatus CollocationIntegrator::advanceTo(double t_target) {
+  requireInitialized("advanceTo");
+  checkTarget(t_, t_target, "CollocationIntegrator::advanceTo");
+  if (t_target == t_) return {};
+  // Equal steps no longer than dt: one step size per advance, so the kept factors serve all of
+  // it. Step k ends at t_start + k h (not an accumulated sum).
+  const double t_start = t_, span = t_target - t_start;
+  const double n_steps = std::max(1.0, std::ceil(span / dt_ - kSliverFraction));
+  const double h = span / n_steps;
+  for (double k = 1; k <= n_steps; ++k) {
+    const double t_next = k == n_steps ? t_target : t_start + k * h;
+    if (!step(t_next - t_, t_next)) {
+      const std::string msg = "collocation: the stage equations did not converge or gave a non-finite state at t=" +
+                              formatDouble(t_next) + ", step " + std::to_string(stats_.steps + 1) + " (h=" +
+                              formatDouble(t_next - t_) + " from t=" + formatDouble(t_) +
+                              "); the state is left at the last good step. Likely cause: non-finite M, C, K or F "
+                              "from the system, or coefficients changing too fast within a step (reduce dt)";
+      if (tab_.family == CollocationFamily::Gauss) eomAcceleration();
+      return {false, msg};
+    }
+  }
+  if (tab_.family == CollocationFamily::Gauss && !eomAcceleration())
+    return {false, "collocation: at t=" + formatDouble(t_) +
+                       " M is not symmetric positive definite or M, C, K, F are not finite: the acceleration a() "
+                       "is undefined (set to NaN)"};
+  return {};
+}
+
+}  // namespace flextrack::detail

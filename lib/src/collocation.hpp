@@ -1,0 +1,116 @@
+#pragma once
+/// @file
+/// Private header: the implicit collocation Runge-Kutta integrator (Gauss-Legendre, Radau IIA)
+/// behind makeIntegrator().
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "collocation_tableau.hpp"
+#include "flextrack/integrator.hpp"
+
+namespace flextrack::detail {
+
+/// Fixed-step s-stage collocation Runge-Kutta method for M(t) a + C(t) v + K(t) d = F(t), in
+/// Nystrom form with the stage accelerations A_j as unknowns (docs/theory.md, "Collocation
+/// integrators"):
+///   V_i = v0 + h sum_j a_ij A_j,   D_i = d0 + h c_i v0 + h^2 sum_j (a^2)_ij A_j,
+///   M_i A_i + C_i V_i + K_i D_i = F_i   (M_i = M(t0 + c_i h), ...),
+///   v1 = v0 + h sum_j b_j A_j,     d1 = d0 + h v0 + h^2 sum_j (b^T a)_j A_j.
+/// This is the collocation method applied to y' = [v; a] with the stage values eliminated, so
+/// it keeps the order (Gauss 2s, Radau IIA 2s - 1) and the A-stability (Gauss: |R| = 1 on the
+/// imaginary axis, no numerical damping; Radau IIA: L-stable) of the first-order method.
+///
+/// The stage equations are linear; they are solved by a simplified Newton iteration on the
+/// true residuals with a frozen iteration matrix I (x) Mf + h a (x) Cf + h^2 a^2 (x) Kf, where
+/// Mf = sum_i b_i M_i (and Cf, Kf alike) are the step's averages. With a = T Lambda T^-1 that
+/// matrix is block diagonal in W = (T^-1 (x) I) A: s systems Mf + h lambda_k Cf + h^2 lambda_k^2 Kf
+/// of size n, one real LU per real eigenvalue and one complex LU per conjugate pair (Hairer &
+/// Wanner, Solving ODEs II, Section IV.8, the RADAU5 implementation). The factors are kept for
+/// the next steps: they are refreshed only when the step changes (two sets are kept, so that the
+/// short steps that end on a switch point do not evict the regular one) or when the iteration
+/// contracted by less than kRefreshContraction per iteration (the coefficients moved). The
+/// iteration stops when the predicted remaining change of the stages is at round-off.
+///
+/// advanceTo(t) splits [t(), t] into equal steps no longer than dt (so one advance uses one
+/// step size). a() is the acceleration from the equation of motion at t(): Radau IIA's last
+/// stage (c_s = 1, the equation of motion at the step's end), for Gauss one extra evaluation and
+/// an LDLT of M at the end of each advanceTo. Every buffer is sized in initialize(): a step
+/// does not allocate.
+class CollocationIntegrator final : public Integrator {
+ public:
+  /// @param family Gauss or Radau IIA; @param stages 1..5; @param dt the largest step [s] > 0.
+  CollocationIntegrator(CollocationFamily family, int stages, double dt);
+
+  void initialize(SecondOrderSystem& system, double t0, const Eigen::VectorXd& d0,
+                  const Eigen::VectorXd& v0) override;
+  StepStatus advanceTo(double t_target) override;
+  void reset(const Eigen::VectorXd& d, const Eigen::VectorXd& v) override;
+  double t() const override { return t_; }
+  const Eigen::VectorXd& d() const override { return d_; }
+  const Eigen::VectorXd& v() const override { return v_; }
+  const Eigen::VectorXd& a() const override { return a_; }
+  const IntegratorStats& stats() const override { return stats_; }
+  std::string describe() const override;
+
+  /// Contraction per iteration above which the factors are refreshed before the next step.
+  static constexpr double kRefreshContraction = 0.3;
+  /// Iterations allowed per step before it counts as not converging.
+  static constexpr int kMaxIterations = 30;
+
+ private:
+  /// The factorized iteration matrices for one step size.
+  struct Factors {
+    double h = 0;
+    bool valid = false;
+    bool stale = false;  // the last step with these factors contracted too slowly
+    long used = 0;       // step counter at the last use (least recently used is replaced)
+    std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> real;     // per real eigenvalue
+    std::vector<Eigen::PartialPivLU<Eigen::MatrixXcd>> complex;  // per conjugate pair
+  };
+  enum class Outcome { Converged, Slow, Failed };
+
+  bool step(double h, double t_next);
+  /// The factors for step h: a kept set when one matches, else the least recently used set
+  /// refactorized from the stage matrices of the current step.
+  Factors& factorsFor(double h, bool& refactored);
+  void factorize(Factors& f, double h);
+  /// The simplified Newton iteration from the guess in A_; sets contraction_.
+  Outcome iterate(Factors& f, double h);
+  void residualAndStages(double h);
+  void initialGuess(double h);
+  /// a_ from the equation of motion at t_ (evaluate + LDLT of M). false when not finite.
+  bool eomAcceleration();
+  void requireInitialized(const char* what) const;
+
+  CollocationTableau tab_;
+  double dt_;
+  SecondOrderSystem* system_ = nullptr;
+  int n_ = 0;
+  double t_ = 0;
+  Eigen::VectorXd d_, v_, a_, d_new_, v_new_;
+  // Stage matrices at t0 + c_i h, and F (n x s).
+  std::vector<Eigen::MatrixXd> Ms_, Cs_, Ks_;
+  Eigen::MatrixXd Fs_;
+  // Stage unknowns and work (n x s): accelerations, velocities, displacements, residuals.
+  Eigen::MatrixXd A_, V_, D_, R_, dA_, A_guess_, A_prev_;
+  double h_prev_ = 0;
+  bool have_prev_ = false;
+  // Iteration matrices.
+  Eigen::MatrixXd Mf_, Cf_, Kf_, P_;
+  Eigen::MatrixXcd Pc_;
+  Eigen::VectorXd g_, w_;
+  Eigen::VectorXcd gc_, wc_;
+  Factors factors_[2];
+  double contraction_ = 0;
+  Eigen::MatrixXd M_, C_, K_;  // for a() (Gauss)
+  Eigen::VectorXd F_, rhs_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt_M_;
+  IntegratorStats stats_;
+};
+
+}  // namespace flextrack::detail

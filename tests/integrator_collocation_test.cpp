@@ -1,0 +1,254 @@
+// The collocation Runge-Kutta integrators (IntegratorKind::Gauss, IntegratorKind::Radau):
+// their tableaux against Hairer & Wanner's tables and the order conditions, the order of
+// convergence on a manufactured closed form with time-varying M, C, K and F, unconditional
+// stability (omega h = 1e4), and a stiff two-mode system whose slow mode stays accurate at a
+// step far beyond the fast mode's explicit stability limit.
+#define BOOST_TEST_MODULE integrator_collocation
+#include <boost/test/unit_test.hpp>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <vector>
+
+#include "../lib/src/collocation_tableau.hpp"
+#include "common/linear_systems.hpp"
+#include "flextrack/integrator.hpp"
+
+using flextrack::IntegratorKind;
+using flextrack::IntegratorOptions;
+using flextrack::makeIntegrator;
+using flextrack::detail::CollocationFamily;
+using flextrack::detail::CollocationTableau;
+using flextrack::detail::makeCollocationTableau;
+using flextrack::testing::CallbackSystem;
+using flextrack::testing::ConstantSystem;
+
+namespace {
+
+// The tableaux are computed in long double and rounded: every entry is within an ulp or two of
+// the exact value (entries <= 1 in magnitude, so 1e-15 absolute is ~5 ulps).
+constexpr double kTableTol = 1e-15;
+
+void checkTable(const CollocationTableau& t, const std::vector<double>& c, const std::vector<std::vector<double>>& a,
+                const std::vector<double>& b) {
+  const int s = t.s;
+  for (int i = 0; i < s; ++i) {
+    BOOST_TEST(std::abs(t.c[i] - c[i]) < kTableTol, "c" << i << ": " << t.c[i] << " vs " << c[i]);
+    BOOST_TEST(std::abs(t.b[i] - b[i]) < kTableTol, "b" << i << ": " << t.b[i] << " vs " << b[i]);
+    for (int j = 0; j < s; ++j)
+      BOOST_TEST(std::abs(t.a(i, j) - a[i][j]) < kTableTol, "a" << i << j << ": " << t.a(i, j) << " vs " << a[i][j]);
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(tableaux_match_hairer_wanner) {
+  const double r3 = std::sqrt(3.0), r15 = std::sqrt(15.0), r6 = std::sqrt(6.0);
+  // Gauss order 4 and 6 (Hairer & Wanner II, Table 5.1 and 5.2).
+  checkTable(makeCollocationTableau(CollocationFamily::Gauss, 2), {0.5 - r3 / 6, 0.5 + r3 / 6},
+             {{0.25, 0.25 - r3 / 6}, {0.25 + r3 / 6, 0.25}}, {0.5, 0.5});
+  checkTable(makeCollocationTableau(CollocationFamily::Gauss, 3), {0.5 - r15 / 10, 0.5, 0.5 + r15 / 10},
+             {{5.0 / 36, 2.0 / 9 - r15 / 15, 5.0 / 36 - r15 / 30},
+              {5.0 / 36 + r15 / 24, 2.0 / 9, 5.0 / 36 - r15 / 24},
+              {5.0 / 36 + r15 / 30, 2.0 / 9 + r15 / 15, 5.0 / 36}},
+             {5.0 / 18, 4.0 / 9, 5.0 / 18});
+  // Radau IIA order 3 and 5 (Table 5.5 and 5.6).
+  checkTable(makeCollocationTableau(CollocationFamily::Radau, 2), {1.0 / 3, 1.0}, {{5.0 / 12, -1.0 / 12}, {0.75, 0.25}},
+             {0.75, 0.25});
+  checkTable(makeCollocationTableau(CollocationFamily::Radau, 3), {(4 - r6) / 10, (4 + r6) / 10, 1.0},
+             {{(88 - 7 * r6) / 360, (296 - 169 * r6) / 1800, (-2 + 3 * r6) / 225},
+              {(296 + 169 * r6) / 1800, (88 + 7 * r6) / 360, (-2 - 3 * r6) / 225},
+              {(16 - r6) / 36, (16 + r6) / 36, 1.0 / 9}},
+             {(16 - r6) / 36, (16 + r6) / 36, 1.0 / 9});
+  // Backward Euler and the midpoint rule.
+  checkTable(makeCollocationTableau(CollocationFamily::Radau, 1), {1.0}, {{1.0}}, {1.0});
+  checkTable(makeCollocationTableau(CollocationFamily::Gauss, 1), {0.5}, {{0.5}}, {1.0});
+}
+
+BOOST_AUTO_TEST_CASE(tableaux_satisfy_the_order_conditions_up_to_five_stages) {
+  // B(p): sum_j b_j c_j^(k-1) = 1/k for k <= p (p = 2s Gauss, 2s - 1 Radau), and C(s):
+  // sum_j a_ij c_j^(k-1) = c_i^k / k for k <= s. Sums of s <= 5 terms of size <= 1, each
+  // rounded: within 1e-14. And the decomposition: T diag(lambda) T^-1 = a to 1e-13 (T from
+  // an eigen-solver, its condition number for these tableaux is below 100).
+  for (CollocationFamily f : {CollocationFamily::Gauss, CollocationFamily::Radau})
+    for (int s = 1; s <= 5; ++s) {
+      const CollocationTableau t = makeCollocationTableau(f, s);
+      for (int k = 1; k <= t.order(); ++k) {
+        double sum = 0;
+        for (int j = 0; j < s; ++j) sum += t.b[j] * std::pow(t.c[j], k - 1);
+        BOOST_TEST(std::abs(sum - 1.0 / k) < 1e-14, "s=" << s << " B(" << k << "): " << sum);
+      }
+      for (int k = 1; k <= s; ++k)
+        for (int i = 0; i < s; ++i) {
+          double sum = 0;
+          for (int j = 0; j < s; ++j) sum += t.a(i, j) * std::pow(t.c[j], k - 1);
+          BOOST_TEST(std::abs(sum - std::pow(t.c[i], k) / k) < 1e-14, "s=" << s << " C(" << k << ") row " << i);
+        }
+      // One beyond: B(p + 1) fails (the order is exactly p).
+      double sum = 0;
+      for (int j = 0; j < s; ++j) sum += t.b[j] * std::pow(t.c[j], t.order());
+      BOOST_TEST(std::abs(sum - 1.0 / (t.order() + 1)) > 1e-6);
+      const Eigen::MatrixXcd back = t.T * t.lambda.asDiagonal() * t.Tinv;
+      BOOST_TEST((back - t.a.cast<std::complex<double>>()).norm() < 1e-13);
+      // One real eigenvalue when s is odd, the rest in conjugate pairs: (s + 1) / 2 systems.
+      BOOST_TEST(static_cast<int>(t.solved.size()) == (s + 1) / 2);
+    }
+}
+
+namespace {
+
+// A manufactured closed form: the 2-DOF system with
+//   M(t) = [[1 + 0.3 sin t, 0.2], [0.2, 1]], C(t) = [[0.1, 0.05 t], [0, 0.2]],
+//   K(t) = [[9 + cos t, -1], [-1, 4]],
+// and F(t) = M d'' + C d' + K d for the exact motion
+//   d1 = exp(-t/2) cos 3t + 0.3 sin^2 t,   d2 = sin 2t - 0.5 t,
+// so that the exact solution is known whatever the integrator (the coefficients vary with t,
+// M included).
+struct Manufactured {
+  static Eigen::Vector2d d(double t) {
+    return {std::exp(-t / 2) * std::cos(3 * t) + 0.3 * std::sin(t) * std::sin(t), std::sin(2 * t) - 0.5 * t};
+  }
+  static Eigen::Vector2d v(double t) {
+    const double e = std::exp(-t / 2);
+    return {e * (-0.5 * std::cos(3 * t) - 3 * std::sin(3 * t)) + 0.3 * std::sin(2 * t), 2 * std::cos(2 * t) - 0.5};
+  }
+  static Eigen::Vector2d a(double t) {
+    const double e = std::exp(-t / 2);
+    // d/dt of e (-0.5 cos 3t - 3 sin 3t) = e (0.25 cos 3t + 1.5 sin 3t + 1.5 sin 3t - 9 cos 3t)
+    return {e * (-8.75 * std::cos(3 * t) + 3 * std::sin(3 * t)) + 0.6 * std::cos(2 * t), -4 * std::sin(2 * t)};
+  }
+  static void fill(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C, Eigen::Ref<Eigen::MatrixXd> K,
+                   Eigen::Ref<Eigen::VectorXd> F) {
+    M << 1 + 0.3 * std::sin(t), 0.2, 0.2, 1;
+    C << 0.1, 0.05 * t, 0, 0.2;
+    K << 9 + std::cos(t), -1, -1, 4;
+    F = M * a(t) + C * v(t) + K * d(t);
+  }
+};
+
+// Max error of d and v over the ten output times 0.2, 0.4, ..., 2 with step dt.
+double manufacturedError(IntegratorKind kind, int stages, double dt) {
+  CallbackSystem sys(2, Manufactured::fill);
+  IntegratorOptions o;
+  o.kind = kind;
+  o.stages = stages;
+  o.dt = dt;
+  auto integ = makeIntegrator(o);
+  integ->initialize(sys, 0, Manufactured::d(0), Manufactured::v(0));
+  double err = 0;
+  for (int k = 1; k <= 10; ++k) {
+    const double t = 0.2 * k;
+    const auto st = integ->advanceTo(t);
+    BOOST_REQUIRE_MESSAGE(st.ok, st.message);
+    err = std::max({err, (integ->d() - Manufactured::d(t)).cwiseAbs().maxCoeff(),
+                    (integ->v() - Manufactured::v(t)).cwiseAbs().maxCoeff()});
+    // a() is the equation of motion's acceleration at t: exact given d, v, so it is off by the
+    // state's error times |M^-1 [C K]| (<= 15 here).
+    BOOST_TEST((integ->a() - Manufactured::a(t)).cwiseAbs().maxCoeff() <= 15 * err + 1e-12);
+  }
+  return err;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(order_of_convergence_with_time_varying_coefficients) {
+  // Error ratios between dt and dt/2 approach 2^p, p = 2s (Gauss) or 2s - 1 (Radau IIA), at the
+  // output times (superconvergence of collocation at the step ends, also for time-varying
+  // coefficients: the method is a Runge-Kutta method of that order for any smooth ODE). The
+  // steps are chosen so that the finest error is 1e-7..1e-12, above round-off (~1e-15 here) and
+  // where the next term of the error expansion (relative size O(h) ~ 0.05) shifts the observed
+  // order by at most log2(1 + 2 x 0.05) ~ 0.15: the measured order must be within 0.3 of p.
+  struct Case {
+    IntegratorKind kind;
+    int s;
+    double dt;
+  };
+  for (const Case& c : {Case{IntegratorKind::Gauss, 1, 0.01}, Case{IntegratorKind::Gauss, 2, 0.05},
+                        Case{IntegratorKind::Gauss, 3, 0.1}, Case{IntegratorKind::Radau, 1, 0.005},
+                        Case{IntegratorKind::Radau, 2, 0.02}, Case{IntegratorKind::Radau, 3, 0.05}}) {
+    const int p = c.kind == IntegratorKind::Gauss ? 2 * c.s : 2 * c.s - 1;
+    const double e1 = manufacturedError(c.kind, c.s, c.dt), e2 = manufacturedError(c.kind, c.s, c.dt / 2);
+    const double observed = std::log2(e1 / e2);
+    BOOST_TEST_MESSAGE((c.kind == IntegratorKind::Gauss ? "gauss" : "radau")
+                       << " s=" << c.s << ": error " << e1 << " at dt " << c.dt << ", " << e2 << " at dt/2, order "
+                       << observed);
+    BOOST_TEST(std::abs(observed - p) < 0.3, "s=" << c.s << ": observed order " << observed << ", expected " << p);
+    BOOST_TEST(e2 > 1e-13);  // still above round-off: the ratio measures truncation
+  }
+}
+
+BOOST_AUTO_TEST_CASE(unconditionally_stable_at_omega_h_1e4) {
+  // Undamped oscillator omega = 1e4 with h = 1 (omega h = 1e4), 50 steps. Gauss: |R(i y)| = 1,
+  // so the energy (omega^2 d^2 + v^2) / 2 is kept to round-off: the stage solve has relative
+  // error ~ eps times the condition of T (< 100), 50 steps: 1e-11 bounds it. Radau IIA s = 3:
+  // R(z) = (1 + 2z/5 + z^2/20) / (1 - 3z/5 + 3z^2/20 - z^3/60) -> 3 / z, so |R(1e4 i)| ~ 3e-4 per
+  // step: after one step the amplitude is below 1e-3 of the start.
+  const double w = 1e4;
+  Eigen::MatrixXd M(1, 1), C(1, 1), K(1, 1);
+  M << 1;
+  C << 0;
+  K << w * w;
+  for (IntegratorKind kind : {IntegratorKind::Gauss, IntegratorKind::Radau}) {
+    ConstantSystem sys(M, C, K, Eigen::VectorXd::Zero(1));
+    IntegratorOptions o;
+    o.kind = kind;
+    o.stages = 3;
+    o.dt = 1.0;
+    auto integ = makeIntegrator(o);
+    integ->initialize(sys, 0, Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Zero(1));
+    const double e0 = 0.5 * w * w;
+    auto energy = [&] { return 0.5 * (w * w * integ->d()[0] * integ->d()[0] + integ->v()[0] * integ->v()[0]); };
+    BOOST_REQUIRE(integ->advanceTo(1.0).ok);
+    if (kind == IntegratorKind::Radau) BOOST_TEST(std::sqrt(energy() / e0) < 1e-3);
+    for (int k = 2; k <= 50; ++k) {
+      BOOST_REQUIRE(integ->advanceTo(k).ok);
+      if (kind == IntegratorKind::Gauss) BOOST_TEST(std::abs(energy() / e0 - 1) < 1e-11, "step " << k);
+      else BOOST_TEST(energy() <= e0);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(stiff_two_mode_system_keeps_the_slow_mode_accurate) {
+  // Two uncoupled modes omega = 1 and 1e5 (the spread of the 40-element beam's modes), forced
+  // by F1 = cos(2t) on the slow one, from rest; h = 0.05, so omega_fast h = 5e3, 1400 times
+  // rk8pd's stability limit. The slow mode's closed form (undamped, forced):
+  // d1 = (cos t - cos 2t) / 3. Gauss s = 3, 40 steps to t = 2: error ~ t (wh)^6 / 1e5 (the
+  // (3,3) Pade phase error per step), < 1e-9 for w = 2; bound 1e-8. The fast mode, never
+  // excited, stays at zero to round-off.
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(2, 2), C = Eigen::MatrixXd::Zero(2, 2), K(2, 2);
+  K << 1, 0, 0, 1e10;
+  CallbackSystem sys(2, [&](double t, Eigen::Ref<Eigen::MatrixXd> m, Eigen::Ref<Eigen::MatrixXd> c,
+                            Eigen::Ref<Eigen::MatrixXd> k, Eigen::Ref<Eigen::VectorXd> f) {
+    m = M;
+    c = C;
+    k = K;
+    f << std::cos(2 * t), 0;
+  });
+  IntegratorOptions o;
+  o.kind = IntegratorKind::Gauss;
+  o.stages = 3;
+  o.dt = 0.05;
+  auto integ = makeIntegrator(o);
+  integ->initialize(sys, 0, Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(2));
+  BOOST_REQUIRE(integ->advanceTo(2.0).ok);
+  BOOST_TEST(std::abs(integ->d()[0] - (std::cos(2.0) - std::cos(4.0)) / 3) < 1e-8);
+  BOOST_TEST(std::abs(integ->d()[1]) < 1e-15);
+  BOOST_TEST(integ->stats().steps == 40);
+  // Constant matrices and one step size: factorized once (one real + one complex LU), plus the
+  // LDLT of M at the start and after the advance (a()).
+  BOOST_TEST(integ->stats().factorizations == 4);
+}
+
+BOOST_AUTO_TEST_CASE(bad_stage_counts_are_refused) {
+  for (int s : {0, 6}) {
+    IntegratorOptions o;
+    o.kind = IntegratorKind::Gauss;
+    o.stages = s;
+    BOOST_CHECK_THROW(makeIntegrator(o), std::invalid_argument);
+  }
+  IntegratorOptions o;
+  o.kind = IntegratorKind::Radau;
+  o.stages = 3;
+  o.dt = 0.01;
+  BOOST_TEST(makeIntegrator(o)->describe() == "Radau IIA collocation s=3 (order 5, L-stable) dt=0.01");
+}
