@@ -8,11 +8,17 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "../lib/src/collocation_tableau.hpp"
 #include "common/linear_systems.hpp"
+#include "common/run_columns.hpp"
 #include "flextrack/integrator.hpp"
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/scene.hpp"
+#include "flextrack/simulation.hpp"
 
 using flextrack::IntegratorKind;
 using flextrack::IntegratorOptions;
@@ -251,4 +257,61 @@ BOOST_AUTO_TEST_CASE(bad_stage_counts_are_refused) {
   o.stages = 3;
   o.dt = 0.01;
   BOOST_TEST(makeIntegrator(o)->describe() == "Radau IIA collocation s=3 (order 5, L-stable) dt=0.01");
+}
+
+// ---- the reduced model of example 1 with every mode kept --------------------------------
+namespace {
+
+// Example 1 (alpha 0.5, mu 0.5, gamma 0.1: two wheels with inertia, M(s) moving) on a
+// 12-element mesh with all 36 modes kept (top frequency 1.8e4 rad/s), run with `integrator`.
+flextrack::RunResult example1AllModes(const nlohmann::json& integrator) {
+  const std::string path = std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/example1_alpha0.5_mu0.5_gamma0.1.json";
+  std::ifstream in(path);
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["structure"]["elements"] = 12;
+  j["structure"]["modes"] = 36;
+  j["integrator"] = integrator;
+  j["output"]["energy"] = false;
+  const flextrack::Scene scene = flextrack::parseScene(j.dump(), path);
+  const flextrack::ReducedModel model(scene.model);
+  flextrack::RunResult r = flextrack::simulate(model, scene.run);
+  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  return r;
+}
+
+// max_t |w - w_ref| / max_t |w_ref| of the midspan deflection.
+double midspanError(const flextrack::RunResult& x, const flextrack::RunResult& ref) {
+  const int cx = flextrack::column(x, "midspan"), cr = flextrack::column(ref, "midspan");
+  BOOST_REQUIRE(x.rows.size() == ref.rows.size());
+  double e = 0, peak = 0;
+  for (std::size_t i = 0; i < ref.rows.size(); ++i) {
+    e = std::max(e, std::abs(x.rows[i][cx] - ref.rows[i][cr]));
+    peak = std::max(peak, std::abs(ref.rows[i][cr]));
+  }
+  return e / peak;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(all_modes_example1_crossing_agrees_with_rk8pd) {
+  // Reference: rk8pd at tol 1e-13 (explicit, its step at the stability limit 3.7 / omega_max of
+  // the top mode, 1.8e4 rad/s: every mode resolved; at tol 1e-11 the differences below change
+  // by < 1e-14, so it is exact here). Gauss and Radau IIA s = 3 at 2000 and 4000 steps over the
+  // 0.17 s crossing: omega_max h = 1.5 and 0.77. Measured (midspan, of the peak): Gauss 5.0e-10
+  // and 9.2e-12, Radau 3.0e-9 and 1.4e-10 - order 6 and 5 where the top modes become resolved.
+  // Bounds: 3x the 2000-step figures, and halving the step must cut the error by 4 (2^2 even
+  // with the top modes' phase errors dominating, 2^5 to 2^6 measured). Generalized-alpha at
+  // 2000 steps: second order, > 1e-6 of the peak (1e-5 measured in the validation matrix at
+  // 1000 steps on this mesh; this checks that the test can tell the methods apart).
+  const flextrack::RunResult ref = example1AllModes({{"type", "rk8pd"}, {"steps", 100}, {"rtol", 1e-13}, {"atol", 1e-13}});
+  for (const char* type : {"gauss", "radau"}) {
+    const flextrack::RunResult coarse = example1AllModes({{"type", type}, {"stages", 3}, {"steps", 2000}});
+    const flextrack::RunResult fine = example1AllModes({{"type", type}, {"stages", 3}, {"steps", 4000}});
+    const double e1 = midspanError(coarse, ref), e2 = midspanError(fine, ref);
+    BOOST_TEST_MESSAGE(type << " s=3: midspan error vs rk8pd " << e1 << " at 2000 steps, " << e2 << " at 4000");
+    BOOST_TEST(e1 < (std::string(type) == "gauss" ? 1.5e-9 : 9e-9));
+    BOOST_TEST(e2 < e1 / 4);
+  }
+  const flextrack::RunResult ga = example1AllModes({{"type", "generalized_alpha"}, {"steps", 2000}});
+  BOOST_TEST(midspanError(ga, ref) > 1e-6);  // the second-order method at the same step: far worse
 }

@@ -19,11 +19,12 @@ using cd = std::complex<double>;
 // iteration has nothing left to do: a few ulps (the stages' own rounding is eps).
 constexpr double kRoundOff = 4 * std::numeric_limits<double>::epsilon();
 // Stop when the predicted remaining change kappa / (1 - kappa) |dA| is below this (relative):
-// 10x the rounding of the stage sums, so that the iteration error stays below round-off.
-constexpr double kIterationTol = 1e-14;
+// 500 eps, so that even 1e5 steps accumulate less than 1e-8 of the scales.
+constexpr double kIterationTol = 1e-13;
 // A step whose changes stagnate (kappa >= 0.9) below this relative size is at its round-off
-// floor (cancellation in F - K D of stiff quasi-static coordinates): accepted.
-constexpr double kStagnationFloor = 1e-12;
+// floor (cancellation in F - K D of stiff quasi-static coordinates: h dA ~ eps D / (h lambda^2)
+// beside v ~ omega_1 D, 1e-12 for h omega_1 = 1e-4): accepted.
+constexpr double kStagnationFloor = 1e-11;
 // Kept factors are reused for a step within this relative difference of theirs: the iteration
 // matrix is then off by 2e-3 relative, which costs a contraction of about 2e-3 per iteration.
 constexpr double kSameStep = 1e-3;
@@ -78,6 +79,8 @@ void CollocationIntegrator::initialize(SecondOrderSystem& system, double t0, con
   have_prev_ = false;
   d_ = d0;
   v_ = v0;
+  d_scale_ = d0.cwiseAbs().maxCoeff();
+  v_scale_ = v0.cwiseAbs().maxCoeff();
   system_ = &system;
   if (!eomAcceleration()) {
     system_ = nullptr;
@@ -205,9 +208,15 @@ CollocationIntegrator::Outcome CollocationIntegrator::iterate(Factors& f, double
     }
     A_ += dA_;
     if (!dA_.allFinite()) return Outcome::Failed;
-    // The change as a share of the stages' displacement over the step.
-    const double scale = maxAbs(D_) + h * maxAbs(V_) + h * h * maxAbs(A_) + std::numeric_limits<double>::min();
-    const double e = h * h * maxAbs(dA_) / scale;
+    // The change as a share of the run's largest velocity and displacement so far: a change dA
+    // moves v by h dA and d by h^2 dA in this step, and both errors are carried to the end.
+    // (A share of this step's displacement alone would let velocity errors through at short
+    // steps, where h^2 dA is tiny beside d while h dA is not beside v.)
+    v_scale_ = std::max(v_scale_, maxAbs(V_));
+    d_scale_ = std::max(d_scale_, maxAbs(D_));
+    const double tiny = std::numeric_limits<double>::min();
+    const double da = maxAbs(dA_);
+    const double e = std::max(h * da / (v_scale_ + tiny), h * h * da / (d_scale_ + tiny));
     if (e <= kRoundOff) return Outcome::Converged;
     if (it > 1) {
       const double kappa = e / prev;

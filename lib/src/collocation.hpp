@@ -34,7 +34,8 @@ namespace flextrack::detail {
 /// the next steps: they are refreshed only when the step changes (two sets are kept, so that the
 /// short steps that end on a switch point do not evict the regular one) or when the iteration
 /// contracted by less than kRefreshContraction per iteration (the coefficients moved). The
-/// iteration stops when the predicted remaining change of the stages is at round-off.
+/// iteration stops when the predicted remaining change of the stages' velocities and
+/// displacements is below 1e-13 of the largest seen in the run (round-off).
 ///
 /// advanceTo(t) splits [t(), t] into equal steps no longer than dt (so one advance uses one
 /// step size). a() is the acceleration from the equation of motion at t(): Radau IIA's last
@@ -107,6 +108,8 @@ class CollocationIntegrator final : public Integrator {
   Eigen::VectorXcd gc_, wc_;
   Factors factors_[2];
   double contraction_ = 0;
+  // Largest |v| and |d| of the stages so far: the scales of the iteration's stopping test.
+  double v_scale_ = 0, d_scale_ = 0;
   Eigen::MatrixXd M_, C_, K_;  // for a() (Gauss)
   Eigen::VectorXd F_, rhs_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_M_;

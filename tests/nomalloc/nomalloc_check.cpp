@@ -203,17 +203,23 @@ BOOST_AUTO_TEST_CASE(evaluate_and_recover_do_not_allocate) {
 BOOST_AUTO_TEST_CASE(generalized_alpha_and_newmark_steps_do_not_allocate) {
   const ReducedModel model(scene());
   const auto motion = makeConstantAcceleration(0.0, 5.0, 1.0);
-  for (IntegratorKind kind : {IntegratorKind::GeneralizedAlpha, IntegratorKind::Newmark}) {
+  // The collocation methods too (Gauss s = 3: a real and a complex LU; Radau s = 2: a complex
+  // one), whose first steps factorize and whose step size changes at the last step.
+  for (IntegratorKind kind : {IntegratorKind::GeneralizedAlpha, IntegratorKind::Newmark, IntegratorKind::Gauss,
+                              IntegratorKind::Radau}) {
     System sys(model, *motion);
     IntegratorOptions opt;
     opt.kind = kind;
+    opt.stages = kind == IntegratorKind::Radau ? 2 : 3;
     opt.dt = 1e-3;
     auto integ = makeIntegrator(opt);
     integ->initialize(sys, 0.0, Eigen::VectorXd::Zero(model.size()), Eigen::VectorXd::Zero(model.size()));
     AllocationWindow window;
     const StepStatus st = integ->advanceTo(0.05);  // 50 steps
+    const StepStatus st2 = integ->advanceTo(0.0523);  // 3 shorter steps (collocation: new factors)
     BOOST_TEST(window.count() == 0);
     BOOST_TEST(st.ok);
+    BOOST_TEST(st2.ok);
     BOOST_TEST(integ->stats().steps >= 50);
   }
 }

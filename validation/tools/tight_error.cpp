@@ -5,9 +5,11 @@
 // as validate's "defl. err").
 //
 // usage: tight_error ALPHA MU GAMMA [--root DIR] [--elements N] [--ref ACCURACY] [--repeats N]
-//                    [--save-ref FILE] [--load-ref FILE] [--simbody ACCURACY]... RUN...
+//                    [--save-ref FILE] [--load-ref FILE] [--ref-run RUN] [--simbody ACCURACY]... RUN...
+//   --ref-run RUN: the reference is that reduced run (not Simbody): the integrators' own
+//                  convergence, without the difference between the two models.
 //   RUN: gauss:S:STEPS | radau:S:STEPS | ga:STEPS | rk8pd:TOL, all with every mode kept
-//        (m1 = all), or with :m1=M appended.
+//        (m1 = all), or with :m1=M appended; file:PATH, a history saved by --save-ref.
 // Exit status 0 when every run completed.
 #include <cstdio>
 #include <fstream>
@@ -17,6 +19,7 @@
 
 #include "harness/cases.hpp"
 #include "harness/metrics.hpp"
+#include "harness/report.hpp"
 
 namespace h = flextrack_validation::harness;
 namespace fv = flextrack::validation;
@@ -76,7 +79,7 @@ int main(int argc, char** argv) {
   try {
     if (argc < 4) throw std::invalid_argument("usage: tight_error ALPHA MU GAMMA [options] RUN...");
     const double alpha = std::stod(argv[1]), mu = std::stod(argv[2]), gm = std::stod(argv[3]);
-    std::string root = ".", save_ref, load_ref;
+    std::string root = ".", save_ref, load_ref, ref_run;
     int elements = 0, repeats = 3;
     double ref_acc = 1e-9;
     std::vector<double> simbody;
@@ -93,6 +96,7 @@ int main(int argc, char** argv) {
       else if (a == "--repeats") repeats = std::stoi(next());
       else if (a == "--save-ref") save_ref = next();
       else if (a == "--load-ref") load_ref = next();
+      else if (a == "--ref-run") ref_run = next();
       else if (a == "--simbody") simbody.push_back(std::stod(next()));
       else runs.push_back(a);
     }
@@ -107,11 +111,42 @@ int main(int argc, char** argv) {
       o.integrator = "rkm";
       return o;
     };
-    const h::History ref = load_ref.empty() ? h::runSimbody(p, sim(ref_acc)) : load(load_ref);
+    auto options = [&](const std::string& spec, int& m1) {
+      std::vector<std::string> f;
+      std::stringstream ss(spec);
+      for (std::string x; std::getline(ss, x, ':');) f.push_back(x);
+      m1 = p.dofs;
+      if (!f.empty() && f.back().rfind("m1=", 0) == 0) m1 = std::stoi(f.back().substr(3)), f.pop_back();
+      flextrack::IntegratorOptions io = p.scene.run.integrator;
+      if (f.size() == 3 && (f[0] == "gauss" || f[0] == "radau")) {
+        io.kind = f[0] == "gauss" ? flextrack::IntegratorKind::Gauss : flextrack::IntegratorKind::Radau;
+        io.stages = std::stoi(f[1]);
+        io.dt = span / std::stod(f[2]);
+      } else if (f.size() == 2 && f[0] == "ga") {
+        io.kind = flextrack::IntegratorKind::GeneralizedAlpha;
+        io.dt = span / std::stod(f[1]);
+      } else if (f.size() == 2 && f[0] == "rk8pd") {
+        io.kind = flextrack::IntegratorKind::RungeKutta8;
+        io.rtol = io.atol = std::stod(f[1]);
+      } else {
+        throw std::invalid_argument("run '" + spec + "': expected gauss:S:STEPS, radau:S:STEPS, ga:STEPS or rk8pd:TOL");
+      }
+      return io;
+    };
+    h::History ref;
+    if (!ref_run.empty()) {
+      int m1 = 0;
+      const flextrack::IntegratorOptions io = options(ref_run, m1);
+      ref = h::runReduced(p, m1, io, 1e12);
+    } else {
+      ref = load_ref.empty() ? h::runSimbody(p, sim(ref_acc)) : load(load_ref);
+    }
     if (!ref.ok) throw std::runtime_error("Simbody reference failed: " + ref.message);
     if (!save_ref.empty()) save(ref, save_ref);
     std::printf("# %s, %d structure DOFs, crossing %.6g s; reference Simbody rkm accuracy %g (%s), CPU %.3g s\n",
-                c.name.c_str(), p.dofs, span, ref_acc, load_ref.empty() ? "run here" : load_ref.c_str(), ref.seconds);
+                c.name.c_str(), p.dofs, span, ref_acc,
+                ref_run.empty() ? (load_ref.empty() ? "run here" : load_ref.c_str()) : ("NOT Simbody: reduced " + ref_run).c_str(),
+                ref.seconds);
     std::printf("# method | setting | steps | median CPU [s] | defl. err vs reference\n");
     bool ok = true;
     for (double acc : simbody) {
@@ -120,25 +155,13 @@ int main(int argc, char** argv) {
       ok = ok && r.ok;
     }
     for (const std::string& spec : runs) {
-      std::vector<std::string> f;
-      std::stringstream ss(spec);
-      for (std::string x; std::getline(ss, x, ':');) f.push_back(x);
-      int m1 = p.dofs;
-      if (!f.empty() && f.back().rfind("m1=", 0) == 0) m1 = std::stoi(f.back().substr(3)), f.pop_back();
-      flextrack::IntegratorOptions io = p.scene.run.integrator;
-      if ((f[0] == "gauss" || f[0] == "radau") && f.size() == 3) {
-        io.kind = f[0] == "gauss" ? flextrack::IntegratorKind::Gauss : flextrack::IntegratorKind::Radau;
-        io.stages = std::stoi(f[1]);
-        io.dt = span / std::stod(f[2]);
-      } else if (f[0] == "ga" && f.size() == 2) {
-        io.kind = flextrack::IntegratorKind::GeneralizedAlpha;
-        io.dt = span / std::stod(f[1]);
-      } else if (f[0] == "rk8pd" && f.size() == 2) {
-        io.kind = flextrack::IntegratorKind::RungeKutta8;
-        io.rtol = io.atol = std::stod(f[1]);
-      } else {
-        throw std::invalid_argument("run '" + spec + "': expected gauss:S:STEPS, radau:S:STEPS, ga:STEPS or rk8pd:TOL");
+      if (spec.rfind("file:", 0) == 0) {  // a saved history (--save-ref), e.g. Simbody's against a reduced reference
+        const h::History r = load(spec.substr(5));
+        std::printf("saved | %s | | | %.3g\n", spec.c_str(), deflectionError(r, ref));
+        continue;
       }
+      int m1 = p.dofs;
+      const flextrack::IntegratorOptions io = options(spec, m1);
       const h::History r = timed(repeats, [&] { return h::runReduced(p, m1, io, 1e12); });
       if (!r.ok) std::printf("# %s failed: %s\n", spec.c_str(), r.message.c_str());
       else std::printf("reduced | %s m1=%d | %ld | %.4g | %.3g\n", spec.c_str(), m1, r.steps, r.seconds, deflectionError(r, ref));

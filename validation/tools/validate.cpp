@@ -54,7 +54,7 @@ struct Settings {
   // kept: steps over the run. Its step is not bounded by the top FE frequency, so these are the
   // rows that reach Simbody's tightest errors on the 40-element mesh (issue 10).
   int gauss_stages = 3;
-  std::vector<int> gauss_steps = {250, 1000};
+  std::vector<int> gauss_steps = {1000, 4000};
   std::vector<int> conv_steps = {2000, 4000, 8000};  // all-modes convergence rows
   std::vector<double> simbody_acc = {1e-6};          // Simbody timing rows (the last one also in the convergence table)
   double simbody_ref = 1e-8;        // Simbody reference accuracy
@@ -135,6 +135,9 @@ Settings parse(int argc, char** argv) {
     s.simbody_ref = 1e-9;
     s.rk8pd_tol = {1e-6, 1e-8, 1e-10, 1e-12};
     s.rk8pd_m1 = {16, 32, -1};
+    // 40 elements (120 modes, 2.7e5 rad/s): Gauss s = 3 reaches ~3e-8 of the peak at 2000 steps
+    // and ~1e-9 at 8000 (ex1_alpha0.25_mu0.2_gamma0, tools/tight_error), 1.5 and 4 s a run.
+    s.gauss_steps = {2000, 8000};
     // The scene files' 40-element mesh (the paper's): since the constraint accessor fix a
     // 40-element Simbody crossing takes ~40 s, not the 530-940 s that once made this 12.
     if (s.elements == 0) s.elements = -1;
