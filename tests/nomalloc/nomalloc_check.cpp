@@ -224,6 +224,47 @@ BOOST_AUTO_TEST_CASE(generalized_alpha_and_newmark_steps_do_not_allocate) {
   }
 }
 
+// At the all-modes size of the 40-element beam (n = 121), where Eigen's LU is blocked (above
+// 16) and its products go through GEMM/GEMV: a collocation step must not allocate there either.
+// Constant matrices with a time-varying F; the second advance changes the step size (new
+// factors).
+BOOST_AUTO_TEST_CASE(collocation_steps_do_not_allocate_at_121_dofs) {
+  class Big final : public SecondOrderSystem {
+   public:
+    explicit Big(int n) : M_(Eigen::MatrixXd::Identity(n, n)), K_(Eigen::MatrixXd::Zero(n, n)) {
+      for (int i = 0; i < n; ++i) {
+        K_(i, i) = 1e4 * (i + 1) * (i + 1);
+        if (i > 0) M_(i, i - 1) = M_(i - 1, i) = 0.1;
+      }
+    }
+    int size() const override { return static_cast<int>(M_.rows()); }
+    void evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C, Eigen::Ref<Eigen::MatrixXd> K,
+                  Eigen::Ref<Eigen::VectorXd> F) override {
+      M = M_;
+      C = 0.01 * K_;
+      K = K_;
+      F.setConstant(std::sin(30 * t));
+    }
+    Eigen::MatrixXd M_, K_;
+  };
+  for (IntegratorKind kind : {IntegratorKind::Gauss, IntegratorKind::Radau}) {
+    Big sys(121);
+    IntegratorOptions opt;
+    opt.kind = kind;
+    opt.stages = 3;
+    opt.dt = 1e-3;
+    auto integ = makeIntegrator(opt);
+    integ->initialize(sys, 0.0, Eigen::VectorXd::Zero(121), Eigen::VectorXd::Zero(121));
+    AllocationWindow window;
+    const StepStatus st = integ->advanceTo(0.01);
+    const StepStatus st2 = integ->advanceTo(0.0123);
+    BOOST_TEST(window.count() == 0);
+    BOOST_TEST(st.ok);
+    BOOST_TEST(st2.ok);
+    BOOST_TEST(integ->stats().steps == 13);
+  }
+}
+
 namespace {
 
 // Counts the allocations from the run's start (after every set-up) to its last output row
