@@ -158,6 +158,10 @@ const std::vector<BadInput> kCases = {
     {"damping_ratio_above_1", kBeam, {{"/structure/damping/modal_ratio", "1.5"}}, "", 2,
      {"structure.damping.modal_ratio", "found 1.5", "expected a number in [0, 1)"}},
     {"rho_inf_above_1", kBeam, {{"/integrator/rho_inf", "1.5"}}, "", 2, {"integrator.rho_inf", "found 1.5", "expected a number in [0, 1]"}},
+    {"stages_too_many", kBeam, {{"/integrator/type", "\"gauss\""}, {"/integrator/stages", "6"}}, "", 2,
+     {"integrator.stages", "found 6", "1..5"}},
+    {"stages_without_collocation", kBeam, {{"/integrator/stages", "3"}}, "", 2,
+     {"integrator.stages", "only used with", "gauss", "radau"}},
     // -- time span
     {"end_before_start", kBeam, {{"/time/start", "1.0"}, {"/time/end", "0.5"}}, "", 2,
      {"time.end", "found 0.5", "an end time > time.start = 1 s"}},
