@@ -135,9 +135,10 @@ Settings parse(int argc, char** argv) {
     s.simbody_ref = 1e-9;
     s.rk8pd_tol = {1e-6, 1e-8, 1e-10, 1e-12};
     s.rk8pd_m1 = {16, 32, -1};
-    // 40 elements (120 modes, 2.7e5 rad/s): Gauss s = 3 reaches ~3e-8 of the peak at 2000 steps
-    // and ~1e-9 at 8000 (ex1_alpha0.25_mu0.2_gamma0, tools/tight_error), 1.5 and 4 s a run.
-    s.gauss_steps = {2000, 8000};
+    // 40 elements (120 modes, 2.7e5 rad/s): Gauss s = 3 reaches 3.0e-8 of the peak at 2000 steps,
+    // 9.4e-10 at 8000 and 2.9e-10 at 12000 (ex1_alpha0.25_mu0.2_gamma0, tools/tight_error; 1.5,
+    // 3.9 and 5.2 s a run): 2000 for Simbody's accuracy 1e-4 level, 12000 for its 1e-6 level.
+    s.gauss_steps = {2000, 12000};
     // The scene files' 40-element mesh (the paper's): since the constraint accessor fix a
     // 40-element Simbody crossing takes ~40 s, not the 530-940 s that once made this 12.
     if (s.elements == 0) s.elements = -1;
