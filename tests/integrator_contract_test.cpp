@@ -49,6 +49,11 @@ std::vector<IntegratorOptions> allKinds() {
   out.push_back(o);
   o.kind = IntegratorKind::Bdf;
   out.push_back(o);
+  o.kind = IntegratorKind::Gauss;
+  o.stages = 3;
+  out.push_back(o);
+  o.kind = IntegratorKind::Radau;
+  out.push_back(o);
   return out;
 }
 
@@ -196,7 +201,8 @@ BOOST_AUTO_TEST_CASE(non_finite_system_is_a_status_and_the_state_stays_good) {
     BOOST_TEST(integrator->v().allFinite());
     BOOST_TEST(integrator->a().allFinite());
     BOOST_TEST(status.message.find("t=") != std::string::npos);
-    if (o.kind == IntegratorKind::GeneralizedAlpha || o.kind == IntegratorKind::Newmark) {
+    if (o.kind == IntegratorKind::GeneralizedAlpha || o.kind == IntegratorKind::Newmark ||
+        o.kind == IntegratorKind::Gauss || o.kind == IntegratorKind::Radau) {
       BOOST_TEST(status.message.find("non-finite state") != std::string::npos);
     } else {
       BOOST_TEST(status.message.find(gsl_strerror(GSL_EBADFUNC)) != std::string::npos);

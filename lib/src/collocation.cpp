@@ -99,7 +99,13 @@ void CollocationIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorX
     throw std::invalid_argument("CollocationIntegrator::reset: the acceleration at t=" + formatDouble(t_) +
                                 " is not finite (expected M symmetric positive definite)");
   }
-  have_prev_ = false;  // a restart: the last step's stages are no guess across a jump
+  // A restart: the run from here is the one a fresh integrator started at (t, d, v) makes (the
+  // last step's stages are no guess across a jump; the factors and the iteration's scales are
+  // rebuilt from the new state).
+  have_prev_ = false;
+  for (Factors& f : factors_) f.valid = false, f.used = 0;
+  d_scale_ = d_.cwiseAbs().maxCoeff();
+  v_scale_ = v_.cwiseAbs().maxCoeff();
 }
 
 bool CollocationIntegrator::eomAcceleration() {
@@ -284,9 +290,19 @@ bool CollocationIntegrator::step(double h, double t_next) {
   h_prev_ = h;
   have_prev_ = true;
   t_ = t_next;
-  if (tab_.family == CollocationFamily::Radau) a_ = A_.col(s - 1);  // the equation of motion at t_
   ++stats_.steps;
   return true;
+}
+
+bool CollocationIntegrator::stepOrHalve(double t_next, int depth) {
+  if (step(t_next - t_, t_next)) return true;
+  // The simplified Newton iteration did not converge even with factors from this step: the
+  // coefficients change too much within it (high modes whose shapes move with the wheel, the
+  // heavy vehicle of example 2 with every truss mode kept). Two half steps, down to 1/256.
+  if (depth >= kMaxHalvings || !d_.allFinite()) return false;
+  ++stats_.rejected;
+  const double t_mid = t_ + 0.5 * (t_next - t_);
+  return stepOrHalve(t_mid, depth + 1) && stepOrHalve(t_next, depth + 1);
 }
 
 StepStatus CollocationIntegrator::advanceTo(double t_target) {
@@ -300,17 +316,17 @@ StepStatus CollocationIntegrator::advanceTo(double t_target) {
   const double h = span / n_steps;
   for (double k = 1; k <= n_steps; ++k) {
     const double t_next = k == n_steps ? t_target : t_start + k * h;
-    if (!step(t_next - t_, t_next)) {
+    if (!stepOrHalve(t_next, 0)) {
       const std::string msg = "collocation: the stage equations did not converge or gave a non-finite state at t=" +
                               formatDouble(t_next) + ", step " + std::to_string(stats_.steps + 1) + " (h=" +
                               formatDouble(t_next - t_) + " from t=" + formatDouble(t_) +
                               "); the state is left at the last good step. Likely cause: non-finite M, C, K or F "
                               "from the system, or coefficients changing too fast within a step (reduce dt)";
-      if (tab_.family == CollocationFamily::Gauss) eomAcceleration();
+      eomAcceleration();
       return {false, msg};
     }
   }
-  if (tab_.family == CollocationFamily::Gauss && !eomAcceleration())
+  if (!eomAcceleration())
     return {false, "collocation: at t=" + formatDouble(t_) +
                        " M is not symmetric positive definite or M, C, K, F are not finite: the acceleration a() "
                        "is undefined (set to NaN)"};

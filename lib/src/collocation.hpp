@@ -38,9 +38,10 @@ namespace flextrack::detail {
 /// displacements is below 1e-13 of the largest seen in the run (round-off).
 ///
 /// advanceTo(t) splits [t(), t] into equal steps no longer than dt (so one advance uses one
-/// step size). a() is the acceleration from the equation of motion at t(): Radau IIA's last
-/// stage (c_s = 1, the equation of motion at the step's end), for Gauss one extra evaluation and
-/// an LDLT of M at the end of each advanceTo. Every buffer is sized in initialize(): a step
+/// step size); a step whose iteration does not converge even with fresh factors is taken as two
+/// halves (recursively, at most 8 times; counted in IntegratorStats::rejected). a() is the acceleration from the equation of motion at t(): one extra evaluation
+/// and an LDLT of M at the end of each advanceTo (Radau IIA's last stage satisfies it only to
+/// the iteration's tolerance). Every buffer is sized in initialize(): a step
 /// does not allocate.
 class CollocationIntegrator final : public Integrator {
  public:
@@ -62,6 +63,8 @@ class CollocationIntegrator final : public Integrator {
   static constexpr double kRefreshContraction = 0.3;
   /// Iterations allowed per step before it counts as not converging.
   static constexpr int kMaxIterations = 30;
+  /// Halvings of a step whose iteration does not converge (IntegratorStats::rejected counts them).
+  static constexpr int kMaxHalvings = 8;
 
  private:
   /// The factorized iteration matrices for one step size.
@@ -76,6 +79,8 @@ class CollocationIntegrator final : public Integrator {
   enum class Outcome { Converged, Slow, Failed };
 
   bool step(double h, double t_next);
+  /// step() to t_next, or two halves of it (recursively) when its iteration does not converge.
+  bool stepOrHalve(double t_next, int depth);
   /// The factors for step h: a kept set when one matches, else the least recently used set
   /// refactorized from the stage matrices of the current step.
   Factors& factorsFor(double h, bool& refactored);
