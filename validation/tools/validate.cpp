@@ -55,6 +55,9 @@ struct Settings {
   // rows that reach Simbody's tightest errors on the 40-element mesh (issue 10).
   int gauss_stages = 3;
   std::vector<int> gauss_steps = {1000, 4000};
+  // Example 2 (the truss, 126 modes, 20 s crossing) too: not in the quick (CI) matrix, where its
+  // Gauss rows would cost more than the rest of the case (each step there is halved once).
+  bool gauss_example2 = false;
   std::vector<int> conv_steps = {2000, 4000, 8000};  // all-modes convergence rows
   std::vector<double> simbody_acc = {1e-6};          // Simbody timing rows (the last one also in the convergence table)
   double simbody_ref = 1e-8;        // Simbody reference accuracy
@@ -139,6 +142,7 @@ Settings parse(int argc, char** argv) {
     // 9.4e-10 at 8000 and 2.9e-10 at 12000 (ex1_alpha0.25_mu0.2_gamma0, tools/tight_error; 1.5,
     // 3.9 and 5.2 s a run): 2000 for Simbody's accuracy 1e-4 level, 12000 for its 1e-6 level.
     s.gauss_steps = {2000, 12000};
+    s.gauss_example2 = true;
     // The scene files' 40-element mesh (the paper's): since the constraint accessor fix a
     // 40-element Simbody crossing takes ~40 s, not the 530-940 s that once made this 12.
     if (s.elements == 0) s.elements = -1;
@@ -418,6 +422,7 @@ int main(int argc, char** argv) {
           }
         // All modes with the Gauss-Legendre collocation integrator (fixed step, implicit).
         for (int st : S.gauss_steps) {
+          if (c.example == 2 && !S.gauss_example2) break;
           flextrack::IntegratorOptions io = p.scene.run.integrator;
           io.kind = flextrack::IntegratorKind::Gauss;
           io.stages = S.gauss_stages;
