@@ -1,6 +1,6 @@
 // Malformed FE-code files (structure.type "nastran_dmig", "abaqus_matrix"): each error names
-// the file, the line and the value (a bad field, an unknown DOF code, a missing GRID, a local
-// coordinate system, an asymmetric entry, a complex or missing matrix, Abaqus internal nodes,
+// the file, the line and the value (a bad field, an unknown DOF code, a missing GRID, an
+// undefined coordinate system, an asymmetric entry, a complex or missing matrix, Abaqus internal nodes,
 // a massless DOF), and scene-level errors on imported models name the FE code's node labels.
 
 #define BOOST_TEST_MODULE fe_import_errors
@@ -37,12 +37,13 @@ BOOST_AUTO_TEST_CASE(dmig_missing_grid) {
   BOOST_TEST(contains(e, b));
 }
 
-BOOST_AUTO_TEST_CASE(dmig_grid_in_a_local_coordinate_system) {
+// Local systems are read (fe_import_frames_test.cpp); one that no CORD card defines is an error.
+BOOST_AUTO_TEST_CASE(dmig_grid_in_an_undefined_coordinate_system) {
   const int l = lineOf("beam.bdf", "GRID    1004");
   const std::string b = patched("beam.bdf", l, "GRID    1004    5       6.0     0.      0.");
   const std::string e = errorOf(importedScene(dmigG("beam_g.pch", b)));
   BOOST_TEST(contains(e, b + ":line " + std::to_string(l)));
-  BOOST_TEST(contains(e, "GRID 1004 gives its position in coordinate system CP = 5"));
+  BOOST_TEST(contains(e, "GRID 1004 CP 5: coordinate system 5 is not defined; no CORD1R/C/S or CORD2R/C/S card of"));
 }
 
 BOOST_AUTO_TEST_CASE(dmig_asymmetric_entry) {

@@ -126,60 +126,6 @@ BOOST_AUTO_TEST_CASE(small_field_dmig_with_implied_exponents) {
 
 namespace {
 
-std::string i16(long long v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%16lld", v);
-  return b;
-}
-
-std::string d16(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%16.9E", v);
-  std::string s(b);
-  s[s.find('E')] = 'D';
-  return s;
-}
-
-// The model (its free DOFs: the a-set) as a large-field DMIG punch with PAX = rigid_load, and
-// its nodes as GRID* cards of a bulk file.
-void writeDmigA(const FeModel& m, const std::string& punch, const std::string& bulk) {
-  const auto label = labelsOf(m);
-  std::ostringstream out;
-  auto header = [&](const std::string& name, int ifo, int ncol) {
-    out << "DMIG*   " << (name + std::string(16, ' ')).substr(0, 16) << i16(0) << i16(ifo) << i16(2) << "\n"
-        << "*       " << i16(0) << std::string(32, ' ') << i16(ncol) << "\n";
-  };
-  for (const auto& [name, A] : {std::pair<std::string, const Eigen::SparseMatrix<double>*>{"KAAX", &m.K},
-                                {"MAAX", &m.M}}) {
-    header(name, 6, m.numDofs());
-    const Eigen::MatrixXd D(*A);
-    for (int j = 0; j < m.numDofs(); ++j) {
-      out << "DMIG*   " << (name + std::string(16, ' ')).substr(0, 16) << i16(label[j].first) << i16(label[j].second)
-          << "\n";
-      for (int i = 0; i <= j; ++i)
-        if (D(i, j) != 0) out << "*       " << i16(label[i].first) << i16(label[i].second) << d16(D(i, j)) << "\n";
-    }
-  }
-  header("PAX", 9, m.dim);
-  for (int c = 0; c < m.dim; ++c) {
-    out << "DMIG*   PAX             " << i16(c + 1) << "\n";
-    for (int i = 0; i < m.numDofs(); ++i)
-      if (m.rigid_load(i, c) != 0)
-        out << "*       " << i16(label[i].first) << i16(label[i].second) << d16(m.rigid_load(i, c)) << "\n";
-  }
-  writeFile(punch, out.str());
-  std::ostringstream g;
-  g << "BEGIN BULK\n";
-  for (int k = 0; k < m.numNodes(); ++k) {
-    char b[128];
-    std::snprintf(b, sizeof b, "GRID*   %-16d%16s%16.9E%16.9E\n*       %16.9E\n", 1001 + k, "", m.nodes(k, 0),
-                  m.nodes(k, 1), m.nodes(k, 2));
-    g << b;
-  }
-  g << "ENDDATA\n";
-  writeFile(bulk, g.str());
-}
-
 // The same as Abaqus matrix output (17 digits, upper triangle) with a *NODE block, and the
 // gravity load as a Matrix Market n x dim file in the imported DOF order (ascending label,
 // then component: the order of `label`, node-major as the built-in model numbers its DOFs).

@@ -95,25 +95,96 @@ int LabelledModel::nodeIndex(long long label) const {
   return it != node_labels.end() && *it == label ? static_cast<int>(it - node_labels.begin()) : -1;
 }
 
+namespace {
+
+// One file DOF of a node with a local frame: its share of a basic DOF, u_file += value u_basic.
+struct FrameTerm {
+  DofLabel file, basic;
+  double value;
+};
+
+// The basic DOFs of node `label` (its file DOFs `present`, a bit per component) and, for a
+// node with a local frame, the terms of u_file = T u_basic. An axis entry below 1e-12 is
+// round-off of the frame's construction (a cylindrical frame about basic z has exact zeros, a
+// computed one 1e-16): such an axis lies along the other basic axes; dropping the entry changes
+// K by 1e-12 of itself, below the digits any FE code prints.
+std::vector<int> basicComponents(long long label, unsigned present, const NodeCoordinates& c, int dim,
+                                 std::vector<FrameTerm>& terms) {
+  std::vector<int> out;
+  for (int t = 0; t < 6; t += 3) {
+    std::vector<int> P;
+    for (int i = t; i < t + 3; ++i)
+      if (present >> i & 1u) P.push_back(i);
+    if (P.empty()) continue;
+    if (c.frame == 0) {
+      out.insert(out.end(), P.begin(), P.end());
+      continue;
+    }
+    std::vector<int> Q;
+    for (int q = 0; q < 3; ++q)
+      for (int i : P)
+        if (std::abs(c.axes(q, i - t)) > 1e-12) {
+          Q.push_back(q);
+          break;
+        }
+    std::string comps, axes;
+    for (int i : P) {
+      comps += std::string(comps.empty() ? "" : ", ") + std::to_string(i + 1);
+      // (+ 0.0: no "-0" in the message)
+      axes += std::string(axes.empty() ? "" : ", ") + "(" + num(c.axes(0, i - t) + 0.0, 6) + ", " +
+              num(c.axes(1, i - t) + 0.0, 6) + ", " + num(c.axes(2, i - t) + 0.0, 6) + ")";
+    }
+    if (Q.size() != P.size())
+      failAtLine(c.file, c.line,
+                 "node " + std::to_string(label) + " has its DOFs in coordinate system " + std::to_string(c.frame) +
+                     " and the matrices hold only its " + (t == 0 ? "translations" : "rotations") + " " + comps +
+                     ", along " + axes + " (basic): they do not span basic axes, so the rotation to the basic "
+                     "system would need the missing components; export all three (no single-DOF constraint "
+                     "along a local axis: put the supports in the scene) or use CD = 0 for this node");
+    for (int q : Q) {
+      if (dim == 2 && t + q != Ux && t + q != Uy && t + q != Rz)
+        failAtLine(c.file, c.line,
+                   "node " + std::to_string(label) + ": its " + (t == 0 ? "translations " : "rotations ") + comps +
+                       " along the axes " + axes + " of coordinate system " + std::to_string(c.frame) +
+                       " leave the x-y plane; a planar model (structure.dim 2) needs the system's z axis along basic z");
+      out.push_back(t + q);
+      for (int i : P) terms.push_back({{label, i}, {label, t + q}, c.axes(q, i - t)});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledMatrix& M, const NodeTable& nodes,
                                const std::string& nodes_source) {
-  // The DOFs: every (node, component) either matrix names, ascending.
-  std::map<DofLabel, int> index;
+  // The DOFs of the files: every (node, component) either matrix names, ascending.
+  std::map<DofLabel, int> file_index;
   for (const LabelledMatrix* A : {&K, &M})
     for (const LabelledEntry& e : A->entries)
       for (const DofLabel& d : {e.row, e.col}) {
-        if (index.count(d)) continue;
-        if (!nodes.count(d.node))
+        if (file_index.count(d)) continue;
+        const auto n = nodes.find(d.node);
+        if (n == nodes.end())
           throw InputError(A->file, line(e.line),
                            A->name + " names node " + std::to_string(d.node) + ", which has no coordinates in " +
                                nodes_source + "; expected every node of the matrices defined there");
-        if (dim == 2 && d.component != Ux && d.component != Uy && d.component != Rz)
+        if (dim == 2 && n->second.frame == 0 && d.component != Ux && d.component != Uy && d.component != Rz)
           throw InputError(A->file, line(e.line),
                            A->name + " has DOF " + dofName(d) +
                                "; a planar model (structure.dim 2) has only Ux, Uy and Rz (components 1, 2, 6)");
-        index.emplace(d, 0);
+        file_index.emplace(d, 0);
       }
-  if (index.empty()) throw InputError(K.file, "", K.name + " has no entries; expected a stiffness matrix");
+  if (file_index.empty()) throw InputError(K.file, "", K.name + " has no entries; expected a stiffness matrix");
+  // The model's DOFs, in the basic system (the same as the files' unless a node has a frame).
+  std::map<DofLabel, int> index;
+  std::vector<FrameTerm> terms;
+  for (auto it = file_index.begin(); it != file_index.end();) {
+    const long long label = it->first.node;
+    unsigned present = 0;
+    for (; it != file_index.end() && it->first.node == label; ++it) present |= 1u << it->first.component;
+    for (int c : basicComponents(label, present, nodes.at(label), dim, terms)) index.emplace(DofLabel{label, c}, 0);
+  }
   LabelledModel lm;
   FeModel& m = lm.model;
   m.dim = dim;
@@ -135,14 +206,35 @@ LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledM
     i = next++;
     m.dof(lm.nodeIndex(d.node), d.component) = i;
   }
-  m.K = assemble(K, index);
-  m.M = assemble(M, index);
+  next = 0;
+  for (auto& [d, i] : file_index) i = next++;
+  m.K = assemble(K, file_index);
+  m.M = assemble(M, file_index);
+  if (!terms.empty()) {
+    // u_file = T u: per node, its frame's axes (identity for the nodes without one); then
+    // K = T^T K_file T, M the same, made exactly symmetric (the two triangles of the product
+    // differ by the order of the sums: round-off).
+    std::vector<Eigen::Triplet<double>> t;
+    for (const FrameTerm& f : terms) t.emplace_back(file_index.at(f.file), index.at(f.basic), f.value);
+    for (const auto& [d, i] : file_index)
+      if (nodes.at(d.node).frame == 0) t.emplace_back(i, index.at(d), 1.0);
+    lm.to_file.resize(static_cast<Eigen::Index>(file_index.size()), static_cast<Eigen::Index>(index.size()));
+    lm.to_file.setFromTriplets(t.begin(), t.end());
+    for (Eigen::SparseMatrix<double>* A : {&m.K, &m.M}) {
+      const Eigen::SparseMatrix<double> B = lm.to_file.transpose() * (*A) * lm.to_file;
+      *A = 0.5 * (B + Eigen::SparseMatrix<double>(B.transpose()));
+      A->prune([](Eigen::Index, Eigen::Index, double v) { return v != 0; });
+      A->makeCompressed();
+    }
+    lm.file_dofs = std::move(file_index);
+  }
   // A DOF without mass (a lumped mass matrix without rotary inertia, NASTRAN's default
   // COUPMASS) makes M singular; name it before the factorisation's pivot does (by index).
   for (const auto& [d, i] : index)
     if (!(m.M.coeff(i, i) > 0))
       throw InputError(M.file, "",
                        M.name + " has M(" + dofName(d) + ", " + dofName(d) + ") = " + num(m.M.coeff(i, i)) +
+                           (nodes.at(d.node).frame ? " (rotated to the basic system)" : "") +
                            ": a DOF without mass; M must be positive definite (export a consistent mass, "
                            "e.g. NASTRAN PARAM,COUPMASS,1, or give rotations rotary inertia)");
   checkFeMatrices(m, M.file, K.file);
@@ -155,8 +247,10 @@ void failAtLine(const std::string& file, int line, const std::string& message) {
 
 void setLabelledGravity(LabelledModel& lm, const std::vector<LabelledEntry>& load, const std::string& file) {
   FeModel& m = lm.model;
-  Eigen::MatrixX3d F = Eigen::MatrixX3d::Zero(m.numDofs(), 3);
-  std::vector<int> first_line(static_cast<std::size_t>(m.numDofs()) * 3, 0);
+  const bool rotated = lm.to_file.size() > 0;
+  const int n = rotated ? static_cast<int>(lm.file_dofs.size()) : m.numDofs();
+  Eigen::MatrixX3d F = Eigen::MatrixX3d::Zero(n, 3);
+  std::vector<int> first_line(static_cast<std::size_t>(n) * 3, 0);
   for (const LabelledEntry& e : load) {
     const int j = static_cast<int>(e.col.node) - 1;
     if (j < 0 || j >= m.dim)
@@ -164,8 +258,14 @@ void setLabelledGravity(LabelledModel& lm, const std::vector<LabelledEntry>& loa
                        "gravity load column " + std::to_string(e.col.node) + ": expected 1.." +
                            std::to_string(m.dim) + " (the loads of a unit acceleration along x, y" +
                            (m.dim == 3 ? ", z" : "") + ")");
-    const int k = lm.nodeIndex(e.row.node);
-    const int d = k < 0 ? -1 : m.dof(k, e.row.component);
+    int d = -1;
+    if (rotated) {
+      const auto it = lm.file_dofs.find(e.row);
+      if (it != lm.file_dofs.end()) d = it->second;
+    } else {
+      const int k = lm.nodeIndex(e.row.node);
+      d = k < 0 ? -1 : m.dof(k, e.row.component);
+    }
     if (d < 0)
       throw InputError(file, line(e.line),
                        "gravity load on " + dofName(e.row) + " = " + num(e.value) +
@@ -178,6 +278,8 @@ void setLabelledGravity(LabelledModel& lm, const std::vector<LabelledEntry>& loa
     seen = e.line;
     F(d, j) = e.value;
   }
+  // Rows along the nodes' frames: the work u_file^T F_file = u^T T^T F_file.
+  if (rotated) F = lm.to_file.transpose() * F;
   m.rigid_load = F;
 }
 

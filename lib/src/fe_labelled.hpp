@@ -10,6 +10,7 @@
 // load of readFeModel (checkFeMatrices, matrix_market.hpp).
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <map>
 #include <string>
 #include <vector>
@@ -46,6 +47,10 @@ struct NodeCoordinates {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   std::string file;
   int line = 0;
+  /// The directions of the node's DOFs in the matrices and loads (columns: components 1-3 and
+  /// 4-6 along them, in basic coordinates) when `frame` is not 0 (NASTRAN GRID CD).
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  long long frame = 0;
 };
 using NodeTable = std::map<long long, NodeCoordinates>;
 
@@ -54,6 +59,10 @@ using NodeTable = std::map<long long, NodeCoordinates>;
 struct LabelledModel {
   FeModel model;
   std::vector<long long> node_labels;
+  /// When a node has a local frame: the DOFs as the files label them (along the frames) and
+  /// u_file = to_file u (file DOFs x model DOFs); both empty otherwise.
+  std::map<DofLabel, int> file_dofs;
+  Eigen::SparseMatrix<double> to_file;
   /// The index of `label`, or -1.
   int nodeIndex(long long label) const;
 };
@@ -63,13 +72,19 @@ struct LabelledModel {
 /// files the coordinates were read from). dim 2: only Ux, Uy, Rz and z = 0. The same entry
 /// given twice in one triangle, or different values in the two triangles, or (Square) an
 /// off-diagonal entry without its mirror, is an InputError naming the file, the line and the
-/// values. Then checkFeMatrices (positive definiteness, rigid_load = M r).
+/// values. A node with a local frame (NodeCoordinates::frame) has its entries along its axes:
+/// the model's DOFs are basic, K = T^T K_file T (u_file = T u per node). The translations
+/// (and the rotations) a node has in the files must span as many basic axes (all three, or,
+/// when components are missing, the present axes lie in a plane or along a line of basic axes,
+/// as r, theta of a cylindrical frame about basic z do); else an InputError naming the node
+/// and its frame. Then checkFeMatrices (positive definiteness, rigid_load = M r).
 LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledMatrix& M, const NodeTable& nodes,
                                const std::string& nodes_source);
 
 /// Unit-acceleration loads keyed by labels: column j of the n x dim result (x, y[, z]) from
 /// the entries whose col.node is j + 1; a row not a DOF of the model is an InputError naming
-/// the file and line. Replaces model.rigid_load.
+/// the file and line; rows of nodes with a local frame are along its axes (rotated to basic).
+/// Replaces model.rigid_load.
 void setLabelledGravity(LabelledModel& lm, const std::vector<LabelledEntry>& load, const std::string& file);
 
 /// Component names Ux..Rz.

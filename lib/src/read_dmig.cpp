@@ -18,8 +18,10 @@
 //   *                      1               1-1.866666647D+07
 // Names: KAAX, MAAX, BAAX, K4AX (stiffness, mass, viscous, structural damping of the a-set)
 // and PAX (loads, one column per load case).
-// GRID (QRG "GRID"): GRID ID CP X1 X2 X3 CD PS SEID; only CP = CD = 0 (the basic system) is
-// read here: a local system would rotate the DOFs of the matrices.
+// GRID (QRG "GRID"): GRID ID CP X1 X2 X3 CD PS SEID, with the coordinate systems of
+// CORD1R/C/S and CORD2R/C/S cards (nastran_coords.hpp): positions in system CP, the DOFs of the
+// DMIG matrices (components 1-6 of a grid) and of the load along the axes of system CD at the
+// grid, rotated here to the basic system (assembleLabelled, fe_labelled.hpp).
 
 #include <map>
 #include <set>
@@ -27,31 +29,11 @@
 #include "fe_labelled.hpp"
 #include "flextrack/errors.hpp"
 #include "nastran_cards.hpp"
+#include "nastran_coords.hpp"
 
 namespace flextrack::detail {
 
 namespace {
-
-void readGrids(const std::string& path, NodeTable& nodes) {
-  for (const NastranCard& c : readNastranCards(path, {"GRID"})) {
-    const long long id = c.integer(0, "ID (grid number)");
-    if (id < 1) c.fail(0, "ID (grid number) is " + std::to_string(id) + "; expected a positive integer");
-    const long long cp = c.integer(1, "CP (coordinate system of the position)", true, 0);
-    if (cp != 0)
-      c.fail(1, "GRID " + std::to_string(id) + " gives its position in coordinate system CP = " + std::to_string(cp) +
-                    "; only the basic system (CP blank or 0) is read: export the grids in the basic system");
-    Eigen::Vector3d x;
-    for (int k = 0; k < 3; ++k) x(k) = c.real(2 + k, std::string("X") + char('1' + k), true, 0.0);
-    const long long cd = c.integer(5, "CD (displacement coordinate system)", true, 0);
-    if (cd != 0)
-      c.fail(5, "GRID " + std::to_string(id) + " has its DOFs in coordinate system CD = " + std::to_string(cd) +
-                    "; only the basic system (CD blank or 0) is read (the matrix DOFs would be rotated)");
-    const auto [it, fresh] = nodes.try_emplace(id, NodeCoordinates{x, c.file, c.line});
-    if (!fresh && (it->second.x - x).norm() != 0)
-      c.fail(0, "GRID " + std::to_string(id) + " is defined again with other coordinates (first in " +
-                    it->second.file + " line " + std::to_string(it->second.line) + ")");
-  }
-}
 
 struct Dmig {
   int ifo = 0, tin = 0, ncol = 0;
@@ -146,12 +128,18 @@ LabelledModel readNastranDmig(const std::string& punch, const std::vector<std::s
   std::set<std::string> names{k_name, m_name};
   if (!load_name.empty()) names.insert(load_name);
   const std::map<std::string, Dmig> d = readDmigs(punch, names);
-  NodeTable nodes;
-  readGrids(punch, nodes);
+  std::vector<std::string> files{punch};
+  files.insert(files.end(), grid_files.begin(), grid_files.end());
   std::string source = punch;
-  for (const std::string& f : grid_files) {
-    readGrids(f, nodes);
-    source += " or " + f;
+  for (const std::string& f : grid_files) source += " or " + f;
+  NodeTable nodes;
+  for (const auto& [id, g] : readNastranGrids(files)) {
+    NodeCoordinates& c = nodes[id];
+    c.x = g.x;
+    c.file = g.file;
+    c.line = g.line;
+    c.axes = g.axes;
+    c.frame = g.cd;
   }
   LabelledModel lm = assembleLabelled(dim, symmetric(need(d, k_name, punch), k_name, punch),
                                       symmetric(need(d, m_name, punch), m_name, punch), nodes,

@@ -114,15 +114,18 @@ inline double eigenBound(const FeModel& m, const Modes& modes, double eps) {
   return worst;
 }
 
-// K and M entry by entry within eps of themselves, and the lowest nm eigenvalues within the
-// first-order bound of that perturbation (eigenBound) plus the eigen-solver's tolerance.
-// Returns that bound; `builtin_modes`, if given, receives mb's modes.
+// K and M entry by entry within eps of themselves (unless `check_entries` is false: the caller
+// checked them against its own bound), and the lowest nm eigenvalues within the first-order
+// bound of that perturbation (eigenBound) plus the eigen-solver's tolerance. Returns that
+// bound; `builtin_modes`, if given, receives mb's modes.
 inline double checkSameMatricesAndModes(const FeModel& mi, const FeModel& mb, double eps, int nm,
-                                        Modes* builtin_modes = nullptr) {
-  const double dK = worstEntry(mi.K, mi, mb.K, mb), dM = worstEntry(mi.M, mi, mb.M, mb);
-  BOOST_TEST_MESSAGE("max |dK_ij / K_ij| = " << dK << ", max |dM_ij / M_ij| = " << dM);
-  BOOST_TEST(dK <= eps);
-  BOOST_TEST(dM <= eps);
+                                        Modes* builtin_modes = nullptr, bool check_entries = true) {
+  if (check_entries) {
+    const double dK = worstEntry(mi.K, mi, mb.K, mb), dM = worstEntry(mi.M, mi, mb.M, mb);
+    BOOST_TEST_MESSAGE("max |dK_ij / K_ij| = " << dK << ", max |dM_ij / M_ij| = " << dM);
+    BOOST_TEST(dK <= eps);
+    BOOST_TEST(dM <= eps);
+  }
   const Modes a = lowestModes(mi, nm), b = lowestModes(mb, nm);
   const double bound = eigenBound(mb, b, eps) + kSolverTol;
   double worst = 0;
@@ -136,19 +139,19 @@ inline double checkSameMatricesAndModes(const FeModel& mi, const FeModel& mb, do
 
 // The imported scene against the built-in one: matrices, modes, crossing.
 inline void compareScenes(const Scene& imported, const Scene& builtin, double eps,
-                   const std::vector<std::string>& compared_columns, int modes_count);
+                   const std::vector<std::string>& compared_columns, int modes_count, bool check_entries = true);
 
 inline void compareWithBuiltin(const Scene& imported, double eps) {
   compareScenes(imported, parse(builtinScene()), eps, {"midspan", "quarter", "F_w"}, 6);
 }
 
 inline void compareScenes(const Scene& imported, const Scene& builtin, double eps,
-                   const std::vector<std::string>& compared_columns, int modes_count) {
+                   const std::vector<std::string>& compared_columns, int modes_count, bool check_entries) {
   const FeModel& mi = imported.model.structure;
   const FeModel& mb = builtin.model.structure;
   const int nm = modes_count;
   Modes b;
-  const double bound = checkSameMatricesAndModes(mi, mb, eps, nm, &b);
+  const double bound = checkSameMatricesAndModes(mi, mb, eps, nm, &b, check_entries);
   // The gravity load: from the unconstrained M (shared code) or the PAX columns.
   BOOST_REQUIRE_EQUAL(mi.rigid_load.rows(), mb.rigid_load.rows());
   double dload = 0;  // row by row over the same (node, component)
@@ -300,6 +303,62 @@ inline json importedTransporter(const Scene& builtin, json structure) {
   }
   j["output"]["probes"][1]["node"] = 1001 + 2;
   return j;
+}
+
+// ---------------------------------------------------------------- DMIG* writing
+
+inline std::string i16(long long v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%16lld", v);
+  return b;
+}
+
+inline std::string d16(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%16.9E", v);
+  std::string s(b);
+  s[s.find('E')] = 'D';
+  return s;
+}
+
+// The model (its free DOFs: the a-set) as a large-field DMIG punch with PAX = rigid_load, and
+// its nodes as GRID* cards of a bulk file.
+inline void writeDmigA(const FeModel& m, const std::string& punch, const std::string& bulk) {
+  const auto label = labelsOf(m);
+  std::ostringstream out;
+  auto header = [&](const std::string& name, int ifo, int ncol) {
+    out << "DMIG*   " << (name + std::string(16, ' ')).substr(0, 16) << i16(0) << i16(ifo) << i16(2) << "\n"
+        << "*       " << i16(0) << std::string(32, ' ') << i16(ncol) << "\n";
+  };
+  for (const auto& [name, A] : {std::pair<std::string, const Eigen::SparseMatrix<double>*>{"KAAX", &m.K},
+                                {"MAAX", &m.M}}) {
+    header(name, 6, m.numDofs());
+    const Eigen::MatrixXd D(*A);
+    for (int j = 0; j < m.numDofs(); ++j) {
+      out << "DMIG*   " << (name + std::string(16, ' ')).substr(0, 16) << i16(label[j].first) << i16(label[j].second)
+          << "\n";
+      for (int i = 0; i <= j; ++i)
+        if (D(i, j) != 0) out << "*       " << i16(label[i].first) << i16(label[i].second) << d16(D(i, j)) << "\n";
+    }
+  }
+  header("PAX", 9, m.dim);
+  for (int c = 0; c < m.dim; ++c) {
+    out << "DMIG*   PAX             " << i16(c + 1) << "\n";
+    for (int i = 0; i < m.numDofs(); ++i)
+      if (m.rigid_load(i, c) != 0)
+        out << "*       " << i16(label[i].first) << i16(label[i].second) << d16(m.rigid_load(i, c)) << "\n";
+  }
+  writeFile(punch, out.str());
+  std::ostringstream g;
+  g << "BEGIN BULK\n";
+  for (int k = 0; k < m.numNodes(); ++k) {
+    char b[128];
+    std::snprintf(b, sizeof b, "GRID*   %-16d%16s%16.9E%16.9E\n*       %16.9E\n", 1001 + k, "", m.nodes(k, 0),
+                  m.nodes(k, 1), m.nodes(k, 2));
+    g << b;
+  }
+  g << "ENDDATA\n";
+  writeFile(bulk, g.str());
 }
 
 }  // namespace fe_import
