@@ -251,8 +251,10 @@ std::string d25(double v) {
 // The model (its free DOFs) as HBMAT would write it, the equations in reverse node order (a
 // solver order, not the labels'), its mapping and its nodes as N commands; the gravity load
 // as Matrix Market in the imported DOF order (ascending label, then component: the built-in
-// order, node-major).
-void writeHbmatModel(const FeModel& m, const std::string& dir) {
+// order, node-major). With `rhs_g`, the stiffness file has the right-hand side HBMAT writes
+// after a solve under that gravity (Rhs = YES): line 5 "F  NRHS 1", then the load
+// rigid_load g in equation order, in RHSFMT (d25.15).
+void writeHbmatModel(const FeModel& m, const std::string& dir, const Eigen::Vector3d* rhs_g = nullptr) {
   const auto label = labelsOf(m);
   for (int i = 1; i < m.numDofs(); ++i) BOOST_REQUIRE(label[i - 1] < label[i]);
   std::vector<int> order;  // equation e -> DOF
@@ -269,14 +271,21 @@ void writeHbmatModel(const FeModel& m, const std::string& dir) {
     lowerCsc(B, ptr, ind, val);
     std::ostringstream out;
     char h[256];
-    const std::size_t n = ptr.size() + 2 * ind.size();
+    const bool rhs = rhs_g && name == "k";
+    const std::size_t nr = rhs ? static_cast<std::size_t>(m.numDofs()) : 0;
+    const std::size_t n = ptr.size() + 2 * ind.size() + nr;
     out << "written by fe_import_ansys_test: the box truss, " << name << "\n";
-    std::snprintf(h, sizeof h, "%14zu%14zu%14zu%14zu%14d\nRSA%11s%14d%14d%14zu%14d\n", n, ptr.size(), ind.size(),
-                  ind.size(), 0, "", m.numDofs(), m.numDofs(), ind.size(), 0);
+    std::snprintf(h, sizeof h, "%14zu%14zu%14zu%14zu%14zu\nRSA%11s%14d%14d%14zu%14d\n", n, ptr.size(), ind.size(),
+                  ind.size(), nr, "", m.numDofs(), m.numDofs(), ind.size(), 0);
     out << h << "(I14)           (I14)           (d25.15)            (d25.15)            \n";
+    if (rhs) out << "F                          1             0\n";
     for (long long v : ptr) out << fmt("%14.0f", static_cast<double>(v)) << "\n";
     for (long long v : ind) out << fmt("%14.0f", static_cast<double>(v)) << "\n";
     for (double v : val) out << d25(v) << "\n";
+    if (rhs) {
+      const Eigen::VectorXd F = m.rigid_load * (*rhs_g);
+      for (int e : order) out << d25(F(e)) << "\n";
+    }
     writeFile(dir + "truss_" + name + ".matrix", out.str());
   }
   const char* names[6] = {"UX", "UY", "UZ", "ROTX", "ROTY", "ROTZ"};
@@ -314,6 +323,52 @@ BOOST_AUTO_TEST_CASE(box_truss_3d_through_hbmat) {
              {"gravity_load", {{"matrix_market", "truss_g.mtx"}}}};
   compareScenes(parseScene(importedTransporter(builtin, st).dump(), dir + "t.json"), builtin, kHbmatDigits,
                 {"truss_midspan_left_uz", "truss_mid_bottom_uz", "payload_ux", "F_w"}, 10);
+}
+
+// The box truss's gravity load from the HBMAT right-hand side (gravity_load {"rhs": g}): the
+// load of the scene's gravity, rigid_load g with the coupling to the supports that M r of the
+// constrained M lacks. Column z of the imported unit-acceleration loads is that load / gz, to
+// the 15 digits of D25.15 (kHbmatDigits relative, of the largest load); columns x, y are M r of
+// the imported M (they are not in the file). The crossing under gravity along z uses column z
+// only: against the built-in scene with its x, y columns set to the imported ones, the same
+// crossing; and the static deflection (initial.type "static") with it.
+BOOST_AUTO_TEST_CASE(box_truss_gravity_from_the_hbmat_right_hand_side) {
+  const std::string dir = tempDir() + "rhs_truss/";
+  std::filesystem::create_directories(dir);
+  const Scene builtin =
+      parseScene(transporterScene().dump(), std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/t.json");
+  const FeModel& m = builtin.model.structure;
+  const Eigen::Vector3d g(0, 0, -9.81);
+  BOOST_REQUIRE((builtin.model.gravity - g).norm() == 0);
+  writeHbmatModel(m, dir, &g);
+  json st = {{"type", "ansys_hbmat"},   {"stiffness", "truss_k.matrix"}, {"mass", "truss_m.matrix"},
+             {"mapping", "truss.mapping"}, {"input", "truss.mac"}, {"gravity_load", {{"rhs", {0, 0, -9.81}}}}};
+  const Scene s = parseScene(importedTransporter(builtin, st).dump(), dir + "t.json");
+  st.erase("gravity_load");
+  const Scene plain = parseScene(importedTransporter(builtin, st).dump(), dir + "t.json");
+  const Eigen::MatrixX3d& Li = s.model.structure.rigid_load;
+  const double scale = m.rigid_load.col(2).cwiseAbs().maxCoeff();
+  const double dz = (Li.col(2) - m.rigid_load.col(2)).cwiseAbs().maxCoeff();
+  BOOST_TEST_MESSAGE("column z: max |difference| / max |load| = " << dz / scale);
+  BOOST_TEST(dz <= kHbmatDigits * scale);
+  // Without the right-hand side column z is M r, which lacks the supports' coupling: the test
+  // above would not see a reader that ignored the file's load.
+  BOOST_TEST((plain.model.structure.rigid_load.col(2) - m.rigid_load.col(2)).cwiseAbs().maxCoeff() > 1e-3 * scale);
+  BOOST_TEST((Li.leftCols(2) - plain.model.structure.rigid_load.leftCols(2)).cwiseAbs().maxCoeff() == 0);
+  Scene b = builtin;
+  b.model.structure.rigid_load.leftCols(2) = Li.leftCols(2);
+  compareScenes(s, b, kHbmatDigits, {"truss_midspan_left_uz", "truss_mid_bottom_uz", "payload_ux", "F_w"}, 10);
+}
+
+BOOST_AUTO_TEST_CASE(hbmat_right_hand_side_errors) {
+  // A gravity not along one axis; a file without a right-hand side.
+  json st = ansys();
+  st["gravity_load"] = {{"rhs", {1.0, -9.81}}};
+  BOOST_TEST(contains(errorOf(importedScene(st)), "structure.gravity_load.rhs"));
+  BOOST_TEST(contains(errorOf(importedScene(st)), "along one axis"));
+  st["gravity_load"] = {{"rhs", {0.0, -9.81}}};
+  BOOST_TEST(contains(errorOf(importedScene(st)), kFixtures + "beam_stiff.matrix:line 2: RHSCRD = 0: the file has no "
+                                                              "right-hand side"));
 }
 
 // ---------------------------------------------------------------- malformed input

@@ -111,9 +111,14 @@ LabelledModel readAbaqusMatrices(const std::string& stiffness, const std::string
 /// ANSYS HBMAT output (read_ansys_hbmat.cpp): the stiffness and mass in Harwell-Boeing format
 /// (RSA), each with its HBMAT mapping file (equation -> node, DOF label; the same file for both
 /// when k_mapping == m_mapping, else the two must agree), node coordinates from the NBLOCK blocks
-/// or N commands of `input` (read_ansys_nodes.cpp).
+/// or N commands of `input` (read_ansys_nodes.cpp). With rhs_axis 0..dim-1, the stiffness
+/// file's right-hand side (RHSTYP F, NRHS 1: HBMAT's Rhs = YES, the load vector of the .full
+/// file) is the load of a gravity `rhs_gravity` [m/s^2, not 0] along that axis: column rhs_axis
+/// of rigid_load becomes F / rhs_gravity (the other columns stay M r); a file without one is an
+/// InputError.
 LabelledModel readAnsysHbmat(const std::string& stiffness, const std::string& mass, const std::string& k_mapping,
-                             const std::string& m_mapping, const std::string& input, int dim);
+                             const std::string& m_mapping, const std::string& input, int dim, int rhs_axis = -1,
+                             double rhs_gravity = 0);
 
 /// The mapping file HBMAT writes with `matrix` (Fname.Ext): Fname.mapping.
 std::string hbmatMappingPath(const std::string& matrix);

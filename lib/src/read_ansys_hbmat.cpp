@@ -197,7 +197,8 @@ void checkBlockLines(long long lines, long long count, const FortranFormat& fmt,
 struct HbHeader {
   long long totcrd = 0, ptrcrd = 0, indcrd = 0, valcrd = 0, rhscrd = 0;
   long long nrow = 0, ncol = 0, nnz = 0;
-  FortranFormat ptrfmt, indfmt, valfmt;
+  FortranFormat ptrfmt, indfmt, valfmt, rhsfmt;
+  long long nrhs = 0, rhs_values = 0;  // right-hand sides, and all values of their block
   int lines = 4;  // 5 with a right-hand side
 };
 
@@ -248,10 +249,13 @@ void checkType(const std::string& l, const std::string& path) {
                     "stiffness and mass of a structure");
 }
 
-// Line 5 (RHSCRD > 0): RHSTYP, NRHS, NRHSIX; the right-hand sides themselves are not used,
-// but their block must have the layout line 5 gives.
-void checkRhs(const std::string& l4, const std::string& l5, const HbHeader& h, const std::string& path) {
-  const FortranFormat rhsfmt = parseFortranFormat(trim(columns(l4, 52, 20)), path, 4, "RHSFMT (columns 53-72)");
+// Line 5 (RHSCRD > 0): RHSTYP, NRHS, NRHSIX; the block of the right-hand sides (read as the
+// gravity load when asked, else read past) must have the layout line 5 gives: NRHS vectors of
+// NROW values (RHSTYP F: full storage), then as many starting guesses (second letter G) and
+// solutions (third letter X).
+void checkRhs(const std::string& l4, const std::string& l5, HbHeader& h, const std::string& path) {
+  h.rhsfmt = parseFortranFormat(trim(columns(l4, 52, 20)), path, 4, "RHSFMT (columns 53-72)");
+  const FortranFormat& rhsfmt = h.rhsfmt;
   const std::string t = upper(columns(l5, 0, 3)) + "   ";
   const long long nrhs = headerInt(l5, 14, path, 5, "NRHS");
   if (t[0] != 'F')
@@ -263,6 +267,8 @@ void checkRhs(const std::string& l4, const std::string& l5, const HbHeader& h, c
   const long long vectors = nrhs * (1 + (t[1] == 'G') + (t[2] == 'X'));  // with starting guesses, solutions
   if (nrhs < 1) failAtLine(path, 5, "NRHS = " + std::to_string(nrhs) + "; expected >= 1 when RHSCRD > 0");
   checkBlockLines(h.rhscrd, vectors * h.nrow, rhsfmt, path, "right-hand-side values", "RHSCRD");
+  h.nrhs = nrhs;
+  h.rhs_values = vectors * h.nrow;
 }
 
 HbHeader readHbHeader(LineReader& r, const std::string& path) {
@@ -349,8 +355,10 @@ void checkMappingCovers(const Mapping& m, const HbHeader& h, const std::string& 
 
 // A Harwell-Boeing RSA file as a matrix in labels through its mapping, read line by line: the
 // pointers, then the row indices (checked per column: in 1..NROW, on or below the diagonal),
-// then the values, each becoming an entry as it is read.
-LabelledMatrix readHarwellBoeing(const std::string& path, const Mapping& m, const std::string& name, HbHeader& h) {
+// then the values, each becoming an entry as it is read; with `rhs`, the first right-hand side
+// (NROW values in equation order) as entries of column label 1.
+LabelledMatrix readHarwellBoeing(const std::string& path, const Mapping& m, const std::string& name, HbHeader& h,
+                                 std::vector<LabelledEntry>* rhs = nullptr) {
   LineReader r(path);
   h = readHbHeader(r, path);
   checkMappingCovers(m, h, path);
@@ -396,12 +404,27 @@ LabelledMatrix readHarwellBoeing(const std::string& path, const Mapping& m, cons
               const int i = ind[static_cast<std::size_t>(k)];
               A.entries.push_back({m.dof[static_cast<std::size_t>(i - 1)], m.dof[static_cast<std::size_t>(col)], v, line});
             });
-  // The right-hand side (checked in readHbHeader) is read past; nothing may follow.
+  // The right-hand side (its layout checked in readHbHeader): read, or read past; nothing may
+  // follow.
   std::string l;
-  for (long long k = 0; k < h.rhscrd; ++k)
-    if (!r.next(l))
-      failAtLine(path, r.line(), "the file ends inside the right-hand side; expected TOTCRD = " + std::to_string(h.totcrd) +
-                               " data lines after the " + std::to_string(h.lines) + "-line header");
+  if (rhs && h.rhscrd > 0) {
+    rhs->reserve(static_cast<std::size_t>(h.nrow));
+    readBlock(r, h, h.rhscrd, h.rhs_values, h.rhsfmt, path, "right-hand-side values",
+              [&](long long k, const std::string& f, const FortranField& fd, int line, int field) {
+                double v = 0;
+                if (fortranReal(f, fd, v) != FieldRead::Ok)
+                  failAtLine(path, line, "right-hand-side value " + std::to_string(k + 1) + " (field " +
+                                             std::to_string(field) + " of " + h.rhsfmt.text + ") is '" + trim(f) +
+                                             "'; expected a finite real");
+                if (k < h.nrow) rhs->push_back({m.dof[static_cast<std::size_t>(k)], DofLabel{1, 0}, v, line});
+              });
+  } else {
+    for (long long k = 0; k < h.rhscrd; ++k)
+      if (!r.next(l))
+        failAtLine(path, r.line(), "the file ends inside the right-hand side; expected TOTCRD = " +
+                                       std::to_string(h.totcrd) + " data lines after the " + std::to_string(h.lines) +
+                                       "-line header");
+  }
   while (r.next(l))
     if (!trim(l).empty())
       failAtLine(path, r.line(), "more data than TOTCRD = " + std::to_string(h.totcrd) + " lines after the " +
@@ -421,7 +444,8 @@ std::string hbmatMappingPath(const std::string& matrix) {
 }
 
 LabelledModel readAnsysHbmat(const std::string& stiffness, const std::string& mass, const std::string& k_mapping,
-                             const std::string& m_mapping, const std::string& input, int dim) {
+                             const std::string& m_mapping, const std::string& input, int dim, int rhs_axis,
+                             double rhs_gravity) {
   const Mapping mk = readMapping(k_mapping);
   const bool one_mapping = m_mapping == k_mapping;
   const Mapping mm = one_mapping ? mk : readMapping(m_mapping);
@@ -434,7 +458,15 @@ LabelledModel readAnsysHbmat(const std::string& stiffness, const std::string& ma
                  ") node " + std::to_string(mk.dof[e].node) + " " + componentName(mk.dof[e].component) +
                  "; expected the same equation order for the stiffness and the mass");
   HbHeader hk, hm;
-  const LabelledMatrix K = readHarwellBoeing(stiffness, mk, "stiffness", hk);
+  std::vector<LabelledEntry> rhs;
+  const LabelledMatrix K = readHarwellBoeing(stiffness, mk, "stiffness", hk, rhs_axis >= 0 ? &rhs : nullptr);
+  if (rhs_axis >= 0 && hk.rhscrd == 0)
+    failAtLine(stiffness, 2, "RHSCRD = 0: the file has no right-hand side to take the gravity load from; write it "
+                             "with HBMAT, Fname, Ext, , ASCII, STIFF, YES (Rhs = YES) after a solve under ACEL");
+  if (rhs_axis >= 0 && hk.nrhs != 1)
+    failAtLine(stiffness, 5, "NRHS = " + std::to_string(hk.nrhs) +
+                                 "; expected one right-hand side (the load vector of the .full file) for the gravity "
+                                 "load");
   const LabelledMatrix M = readHarwellBoeing(mass, mm, "mass", hm);
   if (hk.nrow != hm.nrow)
     throw InputError(mass, "line 3",
@@ -442,7 +474,20 @@ LabelledModel readAnsysHbmat(const std::string& stiffness, const std::string& ma
                          std::to_string(hk.nrow) + "; expected both matrices from the same .full file");
   NodeTable nodes;
   readAnsysNodes(input, nodes);
-  return assembleLabelled(dim, K, M, nodes, "the NBLOCK or N commands of " + input);
+  LabelledModel lm = assembleLabelled(dim, K, M, nodes, "the NBLOCK or N commands of " + input);
+  if (rhs_axis >= 0) {
+    // The right-hand side F is the load of the gravity g along axis j: column j of the
+    // unit-acceleration loads is F / g; the other columns stay M r.
+    const Eigen::MatrixX3d mr = lm.model.rigid_load;
+    for (LabelledEntry& e : rhs) {
+      e.col.node = rhs_axis + 1;
+      e.value /= rhs_gravity;
+    }
+    setLabelledGravity(lm, rhs, stiffness);
+    for (int c = 0; c < 3; ++c)
+      if (c != rhs_axis) lm.model.rigid_load.col(c) = mr.col(c);
+  }
+  return lm;
 }
 
 }  // namespace flextrack::detail

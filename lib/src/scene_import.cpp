@@ -44,18 +44,33 @@ FeModel readImportedStructure(const std::string& scene_path, const JsonValue& o,
   }
   std::string load_dmig;
   std::optional<JsonValue> load_file;
+  int rhs_axis = -1;  // ansys_hbmat: the right-hand side is the load of gravity rhs_g along this axis
+  double rhs_g = 0;
   if (auto g = o.find("gravity_load")) {
     const std::vector<std::string> allowed =
-        info.type == "nastran_dmig" ? std::vector<std::string>{"dmig", "matrix_market"}
-                                    : std::vector<std::string>{"matrix_market"};
+        info.type == "nastran_dmig"  ? std::vector<std::string>{"dmig", "matrix_market"}
+        : info.type == "ansys_hbmat" ? std::vector<std::string>{"rhs", "matrix_market"}
+                                     : std::vector<std::string>{"matrix_market"};
     if (!g->json().is_object())
-      g->fail(info.type == "nastran_dmig" ? "{\"dmig\": NAME} or {\"matrix_market\": file}"
-                                          : "{\"matrix_market\": file}");
+      g->fail(info.type == "nastran_dmig"  ? "{\"dmig\": NAME} or {\"matrix_market\": file}"
+              : info.type == "ansys_hbmat" ? "{\"rhs\": [gx, gy(, gz)]} or {\"matrix_market\": file}"
+                                           : "{\"matrix_market\": file}");
     g->requireKeys(allowed);
     const std::string k = g->exactlyOne(allowed);
     if (k == "dmig") {
       load_dmig = g->at(k).string();
       if (load_dmig.empty()) g->at(k).fail("the name of a DMIG matrix in the punch file (e.g. \"PAX\")");
+    } else if (k == "rhs") {
+      const JsonValue v = g->at(k);
+      const Eigen::Vector3d a = v.vector3(dim == 2);
+      const std::string want =
+          "the gravity [m/s^2] whose load the right-hand side is (ANSYS ACEL with the opposite sign: ACEL,,9.81 is "
+          "[0, -9.81" + std::string(dim == 3 ? ", 0" : "") + "]), along one axis";
+      int nonzero = 0;
+      for (int c = 0; c < 3; ++c)
+        if (a(c) != 0) ++nonzero, rhs_axis = c;
+      if (nonzero != 1 || rhs_axis >= dim) v.fail(want);
+      rhs_g = a(rhs_axis);
     } else {
       load_file = g->at(k);
     }
@@ -81,7 +96,7 @@ FeModel readImportedStructure(const std::string& scene_path, const JsonValue& o,
     // HBMAT writes Fname.mapping next to each matrix; "mapping" names one file for both.
     std::string km = hbmatMappingPath(k), mm = hbmatMappingPath(m);
     if (auto v = o.find("mapping")) km = mm = resolvePath(scene_path, *v);
-    lm = readAnsysHbmat(k, m, km, mm, inp, dim);
+    lm = readAnsysHbmat(k, m, km, mm, inp, dim, rhs_axis, rhs_g);
     info.labels_file = km;
   } else {
     const std::string k = resolvePath(scene_path, o.at("stiffness", "the stiffness .mtx file"));
