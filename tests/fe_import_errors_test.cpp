@@ -59,6 +59,18 @@ BOOST_AUTO_TEST_CASE(dmig_asymmetric_entry) {
   BOOST_TEST(contains(e, p + ":line "));
 }
 
+// IFO 1 (square storage) with only the upper triangle: the first off-diagonal entry in the
+// file, (1001 Uy, 1001 Rz) in column 1001 Rz, has no mirror.
+BOOST_AUTO_TEST_CASE(dmig_square_storage_without_mirror) {
+  const int l = lineOf("beam_g.pch", "DMIG*   KAAX                           0");
+  const std::string p = patched("beam_g.pch", l, "DMIG*   KAAX                           0               1               2");
+  const int row = lineOf("beam_g.pch", "*                   1001               2 3.150000000D+09", 2);
+  BOOST_REQUIRE(row > 0);
+  const std::string e = errorOf(importedScene(dmigG(p)));
+  BOOST_TEST(contains(e, p + ":line " + std::to_string(row) + ": DMIG KAAX is stored square but entry (1001 Uy, 1001 Rz)"));
+  BOOST_TEST(contains(e, "has no mirror (1001 Rz, 1001 Uy)"));
+}
+
 BOOST_AUTO_TEST_CASE(dmig_missing_matrix_and_complex) {
   json st = dmigG();
   st["mass"] = "MGGX";
@@ -79,6 +91,13 @@ BOOST_AUTO_TEST_CASE(abaqus_malformed_lines) {
       {"-3,1,1001,1, -1.05e10", "row node -3: an internal node"},
       {"1002,1,1001, -1.05e10", "has 4 fields; expected 5"},
       {"1001,1,1002,1, -1.0e10\n1002,1,1001,1, -1.05e10", "is not symmetric"},
+      // The same entry twice in one triangle; a mirror pair and a third copy: the error names
+      // the later line and the first (the entries are grouped by a sort, fe_labelled.cpp: the
+      // earliest offending entry in the file is the one reported).
+      {"1002,1,1001,1, -1.05e10\n1002,1,1001,1, -1.05e10",
+       "(1002 Ux, 1001 Ux) = -10500000000 is given again (first on line " + std::to_string(l) + ")"},
+      {"1002,1,1001,1, -1.05e10\n1001,1,1002,1, -1.05e10\n1002,1,1001,1, -1.05e10",
+       "is given again (first on line " + std::to_string(l) + ")"},
   };
   for (const Case& c : cases) {
     const std::string p = patched("beam_STIF1.mtx", l, c.line);

@@ -21,14 +21,25 @@ std::string line(int l) { return "line " + std::to_string(l); }
 
 std::string dofName(const DofLabel& d) { return std::to_string(d.node) + " " + componentName(d.component); }
 
-struct Seen {
-  double value;
-  int line;
-  bool row_le_col;  // which triangle (row index <= column index)
-  bool mirrored = false;
+// The matrix index of each DOF label, by hash (a 1e6-DOF deck has 1e7 entries to look up).
+class DofLookup {
+ public:
+  explicit DofLookup(const std::map<DofLabel, int>& index) {
+    map_.reserve(index.size());
+    for (const auto& [d, i] : index) map_.emplace(key(d), i);
+  }
+  int operator()(const DofLabel& d) const { return map_.at(key(d)); }
+
+ private:
+  static long long key(const DofLabel& d) { return d.node * 8 + d.component; }
+  std::unordered_map<long long, int> map_;
 };
 
-// One matrix over the DOF numbering `index`, with the storage rules of LabelledMatrix.
+// One matrix over the DOF numbering `index`, with the storage rules of LabelledMatrix. The
+// entries are grouped by their (lower, upper) index pair by a sort (not a hash map of every
+// entry: memory); in each group, in file order, the second entry must be the mirror of the
+// first (other triangle, same value) and there is no third; the error reported is that of the
+// earliest offending entry in the file, as a pass in file order would find it.
 Eigen::SparseMatrix<double> assemble(const LabelledMatrix& A, const std::map<DofLabel, int>& index) {
   const int n = static_cast<int>(index.size());
   double scale = 0;
@@ -37,45 +48,62 @@ Eigen::SparseMatrix<double> assemble(const LabelledMatrix& A, const std::map<Dof
   // a difference beyond round-off of the printed digits (1e-10 of the largest entry, as
   // readFeModel's symmetry check) is an asymmetric matrix.
   const double tol = 1e-10 * scale;
-  std::unordered_map<long long, Seen> seen;
-  seen.reserve(A.entries.size());
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(2 * A.entries.size());
-  for (const LabelledEntry& e : A.entries) {
-    const int i = index.at(e.row), j = index.at(e.col);
-    const int lo = std::min(i, j), hi = std::max(i, j);
-    const long long key = static_cast<long long>(lo) * n + hi;
-    auto [it, fresh] = seen.try_emplace(key, Seen{e.value, e.line, i <= j});
-    if (!fresh) {
-      Seen& s = it->second;
-      if (i == j || s.row_le_col == (i <= j) || s.mirrored)
-        throw InputError(A.file, line(e.line),
-                         A.name + ": entry (" + dofName(e.row) + ", " + dofName(e.col) + ") = " + num(e.value) +
-                             " is given again (first on line " + std::to_string(s.line) +
-                             "); expected each entry once per triangle");
-      if (std::abs(e.value - s.value) > tol)
-        throw InputError(A.file, line(e.line),
-                         A.name + " is not symmetric: entry (" + dofName(e.row) + ", " + dofName(e.col) +
-                             ") = " + num(e.value) + " but its mirror on line " + std::to_string(s.line) + " is " +
-                             num(s.value) + "; expected equal values (|difference| <= 1e-10 max|A| = " + num(tol) +
-                             ")");
-      s.mirrored = true;
-      continue;
-    }
-    t.emplace_back(i, j, e.value);
-    if (i != j) t.emplace_back(j, i, e.value);
+  const DofLookup at(index);
+  const std::size_t ne = A.entries.size();
+  std::vector<int> ii(ne), jj(ne);
+  std::vector<std::pair<long long, std::size_t>> keys(ne);
+  for (std::size_t k = 0; k < ne; ++k) {
+    const LabelledEntry& e = A.entries[k];
+    ii[k] = at(e.row);
+    jj[k] = at(e.col);
+    keys[k] = {static_cast<long long>(std::min(ii[k], jj[k])) * n + std::max(ii[k], jj[k]), k};
   }
-  if (A.storage == LabelledMatrix::Storage::Square) {
-    for (const LabelledEntry& e : A.entries) {
-      const int i = index.at(e.row), j = index.at(e.col);
-      if (i == j) continue;
-      const Seen& s = seen.at(static_cast<long long>(std::min(i, j)) * n + std::max(i, j));
-      if (!s.mirrored)
-        throw InputError(A.file, line(s.line),
-                         A.name + " is stored square but entry (" + dofName(e.row) + ", " + dofName(e.col) +
-                             ") = " + num(e.value) + " has no mirror (" + dofName(e.col) + ", " + dofName(e.row) +
-                             "); expected a symmetric matrix");
+  std::sort(keys.begin(), keys.end());
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(2 * ne);
+  constexpr std::size_t none = static_cast<std::size_t>(-1);
+  std::size_t bad = none, bad_ref = 0, unmirrored = none;
+  bool bad_again = false;
+  for (std::size_t g = 0; g < ne;) {
+    std::size_t h = g + 1;
+    while (h < ne && keys[h].first == keys[g].first) ++h;
+    const std::size_t f = keys[g].second;
+    const int i = ii[f], j = jj[f];
+    t.emplace_back(i, j, A.entries[f].value);
+    if (i != j) t.emplace_back(j, i, A.entries[f].value);
+    if (h - g >= 2) {
+      const std::size_t s = keys[g + 1].second;
+      std::size_t off = none;
+      bool again = false;
+      if (i == j || (ii[s] <= jj[s]) == (i <= j)) off = s, again = true;
+      else if (std::abs(A.entries[s].value - A.entries[f].value) > tol) off = s;
+      else if (h - g >= 3) off = keys[g + 2].second, again = true;
+      if (off != none && (bad == none || off < bad)) bad = off, bad_ref = f, bad_again = again;
+    } else if (i != j && (unmirrored == none || f < unmirrored)) {
+      unmirrored = f;
     }
+    g = h;
+  }
+  if (bad != none) {
+    const LabelledEntry& e = A.entries[bad];
+    const LabelledEntry& first = A.entries[bad_ref];
+    if (bad_again)
+      throw InputError(A.file, line(e.line),
+                       A.name + ": entry (" + dofName(e.row) + ", " + dofName(e.col) + ") = " + num(e.value) +
+                           " is given again (first on line " + std::to_string(first.line) +
+                           "); expected each entry once per triangle");
+    throw InputError(A.file, line(e.line),
+                     A.name + " is not symmetric: entry (" + dofName(e.row) + ", " + dofName(e.col) + ") = " +
+                         num(e.value) + " but its mirror on line " + std::to_string(first.line) + " is " +
+                         num(first.value) + "; expected equal values (|difference| <= 1e-10 max|A| = " + num(tol) +
+                         ")");
+  }
+  if (A.storage == LabelledMatrix::Storage::Square && unmirrored != none) {
+    const LabelledEntry& e = A.entries[unmirrored];
+    throw InputError(A.file, line(e.line),
+                     A.name + " is stored square but entry (" + dofName(e.row) + ", " + dofName(e.col) + ") = " +
+                         num(e.value) + " has no mirror (" + dofName(e.col) + ", " + dofName(e.row) +
+                         "); expected a symmetric matrix");
   }
   Eigen::SparseMatrix<double> S(n, n);
   S.setFromTriplets(t.begin(), t.end());
@@ -158,23 +186,34 @@ std::vector<int> basicComponents(long long label, unsigned present, const NodeCo
 
 LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledMatrix& M, const NodeTable& nodes,
                                const std::string& nodes_source) {
-  // The DOFs of the files: every (node, component) either matrix names, ascending.
-  std::map<DofLabel, int> file_index;
+  // The DOFs of the files: every (node, component) either matrix names, ascending (sorted
+  // and made unique, then checked once each; on a fault, the first entry naming it).
+  std::vector<DofLabel> all;
+  all.reserve(2 * (K.entries.size() + M.entries.size()));
   for (const LabelledMatrix* A : {&K, &M})
-    for (const LabelledEntry& e : A->entries)
-      for (const DofLabel& d : {e.row, e.col}) {
-        if (file_index.count(d)) continue;
-        const auto n = nodes.find(d.node);
-        if (n == nodes.end())
-          throw InputError(A->file, line(e.line),
-                           A->name + " names node " + std::to_string(d.node) + ", which has no coordinates in " +
-                               nodes_source + "; expected every node of the matrices defined there");
-        if (dim == 2 && n->second.frame == 0 && d.component != Ux && d.component != Uy && d.component != Rz)
+    for (const LabelledEntry& e : A->entries) all.push_back(e.row), all.push_back(e.col);
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  auto faulty = [&](const DofLabel& d) {
+    const auto n = nodes.find(d.node);
+    return n == nodes.end() ||
+           (dim == 2 && n->second.frame == 0 && d.component != Ux && d.component != Uy && d.component != Rz);
+  };
+  if (std::any_of(all.begin(), all.end(), faulty))
+    for (const LabelledMatrix* A : {&K, &M})
+      for (const LabelledEntry& e : A->entries)
+        for (const DofLabel& d : {e.row, e.col}) {
+          if (!faulty(d)) continue;
+          if (!nodes.count(d.node))
+            throw InputError(A->file, line(e.line),
+                             A->name + " names node " + std::to_string(d.node) + ", which has no coordinates in " +
+                                 nodes_source + "; expected every node of the matrices defined there");
           throw InputError(A->file, line(e.line),
                            A->name + " has DOF " + dofName(d) +
                                "; a planar model (structure.dim 2) has only Ux, Uy and Rz (components 1, 2, 6)");
-        file_index.emplace(d, 0);
-      }
+        }
+  std::map<DofLabel, int> file_index;
+  for (const DofLabel& d : all) file_index.emplace_hint(file_index.end(), d, 0);
   if (file_index.empty()) throw InputError(K.file, "", K.name + " has no entries; expected a stiffness matrix");
   // The model's DOFs, in the basic system (the same as the files' unless a node has a frame).
   std::map<DofLabel, int> index;

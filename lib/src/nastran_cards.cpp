@@ -16,8 +16,15 @@ namespace flextrack::detail {
 
 namespace {
 
-std::string column(const std::string& l, std::size_t from, std::size_t width) {
-  return from < l.size() ? trim(l.substr(from, width)) : "";
+std::string_view trimmed(std::string_view v) {
+  const auto a = v.find_first_not_of(" \t");
+  if (a == std::string_view::npos) return {};
+  const auto b = v.find_last_not_of(" \t");
+  return v.substr(a, b - a + 1);
+}
+
+std::string_view column(std::string_view l, std::size_t from, std::size_t width) {
+  return from < l.size() ? trimmed(l.substr(from, width)) : std::string_view();
 }
 
 bool isDigit(char c) { return c >= '0' && c <= '9'; }
@@ -25,8 +32,23 @@ bool isDigit(char c) { return c >= '0' && c <= '9'; }
 // A NASTRAN real, or false. Grammar: [sign] mantissa [exponent]; mantissa digits with one '.'
 // (at least one digit); exponent (E|D)[sign]digits or sign digits (the implied E).
 bool parseReal(const std::string& f, double& out) {
+  // The normalised text in a fixed buffer (no allocation per value: a 1e6-DOF punch has 1e7).
+  struct Buffer {
+    char c[80];
+    std::size_t n = 0;
+    bool full = false;
+    Buffer& operator+=(char ch) {
+      if (n + 1 < sizeof c) c[n++] = ch;
+      else full = true;
+      return *this;
+    }
+    std::size_t size() const { return n; }
+    const char* c_str() {
+      c[n] = 0;
+      return c;
+    }
+  } s;
   std::size_t i = 0;
-  std::string s;
   if (i < f.size() && (f[i] == '+' || f[i] == '-')) s += f[i++];
   int digits = 0;
   bool dot = false;
@@ -47,10 +69,12 @@ bool parseReal(const std::string& f, double& out) {
     for (; i < f.size() && isDigit(f[i]); ++i, ++ed) s += f[i];
     if (ed == 0 || i != f.size()) return false;
   }
+  if (s.full) return false;
   errno = 0;
   char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
+  const char* text = s.c_str();
+  out = std::strtod(text, &end);
+  return errno == 0 && end == text + s.size() && std::isfinite(out);
 }
 
 bool parseInteger(const std::string& f, long long& out) {
@@ -64,37 +88,60 @@ bool parseInteger(const std::string& f, long long& out) {
   return true;
 }
 
-void appendFields(NastranCard& c, const std::string& l, int line_no, bool free, bool large) {
-  std::vector<std::string> fs;
+// Field f of the card: the next one, reusing the string kept from an earlier card.
+void pushField(NastranCard& c, std::string_view f, int line_no) {
+  if (c.count == c.fields.size()) {
+    c.fields.emplace_back();
+    c.lines.push_back(0);
+  }
+  c.fields[c.count].assign(f.data(), f.size());
+  c.lines[c.count] = line_no;
+  ++c.count;
+}
+
+void appendFields(NastranCard& c, std::string_view l, int line_no, bool free, bool large) {
   if (free) {
-    std::size_t start = 0;
-    std::vector<std::string> parts;
-    while (true) {
-      const auto comma = l.find(',', start);
-      parts.push_back(trim(l.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
+    // Comma-separated: the first part is the name or continuation marker; then up to 8 data
+    // fields (field 10, the continuation marker, may follow).
+    std::size_t start = l.find(',');
+    int k = 0;
+    while (start != std::string_view::npos && k < 8) {
+      const auto comma = l.find(',', start + 1);
+      pushField(c, trimmed(l.substr(start + 1, comma == std::string_view::npos ? std::string_view::npos
+                                                                                   : comma - start - 1)),
+                line_no);
+      ++k;
+      start = comma;
     }
-    // parts[0] is the name or continuation marker; then up to 8 data fields (field 10, the
-    // continuation marker, may follow).
-    for (std::size_t k = 1; k < parts.size() && k <= 8; ++k) fs.push_back(parts[k]);
-    while (fs.size() < 8) fs.emplace_back();
+    for (; k < 8; ++k) pushField(c, {}, line_no);
   } else if (large) {
-    for (int k = 0; k < 4; ++k) fs.push_back(column(l, 8 + 16 * k, 16));
+    for (int k = 0; k < 4; ++k) pushField(c, column(l, 8 + 16 * k, 16), line_no);
   } else {
-    for (int k = 0; k < 8; ++k) fs.push_back(column(l, 8 + 8 * k, 8));
+    for (int k = 0; k < 8; ++k) pushField(c, column(l, 8 + 8 * k, 8), line_no);
   }
-  for (auto& f : fs) {
-    c.fields.push_back(f);
-    c.lines.push_back(line_no);
-  }
+}
+
+bool isBeginBulk(std::string_view l) {
+  const std::string_view t = trimmed(l);
+  if (t.size() < 10) return false;
+  static const char key[] = "BEGIN BULK";
+  for (std::size_t i = 0; i < 10; ++i)
+    if (std::toupper(static_cast<unsigned char>(t[i])) != key[i]) return false;
+  return true;
+}
+
+bool equalsUpper(std::string_view a, const std::string& upper_b) {
+  if (a.size() != upper_b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::toupper(static_cast<unsigned char>(a[i])) != upper_b[i]) return false;
+  return true;
 }
 
 }  // namespace
 
 const std::string& NastranCard::at(std::size_t k) const {
   static const std::string empty;
-  return k < fields.size() ? fields[k] : empty;
+  return k < count ? fields[k] : empty;
 }
 
 void NastranCard::fail(std::size_t k, const std::string& message) const {
@@ -126,52 +173,76 @@ double NastranCard::real(std::size_t k, const std::string& what, bool allow_blan
   return v;
 }
 
-std::vector<NastranCard> readNastranCards(const std::string& path, const std::vector<std::string>& wanted) {
+void forEachNastranCard(const std::string& path, const std::vector<std::string>& wanted,
+                        const std::function<void(const NastranCard&)>& visit) {
+  // Pass 1: the last "BEGIN BULK" (the cards start after it).
+  int first = 0;
+  {
+    std::ifstream in(path);
+    if (!in) throw InputError(path, "", "cannot open the file for reading");
+    int k = 0;
+    for (std::string l; std::getline(in, l);) {
+      ++k;
+      const std::size_t a = l.find_first_not_of(" \t");
+      if (a != std::string::npos && (l[a] == 'B' || l[a] == 'b') && isBeginBulk(l)) first = k;
+    }
+  }
   std::ifstream in(path);
   if (!in) throw InputError(path, "", "cannot open the file for reading");
-  std::vector<std::string> lines;
-  for (std::string l; std::getline(in, l);) {
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    lines.push_back(l);
-  }
-  std::size_t first = 0;
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    if (upper(trim(lines[i])).rfind("BEGIN BULK", 0) == 0) first = i + 1;
-  std::vector<NastranCard> cards;
+  NastranCard c;
+  c.file = path;
   bool keep = false;  // the current card is wanted (its continuations go with it)
-  for (std::size_t i = first; i < lines.size(); ++i) {
-    const std::string& l = lines[i];
-    const int line_no = static_cast<int>(i) + 1;
-    if (trim(l).empty() || l[0] == '$') continue;
-    if (l.find('\t') != std::string::npos)
+  bool open = false;  // c holds a wanted card not yet visited
+  int line_no = 0;
+  for (std::string raw; std::getline(in, raw);) {
+    ++line_no;
+    if (line_no <= first) continue;
+    std::string_view l(raw);
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    if (l.empty() || l[0] == '$' || l.find_first_not_of(" \t") == std::string_view::npos) continue;
+    if (l.find('\t') != std::string_view::npos)
       throw InputError(path, "line " + std::to_string(line_no),
                        "a tab character; expected fields padded with spaces (tabs are not read)");
-    const std::string name_field = l.substr(0, std::min<std::size_t>(8, l.size()));
     const auto comma = l.find(',');
-    const bool free = comma != std::string::npos && comma < 10;
-    const std::string head = free ? trim(l.substr(0, comma)) : trim(name_field);
+    const bool free = comma != std::string_view::npos && comma < 10;
     const bool continuation = l[0] == '+' || l[0] == '*' || l[0] == ',' || l[0] == ' ';
     if (continuation) {
-      if (keep) appendFields(cards.back(), l, line_no, free, !free && l[0] == '*');
+      if (keep) appendFields(c, l, line_no, free, !free && l[0] == '*');
       continue;
     }
-    std::string name = upper(head);
-    if (name == "ENDDATA") break;
+    if (open) visit(c);
+    open = false;
+    std::string_view head = trimmed(free ? l.substr(0, comma) : l.substr(0, std::min<std::size_t>(8, l.size())));
+    if (equalsUpper(head, "ENDDATA")) break;
     bool large = false;
-    if (!name.empty() && name.back() == '*') {
+    if (!head.empty() && head.back() == '*') {
       large = true;
-      name.pop_back();
-      name = trim(name);
+      head = trimmed(head.substr(0, head.size() - 1));
     }
-    keep = std::find(wanted.begin(), wanted.end(), name) != wanted.end();
+    keep = false;
+    for (const std::string& w : wanted)
+      if (equalsUpper(head, w)) {
+        keep = true;
+        c.name = w;
+        break;
+      }
     if (!keep) continue;
-    NastranCard c;
-    c.name = name;
     c.line = line_no;
-    c.file = path;
+    c.count = 0;
     appendFields(c, l, line_no, free, large);
-    cards.push_back(std::move(c));
+    open = true;
   }
+  if (open) visit(c);
+}
+
+std::vector<NastranCard> readNastranCards(const std::string& path, const std::vector<std::string>& wanted) {
+  std::vector<NastranCard> cards;
+  forEachNastranCard(path, wanted, [&](const NastranCard& c) {
+    NastranCard copy = c;
+    copy.fields.resize(c.count);
+    copy.lines.resize(c.count);
+    cards.push_back(std::move(copy));
+  });
   return cards;
 }
 

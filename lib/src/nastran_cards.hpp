@@ -16,21 +16,27 @@
 // Reals: "1.", "-2.5E+3", "2.5D+03" (Fortran double), "2.5+3" / "7.-4" (the exponent without
 // E, as NASTRAN writes in 8-column fields).
 
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace flextrack::detail {
 
 struct NastranCard {
   std::string name;                 // upper case, without '*'
-  std::vector<std::string> fields;  // data fields (field 2 onwards of every line), trimmed
+  /// Data fields (field 2 onwards of every line), trimmed: the first size() of them (the
+  /// vector keeps its strings between the cards forEachNastranCard reuses it for).
+  std::vector<std::string> fields;
   std::vector<int> lines;           // the line of each field
+  std::size_t count = 0;            // fields in use
   int line = 0;                     // first line
   std::string file;
 
+  std::size_t size() const { return count; }
   /// Field k (0-based data field), "" past the end.
   const std::string& at(std::size_t k) const;
-  int lineOf(std::size_t k) const { return k < lines.size() ? lines[k] : lines.empty() ? line : lines.back(); }
+  int lineOf(std::size_t k) const { return k < count ? lines[k] : count == 0 ? line : lines[count - 1]; }
   /// Field k as an integer; `what` names it in the message ("GJ (column grid)"); blank gives
   /// `blank` if allowed (allow_blank) else an InputError.
   long long integer(std::size_t k, const std::string& what, bool allow_blank = false, long long blank = 0) const;
@@ -43,5 +49,11 @@ struct NastranCard {
 /// file has one) and from "ENDDATA" on are skipped. Only cards named in `wanted` are kept
 /// (their continuations with them).
 std::vector<NastranCard> readNastranCards(const std::string& path, const std::vector<std::string>& wanted);
+
+/// The same cards one at a time, without holding the file or its cards: `visit` gets each
+/// wanted card once it is complete (one NastranCard object, refilled for the next card). The
+/// file is read twice (the first time only to find the last "BEGIN BULK").
+void forEachNastranCard(const std::string& path, const std::vector<std::string>& wanted,
+                        const std::function<void(const NastranCard&)>& visit);
 
 }  // namespace flextrack::detail

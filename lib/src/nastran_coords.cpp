@@ -63,7 +63,7 @@ Eigen::Vector3d rectangular(Kind kind, const Eigen::Vector3d& x) {
 
 class Resolver {
  public:
-  Resolver(const std::vector<std::string>& files);
+  Resolver(std::vector<std::vector<NastranCard>> cards, std::string files);
   std::map<long long, NastranGrid> resolve();
 
  private:
@@ -82,11 +82,8 @@ class Resolver {
   [[noreturn]] void cycle(const NastranCard& from, std::size_t field, const std::string& what) const;
 };
 
-Resolver::Resolver(const std::vector<std::string>& files) {
-  for (const std::string& f : files) {
-    files_ += (files_.empty() ? "" : " or ") + f;
-    cards_.push_back(readNastranCards(f, {"GRID", "CORD1R", "CORD1C", "CORD1S", "CORD2R", "CORD2C", "CORD2S"}));
-  }
+Resolver::Resolver(std::vector<std::vector<NastranCard>> cards, std::string files)
+    : cards_(std::move(cards)), files_(std::move(files)) {
   for (const auto& file_cards : cards_)
     for (const NastranCard& c : file_cards) {
       if (c.name == "GRID") {
@@ -102,7 +99,7 @@ Resolver::Resolver(const std::vector<std::string>& files) {
         s.rid = c.integer(1, "RID (reference coordinate system)", true, 0);
         if (s.rid < 0) c.fail(1, "RID is " + std::to_string(s.rid) + "; expected 0 (basic, or blank) or a system id");
         // QRG: "Continuation entry must be present" (C1 C2 C3 are its fields 2-4).
-        if (c.fields.size() <= 8)
+        if (c.size() <= 8)
           c.fail(7, "CORD2" + std::string(1, c.name[5]) + " " + std::to_string(s.id) +
                         " has no continuation with C1 C2 C3 (the point in the x-z plane)");
         // The QRG marks A, B, C "Required"; a blank is read as 0. (as pyNastran does).
@@ -298,8 +295,24 @@ std::map<long long, NastranGrid> Resolver::resolve() {
 
 }  // namespace nastran_coords
 
+const std::vector<std::string>& nastranGridCardNames() {
+  static const std::vector<std::string> names{"GRID", "CORD1R", "CORD1C", "CORD1S", "CORD2R", "CORD2C", "CORD2S"};
+  return names;
+}
+
+std::map<long long, NastranGrid> resolveNastranGrids(std::vector<std::vector<NastranCard>> cards,
+                                                     const std::string& files) {
+  return nastran_coords::Resolver(std::move(cards), files).resolve();
+}
+
 std::map<long long, NastranGrid> readNastranGrids(const std::vector<std::string>& files) {
-  return nastran_coords::Resolver(files).resolve();
+  std::vector<std::vector<NastranCard>> cards;
+  std::string names;
+  for (const std::string& f : files) {
+    names += (names.empty() ? "" : " or ") + f;
+    cards.push_back(readNastranCards(f, nastranGridCardNames()));
+  }
+  return resolveNastranGrids(std::move(cards), names);
 }
 
 }  // namespace flextrack::detail

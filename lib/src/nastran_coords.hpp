@@ -56,4 +56,12 @@ struct NastranGrid {
 /// cylindrical or spherical CD are InputErrors naming the file, the line and the card.
 std::map<long long, NastranGrid> readNastranGrids(const std::vector<std::string>& files);
 
+/// The card names readNastranGrids reads (GRID, CORD1R/C/S, CORD2R/C/S).
+const std::vector<std::string>& nastranGridCardNames();
+
+/// readNastranGrids on cards already read (per file, as readNastranCards gives them, with
+/// nastranGridCardNames()): `files` names them in messages.
+std::map<long long, NastranGrid> resolveNastranGrids(std::vector<std::vector<NastranCard>> cards,
+                                                     const std::string& files);
+
 }  // namespace flextrack::detail

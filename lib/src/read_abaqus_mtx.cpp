@@ -30,6 +30,24 @@ namespace flextrack::detail {
 
 namespace {
 
+// splitCommas into `out`, reusing its strings.
+void splitCommasInto(const std::string& l, std::vector<std::string>& out) {
+  std::size_t n = 0, start = 0;
+  while (true) {
+    const auto comma = l.find(',', start);
+    const std::size_t end = comma == std::string::npos ? l.size() : comma;
+    std::size_t a = start, b = end;
+    auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };  // as trim()
+    while (a < b && blank(l[a])) ++a;
+    while (b > a && blank(l[b - 1])) --b;
+    if (n == out.size()) out.emplace_back();
+    out[n++].assign(l, a, b - a);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  out.resize(n);
+}
+
 long long integerField(const std::string& f, const std::string& file, int line, const std::string& what) {
   long long v = 0;
   std::size_t used = 0;
@@ -59,13 +77,19 @@ LabelledMatrix readMatrixInput(const std::string& path, const std::string& what)
   A.file = path;
   A.name = what;
   int line_no = 0;
+  // The line, its trimmed text and its fields reuse their storage from line to line (no
+  // allocation per entry: a 1e6-DOF matrix has 1e7 lines).
+  std::string t;
+  std::vector<std::string> f;
   for (std::string l; std::getline(in, l);) {
     ++line_no;
-    const std::string t = trim(l);
-    if (t.empty() || t.rfind("**", 0) == 0) continue;
+    const std::size_t a = l.find_first_not_of(" \t\r");
+    if (a == std::string::npos) continue;
+    t.assign(l, a, l.find_last_not_of(" \t\r") - a + 1);
+    if (t.rfind("**", 0) == 0) continue;
     if (t[0] == '*')
       failAtLine(path, line_no, "a keyword line '" + t + "'; expected data lines only (node, DOF, node, DOF, value)");
-    std::vector<std::string> f = splitCommas(t);
+    splitCommasInto(t, f);
     if (f.size() == 6 && f[5].empty()) f.pop_back();  // a trailing comma
     if (f.size() != 5)
       failAtLine(path, line_no, "'" + t + "' has " + std::to_string(f.size()) +

@@ -51,12 +51,24 @@ int component(const NastranCard& c, std::size_t k, const std::string& what) {
   c.fail(k, what + " is " + std::to_string(v) + ": an unknown DOF code; expected 1-6 (T1 T2 T3 R1 R2 R3)");
 }
 
-std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<std::string>& names) {
+// The DMIG matrices `names` of the punch, card by card as they are read; the punch's GRID and
+// CORD cards go to `grid_cards`.
+std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<std::string>& names,
+                                      std::vector<NastranCard>& grid_cards) {
   std::map<std::string, Dmig> out;
-  for (const NastranCard& c : readNastranCards(path, {"DMIG"})) {
-    const std::string name = c.at(0);
+  std::vector<std::string> wanted = nastranGridCardNames();
+  wanted.push_back("DMIG");
+  forEachNastranCard(path, wanted, [&](const NastranCard& c) {
+    if (c.name != "DMIG") {
+      NastranCard copy = c;
+      copy.fields.resize(c.size());
+      copy.lines.resize(c.size());
+      grid_cards.push_back(std::move(copy));
+      return;
+    }
+    const std::string& name = c.at(0);
     if (name.empty()) c.fail(0, "NAME (field 2) is blank");
-    if (!names.count(name)) continue;
+    if (!names.count(name)) return;
     const long long gj = c.integer(1, "GJ (column grid, 0 on the header)");
     if (gj == 0) {
       Dmig& d = out[name];
@@ -68,7 +80,7 @@ std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<st
       if (d.tin != 1 && d.tin != 2)
         c.fail(3, "TIN = " + std::to_string(d.tin) + ": complex values; expected a real matrix (TIN 1 or 2)");
       d.ncol = static_cast<int>(c.integer(7, "NCOL", true, 0));
-      continue;
+      return;
     }
     auto it = out.find(name);
     if (it == out.end() || !it->second.header_line)
@@ -83,7 +95,7 @@ std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<st
                     ") numbers its columns by GJ with CJ = 0 or blank");
     if (!c.at(3).empty()) c.fail(3, "field 5 is '" + c.at(3) + "'; expected blank");
     std::size_t rows = 0;
-    for (std::size_t k = 4; k < c.fields.size(); k += 4) {
+    for (std::size_t k = 4; k < c.size(); k += 4) {
       if (c.at(k).empty() && c.at(k + 1).empty() && c.at(k + 2).empty() && c.at(k + 3).empty()) continue;
       LabelledEntry e;
       e.col = col;
@@ -97,7 +109,7 @@ std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<st
       ++rows;
     }
     if (rows == 0) c.fail(4, "DMIG " + name + " column " + std::to_string(gj) + " has no rows");
-  }
+  });
   return out;
 }
 
@@ -127,13 +139,15 @@ LabelledModel readNastranDmig(const std::string& punch, const std::vector<std::s
                               int dim) {
   std::set<std::string> names{k_name, m_name};
   if (!load_name.empty()) names.insert(load_name);
-  const std::map<std::string, Dmig> d = readDmigs(punch, names);
-  std::vector<std::string> files{punch};
-  files.insert(files.end(), grid_files.begin(), grid_files.end());
+  std::vector<std::vector<NastranCard>> grid_cards(1);
+  const std::map<std::string, Dmig> d = readDmigs(punch, names, grid_cards[0]);
   std::string source = punch;
-  for (const std::string& f : grid_files) source += " or " + f;
+  for (const std::string& f : grid_files) {
+    source += " or " + f;
+    grid_cards.push_back(readNastranCards(f, nastranGridCardNames()));
+  }
   NodeTable nodes;
-  for (const auto& [id, g] : readNastranGrids(files)) {
+  for (const auto& [id, g] : resolveNastranGrids(std::move(grid_cards), source)) {
     NodeCoordinates& c = nodes[id];
     c.x = g.x;
     c.file = g.file;
