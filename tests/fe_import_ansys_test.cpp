@@ -7,7 +7,8 @@
 //   - the lowest modes, to a first-order perturbation bound of those digits,
 //   - the crossing (probe and wheel-force histories), to the phase drift that bound allows;
 // the built-in model written here in other Fortran formats (a scale factor with F editing, no
-// comma after 1P) and its nodes as N commands; then each malformed input (a bad Fortran format,
+// comma after 1P) and its nodes as N commands; the box truss's gravity load from the stiffness
+// file's right-hand side (gravity_load {"rhs": g}); then each malformed input (a bad Fortran format,
 // counts that disagree, an unsymmetric type, an entry above the diagonal, a bad value, a missing
 // mapping equation, an unknown DOF label, mappings that disagree, NBLOCK errors, a rotated node).
 #define BOOST_TEST_MODULE fe_import_ansys
