@@ -1,6 +1,6 @@
 // Malformed FE-code files (structure.type "nastran_dmig", "abaqus_matrix"): each error names
-// the file, the line and the value (a bad field, an unknown DOF code, a missing GRID, a local
-// coordinate system, an asymmetric entry, a complex or missing matrix, Abaqus internal nodes,
+// the file, the line and the value (a bad field, an unknown DOF code, a missing GRID, an
+// undefined coordinate system, an asymmetric entry, a complex or missing matrix, Abaqus internal nodes,
 // a massless DOF), and scene-level errors on imported models name the FE code's node labels.
 
 #define BOOST_TEST_MODULE fe_import_errors
@@ -37,12 +37,13 @@ BOOST_AUTO_TEST_CASE(dmig_missing_grid) {
   BOOST_TEST(contains(e, b));
 }
 
-BOOST_AUTO_TEST_CASE(dmig_grid_in_a_local_coordinate_system) {
+// Local systems are read (fe_import_frames_test.cpp); one that no CORD card defines is an error.
+BOOST_AUTO_TEST_CASE(dmig_grid_in_an_undefined_coordinate_system) {
   const int l = lineOf("beam.bdf", "GRID    1004");
   const std::string b = patched("beam.bdf", l, "GRID    1004    5       6.0     0.      0.");
   const std::string e = errorOf(importedScene(dmigG("beam_g.pch", b)));
   BOOST_TEST(contains(e, b + ":line " + std::to_string(l)));
-  BOOST_TEST(contains(e, "GRID 1004 gives its position in coordinate system CP = 5"));
+  BOOST_TEST(contains(e, "GRID 1004 CP 5: coordinate system 5 is not defined; no CORD1R/C/S or CORD2R/C/S card of"));
 }
 
 BOOST_AUTO_TEST_CASE(dmig_asymmetric_entry) {
@@ -56,6 +57,18 @@ BOOST_AUTO_TEST_CASE(dmig_asymmetric_entry) {
   BOOST_TEST(contains(e, "is not symmetric: entry (1001 Ux, 1002 Ux) = -10500000000 but its mirror on line " +
                              std::to_string(l + 1) + " is -10000000000"));
   BOOST_TEST(contains(e, p + ":line "));
+}
+
+// IFO 1 (square storage) with only the upper triangle: the first off-diagonal entry in the
+// file, (1001 Uy, 1001 Rz) in column 1001 Rz, has no mirror.
+BOOST_AUTO_TEST_CASE(dmig_square_storage_without_mirror) {
+  const int l = lineOf("beam_g.pch", "DMIG*   KAAX                           0");
+  const std::string p = patched("beam_g.pch", l, "DMIG*   KAAX                           0               1               2");
+  const int row = lineOf("beam_g.pch", "*                   1001               2 3.150000000D+09", 2);
+  BOOST_REQUIRE(row > 0);
+  const std::string e = errorOf(importedScene(dmigG(p)));
+  BOOST_TEST(contains(e, p + ":line " + std::to_string(row) + ": DMIG KAAX is stored square but entry (1001 Uy, 1001 Rz)"));
+  BOOST_TEST(contains(e, "has no mirror (1001 Rz, 1001 Uy)"));
 }
 
 BOOST_AUTO_TEST_CASE(dmig_missing_matrix_and_complex) {
@@ -78,6 +91,13 @@ BOOST_AUTO_TEST_CASE(abaqus_malformed_lines) {
       {"-3,1,1001,1, -1.05e10", "row node -3: an internal node"},
       {"1002,1,1001, -1.05e10", "has 4 fields; expected 5"},
       {"1001,1,1002,1, -1.0e10\n1002,1,1001,1, -1.05e10", "is not symmetric"},
+      // The same entry twice in one triangle; a mirror pair and a third copy: the error names
+      // the later line and the first (the entries are grouped by a sort, fe_labelled.cpp: the
+      // earliest offending entry in the file is the one reported).
+      {"1002,1,1001,1, -1.05e10\n1002,1,1001,1, -1.05e10",
+       "(1002 Ux, 1001 Ux) = -10500000000 is given again (first on line " + std::to_string(l) + ")"},
+      {"1002,1,1001,1, -1.05e10\n1001,1,1002,1, -1.05e10\n1002,1,1001,1, -1.05e10",
+       "is given again (first on line " + std::to_string(l) + ")"},
   };
   for (const Case& c : cases) {
     const std::string p = patched("beam_STIF1.mtx", l, c.line);

@@ -18,8 +18,10 @@
 //   *                      1               1-1.866666647D+07
 // Names: KAAX, MAAX, BAAX, K4AX (stiffness, mass, viscous, structural damping of the a-set)
 // and PAX (loads, one column per load case).
-// GRID (QRG "GRID"): GRID ID CP X1 X2 X3 CD PS SEID; only CP = CD = 0 (the basic system) is
-// read here: a local system would rotate the DOFs of the matrices.
+// GRID (QRG "GRID"): GRID ID CP X1 X2 X3 CD PS SEID, with the coordinate systems of
+// CORD1R/C/S and CORD2R/C/S cards (nastran_coords.hpp): positions in system CP, the DOFs of the
+// DMIG matrices (components 1-6 of a grid) and of the load along the axes of system CD at the
+// grid, rotated here to the basic system (assembleLabelled, fe_labelled.hpp).
 
 #include <map>
 #include <set>
@@ -27,31 +29,11 @@
 #include "fe_labelled.hpp"
 #include "flextrack/errors.hpp"
 #include "nastran_cards.hpp"
+#include "nastran_coords.hpp"
 
 namespace flextrack::detail {
 
 namespace {
-
-void readGrids(const std::string& path, NodeTable& nodes) {
-  for (const NastranCard& c : readNastranCards(path, {"GRID"})) {
-    const long long id = c.integer(0, "ID (grid number)");
-    if (id < 1) c.fail(0, "ID (grid number) is " + std::to_string(id) + "; expected a positive integer");
-    const long long cp = c.integer(1, "CP (coordinate system of the position)", true, 0);
-    if (cp != 0)
-      c.fail(1, "GRID " + std::to_string(id) + " gives its position in coordinate system CP = " + std::to_string(cp) +
-                    "; only the basic system (CP blank or 0) is read: export the grids in the basic system");
-    Eigen::Vector3d x;
-    for (int k = 0; k < 3; ++k) x(k) = c.real(2 + k, std::string("X") + char('1' + k), true, 0.0);
-    const long long cd = c.integer(5, "CD (displacement coordinate system)", true, 0);
-    if (cd != 0)
-      c.fail(5, "GRID " + std::to_string(id) + " has its DOFs in coordinate system CD = " + std::to_string(cd) +
-                    "; only the basic system (CD blank or 0) is read (the matrix DOFs would be rotated)");
-    const auto [it, fresh] = nodes.try_emplace(id, NodeCoordinates{x, c.file, c.line});
-    if (!fresh && (it->second.x - x).norm() != 0)
-      c.fail(0, "GRID " + std::to_string(id) + " is defined again with other coordinates (first in " +
-                    it->second.file + " line " + std::to_string(it->second.line) + ")");
-  }
-}
 
 struct Dmig {
   int ifo = 0, tin = 0, ncol = 0;
@@ -69,12 +51,24 @@ int component(const NastranCard& c, std::size_t k, const std::string& what) {
   c.fail(k, what + " is " + std::to_string(v) + ": an unknown DOF code; expected 1-6 (T1 T2 T3 R1 R2 R3)");
 }
 
-std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<std::string>& names) {
+// The DMIG matrices `names` of the punch, card by card as they are read; the punch's GRID and
+// CORD cards go to `grid_cards`.
+std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<std::string>& names,
+                                      std::vector<NastranCard>& grid_cards) {
   std::map<std::string, Dmig> out;
-  for (const NastranCard& c : readNastranCards(path, {"DMIG"})) {
-    const std::string name = c.at(0);
+  std::vector<std::string> wanted = nastranGridCardNames();
+  wanted.push_back("DMIG");
+  forEachNastranCard(path, wanted, [&](const NastranCard& c) {
+    if (c.name != "DMIG") {
+      NastranCard copy = c;
+      copy.fields.resize(c.size());
+      copy.lines.resize(c.size());
+      grid_cards.push_back(std::move(copy));
+      return;
+    }
+    const std::string& name = c.at(0);
     if (name.empty()) c.fail(0, "NAME (field 2) is blank");
-    if (!names.count(name)) continue;
+    if (!names.count(name)) return;
     const long long gj = c.integer(1, "GJ (column grid, 0 on the header)");
     if (gj == 0) {
       Dmig& d = out[name];
@@ -86,7 +80,7 @@ std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<st
       if (d.tin != 1 && d.tin != 2)
         c.fail(3, "TIN = " + std::to_string(d.tin) + ": complex values; expected a real matrix (TIN 1 or 2)");
       d.ncol = static_cast<int>(c.integer(7, "NCOL", true, 0));
-      continue;
+      return;
     }
     auto it = out.find(name);
     if (it == out.end() || !it->second.header_line)
@@ -101,7 +95,7 @@ std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<st
                     ") numbers its columns by GJ with CJ = 0 or blank");
     if (!c.at(3).empty()) c.fail(3, "field 5 is '" + c.at(3) + "'; expected blank");
     std::size_t rows = 0;
-    for (std::size_t k = 4; k < c.fields.size(); k += 4) {
+    for (std::size_t k = 4; k < c.size(); k += 4) {
       if (c.at(k).empty() && c.at(k + 1).empty() && c.at(k + 2).empty() && c.at(k + 3).empty()) continue;
       LabelledEntry e;
       e.col = col;
@@ -115,7 +109,7 @@ std::map<std::string, Dmig> readDmigs(const std::string& path, const std::set<st
       ++rows;
     }
     if (rows == 0) c.fail(4, "DMIG " + name + " column " + std::to_string(gj) + " has no rows");
-  }
+  });
   return out;
 }
 
@@ -145,13 +139,21 @@ LabelledModel readNastranDmig(const std::string& punch, const std::vector<std::s
                               int dim) {
   std::set<std::string> names{k_name, m_name};
   if (!load_name.empty()) names.insert(load_name);
-  const std::map<std::string, Dmig> d = readDmigs(punch, names);
-  NodeTable nodes;
-  readGrids(punch, nodes);
+  std::vector<std::vector<NastranCard>> grid_cards(1);
+  const std::map<std::string, Dmig> d = readDmigs(punch, names, grid_cards[0]);
   std::string source = punch;
   for (const std::string& f : grid_files) {
-    readGrids(f, nodes);
     source += " or " + f;
+    grid_cards.push_back(readNastranCards(f, nastranGridCardNames()));
+  }
+  NodeTable nodes;
+  for (const auto& [id, g] : resolveNastranGrids(std::move(grid_cards), source)) {
+    NodeCoordinates& c = nodes[id];
+    c.x = g.x;
+    c.file = g.file;
+    c.line = g.line;
+    c.axes = g.axes;
+    c.frame = g.cd;
   }
   LabelledModel lm = assembleLabelled(dim, symmetric(need(d, k_name, punch), k_name, punch),
                                       symmetric(need(d, m_name, punch), m_name, punch), nodes,
