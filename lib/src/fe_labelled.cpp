@@ -276,7 +276,10 @@ LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledM
                            (nodes.at(d.node).frame ? " (rotated to the basic system)" : "") +
                            ": a DOF without mass; M must be positive definite (export a consistent mass, "
                            "e.g. NASTRAN PARAM,COUPMASS,1, or give rotations rotary inertia)");
-  checkFeMatrices(m, M.file, K.file);
+  // These readers build scene structures only: the structure's eigen-solve factorises K and
+  // refuses one that is not positive semidefinite, so K + sigma M is not factorised here too
+  // (readFeModel's factorise_stiffness; tests/factorisation_count_test.cpp).
+  checkFeMatrices(m, M.file, K.file, "", false);
   return lm;
 }
 
