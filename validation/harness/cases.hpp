@@ -30,6 +30,7 @@
 
 #include "series/series.hpp"
 #include "harness/cpu_time.hpp"
+#include "harness/metrics.hpp"
 #include "simbody/full_order.hpp"
 
 namespace flextrack_validation::harness {
@@ -340,6 +341,21 @@ inline std::vector<std::vector<bool>> wheelOnSpan(const Prepared& p, double marg
       mask[k][i] = x >= margin * p.length && x <= (1 - margin) * p.length;
     }
   return mask;
+}
+
+// Run `f` `n` times (or until a run fails); the last history with the median CPU time of the
+// runs (cpu_time.hpp). For the timing rows of validate and tight_error.
+template <class F>
+History timed(int n, F&& f) {
+  std::vector<double> t;
+  History last;
+  for (int i = 0; i < n; ++i) {
+    last = f();
+    t.push_back(last.seconds);
+    if (!last.ok) break;
+  }
+  last.seconds = median(t);
+  return last;
 }
 
 }  // namespace flextrack_validation::harness

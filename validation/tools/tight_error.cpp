@@ -60,18 +60,7 @@ h::History load(const std::string& path) {
   return r;
 }
 
-template <class F>
-h::History timed(int n, F&& f) {
-  std::vector<double> t;
-  h::History last;
-  for (int i = 0; i < n; ++i) {
-    last = f();
-    t.push_back(last.seconds);
-    if (!last.ok) break;
-  }
-  last.seconds = h::median(t);
-  return last;
-}
+using h::timed;
 
 }  // namespace
 

@@ -206,19 +206,7 @@ struct TimingRow {
   int m1 = 0;
 };
 
-// Run `f` `n` times; return the last history with the median CPU time (harness/cpu_time.hpp).
-template <class F>
-h::History timed(int n, F&& f) {
-  std::vector<double> t;
-  h::History last;
-  for (int i = 0; i < n; ++i) {
-    last = f();
-    t.push_back(last.seconds);
-    if (!last.ok) break;
-  }
-  last.seconds = h::median(t);
-  return last;
-}
+using h::timed;
 
 struct CaseSummary {
   std::string name;
