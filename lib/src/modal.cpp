@@ -444,8 +444,15 @@ std::uint64_t matrixFingerprint(const SpMat& K, const SpMat& M) {
     h ^= h >> 31;
   };
   for (const SpMat* A : {&K, &M}) {
-    SpMat c = *A;  // compressed, so that the arrays are the matrix and nothing else
-    c.makeCompressed();
+    // Compressed, so that the arrays are the matrix and nothing else. Readers and generators
+    // give compressed matrices: only an uncompressed one is copied (K alone is about 500 MB at
+    // 1e6 DOFs, and the build fingerprints the structure once more).
+    SpMat copy;
+    if (!A->isCompressed()) {
+      copy = *A;
+      copy.makeCompressed();
+    }
+    const SpMat& c = A->isCompressed() ? *A : copy;
     mix(static_cast<std::uint64_t>(c.rows()));
     mix(static_cast<std::uint64_t>(c.cols()));
     mix(static_cast<std::uint64_t>(c.nonZeros()));
