@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../lib/src/collocation_tableau.hpp"
+#include "../lib/src/woodbury.hpp"
 #include "common/linear_systems.hpp"
 #include "common/run_columns.hpp"
 #include "flextrack/integrator.hpp"
@@ -264,7 +265,7 @@ namespace {
 
 // Example 1 (alpha 0.5, mu 0.5, gamma 0.1: two wheels with inertia, M(s) moving) on a
 // 12-element mesh with all 36 modes kept (top frequency 1.8e4 rad/s), run with `integrator`.
-flextrack::RunResult example1AllModes(const nlohmann::json& integrator) {
+flextrack::RunResult example1AllModes(const nlohmann::json& integrator, bool low_rank = true) {
   const std::string path = std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/example1_alpha0.5_mu0.5_gamma0.1.json";
   std::ifstream in(path);
   nlohmann::json j = nlohmann::json::parse(in);
@@ -272,7 +273,8 @@ flextrack::RunResult example1AllModes(const nlohmann::json& integrator) {
   j["structure"]["modes"] = 36;
   j["integrator"] = integrator;
   j["output"]["energy"] = false;
-  const flextrack::Scene scene = flextrack::parseScene(j.dump(), path);
+  flextrack::Scene scene = flextrack::parseScene(j.dump(), path);
+  scene.run.integrator.low_rank = low_rank;
   const flextrack::ReducedModel model(scene.model);
   flextrack::RunResult r = flextrack::simulate(model, scene.run);
   BOOST_REQUIRE_MESSAGE(r.ok, r.message);
@@ -314,4 +316,65 @@ BOOST_AUTO_TEST_CASE(all_modes_example1_crossing_agrees_with_rk8pd) {
   }
   const flextrack::RunResult ga = example1AllModes({{"type", "generalized_alpha"}, {"steps", 2000}});
   BOOST_TEST(midspanError(ga, ref) > 1e-6);  // the second-order method at the same step: far worse
+}
+
+// The Woodbury solve behind the low-rank path (woodbury.hpp) against a dense LU of
+// diag(d) + L Y: real and complex d, Y (the collocation matrix's real and complex
+// eigenvalues), n = 40, r = 0, 1, 4. Both are backward stable on these well-conditioned
+// matrices (|d| in [1, 30], |L Y| <= ~4 r): the solutions agree to 1e-12 relative (cond ~ 1e2
+// times eps times n, with margin).
+BOOST_AUTO_TEST_CASE(woodbury_solve_equals_a_dense_lu) {
+  using cd = std::complex<double>;
+  std::srand(7);
+  const int n = 40;
+  for (int r : {0, 1, 4}) {
+    const Eigen::MatrixXd L = Eigen::MatrixXd::Random(n, r);
+    const Eigen::VectorXd d = (Eigen::VectorXd::Random(n).array() + 2.0) * 10.0;
+    const Eigen::MatrixXd Y = Eigen::MatrixXd::Random(r, n);
+    const Eigen::VectorXd g = Eigen::VectorXd::Random(n);
+    flextrack::detail::WoodburyFactor<double> w;
+    w.resize(n, r);
+    BOOST_REQUIRE(w.factor(d, L, Y));
+    Eigen::VectorXd x = g;
+    w.solveInPlace(x);
+    const Eigen::MatrixXd P = Eigen::MatrixXd(d.asDiagonal()) + L * Y;
+    const Eigen::VectorXd ref = P.partialPivLu().solve(g);
+    BOOST_TEST((x - ref).norm() <= 1e-12 * ref.norm(), "real r = " << r);
+    const Eigen::VectorXcd dc = d.cast<cd>() + cd(0, 1) * (d.reverse());
+    const Eigen::MatrixXcd Yc = Y.cast<cd>() + cd(0, 0.5) * Eigen::MatrixXd::Random(r, n).cast<cd>();
+    flextrack::detail::WoodburyFactor<cd> wc;
+    wc.resize(n, r);
+    BOOST_REQUIRE(wc.factor(dc, L, Yc));
+    Eigen::VectorXcd xc = g.cast<cd>();
+    wc.solveInPlace(xc);
+    const Eigen::MatrixXcd Pc = Eigen::MatrixXcd(dc.asDiagonal()) + L.cast<cd>() * Yc;
+    const Eigen::VectorXcd refc = Pc.partialPivLu().solve(g.cast<cd>());
+    BOOST_TEST((xc - refc).norm() <= 1e-12 * refc.norm(), "complex r = " << r);
+  }
+  // A singular capacitance is reported: diag(1) + u (-u^T / |u|^2) annihilates u.
+  const Eigen::VectorXd u = Eigen::VectorXd::Ones(n);
+  flextrack::detail::WoodburyFactor<double> s;
+  s.resize(n, 1);
+  BOOST_TEST(!s.factor(Eigen::VectorXd::Ones(n), Eigen::MatrixXd(u), Eigen::MatrixXd(-u.transpose() / n)));
+}
+
+// The low-rank path (the stages of Eq. 62 as diagonal + L Y, Woodbury iteration matrices)
+// against the dense one on the all-modes example 1 (n = 36 + vehicle, r = n_c + m2): the same
+// method, the same residuals, only the frozen iteration matrix differs, so the converged steps
+// agree to the iteration's tolerance (1e-13 of the run's scales per step, kIterationTol, over
+// 2000 steps: 1e-10 of the peak with margin for the iteration's different paths to it). And the
+// run reports which path it took.
+BOOST_AUTO_TEST_CASE(low_rank_and_dense_paths_agree) {
+  for (const char* type : {"gauss", "radau"}) {
+    const nlohmann::json opt = {{"type", type}, {"stages", 3}, {"steps", 2000}};
+    const flextrack::RunResult lr = example1AllModes(opt, true);
+    const flextrack::RunResult dense = example1AllModes(opt, false);
+    BOOST_TEST(lr.integrator.find("low-rank r=") != std::string::npos, lr.integrator);
+    BOOST_TEST(dense.integrator.find("low-rank") == std::string::npos, dense.integrator);
+    const double e = midspanError(lr, dense);
+    BOOST_TEST_MESSAGE(type << ": low-rank vs dense, midspan " << e << " of the peak; iterations "
+                            << lr.stats.iterations << " vs " << dense.stats.iterations);
+    BOOST_TEST(e < 1e-10);
+    BOOST_TEST(lr.stats.steps == dense.stats.steps);
+  }
 }

@@ -341,3 +341,54 @@ BOOST_AUTO_TEST_CASE(velocity_update_is_a_plastic_impulse_and_reports_its_loss) 
   BOOST_TEST(std::abs(loss - loss_full) < 1e-9 * loss_full);
   (void)fb;
 }
+
+// The diagonal-plus-low-rank form of Eq. (62) (evaluateLowRank, used by the collocation
+// integrators) against the dense matrices of evaluate(): diag(dX) + L Y_X = X for M0, C, K and
+// the same F, with every term on (Rayleigh damping of both bodies: dense Dcc, Dnc, Dnn and
+// K_alpha; accelerating motion: K_beta; a rail profile: its forces), in 2D and 3D, with the
+// vehicle's modes kept, at wheels on the approach, inside elements and on a node. The two
+// forms sum the same products in a different order: they agree to a few ulps of the largest
+// entry (1e-13 relative: ~450 eps). Control: a damping matrix projected on the modes is dense
+// and has no such form.
+BOOST_AUTO_TEST_CASE(low_rank_form_equals_the_dense_matrices) {
+  for (int dim : {2, 3}) {
+    ModelSpec spec = makeSpec(dim, false, 8);
+    spec.vehicle_modes = spec.vehicle.numDofs() - dim * static_cast<int>(spec.wheels.size());
+    auto ti = std::make_shared<TrackIrregularity>();
+    auto h = std::make_shared<RailProfile>(RailProfile::harmonics({{3e-3, 1.7, 0.4}}));
+    ti->rails.assign(spec.rails.size(), RailIrregularity{h, dim == 3 ? h : nullptr});
+    spec.irregularity = ti;
+    const ReducedModel model(spec);
+    BOOST_TEST(model.m2() > 0);
+    Workspace ws(model), wl(model);
+    ws.terms = wl.terms = model.modelTerms();
+    BOOST_TEST(ws.terms.k_alpha);
+    BOOST_TEST(ws.terms.vehicle_contact_damping);
+    BOOST_TEST(hasLowRankForm(model, ws.terms));
+    const int n = model.size(), r = lowRankOf(model);
+    BOOST_TEST(r == model.nc() + model.m2());
+    LowRankForm f;
+    f.resize(n, r);
+    for (double s : {-0.2, 0.35, 1.0, 2.2}) {
+      evaluate(model, ws, s, 3.0, -1.5, 0.2, +1);
+      evaluateLowRank(model, wl, s, 3.0, -1.5, 0.2, +1, f);
+      const auto check = [&](const Eigen::VectorXd& d, const Eigen::MatrixXd& Y, const Eigen::MatrixXd& X, const char* what) {
+        const Eigen::MatrixXd Xl = Eigen::MatrixXd(d.asDiagonal()) + f.L * Y;
+        const double e = (Xl - X).cwiseAbs().maxCoeff() / X.cwiseAbs().maxCoeff();
+        BOOST_TEST(e < 1e-13, what << " at s = " << s << " (dim " << dim << "): " << e);
+      };
+      check(f.dM, f.YM, ws.M0, "M0");
+      check(f.dC, f.YC, ws.C, "C");
+      check(f.dK, f.YK, ws.K, "K");
+      BOOST_TEST((f.F - ws.F).cwiseAbs().maxCoeff() <= 1e-13 * ws.F.cwiseAbs().maxCoeff());
+      BOOST_TEST((wl.B - ws.B).norm() == 0.0);
+    }
+  }
+  ModelSpec dense = makeSpec(2, false, 6);
+  dense.structure_damping.kind = DampingSpec::Kind::Matrix;
+  Eigen::SparseMatrix<double> dashpot(dense.structure.numDofs(), dense.structure.numDofs());
+  dashpot.insert(4, 4) = 50.0;  // one dashpot on the beam: phi_1^T D phi_1 couples the modes
+  dense.structure.D = dashpot;
+  const ReducedModel dm(dense);
+  BOOST_TEST(!hasLowRankForm(dm, dm.modelTerms()));
+}

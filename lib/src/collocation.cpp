@@ -33,14 +33,14 @@ double maxAbs(const Eigen::MatrixXd& x) { return x.size() ? x.cwiseAbs().maxCoef
 
 }  // namespace
 
-CollocationIntegrator::CollocationIntegrator(CollocationFamily family, int stages, double dt)
-    : tab_(makeCollocationTableau(family, stages)), dt_(dt) {}
+CollocationIntegrator::CollocationIntegrator(CollocationFamily family, int stages, double dt, bool low_rank)
+    : tab_(makeCollocationTableau(family, stages)), dt_(dt), allow_lr_(low_rank) {}
 
 std::string CollocationIntegrator::describe() const {
   const bool gauss = tab_.family == CollocationFamily::Gauss;
   return std::string(gauss ? "Gauss-Legendre" : "Radau IIA") + " collocation s=" + std::to_string(tab_.s) +
          " (order " + std::to_string(tab_.order()) + (gauss ? ", A-stable, symplectic" : ", L-stable") +
-         ") dt=" + formatDouble(dt_);
+         ") dt=" + formatDouble(dt_) + (lr_ ? ", low-rank r=" + std::to_string(r_) : std::string());
 }
 
 void CollocationIntegrator::requireInitialized(const char* what) const {
@@ -60,21 +60,43 @@ void CollocationIntegrator::initialize(SecondOrderSystem& system, double t0, con
   n_ = n;
   t_ = t0;
   const int s = tab_.s;
-  for (Eigen::VectorXd* x : {&d_, &v_, &a_, &d_new_, &v_new_, &g_, &w_, &F_, &rhs_}) x->setZero(n);
-  for (std::vector<Eigen::MatrixXd>* X : {&Ms_, &Cs_, &Ks_}) X->assign(s, Eigen::MatrixXd::Zero(n, n));
+  // The low-rank path when the system has the form and it is low enough to pay (r <= n / 3:
+  // then the O(n r^2) factor is below a ninth of the dense O(n^3)).
+  const int r = system.lowRank();
+  lr_ = allow_lr_ && r >= 0 && 3 * r <= n;
+  r_ = lr_ ? r : 0;
+  mid_ = 0;
+  for (int i = 1; i < s; ++i)
+    if (std::abs(tab_.c[i] - 0.5) < std::abs(tab_.c[mid_] - 0.5)) mid_ = i;
+  for (Eigen::VectorXd* x : {&d_, &v_, &a_, &d_new_, &v_new_, &g_, &w_, &F_, &rhs_, &dk_}) x->setZero(n);
+  const int nd = lr_ ? 0 : n;  // the dense matrices' size (none on the low-rank path)
+  for (std::vector<Eigen::MatrixXd>* X : {&Ms_, &Cs_, &Ks_}) X->assign(lr_ ? 0 : s, Eigen::MatrixXd::Zero(nd, nd));
   for (Eigen::MatrixXd* X : {&Fs_, &A_, &V_, &D_, &R_, &dA_, &A_guess_, &A_prev_}) X->setZero(n, s);
-  for (Eigen::MatrixXd* X : {&Mf_, &Cf_, &Kf_, &P_, &M_, &C_, &K_}) X->setZero(n, n);
-  Pc_.setZero(n, n);
+  for (Eigen::MatrixXd* X : {&Mf_, &Cf_, &Kf_, &P_, &M_, &C_, &K_}) X->setZero(nd, nd);
+  Pc_.setZero(nd, nd);
   gc_.setZero(n);
   wc_.setZero(n);
+  dkc_.setZero(n);
+  zr_.setZero(r_);
+  Yk_.setZero(r_, n);
+  Ykc_.setZero(r_, n);
+  forms_.assign(lr_ ? s : 0, LowRankForm{});
+  for (LowRankForm& f : forms_) f.resize(n, r_);
+  form_t_ = LowRankForm{};
+  if (lr_) form_t_.resize(n, r_);
+  wb_M_.resize(lr_ ? n : 0, r_);
   int n_real = 0, n_complex = 0;
   for (int k : tab_.solved) (tab_.partner[k] == k ? n_real : n_complex)++;
   for (Factors& f : factors_) {
     f = Factors{};
-    f.real.assign(n_real, Eigen::PartialPivLU<Eigen::MatrixXd>(n));
-    f.complex.assign(n_complex, Eigen::PartialPivLU<Eigen::MatrixXcd>(n));
+    f.real.assign(lr_ ? 0 : n_real, Eigen::PartialPivLU<Eigen::MatrixXd>(n));
+    f.complex.assign(lr_ ? 0 : n_complex, Eigen::PartialPivLU<Eigen::MatrixXcd>(n));
+    f.real_lr.assign(lr_ ? n_real : 0, WoodburyFactor<double>{});
+    f.complex_lr.assign(lr_ ? n_complex : 0, WoodburyFactor<cd>{});
+    for (auto& w : f.real_lr) w.resize(n, r_);
+    for (auto& w : f.complex_lr) w.resize(n, r_);
   }
-  ldlt_M_ = Eigen::LDLT<Eigen::MatrixXd>(n);
+  ldlt_M_ = Eigen::LDLT<Eigen::MatrixXd>(nd);
   stats_ = IntegratorStats{};
   have_prev_ = false;
   d_ = d0;
@@ -109,6 +131,25 @@ void CollocationIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorX
 }
 
 bool CollocationIntegrator::eomAcceleration() {
+  if (lr_) {
+    // M a = F - C v - K d with M = diag(dM) + L Y_M by Woodbury; M is positive definite only if
+    // det M = prod(dM) det(I + Y_M D^-1 L) > 0 (the dense path's LDLT test, in its weaker form).
+    LowRankForm& f = form_t_;
+    system_->evaluateLowRank(t_, f);
+    ++stats_.evaluations;
+    ++stats_.factorizations;
+    if (!(f.dM.array() > 0).all() || !wb_M_.factor(f.dM, f.L, f.YM) || !(wb_M_.capacitanceDeterminant() > 0)) {
+      a_.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return false;
+    }
+    rhs_ = f.F - f.dC.cwiseProduct(v_) - f.dK.cwiseProduct(d_);
+    zr_.noalias() = f.YC * v_;
+    zr_.noalias() += f.YK * d_;
+    rhs_.noalias() -= f.L * zr_;
+    wb_M_.solveInPlace(rhs_);
+    a_ = rhs_;
+    return a_.allFinite();
+  }
   system_->evaluate(t_, M_, C_, K_, F_);
   ++stats_.evaluations;
   ldlt_M_.compute(M_);
@@ -124,7 +165,38 @@ bool CollocationIntegrator::eomAcceleration() {
   return a_.allFinite();
 }
 
+bool CollocationIntegrator::factorizeLowRank(Factors& f, double h) {
+  // The mid stage's diag(dM + x dC + x^2 dK) + L (Y_M + x Y_C + x^2 Y_K) for each eigenvalue
+  // x = h lambda_k of the collocation matrix.
+  const LowRankForm& m = forms_[mid_];
+  bool ok = true;
+  int r = 0, c = 0;
+  for (int k : tab_.solved) {
+    const cd hl = h * tab_.lambda[k];
+    if (tab_.partner[k] == k) {
+      const double x = hl.real();
+      dk_ = m.dM + x * m.dC + (x * x) * m.dK;
+      Yk_ = m.YM + x * m.YC + (x * x) * m.YK;
+      ok = f.real_lr[r++].factor(dk_, m.L, Yk_) && ok;
+    } else {
+      dkc_ = m.dM.cast<cd>() + hl * m.dC.cast<cd>() + (hl * hl) * m.dK.cast<cd>();
+      Ykc_ = m.YM.cast<cd>() + hl * m.YC.cast<cd>() + (hl * hl) * m.YK.cast<cd>();
+      ok = f.complex_lr[c++].factor(dkc_, m.L, Ykc_) && ok;
+    }
+    ++stats_.factorizations;
+  }
+  f.h = h;
+  f.valid = true;
+  f.stale = false;
+  return ok;
+}
+
 void CollocationIntegrator::factorize(Factors& f, double h) {
+  // A singular low-rank factor gives a non-finite change: the iteration reports Failed.
+  if (lr_) {
+    factorizeLowRank(f, h);
+    return;
+  }
   // The frozen matrices: the b-weighted averages of the stage matrices (sum b = 1).
   Mf_ = tab_.b[0] * Ms_[0];
   Cf_ = tab_.b[0] * Cs_[0];
@@ -181,11 +253,25 @@ void CollocationIntegrator::residualAndStages(double h) {
       V_.col(i) += (h * tab_.a(i, j)) * A_.col(j);
       D_.col(i) += (h * h * tab_.a2(i, j)) * A_.col(j);
     }
+    if (lr_) {
+      residualLowRank(i);
+      continue;
+    }
     R_.col(i) = Fs_.col(i);
     R_.col(i).noalias() -= Ms_[i] * A_.col(i);
     R_.col(i).noalias() -= Cs_[i] * V_.col(i);
     R_.col(i).noalias() -= Ks_[i] * D_.col(i);
   }
+}
+
+void CollocationIntegrator::residualLowRank(int i) {
+  // R_i = F_i - dM A_i - dC V_i - dK D_i - L_i (Y_M A_i + Y_C V_i + Y_K D_i): O(n r).
+  const LowRankForm& f = forms_[i];
+  R_.col(i) = f.F - f.dM.cwiseProduct(A_.col(i)) - f.dC.cwiseProduct(V_.col(i)) - f.dK.cwiseProduct(D_.col(i));
+  zr_.noalias() = f.YM * A_.col(i);
+  zr_.noalias() += f.YC * V_.col(i);
+  zr_.noalias() += f.YK * D_.col(i);
+  R_.col(i).noalias() -= f.L * zr_;
 }
 
 CollocationIntegrator::Outcome CollocationIntegrator::iterate(Factors& f, double h) {
@@ -202,12 +288,22 @@ CollocationIntegrator::Outcome CollocationIntegrator::iterate(Factors& f, double
       if (tab_.partner[k] == k) {
         g_.setZero();
         for (int i = 0; i < s; ++i) g_ += tab_.Tinv(k, i).real() * R_.col(i);
-        w_ = f.real[r++].solve(g_);
+        if (lr_) {
+          f.real_lr[r++].solveInPlace(g_);
+          w_ = g_;
+        } else {
+          w_ = f.real[r++].solve(g_);
+        }
         for (int i = 0; i < s; ++i) dA_.col(i) += tab_.T(i, k).real() * w_;
       } else {
         gc_.setZero();
         for (int i = 0; i < s; ++i) gc_ += tab_.Tinv(k, i) * R_.col(i).cast<cd>();
-        wc_ = f.complex[c++].solve(gc_);
+        if (lr_) {
+          f.complex_lr[c++].solveInPlace(gc_);
+          wc_ = gc_;
+        } else {
+          wc_ = f.complex[c++].solve(gc_);
+        }
         // The partner's solution is the conjugate: the pair adds 2 Re(T_ik w_k).
         for (int i = 0; i < s; ++i) dA_.col(i) += 2.0 * (tab_.T(i, k) * wc_).real();
       }
@@ -256,13 +352,20 @@ void CollocationIntegrator::initialGuess(double h) {
   }
 }
 
+void CollocationIntegrator::evaluateStages(double h, double t_next) {
+  for (int i = 0; i < tab_.s; ++i) {
+    const double ti = tab_.c[i] == 1.0 ? t_next : t_ + tab_.c[i] * h;
+    if (lr_)
+      system_->evaluateLowRank(ti, forms_[i]);
+    else
+      system_->evaluate(ti, Ms_[i], Cs_[i], Ks_[i], Fs_.col(i));
+  }
+  stats_.evaluations += tab_.s;
+}
+
 bool CollocationIntegrator::step(double h, double t_next) {
   const int s = tab_.s;
-  for (int i = 0; i < s; ++i) {
-    const double ti = tab_.c[i] == 1.0 ? t_next : t_ + tab_.c[i] * h;
-    system_->evaluate(ti, Ms_[i], Cs_[i], Ks_[i], Fs_.col(i));
-  }
-  stats_.evaluations += s;
+  evaluateStages(h, t_next);
   initialGuess(h);
   A_guess_ = A_;
   bool refactored = false;

@@ -12,6 +12,7 @@
 
 #include "collocation_tableau.hpp"
 #include "flextrack/integrator.hpp"
+#include "woodbury.hpp"
 
 namespace flextrack::detail {
 
@@ -39,14 +40,28 @@ namespace flextrack::detail {
 ///
 /// advanceTo(t) splits [t(), t] into equal steps no longer than dt (so one advance uses one
 /// step size); a step whose iteration does not converge even with fresh factors is taken as two
-/// halves (recursively, at most 8 times; counted in IntegratorStats::rejected). a() is the acceleration from the equation of motion at t(): one extra evaluation
+/// halves (recursively, at most 8 times; counted in IntegratorStats::rejected).
+///
+/// Low-rank path: when the system has a LowRankForm of rank r <= n / 3 (Eq. 62 in modal
+/// coordinates: r = n_c + m2) and IntegratorOptions::low_rank is set, the stages are evaluated
+/// in that form, the residuals cost O(n r) (diagonals times the stages plus L (Y_M A + Y_C V +
+/// Y_K D)), and the iteration matrices are those of the stage nearest the step's middle,
+/// diag(dM + x dC + x^2 dK) + L (Y_M + x Y_C + x^2 Y_K), solved by Woodbury (woodbury.hpp):
+/// O(n r^2) to factor, O(n r) to solve, where the dense path spends O(n^3) and O(n^2). The
+/// residuals are the true ones either way, so the converged stages are the same to the
+/// iteration's tolerance; only the iteration matrix differs (one stage's instead of the
+/// b-average, an O(h) difference that the simplified Newton iteration absorbs).
+///
+/// a() is the acceleration from the equation of motion at t(): one extra evaluation
 /// and an LDLT of M at the end of each advanceTo (Radau IIA's last stage satisfies it only to
 /// the iteration's tolerance). Every buffer is sized in initialize(): a step
 /// does not allocate.
 class CollocationIntegrator final : public Integrator {
  public:
   /// @param family Gauss or Radau IIA; @param stages 1..5; @param dt the largest step [s] > 0.
-  CollocationIntegrator(CollocationFamily family, int stages, double dt);
+  CollocationIntegrator(CollocationFamily family, int stages, double dt, bool low_rank = true);
+  /// true after initialize() when the steps use the system's LowRankForm.
+  bool lowRankPath() const { return lr_; }
 
   void initialize(SecondOrderSystem& system, double t0, const Eigen::VectorXd& d0,
                   const Eigen::VectorXd& v0) override;
@@ -75,6 +90,8 @@ class CollocationIntegrator final : public Integrator {
     long used = 0;       // step counter at the last use (least recently used is replaced)
     std::vector<Eigen::PartialPivLU<Eigen::MatrixXd>> real;     // per real eigenvalue
     std::vector<Eigen::PartialPivLU<Eigen::MatrixXcd>> complex;  // per conjugate pair
+    std::vector<WoodburyFactor<double>> real_lr;                  // the same, low-rank path
+    std::vector<WoodburyFactor<std::complex<double>>> complex_lr;
   };
   enum class Outcome { Converged, Slow, Failed };
 
@@ -85,6 +102,10 @@ class CollocationIntegrator final : public Integrator {
   /// refactorized from the stage matrices of the current step.
   Factors& factorsFor(double h, bool& refactored);
   void factorize(Factors& f, double h);
+  bool factorizeLowRank(Factors& f, double h);
+  /// The system at the step's stages (dense matrices or low-rank forms).
+  void evaluateStages(double h, double t_next);
+  void residualLowRank(int i);
   /// The simplified Newton iteration from the guess in A_; sets contraction_.
   Outcome iterate(Factors& f, double h);
   void residualAndStages(double h);
@@ -95,6 +116,18 @@ class CollocationIntegrator final : public Integrator {
 
   CollocationTableau tab_;
   double dt_;
+  bool allow_lr_ = true;
+  bool lr_ = false;           // the low-rank path is in use
+  int r_ = 0;                 // its rank
+  int mid_ = 0;               // the stage whose form builds the iteration matrices
+  std::vector<LowRankForm> forms_;  // per stage (low-rank path)
+  LowRankForm form_t_;        // at t() for a()
+  WoodburyFactor<double> wb_M_;  // M at t() (low-rank a())
+  Eigen::VectorXd zr_;        // r scratch
+  Eigen::VectorXd dk_;        // n scratch: a diagonal of an iteration matrix
+  Eigen::VectorXcd dkc_;
+  Eigen::MatrixXd Yk_;        // r x n scratch
+  Eigen::MatrixXcd Ykc_;
   SecondOrderSystem* system_ = nullptr;
   int n_ = 0;
   double t_ = 0;

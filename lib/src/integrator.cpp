@@ -67,6 +67,17 @@ const char* form(const IntegratorOptions& o) {
 
 }  // namespace
 
+void LowRankForm::resize(int n, int r) {
+  for (Eigen::VectorXd* x : {&dM, &dC, &dK, &F}) x->setZero(n);
+  L.setZero(n, r);
+  for (Eigen::MatrixXd* Y : {&YM, &YC, &YK}) Y->setZero(r, n);
+}
+
+void SecondOrderSystem::evaluateLowRank(double, LowRankForm&) {
+  throw std::logic_error("SecondOrderSystem::evaluateLowRank: this system has no low-rank form (lowRank() = " +
+                         std::to_string(lowRank()) + ")");
+}
+
 std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
   // dt is the step of the fixed-step methods and the first trial step of the adaptive ones.
   require(std::isfinite(o.dt) && o.dt > 0, "dt", o.dt, "a finite step > 0 [s]");
@@ -113,7 +124,7 @@ std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
       require(o.stages >= 1 && o.stages <= 5, "stages", o.stages, "a whole number in 1..5");
       return std::make_unique<detail::CollocationIntegrator>(
           o.kind == IntegratorKind::Gauss ? detail::CollocationFamily::Gauss : detail::CollocationFamily::Radau,
-          o.stages, o.dt);
+          o.stages, o.dt, o.low_rank);
     }
   }
   throw std::invalid_argument("makeIntegrator: IntegratorOptions::kind = " +

@@ -9,6 +9,7 @@
 #include "flextrack/progress.hpp"
 #include "flextrack/rigid_body.hpp"
 
+#include "reduced_model_detail.hpp"
 #include "small_dense.hpp"
 
 namespace flextrack {
@@ -617,12 +618,16 @@ void evaluateProfileForces(const ReducedModel& model, Workspace& ws, double s_do
 
 void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t,
               int side) {
-  const int m1 = model.m1(), m2 = model.m2();
-  const TermSet& on = ws.terms;
   evaluateContact(model, ws, s, side);
   ws.s_dot = s_dot;
   ws.s_ddot = s_ddot;
   evaluateBlocks(model, ws, s_dot, s_ddot);
+  detail::evaluateLoad(model, ws, s, s_dot, s_ddot, t);
+}
+
+void detail::evaluateLoad(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t) {
+  const int m1 = model.m1(), m2 = model.m2();
+  const TermSet& on = ws.terms;
   const Eigen::MatrixXd& B = ws.B;
   const bool accel = s_ddot != 0.0;
   auto F1 = ws.F.head(m1);

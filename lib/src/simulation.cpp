@@ -123,6 +123,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run, const std::vec
 
   detail::Stepper stepper(model, run, res.terms, *integ, all, res);
   stepper.run();
+  res.integrator = integ->describe();  // as initialized (the collocation's low-rank path shows)
   res.stats = integ->stats();
   for (RunObserver* o : all) o->finish(res);
   return res;

@@ -16,11 +16,10 @@ namespace flextrack::detail {
 ReducedSystem::ReducedSystem(const ReducedModel& model, const MotionProfile& motion, const TermSet& terms)
     : model_(model), motion_(motion), ws_(model) {
   ws_.terms = terms;
+  if (hasLowRankForm(model, terms)) low_rank_ = lowRankOf(model);
 }
 
-void ReducedSystem::evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C,
-                             Eigen::Ref<Eigen::MatrixXd> K, Eigen::Ref<Eigen::VectorXd> F) {
-  const double s = motion_.s(t);
+bool ReducedSystem::onTrack(double t, double s) {
   for (int k = 0; k < model_.contact().numWheels(); ++k) {
     if (model_.contact().zone(k, s) == TrackZone::Beyond) {
       if (error.empty()) {
@@ -28,20 +27,44 @@ void ReducedSystem::evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref
         os << "wheel " << k << " is beyond all track at t = " << t << " s (s = " << s << " m)";
         error = os.str();
       }
-      const double nan = std::numeric_limits<double>::quiet_NaN();
-      M.setConstant(nan);
-      C.setConstant(nan);
-      K.setConstant(nan);
-      F.setConstant(nan);
-      return;
+      return false;
     }
   }
-  const double sdd = t == left_limit_at ? motion_.sDdot(t - 1e-12 * (1 + std::abs(t))) : motion_.sDdot(t);
-  flextrack::evaluate(model_, ws_, s, motion_.sDot(t), sdd, t, side);
+  return true;
+}
+
+double ReducedSystem::sDdot(double t) const {
+  return t == left_limit_at ? motion_.sDdot(t - 1e-12 * (1 + std::abs(t))) : motion_.sDdot(t);
+}
+
+void ReducedSystem::evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C,
+                             Eigen::Ref<Eigen::MatrixXd> K, Eigen::Ref<Eigen::VectorXd> F) {
+  const double s = motion_.s(t);
+  if (!onTrack(t, s)) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    M.setConstant(nan);
+    C.setConstant(nan);
+    K.setConstant(nan);
+    F.setConstant(nan);
+    return;
+  }
+  flextrack::evaluate(model_, ws_, s, motion_.sDot(t), sDdot(t), t, side);
   M = ws_.M0;
   C = ws_.C;
   K = ws_.K;
   F = ws_.F;
+}
+
+void ReducedSystem::evaluateLowRank(double t, LowRankForm& form) {
+  if (low_rank_ < 0) SecondOrderSystem::evaluateLowRank(t, form);  // throws
+  const double s = motion_.s(t);
+  if (!onTrack(t, s)) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (Eigen::VectorXd* x : {&form.dM, &form.dC, &form.dK, &form.F}) x->setConstant(nan);
+    for (Eigen::MatrixXd* X : {&form.L, &form.YM, &form.YC, &form.YK}) X->setConstant(nan);
+    return;
+  }
+  flextrack::evaluateLowRank(model_, ws_, s, motion_.sDot(t), sDdot(t), t, side, form);
 }
 
 Stepper::Stepper(const ReducedModel& model, const RunSpec& run, const TermSet& terms, Integrator& integ,

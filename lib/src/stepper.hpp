@@ -26,6 +26,9 @@ class ReducedSystem final : public SecondOrderSystem {
   int size() const override { return model_.size(); }
   void evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C, Eigen::Ref<Eigen::MatrixXd> K,
                 Eigen::Ref<Eigen::VectorXd> F) override;
+  /// n_c + m2 when the model has the low-rank form (hasLowRankForm), else -1.
+  int lowRank() const override { return low_rank_; }
+  void evaluateLowRank(double t, LowRankForm& form) override;
   int side = +1;  ///< one-sided limits: +1 the element ahead of a boundary, -1 behind
   /// At a motion breakpoint reached from the left, s'' takes its left limit (the step that
   /// ends there belongs to the phase before it).
@@ -36,6 +39,11 @@ class ReducedSystem final : public SecondOrderSystem {
   const ReducedModel& model_;
   const MotionProfile& motion_;
   Workspace ws_;
+  int low_rank_ = -1;
+  /// false (error set) when a wheel is beyond all track at s.
+  bool onTrack(double t, double s);
+  /// s'' at t (its left limit at left_limit_at).
+  double sDdot(double t) const;
 };
 
 /// One run's walk. The constructor makes the columns (the observers' addColumns and begin)

@@ -317,6 +317,31 @@ BOOST_AUTO_TEST_CASE(the_run_walk_with_envelope_and_balances_does_not_allocate) 
   BOOST_TEST(control.during >= 201);
 }
 
+// The collocation integrators on the reduced model take its low-rank form (evaluateLowRank,
+// Woodbury iteration matrices): that walk does not allocate either. Same run as above, with
+// 20 modes (the path needs n >= 3 r, r = n_c = 4).
+BOOST_AUTO_TEST_CASE(the_low_rank_collocation_walk_does_not_allocate) {
+  ModelSpec spec = scene();
+  spec.structure_modes = 20;
+  const ReducedModel model(spec);
+  for (IntegratorKind kind : {IntegratorKind::Gauss, IntegratorKind::Radau}) {
+    RunSpec run;
+    run.motion = makeConstantSpeed(0.05, 0.1);
+    run.integrator.kind = kind;
+    run.integrator.stages = 3;
+    run.integrator.dt = 1e-3;
+    run.output_dt = 5e-3;
+    run.t_end = 1.0;
+    EnvelopeRecorder env;
+    CountDuringRun guard(run.t_end);
+    const RunResult r = simulate(model, run, {&env, &guard});
+    BOOST_TEST(r.ok);
+    BOOST_TEST(r.integrator.find("low-rank") != std::string::npos, r.integrator);
+    BOOST_TEST(guard.during == 0);
+    BOOST_TEST(r.stats.steps >= 1000);
+  }
+}
+
 // With a track irregularity (a 2001-point table on the rail, Rayleigh vehicle damping so that
 // s' K~_alpha r_s is on too): the profile lookups at the wheels, the profile's forces in
 // evaluate() and its terms in recover() and the run walk do not allocate either.

@@ -10,6 +10,21 @@
 
 namespace flextrack {
 
+/// A system's matrices as a diagonal plus a low-rank part with one left factor L:
+///   X(t) = diag(dX(t)) + L(t) Y_X(t)   for X = M, C, K   (L: n x r, Y_X: r x n, r << n).
+/// Eq. (62) has this form in the structure's modal coordinates (the modes diagonalise the
+/// structure, the wheels couple them through the n_c rows of B(s)): the integrators that can
+/// use it (collocation) then spend O(n r) a stage instead of O(n^2), and O(n r^2) instead of
+/// O(n^3) a factorization (Woodbury). The dense matrices are diag(dX) + L Y_X.
+struct LowRankForm {
+  Eigen::VectorXd dM, dC, dK;  ///< n: the diagonals
+  Eigen::MatrixXd L;           ///< n x r: the shared left factor
+  Eigen::MatrixXd YM, YC, YK;  ///< r x n
+  Eigen::VectorXd F;           ///< n: the load
+  /// Size every member (zeros).
+  void resize(int n, int r);
+};
+
 /// The system being integrated. evaluate() must not allocate (it runs per step).
 class SecondOrderSystem {
  public:
@@ -19,6 +34,13 @@ class SecondOrderSystem {
   /// Fill M, C, K (n x n) and F (n) at time t [s]. M is symmetric positive definite.
   virtual void evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C,
                         Eigen::Ref<Eigen::MatrixXd> K, Eigen::Ref<Eigen::VectorXd> F) = 0;
+  /// The rank r of the system's LowRankForm, or -1 when it has none (the default). Constant
+  /// over a run.
+  virtual int lowRank() const { return -1; }
+  /// Fill `form` (sized by the caller: form.resize(size(), lowRank())) at time t; the same
+  /// system as evaluate(t) gives, to round-off. Must not allocate. The default throws
+  /// std::logic_error (a system with lowRank() >= 0 overrides it).
+  virtual void evaluateLowRank(double t, LowRankForm& form);
 };
 
 /// Outcome of one advance: ok, or why not (the caller stops and reports; the state is the
@@ -57,6 +79,10 @@ struct IntegratorOptions {
   double atol = 1e-10;       ///< adaptive absolute tolerance
   long max_steps = 100000000;  ///< adaptive: per advanceTo call
   int stages = 3;            ///< Gauss / Radau: stages s in 1..5 (order 2s / 2s-1)
+  /// Gauss / Radau: use the system's LowRankForm when it has one of rank r <= n / 3 (else the
+  /// dense matrices). false: always the dense ones (the reference the low-rank path is tested
+  /// against).
+  bool low_rank = true;
   /// Generalized-alpha/Newmark with a time-varying M. false: the force-interpolated form
   /// (1-alpha_m)(M a)_{n+1} + alpha_m (M a)_n + (1-alpha_f) R_{n+1} + alpha_f R_n = 0, which is
   /// only first order when M varies and alpha_m != alpha_f. true: the form of Arnold & Bruls
