@@ -285,17 +285,25 @@ class CountDuringRun final : public RunObserver {
   double t_end_;
 };
 
+// The walk tests' run: 1 s at 0.1 m/s from s = 0.05 m, dt 1e-3, a row every 5 ms.
+RunSpec walkRun(IntegratorKind kind) {
+  RunSpec run;
+  run.motion = makeConstantSpeed(0.05, 0.1);
+  run.integrator.kind = kind;
+  run.integrator.stages = 3;
+  run.integrator.dt = 1e-3;
+  run.output_dt = 5e-3;
+  run.t_end = 1.0;
+  return run;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(the_run_walk_with_envelope_and_balances_does_not_allocate) {
   // No switch point in the run (a velocity update factorises M0 and may allocate): the wheels
   // at 1.05 and 2.05 m move 0.1 m, between the stations 1 and 1.333, 2 and 2.333 m.
   const ReducedModel model(scene());
-  RunSpec run;
-  run.motion = makeConstantSpeed(0.05, 0.1);
-  run.integrator.dt = 1e-3;
-  run.output_dt = 5e-3;
-  run.t_end = 1.0;
+  RunSpec run = walkRun(IntegratorKind::GeneralizedAlpha);
   run.momentum = true;
   Probe mid;
   mid.kind = Probe::Kind::RailPoint;
@@ -325,13 +333,7 @@ BOOST_AUTO_TEST_CASE(the_low_rank_collocation_walk_does_not_allocate) {
   spec.structure_modes = 20;
   const ReducedModel model(spec);
   for (IntegratorKind kind : {IntegratorKind::Gauss, IntegratorKind::Radau}) {
-    RunSpec run;
-    run.motion = makeConstantSpeed(0.05, 0.1);
-    run.integrator.kind = kind;
-    run.integrator.stages = 3;
-    run.integrator.dt = 1e-3;
-    run.output_dt = 5e-3;
-    run.t_end = 1.0;
+    const RunSpec run = walkRun(kind);
     EnvelopeRecorder env;
     CountDuringRun guard(run.t_end);
     const RunResult r = simulate(model, run, {&env, &guard});
@@ -365,11 +367,7 @@ BOOST_AUTO_TEST_CASE(the_track_irregularity_does_not_allocate_per_step) {
     BOOST_TEST(evaluateRecoverAllocations(model, ws, rec, {0.3, 2.5, 7.7, 0.31}) == 0);
     BOOST_TEST(ws.r.norm() > 0);
   }
-  RunSpec run;
-  run.motion = makeConstantSpeed(0.05, 0.1);
-  run.integrator.dt = 1e-3;
-  run.output_dt = 5e-3;
-  run.t_end = 1.0;
+  const RunSpec run = walkRun(IntegratorKind::GeneralizedAlpha);
   EnvelopeRecorder env;
   CountDuringRun guard(run.t_end);
   const RunResult r = simulate(model, run, {&env, &guard});
