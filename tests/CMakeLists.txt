@@ -9,10 +9,19 @@ if(FLEXTRACK_TEST_COMMON)
 endif()
 
 # Every tests/*_test.cpp is one Boost.Test executable and one ctest test.
+# FLEXTRACK_TEST_COMPILE_OPTIONS: extra flags for those test programs' own sources (not the
+# library, not tests/common). The sanitizer stage (tools/sanitize.sh) gives them
+# -fno-sanitize=undefined: the library and tests/common keep ASan and UBSan, the test sources
+# keep ASan; UBSan's checks cost a quarter of a test source's build (clang 14 -O1: 34.4 s with
+# both, 26.2 s with ASan only, scene_test.cpp). (-O0 instead was tried: 15 s a source, but the
+# test programs' unoptimised copies of the Eigen templates they share with the library are the
+# ones the linker keeps, and the sanitizer tests took 570 s instead of 175.)
+set(FLEXTRACK_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the tests/*_test.cpp programs")
 file(GLOB FLEXTRACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${FLEXTRACK_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${FLEXTRACK_TEST_COMPILE_OPTIONS})
   target_link_libraries(${name} PRIVATE flextrack Boost::unit_test_framework GSL::gsl nlohmann_json::nlohmann_json)
   if(TARGET flextrack_test_common)
     target_link_libraries(${name} PRIVATE flextrack_test_common)

@@ -23,9 +23,13 @@ export LDFLAGS="-fsanitize=address,undefined"
 # "<unknown module>" frames that no suppression can name (CI at dac8a0c: study_test failed on
 # 7 such leaks, none in flextrack's code). The sweep's rank-independent code (plan, shards,
 # merge) still runs here, in study_test's other cases.
+# The test programs' own sources are built without UBSan (FLEXTRACK_TEST_COMPILE_OPTIONS,
+# tests/CMakeLists.txt): it is a quarter of their build time; the library, tests/common and the
+# CLI keep both sanitizers, the test sources keep ASan.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 $dbg" -DFLEXTRACK_BUILD_VALIDATION=OFF \
-  -DFLEXTRACK_BUILD_BENCHMARKS=OFF -DFLEXTRACK_NOMALLOC_TEST=OFF -DFLEXTRACK_WITH_MPI=OFF
+  -DFLEXTRACK_BUILD_BENCHMARKS=OFF -DFLEXTRACK_NOMALLOC_TEST=OFF -DFLEXTRACK_WITH_MPI=OFF \
+  -DFLEXTRACK_TEST_COMPILE_OPTIONS=-fno-sanitize=undefined
 cmake --build build-asan -j2
 # detect_leaks: LeakSanitizer needs ptrace, which some containers forbid; keep it on where it works.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1}
