@@ -1,5 +1,5 @@
 #pragma once
-// Private header: the pieces of evaluate() (reduced_model.cpp) that the low-rank form of
+// Private header: the pieces of evaluate() (reduced_model_eval.cpp) that the low-rank form of
 // Eq. (62) (reduced_model_lowrank.cpp) shares with it.
 
 #include "flextrack/reduced_model.hpp"

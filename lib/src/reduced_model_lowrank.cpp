@@ -1,5 +1,5 @@
 // Eq. (62) in its diagonal-plus-low-rank form (reduced_model.hpp, evaluateLowRank): the same
-// terms as evaluateBlocks (reduced_model.cpp), kept as the wheels' n_c rows and the vehicle's
+// terms as evaluateBlocks (reduced_model_eval.cpp), kept as the wheels' n_c rows and the vehicle's
 // m2 rows instead of being multiplied out into n x n matrices.
 
 #include "flextrack/reduced_model.hpp"
