@@ -165,11 +165,12 @@ bool CollocationIntegrator::eomAcceleration() {
   return a_.allFinite();
 }
 
-bool CollocationIntegrator::factorizeLowRank(Factors& f, double h) {
+void CollocationIntegrator::factorizeLowRank(Factors& f, double h) {
   // The mid stage's diag(dM + x dC + x^2 dK) + L (Y_M + x Y_C + x^2 Y_K) for each eigenvalue
   // x = h lambda_k of the collocation matrix.
+  // A singular factor (WoodburyFactor::factor false) is not acted on here: its solves give a
+  // change that does not converge or is not finite, and the step is halved or fails.
   const LowRankForm& m = forms_[mid_];
-  bool ok = true;
   int r = 0, c = 0;
   for (int k : tab_.solved) {
     const cd hl = h * tab_.lambda[k];
@@ -177,22 +178,20 @@ bool CollocationIntegrator::factorizeLowRank(Factors& f, double h) {
       const double x = hl.real();
       dk_ = m.dM + x * m.dC + (x * x) * m.dK;
       Yk_ = m.YM + x * m.YC + (x * x) * m.YK;
-      ok = f.real_lr[r++].factor(dk_, m.L, Yk_) && ok;
+      f.real_lr[r++].factor(dk_, m.L, Yk_);
     } else {
       dkc_ = m.dM.cast<cd>() + hl * m.dC.cast<cd>() + (hl * hl) * m.dK.cast<cd>();
       Ykc_ = m.YM.cast<cd>() + hl * m.YC.cast<cd>() + (hl * hl) * m.YK.cast<cd>();
-      ok = f.complex_lr[c++].factor(dkc_, m.L, Ykc_) && ok;
+      f.complex_lr[c++].factor(dkc_, m.L, Ykc_);
     }
     ++stats_.factorizations;
   }
   f.h = h;
   f.valid = true;
   f.stale = false;
-  return ok;
 }
 
 void CollocationIntegrator::factorize(Factors& f, double h) {
-  // A singular low-rank factor gives a non-finite change: the iteration reports Failed.
   if (lr_) {
     factorizeLowRank(f, h);
     return;

@@ -102,7 +102,7 @@ class CollocationIntegrator final : public Integrator {
   /// refactorized from the stage matrices of the current step.
   Factors& factorsFor(double h, bool& refactored);
   void factorize(Factors& f, double h);
-  bool factorizeLowRank(Factors& f, double h);
+  void factorizeLowRank(Factors& f, double h);
   /// The system at the step's stages (dense matrices or low-rank forms).
   void evaluateStages(double h, double t_next);
   void residualLowRank(int i);
