@@ -210,3 +210,60 @@ BOOST_AUTO_TEST_CASE(a_shared_static_stiffness_is_factorised_once_and_gives_the_
   }
   BOOST_TEST(shared->factorisations() == 1);
 }
+
+namespace {
+
+/// Paper Example 1's beam (l = 20 m, rho l = 20,000 kg, EI = 2.1e9 N m^2, 40 elements) with
+/// `modes` transverse modes kept and 2 % modal damping, crossed by one wheel at alpha = 0.02,
+/// mu = 0.01 (a quasi-static crossing of a light vehicle), gravity on the beam and the wheel,
+/// from the static equilibrium under self weight; every step is an output row.
+std::string quasiStaticScene(int modes) {
+  return R"({
+  "structure": {"type": "beam", "dim": 2, "length": 20.0, "elements": 40, "E": 2.1e11, "A": 0.1,
+                "I": 0.01, "mass_per_length": 1000.0, "mass": "consistent", "ends": "pinned-pinned",
+                "modes": {"count": )" +
+         std::to_string(modes) + R"(, "kind": "transverse"}, "damping": {"modal_ratio": 0.02}},
+  "nondimensional": {"alpha": 0.02, "mu": 0.01, "gamma": 0.0},
+  "vehicle": {"type": "wheels", "count": 1},
+  "rails": [{"along": "beam"}],
+  "motion": {"type": "constant_speed", "s0": 0.0},
+  "loads": {"gravity": [0.0, -9.81]},
+  "initial": {"type": "static"},
+  "integrator": {"type": "generalized_alpha", "steps": 4000, "rho_inf": 0.9},
+  "time": {"start": 0.0, "end": "exit"},
+  "output": {"probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
+})";
+}
+
+}  // namespace
+
+// The DAF with few modes kept is the one with many, less the share of the vehicle's static
+// response the few miss. 3 transverse modes of the 20 m beam against 40: the 3-mode run starts
+// from (and deflects about) its own truncated self-weight sag, so its DAF must be measured from
+// that sag. The full FE sag is 0.625 / mu = 62.5 times the vehicle's static deflection here,
+// and the 3 modes miss 5e-6 of it (the odd bending terms j >= 5 of the sag's sine series,
+// (4 q l^4 / (pi^5 EI)) sum j^-5): taken from the full FE sag the DAF drops by ~1.7 %.
+//
+// Check: DAF_3 = (1 - r_3) DAF_40, with r_3 = |reduced - envelope| / |envelope| the summary's
+// static share the 3 modes miss of the vehicle's load (~2.3e-3: 1 - (1 + 3^-4) 96 / pi^4 for
+// the point load at midspan). What else differs between the two runs, each far below the
+// tolerance 1e-3: the free vibration of the dropped modes (a relative amplitude alpha / j on a
+// static share below 2.4e-3 for j >= 5: < 1e-5); their part of the centripetal load m v^2 w''
+// of the sagged beam (v^2 |w''_self| / g ~ 5e-4 at v = 4.55 m/s, of which the dropped modes
+// carry ~1 %: ~5e-6); r_3 (DAF_40 - 1) ~ 1e-5 for the product against the difference; the
+// output is every step (the same 4000 in both runs) and the peak of a curve as flat as the
+// quasi-static one is sampled to (pi / 4000)^2 / 2 ~ 3e-7. The DAF_40 is near 1 + alpha / 5
+// (the free vibration of the first mode, damped); 1e-3 is a twentieth of the bias it catches.
+BOOST_AUTO_TEST_CASE(daf_with_few_modes_is_measured_from_their_own_self_weight_sag) {
+  const cli_run::Result few = cli_run::run("static_response_test", "quasi_static_3_modes", quasiStaticScene(3));
+  const cli_run::Result many = cli_run::run("static_response_test", "quasi_static_40_modes", quasiStaticScene(40));
+  BOOST_REQUIRE_MESSAGE(few.exit_code == 0, "flextrack run failed: " << few.err);
+  BOOST_REQUIRE_MESSAGE(many.exit_code == 0, "flextrack run failed: " << many.err);
+  const double daf3 = cli_run::info(few.summary, "mid: DAF"), daf40 = cli_run::info(many.summary, "mid: DAF");
+  const double env = cli_run::info(few.summary, "mid: static vehicle envelope [m]");
+  const double red3 = cli_run::info(few.summary, "mid: static vehicle envelope, kept modes [m]");
+  const double r3 = std::abs(red3 - env) / std::abs(env);
+  BOOST_TEST_MESSAGE("quasi-static crossing: DAF with 3 modes " << daf3 << ", with 40 modes " << daf40
+                                                                << ", static share the 3 modes miss " << r3);
+  BOOST_TEST(std::abs(daf3 - (1 - r3) * daf40) < 1e-3);
+}
