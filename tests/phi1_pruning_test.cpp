@@ -98,4 +98,5 @@ BOOST_AUTO_TEST_CASE(static_response_is_the_same_on_a_pruned_model) {
   BOOST_TEST(a.envelope == b.envelope);
   BOOST_TEST(a.reduced == b.reduced);
   BOOST_TEST(a.self_weight == b.self_weight);
+  BOOST_TEST(a.self_weight_kept == b.self_weight_kept);
 }

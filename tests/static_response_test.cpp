@@ -207,6 +207,7 @@ BOOST_AUTO_TEST_CASE(a_shared_static_stiffness_is_factorised_once_and_gives_the_
     BOOST_TEST(g.envelope == ref.envelope);
     BOOST_TEST(g.envelope_s == ref.envelope_s);
     BOOST_TEST(g.reduced == ref.reduced);
+    BOOST_TEST(g.self_weight_kept == ref.self_weight_kept);
   }
   BOOST_TEST(shared->factorisations() == 1);
 }
@@ -241,19 +242,26 @@ std::string quasiStaticScene(int modes) {
 // response the few miss. 3 transverse modes of the 20 m beam against 40: the 3-mode run starts
 // from (and deflects about) its own truncated self-weight sag, so its DAF must be measured from
 // that sag. The full FE sag is 0.625 / mu = 62.5 times the vehicle's static deflection here,
-// and the 3 modes miss 5e-6 of it (the odd bending terms j >= 5 of the sag's sine series,
-// (4 q l^4 / (pi^5 EI)) sum j^-5): taken from the full FE sag the DAF drops by ~1.7 %.
+// and the 3 modes miss 2.7e-4 of it (the odd terms j >= 5 of the sag's sine series,
+// (4 q l^4 / (pi^5 EI)) sum j^-5 sin(j pi / 2)): 62.5 x 2.7e-4 = 1.7 % of the vehicle's
+// deflection, by which the DAF drops when it is measured from the full FE sag.
 //
 // Check: DAF_3 = (1 - r_3) DAF_40, with r_3 = |reduced - envelope| / |envelope| the summary's
-// static share the 3 modes miss of the vehicle's load (~2.3e-3: 1 - (1 + 3^-4) 96 / pi^4 for
-// the point load at midspan). What else differs between the two runs, each far below the
-// tolerance 1e-3: the free vibration of the dropped modes (a relative amplitude alpha / j on a
-// static share below 2.4e-3 for j >= 5: < 1e-5); their part of the centripetal load m v^2 w''
-// of the sagged beam (v^2 |w''_self| / g ~ 5e-4 at v = 4.55 m/s, of which the dropped modes
-// carry ~1 %: ~5e-6); r_3 (DAF_40 - 1) ~ 1e-5 for the product against the difference; the
-// output is every step (the same 4000 in both runs) and the peak of a curve as flat as the
-// quasi-static one is sampled to (pi / 4000)^2 / 2 ~ 3e-7. The DAF_40 is near 1 + alpha / 5
-// (the free vibration of the first mode, damped); 1e-3 is a twentieth of the bias it catches.
+// static share the 3 modes miss of the vehicle's load at the envelope position s = 10 m
+// (~2.3e-3: 1 - (1 + 3^-4) 96 / pi^4 for the point load at midspan). What else differs between
+// the two runs, with tolerance 1e-3 against the sum:
+//  - the largest term: the peak of the crossing is not at s = 10 m but within half a
+//    wavelength of the first mode's ripple of it, v T_1 / 2 = 4.55 x 0.176 / 2 = 0.4 m, where
+//    the dropped modes (j = 5, 7, 9 carry most of r_3, as j^-4) hold their static share times
+//    cos(j pi 0.4 / 20) >= 1 - (9 pi 0.02)^2 / 2: at most 0.16 r_3 = 3.7e-4 less;
+//  - the free vibration of the dropped modes (a relative amplitude alpha / j on a static share
+//    r_3: < 1e-5);
+//  - their part of the centripetal load m v^2 w'' of the sagged beam (v^2 |w''_self| / g
+//    ~ 5e-4 at v = 4.55 m/s, of which the dropped modes carry < 1 %: ~5e-6);
+//  - r_3 (DAF_40 - 1) ~ 1e-5 between the product and the difference;
+//  - the time step, the same 4000 in both runs (the DAFs move by 7e-6 at 16000 steps, alike)
+//    and the sampled peak of the flat quasi-static curve, to (pi / 4000)^2 / 2 ~ 3e-7.
+// The bias this catches, the sag's truncation taken into the DAF, is 1.7e-2.
 BOOST_AUTO_TEST_CASE(daf_with_few_modes_is_measured_from_their_own_self_weight_sag) {
   const cli_run::Result few = cli_run::run("static_response_test", "quasi_static_3_modes", quasiStaticScene(3));
   const cli_run::Result many = cli_run::run("static_response_test", "quasi_static_40_modes", quasiStaticScene(40));
@@ -266,4 +274,52 @@ BOOST_AUTO_TEST_CASE(daf_with_few_modes_is_measured_from_their_own_self_weight_s
   BOOST_TEST_MESSAGE("quasi-static crossing: DAF with 3 modes " << daf3 << ", with 40 modes " << daf40
                                                                 << ", static share the 3 modes miss " << r3);
   BOOST_TEST(std::abs(daf3 - (1 - r3) * daf40) < 1e-3);
+  // The adequacy figure of the self weight: 1.7 % with 3 modes (past 1 %: a note and a warning
+  // on stderr), next to nothing with 40 (the closed forms: the next test case).
+  BOOST_TEST(cli_run::info(few.summary, "mid: self_weight_sag_truncation") > 0.01);
+  BOOST_TEST(few.err.find("warning: probe mid: the kept modes' self-weight sag") != std::string::npos, few.err);
+  BOOST_TEST(cli_run::info(many.summary, "mid: self_weight_sag_truncation") < 1e-4);
+  BOOST_TEST(many.err.find("self-weight sag") == std::string::npos, many.err);
+}
+
+// The kept modes' self-weight sag, the DAF's baseline, and its distance from the full FE sag
+// (the summary's self_weight_sag_truncation) against the closed forms of the pinned beam of the
+// quasi-static scene (q = rho l g / l = 9810 N/m, P = mu rho l g = 1962 N, EI = 2.1e9 N m^2):
+// full sag at midspan 5 q l^4 / (384 EI) (Hermite elements with work-equivalent loads are exact
+// at the nodes), the sine series of a uniform load on the kept modes j = 1, 2, 3,
+// (4 q l^4 / (pi^5 EI)) sum over odd j <= 3 of j^-5 sin(j pi / 2) = (4 q l^4 / (pi^5 EI)) (1 - 3^-5),
+// and the vehicle's envelope P l^3 / (48 EI) at midspan.
+// Tolerances: the full sag and envelope to the round-off of the solve, 1e-6 as in the 4-axle
+// case. The kept sag to 1e-6: the 40-element modes 1 and 3 differ from the sines by at most
+// O((j pi / 40)^4 / 720) in omega^2 and shape, 5e-8 and 4e-6, and mode 3 carries 3^-5 of the
+// sag; x20 margin on 5e-8 (an upper estimate: the run agrees to 1e-10). The truncation figure is a difference 62.5 x 2.7e-4 of the sag,
+// so the same absolute error 1e-6 x 62.5 of the envelope gives 6.25e-5 absolute on it
+// (4e-3 relative).
+BOOST_AUTO_TEST_CASE(kept_modes_self_weight_sag_against_the_truncated_sine_series) {
+  constexpr double L = 20.0, EI = 2.1e9, q = 1000.0 * 9.81, P = 0.01 * 20000.0 * 9.81;
+  const double full = -5 * q * std::pow(L, 4) / (384 * EI);
+  const double kept = -4 * q * std::pow(L, 4) / (std::pow(kPi, 5) * EI) * (1 - std::pow(3.0, -5));
+  const double env = -P * L * L * L / (48 * EI);
+  for (const int modes : {3, 40}) {
+    const flextrack::Scene scene = flextrack::parseScene(quasiStaticScene(modes), "quasi_static.json");
+    const flextrack::ReducedModel model(scene.model);
+    const flextrack::StaticResponse statics(model, scene.wheel_weights);
+    const flextrack::ProbeStatics st = statics.probe(scene.run.probes.at(0));
+    BOOST_REQUIRE_MESSAGE(st.available, st.reason);
+    BOOST_TEST_MESSAGE(modes << " modes: self-weight sag " << st.self_weight << " m, kept modes "
+                             << st.self_weight_kept << " m, envelope " << st.envelope
+                             << " m, self_weight_sag_truncation " << st.selfWeightTruncation()
+                             << " (closed form with 3 modes " << std::abs(kept - full) / std::abs(env) << ")");
+    BOOST_TEST(st.self_weight == full, boost::test_tools::tolerance(1e-6));
+    BOOST_TEST(st.envelope == env, boost::test_tools::tolerance(1e-6));
+    if (modes == 3) {
+      BOOST_TEST(st.self_weight_kept == kept, boost::test_tools::tolerance(1e-6));
+      BOOST_TEST(std::abs(st.selfWeightTruncation() - std::abs(kept - full) / std::abs(env)) < 6.25e-5);
+    } else {
+      // 40 of the 80 bending modes: the odd terms j >= 41 of the series, about 41^-4 / 8 = 4e-8
+      // of the sag, 3e-6 of the envelope; 1e-4 leaves x30 for the mesh's upper modes, which are
+      // not sines.
+      BOOST_TEST(st.selfWeightTruncation() < 1e-4);
+    }
+  }
 }

@@ -18,6 +18,24 @@ namespace {
 
 using detail::num;
 
+/// The second adequacy figure of the kept modes, with self weight: their self-weight sag (the
+/// DAF's baseline) against the full FE one, in units of the vehicle's static envelope
+/// (theory.md, "Static response, DAF and the adequacy of the kept modes"), and a note past
+/// kStaticAdequacyTolerance.
+void addSelfWeightAdequacy(const std::string& lab, const ProbeStatics& st, SummaryExtra& extra) {
+  const double e = st.selfWeightTruncation();
+  extra.numbers.push_back({lab + ": static self-weight, kept modes [m]", st.self_weight_kept});
+  extra.numbers.push_back({lab + ": self_weight_sag_truncation |w_self,kept - w_self| / |w_vehicle envelope|", e});
+  if (e > kStaticAdequacyTolerance)
+    extra.notes.push_back("probe " + lab + ": the kept modes' self-weight sag is " + num(st.self_weight_kept, 6) +
+                          " m, the full FE model's " + num(st.self_weight, 6) + " m: they differ by " +
+                          num(100 * e, 3) + " % of the vehicle's static envelope (" + num(st.envelope, 4) +
+                          " m), a sag " + num(std::abs(st.self_weight / st.envelope), 3) +
+                          " times that envelope: the DAF is measured from the kept modes' sag, the state the run "
+                          "starts in, but the deflections miss that much of the self weight's static response "
+                          "(too few modes for a structure this much heavier than the vehicle)");
+}
+
 /// Static response at the rail-point probes (influence lines from the full FE stiffness,
 /// static_response.hpp): the summary's static deflections and DAF, the adequacy note of the
 /// kept modes, the note on a self weight released from rest. Returns the lines to print.
@@ -39,13 +57,14 @@ std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedMode
     extra.numbers.push_back({lab + ": static vehicle envelope at s [m]", st.envelope_s});
     extra.numbers.push_back({lab + ": DAF max|w - w_self| / max_s|w_vehicle,static(s)|", daf});
     std::string line = "  " + lab + ": static deflection ";
-    if (st.self_weight_applied) line += "self-weight " + num(st.self_weight, 6) + " m, ";
+    if (st.self_weight_applied)
+      line += "self-weight " + num(st.self_weight, 6) + " m (kept modes " + num(st.self_weight_kept, 6) + " m), ";
     else line += "(no self weight applied), ";
     line += "vehicle envelope " + num(st.envelope, 6) + " m (vehicle at s = " + num(st.envelope_s, 6) +
-            " m); DAF max|w - w_self|/max_s|w_vehicle(s)| = " + num(daf, 4);
+            " m); DAF max|w - w_self,kept|/max_s|w_vehicle(s)| = " + num(daf, 4);
     if (st.self_weight_applied && scene.run.initial.kind == InitialState::Kind::Rest)
       extra.notes.push_back("probe " + lab + ": the structure starts at rest, undeformed, under its own weight "
-                            "(initial rest): it vibrates about its self-weight sag of " + num(st.self_weight, 4) +
+                            "(initial rest): it vibrates about its self-weight sag of " + num(st.self_weight_kept, 4) +
                             " m and the DAF includes that vibration; \"initial\": {\"type\": \"static\"} starts "
                             "from the static equilibrium");
     if (st.self_weight_applied) {
@@ -63,6 +82,7 @@ std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedMode
                             num(st.envelope, 4) + " m: they miss " + num(100 * st.reducedError(), 3) +
                             " % of the static response (too few modes, or modes the wheel loads do not excite:"
                             " see the mode kinds of `flextrack modes`)");
+    if (st.self_weight_applied) addSelfWeightAdequacy(lab, st, extra);
   }
 
   return static_lines;

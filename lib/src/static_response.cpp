@@ -46,6 +46,10 @@ double ProbeStatics::reducedError() const {
   return envelope != 0 ? std::abs(reduced - envelope) / std::abs(envelope) : 0.0;
 }
 
+double ProbeStatics::selfWeightTruncation() const {
+  return envelope != 0 ? std::abs(self_weight_kept - self_weight) / std::abs(envelope) : 0.0;
+}
+
 struct StaticStiffness::Impl {
   explicit Impl(const ReducedModel& m) : model(m) {}
   const ReducedModel& model;
@@ -216,14 +220,23 @@ ProbeStatics StaticResponse::probe(const Probe& p) const {
   for (int d = 0; d < n1; ++d)
     if (model_.phi1bRow(d) >= 0) u_red(d) = ub(model_.phi1bRow(d));
   out.reduced = vehicleAt(u_red, out.envelope_s);
-  out.available = std::isfinite(out.envelope) && std::isfinite(out.self_weight) && std::isfinite(out.reduced);
+  // The kept modes' self-weight sag at the probe, e_P^T phi Lambda^-1 phi^T F_self =
+  // c . f1 with f1 = phi^T F_self the reduced model's gravity load (Eq. (40)): the structure
+  // block of the static start, Lambda q = f1, read at the probe.
+  if (out.self_weight_applied) out.self_weight_kept = c.dot(model_.f1());
+  out.available = std::isfinite(out.envelope) && std::isfinite(out.self_weight) && std::isfinite(out.reduced) &&
+                  std::isfinite(out.self_weight_kept);
   if (!out.available) out.reason = "non-finite static deflection";
   return out;
 }
 
 double dynamicAmplification(const ColumnEnvelope& column, const ProbeStatics& st) {
   if (!st.available) return 0;
-  const double peak = std::max(std::abs(column.max - st.self_weight), std::abs(column.min - st.self_weight));
+  // The baseline is the kept modes' sag, not the full FE one: the reduced model's response
+  // starts from (or vibrates about) its own truncated sag, and the difference of the two sags
+  // is a static truncation error, reported apart (selfWeightTruncation), not a dynamic response.
+  const double base = st.self_weight_kept;
+  const double peak = std::max(std::abs(column.max - base), std::abs(column.min - base));
   return peak / std::abs(st.envelope);
 }
 

@@ -41,8 +41,15 @@ struct ProbeStatics {
   double envelope_s = 0;
   /// The reduced model's (kept modes') static deflection with the vehicle at envelope_s.
   double reduced = 0;
+  /// The kept modes' self-weight sag e_P^T phi Lambda^-1 phi^T F_self (0 if not applied): the
+  /// state a static start begins in (the vehicle off the structure) and the one a start at rest
+  /// vibrates about, so the baseline of the DAF.
+  double self_weight_kept = 0;
   /// |reduced - envelope| / |envelope|: the share of the static response the kept modes miss.
   double reducedError() const;
+  /// |self_weight_kept - self_weight| / |envelope|: how far the kept modes' self-weight sag is
+  /// from the full FE one, in units of the vehicle's static envelope (the DAF's denominator).
+  double selfWeightTruncation() const;
 };
 
 /// The structure's part of StaticResponse: the sparse Cholesky of the full FE stiffness and the
@@ -99,9 +106,10 @@ class StaticResponse {
   std::shared_ptr<const StaticStiffness> stiffness_;
 };
 
-/// DAF of a probe column of a run: max over the rows of |w(t) - w_self| / |envelope|, the
-/// dynamic response over the crossing against the largest static response over all vehicle
-/// positions (0 if `st` is not available). From the column's extremes: |w - w_self| is largest
+/// DAF of a probe column of a run: max over the rows of |w(t) - w_self,kept| / |envelope|, the
+/// dynamic response over the crossing, measured from the kept modes' own self-weight sag (the
+/// state the run starts in), against the largest static response over all vehicle positions
+/// (0 if `st` is not available). From the column's extremes: |w - w_self,kept| is largest
 /// at the largest or the smallest w (rounded subtraction is monotone), so this is the maximum
 /// over the rows to the bit.
 double dynamicAmplification(const ColumnEnvelope& column, const ProbeStatics& st);
