@@ -10,6 +10,8 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "../lib/src/collocation_tableau.hpp"
@@ -376,5 +378,69 @@ BOOST_AUTO_TEST_CASE(low_rank_and_dense_paths_agree) {
                             << lr.stats.iterations << " vs " << dense.stats.iterations);
     BOOST_TEST(e < 1e-10);
     BOOST_TEST(lr.stats.steps == dense.stats.steps);
+  }
+}
+
+// ---- a parked, statically indeterminate vehicle started from static equilibrium -----------
+namespace {
+
+// The transporter of reference_models/transporter3d.json (a frame vehicle on four wheels over
+// two longerons of a box truss: statically indeterminate) parked at s = 10.4 m (speed 0) from
+// its static state, with `modes` structure modes, `steps` steps of 2 ms, run with `integrator`.
+flextrack::RunResult parkedTransporter(const nlohmann::json& integrator, int modes, int steps) {
+  const std::string path = std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/transporter3d.json";
+  std::ifstream in(path);
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["structure"]["modes"] = modes;
+  j["motion"] = {{"type", "constant_speed"}, {"speed", 0.0}, {"s0", 10.4}};
+  j["integrator"] = integrator;
+  j["integrator"]["dt"] = 0.002;
+  j["time"] = {{"start", 0.0}, {"end", 0.002 * steps}};
+  j["output"]["dt"] = 0.002 * steps / 10;
+  j["output"]["energy"] = false;
+  const flextrack::Scene scene = flextrack::parseScene(j.dump(), path);
+  const flextrack::ReducedModel model(scene.model);
+  return flextrack::simulate(model, scene.run);
+}
+
+// The largest change of the probes and wheel forces from their first row, each over its own
+// largest magnitude.
+double largestRelativeChange(const flextrack::RunResult& r) {
+  double worst = 0;
+  for (std::size_t c = 0; c < r.columns.size(); ++c) {
+    const std::string& name = r.columns[c];
+    if (name.rfind("truss_", 0) != 0 && name.rfind("payload_", 0) != 0 && name.rfind("F_w", 0) != 0) continue;
+    double change = 0, peak = 0;
+    for (const Eigen::VectorXd& row : r.rows) {
+      change = std::max(change, std::abs(row(c) - r.rows.front()(c)));
+      peak = std::max(peak, std::abs(row(c)));
+    }
+    if (peak > 0) worst = std::max(worst, change / peak);
+  }
+  return worst;
+}
+
+}  // namespace
+
+// Nothing moves: the static state solves K d = F to round-off and the vehicle stands still, so
+// every method must hold it. Each collocation step is accepted with a remaining change below
+// 1e-11 of the run's scales at the most (the stagnation floor of the iteration; 1e-13 when it
+// contracts), so N steps move the state by at most N 1e-11 of its scale: the bound, 1e-11
+// times the steps. 20 structure modes (n = 26, rank r = 18 > n / 3: the dense path) over 50
+// steps; 60 modes (n = 66: the low-rank path) over 50 and 400. Generalized-alpha (a direct
+// linear solve per step, no stopping test) is the control.
+BOOST_AUTO_TEST_CASE(a_parked_indeterminate_vehicle_stays_in_static_equilibrium) {
+  for (const auto& [modes, steps] : {std::pair{20, 50}, std::pair{60, 50}, std::pair{60, 400}}) {
+    for (const char* type : {"generalized_alpha", "gauss", "radau"}) {
+      nlohmann::json integrator = {{"type", type}};
+      if (std::string(type) != "generalized_alpha") integrator["stages"] = 3;
+      const flextrack::RunResult r = parkedTransporter(integrator, modes, steps);
+      BOOST_TEST_MESSAGE(type << ", " << modes << " modes, " << steps << " steps: " << (r.ok ? "ok" : r.message));
+      BOOST_TEST(r.ok, type << ", " << modes << " modes: " << r.message);
+      if (!r.ok) continue;
+      const double change = largestRelativeChange(r);
+      BOOST_TEST_MESSAGE("  largest relative change of the probes and wheel forces " << change);
+      BOOST_TEST(change <= 1e-11 * steps, type << ", " << modes << " modes: " << change);
+    }
   }
 }

@@ -103,6 +103,7 @@ void CollocationIntegrator::initialize(SecondOrderSystem& system, double t0, con
   v_ = v0;
   d_scale_ = d0.cwiseAbs().maxCoeff();
   v_scale_ = v0.cwiseAbs().maxCoeff();
+  a_scale_ = 0;  // from the first step's stages on
   system_ = &system;
   if (!eomAcceleration()) {
     system_ = nullptr;
@@ -128,6 +129,7 @@ void CollocationIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorX
   for (Factors& f : factors_) f.valid = false, f.used = 0;
   d_scale_ = d_.cwiseAbs().maxCoeff();
   v_scale_ = v_.cwiseAbs().maxCoeff();
+  a_scale_ = 0;
 }
 
 bool CollocationIntegrator::eomAcceleration() {
@@ -313,11 +315,26 @@ CollocationIntegrator::Outcome CollocationIntegrator::iterate(Factors& f, double
     // moves v by h dA and d by h^2 dA in this step, and both errors are carried to the end.
     // (A share of this step's displacement alone would let velocity errors through at short
     // steps, where h^2 dA is tiny beside d while h dA is not beside v.)
+    //
+    // The velocity's scale has a floor, h a_scale (a_scale the largest load per unit mass,
+    // |F_j| / M_jj, of the stages so far): the velocity one step of the loads gives a unit
+    // mass. A state at rest in equilibrium (a parked vehicle from its static state) has v = 0,
+    // so the largest velocity is the round-off of the stages themselves and no change passes a
+    // share of it. What the iteration can resolve there is set by its residual: F - K D
+    // cancels to about eps |F| (F = K D at rest), so its change is dA ~ eps |F| / M (less for
+    // stiff coordinates, which P ~ h^2 K divides) and h dA ~ eps h a_scale, a few ulps of the
+    // floor, which the test accepts. An error at the floor is harmless: a velocity error dv of
+    // a coordinate of frequency omega_i >= omega_1 moves its displacement by at most
+    // dv / omega_i, so dv = kRoundOff h a_scale moves it by kRoundOff (h omega_1) times
+    // a_scale / omega_1^2, the static displacement of that load on the lowest mode: below
+    // round-off of it whenever the step resolves the lowest mode (h omega_1 < 1). A moving run
+    // whose velocities exceed h a_scale has the test without the floor.
     v_scale_ = std::max(v_scale_, maxAbs(V_));
     d_scale_ = std::max(d_scale_, maxAbs(D_));
     const double tiny = std::numeric_limits<double>::min();
     const double da = maxAbs(dA_);
-    const double e = std::max(h * da / (v_scale_ + tiny), h * h * da / (d_scale_ + tiny));
+    const double v_ref = std::max(v_scale_, h * a_scale_);
+    const double e = std::max(h * da / (v_ref + tiny), h * h * da / (d_scale_ + tiny));
     if (e <= kRoundOff) return Outcome::Converged;
     if (it > 1) {
       const double kappa = e / prev;
@@ -360,6 +377,12 @@ void CollocationIntegrator::evaluateStages(double h, double t_next) {
       system_->evaluate(ti, Ms_[i], Cs_[i], Ks_[i], Fs_.col(i));
   }
   stats_.evaluations += tab_.s;
+  // The load per unit mass of the stages, for the velocity floor of the stopping test (iterate).
+  for (int i = 0; i < tab_.s; ++i) {
+    const double a = lr_ ? (forms_[i].F.array().abs() / forms_[i].dM.array().abs()).maxCoeff()
+                         : (Fs_.col(i).array().abs() / Ms_[i].diagonal().array().abs()).maxCoeff();
+    if (std::isfinite(a)) a_scale_ = std::max(a_scale_, a);
+  }
 }
 
 bool CollocationIntegrator::step(double h, double t_next) {

@@ -146,8 +146,9 @@ class CollocationIntegrator final : public Integrator {
   Eigen::VectorXcd gc_, wc_;
   Factors factors_[2];
   double contraction_ = 0;
-  // Largest |v| and |d| of the stages so far: the scales of the iteration's stopping test.
-  double v_scale_ = 0, d_scale_ = 0;
+  // Largest |v| and |d| of the stages so far, and the largest load per unit mass |F_j| / M_jj
+  // of the stages so far: the scales of the iteration's stopping test (iterate).
+  double v_scale_ = 0, d_scale_ = 0, a_scale_ = 0;
   Eigen::MatrixXd M_, C_, K_;  // for a() (Gauss)
   Eigen::VectorXd F_, rhs_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt_M_;
