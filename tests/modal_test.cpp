@@ -14,6 +14,7 @@
 
 #include "flextrack/fe_model.hpp"
 #include "flextrack/modal.hpp"
+#include "flextrack/plausibility.hpp"
 #include "flextrack/rigid_body.hpp"
 #include "flextrack/scene.hpp"
 
@@ -186,6 +187,51 @@ BOOST_AUTO_TEST_CASE(a_node_nothing_holds_is_a_zero_energy_mode_not_a_rigid_one)
     BOOST_TEST(modes.zero_energy == 2, elements << " elements: " << modes.zero_energy << " zero-energy modes");
     BOOST_TEST(modes.lambda(modes.firstFlexible()) > 0);
   }
+}
+
+BOOST_AUTO_TEST_CASE(a_fine_3d_pinned_beam_is_no_mechanism_and_a_loose_node_on_it_is) {
+  // A 100 m pinned-pinned 3D beam (E 2.1e11, A 0.05, Iy = Iz = 0.004, J 0.008, G 8e10,
+  // 800 kg/m; lambda_1 = (pi / L)^4 EI / m = 1.023 rad^2/s^2 twice) in 24,000 elements, the
+  // fewest at which the double-precision floor of phi^T K phi (lambda_roundoff: 1.77) exceeds
+  // the first modes' lambda and the former test took both bending modes for a mechanism. K's
+  // entries resolve them (their round-off, lambda_roundoff / w, is 0.29): no zero-energy mode,
+  // lambda_1 positive, and the run is told that its lowest modes are round-off (the note of
+  // modeRoundoffNotes: floor above 1 % of omega^2). The same beam with a node nothing holds
+  // (two translations, 100 kg each, no stiffness): its translations are zero-energy modes
+  // (K phi = 0 in the stored entries at any size; the solve's vectors carry about 1e-11 of the
+  // stiff modes, which the shifted solve's floor 1e-12 delta covers), the bending modes not.
+  BeamSection s;
+  s.E = 2.1e11;
+  s.A = 0.05;
+  s.Iz = s.Iy = 0.004;
+  s.J = 0.008;
+  s.G = 8e10;
+  s.rho = 800 / s.A;
+  FeModel b = makeBeam(3, 100.0, 24000, s, MassKind::Consistent, BeamEnds::PinnedPinned);
+  const Modes modes = lowestModes(b, 6);
+  BOOST_TEST_MESSAGE("24,000 elements: " << modes.zero_energy << " zero-energy modes, lambda_1 " << modes.lambda(0)
+                                         << ", floor " << modes.lambda_roundoff(0));
+  BOOST_TEST(modes.zero_energy == 0);
+  BOOST_TEST(modes.lambda(0) > 0);
+  BOOST_TEST(modes.lambda_roundoff(0) > 0.01 * modes.lambda(0));
+  BOOST_TEST(!modeRoundoffNotes(modes).empty());
+  const int n = b.numDofs(), node = b.numNodes();
+  b.nodes.conservativeResize(node + 1, 3);
+  b.nodes.row(node) << 50, 1, 0;
+  b.dof.conservativeResize(node + 1, 6);
+  b.dof.row(node).setConstant(-1);
+  b.dof(node, Ux) = n;
+  b.dof(node, Uy) = n + 1;
+  b.K.conservativeResize(n + 2, n + 2);
+  b.M.conservativeResize(n + 2, n + 2);
+  b.M.coeffRef(n, n) = b.M.coeffRef(n + 1, n + 1) = 100;
+  b.M.makeCompressed();
+  b.rigid_load.resize(0, 3);
+  BOOST_TEST(rigidBodyModes(b).count() == 0);
+  const Modes loose = lowestModes(b, 6);
+  BOOST_TEST_MESSAGE("with a loose node: " << loose.zero_energy << " zero-energy modes");
+  BOOST_TEST(loose.zero_energy == 2);
+  BOOST_TEST(loose.lambda(loose.firstFlexible()) > 0);
 }
 
 BOOST_AUTO_TEST_CASE(modes_are_eigenpairs_and_M_orthonormal) {

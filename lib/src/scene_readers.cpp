@@ -197,8 +197,11 @@ std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const J
     std::ostringstream os;
     os << "the structure has " << (modes.firstFlexible() == k && k < n ? "at least " : "") << modes.zero_energy
        << " zero-energy mode" << (modes.zero_energy == 1 ? "" : "s") << " besides its " << r
-       << " rigid-body mode" << (r == 1 ? "" : "s") << " (strain energy at the round-off floor of K), expected none"
-       << ": a mechanism (a DOF or node that nothing restrains, or a truss that can rack)";
+       << " rigid-body mode" << (r == 1 ? "" : "s")
+       << " (strain energy phi^T K phi, evaluated exactly, within the round-off of K's entries), expected none"
+       << ": a mechanism (a DOF or node that nothing restrains, or a truss that can rack), or a mesh so fine that K "
+       << "in double precision no longer resolves its lowest modes (that round-off grows as elements^3.5 on a "
+       << "beam: coarsen the mesh)";
     at.failMessage(os.str());
   }
   solved->fingerprint = matrixFingerprint(m.K, m.M);

@@ -24,8 +24,9 @@ struct Modes {
   /// The first `rigid` columns of phi span rigid-body motions (lambda exactly 0): the count
   /// given to lowestModes (from the geometry, rigidBodyModes), never read off the eigenvalues.
   int rigid = 0;
-  /// Modes after the rigid ones whose Rayleigh quotient phi^T K phi is at its own round-off
-  /// floor (set to lambda = 0): zero-energy modes that are not rigid motions, a mechanism.
+  /// Modes after the rigid ones whose strain energy phi^T K phi (evaluated exactly) is within
+  /// the round-off of K's entries, lambda_roundoff / w (set to lambda = 0): zero-energy modes
+  /// that are not rigid motions, a mechanism.
   int zero_energy = 0;
   /// Per mode, how far two estimates of its lambda disagree [rad^2/s^2]: the eigenvalue of the
   /// factorised shift-invert operator (the Lanczos Ritz value 1 / theta + sigma) and the
@@ -37,9 +38,10 @@ struct Modes {
   /// modes; empty when not measured (the dense solve of a small model, n <= 600, which is
   /// backward stable; modal input; modes read back).
   Eigen::VectorXd lambda_spread;
-  /// Per mode, the round-off floor of its Rayleigh quotient phi^T K phi [rad^2/s^2], the one
-  /// the zero-energy test uses: w eps || phi o (|K| |phi|) ||_2 (w the most nonzeros of a
-  /// column of K; 0 for the rigid modes). Every evaluation of K phi in double precision cancels
+  /// Per mode, the round-off floor of its Rayleigh quotient phi^T K phi [rad^2/s^2] in double
+  /// precision: w eps || phi o (|K| |phi|) ||_2 (w the most nonzeros of a column of K; 0 for
+  /// the rigid modes). The zero-energy test evaluates phi^T K phi exactly instead and takes
+  /// this over w, the round-off of K's entries (modal.cpp, classifyZeroEnergy). Every evaluation of K phi in double precision cancels
   /// to about this level, so lambda_roundoff(j) / lambda(j) bounds how well the model knows
   /// mode j. Measured on pinned beams against the closed form (tests/mode_roundoff_test.cpp):
   /// 4.6x to 550x the actual error of lambda_1 while below 1 % (the large factors on slender
