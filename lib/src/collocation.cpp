@@ -397,11 +397,17 @@ bool CollocationIntegrator::step(double h, double t_next) {
 }
 
 bool CollocationIntegrator::stepOrHalve(double t_next, int depth) {
-  if (step(t_next - t_, t_next)) return true;
+  if (step(t_next - t_, t_next)) {
+    // A step inside the advance goes to the listener with its a() (the equation of motion).
+    if (t_ >= t_target_ || !listening()) return true;
+    if (!eomAcceleration()) return false;
+    stopped_ = !stepTaken();
+    return !stopped_;
+  }
   // The simplified Newton iteration did not converge even with factors from this step: the
   // coefficients change too much within it (high modes whose shapes move with the wheel, the
   // heavy vehicle of example 2 with every truss mode kept). Two half steps, down to 1/256.
-  if (depth >= kMaxHalvings || !d_.allFinite()) return false;
+  if (stopped_ || depth >= kMaxHalvings || !d_.allFinite()) return false;
   ++stats_.rejected;
   const double t_mid = t_ + 0.5 * (t_next - t_);
   return stepOrHalve(t_mid, depth + 1) && stepOrHalve(t_next, depth + 1);
@@ -411,6 +417,8 @@ StepStatus CollocationIntegrator::advanceTo(double t_target) {
   requireInitialized("advanceTo");
   checkTarget(t_, t_target, "CollocationIntegrator::advanceTo");
   if (t_target == t_) return {};
+  t_target_ = t_target;
+  stopped_ = false;
   // Equal steps no longer than dt: one step size per advance, so the kept factors serve all of
   // it. Step k ends at t_start + k h (not an accumulated sum).
   const double t_start = t_, span = t_target - t_start;
@@ -419,6 +427,7 @@ StepStatus CollocationIntegrator::advanceTo(double t_target) {
   for (double k = 1; k <= n_steps; ++k) {
     const double t_next = k == n_steps ? t_target : t_start + k * h;
     if (!stepOrHalve(t_next, 0)) {
+      if (stopped_) return {false, "collocation: the step listener ended the advance at t=" + formatDouble(t_), true};
       const std::string msg = "collocation: the stage equations did not converge or gave a non-finite state at t=" +
                               formatDouble(t_next) + ", step " + std::to_string(stats_.steps + 1) + " (h=" +
                               formatDouble(t_next - t_) + " from t=" + formatDouble(t_) +

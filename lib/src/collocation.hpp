@@ -139,6 +139,8 @@ class CollocationIntegrator final : public Integrator {
   Eigen::MatrixXd A_, V_, D_, R_, dA_, A_guess_, A_prev_;
   double h_prev_ = 0;
   bool have_prev_ = false;
+  double t_target_ = 0;   // the current advance's target (its inner steps go to the listener)
+  bool stopped_ = false;  // the listener ended the current advance
   // Iteration matrices.
   Eigen::MatrixXd Mf_, Cf_, Kf_, P_;
   Eigen::MatrixXcd Pc_;

@@ -1,6 +1,6 @@
 #pragma once
 // The energy balance of a run (docs/theory.md, "Energy balance"): the works of the drive, the
-// loads and the damping integrated by the trapezoidal rule on the power grid, the work of the
+// loads and the damping integrated by the trapezoidal rule on the power grid (every step), the work of the
 // velocity updates, the residual E - E0 - (W_drive + W_loads - W_damp + W_jumps), its scale
 // and the growth stop. simulate() feeds it the recovered state; nothing here allocates per step.
 
@@ -19,8 +19,8 @@ constexpr double kJumpEnergyShare = 1e-9;
 
 class EnergyBalance {
  public:
-  /// `fixed`: a fixed-step method, whose powers are integrated every step (the growth stop
-  /// applies only then).
+  /// `fixed`: generalized-alpha or Newmark, the methods the growth stop applies to (every
+  /// method's powers are integrated on its steps).
   EnergyBalance(const ReducedModel& model, const MotionProfile& motion, double t_start, double t_end, bool fixed);
 
   /// The state at t0: E0 and the powers the first interval starts from.

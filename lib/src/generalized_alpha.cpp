@@ -228,6 +228,13 @@ StepStatus GeneralizedAlphaIntegrator::advanceTo(double t_target) {
       return status;
     }
     stepped = true;
+    if (k < n_steps && listening()) {
+      // The step's a() for the listener (the acceleration form has it: q''_{n+1} from the
+      // equation of motion; M_, C_, K_, F_ are at t_ from the step).
+      if (!acceleration_form_ && !computeEomAcceleration())
+        return {false, "generalized-alpha: at t=" + formatDouble(t_) + " the acceleration a() is not finite"};
+      if (!stepTaken()) return {false, "generalized-alpha: the step listener ended the advance at t=" + formatDouble(t_), true};
+    }
   }
   // M_, C_, K_, F_ were evaluated at t_ by the last step. The acceleration form has q''
   // already, from the equation of motion at t_.

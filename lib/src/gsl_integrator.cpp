@@ -259,6 +259,10 @@ StepStatus GslIntegrator::advanceTo(double t_target) {
         ++stats_.steps;
         ++steps_this_call;
         stepped = true;
+        if (t_ < t_target && listening()) {
+          syncAcceleration();  // d_, v_, a_ at the step for the listener
+          if (!stepTaken()) return {false, std::string("gsl_odeiv2 ") + method + ": the step listener ended the advance at t=" + formatDouble(t_), true};
+        }
         continue;
       }
     }

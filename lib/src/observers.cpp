@@ -9,9 +9,18 @@
 
 namespace flextrack {
 
+Eigen::Vector3d contactNormal(const Eigen::Vector3d& gravity, const Eigen::Vector3d& travel) {
+  // Gravity less its part along the rail: the direction in the rail's normal plane in which
+  // the weight presses the wheel on it. A force along the rail (the braking or driving of the
+  // travel, the weight's own along-track part on an incline) has no share in it.
+  const Eigen::Vector3d e = travel.normalized();
+  const Eigen::Vector3d n = gravity - gravity.dot(e) * e;
+  // Gravity along the rail (within 1e-6 rad) presses no wheel on it: no normal.
+  return n.norm() > 1e-6 * gravity.norm() ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
+}
+
 Eigen::Vector3d contactNormal(const ReducedModel& model) {
-  const Eigen::Vector3d& g = model.spec().gravity;
-  return g.norm() > 0 ? Eigen::Vector3d(g.normalized()) : Eigen::Vector3d::Zero();
+  return contactNormal(model.spec().gravity, model.contact().direction());
 }
 
 bool HistoryRecorder::record(const RunState&, const Eigen::VectorXd& row) {

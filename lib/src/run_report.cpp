@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "flextrack/observers.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/static_response.hpp"
 #include "text_detail.hpp"
@@ -102,7 +103,7 @@ std::string kindCounts(const ReducedModel& model) {
 }
 
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result) {
-  return reportRun(scene, model, result, envelopeOf(result, scene.model.gravity, scene.model.structure.dim));
+  return reportRun(scene, model, result, envelopeOf(result, contactNormal(model), scene.model.structure.dim));
 }
 
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& env,

@@ -148,14 +148,16 @@ bool Stepper::output(double t) {
 
 void Stepper::run() {
   const double t0 = run_.t_start;
-  // Output and inner grids: fixed-step methods sample every inner step for the power
-  // integrals; the output interval is a whole number of inner steps.
+  // Output and inner grids: generalized-alpha and Newmark take their inner steps one advance
+  // at a time (the output interval is a whole number of them); the other methods' steps
+  // inside an advance reach the observers through stepTaken().
   const bool fixed =
       run_.integrator.kind == IntegratorKind::GeneralizedAlpha || run_.integrator.kind == IntegratorKind::Newmark;
   const double out_dt = run_.output_dt > 0 ? run_.output_dt : run_.integrator.dt;
   const int n_sub = fixed ? std::max(1, static_cast<int>(std::ceil(out_dt / run_.integrator.dt - 1e-9))) : 1;
   const long n_out = std::max(1L, static_cast<long>(std::ceil((run_.t_end - t0) / out_dt - 1e-9)));
 
+  integ_.setStepListener(this);
   const auto wall0 = std::chrono::steady_clock::now();
   sample(t0, dir_);
   for (RunObserver* o : obs_) o->start(state(t0, ws_, integ_.a()));
@@ -179,6 +181,15 @@ void Stepper::run() {
     }
   }
   res_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  integ_.setStepListener(nullptr);
+}
+
+// The integrator's steps inside one advance never straddle an event (stepTo and reach advance
+// to each event first): the state at such a step is on the side the step runs on, with s'' of
+// the phase it is in.
+bool Stepper::stepTaken(const Integrator& integ) {
+  sample(integ.t(), sys_.side);
+  return advanceObservers(state(integ.t(), ws_, integ.a()));
 }
 
 // One inner step to tb: the events inside (ta, tb] in time order, then tb itself.
@@ -215,7 +226,7 @@ bool Stepper::stepTo(double tb) {
   if (tb > integ_.t()) {
     const StepStatus st = integ_.advanceTo(tb);
     if (!st.ok) {
-      fail(sys_.error.empty() ? st.message : sys_.error);
+      if (!st.stopped) fail(sys_.error.empty() ? st.message : sys_.error);  // else an observer did
       return false;
     }
   }
@@ -233,7 +244,7 @@ bool Stepper::reach(const Event& ev, int side_before) {
   const StepStatus st = integ_.advanceTo(te);
   sys_.left_limit_at = std::numeric_limits<double>::quiet_NaN();
   if (!st.ok) {
-    fail(sys_.error.empty() ? st.message : sys_.error);
+    if (!st.stopped) fail(sys_.error.empty() ? st.message : sys_.error);  // else an observer did
     return false;
   }
   if (ev.contact) {

@@ -49,7 +49,10 @@ class ReducedSystem final : public SecondOrderSystem {
 /// One run's walk. The constructor makes the columns (the observers' addColumns and begin)
 /// and the initial state; run() integrates to run.t_end or to the first failure or stop, and
 /// sets res.ok, res.message, the velocity-update counters and the switch-point notes.
-class Stepper {
+/// Every step the integrator takes reaches the observers' advance(): the stepper cuts the
+/// output intervals into the steps of generalized-alpha and Newmark itself, and listens to the
+/// steps that collocation and the adaptive methods take inside one advance (StepListener).
+class Stepper final : private StepListener {
  public:
   /// @throws std::invalid_argument on an initial state the model cannot have (a wheel beyond
   ///   all track, see initialDisplacement, refuseSlowExplicit).
@@ -58,6 +61,8 @@ class Stepper {
   void run();
 
  private:
+  /// A step inside an advance: the state there to the observers (false: one stopped the run).
+  bool stepTaken(const Integrator& integ) override;
   struct Event {
     double t;
     bool contact;  // a contact switch point, else a breakpoint of the motion

@@ -39,7 +39,8 @@ struct CaseEnvelope {
 };
 
 /// Envelope of `result`'s rows (its rows so far if the run failed; no rows: empty).
-/// @param gravity the scene's gravity [m/s^2] (ModelSpec::gravity), for the normal direction
+/// @param gravity the direction the wheels' normal forces are counted along: contactNormal()
+///   (observers.hpp), or the scene's gravity [m/s^2] where the rails are normal to it (level)
 /// @param dim 2 or 3: wheel force columns F_w<k>_x, _y (, _z) [N]
 CaseEnvelope envelopeOf(const RunResult& result, const Eigen::Vector3d& gravity, int dim);
 

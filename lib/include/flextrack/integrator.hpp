@@ -48,6 +48,22 @@ class SecondOrderSystem {
 struct StepStatus {
   bool ok = true;
   std::string message;  ///< empty when ok
+  bool stopped = false;  ///< not ok because the StepListener ended the advance (not a failure)
+};
+
+class Integrator;
+
+/// Receives the steps an integrator takes inside one advanceTo (Integrator::setStepListener):
+/// how a caller sees every step of an adaptive or collocation method, not only the times it
+/// asks for.
+class StepListener {
+ public:
+  virtual ~StepListener() = default;
+  /// After an accepted step that ends before the advance's target, with t(), d(), v() and a()
+  /// (from the equation of motion) of `integrator` at the step's end. Return false to end the
+  /// advance there (advanceTo then returns a status with `stopped` set, the state at that
+  /// step). Called per step: must not allocate.
+  virtual bool stepTaken(const Integrator& integrator) = 0;
 };
 
 /// Counters reported in summary.json.
@@ -113,6 +129,19 @@ class Integrator {
   virtual const IntegratorStats& stats() const = 0;
   /// Method name with its parameters, for summaries ("generalized-alpha rho_inf=0.9").
   virtual std::string describe() const = 0;
+  /// Hand every accepted step of advanceTo that ends before its target to `listener` (null:
+  /// none, the default). The step that lands on the target is not handed over: the caller has
+  /// it when advanceTo returns. With a listener each such step also computes a() (one more
+  /// evaluation and factorization of M a step where the method does not have it anyway).
+  void setStepListener(StepListener* listener) { listener_ = listener; }
+
+ protected:
+  bool listening() const { return listener_ != nullptr; }
+  /// The listener's verdict on the step just taken (a() already at its end).
+  bool stepTaken() { return listener_ == nullptr || listener_->stepTaken(*this); }
+
+ private:
+  StepListener* listener_ = nullptr;
 };
 
 /// @throws std::invalid_argument on out-of-range options (dt <= 0, rho_inf outside [0,1], ...).

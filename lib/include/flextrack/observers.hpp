@@ -10,9 +10,9 @@
 ///   addColumns, begin                       once, before the first step (may allocate)
 ///   start(x0); fill(x0); record(x0, row)    the initial state
 ///   then, along the walk (no allocation in any of them):
-///   advance(x)        the end of each interval (t_prev, t] of the power grid: every inner step
-///                     of a fixed-step method, every output time of an adaptive one, and the
-///                     events below (a breakpoint with the left limit of s'')
+///   advance(x)        the end of each interval (t_prev, t] of the power grid: every step the
+///                     integrator takes (whatever the output grid), and the events below (a
+///                     breakpoint with the left limit of s'')
 ///   restart(x)        after a breakpoint of the motion (s'' jumped): the state after it
 ///   beforeSwitch(x)   at a contact switch point, the state behind it
 ///   afterSwitch(x, e) the state ahead of it (after the velocity update when one is applied)
@@ -86,8 +86,12 @@ class RunObserver {
 
 /// Unit normal of the contact, along which a wheel's normal force N = F_c . n is counted
 /// (F_c the force of the vehicle on the rail, so N > 0 in compression, N < 0 tensile): the
-/// direction of gravity. Zero when the scene has no gravity (no normal: nothing presses the
-/// wheels on the rails, and no lift-off is defined).
+/// direction of gravity projected on the rail's normal plane (the plane normal to the travel
+/// direction `travel`), n = (g - (g.e) e) / |g - (g.e) e|, so that forces along the rail do not
+/// count. Zero when there is no gravity or it is along the rail (no normal: nothing presses
+/// the wheels on the rails, and no lift-off is defined).
+Eigen::Vector3d contactNormal(const Eigen::Vector3d& gravity, const Eigen::Vector3d& travel);
+/// contactNormal(gravity, travel) of the model's gravity and travel direction.
 Eigen::Vector3d contactNormal(const ReducedModel& model);
 
 /// Keeps every output row: RunResult::rows, moved there by finish().
