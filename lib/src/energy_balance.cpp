@@ -66,9 +66,9 @@ bool EnergyBalance::check(double t, long steps, const Recovered& rec) {
   // The balance is checked whether or not its columns are written: a run with "energy": false
   // must not be trusted more than one with them.
   residual_max_ = std::max(residual_max_, r);
-  // Growth bound: with fixed-step methods the powers are integrated every step, so an energy
-  // balance off by more than half the energy scale means the solution is growing (an unstable
-  // step) - stop instead of writing numbers that look right.
+  // Growth bound (generalized-alpha and Newmark): the powers are integrated every step, so an
+  // energy balance off by more than half the energy scale means the solution is growing (an
+  // unstable step) - stop instead of writing numbers that look right.
   // Below the round-off of E itself no residual means growth: a vehicle parked in static
   // equilibrium has E - E0 and every work term at round-off, and so the bound above (made of
   // them, and of 1/2 m v_max^2 = 0). E and E0 are sums of the dot products of Recovered over at

@@ -1,7 +1,7 @@
 #pragma once
 // The energy balance of a run (docs/theory.md, "Energy balance"): the works of the drive, the
-// loads and the damping integrated by the trapezoidal rule on the power grid (every step), the work of the
-// velocity updates, the residual E - E0 - (W_drive + W_loads - W_damp + W_jumps), its scale
+// loads and the damping integrated by the trapezoidal rule on the power grid (every step the
+// integrator takes), the work of the velocity updates, the residual E - E0 - (W_drive + W_loads - W_damp + W_jumps), its scale
 // and the growth stop. simulate() feeds it the recovered state; nothing here allocates per step.
 
 #include <string>
