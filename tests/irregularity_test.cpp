@@ -12,6 +12,9 @@
 #include <tuple>
 #include <numbers>
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+
 #include "common/fixtures.hpp"
 #include "common/run_columns.hpp"
 #include "flextrack/errors.hpp"
@@ -142,17 +145,16 @@ BOOST_AUTO_TEST_CASE(harmonic_profile_and_its_derivatives) {
   BOOST_TEST(v.r_ss == rss, boost::test_tools::tolerance(1e-14));
 }
 
-// The random profile against the spectrum's formula. The generator puts harmonics of
-// amplitude A_k = sqrt(2 G(n_k) dn) on n_k = k / L_p; over one period L_p they are orthogonal,
-// so the mean square of the samples is sum A_k^2 / 2 = sum G(n_k) dn: the midpoint rule of
-// the integral of G over the band [(k_min - 1/2) dn, (k_max + 1/2) dn], which
-// psdBandVariance gives in closed form (independently of the generator). The midpoint rule's
-// relative error is about dn^2 / 24 * G''/G at the low end: ISO 8608 (G ~ n^-2, G''/G = 6/n^2)
-// with dn <= n_min / 10 gives <= 6 / (24 * 100) = 2.5e-3 at the lowest band, less overall
-// (measured: 1.0e-3 for ISO 8608, 1.1e-3 for the German spectra, which also fall as Omega^-2
-// there, Omega_r << Omega_min); allowed 3e-3.
-// Per band (octaves), the mean periodogram computed here by a direct DFT of the samples
-// equals the band integral of the formula divided by the band width, to the same rule.
+// The random profile against the spectrum's formula. The generator puts on n_k = k / L_p
+// harmonics whose A_k^2 / 2 is the integral of G over the harmonic's cell (the band's
+// [n_lo, n_hi] split at the midpoints between harmonics); over one period L_p they are
+// orthogonal, so the mean square of the samples is the integral of G over the band, which
+// psdBandVariance gives in closed form, and per band of whole cells (octaves) the periodogram
+// computed here by a direct DFT of the samples is that band's integral. Both to round-off
+// (the sums of ~1e4 squares, the DFT's ~1e-13); allowed 3e-3, the bound that the midpoint
+// rule (G(n_k) dn per harmonic) would meet at the low end (its error there is about
+// dn^2 / 24 G''/G = 2.5e-3 for ISO 8608, G ~ n^-2, with dn <= n_min / 10). The band asked for
+// is tested on its own, against an independent quadrature, below.
 BOOST_AUTO_TEST_CASE(psd_profile_has_the_variance_and_spectrum_of_the_formula) {
   for (SpectrumKind kind : {SpectrumKind::Iso8608, SpectrumKind::GermanLow, SpectrumKind::GermanHigh}) {
     PsdSpec spec;
@@ -165,7 +167,7 @@ BOOST_AUTO_TEST_CASE(psd_profile_has_the_variance_and_spectrum_of_the_formula) {
     spec.length = 300;
     const GeneratedProfile g = generatePsdProfile(spec);
     BOOST_TEST(g.period >= 500.0);  // 10 longest wavelengths
-    const double lo = (g.k_min - 0.5) * g.dn, hi = (g.k_max + 0.5) * g.dn;
+    const double lo = 1 / spec.wavelength_max, hi = 1 / spec.wavelength_min;
     const double var_formula = psdBandVariance(spec, lo, hi);
     double ms = 0;
     for (double y : g.samples) ms += y * y;
@@ -188,7 +190,7 @@ BOOST_AUTO_TEST_CASE(psd_profile_has_the_variance_and_spectrum_of_the_formula) {
         const double amp = 2 * std::hypot(re, im) / static_cast<double>(N);  // A_k
         power += amp * amp / 2;
       }
-      const double band = psdBandVariance(spec, (k0 - 0.5) * g.dn, (k1 + 0.5) * g.dn);
+      const double band = psdBandVariance(spec, std::max(lo, (k0 - 0.5) * g.dn), std::min(hi, (k1 + 0.5) * g.dn));
       BOOST_TEST(std::abs(power / band - 1) < 3e-3, "band from " << b_lo << " cycles/m: " << power << " vs " << band);
     }
     // The spline between the samples keeps the variance: mean square at off-grid points.
@@ -207,6 +209,60 @@ BOOST_AUTO_TEST_CASE(psd_profile_has_the_variance_and_spectrum_of_the_formula) {
     // polynomials but for that error. Allowed 1e-4.
     BOOST_TEST(std::abs(ms_off / ms - 1) < 1e-4);
   }
+}
+
+// The variance of a random profile is that of the band asked for, [1/wavelength_max,
+// 1/wavelength_min], not of a band widened by half a frequency step at each end (the harmonics
+// at the band's edges carry only the half of their frequency cell inside the band). Checked at
+// the default period (10 wavelength_max), where both edges fall on harmonics, against an
+// independent quadrature: GSL's adaptive QAGS of the spectrum written out here from
+// docs/theory.md ("Track irregularity"), not the library's psdValue or psdBandVariance.
+// The mean square of the samples over one period is sum A_k^2 / 2 exactly (the harmonics are
+// orthogonal on the sampling grid, k_max < n / 2), up to round-off: n ~ 2^13 squares summed and
+// one FFT, ~1e-13 relative. QAGS is asked for 1e-11 relative. Allowed 1e-9: a cell-width error
+// at the edges (the widened band) is 5e-2 to 8e-2 here, and the midpoint rule's interior error
+// would be 1e-3 (see above).
+namespace {
+double testSpectrum(SpectrumKind kind, double n) {
+  if (kind == SpectrumKind::Iso8608) return 64e-6 * (0.1 / n) * (0.1 / n);  // class B: 4 x 16e-6 m^3
+  const double A = kind == SpectrumKind::GermanHigh ? 1.080e-6 : 4.032e-7, Wc = 0.8246, Wr = 0.0206;
+  const double W = 2 * kPi * n;
+  return 2 * kPi * A * Wc * Wc / ((W * W + Wr * Wr) * (W * W + Wc * Wc));  // G(n) = 2 pi S(2 pi n)
+}
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(psd_profile_has_the_variance_of_the_band_asked_for) {
+  struct Case {
+    SpectrumKind kind;
+    double lambda_min, lambda_max;
+  };
+  gsl_integration_workspace* work = gsl_integration_workspace_alloc(1000);
+  for (const Case& c : {Case{SpectrumKind::GermanHigh, 1, 20}, Case{SpectrumKind::GermanLow, 2, 20},
+                        Case{SpectrumKind::Iso8608, 1, 20}, Case{SpectrumKind::GermanHigh, 1, 80}}) {
+    PsdSpec spec;
+    spec.kind = c.kind;
+    spec.iso_class = 1;  // B
+    spec.wavelength_min = c.lambda_min;
+    spec.wavelength_max = c.lambda_max;
+    spec.seed = 3;
+    spec.length = 10 * c.lambda_max;  // the default period: both band edges on harmonics
+    const GeneratedProfile g = generatePsdProfile(spec);
+    double ms = 0;
+    for (double y : g.samples) ms += y * y;
+    ms /= static_cast<double>(g.samples.size());
+    gsl_function f;
+    SpectrumKind kind = c.kind;
+    f.function = [](double n, void* k) { return testSpectrum(*static_cast<SpectrumKind*>(k), n); };
+    f.params = &kind;
+    double var = 0, err = 0;
+    const int status = gsl_integration_qags(&f, 1 / c.lambda_max, 1 / c.lambda_min, 0.0, 1e-11, 1000, work, &var, &err);
+    BOOST_REQUIRE(status == GSL_SUCCESS);
+    BOOST_TEST_MESSAGE("spectrum " << static_cast<int>(c.kind) << " " << c.lambda_min << " .. " << c.lambda_max
+                                   << " m, period " << g.period << " m: mean square / band integral = " << ms / var);
+    BOOST_TEST(std::abs(ms / var - 1) < 1e-9, "mean square " << ms << " m^2, integral of G over the band " << var
+                                                                << " m^2, ratio " << ms / var);
+  }
+  gsl_integration_workspace_free(work);
 }
 
 BOOST_AUTO_TEST_CASE(psd_profile_is_repeatable_by_its_seed) {

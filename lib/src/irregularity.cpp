@@ -198,9 +198,23 @@ GeneratedProfile generatePsdProfile(const PsdSpec& spec) {
   g.period = period_min;
   g.spacing = g.period / static_cast<double>(n);
   g.dn = 1 / g.period;
+  // The band asked for, [n_lo, n_hi], and the harmonics n_k = k dn inside it.
+  const double n_lo = 1 / spec.wavelength_max, n_hi = 1 / spec.wavelength_min;
   g.k_min = static_cast<int>(std::ceil(g.period / spec.wavelength_max - 1e-9));
   g.k_max = static_cast<int>(std::floor(g.period / spec.wavelength_min + 1e-9));
   if (g.k_min < 1) g.k_min = 1;
+  if (g.k_min > g.k_max)
+    throw std::invalid_argument("wavelength_min: the band " + num(spec.wavelength_min, 10) + " .. " +
+                                num(spec.wavelength_max, 10) + " m holds no harmonic of the profile's period " +
+                                num(g.period, 10) + " m; widen the band or lengthen the profile");
+  // Harmonic k carries the variance of its cell: the integral of G over
+  // [(k - 1/2) dn, (k + 1/2) dn] clipped to the band (the end cells run to the band's edges),
+  // so that the cells tile the band and the profile's mean square over one period is the
+  // integral of G over the band asked for, in closed form (psdBandVariance).
+  auto cell = [&](int k) {
+    const double a = k == g.k_min ? n_lo : (k - 0.5) * g.dn, b = k == g.k_max ? n_hi : (k + 0.5) * g.dn;
+    return psdBandVariance(spec, a, b);
+  };
   // Half-complex coefficients c_k = (A_k / 2) e^{i phi_k}: the backward transform gives
   // x_j = sum_k A_k cos(2 pi k j / n + phi_k) (GSL mixed-radix layout: data[2k-1] = Re c_k,
   // data[2k] = Im c_k, k < n/2).
@@ -209,7 +223,7 @@ GeneratedProfile generatePsdProfile(const PsdSpec& spec) {
   for (int k = g.k_min; k <= g.k_max; ++k) {
     const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;  // uniform in [0, 1), portable
     const double phi = kTwoPi * u;
-    const double A = std::sqrt(2 * psdValue(spec, k * g.dn) * g.dn);
+    const double A = std::sqrt(2 * cell(k));
     g.amplitudes.push_back(A);
     data[2 * k - 1] = 0.5 * A * std::cos(phi);
     data[2 * k] = 0.5 * A * std::sin(phi);

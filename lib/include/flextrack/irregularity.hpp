@@ -110,11 +110,13 @@ struct GeneratedProfile {
   int k_min = 0, k_max = 0;     ///< harmonics n_k = k dn, k = k_min..k_max
   double spacing = 0;           ///< sample spacing h [m]
   std::vector<double> samples;  ///< r at sigma_start + j h, j = 0..n-1
-  std::vector<double> amplitudes;  ///< A_k = sqrt(2 G(n_k) dn), k = k_min..k_max
+  std::vector<double> amplitudes;  ///< A_k, A_k^2 / 2 = the integral of G over harmonic k's cell, k = k_min..k_max
 };
 
 /// r(sigma) = sum_k A_k cos(2 pi n_k (sigma - sigma_start) + phi_k), n_k = k / L_p for the k
-/// with n_k in [1/wavelength_max, 1/wavelength_min], A_k = sqrt(2 G(n_k) / L_p), phi_k uniform
+/// with n_k in [n_lo, n_hi] = [1/wavelength_max, 1/wavelength_min], A_k^2 / 2 the integral of G
+/// over [n_k - dn/2, n_k + dn/2] (the first cell from n_lo, the last to n_hi: the cells tile the
+/// band, and the mean square over one period is the integral of G over it), phi_k uniform
 /// in [0, 2 pi) from the seed. L_p = max(length, 10 wavelength_max) (so that the lowest
 /// harmonic is resolved by 10 frequency steps). Sampled at h <= wavelength_min / 32 by one
 /// inverse FFT (GSL mixed radix), interpolated by a periodic cubic spline.
