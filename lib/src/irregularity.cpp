@@ -4,6 +4,7 @@
 #include <gsl/gsl_fft_halfcomplex.h>
 #include <gsl/gsl_interp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -26,7 +27,8 @@ struct RailProfile::Spline {
   ~Spline() { gsl_interp_free(interp); }
 };
 
-RailProfile RailProfile::table(const std::vector<double>& sigma, const std::vector<double>& r) {
+RailProfile RailProfile::table(const std::vector<double>& sigma, const std::vector<double>& r,
+                               TableInterpolation interpolation) {
   if (sigma.size() != r.size())
     throw std::invalid_argument("r: found " + std::to_string(r.size()) + " values, expected " +
                                 std::to_string(sigma.size()) + " (one per sigma)");
@@ -43,14 +45,30 @@ RailProfile RailProfile::table(const std::vector<double>& sigma, const std::vect
   RailProfile p;
   p.x_ = sigma;
   p.y_ = r;
+  p.lo_ = p.x_.front();
+  p.hi_ = p.x_.back();
+  if (interpolation == TableInterpolation::Linear) {
+    p.linear_ = true;
+    // A kink is a point where the slopes on either side differ by more than 1e-9 of the
+    // table's largest slope: finer differences are the round-off of a straight stretch
+    // tabulated point by point (its slopes agree to ~1e-13), and a real kink that small changes
+    // the wheel's velocity by 1e-9 of its largest profile velocity, left to the integrator.
+    double slope_max = 0;
+    for (std::size_t i = 1; i < sigma.size(); ++i)
+      slope_max = std::max(slope_max, std::abs((r[i] - r[i - 1]) / (sigma[i] - sigma[i - 1])));
+    for (std::size_t i = 1; i + 1 < sigma.size(); ++i) {
+      const double before = (r[i] - r[i - 1]) / (sigma[i] - sigma[i - 1]);
+      const double ahead = (r[i + 1] - r[i]) / (sigma[i + 1] - sigma[i]);
+      if (std::abs(ahead - before) > 1e-9 * slope_max) p.kinks_.push_back(sigma[i]);
+    }
+    return p;
+  }
   auto s = std::make_shared<Spline>();
   s->interp = gsl_interp_alloc(gsl_interp_cspline, p.x_.size());
   if (!s->interp) throw std::runtime_error("RailProfile: gsl_interp_alloc failed");
   const int status = gsl_interp_init(s->interp, p.x_.data(), p.y_.data(), p.x_.size());
   if (status != GSL_SUCCESS) throw std::invalid_argument(std::string("RailProfile: gsl_interp_init: ") + gsl_strerror(status));
   p.spline_ = s;
-  p.lo_ = p.x_.front();
-  p.hi_ = p.x_.back();
   return p;
 }
 
@@ -93,8 +111,23 @@ RailProfile RailProfile::harmonics(std::vector<Harmonic> h) {
   return p;
 }
 
-ProfileValue RailProfile::eval(double sigma, std::size_t& cache) const {
+ProfileValue RailProfile::eval(double sigma, std::size_t& cache, int side) const {
   ProfileValue v;
+  if (linear_) {
+    if (!(sigma >= lo_ - 1e-12 * (1 + std::abs(lo_)) && sigma <= hi_ + 1e-12 * (1 + std::abs(hi_))))
+      throw std::out_of_range("track irregularity: sigma = " + num(sigma, 10) + " m is outside the profile (" + num(lo_, 10) +
+                              " .. " + num(hi_, 10) + " m)");
+    gsl_interp_accel acc{cache, 0, 0};
+    std::size_t i = gsl_interp_accel_find(&acc, x_.data(), x_.size(), sigma);  // x_i <= sigma < x_{i+1}
+    if (i + 1 >= x_.size()) i = x_.size() - 2;
+    // At a point (to the resolution of a switch point's position) the interval on `side`.
+    if (side < 0 && i > 0 && std::abs(sigma - x_[i]) <= 1e-12 * (1 + std::abs(x_[i]))) --i;
+    if (side > 0 && i + 2 < x_.size() && std::abs(sigma - x_[i + 1]) <= 1e-12 * (1 + std::abs(x_[i + 1]))) ++i;
+    cache = acc.cache;
+    v.r_s = (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
+    v.r = y_[i] + v.r_s * (sigma - x_[i]);
+    return v;
+  }
   if (!spline_) {
     for (const Harmonic& h : h_) {
       const double k = kTwoPi / h.wavelength;

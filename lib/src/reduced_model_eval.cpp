@@ -35,8 +35,9 @@ Workspace::Workspace(const ReducedModel& model) {
 
 namespace {
 
-// The wheels' profile offsets r, r_s, r_ss at s (one cached lookup per profile and wheel).
-void evaluateProfile(const ReducedModel& model, Workspace& ws, double s) {
+// The wheels' profile offsets r, r_s, r_ss at s (one cached lookup per profile and wheel); at a
+// kink of a piecewise-linear table, the slope on `side` (the one-sided limit of a switch point).
+void evaluateProfile(const ReducedModel& model, Workspace& ws, double s, int side) {
   const ContactKinematics& ck = model.contact();
   const TrackIrregularity& ti = *model.irregularity();
   const int dim = ck.dim();
@@ -46,8 +47,8 @@ void evaluateProfile(const ReducedModel& model, Workspace& ws, double s) {
     const RailIrregularity& ri = ti.rails[ck.wheels()[k].rail];
     const double sigma = ck.sigma(k, s);
     ProfileValue v, h;
-    if (ri.vertical) v = ri.vertical->eval(sigma, ws.profile_cache[2 * k]);
-    if (ri.lateral) h = ri.lateral->eval(sigma, ws.profile_cache[2 * k + 1]);
+    if (ri.vertical) v = ri.vertical->eval(sigma, ws.profile_cache[2 * k], side);
+    if (ri.lateral) h = ri.lateral->eval(sigma, ws.profile_cache[2 * k + 1], side);
     ws.wheel_r_vertical(k) = v.r;
     ws.wheel_r_lateral(k) = h.r;
     for (int i = 0; i < dim; ++i) {
@@ -104,7 +105,7 @@ void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int sid
   ws.B_ss = ws.B_sst.transpose();
   ws.p = s * model.pdir();
   if (model.irregular()) {
-    evaluateProfile(model, ws, s);
+    evaluateProfile(model, ws, s, side);
     ws.p += ws.r;
   }
   ws.s = s;
@@ -369,17 +370,20 @@ double velocityJump(const ReducedModel& model, const Workspace& before, const Wo
                     const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot) {
   const int m1 = model.m1(), m2 = model.m2();
   const Eigen::MatrixXd dBs = after.B_s - before.B_s;
-  if (dBs.cwiseAbs().maxCoeff() == 0.0 || s_dot == 0.0) return 0.0;
-  // M0 (eta'+ - eta'-) = -s' T^T Mbar (T_s+ - T_s-) eta, with
-  // T^T Mbar dT_s = [B^T Mcc dB_s, 0; Mnc dB_s, 0].
-  const Eigen::VectorXd dBe = dBs * eta.head(m1);
+  // The slope term of the wheel velocity, B_s eta1 + p_s, jumps by dB_s eta1 + dr_s: at an
+  // element boundary or a rail end by dB_s, at a kink of a piecewise-linear profile by dr_s.
+  Eigen::VectorXd dBe = dBs * eta.head(m1);
+  if (model.irregular()) dBe += after.r_s - before.r_s;
+  if (dBe.cwiseAbs().maxCoeff() == 0.0 || s_dot == 0.0) return 0.0;
+  // M0 (eta'+ - eta'-) = -s' T^T Mbar (T_s+ eta + p_s+ - T_s- eta - p_s-), with
+  // T^T Mbar [dT_s eta + dp_s] = [B^T Mcc dBe; Mnc dBe].
   Eigen::VectorXd rhs(m1 + m2);
   rhs.head(m1) = -s_dot * (after.B.transpose() * (model.Mcc() * dBe));
   if (m2 > 0) rhs.tail(m2) = -s_dot * (model.Mnc() * dBe);
   const Eigen::VectorXd d_eta_dot = after.M0.ldlt().solve(rhs);
   eta_dot += d_eta_dot;
-  // Dissipated energy 1/2 |dv|^2_Mbar, dv = T d_eta' + s' dT_s eta: with T^T Mbar dv = 0 (the
-  // update's condition) |dv|^2 = s' dv^T Mbar dT_s eta = s'^2 dBe^T Mcc dBe - d_eta'^T M0 d_eta'.
+  // Dissipated energy 1/2 |dv|^2_Mbar, dv = T d_eta' + s' dBe: with T^T Mbar dv = 0 (the
+  // update's condition) |dv|^2 = s' dv^T Mbar dBe = s'^2 dBe^T Mcc dBe - d_eta'^T M0 d_eta'.
   const double loss = 0.5 * (s_dot * s_dot * dBe.dot(model.Mcc() * dBe) - d_eta_dot.dot(after.M0 * d_eta_dot));
   return std::max(0.0, loss);  // >= 0 up to round-off
 }

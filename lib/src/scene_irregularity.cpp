@@ -63,7 +63,12 @@ std::shared_ptr<const RailProfile> readProfile(const std::string& scene_path, co
   const std::string type = v.at("type", "\"table\", \"harmonics\" or \"psd\"").choice({"table", "harmonics", "psd"});
   std::shared_ptr<const RailProfile> p;
   if (type == "table") {
-    v.requireKeys({"type", "sigma", "r", "file"});
+    v.requireKeys({"type", "sigma", "r", "file", "interpolation"});
+    // "spline" (default): the natural cubic spline, C2. "linear": piecewise linear, its kinks
+    // are switch points of the run (docs/theory.md, "Switch points: the velocity jump").
+    const TableInterpolation interp = v.has("interpolation") && v.at("interpolation").choice({"spline", "linear"}) == "linear"
+                                          ? TableInterpolation::Linear
+                                          : TableInterpolation::Spline;
     std::vector<double> sigma, r;
     std::string where;
     if (v.has("file")) {
@@ -86,7 +91,7 @@ std::shared_ptr<const RailProfile> readProfile(const std::string& scene_path, co
       for (const JsonValue& x : ri) r.push_back(x.number());
       where = "sigma";
     }
-    p = wrap(v, [&] { return std::make_shared<const RailProfile>(RailProfile::table(sigma, r)); });
+    p = wrap(v, [&] { return std::make_shared<const RailProfile>(RailProfile::table(sigma, r, interp)); });
     if (lo < p->sigmaMin() || hi > p->sigmaMax())
       v.at(where).failMessage("the table covers sigma = " + fmt(p->sigmaMin()) + " .. " + fmt(p->sigmaMax()) +
                               " m, but the wheels on this rail run over sigma = " + fmt(lo) + " .. " + fmt(hi) +

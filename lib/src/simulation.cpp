@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "lift_off.hpp"
+#include "profile_resolution.hpp"
 #include "run_observers.hpp"
 #include "stepper.hpp"
 
@@ -99,6 +100,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run, const std::vec
     if (o == nullptr) throw std::invalid_argument("simulate: a null observer");
 
   checkProfileCoverage(model, run);
+  detail::checkProfileResolution(model, run);
   RunResult res;
   res.build_seconds = model.buildSeconds();
   res.build_peak_rss = model.buildPeakRss();

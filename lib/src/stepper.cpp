@@ -189,7 +189,20 @@ bool Stepper::stepTo(double tb) {
   // velocity jump) and the motion's breakpoints (s'' jumps: the step ends there and the
   // integrator restarts, so no step straddles a discontinuity of the coefficients).
   events_.clear();
-  for (double s_e : ck.switchPoints(motion_.s(ta), motion_.s(tb))) {
+  // Element boundaries and rail ends, and the kinks of a piecewise-linear profile (where the
+  // wheel's slope r_s jumps: the same one-sided limits and velocity update).
+  std::vector<double> points = ck.switchPoints(motion_.s(ta), motion_.s(tb));
+  if (model_.irregular()) {
+    const std::vector<double> kinks = profileKinks(model_, motion_.s(ta), motion_.s(tb));
+    if (!kinks.empty()) {
+      points.insert(points.end(), kinks.begin(), kinks.end());
+      std::sort(points.begin(), points.end());
+      points.erase(std::unique(points.begin(), points.end(),
+                               [](double a, double b) { return std::abs(a - b) <= 1e-12 * (1 + std::abs(a)); }),
+                   points.end());
+    }
+  }
+  for (double s_e : points) {
     const double fa = motion_.s(ta) - s_e, fb = motion_.s(tb) - s_e;
     const double tol = 1e-12 * (1 + std::abs(s_e));  // as ContactKinematics::switchPoints
     const bool at_end = std::abs(fb) <= tol;

@@ -11,6 +11,32 @@ bool entersOrLeaves(const Workspace& before, const Workspace& after, int w) {
   return zb != za && (zb == TrackZone::Structure || za == TrackZone::Structure);
 }
 
+std::vector<double> profileKinks(const ReducedModel& model, double s_lo, double s_hi) {
+  std::vector<double> out;
+  if (!model.irregular()) return out;
+  const ContactKinematics& ck = model.contact();
+  const double lo = std::min(s_lo, s_hi), hi = std::max(s_lo, s_hi);
+  for (int k = 0; k < ck.numWheels(); ++k) {
+    const RailIrregularity& ri = model.irregularity()->rails[ck.wheels()[k].rail];
+    for (const RailProfile* p : {ri.vertical.get(), ri.lateral.get()}) {
+      if (!p) continue;
+      const double d = ck.sigma(k, 0.0);  // sigma = s + d
+      const std::vector<double>& x = p->kinks();
+      // The kinks with lo < x - d <= hi (+ the tolerance of ContactKinematics::switchPoints).
+      for (auto it = std::lower_bound(x.begin(), x.end(), lo + d); it != x.end(); ++it) {
+        const double s = *it - d;
+        const double tol = 1e-12 * (1 + std::abs(s));
+        if (s > hi + tol) break;
+        if (s > lo + tol) out.push_back(s);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end(), [](double a, double b) { return std::abs(a - b) <= 1e-12 * (1 + std::abs(a)); }),
+            out.end());
+  return out;
+}
+
 double crossingTime(const MotionProfile& m, double s_e, double ta, double tb) {
   double fa = m.s(ta) - s_e;
   if (fa == 0) return ta;

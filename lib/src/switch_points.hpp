@@ -15,6 +15,10 @@ namespace flextrack::detail {
 /// Wheel w is on the structure on one side of a switch point and on rigid track on the other.
 bool entersOrLeaves(const Workspace& before, const Workspace& after, int w);
 
+/// The vehicle positions s in (min(s_lo, s_hi), max(s_lo, s_hi)] where a wheel reaches a kink
+/// of its rail's profile (a piecewise-linear table: r' jumps), increasing. Empty without one.
+std::vector<double> profileKinks(const ReducedModel& model, double s_lo, double s_hi);
+
 /// Root of s(t) = s_e in [ta, tb] by bisection (s monotone there): 60 halvings reach the
 /// double-precision resolution of any interval.
 double crossingTime(const MotionProfile& m, double s_e, double ta, double tb);

@@ -5,7 +5,9 @@
 /// profile) and, in 3D, its lateral direction (alignment). The wheels follow it: it enters the
 /// contact position p(s) of Eq. (63) and its s-derivatives (docs/theory.md, "Track
 /// irregularity"). A profile is a C2 function of the rail coordinate sigma:
-///  - a table (sigma_i, r_i) through GSL's natural cubic spline (gsl_interp_cspline);
+///  - a table (sigma_i, r_i) through GSL's natural cubic spline (gsl_interp_cspline), or
+///    piecewise linear: C0, its kinks are switch points of the run (docs/theory.md, "Switch
+///    points: the velocity jump");
 ///  - a sum of harmonics a_j sin(2 pi sigma / lambda_j + phi_j), evaluated exactly;
 ///  - a random profile of a given one-sided PSD (ISO 8608 road classes, the German low/high
 ///    disturbance spectra for rail) with a seed: random-phase harmonics on the frequency grid
@@ -37,12 +39,20 @@ struct ProfileValue {
   double r_ss = 0;  ///< d2r/dsigma2 [1/m]
 };
 
+/// How a table profile passes through its points.
+enum class TableInterpolation {
+  Spline,  ///< natural cubic spline: C2
+  Linear   ///< piecewise linear: r'' = 0 between the points, r' jumps at them (kinks)
+};
+
 /// A rail profile r(sigma): immutable once built, shared by the models that use it.
 class RailProfile {
  public:
-  /// Natural cubic spline through (sigma_i, r_i) (at least 3 points, sigma strictly
-  /// increasing, finite values). @throws std::invalid_argument naming the index and values.
-  static RailProfile table(const std::vector<double>& sigma, const std::vector<double>& r);
+  /// Natural cubic spline (or piecewise-linear interpolation) through (sigma_i, r_i) (at least
+  /// 3 points, sigma strictly increasing, finite values). @throws std::invalid_argument naming
+  /// the index and values.
+  static RailProfile table(const std::vector<double>& sigma, const std::vector<double>& r,
+                           TableInterpolation interpolation = TableInterpolation::Spline);
   /// Sum of harmonics (at least one; wavelengths > 0, finite amplitudes and phases).
   /// @throws std::invalid_argument naming the harmonic.
   static RailProfile harmonics(std::vector<Harmonic> h);
@@ -56,13 +66,20 @@ class RailProfile {
   /// r, r_s, r_ss at sigma in [sigmaMin, sigmaMax]. `cache` is the interval index of the
   /// caller's last lookup (a gsl_interp_accel cache; start at 0): a lookup near the last one
   /// costs O(1). @throws std::out_of_range outside [sigmaMin, sigmaMax].
-  ProfileValue eval(double sigma, std::size_t& cache) const;
+  /// A piecewise-linear table at a kink (within 1e-12 (1 + |sigma|) of it) gives the slope of
+  /// the interval on `side` (+1 ahead, -1 behind: the one-sided limits of a switch point).
+  ProfileValue eval(double sigma, std::size_t& cache, int side = +1) const;
   /// The same without a cache (bisection for a table).
   ProfileValue eval(double sigma) const {
     std::size_t c = 0;
     return eval(sigma, c);
   }
-  bool isTable() const { return static_cast<bool>(spline_); }
+  bool isTable() const { return static_cast<bool>(spline_) || linear_; }
+  /// A piecewise-linear table (its kinks are switch points).
+  bool isLinear() const { return linear_; }
+  /// The rail coordinates where r' jumps (the interior points of a piecewise-linear table
+  /// where the slopes on either side differ), increasing; empty for a smooth profile.
+  const std::vector<double>& kinks() const { return kinks_; }
   std::size_t tableSize() const { return x_.size(); }
   const std::vector<Harmonic>& harmonicList() const { return h_; }
 
@@ -70,6 +87,8 @@ class RailProfile {
   struct Spline;  // the GSL interpolation object (irregularity.cpp)
   std::shared_ptr<const Spline> spline_;
   std::vector<double> x_, y_;
+  std::vector<double> kinks_;
+  bool linear_ = false;
   std::vector<Harmonic> h_;
   double lo_ = 0, hi_ = 0;
 };
