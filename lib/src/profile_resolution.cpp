@@ -78,7 +78,7 @@ void checkProfileResolution(const ReducedModel& model, const RunSpec& run) {
          << "irregularity\"): ";
       if (found) os << "it needs a step of at most " << h_ok << " s (" << v_max * h_ok << " m of travel)";
       else os << "it needs a step below " << h_ok << " s";
-      if (p->isTable())
+      if (p->isTable() && std::isfinite(p->sigmaMin()))  // a table (a PSD profile's periodic samples are not one)
         os << "; a table of a piecewise-linear profile (a ramp, a measured profile given point by point) is followed "
               "exactly with \"interpolation\": \"linear\"";
       throw std::invalid_argument(os.str());
