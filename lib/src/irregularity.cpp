@@ -4,6 +4,7 @@
 #include <gsl/gsl_fft_halfcomplex.h>
 #include <gsl/gsl_interp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -26,7 +27,8 @@ struct RailProfile::Spline {
   ~Spline() { gsl_interp_free(interp); }
 };
 
-RailProfile RailProfile::table(const std::vector<double>& sigma, const std::vector<double>& r) {
+RailProfile RailProfile::table(const std::vector<double>& sigma, const std::vector<double>& r,
+                               TableInterpolation interpolation) {
   if (sigma.size() != r.size())
     throw std::invalid_argument("r: found " + std::to_string(r.size()) + " values, expected " +
                                 std::to_string(sigma.size()) + " (one per sigma)");
@@ -43,14 +45,30 @@ RailProfile RailProfile::table(const std::vector<double>& sigma, const std::vect
   RailProfile p;
   p.x_ = sigma;
   p.y_ = r;
+  p.lo_ = p.x_.front();
+  p.hi_ = p.x_.back();
+  if (interpolation == TableInterpolation::Linear) {
+    p.linear_ = true;
+    // A kink is a point where the slopes on either side differ by more than 1e-9 of the
+    // table's largest slope: finer differences are the round-off of a straight stretch
+    // tabulated point by point (its slopes agree to ~1e-13), and a real kink that small changes
+    // the wheel's velocity by 1e-9 of its largest profile velocity, left to the integrator.
+    double slope_max = 0;
+    for (std::size_t i = 1; i < sigma.size(); ++i)
+      slope_max = std::max(slope_max, std::abs((r[i] - r[i - 1]) / (sigma[i] - sigma[i - 1])));
+    for (std::size_t i = 1; i + 1 < sigma.size(); ++i) {
+      const double before = (r[i] - r[i - 1]) / (sigma[i] - sigma[i - 1]);
+      const double ahead = (r[i + 1] - r[i]) / (sigma[i + 1] - sigma[i]);
+      if (std::abs(ahead - before) > 1e-9 * slope_max) p.kinks_.push_back(sigma[i]);
+    }
+    return p;
+  }
   auto s = std::make_shared<Spline>();
   s->interp = gsl_interp_alloc(gsl_interp_cspline, p.x_.size());
   if (!s->interp) throw std::runtime_error("RailProfile: gsl_interp_alloc failed");
   const int status = gsl_interp_init(s->interp, p.x_.data(), p.y_.data(), p.x_.size());
   if (status != GSL_SUCCESS) throw std::invalid_argument(std::string("RailProfile: gsl_interp_init: ") + gsl_strerror(status));
   p.spline_ = s;
-  p.lo_ = p.x_.front();
-  p.hi_ = p.x_.back();
   return p;
 }
 
@@ -93,8 +111,23 @@ RailProfile RailProfile::harmonics(std::vector<Harmonic> h) {
   return p;
 }
 
-ProfileValue RailProfile::eval(double sigma, std::size_t& cache) const {
+ProfileValue RailProfile::eval(double sigma, std::size_t& cache, int side) const {
   ProfileValue v;
+  if (linear_) {
+    if (!(sigma >= lo_ - 1e-12 * (1 + std::abs(lo_)) && sigma <= hi_ + 1e-12 * (1 + std::abs(hi_))))
+      throw std::out_of_range("track irregularity: sigma = " + num(sigma, 10) + " m is outside the profile (" + num(lo_, 10) +
+                              " .. " + num(hi_, 10) + " m)");
+    gsl_interp_accel acc{cache, 0, 0};
+    std::size_t i = gsl_interp_accel_find(&acc, x_.data(), x_.size(), sigma);  // x_i <= sigma < x_{i+1}
+    if (i + 1 >= x_.size()) i = x_.size() - 2;
+    // At a point (to the resolution of a switch point's position) the interval on `side`.
+    if (side < 0 && i > 0 && std::abs(sigma - x_[i]) <= 1e-12 * (1 + std::abs(x_[i]))) --i;
+    if (side > 0 && i + 2 < x_.size() && std::abs(sigma - x_[i + 1]) <= 1e-12 * (1 + std::abs(x_[i + 1]))) ++i;
+    cache = acc.cache;
+    v.r_s = (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
+    v.r = y_[i] + v.r_s * (sigma - x_[i]);
+    return v;
+  }
   if (!spline_) {
     for (const Harmonic& h : h_) {
       const double k = kTwoPi / h.wavelength;
@@ -198,9 +231,23 @@ GeneratedProfile generatePsdProfile(const PsdSpec& spec) {
   g.period = period_min;
   g.spacing = g.period / static_cast<double>(n);
   g.dn = 1 / g.period;
+  // The band asked for, [n_lo, n_hi], and the harmonics n_k = k dn inside it.
+  const double n_lo = 1 / spec.wavelength_max, n_hi = 1 / spec.wavelength_min;
   g.k_min = static_cast<int>(std::ceil(g.period / spec.wavelength_max - 1e-9));
   g.k_max = static_cast<int>(std::floor(g.period / spec.wavelength_min + 1e-9));
   if (g.k_min < 1) g.k_min = 1;
+  if (g.k_min > g.k_max)
+    throw std::invalid_argument("wavelength_min: the band " + num(spec.wavelength_min, 10) + " .. " +
+                                num(spec.wavelength_max, 10) + " m holds no harmonic of the profile's period " +
+                                num(g.period, 10) + " m; widen the band or lengthen the profile");
+  // Harmonic k carries the variance of its cell: the integral of G over
+  // [(k - 1/2) dn, (k + 1/2) dn] clipped to the band (the end cells run to the band's edges),
+  // so that the cells tile the band and the profile's mean square over one period is the
+  // integral of G over the band asked for, in closed form (psdBandVariance).
+  auto cell = [&](int k) {
+    const double a = k == g.k_min ? n_lo : (k - 0.5) * g.dn, b = k == g.k_max ? n_hi : (k + 0.5) * g.dn;
+    return psdBandVariance(spec, a, b);
+  };
   // Half-complex coefficients c_k = (A_k / 2) e^{i phi_k}: the backward transform gives
   // x_j = sum_k A_k cos(2 pi k j / n + phi_k) (GSL mixed-radix layout: data[2k-1] = Re c_k,
   // data[2k] = Im c_k, k < n/2).
@@ -209,7 +256,7 @@ GeneratedProfile generatePsdProfile(const PsdSpec& spec) {
   for (int k = g.k_min; k <= g.k_max; ++k) {
     const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;  // uniform in [0, 1), portable
     const double phi = kTwoPi * u;
-    const double A = std::sqrt(2 * psdValue(spec, k * g.dn) * g.dn);
+    const double A = std::sqrt(2 * cell(k));
     g.amplitudes.push_back(A);
     data[2 * k - 1] = 0.5 * A * std::cos(phi);
     data[2 * k] = 0.5 * A * std::sin(phi);

@@ -5,7 +5,9 @@
 /// profile) and, in 3D, its lateral direction (alignment). The wheels follow it: it enters the
 /// contact position p(s) of Eq. (63) and its s-derivatives (docs/theory.md, "Track
 /// irregularity"). A profile is a C2 function of the rail coordinate sigma:
-///  - a table (sigma_i, r_i) through GSL's natural cubic spline (gsl_interp_cspline);
+///  - a table (sigma_i, r_i) through GSL's natural cubic spline (gsl_interp_cspline), or
+///    piecewise linear: C0, its kinks are switch points of the run (docs/theory.md, "Switch
+///    points: the velocity jump");
 ///  - a sum of harmonics a_j sin(2 pi sigma / lambda_j + phi_j), evaluated exactly;
 ///  - a random profile of a given one-sided PSD (ISO 8608 road classes, the German low/high
 ///    disturbance spectra for rail) with a seed: random-phase harmonics on the frequency grid
@@ -37,12 +39,20 @@ struct ProfileValue {
   double r_ss = 0;  ///< d2r/dsigma2 [1/m]
 };
 
+/// How a table profile passes through its points.
+enum class TableInterpolation {
+  Spline,  ///< natural cubic spline: C2
+  Linear   ///< piecewise linear: r'' = 0 between the points, r' jumps at them (kinks)
+};
+
 /// A rail profile r(sigma): immutable once built, shared by the models that use it.
 class RailProfile {
  public:
-  /// Natural cubic spline through (sigma_i, r_i) (at least 3 points, sigma strictly
-  /// increasing, finite values). @throws std::invalid_argument naming the index and values.
-  static RailProfile table(const std::vector<double>& sigma, const std::vector<double>& r);
+  /// Natural cubic spline (or piecewise-linear interpolation) through (sigma_i, r_i) (at least
+  /// 3 points, sigma strictly increasing, finite values). @throws std::invalid_argument naming
+  /// the index and values.
+  static RailProfile table(const std::vector<double>& sigma, const std::vector<double>& r,
+                           TableInterpolation interpolation = TableInterpolation::Spline);
   /// Sum of harmonics (at least one; wavelengths > 0, finite amplitudes and phases).
   /// @throws std::invalid_argument naming the harmonic.
   static RailProfile harmonics(std::vector<Harmonic> h);
@@ -56,13 +66,20 @@ class RailProfile {
   /// r, r_s, r_ss at sigma in [sigmaMin, sigmaMax]. `cache` is the interval index of the
   /// caller's last lookup (a gsl_interp_accel cache; start at 0): a lookup near the last one
   /// costs O(1). @throws std::out_of_range outside [sigmaMin, sigmaMax].
-  ProfileValue eval(double sigma, std::size_t& cache) const;
+  /// A piecewise-linear table at a kink (within 1e-12 (1 + |sigma|) of it) gives the slope of
+  /// the interval on `side` (+1 ahead, -1 behind: the one-sided limits of a switch point).
+  ProfileValue eval(double sigma, std::size_t& cache, int side = +1) const;
   /// The same without a cache (bisection for a table).
   ProfileValue eval(double sigma) const {
     std::size_t c = 0;
     return eval(sigma, c);
   }
-  bool isTable() const { return static_cast<bool>(spline_); }
+  bool isTable() const { return static_cast<bool>(spline_) || linear_; }
+  /// A piecewise-linear table (its kinks are switch points).
+  bool isLinear() const { return linear_; }
+  /// The rail coordinates where r' jumps (the interior points of a piecewise-linear table
+  /// where the slopes on either side differ), increasing; empty for a smooth profile.
+  const std::vector<double>& kinks() const { return kinks_; }
   std::size_t tableSize() const { return x_.size(); }
   const std::vector<Harmonic>& harmonicList() const { return h_; }
 
@@ -70,6 +87,8 @@ class RailProfile {
   struct Spline;  // the GSL interpolation object (irregularity.cpp)
   std::shared_ptr<const Spline> spline_;
   std::vector<double> x_, y_;
+  std::vector<double> kinks_;
+  bool linear_ = false;
   std::vector<Harmonic> h_;
   double lo_ = 0, hi_ = 0;
 };
@@ -110,11 +129,13 @@ struct GeneratedProfile {
   int k_min = 0, k_max = 0;     ///< harmonics n_k = k dn, k = k_min..k_max
   double spacing = 0;           ///< sample spacing h [m]
   std::vector<double> samples;  ///< r at sigma_start + j h, j = 0..n-1
-  std::vector<double> amplitudes;  ///< A_k = sqrt(2 G(n_k) dn), k = k_min..k_max
+  std::vector<double> amplitudes;  ///< A_k, A_k^2 / 2 = the integral of G over harmonic k's cell, k = k_min..k_max
 };
 
 /// r(sigma) = sum_k A_k cos(2 pi n_k (sigma - sigma_start) + phi_k), n_k = k / L_p for the k
-/// with n_k in [1/wavelength_max, 1/wavelength_min], A_k = sqrt(2 G(n_k) / L_p), phi_k uniform
+/// with n_k in [n_lo, n_hi] = [1/wavelength_max, 1/wavelength_min], A_k^2 / 2 the integral of G
+/// over [n_k - dn/2, n_k + dn/2] (the first cell from n_lo, the last to n_hi: the cells tile the
+/// band, and the mean square over one period is the integral of G over it), phi_k uniform
 /// in [0, 2 pi) from the seed. L_p = max(length, 10 wavelength_max) (so that the lowest
 /// harmonic is resolved by 10 frequency steps). Sampled at h <= wavelength_min / 32 by one
 /// inverse FFT (GSL mixed radix), interpolated by a periodic cubic spline.
