@@ -217,6 +217,8 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
     info[k] = v;
   }
   for (const auto& [k, v] : extra.texts) info[k] = v;
+  for (const auto& [k, v] : extra.integers) info[k] = v;  // counts as JSON integers, flags as booleans
+  for (const auto& [k, v] : extra.flags) info[k] = v;
   j["scene_info"] = info;
   j["plot"] = {{"probes", extra.probe_columns}, {"forces", extra.force_columns}};
   return j.dump(2) + "\n";

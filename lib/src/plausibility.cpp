@@ -119,6 +119,8 @@ void addSceneNotes(Scene& scene, const SceneCheckInput& in) {
   wheelsStartOn(scene, in);
   neverOn(scene, in);
   massUndefined(scene);
+  speedNote(scene, in);
+  unitsNote(scene);
 }
 
 }  // namespace detail

@@ -54,6 +54,8 @@ std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedMode
       line += ", max|w|/|w_self + envelope| = " + num(total, 4);
     }
     static_lines.push_back(line);
+    for (std::string& n : staticDeflectionNotes(scene, lab, st.envelope, st.envelope_s))
+      extra.notes.push_back(std::move(n));
     // Adequacy of the kept modes where it is cheap: the reduced model's static deflection
     // under the same load against the full FE one (theory.md, "Static response, DAF ...").
     extra.numbers.push_back({lab + ": static vehicle envelope, kept modes [m]", st.reduced});
@@ -114,13 +116,13 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
   warnings = scene.notes;
   for (std::string& n : wheelForceNotes(scene, env, kWheelForceFraction)) warnings.push_back(std::move(n));
   for (std::string& n : modeRoundoffNotes(model.structureModes())) warnings.push_back(std::move(n));
+  for (std::string& n : stepNotes(scene, model)) warnings.push_back(std::move(n));
   result.notes.insert(result.notes.begin(), warnings.begin(), warnings.end());
 
   SummaryExtra& extra = report.extra;
   extra.scene = scene.path;
   const SceneScales& s = scene.scales;
   extra.texts = {{"structure", scene.structure_type}, {"vehicle", scene.vehicle_type},
-                 {"moving_force", scene.moving_force ? "true" : "false"},
                  {"rho_l_source", s.structure_mass_source}};
   std::string kinds;
   for (ModeKind k : model.structureModeKinds()) kinds += (kinds.empty() ? "" : " ") + std::string(modeKindName(k));
@@ -130,7 +132,18 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
                                                      : "the rigid ones and the lowest " +
                                                            std::to_string(scene.model.structure_modes) +
                                                            " flexible ones of the requested kinds"});
-  extra.numbers = sceneNumbers(scene, model);
+  extra.flags = {{"moving_force", scene.moving_force}};
+  // The counts of sceneNumbers as JSON integers.
+  for (const auto& [k, v] : sceneNumbers(scene, model)) {
+    if (k == "m1" || k == "m2" || k == "rigid_modes") extra.integers.push_back({k, static_cast<long long>(v)});
+    else extra.numbers.push_back({k, v});
+  }
+  // The step the run took: integrator.dt cut to the output interval (stepTaken).
+  if (const double h = stepTaken(scene.run); h > 0) {
+    extra.numbers.push_back({"dt_step [s]", h});
+    if (h < scene.run.integrator.dt * (1 - 1e-9))
+      result.integrator += "; steps of " + num(h, 6) + " s (the output interval cuts dt)";
+  }
   const std::size_t np = scene.run.probes.size();
   for (std::size_t j = 0; j < np && 3 + j < result.columns.size(); ++j)
     extra.probe_columns.push_back(result.columns[3 + j]);

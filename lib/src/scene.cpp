@@ -229,8 +229,10 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
       if (nd_mu) {
         ndConflict("mass", "mu");
         masses = {(*nd_mu > 0 ? *nd_mu : *nd_load_mu) * rho_l};
+        scene.wheel_loads_source = "nondimensional.mu times rho l under loads.gravity";
       } else {
         masses = {ve.at("mass", "mass > 0 [kg]").positive()};
+        scene.wheel_loads_source = "vehicle.mass [kg] under loads.gravity";
       }
       offsets = {ve.number("offset", 0.0)};
       wheel_rails = {ve.has("rail") ? railIndex(ve.at("rail")) : 0};
@@ -255,14 +257,17 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
         ndConflict("masses", "mu");
         const double total = (*nd_mu > 0 ? *nd_mu : *nd_load_mu) * rho_l;
         masses.assign(count, total / count);
+        scene.wheel_loads_source = "nondimensional.mu times rho l under loads.gravity";
       } else if (ve.atMostOne({"masses", "axle_loads"}) == "axle_loads") {
         masses = readAxleLoadMasses(ve.at("axle_loads"), count, spec.gravity.norm());
+        scene.wheel_loads_source = "vehicle.axle_loads in \"" + ve.at("axle_loads").json().begin().key() + "\"";
       } else {
         const JsonValue mv = ve.at("masses", "wheel masses > 0 [kg] (or axle_loads)");
         const std::vector<JsonValue> items = mv.array(1);
         if (static_cast<int>(items.size()) != count)
           mv.fail(std::to_string(count) + " masses (one per offset)");
         for (const JsonValue& m : items) masses.push_back(m.positive());
+        scene.wheel_loads_source = "vehicle.masses [kg] under loads.gravity";
       }
       if (auto rv = ve.find("rails")) {
         const std::vector<JsonValue> items = rv->array(1);
@@ -429,6 +434,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
   // The field that sets the direction of travel, for messages about a backward motion.
   std::optional<JsonValue> travel_v;
   std::string travel_field = "motion";
+  std::string speed_field = "nondimensional.alpha";  // the field(s) that set the speed
   if (nd_alpha) sc.speed = *nd_alpha * sc.omega1 * sc.length / kPi;  // Eq. (82)
   if (!mo) {
     if (!nd_alpha) root.at("motion", "an object (or nondimensional.alpha for a constant speed)");
@@ -451,6 +457,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
       }
       sc.speed = v;
       speed_for_tau = std::abs(v);
+      if (!nd_alpha) speed_field = "motion.speed";
       if (mo->has("speed")) {
         travel_v = mo->at("speed");
         travel_field = "motion.speed = " + fmt(v) + " m/s";
@@ -462,6 +469,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
       const double a = mo->at("accel", "acceleration [m/s^2]").number();
       run.motion = makeConstantAcceleration(mo->number("s0", 0.0), v0, a);
       speed_for_tau = std::abs(v0);
+      speed_field = "motion.v0 and motion.accel";
       travel_v = mo->has("v0") ? mo->at("v0") : mo->at("accel");
       travel_field = "motion.v0 = " + fmt(v0) + " m/s with motion.accel = " + fmt(a) + " m/s^2";
     } else if (mt == "trapezoidal") {
@@ -473,6 +481,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
       });
       sc.speed = vmax;
       speed_for_tau = vmax;
+      speed_field = "motion.v_max";
     } else {
       mo->requireKeys({"type", "t", "s", "monotone"});
       const Eigen::VectorXd t = mo->at("t", "times [s]").numbers(3);
@@ -483,6 +492,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
       run.motion = wrap(*mo, [&] { return makeTabulated(t, s, mo->boolean("monotone", false)); });
       speed_for_tau = std::abs(s(s.size() - 1) - s(0)) / (t(t.size() - 1) - t(0));
       travel_v = mo->at("s");
+      speed_field = "motion.s against motion.t";
       travel_field = "motion.s (from " + fmt(s(0)) + " to " + fmt(s(s.size() - 1)) + " m)";
     }
   }
@@ -671,7 +681,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
   if (nd_gamma) sc.gamma = *nd_gamma;
 
   // ---- plausibility notes (the run is still made)
-  SceneCheckInput check{offsets, {}, travel_field};
+  SceneCheckInput check{offsets, {}, travel_field, speed_field};
   for (const RailGeometry& g : geo) check.rail_lengths.push_back(g.length);
   addSceneNotes(scene, check);
   return scene;

@@ -3,11 +3,14 @@
 // (read_ansys_hbmat.cpp), their node labels, and rails on them. docs/scene-format.md documents the keys, docs/own-model.md the export.
 
 #include <algorithm>
+#include <utility>
+#include <vector>
 
 #include "fe_labelled.hpp"
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/errors.hpp"
 #include "scene_readers.hpp"
+#include "unit_systems.hpp"
 
 namespace flextrack::detail {
 
@@ -31,9 +34,9 @@ bool isImportedType(const std::string& type) {
 }
 
 std::vector<std::string> importedKeys(const std::string& type) {
-  if (type == "nastran_dmig") return {"punch", "bulk", "stiffness", "mass", "gravity_load", "dim"};
-  if (type == "ansys_hbmat") return {"stiffness", "mass", "mapping", "input", "gravity_load", "dim"};
-  return {"stiffness", "mass", "input", "gravity_load", "dim"};
+  if (type == "nastran_dmig") return {"punch", "bulk", "stiffness", "mass", "gravity_load", "dim", "units"};
+  if (type == "ansys_hbmat") return {"stiffness", "mass", "mapping", "input", "gravity_load", "dim", "units"};
+  return {"stiffness", "mass", "input", "gravity_load", "dim", "units"};
 }
 
 FeModel readImportedStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
@@ -106,6 +109,7 @@ FeModel readImportedStructure(const std::string& scene_path, const JsonValue& o,
     info.labels_file = k;
   }
   if (load_file) readGravityLoadFile(lm.model, scene_path, *load_file);
+  if (auto u = o.find("units")) toSi(lm.model, readUnitSystem(*u));
   info.node_labels = lm.node_labels;
   return lm.model;
 }
@@ -128,10 +132,50 @@ std::string structureNodeName(int node, const StructureInfo& info) {
   return "label " + std::to_string(info.node_labels[node]);
 }
 
+namespace {
+
+/// A node of the model on the rail line strictly between two consecutive nodes of `path`: the
+/// rail would pass it without touching it (an imported model has no elements to say that the
+/// two are joined, and the rail's element between them would skip the node's stiffness and
+/// support). Nodes are on the line within 1e-6 of the rail's length (a GRID card's 8-character
+/// field holds about 6 significant digits); strictly between means more than that from both.
+void requireNoSkippedNode(const FeModel& m, const std::vector<int>& path, const StructureInfo& info,
+                          const JsonValue& where) {
+  const Eigen::Vector3d o = m.nodes.row(path.front()).transpose();
+  const Eigen::Vector3d span = m.nodes.row(path.back()).transpose() - o;
+  const double length = span.norm();
+  if (!(length > 0)) return;  // readRails reports the zero-length rail
+  const Eigen::Vector3d d = span / length;
+  const double tol = 1e-6 * length;
+  std::vector<std::pair<double, int>> on;  // nodes on the rail line by rail coordinate
+  for (int n = 0; n < m.numNodes(); ++n) {
+    const Eigen::Vector3d r = m.nodes.row(n).transpose() - o;
+    const double t = r.dot(d);
+    if ((r - t * d).norm() <= tol) on.emplace_back(t, n);
+  }
+  std::sort(on.begin(), on.end());
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const double ta = (m.nodes.row(path[i]).transpose() - o).dot(d);
+    const double tb = (m.nodes.row(path[i + 1]).transpose() - o).dot(d);
+    const auto it = std::upper_bound(on.begin(), on.end(), std::make_pair(std::min(ta, tb) + tol, m.numNodes()));
+    if (it == on.end() || !(it->first < std::max(ta, tb) - tol)) continue;
+    where.failMessage("node " + structureNodeName(it->second, info) + " lies on the rail between " +
+                      structureNodeName(path[i], info) + " and " + structureNodeName(path[i + 1], info) +
+                      ", consecutive in the path (entries " + std::to_string(i) + " and " + std::to_string(i + 1) +
+                      "): the rail would skip it; add it to the path between them (or give the rail its own "
+                      "beam elements, \"beam\", to span from one to the other)");
+  }
+}
+
+}  // namespace
+
 std::vector<int> importedRailElements(FeModel& m, const std::vector<int>& path, StructureInfo& info,
                                       const std::optional<BeamSection>& beam, const JsonValue& where) {
   for (std::size_t i = 0; i + 1 < path.size(); ++i)
     if (path[i] == path[i + 1]) where.failMessage("node " + structureNodeName(path[i], info) + " twice in a row");
+  // A rail with its own beams may span between the nodes it is fastened to; one that runs on
+  // the model's nodes must visit every node on its line.
+  if (!beam) requireNoSkippedNode(m, path, info, where);
   if (beam) {
     std::vector<int> els;
     const double added = wrap(where, [&] { return addRailBeams(m, path, *beam, els); });

@@ -32,6 +32,8 @@ struct SummaryExtra {
   std::string scene;                                        ///< scene file
   std::vector<std::pair<std::string, double>> numbers;     ///< "alpha", "omega1 [rad/s]", ...
   std::vector<std::pair<std::string, std::string>> texts;  ///< "structure", "vehicle", ...
+  std::vector<std::pair<std::string, long long>> integers; ///< counts: "m1", "m2", "rigid_modes"
+  std::vector<std::pair<std::string, bool>> flags;         ///< "moving_force"
   std::vector<std::string> probe_columns;  ///< probe columns to plot (one panel per unit)
   std::vector<std::string> force_columns;  ///< columns to plot as wheel forces
   std::vector<std::string> notes;          ///< appended to the run's notes (checks of the caller)

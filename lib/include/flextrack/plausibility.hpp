@@ -10,10 +10,17 @@
 
 #include "flextrack/case_envelope.hpp"
 #include "flextrack/modal.hpp"
+#include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 
 namespace flextrack {
+
+/// A vehicle speed above this is noted [m/s]: 150 m/s = 540 km/h. The fastest trains in
+/// service run at 350 km/h (97 m/s) and the wheel-on-rail record is 574.8 km/h (160 m/s): a
+/// speed past 540 km/h is almost always a speed in km/h typed into a field in m/s (300 km/h
+/// typed as 300 m/s is 1080 km/h).
+constexpr double kMaxVehicleSpeed = 150.0;
 
 /// Static normal force of each wheel on rigid, level rails under loads.gravity [N] (> 0 in
 /// compression, along the gravity direction): the wheel weight m_k |g| for rigid wheel masses
@@ -33,6 +40,52 @@ std::vector<std::string> wheelForceNotes(const Scene& scene, const RunResult& re
 
 /// The same from the run's envelope (its wheels' smallest normal forces, case_envelope.hpp).
 std::vector<std::string> wheelForceNotes(const Scene& scene, const CaseEnvelope& envelope, double fraction = 0.1);
+
+/// A static deflection under the vehicle beyond this share of the rail length l is noted:
+/// l / 100. Railway bridges are designed to deflect l / 600 and less under their traffic
+/// (EN 1990 Annex A2). A simply supported span of depth 2c under a midspan load deflects
+/// w = P l^3 / (48 E I) with the extreme-fibre stress sigma = P l c / (4 I) = 12 E w c / l^2:
+/// at w = l / 100 and a span 20 times its depth (c / l = 1/40), sigma = 0.003 E = 630 MPa in
+/// steel (E 210 GPa, past its yield) and 105 MPa in concrete (E 35 GPa, past its strength).
+/// Such a deflection means loads in the wrong unit (N typed as kN, a mass as a weight).
+constexpr double kStaticDeflectionLimit = 0.01;
+
+/// A note when the vehicle's static deflection `envelope` [m] at probe `probe` (the largest over
+/// the vehicle's positions, at s = `envelope_s`; StaticResponse) exceeds kStaticDeflectionLimit
+/// times the scene's l: the value, its ratio to l, the wheel loads [kN] and the field they came
+/// from (Scene::wheel_loads_source). Empty otherwise, or when the wheel loads are not known.
+std::vector<std::string> staticDeflectionNotes(const Scene& scene, const std::string& probe, double envelope,
+                                               double envelope_s);
+
+/// A fixed step (generalized-alpha, Newmark) that makes fewer steps than this per period of the
+/// highest kept structure mode the loads excite is noted. The trapezoidal rule lengthens a
+/// period by omega h / (2 atan(omega h / 2)) - 1 (periodError): 3.2 % at 10 steps a period,
+/// 12 % at 5, 56 % at 2; generalized-alpha adds its numerical damping. Below 10 the kept
+/// mode is no longer integrated, so keeping it means nothing.
+constexpr double kMinStepsPerPeriod = 10;
+
+/// A kept mode whose static deflection at the rail (phi_j^2 / lambda_j at a rail node, the
+/// largest over the nodes) is below this share of the largest mode's is not counted among the
+/// modes the wheel loads excite: 1 %. On a simply supported span mode n gives 1 / n^4 of mode
+/// 1's, so modes 1 to 3 count (1.2 % for the third) and the fourth (0.4 %) does not.
+constexpr double kExcitedShare = 0.01;
+
+/// The relative period error of the trapezoidal rule at omega h: omega h / (2 atan(omega h / 2)) - 1.
+double periodError(double omega_h);
+
+/// The largest step a fixed-step or collocation run takes [s]: every output interval (output.dt,
+/// or dt when none is given) is cut into the fewest equal steps no longer than integrator.dt,
+/// so a coarse dt is cut to the output interval. 0 for the adaptive methods.
+double stepTaken(const RunSpec& run);
+
+/// A note when a generalized-alpha or Newmark run makes fewer than kMinStepsPerPeriod steps
+/// (stepTaken) per period of the highest kept structure mode the loads excite: the highest
+/// transverse mode (mode_kinds.hpp) whose static deflection at the rail is at least
+/// kExcitedShare of the largest mode's, or with loads.nodal the highest flexible mode of any kind.
+/// The note gives the step, the mode and its frequency, the steps per period, the period
+/// error, and the dt that makes 10. Empty otherwise (and for the adaptive and collocation
+/// methods, whose step is not bound to the highest mode: docs/theory.md).
+std::vector<std::string> stepNotes(const Scene& scene, const ReducedModel& model);
 
 /// A kept structure mode whose round-off floor (Modes::lambda_roundoff) exceeds this share of
 /// its omega^2 is noted: 1 %, i.e. its frequency possibly off by 0.5 % or more from round-off

@@ -50,6 +50,10 @@ struct Scene {
   /// a set of rigid wheel masses (point_mass, wheels); empty otherwise. Used for the static
   /// deflection ratio.
   std::vector<double> wheel_weights;
+  /// How the wheel loads were given, for messages on loads in the wrong unit: e.g.
+  /// "vehicle.axle_loads in \"kN\"", "vehicle.masses [kg] under loads.gravity"; "" for a
+  /// flexible vehicle (its loads are its mass matrix under gravity).
+  std::string wheel_loads_source;
   bool moving_force = false;    ///< wheel inertia dropped, weights kept as nodal loads
   bool end_at_exit = false;     ///< time.end was "exit"
   /// Plausibility warnings on a scene that reads (docs/scene-format.md, "Warnings"): nothing
