@@ -218,6 +218,16 @@ const std::vector<BadInput> kCases = {
     // A negative speed from s0 = 0 runs away from the structure: the message names the speed.
     {"negative_speed_never_on_structure", kBeam, {{"/motion/speed", "-10.0"}, {"/time/end", "\"exit\""}}, "", 2,
      {"motion.speed", "found -10", "runs backwards", "never reaches the structure"}},
+    // Speed 0 with time.end "exit": the speed is the field to change, not time.end.
+    {"zero_speed_never_exits", kBeam, {{"/motion/speed", "0.0"}, {"/time/end", "\"exit\""}}, "", 2,
+     {"motion.speed", "found 0", "as time.end \"exit\" needs", "never takes wheel 0 off the structure"}},
+    // A planar NASTRAN punch without structure.dim is read as 3D: [gx, gy] names structure.dim.
+    {"dmig_without_dim", kBeam,
+     {{"/structure", R"({"type": "nastran_dmig", "punch": "@DATA@/../fixtures/fe_codes/beam_g.pch",
+                         "bulk": "@DATA@/../fixtures/fe_codes/beam.bdf", "modes": 4, "rho_l": 20000,
+                         "supports": [{"node": 1001, "fix": ["Ux", "Uy"]}, {"node": 1011, "fix": ["Uy"]}]})"},
+      {"/rails", R"([{"path": [1001, 1002, 1003, 1004, 1005, 1006, 1007, 1008, 1009, 1010, 1011]}])"}},
+     "", 2, {"loads.gravity", "structure.dim is not given", "defaults to dim 3", "give \"dim\": 2"}},
     {"static_on_free_structure", kBeam, {{"/structure/ends", "\"free-free\""}, {"/initial/type", "\"static\""}}, "", 2,
      {"initial.type", "'static' needs a supported structure, found 3 rigid-body modes"}, "", "", false},
     // -- runs that cannot be trusted: exit 1, partial history kept under the incomplete name

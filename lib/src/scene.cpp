@@ -167,6 +167,11 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
   if (loads_v) loads_v->requireKeys({"gravity", "gravity_on_structure", "nodal"});
   if (loads_v && loads_v->has("gravity")) {
     const JsonValue g = loads_v->at("gravity");
+    // [gx, gy] on a structure whose dim was left out: say that it defaulted to 3.
+    if (dim == 3 && !st.has("dim") && g.json().is_array() && g.json().size() == 2)
+      g.fail("[gx, gy, gz]: structure.dim is not given, and a \"" + sinfo.type +
+             "\" structure defaults to dim 3; for a planar model give \"dim\": 2 in the structure object "
+             "(structure.dim)");
     spec.gravity = g.vector3(dim == 2);
     if (dim == 2 && spec.gravity.z() != 0) g.fail("gz = 0 for a planar (dim 2) model");
   }

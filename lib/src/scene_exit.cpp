@@ -30,9 +30,13 @@ double exitTime(const MotionProfile& motion, double t0, const std::vector<Wheel>
   for (std::size_t k = 0; k < wheels.size(); ++k) {
     const double target = backward ? -offsets[k] : geo[wheels[k].rail].length - offsets[k];
     const double t = timeToReach(motion, t0, target, backward ? -1 : +1);
-    if (t < 0)
-      end_v.failMessage("the motion never takes wheel " + std::to_string(k) + " off the structure (it must reach s = " +
-                        fmt(target) + " m)");
+    if (t < 0) {
+      const std::string m = "the motion never takes wheel " + std::to_string(k) +
+                            " off the structure (it must reach s = " + fmt(target) + " m)";
+      // The field that sets the travel (motion.speed 0, say) is the one to change, not time.end.
+      if (travel_v) travel_v->fail("a motion that takes every wheel off the structure, as time.end \"exit\" needs: " + m);
+      end_v.failMessage(m);
+    }
     t_exit = std::max(t_exit, t);
   }
   return t_exit;

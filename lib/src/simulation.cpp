@@ -62,6 +62,41 @@ void checkProfileCoverage(const ReducedModel& model, const RunSpec& run) {
   }
 }
 
+// The rigid approach and exit track of the model hold every wheel for the whole run unless
+// the model was built for another scene (a slower or shorter motion): such a run stops where
+// a wheel leaves all track. What the run needs, in the scene reader's words (rails[].approach
+// / .exit and the length needed), for the failure message; "" when the track suffices. The
+// motion is sampled as checkProfileCoverage samples it.
+std::string trackCoverage(const ReducedModel& model, const RunSpec& run) {
+  std::vector<double> ts = run.motion->breakpoints(run.t_start, run.t_end);
+  const int n = 2000;
+  for (int i = 0; i <= n; ++i) ts.push_back(run.t_start + (run.t_end - run.t_start) * i / n);
+  double s_lo = run.motion->s(run.t_start), s_hi = s_lo;
+  for (double t : ts) {
+    s_lo = std::min(s_lo, run.motion->s(t));
+    s_hi = std::max(s_hi, run.motion->s(t));
+  }
+  const ContactKinematics& ck = model.contact();
+  for (int k = 0; k < ck.numWheels(); ++k) {
+    const int r = ck.wheels()[k].rail;
+    const Rail& rail = ck.rails()[r];
+    const double L = ck.stations(r).back();
+    std::ostringstream os;
+    if (ck.zone(k, s_hi) == TrackZone::Beyond && ck.sigma(k, s_hi) > L)
+      os << "rails[" << r << "].exit: found " << rail.exit_length << ", expected at least " << ck.sigma(k, s_hi) - L
+         << " m (wheel " << k << " runs that far past the rail by t = " << run.t_end
+         << " s; the model's rigid exit track was sized for the scene it was built from: build it from a scene with "
+            "this motion, or give rails[" << r << "].exit)";
+    else if (ck.zone(k, s_lo) == TrackZone::Beyond && ck.sigma(k, s_lo) < 0)
+      os << "rails[" << r << "].approach: found " << rail.approach_length << ", expected at least "
+         << -ck.sigma(k, s_lo) << " m (wheel " << k << " starts or runs that far before the rail; the model's rigid "
+         << "approach track was sized for the scene it was built from: build it from a scene with this motion, or give "
+         << "rails[" << r << "].approach)";
+    if (!os.str().empty()) return os.str();
+  }
+  return "";
+}
+
 }  // namespace
 
 TermSet termsForRun(const ReducedModel& model, const MotionProfile& motion, double t0, double t1) {
@@ -99,6 +134,7 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run, const std::vec
     if (o == nullptr) throw std::invalid_argument("simulate: a null observer");
 
   checkProfileCoverage(model, run);
+  const std::string coverage = trackCoverage(model, run);
   RunResult res;
   res.build_seconds = model.buildSeconds();
   res.build_peak_rss = model.buildPeakRss();
@@ -123,6 +159,8 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run, const std::vec
 
   detail::Stepper stepper(model, run, res.terms, *integ, all, res);
   stepper.run();
+  if (!res.ok && !coverage.empty() && res.message.find("beyond all track") != std::string::npos)
+    res.message += ": " + coverage;
   res.integrator = integ->describe();  // as initialized (the collocation's low-rank path shows)
   res.stats = integ->stats();
   for (RunObserver* o : all) o->finish(res);

@@ -59,10 +59,14 @@ void requireKeys(const ojson& obj, const std::string& file, const std::string& w
     bool ok = false;
     for (const std::string& a : allowed) ok = ok || a == k;
     if (ok) continue;
+    // As the scene reader (JsonValue::requireKeys): the nearest valid key and all of them.
     const std::string near = nearestKey(k, allowed);
+    std::string valid;
+    for (const std::string& a : allowed) valid += (valid.empty() ? "\"" : ", \"") + a + "\"";
     throw InputError(file, where.empty() ? k : where + "." + k,
-                     "unknown key" + (near.empty() ? std::string() : " (did you mean \"" + near + "\"?)") +
-                         "; expected one of the keys of docs/studies.md");
+                     "unknown key \"" + k + "\"" +
+                         (near.empty() ? std::string() : " (did you mean \"" + near + "\"?)") +
+                         "; valid keys here: " + valid + " (docs/studies.md)");
   }
 }
 

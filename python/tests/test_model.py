@@ -90,3 +90,14 @@ def test_structure_from_matrices_matches_the_beam_type(tmp_dir, sparse):
     # assembly and a 17-digit Matrix Market round trip: the eigenvalues agree to the solver's
     # round-off, ~1e-13 relative on a 20-DOF problem; 1e-10 is the bound.
     np.testing.assert_allclose(from_matrices.frequencies, w_beam, rtol=1e-10)
+
+
+def test_a_run_past_the_models_exit_track_names_the_exit_length():
+    # Built for 20 m/s over 0.5 s, the model's rigid exit track is the reader's margin, 1 % of
+    # the 10 m rail (0.1 m); at 40 m/s wheel 0 reaches s = 20 m, 10 m past the rail. The failed
+    # run says so in the scene reader's words (rails[0].exit and the length it needs).
+    model = flextrack.ReducedModel(flextrack.scene(small_beam_scene(time={"end": 0.5})))
+    with pytest.raises(flextrack.RunFailed,
+                       match=r"wheel 0 is beyond all track .*: rails\[0\]\.exit: found 0\.1, expected at least 10 m"):
+        model.run({"motion": {"type": "constant_speed", "speed": 40}})
+    assert model.run({"motion": {"type": "constant_speed", "speed": 20}})["summary"]["complete"]
