@@ -91,7 +91,24 @@ BOOST_AUTO_TEST_CASE(velocity_updates_reported_only_when_they_matter) {
   BOOST_REQUIRE_EQUAL(m.exit_code, 0);
   BOOST_TEST_MESSAGE("moving mass: velocity_jumps " << m.summary.at("velocity_jumps").dump());
   BOOST_TEST(m.summary.at("velocity_jumps").at("count").get<int>() >= 1);
-  BOOST_TEST(m.out.find("leaves the structure") != std::string::npos, m.out);
+  BOOST_TEST(m.out.find("where wheels enter or leave the structure") != std::string::npos, m.out);
+
+  // Four moving masses 2.5 m apart: their updates where they enter and leave are one line of
+  // the run (the count, the total change, the largest one and the plastic loss), not one each.
+  std::string train = beamScene("2.0e11", "1.0e-4", "10");
+  const std::string point = R"({"type": "point_mass", "mass": 1000.0})";
+  train.replace(train.find(point), point.size(),
+                R"({"type": "wheels", "offsets": [0.0, -2.5, -5.0, -7.5], "masses": [1000, 1000, 1000, 1000]})");
+  const cli_run::Result t = cli_run::run("warning_test", "train_jumps", train);
+  BOOST_REQUIRE_EQUAL(t.exit_code, 0);
+  BOOST_TEST_MESSAGE("train: " << t.out);
+  std::size_t lines = 0;
+  const std::string line = "where wheels enter or leave the structure";
+  for (std::size_t p = t.out.find(line); p != std::string::npos; p = t.out.find(line, p + 1)) ++lines;
+  BOOST_TEST(lines == 1u, t.out);
+  BOOST_TEST(t.out.find("4 leaving") != std::string::npos, t.out);
+  BOOST_TEST(t.out.find("leaves the structure at t =") == std::string::npos, t.out);
+  BOOST_TEST(t.out.find("enters the structure at t =") == std::string::npos, t.out);
 }
 
 // Issue 14 item 1, the other way a DAF is meaningless: self weight on a structure that starts

@@ -179,6 +179,7 @@ void Stepper::run() {
     }
   }
   res_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (entry_exit_.count > 0) res_.notes.push_back(entry_exit_.note());
 }
 
 // One inner step to tb: the events inside (ta, tb] in time order, then tb itself.
@@ -296,7 +297,7 @@ void Stepper::switchPoint(double te, double s_e, int side_before) {
   if (std::abs(dW) + dissipated > kJumpEnergyShare * std::max(ke_before, rec_.kinetic)) {
     res_.velocity_jumps++;
     res_.max_velocity_jump = std::max(res_.max_velocity_jump, jump);
-    noteEntriesAndExits(model_, ws_b_, ws_, te, dW, dissipated, jump, res_.notes);
+    entry_exit_.add(model_, ws_b_, ws_, te, dW, dissipated);
   }
   for (RunObserver* o : obs_) o->afterSwitch(state(te, ws_, integ_.a()), e);
 }

@@ -14,6 +14,7 @@
 #include "flextrack/observers.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
+#include "switch_points.hpp"
 
 namespace flextrack::detail {
 
@@ -88,6 +89,7 @@ class Stepper {
   Eigen::VectorXd row_;     // the output row, filled in place
   std::vector<Event> events_;
   std::string stop_message_;
+  EntryExitUpdates entry_exit_;  // the velocity updates where wheels enter or leave, for one note
   int dir_ = +1;            // travel direction at the start
 };
 

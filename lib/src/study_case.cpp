@@ -56,10 +56,10 @@ Row caseRow(const SweepPlan& plan, std::size_t index, const CaseEnvelope* env_p,
         if (k == "v [m/s]" || k == "alpha" || k == "mu" || k == "gamma") row.add(k, v);
     }
     if (env.has_wheel_force) {
-      row.add("min wheel force [N]", env.min_wheel_force);
-      row.add("min wheel force t [s]", env.t_min_wheel_force);
-      row.add("min wheel force s [m]", env.s_min_wheel_force);
-      row.add("min wheel force wheel", std::to_string(env.min_force_wheel));
+      row.add("min wheel normal force (compression > 0) [N]", env.min_wheel_force);
+      row.add("min wheel normal force t [s]", env.t_min_wheel_force);
+      row.add("min wheel normal force s [m]", env.s_min_wheel_force);
+      row.add("min wheel normal force wheel", std::to_string(env.min_force_wheel));
       row.add("lift-off", env.liftOff() ? "yes" : "no");
     }
   }

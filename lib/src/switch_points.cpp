@@ -67,17 +67,38 @@ void noteDisplacedRailEnds(const ReducedModel& model, const Workspace& before, c
   }
 }
 
-void noteEntriesAndExits(const ReducedModel& model, const Workspace& before, const Workspace& after, double te,
-                         double dW, double dissipated, double jump, std::vector<std::string>& notes) {
+void EntryExitUpdates::add(const ReducedModel& model, const Workspace& before, const Workspace& after, double te,
+                           double dW, double lost) {
+  int wheel = -1;
+  bool enters = false;
   for (int w = 0; w < model.contact().numWheels(); ++w) {
     if (!entersOrLeaves(before, after, w)) continue;
-    const TrackZone za = after.stencils[w].zone;
-    std::ostringstream os;
-    os << "wheel " << w << (za == TrackZone::Structure ? " enters" : " leaves") << " the structure at t = " << te
-       << " s: velocity update (momentum-consistent, plastic) changed the kinetic energy by " << dW
-       << " J (plastic loss " << dissipated << " J, |delta eta'| = " << jump << ")";
-    if (notes.size() < 50) notes.push_back(os.str());
+    const bool in = after.stencils[w].zone == TrackZone::Structure;
+    (in ? entering : leaving)++;
+    if (wheel < 0) wheel = w, enters = in;
   }
+  if (wheel < 0) return;
+  ++count;
+  change += dW;
+  dissipated += lost;
+  if (wheel_largest < 0 || std::abs(dW) > std::abs(largest)) {
+    largest = dW;
+    t_largest = te;
+    wheel_largest = wheel;
+    entering_largest = enters;
+  }
+}
+
+std::string EntryExitUpdates::note() const {
+  if (count == 0) return "";
+  std::ostringstream os;
+  os << count << " velocity update" << (count == 1 ? "" : "s") << " (momentum-consistent, plastic) where wheels enter"
+     << " or leave the structure (" << entering << " entering, " << leaving << " leaving): the kinetic energy changes by "
+     << change << " J in all, the largest change " << largest << " J (wheel " << wheel_largest
+     << (entering_largest ? " entering" : " leaving") << " at t = " << t_largest << " s); the plastic update dissipates "
+     << dissipated << " J of it, the rest is the impulsive work of the prescribed travel (summary.json "
+     << "velocity_jumps; docs/theory.md, \"Velocity updates\")";
+  return os.str();
 }
 
 }  // namespace flextrack::detail

@@ -28,9 +28,22 @@ void noteDisplacedRailEnds(const ReducedModel& model, const Workspace& before, c
                            const Eigen::VectorXd& eta, const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot,
                            double te, Recovered& rec, std::vector<std::string>& notes);
 
-/// A note per wheel that enters or leaves the structure at a velocity update that changed the
-/// kinetic energy by dW with the plastic loss `dissipated` and |delta eta'| = `jump`.
-void noteEntriesAndExits(const ReducedModel& model, const Workspace& before, const Workspace& after, double te,
-                         double dW, double dissipated, double jump, std::vector<std::string>& notes);
+/// The velocity updates of a run where wheels enter or leave the structure, summed for one
+/// note per run: a long train has two per axle, each with the same story.
+struct EntryExitUpdates {
+  long count = 0, entering = 0, leaving = 0;  ///< updates, and the wheels that entered / left at them
+  double change = 0;       ///< total change of the kinetic energy [J]
+  double dissipated = 0;   ///< total plastic loss [J] (>= 0)
+  double largest = 0;      ///< the change of largest magnitude [J], with its sign
+  double t_largest = 0;    ///< its time [s]
+  int wheel_largest = -1;  ///< a wheel entering or leaving there
+  bool entering_largest = false;
+  /// One update at te that changed the kinetic energy by dW and dissipated `dissipated`; does
+  /// nothing when no wheel enters or leaves there.
+  void add(const ReducedModel& model, const Workspace& before, const Workspace& after, double te, double dW,
+           double dissipated);
+  /// "N velocity updates where wheels enter or leave the structure ...", "" when count is 0.
+  std::string note() const;
+};
 
 }  // namespace flextrack::detail
