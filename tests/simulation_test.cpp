@@ -467,14 +467,13 @@ BOOST_AUTO_TEST_CASE(velocity_update_notes_only_when_the_jump_matters) {
   run.t_end = 1.15;  // the wheel leaves at t = 1.1 s
   const RunResult res = simulate(model, run);
   BOOST_REQUIRE_MESSAGE(res.ok, res.message);
-  bool enters = false, leaves = false;
+  // The run's one note on the updates where wheels enter or leave counts the leaving only.
+  bool leaving_only = false;
   for (const std::string& n : res.notes) {
     BOOST_TEST_MESSAGE("note: " << n);
-    enters = enters || n.find("enters the structure") != std::string::npos;
-    leaves = leaves || n.find("leaves the structure") != std::string::npos;
+    leaving_only = leaving_only || n.find("enter or leave the structure (0 entering, 1 leaving)") != std::string::npos;
   }
-  BOOST_TEST(!enters);
-  BOOST_TEST(leaves);
+  BOOST_TEST(leaving_only);
 }
 
 // Issue 14 item 5: a wheel-force column says when its wheel is off the structure. The mass
