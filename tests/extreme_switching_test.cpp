@@ -6,6 +6,8 @@
 #define BOOST_TEST_MODULE extreme_switching
 #include <boost/test/unit_test.hpp>
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -58,15 +60,21 @@ BOOST_AUTO_TEST_CASE(all_wheels_on_nodes) {
 }
 
 // Entering and leaving over supports where the self-weight sag has a slope (1.56e-3 rad): the
-// run reports each entry and exit after t = 0 (wheel 0 starts on the support). A rigid wheel
+// run counts the entries and exits after t = 0 (wheel 0 starts on the support). A rigid wheel
 // at a pinned support node has G = 0 there, so the plastic impulse that gives the wheel its
 // vertical velocity v theta goes into the support and the modal velocities do not jump: the
 // update is zero to round-off (1e-12 of the modal velocity scale is far above the 1e-17 seen
 // and far below a wrong jump, which would be of order m v theta / sqrt(rho l) ~ 1e-3).
 BOOST_AUTO_TEST_CASE(enter_leave_sloped_supports) {
   const RunResult r = checkConverged("switch_enter_leave_sloped", "midspan [m]", 1e-6).coarse;
-  BOOST_CHECK(hasNote(r, "wheel 1 enters the structure"));
-  BOOST_CHECK(hasNote(r, "wheel 0 leaves the structure"));
+  // The run's one note on the updates where wheels enter or leave counts both.
+  long entering = 0, leaving = 0;
+  const std::string key = "where wheels enter or leave the structure (";
+  for (const std::string& n : r.notes)
+    if (const std::size_t at = n.find(key); at != std::string::npos)
+      std::sscanf(n.c_str() + at + key.size(), "%ld entering, %ld leaving", &entering, &leaving);
+  BOOST_CHECK_GE(entering, 1);
+  BOOST_CHECK_GE(leaving, 1);
   BOOST_CHECK(hasNote(r, "momentum-consistent"));
   BOOST_CHECK_LT(r.max_velocity_jump, 1e-12);
 }
