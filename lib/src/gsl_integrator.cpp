@@ -24,13 +24,13 @@ const char* likelyCause(int status, bool bdf) {
     case GSL_EMAXITER:
       return bdf ? "max_steps is too small for this interval and tolerance"
                  : "max_steps is too small for this interval and tolerance, or the system is "
-                   "stiff for an explicit method (use IntegratorKind::Bdf)";
+                   "stiff for an explicit method (use the \"bdf\" integrator: \"type\": \"bdf\")";
     case GSL_FAILURE:
     case GSL_ENOPROG:
       return bdf ? "the step size fell to the resolution of t: a discontinuity in the forcing "
                    "(restart at breakpoints) or a tolerance too tight for double precision"
-                 : "the step size fell to the resolution of t: a stiff system (use "
-                   "IntegratorKind::Bdf), a discontinuity in the forcing (restart at "
+                 : "the step size fell to the resolution of t: a stiff system (use the "
+                   "\"bdf\" integrator: \"type\": \"bdf\"), a discontinuity in the forcing (restart at "
                    "breakpoints) or a tolerance too tight for double precision";
     default:
       return "see the GSL status text";

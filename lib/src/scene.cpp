@@ -38,34 +38,37 @@ using namespace detail;
 
 namespace {
 
-/// Parser callback that rejects duplicate keys (nlohmann keeps the last one silently), with
-/// the JSON path of the duplicate.
-class DuplicateKeyCheck {
+/// Where the parser is: the open objects and arrays, the current key of each object and the
+/// index of the last element begun in each array. Shared by the parser's copies of the
+/// callback, so that a number the parser refuses (1e999 overflows a double) is reported at
+/// its JSON path.
+class ParsePosition {
  public:
-  explicit DuplicateKeyCheck(const std::string& file) : file_(&file) {}
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        beginElement();
-        frames_.push_back({event == json::parse_event_t::object_start, "", -1, {}});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        frames_.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        Frame& f = frames_.back();
-        f.key = parsed.get<std::string>();
-        if (!f.keys.insert(f.key).second)
-          throw InputError(*file_, path(), "duplicate key \"" + f.key + "\" (only one may be given)");
-        break;
-      }
-      case json::parse_event_t::value:
-        beginElement();
-        break;
+  void open(bool object) {
+    beginElement();
+    frames_.push_back({object, "", -1, {}});
+  }
+  void close() { frames_.pop_back(); }
+  /// @return false when the key is already in the current object.
+  bool key(const std::string& k) {
+    Frame& f = frames_.back();
+    f.key = k;
+    return f.keys.insert(k).second;
+  }
+  void beginElement() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  /// The path of the current key (`element_pending`: of the array element being read, which
+  /// has not been counted yet).
+  std::string path(bool element_pending) const {
+    std::string p;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const Frame& f = frames_[i];
+      const bool last = i + 1 == frames_.size();
+      if (f.object) p += (p.empty() ? "" : ".") + f.key;
+      else p += "[" + std::to_string(f.index + (last && element_pending ? 1 : 0)) + "]";
     }
-    return true;
+    return p;
   }
 
  private:
@@ -75,19 +78,39 @@ class DuplicateKeyCheck {
     int index;
     std::set<std::string> keys;
   };
-  void beginElement() {
-    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
-  }
-  std::string path() const {
-    std::string p;
-    for (const Frame& f : frames_) {
-      if (f.object) p += (p.empty() ? "" : ".") + f.key;
-      else p += "[" + std::to_string(f.index) + "]";
-    }
-    return p;
-  }
-  const std::string* file_;
   std::vector<Frame> frames_;
+};
+
+/// Parser callback that rejects duplicate keys (nlohmann keeps the last one silently), with
+/// the JSON path of the duplicate.
+class DuplicateKeyCheck {
+ public:
+  DuplicateKeyCheck(const std::string& file, ParsePosition& at) : file_(&file), at_(&at) {}
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        at_->open(event == json::parse_event_t::object_start);
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        at_->close();
+        break;
+      case json::parse_event_t::key:
+        if (!at_->key(parsed.get<std::string>()))
+          throw InputError(*file_, at_->path(false),
+                           "duplicate key \"" + parsed.get<std::string>() + "\" (only one may be given)");
+        break;
+      case json::parse_event_t::value:
+        at_->beginElement();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  const std::string* file_;
+  ParsePosition* at_;
 };
 
 }  // namespace
@@ -96,8 +119,9 @@ Scene parseScene(const std::string& text, const std::string& path) { return pars
 
 Scene parseScene(const std::string& text, const std::string& path, StructureCache* cache) {
   json doc;
+  ParsePosition at;
   try {
-    doc = json::parse(text, DuplicateKeyCheck(path));
+    doc = json::parse(text, DuplicateKeyCheck(path, at));
   } catch (const json::parse_error& e) {
     int line = 0, col = 0;
     // parse_error::byte is the 1-based index of the last character read.
@@ -108,20 +132,16 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
     throw InputError(path, "line " + std::to_string(line) + ", column " + std::to_string(col),
                      "malformed JSON: " + what);
   } catch (const json::out_of_range& e) {
-    // A number literal too large for a double ("number overflow parsing '1e999'"): the lexer
-    // gives no position, so locate the literal (its first occurrence) in the text.
+    // A number literal too large for a double ("number overflow parsing '1e999'"): the parser
+    // stops at the value of the current key (or array element), whose path `at` holds.
     const std::string what = e.what();
     const std::size_t a = what.find('\''), b = what.rfind('\'');
-    std::string location;
-    std::string token;
-    if (a != std::string::npos && b > a) {
-      token = what.substr(a + 1, b - a - 1);
-      const std::size_t at = text.find(token);
-      if (at != std::string::npos) {
-        int line = 0, col = 0;
-        lineColumn(text, at, line, col);
-        location = "line " + std::to_string(line) + ", column " + std::to_string(col);
-      }
+    const std::string token = a != std::string::npos && b > a ? what.substr(a + 1, b - a - 1) : "";
+    std::string location = at.path(true);
+    if (location.empty() && !token.empty()) {  // a bare number as the whole document
+      int line = 0, col = 0;
+      lineColumn(text, text.find(token), line, col);
+      location = "line " + std::to_string(line) + ", column " + std::to_string(col);
     }
     throw InputError(path, location,
                      "found " + (token.empty() ? std::string("a number") : token) +
@@ -152,7 +172,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
   }
   scene.structure_type = sinfo.type;
   const int dim = spec.structure.dim;
-  if (auto d = st.find("damping")) spec.structure_damping = readDamping(*d, spec.structure, spec.structure_modes, true);
+  if (auto d = st.find("damping")) spec.structure_damping = readDamping(*d, spec.structure, spec.structure_modes, true, sinfo.type);
 
   // ---- rails
   std::vector<RailGeometry> geo;
@@ -385,7 +405,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
   if (vtype == "wheels") n_c = spec.vehicle.numDofs();  // a rigid set: no fixed-interface modes (its links are not physical)
   spec.vehicle_modes =
       readModes(ve, "modes", 0, std::max(0, spec.vehicle.numDofs() - n_c), "vehicle (internal DOFs)");
-  if (auto d = ve.find("damping")) spec.vehicle_damping = readDamping(*d, spec.vehicle, spec.vehicle_modes, false);
+  if (auto d = ve.find("damping")) spec.vehicle_damping = readDamping(*d, spec.vehicle, spec.vehicle_modes, false, vtype);
   if (!weight_mass.empty()) {
     for (double m : weight_mass) scene.wheel_weights.push_back(m * spec.gravity.norm());
   }
@@ -512,39 +532,8 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
   }
   const double span = run.t_end - run.t_start;
 
-  // ---- integrator
-  const JsonValue iv = root.at("integrator", "an object with at least \"dt\" or \"steps\"");
-  iv.requireKeys({"type", "dt", "steps", "rho_inf", "beta", "gamma", "rtol", "atol", "max_steps",
-                  "stages", "velocity_jumps"});
-  IntegratorOptions& io = run.integrator;
-  if (auto t = iv.find("type")) {
-    const std::string k = t->choice({"generalized_alpha", "newmark", "rk45", "rk8pd", "bdf", "gauss", "radau"});
-    io.kind = k == "generalized_alpha" ? IntegratorKind::GeneralizedAlpha
-              : k == "newmark"         ? IntegratorKind::Newmark
-              : k == "rk45"            ? IntegratorKind::RungeKutta
-              : k == "rk8pd"           ? IntegratorKind::RungeKutta8
-              : k == "gauss"           ? IntegratorKind::Gauss
-              : k == "radau"           ? IntegratorKind::Radau
-                                       : IntegratorKind::Bdf;
-  }
-  if (iv.has("stages")) {
-    if (io.kind != IntegratorKind::Gauss && io.kind != IntegratorKind::Radau)
-      iv.at("stages").failMessage("\"stages\" is only used with \"type\": \"gauss\" or \"radau\"");
-    const JsonValue sv = iv.at("stages");
-    io.stages = static_cast<int>(sv.integerAtLeast(1));
-    if (io.stages > 5) sv.fail("a number of stages in 1..5");
-  }
-  const std::string dk = iv.exactlyOne({"dt", "steps"});
-  if (dk == "dt") io.dt = iv.at("dt").positive();
-  else io.dt = span / iv.at("steps").integerAtLeast(1);
-  if (io.dt > span) iv.at(dk).fail("a step no longer than the time span " + fmt(span) + " s");
-  if (iv.has("rho_inf")) io.rho_inf = iv.at("rho_inf").inRange(0, 1, false, false);
-  if (iv.has("beta")) io.beta = iv.at("beta").positive();
-  if (iv.has("gamma")) io.gamma = iv.at("gamma").inRange(0, 1, false, false);
-  if (iv.has("rtol")) io.rtol = iv.at("rtol").positive();
-  if (iv.has("atol")) io.atol = iv.at("atol").positive();
-  if (iv.has("max_steps")) io.max_steps = iv.at("max_steps").integerAtLeast(1);
-  run.velocity_jumps = iv.boolean("velocity_jumps", true);
+  // ---- integrator (scene_integrator.cpp)
+  readIntegrator(root.at("integrator", "an object with at least \"dt\" or \"steps\""), span, run);
 
   // ---- contact behaviour
   if (auto cv = root.find("contact")) {

@@ -111,7 +111,7 @@ FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o, 
   return m;
 }
 
-DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure) {
+DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure, const std::string& type) {
   if (structure)
     v.requireKeys({"modal_ratio", "modal_ratios", "rayleigh", "matrix", "rigid_body_modes"});
   else
@@ -138,7 +138,13 @@ DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool
     d.beta = ab[1].nonNegative();
   } else {
     if (!v.at(k).boolean()) v.at(k).fail("true (use the damping matrix of the model) or remove it");
-    if (!body.D) v.at(k).failMessage("the model has no damping matrix (give damping_matrix)");
+    if (!body.D) {
+      const std::string what = structure ? "structure" : "vehicle";
+      if (type == "matrix_market")
+        v.at(k).failMessage("the " + what + " has no damping matrix: give " + what + ".damping_matrix (a Matrix Market file)");
+      v.at(k).failMessage("a " + what + " of type \"" + type + "\" has no damping matrix (only a \"matrix_market\" " + what +
+                          " reads one, from \"damping_matrix\"): give \"modal_ratio\", \"modal_ratios\" or \"rayleigh\"");
+    }
     d.kind = DampingSpec::Kind::Matrix;
   }
   return d;
@@ -206,10 +212,15 @@ std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const J
 }
 
 FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
-  const JsonValue type_v = o.at("type", "\"beam\", \"planar_truss\", \"box_truss\", \"matrix_market\", "
-                                "\"nastran_dmig\", \"abaqus_matrix\" or \"ansys_hbmat\"");
-  info.type = type_v.choice(
-      {"beam", "planar_truss", "box_truss", "matrix_market", "nastran_dmig", "abaqus_matrix", "ansys_hbmat"});
+  // "modal" (given modes) is read by readModalStructure (scene_modal.cpp) before this; it is in
+  // the list so that a misspelt type names every type there is.
+  const std::vector<std::string> types{"beam",         "planar_truss",  "box_truss",   "matrix_market",
+                                       "nastran_dmig", "abaqus_matrix", "ansys_hbmat", "modal"};
+  std::string listed;
+  for (std::size_t i = 0; i < types.size(); ++i)
+    listed += (i == 0 ? "" : i + 1 == types.size() ? " or " : ", ") + ("\"" + types[i] + "\"");
+  info.type = o.at("type", listed).choice(types);
+  if (info.type == "modal") throw std::logic_error("readStructure: a modal structure goes to readModalStructure");
   const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses", "rigid_body_modes",
                                         "rho_l"};
   auto keys = [&](std::vector<std::string> extra) {

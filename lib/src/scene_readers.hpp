@@ -18,6 +18,7 @@
 #include "flextrack/mode_kinds.hpp"
 #include "flextrack/motion.hpp"
 #include "flextrack/reduced_model.hpp"
+#include "flextrack/simulation.hpp"
 #include "scene_json.hpp"
 #include "text_detail.hpp"
 
@@ -148,7 +149,19 @@ double addRailBeams(FeModel& m, const std::vector<int>& path, const BeamSection&
 
 /// A `damping` object. `structure`: the object may also say `"rigid_body_modes": true` (damp
 /// the structure's rigid-body modes too, as against an inertial ground; default false).
-DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure);
+/// `type`: the body's structure.type or vehicle.type, for the message when `"matrix": true`
+/// asks for a damping matrix the body does not have.
+DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure, const std::string& type);
+
+/// The keys an `integrator` object may hold with `"type": type` (scene_integrator.cpp): the
+/// common ones (type, dt, steps, velocity_jumps) and that method's parameters; type "" gives
+/// the keys of every method.
+std::vector<std::string> integratorKeys(const std::string& type);
+
+/// The `integrator` object into run.integrator and run.velocity_jumps; span = time.end -
+/// time.start [s] (for `steps`). A key of another method than the chosen one is an error
+/// naming the key and the methods that read it.
+void readIntegrator(const JsonValue& integrator, double span, RunSpec& run);
 
 /// The number of rigid-body (zero-frequency) modes must match the supports: `rigid_body_modes`
 /// when given, else 0 for a structure with `supports` or a beam with supported ends. A

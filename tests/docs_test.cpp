@@ -1,0 +1,97 @@
+// The documentation against the program: defaults and lists that docs/scene-format.md and
+// docs/studies.md state are read from the docs here and checked against what the scene reader
+// does, so that the two cannot drift apart unseen.
+#define BOOST_TEST_MODULE docs
+#include <boost/test/unit_test.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "flextrack/errors.hpp"
+#include "flextrack/fe_model.hpp"
+#include "flextrack/irregularity.hpp"
+#include "flextrack/reduced_model.hpp"
+#include "flextrack/run_report.hpp"
+#include "flextrack/scene.hpp"
+#include "flextrack/simulation.hpp"
+
+using namespace flextrack;
+using json = nlohmann::json;
+
+namespace {
+
+std::string readDoc(const std::string& name) {
+  std::ifstream in(std::string(FLEXTRACK_SOURCE_DIR) + "/docs/" + name);
+  BOOST_REQUIRE_MESSAGE(in, "cannot read docs/" << name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// The table row of docs/scene-format.md whose first cell is `key` (in backquotes) and that
+/// holds `marker` (the first such row).
+std::string docRow(const std::string& doc, const std::string& key, const std::string& marker) {
+  std::istringstream in(doc);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("| `" + key + "`", 0) == 0 && line.find(marker) != std::string::npos) return line;
+  BOOST_FAIL("docs: no table row for `" << key << "` holding \"" << marker << "\"");
+  return "";
+}
+
+/// The quoted names ("beam", ...) in `text`, in order.
+std::vector<std::string> quotedNames(const std::string& text) {
+  std::vector<std::string> out;
+  const std::regex q("\"([a-z_0-9]+)\"");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), q); it != std::sregex_iterator(); ++it)
+    out.push_back((*it)[1]);
+  return out;
+}
+
+/// A small pinned beam crossed by a point mass: a scene that reads, to be edited by a test.
+json smallBeamScene() {
+  return json::parse(R"({
+    "structure": {"type": "beam", "length": 10.0, "elements": 10, "E": 2.0e11, "A": 0.01,
+                  "I": 1.0e-4, "rho": 7800.0, "modes": 4},
+    "vehicle": {"type": "point_mass", "mass": 100.0},
+    "motion": {"type": "constant_speed", "speed": 10.0},
+    "loads": {"gravity": [0.0, -9.81]},
+    "integrator": {"dt": 1e-3},
+    "time": {"end": 0.5}
+  })");
+}
+
+std::string sceneError(const json& scene) {
+  try {
+    parseScene(scene.dump(), "docs_check.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// The `type` row of "structure" lists every structure type; the error of an unknown type
+// lists the same ones, no more and no fewer.
+BOOST_AUTO_TEST_CASE(the_structure_types_of_the_docs_are_those_of_the_reader) {
+  const std::string row = docRow(readDoc("scene-format.md"), "type", "\"beam\"");
+  const std::vector<std::string> documented = quotedNames(row);
+  BOOST_TEST_REQUIRE(documented.size() >= 8u);
+  json j = smallBeamScene();
+  j["structure"]["type"] = "no_such_type";
+  const std::string m = sceneError(j);
+  const std::size_t p = m.find("one of ");
+  BOOST_TEST_REQUIRE(p != std::string::npos, m);
+  const std::vector<std::string> listed = quotedNames(m.substr(p));
+  BOOST_TEST(std::set<std::string>(listed.begin(), listed.end()) ==
+                 std::set<std::string>(documented.begin(), documented.end()),
+             "docs: " << row << "\nreader: " << m);
+}
