@@ -95,3 +95,29 @@ BOOST_AUTO_TEST_CASE(the_structure_types_of_the_docs_are_those_of_the_reader) {
                  std::set<std::string>(documented.begin(), documented.end()),
              "docs: " << row << "\nreader: " << m);
 }
+
+// The documented default band of an ISO 8608 profile, written into the scene, gives the same
+// profile as the default: the same doubles go into the generator, so the profile is equal bit
+// for bit (its phases come from the seed, its harmonics from the band).
+BOOST_AUTO_TEST_CASE(the_documented_iso8608_band_is_the_default_band) {
+  const std::string row = docRow(readDoc("scene-format.md"), "\"psd\"", "iso8608");
+  std::smatch m;
+  const std::regex band(R"(iso8608: default 1/2\.83 = ([0-9.eE+-]+) and 1/0\.011 = ([0-9.eE+-]+))");
+  BOOST_TEST_REQUIRE(std::regex_search(row, m, band), "docs: " << row);
+  const double lmin = std::stod(m[1]), lmax = std::stod(m[2]);
+  json j = smallBeamScene();
+  j["track"]["irregularity"] = {{"type", "psd"}, {"spectrum", "iso8608"}, {"class", "C"}, {"length", 1000.0}};
+  const Scene by_default = parseScene(j.dump(), "docs_check.json");
+  j["track"]["irregularity"]["wavelength_min"] = lmin;
+  j["track"]["irregularity"]["wavelength_max"] = lmax;
+  const Scene written = parseScene(j.dump(), "docs_check.json");
+  const RailProfile& a = *by_default.model.irregularity->rails[0].vertical;
+  const RailProfile& b = *written.model.irregularity->rails[0].vertical;
+  int differ = 0;
+  for (int i = 0; i <= 1000; ++i) {
+    const double sigma = 0.7 * i;  // over most of the 1000 m period
+    if (a.eval(sigma).r != b.eval(sigma).r) ++differ;
+  }
+  BOOST_TEST(differ == 0, differ << " of 1001 points differ between the default band and the documented one ("
+                                 << lmin << ", " << lmax << " m)");
+}
