@@ -121,3 +121,32 @@ BOOST_AUTO_TEST_CASE(the_documented_iso8608_band_is_the_default_band) {
   BOOST_TEST(differ == 0, differ << " of 1001 points differ between the default band and the documented one ("
                                  << lmin << ", " << lmax << " m)");
 }
+
+// Every row of a Markdown table in docs/ and the README has as many cells as its header (a
+// cell boundary is an unescaped '|', also inside a code span: GitHub's tables split there).
+BOOST_AUTO_TEST_CASE(every_table_row_has_the_cells_of_its_header) {
+  const std::regex bar(R"((^|[^\\])\|)");
+  auto cells = [&](const std::string& line) {
+    std::ptrdiff_t n = std::distance(std::sregex_iterator(line.begin(), line.end(), bar), std::sregex_iterator());
+    return n - 1;  // "| a | b |" has 3 bars and 2 cells
+  };
+  for (const std::string name : {"scene-format.md", "studies.md", "python.md", "theory.md", "own-model.md",
+                                 "stability.md", "benchmarks.md", "example2-calibration.md", "../README.md"}) {
+    std::istringstream in(readDoc(name));
+    std::ptrdiff_t header = -1;
+    bool code = false;
+    int line_no = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++line_no;
+      if (line.rfind("```", 0) == 0) code = !code;
+      if (code || line.rfind("|", 0) != 0) {
+        header = -1;
+        continue;
+      }
+      const std::ptrdiff_t n = cells(line);
+      if (header < 0) header = n;
+      BOOST_TEST(n == header, name << ":" << line_no << ": " << n << " cells in a table of " << header << ": "
+                                   << line.substr(0, 80));
+    }
+  }
+}
