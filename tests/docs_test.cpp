@@ -150,3 +150,40 @@ BOOST_AUTO_TEST_CASE(every_table_row_has_the_cells_of_its_header) {
     }
   }
 }
+
+// scene-format.md, "motion": the speed of tau is |speed|, |v0|, v_max or the mean speed of a
+// table; scene_info's v and alpha (and so a sweep's cases.csv) report that speed. The expected
+// speeds are those of the motions as written (v0 = 3 m/s; a table from s = 0 to 20 m over
+// 4 s: 5 m/s), and alpha = pi v / (omega_1 l) with omega_1 the closed form of the pinned beam,
+// pi^2 sqrt(E I / (rho A)) / l^2, which 10 consistent-mass elements reproduce to 1e-5
+// (the h^4 error of the cubic element at 10 elements a half wave), so 1e-4 relative.
+BOOST_AUTO_TEST_CASE(scene_info_reports_the_speed_of_tau_for_every_motion) {
+  struct Motion {
+    json motion;
+    double v;
+  };
+  const std::vector<Motion> motions = {
+      {{{"type", "constant_speed"}, {"speed", 7.0}}, 7.0},
+      {{{"type", "constant_acceleration"}, {"v0", 3.0}, {"accel", 2.0}}, 3.0},
+      {{{"type", "trapezoidal"}, {"distance", 12.0}, {"v_max", 6.0}, {"accel", 4.0}, {"decel", 4.0}}, 6.0},
+      {{{"type", "table"}, {"t", {0.0, 1.0, 2.0, 4.0}}, {"s", {0.0, 4.0, 9.0, 20.0}}}, 5.0},
+  };
+  const double l = 10, E = 2.0e11, I = 1.0e-4, rho = 7800, A = 0.01;
+  const double omega1 = std::pow(std::numbers::pi, 2) * std::sqrt(E * I / (rho * A)) / (l * l);
+  for (const Motion& m : motions) {
+    json j = smallBeamScene();
+    j["motion"] = m.motion;
+    const Scene scene = parseScene(j.dump(), "docs_check.json");
+    BOOST_TEST_CONTEXT(m.motion.dump()) {
+      BOOST_TEST(scene.run.tau_speed == m.v, boost::test_tools::tolerance(1e-14));
+      const ReducedModel model(scene.model);
+      double v = -1, alpha = -1;
+      for (const auto& [k, x] : sceneNumbers(scene, model)) {
+        if (k == "v [m/s]") v = x;
+        if (k == "alpha") alpha = x;
+      }
+      BOOST_TEST(v == m.v, boost::test_tools::tolerance(1e-14));
+      BOOST_TEST(alpha == std::numbers::pi * m.v / (omega1 * l), boost::test_tools::tolerance(1e-4));
+    }
+  }
+}

@@ -482,6 +482,7 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
       const double a = mo->at("accel", "acceleration [m/s^2]").number();
       run.motion = makeConstantAcceleration(mo->number("s0", 0.0), v0, a);
       speed_for_tau = std::abs(v0);
+      sc.speed = v0;  // the speed of tau, as for a constant speed (signed)
       travel_v = mo->has("v0") ? mo->at("v0") : mo->at("accel");
       travel_field = "motion.v0 = " + fmt(v0) + " m/s with motion.accel = " + fmt(a) + " m/s^2";
     } else if (mt == "trapezoidal") {
@@ -501,7 +502,8 @@ Scene parseScene(const std::string& text, const std::string& path, StructureCach
       for (int i = 1; i < t.size(); ++i)
         if (!(t(i) > t(i - 1))) mo->at("t").array()[i].fail("a time greater than the previous one");
       run.motion = wrap(*mo, [&] { return makeTabulated(t, s, mo->boolean("monotone", false)); });
-      speed_for_tau = std::abs(s(s.size() - 1) - s(0)) / (t(t.size() - 1) - t(0));
+      sc.speed = (s(s.size() - 1) - s(0)) / (t(t.size() - 1) - t(0));  // the mean speed (signed)
+      speed_for_tau = std::abs(sc.speed);
       travel_v = mo->at("s");
       travel_field = "motion.s (from " + fmt(s(0)) + " to " + fmt(s(s.size() - 1)) + " m)";
     }

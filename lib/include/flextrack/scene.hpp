@@ -31,7 +31,10 @@ struct SceneScales {
   /// axes: a model without Ux DOFs takes it from Uy), or "structure.rho_l" (given).
   std::string structure_mass_source;
   double omega1 = 0;           ///< first flexible structure frequency [rad/s] (0 = not computed)
-  double speed = 0;            ///< v: constant (or cruise) speed [m/s], 0 if none
+  /// v [m/s], the speed of tau = v t / l: the constant speed, v0 of a constant acceleration,
+  /// v_max of a trapezoidal motion, the mean speed of a table (end minus start position over
+  /// the table's time span); signed as the motion (negative backwards)
+  double speed = 0;
   double vehicle_mass = 0;     ///< m: total vehicle mass [kg] (weight mass for moving forces)
   double wheel_spacing = 0;    ///< b: largest minus smallest wheel offset [m]
   bool nondimensional = false; ///< the scene gave alpha, mu, gamma instead of SI values
