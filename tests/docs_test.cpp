@@ -187,3 +187,36 @@ BOOST_AUTO_TEST_CASE(scene_info_reports_the_speed_of_tau_for_every_motion) {
     }
   }
 }
+
+// scene-format.md, type "box_truss": `added_mass_per_length` adds mass to the longerons and to
+// the web; the web's bars take no bending or torsion keys. rho l of a truss is r^T M r, its
+// total mass, so an added mass q [kg/m] on a member set raises it by q times the members'
+// length: 4 longerons of bays x bay_length, and the web's bars summed from the node
+// coordinates (independent of the mass matrices); a sum of ~100 terms, so 1e-12 relative.
+BOOST_AUTO_TEST_CASE(box_truss_sections_take_the_documented_keys) {
+  std::ifstream in(std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/transporter3d.json");
+  const json base = json::parse(in);
+  const std::string path = std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/transporter3d.json";
+  const Scene s0 = parseScene(base.dump(), path);
+  double web_length = 0;
+  const FeModel& m = s0.model.structure;
+  for (const Element& e : m.elements)
+    if (e.kind == ElementKind::Bar) web_length += (m.nodes.row(e.b) - m.nodes.row(e.a)).norm();
+  BOOST_TEST_REQUIRE(web_length > 0);
+  const double chord = base["structure"]["bays"].get<int>() * base["structure"]["bay_length"].get<double>();
+  json j = base;
+  j["structure"]["longeron"]["added_mass_per_length"] = 20.0;
+  const double added_longeron = parseScene(j.dump(), path).scales.structure_mass - s0.scales.structure_mass;
+  BOOST_TEST(added_longeron == 4 * chord * 20.0, boost::test_tools::tolerance(1e-12));
+  j = base;
+  j["structure"]["web"]["added_mass_per_length"] = 10.0;
+  const double added_web = parseScene(j.dump(), path).scales.structure_mass - s0.scales.structure_mass;
+  BOOST_TEST(added_web == web_length * 10.0, boost::test_tools::tolerance(1e-12));
+  for (const char* k : {"I", "Iz", "Iy", "J", "G"}) {
+    j = base;
+    j["structure"]["web"][k] = 1e-6;
+    const std::string msg = sceneError(j);
+    BOOST_TEST(msg.find(std::string("structure.web.") + k + ": the web of a box truss is made of bars") != std::string::npos,
+               k << ": " << msg);
+  }
+}

@@ -275,7 +275,14 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
     const double width = o.at("width", "cross-section side > 0 [m]").positive();
     const BeamSection lon = readSection(o.at("longeron", "a section object"), 3, false);
-    const BeamSection web = readSection(o.at("web", "a section object"), 3, true);
+    const JsonValue web_v = o.at("web", "a section object");
+    // The battens and diagonals are bars (makeBoxTruss): axial only, no bending or torsion.
+    for (const char* k : {"I", "Iz", "Iy", "J", "G"})
+      if (web_v.has(k))
+        web_v.at(k).failMessage(std::string("the web of a box truss is made of bars (axial only): \"") + k +
+                                "\" is not used; give \"E\", \"A\", \"rho\" or \"mass_per_length\" and "
+                                "optionally \"added_mass_per_length\"");
+    const BeamSection web = readSection(web_v, 3, true);
     m = wrap(o, [&] { return makeBoxTruss(info.bays, bay, width, lon, web, readMassKind(o)); });
   } else if (isImportedType(info.type)) {
     keys(importedKeys(info.type));
