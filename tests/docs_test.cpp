@@ -220,3 +220,30 @@ BOOST_AUTO_TEST_CASE(box_truss_sections_take_the_documented_keys) {
                k << ": " << msg);
   }
 }
+
+// scene-format.md, "output": without output.dt or samples the rows are every integrator.dt,
+// at time.start + k dt, for a fixed-step method (which also steps to each rail node the wheel
+// crosses: 1 m elements at 10 m/s, every 0.1 s, points that are not written) and for an
+// adaptive one (whose own steps are not written). Times are k dt to round-off (1e-12 s).
+BOOST_AUTO_TEST_CASE(the_default_output_interval_is_the_documented_one) {
+  const std::string row = docRow(readDoc("scene-format.md"), "dt` or `samples", "output interval");
+  BOOST_TEST_REQUIRE(row.find("| `integrator.dt` |") != std::string::npos, "docs: " << row);
+  for (const std::string type : {"generalized_alpha", "bdf", "gauss"}) {
+    json j = smallBeamScene();
+    const double dt = type == "generalized_alpha" ? 1.6e-3 : 0.02;
+    j["integrator"] = {{"type", type}, {"dt", dt}};
+    const Scene scene = parseScene(j.dump(), "docs_check.json");
+    const ReducedModel model(scene.model);
+    const RunResult r = simulate(model, scene.run);
+    BOOST_TEST_CONTEXT(type) {
+      BOOST_TEST_REQUIRE(r.ok, r.message);
+      const double span = scene.run.t_end - scene.run.t_start;
+      const std::size_t expected = static_cast<std::size_t>(std::ceil(span / dt - 1e-9)) + 1;
+      BOOST_TEST(r.rows.size() == expected);
+      for (std::size_t k = 0; k + 1 < r.rows.size(); ++k)
+        BOOST_TEST(std::abs(r.rows[k](0) - (scene.run.t_start + k * dt)) < 1e-12);
+      BOOST_TEST(r.rows.back()(0) == scene.run.t_end);
+      BOOST_TEST(r.stats.steps >= static_cast<long>(expected - 1));
+    }
+  }
+}

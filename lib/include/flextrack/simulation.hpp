@@ -72,7 +72,7 @@ struct RunSpec {
   InitialState initial;
   double t_start = 0;     ///< [s]
   double t_end = 1;       ///< [s]
-  double output_dt = 0;   ///< sampling interval [s]; 0 = every integrator step (fixed) or dt
+  double output_dt = 0;   ///< sampling interval [s]; 0 = integrator.dt (the step of a fixed-step method, the first trial step of an adaptive one)
   std::vector<Probe> probes;
   bool wheel_forces = true;    ///< one column per wheel and component
   bool energy = true;          ///< energy, drive work, balance residual columns
