@@ -156,6 +156,36 @@ BOOST_AUTO_TEST_CASE(bad_studies_are_refused_at_parse) {
   refused(R"({"scene": {"x": 3}, "axes": [{"key": "x.y", "values": [1]}]})", "\"x\" is 3, which has no key \"y\"");
 }
 
+// docs/studies.md: axis values are any JSON values, null included (it becomes the scene's
+// null: here wheel 1's default constraint, every translation), and a "merge" axis patches an
+// object (RFC 7386: keys set, a null key removed, the others kept).
+BOOST_AUTO_TEST_CASE(axis_values_may_be_null_and_merge_patches_an_object) {
+  const std::string scene = R"({
+    "structure": {"type": "beam", "length": 10.0, "elements": 10, "E": 2.0e11, "A": 0.01,
+                  "I": 1.0e-4, "rho": 7800.0, "modes": 4},
+    "vehicle": {"type": "wheels", "masses": [50, 50], "offsets": [0, -1],
+                "constrain": [["along", "normal"], ["normal"]]},
+    "motion": {"type": "constant_speed", "speed": 10.0},
+    "loads": {"gravity": [0.0, -9.81]},
+    "integrator": {"dt": 1e-3},
+    "time": {"end": 0.5}})";
+  const Study st = parseStudy(R"({"scene": )" + scene + R"(,
+      "axes": [{"key": "vehicle.constrain.1", "values": [null, ["normal"]]},
+               {"key": "motion", "merge": true, "values": [{"speed": 5.0, "s0": null}, {"s0": -1.0}]}]})",
+                              "s.json");
+  BOOST_TEST_REQUIRE(caseCount(st) == 4u);
+  const Scene c0 = caseScene(st, 0), c3 = caseScene(st, 3);
+  // Case 0: wheel 1 back to the default (all translations), the speed patched to 5 m/s.
+  BOOST_TEST(c0.model.wheels[1].constrained[0]);
+  BOOST_TEST(c0.model.wheels[1].constrained[1]);
+  BOOST_TEST(c0.run.motion->s(1.0) == 5.0);
+  // Case 3: wheel 1 rolls (free along x), the speed kept at 10 m/s and s0 set to -1 m.
+  BOOST_TEST(!c3.model.wheels[1].constrained[0]);
+  BOOST_TEST(c3.model.wheels[1].constrained[1]);
+  BOOST_TEST(c3.run.motion->s(1.0) == 9.0);
+  BOOST_TEST(json::parse(caseSceneText(st, 0))["vehicle"]["constrain"][1].is_null());
+}
+
 BOOST_AUTO_TEST_CASE(a_bad_case_is_an_error_before_any_case_runs) {
   // Case 3 of 4 has alpha = -0.5: planSweep refuses the study naming the axis, the value and
   // the case, with the scene reader's own message.

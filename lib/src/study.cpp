@@ -100,7 +100,6 @@ StudyAxis readAxis(const ojson& a, const std::string& file, const std::string& w
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (v[i].is_number() && !std::isfinite(v[i].get<double>()))
         throw InputError(file, where + ".values[" + std::to_string(i) + "]", "expected a finite number");
-      if (v[i].is_null()) throw InputError(file, where + ".values[" + std::to_string(i) + "]", "found null");
       if (ax.merge && !v[i].is_object())
         throw InputError(file, where + ".values[" + std::to_string(i) + "]",
                          "found " + v[i].dump() + ", expected an object (a merge patch: \"merge\" is true)");
