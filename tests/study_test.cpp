@@ -397,6 +397,35 @@ BOOST_AUTO_TEST_CASE(tables_are_identical_for_any_way_of_running) {
   for (const auto& e : fs::directory_iterator(kWork / "killed" / "cases"))
     BOOST_TEST(e.path().filename().string().find(".tmp.") == std::string::npos);
 
+  // A study whose scene is relative to it, started by its absolute path and resumed by its
+  // name from its folder, is the same study: it resumes, with nothing to run.
+  {
+    std::string text = smallStudy();
+    const std::string abs_scene = kModels + "/example1_alpha0.25_mu0.2_gamma0.json";
+    text.replace(text.find(abs_scene), abs_scene.size(), fs::relative(abs_scene, kWork).string());
+    const fs::path rel = writeFile("small_rel.json", text);
+    fs::remove_all(kWork / "rel");
+    const std::string ro = " --out " + (kWork / "rel").string() + " --quiet --no-plots --jobs 2";
+    BOOST_REQUIRE(sh("sweep " + rel.string() + ro).code == 0);
+    c = sh("sweep small_rel.json" + ro + " --resume", "cd " + kWork.string() + " &&");
+    BOOST_TEST(c.code == 0, c.err);
+    BOOST_TEST(c.out.find("; 0 to run") != std::string::npos, c.out);
+    BOOST_TEST(readText(kWork / "rel" / "cases.csv") == whole);
+  }
+  // A row file cut short by something outside the sweep: --resume runs that case again and
+  // says so; the table is the same.
+  {
+    const fs::path row = kWork / "killed" / "cases" / "0003" / "row.json";
+    const std::string text = readText(row);
+    std::ofstream(row, std::ios::trunc) << text.substr(0, text.size() / 2);
+    c = sh("sweep " + study.string() + out + " --resume");
+    BOOST_REQUIRE_MESSAGE(c.code == 0, c.err);
+    BOOST_TEST(c.err.find("flextrack: warning: " + row.string() + ": cannot be read (") != std::string::npos, c.err);
+    BOOST_TEST(c.err.find("): case 3 runs again") != std::string::npos, c.err);
+    BOOST_TEST(c.out.find("; 1 to run") != std::string::npos, c.out);
+    BOOST_TEST(readText(kWork / "killed" / "cases.csv") == whole);
+  }
+
   // Two shards into one directory, merged; a merge with a shard missing writes no table.
   fs::remove_all(kWork / "shards");
   const std::string so = " --out " + (kWork / "shards").string() + " --quiet --no-plots --jobs 1";

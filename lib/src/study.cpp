@@ -296,7 +296,14 @@ Study parseStudy(const std::string& text, const std::string& path) {
 
   ojson canon = ojson::object();
   canon["scene"] = scene;
-  canon["scene_path"] = st.scene_path;
+  // The scene's path as an absolute path without symbolic links: the same study started as
+  // /abs/dir/s.json or as s.json from /abs/dir is the same study (a relative spelling would
+  // also resolve the scene's files against whatever directory --merge runs in).
+  {
+    std::error_code ec;
+    const fs::path abs = fs::weakly_canonical(fs::absolute(st.scene_path), ec);
+    canon["scene_path"] = ec ? fs::absolute(st.scene_path).lexically_normal().string() : abs.string();
+  }
   canon["axes"] = ojson::array();
   for (const StudyAxis& a : st.axes) {
     ojson vals = ojson::array();

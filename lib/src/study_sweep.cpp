@@ -11,10 +11,13 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
+
+#include <nlohmann/json.hpp>
 
 #include "flextrack/output.hpp"
 
@@ -41,6 +44,24 @@ std::string duration(double s) {
   else if (s < 5400) std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
   else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
   return buf;
+}
+
+/// Why the row file of case `index` cannot be read, or "" when it can: what writeSweepTable
+/// reads of it (a JSON object with the case's index, its status and as many cells as columns,
+/// all strings). A file cut short or written over by something outside the sweep fails here.
+std::string unreadableRow(const fs::path& file, std::size_t index) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(readFile(file));
+    if (!j.is_object() || j.value("index", static_cast<std::size_t>(-1)) != index || !j.at("status").is_string())
+      return "it is not the row of case " + std::to_string(index);
+    const auto cols = j.at("columns").get<std::vector<std::string>>();
+    const auto cells = j.at("cells").get<std::vector<std::string>>();
+    if (cols.size() != cells.size())
+      return std::to_string(cols.size()) + " columns but " + std::to_string(cells.size()) + " cells";
+  } catch (const nlohmann::json::exception& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace
@@ -82,7 +103,11 @@ std::vector<std::size_t> prepareSweepDir(const SweepPlan& plan, const std::strin
         throw InputError(dir, "cases/" + caseDirName(plan, i),
                          "this sweep directory already holds finished cases: --resume runs the missing ones, "
                          "or choose another --out directory");
-      continue;
+      // A case whose row cannot be read is not done: it runs again (runCase replaces the directory).
+      const std::string why = unreadableRow(d / "row.json", i);
+      if (why.empty()) continue;
+      std::cerr << "flextrack: warning: " << (d / "row.json").string() << ": cannot be read (" << why << "): case "
+                << i << " runs again\n";
     }
     todo.push_back(i);
   }

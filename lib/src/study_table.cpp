@@ -167,7 +167,8 @@ TableOutcome writeSweepTable(const Study& st, const std::string& dir, bool plots
     try {
       j = json::parse(in);
     } catch (const json::exception& e) {
-      throw InputError(f.string(), "", std::string("malformed row: ") + e.what());
+      throw InputError(f.string(), "", std::string("malformed row: ") + e.what() +
+                                           " (the sweep with --resume runs the case again)");
     }
     RowData& r = rows[i];
     r.present = true;
