@@ -313,7 +313,7 @@ BOOST_AUTO_TEST_CASE(malformed_json_reports_line_and_column) {
   }
 }
 
-BOOST_AUTO_TEST_CASE(overflowing_number_is_reported_with_position) {
+BOOST_AUTO_TEST_CASE(overflowing_number_is_reported_at_its_json_path) {
   const std::string text = "{\n  \"structure\": {\"E\": 1e999}\n}\n";
   try {
     parseScene(text, "big.json");
@@ -321,7 +321,7 @@ BOOST_AUTO_TEST_CASE(overflowing_number_is_reported_with_position) {
   } catch (const InputError& e) {
     const std::string msg = e.what();
     BOOST_TEST_INFO(msg);
-    BOOST_CHECK(msg.rfind("big.json:line 2, column 22: found 1e999, expected a finite number", 0) == 0);
+    BOOST_CHECK(msg.rfind("big.json:structure.E: found 1e999, expected a finite number", 0) == 0);
   }
 }
 
