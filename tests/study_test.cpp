@@ -159,6 +159,36 @@ BOOST_AUTO_TEST_CASE(bad_studies_are_refused_at_parse) {
   refused(R"({"scene": {"x": 3}, "axes": [{"key": "x.y", "values": [1]}]})", "\"x\" is 3, which has no key \"y\"");
 }
 
+// docs/studies.md: axis values are any JSON values, null included (it becomes the scene's
+// null: here wheel 1's default constraint, every translation), and a "merge" axis patches an
+// object (RFC 7386: keys set, a null key removed, the others kept).
+BOOST_AUTO_TEST_CASE(axis_values_may_be_null_and_merge_patches_an_object) {
+  const std::string scene = R"({
+    "structure": {"type": "beam", "length": 10.0, "elements": 10, "E": 2.0e11, "A": 0.01,
+                  "I": 1.0e-4, "rho": 7800.0, "modes": 4},
+    "vehicle": {"type": "wheels", "masses": [50, 50], "offsets": [0, -1],
+                "constrain": [["along", "normal"], ["normal"]]},
+    "motion": {"type": "constant_speed", "speed": 10.0},
+    "loads": {"gravity": [0.0, -9.81]},
+    "integrator": {"dt": 1e-3},
+    "time": {"end": 0.5}})";
+  const Study st = parseStudy(R"({"scene": )" + scene + R"(,
+      "axes": [{"key": "vehicle.constrain.1", "values": [null, ["normal"]]},
+               {"key": "motion", "merge": true, "values": [{"speed": 5.0, "s0": null}, {"s0": -1.0}]}]})",
+                              "s.json");
+  BOOST_TEST_REQUIRE(caseCount(st) == 4u);
+  const Scene c0 = caseScene(st, 0), c3 = caseScene(st, 3);
+  // Case 0: wheel 1 back to the default (all translations), the speed patched to 5 m/s.
+  BOOST_TEST(c0.model.wheels[1].constrained[0]);
+  BOOST_TEST(c0.model.wheels[1].constrained[1]);
+  BOOST_TEST(c0.run.motion->s(1.0) == 5.0);
+  // Case 3: wheel 1 rolls (free along x), the speed kept at 10 m/s and s0 set to -1 m.
+  BOOST_TEST(!c3.model.wheels[1].constrained[0]);
+  BOOST_TEST(c3.model.wheels[1].constrained[1]);
+  BOOST_TEST(c3.run.motion->s(1.0) == 9.0);
+  BOOST_TEST(json::parse(caseSceneText(st, 0))["vehicle"]["constrain"][1].is_null());
+}
+
 BOOST_AUTO_TEST_CASE(a_bad_case_is_an_error_before_any_case_runs) {
   // Case 3 of 4 has alpha = -0.5: planSweep refuses the study naming the axis, the value and
   // the case, with the scene reader's own message.
@@ -369,6 +399,35 @@ BOOST_AUTO_TEST_CASE(tables_are_identical_for_any_way_of_running) {
   BOOST_TEST(readText(kWork / "killed" / "cases.csv") == whole);
   for (const auto& e : fs::directory_iterator(kWork / "killed" / "cases"))
     BOOST_TEST(e.path().filename().string().find(".tmp.") == std::string::npos);
+
+  // A study whose scene is relative to it, started by its absolute path and resumed by its
+  // name from its folder, is the same study: it resumes, with nothing to run.
+  {
+    std::string text = smallStudy();
+    const std::string abs_scene = kModels + "/example1_alpha0.25_mu0.2_gamma0.json";
+    text.replace(text.find(abs_scene), abs_scene.size(), fs::relative(abs_scene, kWork).string());
+    const fs::path rel = writeFile("small_rel.json", text);
+    fs::remove_all(kWork / "rel");
+    const std::string ro = " --out " + (kWork / "rel").string() + " --quiet --no-plots --jobs 2";
+    BOOST_REQUIRE(sh("sweep " + rel.string() + ro).code == 0);
+    c = sh("sweep small_rel.json" + ro + " --resume", "cd " + kWork.string() + " &&");
+    BOOST_TEST(c.code == 0, c.err);
+    BOOST_TEST(c.out.find("; 0 to run") != std::string::npos, c.out);
+    BOOST_TEST(readText(kWork / "rel" / "cases.csv") == whole);
+  }
+  // A row file cut short by something outside the sweep: --resume runs that case again and
+  // says so; the table is the same.
+  {
+    const fs::path row = kWork / "killed" / "cases" / "0003" / "row.json";
+    const std::string text = readText(row);
+    std::ofstream(row, std::ios::trunc) << text.substr(0, text.size() / 2);
+    c = sh("sweep " + study.string() + out + " --resume");
+    BOOST_REQUIRE_MESSAGE(c.code == 0, c.err);
+    BOOST_TEST(c.err.find("flextrack: warning: " + row.string() + ": cannot be read (") != std::string::npos, c.err);
+    BOOST_TEST(c.err.find("): case 3 runs again") != std::string::npos, c.err);
+    BOOST_TEST(c.out.find("; 1 to run") != std::string::npos, c.out);
+    BOOST_TEST(readText(kWork / "killed" / "cases.csv") == whole);
+  }
 
   // Two shards into one directory, merged; a merge with a shard missing writes no table.
   fs::remove_all(kWork / "shards");

@@ -111,7 +111,7 @@ FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o, 
   return m;
 }
 
-DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure) {
+DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure, const std::string& type) {
   if (structure)
     v.requireKeys({"modal_ratio", "modal_ratios", "rayleigh", "matrix", "rigid_body_modes"});
   else
@@ -138,7 +138,13 @@ DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool
     d.beta = ab[1].nonNegative();
   } else {
     if (!v.at(k).boolean()) v.at(k).fail("true (use the damping matrix of the model) or remove it");
-    if (!body.D) v.at(k).failMessage("the model has no damping matrix (give damping_matrix)");
+    if (!body.D) {
+      const std::string what = structure ? "structure" : "vehicle";
+      if (type == "matrix_market")
+        v.at(k).failMessage("the " + what + " has no damping matrix: give " + what + ".damping_matrix (a Matrix Market file)");
+      v.at(k).failMessage("a " + what + " of type \"" + type + "\" has no damping matrix (only a \"matrix_market\" " + what +
+                          " reads one, from \"damping_matrix\"): give \"modal_ratio\", \"modal_ratios\" or \"rayleigh\"");
+    }
     d.kind = DampingSpec::Kind::Matrix;
   }
   return d;
@@ -209,10 +215,15 @@ std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const J
 }
 
 FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
-  const JsonValue type_v = o.at("type", "\"beam\", \"planar_truss\", \"box_truss\", \"matrix_market\", "
-                                "\"nastran_dmig\", \"abaqus_matrix\" or \"ansys_hbmat\"");
-  info.type = type_v.choice(
-      {"beam", "planar_truss", "box_truss", "matrix_market", "nastran_dmig", "abaqus_matrix", "ansys_hbmat"});
+  // "modal" (given modes) is read by readModalStructure (scene_modal.cpp) before this; it is in
+  // the list so that a misspelt type names every type there is.
+  const std::vector<std::string> types{"beam",         "planar_truss",  "box_truss",   "matrix_market",
+                                       "nastran_dmig", "abaqus_matrix", "ansys_hbmat", "modal"};
+  std::string listed;
+  for (std::size_t i = 0; i < types.size(); ++i)
+    listed += (i == 0 ? "" : i + 1 == types.size() ? " or " : ", ") + ("\"" + types[i] + "\"");
+  info.type = o.at("type", listed).choice(types);
+  if (info.type == "modal") throw std::logic_error("readStructure: a modal structure goes to readModalStructure");
   const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses", "rigid_body_modes",
                                         "rho_l"};
   auto keys = [&](std::vector<std::string> extra) {
@@ -267,7 +278,14 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
     const double width = o.at("width", "cross-section side > 0 [m]").positive();
     const BeamSection lon = readSection(o.at("longeron", "a section object"), 3, false);
-    const BeamSection web = readSection(o.at("web", "a section object"), 3, true);
+    const JsonValue web_v = o.at("web", "a section object");
+    // The battens and diagonals are bars (makeBoxTruss): axial only, no bending or torsion.
+    for (const char* k : {"I", "Iz", "Iy", "J", "G"})
+      if (web_v.has(k))
+        web_v.at(k).failMessage(std::string("the web of a box truss is made of bars (axial only): \"") + k +
+                                "\" is not used; give \"E\", \"A\", \"rho\" or \"mass_per_length\" and "
+                                "optionally \"added_mass_per_length\"");
+    const BeamSection web = readSection(web_v, 3, true);
     m = wrap(o, [&] { return makeBoxTruss(info.bays, bay, width, lon, web, readMassKind(o)); });
   } else if (isImportedType(info.type)) {
     keys(importedKeys(info.type));

@@ -104,7 +104,6 @@ StudyAxis readAxis(const ojson& a, const std::string& file, const std::string& w
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (v[i].is_number() && !std::isfinite(v[i].get<double>()))
         throw InputError(file, where + ".values[" + std::to_string(i) + "]", "expected a finite number");
-      if (v[i].is_null()) throw InputError(file, where + ".values[" + std::to_string(i) + "]", "found null");
       if (ax.merge && !v[i].is_object())
         throw InputError(file, where + ".values[" + std::to_string(i) + "]",
                          "found " + v[i].dump() + ", expected an object (a merge patch: \"merge\" is true)");
@@ -301,7 +300,14 @@ Study parseStudy(const std::string& text, const std::string& path) {
 
   ojson canon = ojson::object();
   canon["scene"] = scene;
-  canon["scene_path"] = st.scene_path;
+  // The scene's path as an absolute path without symbolic links: the same study started as
+  // /abs/dir/s.json or as s.json from /abs/dir is the same study (a relative spelling would
+  // also resolve the scene's files against whatever directory --merge runs in).
+  {
+    std::error_code ec;
+    const fs::path abs = fs::weakly_canonical(fs::absolute(st.scene_path), ec);
+    canon["scene_path"] = ec ? fs::absolute(st.scene_path).lexically_normal().string() : abs.string();
+  }
   canon["axes"] = ojson::array();
   for (const StudyAxis& a : st.axes) {
     ojson vals = ojson::array();
