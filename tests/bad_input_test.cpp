@@ -29,7 +29,7 @@
 #include <sys/wait.h>
 #include <vector>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/output.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"

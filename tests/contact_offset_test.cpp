@@ -15,7 +15,7 @@
 #include <random>
 
 #include "common/fixtures.hpp"
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"

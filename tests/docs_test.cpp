@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/fe_model.hpp"
 #include "flextrack/irregularity.hpp"
 #include "flextrack/reduced_model.hpp"

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <string>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/fe_model.hpp"
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"

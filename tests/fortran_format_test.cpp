@@ -9,7 +9,7 @@
 #include <cstdlib>
 
 #include "../lib/src/fortran_format.hpp"
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 
 using namespace flextrack;
 using namespace flextrack::detail;

@@ -17,7 +17,7 @@
 
 #include "common/fixtures.hpp"
 #include "common/run_columns.hpp"
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/irregularity.hpp"
 #include "flextrack/scene.hpp"
 #include <nlohmann/json.hpp>

@@ -3,7 +3,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "common/fixtures.hpp"
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/fe_model.hpp"
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/scene.hpp"

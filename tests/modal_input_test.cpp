@@ -18,7 +18,7 @@
 #include <sstream>
 
 #include "common/bridge_scene.hpp"
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal_input.hpp"
 #include "flextrack/reduced_model.hpp"

@@ -15,7 +15,7 @@
 #include <sstream>
 #include <string>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "common/bridge_scene.hpp"
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 

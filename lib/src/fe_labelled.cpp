@@ -8,10 +8,10 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/matrix_market.hpp"
 
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 

@@ -1,7 +1,7 @@
 // Beam generator, supports and model helpers (fe_model.hpp). Element matrices: fe_elements.cpp.
 
 #include "flextrack/fe_model.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 #include "fe_elements.hpp"
 

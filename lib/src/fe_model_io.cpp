@@ -1,7 +1,7 @@
 // readFeModel / writeFeModel: M, K, D as Matrix Market files plus a JSON mesh
 // (matrix_market.hpp). nlohmann::json is used here only, never in a public header.
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/sparse_cholesky.hpp"
 
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 #include "fe_labelled.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack {
 

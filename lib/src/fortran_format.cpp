@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 
 namespace flextrack::detail {
 

@@ -11,7 +11,7 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack {
 

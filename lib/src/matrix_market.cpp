@@ -6,9 +6,9 @@
 // accepts NaN/Inf. Input files are where user mistakes arrive, so this reader names them.
 
 #include "flextrack/matrix_market.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -16,7 +16,7 @@
 
 #include "block_lanczos.hpp"
 #include "exact_energy.hpp"
-#include "flextrack/progress.hpp"
+#include "flextrack/common/progress.hpp"
 #include "flextrack/rigid_body.hpp"
 #include "flextrack/sparse_cholesky.hpp"
 

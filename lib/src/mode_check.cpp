@@ -9,7 +9,7 @@
 #include <string>
 
 #include "flextrack/modal.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack {
 

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 
 #include "flextrack/rigid_body.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 namespace {

@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack {
 

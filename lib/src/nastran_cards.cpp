@@ -9,8 +9,8 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "flextrack/errors.hpp"
-#include "text_detail.hpp"
+#include "flextrack/common/errors.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "flextrack/errors.hpp"
-#include "text_detail.hpp"
+#include "flextrack/common/errors.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 

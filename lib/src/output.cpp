@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -11,7 +11,7 @@
 
 #include "scene_checks.hpp"
 #include "scene_readers.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack {
 

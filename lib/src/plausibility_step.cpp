@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "flextrack/plausibility.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack {
 

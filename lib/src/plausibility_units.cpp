@@ -11,7 +11,7 @@
 
 #include "flextrack/plausibility.hpp"
 #include "scene_checks.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 #include "unit_systems.hpp"
 
 namespace flextrack {

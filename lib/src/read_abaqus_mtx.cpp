@@ -23,8 +23,8 @@
 #include <sstream>
 
 #include "fe_labelled.hpp"
-#include "flextrack/errors.hpp"
-#include "text_detail.hpp"
+#include "flextrack/common/errors.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 

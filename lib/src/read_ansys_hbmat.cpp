@@ -46,9 +46,9 @@
 #include <unordered_map>
 
 #include "fe_labelled.hpp"
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "fortran_format.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 

@@ -27,7 +27,7 @@
 #include <set>
 
 #include "fe_labelled.hpp"
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "nastran_cards.hpp"
 #include "nastran_coords.hpp"
 

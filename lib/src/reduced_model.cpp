@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "flextrack/progress.hpp"
+#include "flextrack/common/progress.hpp"
 #include "flextrack/rigid_body.hpp"
 
 

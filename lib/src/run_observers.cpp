@@ -1,7 +1,7 @@
 #include "run_observers.hpp"
 
 #include <cmath>
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 namespace {

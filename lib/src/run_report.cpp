@@ -10,7 +10,7 @@
 #include "flextrack/observers.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/static_response.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 #include <numbers>
 
 namespace flextrack {

@@ -19,7 +19,7 @@
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"
 #include "scene_checks.hpp"
-#include "scene_json.hpp"
+#include "common/json_value.hpp"
 #include "scene_modal.hpp"
 #include "scene_readers.hpp"
 #include "structure_cache.hpp"

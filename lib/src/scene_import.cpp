@@ -8,7 +8,7 @@
 
 #include "fe_labelled.hpp"
 #include "flextrack/matrix_market.hpp"
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "scene_readers.hpp"
 #include "unit_systems.hpp"
 

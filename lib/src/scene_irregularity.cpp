@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/irregularity.hpp"
 #include "scene_readers.hpp"
 

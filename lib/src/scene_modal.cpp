@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal_input.hpp"
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "flextrack/reduced_model.hpp"
-#include "scene_json.hpp"
+#include "common/json_value.hpp"
 #include "scene_readers.hpp"
 
 namespace flextrack::detail {

@@ -16,7 +16,7 @@
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"
 #include "flextrack/rigid_body.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 

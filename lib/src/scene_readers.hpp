@@ -19,8 +19,8 @@
 #include "flextrack/motion.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
-#include "scene_json.hpp"
-#include "text_detail.hpp"
+#include "common/json_value.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack::detail {
 

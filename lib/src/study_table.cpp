@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 #include <algorithm>
 #include <cmath>

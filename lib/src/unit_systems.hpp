@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "flextrack/fe_model.hpp"
-#include "scene_json.hpp"
+#include "common/json_value.hpp"
 
 namespace flextrack::detail {
 

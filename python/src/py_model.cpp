@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/output.hpp"
 #include "flextrack/run_report.hpp"
 #include "py_types.hpp"

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <utility>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "py_types.hpp"
 
 namespace flextrack::python {

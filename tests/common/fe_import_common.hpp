@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"
 #include "flextrack/reduced_model.hpp"

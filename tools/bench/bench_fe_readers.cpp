@@ -19,7 +19,7 @@
 
 #include <flextrack/fe_model.hpp>
 #include <flextrack/matrix_market.hpp>
-#include <flextrack/progress.hpp>
+#include <flextrack/common/progress.hpp>
 
 #include <sys/resource.h>
 

@@ -17,7 +17,7 @@
 #include <flextrack/integrator.hpp>
 #include <flextrack/matrix_market.hpp>
 #include <flextrack/motion.hpp>
-#include <flextrack/progress.hpp>
+#include <flextrack/common/progress.hpp>
 #include <flextrack/reduced_model.hpp>
 #include <flextrack/simulation.hpp>
 #include <flextrack/sparse_cholesky.hpp>

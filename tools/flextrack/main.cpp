@@ -24,11 +24,11 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/modal_input.hpp"
 #include "flextrack/output.hpp"
 #include "flextrack/plausibility.hpp"
-#include "flextrack/progress.hpp"
+#include "flextrack/common/progress.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/run_report.hpp"
 #include "flextrack/scene.hpp"

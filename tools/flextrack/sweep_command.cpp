@@ -11,7 +11,7 @@
 #include <string>
 #include <thread>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/study_sweep.hpp"
 
 namespace flextrack::cli {

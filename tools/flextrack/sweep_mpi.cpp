@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/study_sweep.hpp"
 #endif
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/errors.hpp"
+#include "flextrack/common/errors.hpp"
 
 namespace flextrack::detail {
 

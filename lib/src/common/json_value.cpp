@@ -1,6 +1,6 @@
 // The strict JSON walker of the scene reader (scene_json.hpp) and its text helpers.
 
-#include "scene_json.hpp"
+#include "common/json_value.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "flextrack/scene.hpp"
-#include "text_detail.hpp"
+#include "common/text_detail.hpp"
 
 namespace flextrack {
 

@@ -1,4 +1,4 @@
-#include "flextrack/progress.hpp"
+#include "flextrack/common/progress.hpp"
 
 #include <sys/resource.h>
 
