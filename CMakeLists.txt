@@ -47,7 +47,7 @@ endif()
 # ccache). Called for each target that compiles lib/src (the library, tests' no-malloc copy).
 function(flextrack_use_cholmod target)
   if(FLEXTRACK_CHOLMOD_LINK)
-    set_source_files_properties(${PROJECT_SOURCE_DIR}/lib/src/sparse_cholesky.cpp
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/lib/src/linalg/sparse_cholesky.cpp
       DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
       PROPERTIES COMPILE_DEFINITIONS FLEXTRACK_HAVE_CHOLMOD INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
     target_link_libraries(${target} PRIVATE ${FLEXTRACK_CHOLMOD_LINK})
@@ -60,19 +60,21 @@ include(GNUInstallDirs)
 # ---- sources begin
 # The library's sources by folder, in layer order: a folder includes only headers of the
 # folders before it (docs/architecture.md).
-set(FLEXTRACK_SOURCE_FOLDERS common)
+set(FLEXTRACK_SOURCE_FOLDERS common linalg)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
   progress.cpp)
+set(FLEXTRACK_SOURCES_linalg
+  block_lanczos.cpp
+  exact_energy.cpp
+  sparse_cholesky.cpp)
 set(FLEXTRACK_SOURCES "")
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/block_lanczos.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/case_envelope.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/collocation.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/collocation_tableau.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/contact.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/contact_offset.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/energy_balance.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/exact_energy.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/fe_deck.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/fe_elements.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/fe_labelled.cpp)
@@ -122,7 +124,6 @@ list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene_readers.
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene_vehicle.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene_wheel_constraints.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/simulation.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/sparse_cholesky.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/static_response.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/stepper.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/structure_cache.cpp)

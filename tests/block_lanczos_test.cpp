@@ -1,4 +1,4 @@
-// The block shift-invert Lanczos of the body-1 eigen-solve (lib/src/block_lanczos.hpp): its
+// The block shift-invert Lanczos of the body-1 eigen-solve (lib/src/linalg/block_lanczos.hpp): its
 // block sparse product against Eigen's, its eigenpairs against a dense solve (independent) and
 // against Spectra's single-vector Lanczos (the path it replaces), with and without restarts,
 // for several block sizes; and the residual of the defining equation K x = lambda M x.
@@ -10,10 +10,10 @@
 #include <cstdlib>
 #include <limits>
 
-#include "../lib/src/block_lanczos.hpp"
+#include "linalg/block_lanczos.hpp"
 #include "common/fixtures.hpp"
 #include "flextrack/modal.hpp"
-#include "flextrack/sparse_cholesky.hpp"
+#include "flextrack/linalg/sparse_cholesky.hpp"
 
 using namespace flextrack;
 using SpMat = Eigen::SparseMatrix<double>;

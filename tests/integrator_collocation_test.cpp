@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "../lib/src/collocation_tableau.hpp"
-#include "../lib/src/woodbury.hpp"
+#include "linalg/woodbury.hpp"
 #include "common/linear_systems.hpp"
 #include "common/run_columns.hpp"
 #include "flextrack/integrator.hpp"

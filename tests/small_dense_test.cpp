@@ -1,4 +1,4 @@
-// The per-step dense kernels (lib/src/small_dense.hpp) give the same bits as the Eigen
+// The per-step dense kernels (lib/src/linalg/small_dense.hpp) give the same bits as the Eigen
 // expressions they replace: that is what keeps the histories byte-identical after the
 // per-step speed-up. Each case compares whole matrices with memcmp, on operands whose entries
 // span many binades (so that a different summation order would show in the last bits).
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <random>
 
-#include "../lib/src/small_dense.hpp"
+#include "linalg/small_dense.hpp"
 
 using flextrack::detail::addAtB;
 using flextrack::detail::addPB;

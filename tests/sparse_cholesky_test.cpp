@@ -10,7 +10,7 @@
 
 #include "common/fixtures.hpp"
 #include "flextrack/modal.hpp"
-#include "flextrack/sparse_cholesky.hpp"
+#include "flextrack/linalg/sparse_cholesky.hpp"
 
 using namespace flextrack;
 using SpMat = Eigen::SparseMatrix<double>;

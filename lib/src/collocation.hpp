@@ -12,7 +12,7 @@
 
 #include "collocation_tableau.hpp"
 #include "flextrack/integrator.hpp"
-#include "woodbury.hpp"
+#include "linalg/woodbury.hpp"
 
 namespace flextrack::detail {
 

@@ -3,7 +3,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/matrix_market.hpp"
-#include "flextrack/sparse_cholesky.hpp"
+#include "flextrack/linalg/sparse_cholesky.hpp"
 
 #include <nlohmann/json.hpp>
 

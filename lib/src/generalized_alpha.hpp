@@ -8,7 +8,7 @@
 #include <string>
 
 #include "flextrack/integrator.hpp"
-#include "small_dense.hpp"
+#include "linalg/small_dense.hpp"
 
 namespace flextrack::detail {
 

@@ -14,11 +14,11 @@
 #include <utility>
 #include <vector>
 
-#include "block_lanczos.hpp"
-#include "exact_energy.hpp"
+#include "linalg/block_lanczos.hpp"
+#include "linalg/exact_energy.hpp"
 #include "flextrack/common/progress.hpp"
 #include "flextrack/rigid_body.hpp"
-#include "flextrack/sparse_cholesky.hpp"
+#include "flextrack/linalg/sparse_cholesky.hpp"
 
 namespace flextrack {
 namespace {

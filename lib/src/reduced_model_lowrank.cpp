@@ -4,7 +4,7 @@
 
 #include "flextrack/reduced_model.hpp"
 #include "reduced_model_detail.hpp"
-#include "small_dense.hpp"
+#include "linalg/small_dense.hpp"
 
 namespace flextrack {
 

@@ -20,9 +20,9 @@
 #include <flextrack/common/progress.hpp>
 #include <flextrack/reduced_model.hpp>
 #include <flextrack/simulation.hpp>
-#include <flextrack/sparse_cholesky.hpp>
+#include <flextrack/linalg/sparse_cholesky.hpp>
 
-#include "../../lib/src/block_lanczos.hpp"  // lastSparseSolve(): the Ritz values, for --modes-out
+#include "linalg/block_lanczos.hpp"  // lastSparseSolve(): the Ritz values, for --modes-out
 
 #include <algorithm>
 #include <chrono>

@@ -33,7 +33,7 @@
 #include "flextrack/run_report.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
-#include "flextrack/sparse_cholesky.hpp"
+#include "flextrack/linalg/sparse_cholesky.hpp"
 #include "flextrack/static_response.hpp"
 #include "sweep_command.hpp"
 

@@ -24,7 +24,7 @@
 #include "flextrack/observers.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
-#include "flextrack/sparse_cholesky.hpp"
+#include "flextrack/linalg/sparse_cholesky.hpp"
 
 namespace flextrack {
 

@@ -1,6 +1,6 @@
 // phi^T K phi in double-double arithmetic (exact_energy.hpp).
 
-#include "exact_energy.hpp"
+#include "linalg/exact_energy.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "block_lanczos.hpp"
+#include "linalg/block_lanczos.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

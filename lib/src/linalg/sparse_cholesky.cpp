@@ -1,4 +1,4 @@
-#include "flextrack/sparse_cholesky.hpp"
+#include "flextrack/linalg/sparse_cholesky.hpp"
 
 #include <Eigen/SparseCholesky>
 
