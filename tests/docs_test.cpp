@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "flextrack/irregularity.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/run_report.hpp"

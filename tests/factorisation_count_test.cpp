@@ -11,7 +11,7 @@
 #include <string>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"
 #include "flextrack/reduced_model.hpp"

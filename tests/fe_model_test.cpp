@@ -5,7 +5,7 @@
 #include <boost/test/unit_test.hpp>
 
 #include "common/fixtures.hpp"
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>

@@ -4,7 +4,7 @@
 
 #include "common/fixtures.hpp"
 #include "flextrack/common/errors.hpp"
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/scene.hpp"
 

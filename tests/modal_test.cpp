@@ -12,10 +12,10 @@
 #include <limits>
 #include <string>
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "flextrack/modal.hpp"
 #include "flextrack/plausibility.hpp"
-#include "flextrack/rigid_body.hpp"
+#include "flextrack/fe/rigid_body.hpp"
 #include "flextrack/scene.hpp"
 
 using namespace flextrack;

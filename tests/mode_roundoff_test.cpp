@@ -11,7 +11,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "flextrack/modal.hpp"
 #include "flextrack/plausibility.hpp"
 

@@ -6,7 +6,7 @@ The model is the planar beam of reference_models/example1.json with 10 elements 
 length h, DOFs (u, v, theta) at each end,
   axial    EA / h [1 -1; -1 1],            m h / 6 [2 1; 1 2]
   bending  EI / h^3 [12 6h -12 6h; ...],   m h / 420 [156 22h 54 -13h; ...]
-(the matrices of flextrack's beamElement, lib/src/fe_elements.cpp). Nodes carry FE-style
+(the matrices of flextrack's beamElement, lib/src/fe/fe_elements.cpp). Nodes carry FE-style
 labels 1001..1011 at x = 0, 2, ..., 20 m. The supports of a pinned-pinned beam (flextrack's
 BeamEnds::PinnedPinned): Ux, Uy at the first node, Uy at the last.
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 namespace flextrack::detail {
 

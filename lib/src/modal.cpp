@@ -17,7 +17,7 @@
 #include "linalg/block_lanczos.hpp"
 #include "linalg/exact_energy.hpp"
 #include "flextrack/common/progress.hpp"
-#include "flextrack/rigid_body.hpp"
+#include "flextrack/fe/rigid_body.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 
 namespace flextrack {

@@ -2,7 +2,7 @@
 
 #include <Eigen/Geometry>
 
-#include "flextrack/rigid_body.hpp"
+#include "flextrack/fe/rigid_body.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack::detail {

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "flextrack/common/progress.hpp"
-#include "flextrack/rigid_body.hpp"
+#include "flextrack/fe/rigid_body.hpp"
 
 
 namespace flextrack {

@@ -6,7 +6,7 @@
 
 #include <Eigen/SparseCore>
 
-#include "fe_elements.hpp"
+#include "fe/fe_elements.hpp"
 #include "scene_readers.hpp"
 
 namespace flextrack::detail {

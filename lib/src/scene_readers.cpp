@@ -15,7 +15,7 @@
 
 #include "flextrack/matrix_market.hpp"
 #include "flextrack/modal.hpp"
-#include "flextrack/rigid_body.hpp"
+#include "flextrack/fe/rigid_body.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack::detail {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "flextrack/contact.hpp"
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "flextrack/irregularity.hpp"
 #include "flextrack/mode_kinds.hpp"
 #include "flextrack/motion.hpp"

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "fe_elements.hpp"
+#include "fe/fe_elements.hpp"
 #include "flextrack/scene.hpp"
 
 namespace flextrack {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "common/json_value.hpp"
 
 namespace flextrack::detail {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "flextrack/contact.hpp"
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 namespace flextrack::testing {
 

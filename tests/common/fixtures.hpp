@@ -3,7 +3,7 @@
 /// Shared test fixtures: small FE models with known properties.
 
 #include "flextrack/contact.hpp"
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 namespace flextrack {
 

@@ -1,5 +1,5 @@
 // Two 10 t wheels, 3 m apart, cross a 20 m simply supported steel beam at 20 m/s.
-#include <flextrack/fe_model.hpp>
+#include <flextrack/fe/fe_model.hpp>
 #include <flextrack/motion.hpp>
 #include <flextrack/reduced_model.hpp>
 #include <flextrack/simulation.hpp>

@@ -17,7 +17,7 @@
 /// parse rate (bytes / (read - checks)), the process's peak RSS and the reader's wall time. tools/bench/bench_fe_readers.sh
 /// runs the sizes and formats.
 
-#include <flextrack/fe_model.hpp>
+#include <flextrack/fe/fe_model.hpp>
 #include <flextrack/matrix_market.hpp>
 #include <flextrack/common/progress.hpp>
 

@@ -11,7 +11,7 @@
 /// Usage: bench_irregularity [--steps N] [--repeats N] [--check RATIO]
 ///   --check RATIO: exit 1 if the 1e6-point table costs more than RATIO times the 1e2-point one.
 
-#include <flextrack/fe_model.hpp>
+#include <flextrack/fe/fe_model.hpp>
 #include <flextrack/irregularity.hpp>
 #include <flextrack/reduced_model.hpp>
 

@@ -13,7 +13,7 @@
 /// steps (the wheel crossing the whole deck; nothing per step depends on the FE size).
 /// tools/bench/bench_large.sh runs the sizes and m1 values; docs/benchmarks.md has figures.
 
-#include <flextrack/fe_model.hpp>
+#include <flextrack/fe/fe_model.hpp>
 #include <flextrack/integrator.hpp>
 #include <flextrack/matrix_market.hpp>
 #include <flextrack/motion.hpp>

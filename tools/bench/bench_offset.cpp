@@ -12,7 +12,7 @@
 ///   --check RATIO: exit 1 if, with the offset, the 10000-element beam costs more than RATIO
 ///   times the 100-element one.
 
-#include <flextrack/fe_model.hpp>
+#include <flextrack/fe/fe_model.hpp>
 #include <flextrack/reduced_model.hpp>
 
 #include "evaluate_timing.hpp"

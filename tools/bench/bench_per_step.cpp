@@ -18,7 +18,7 @@
 /// Wall-clock figures on a shared machine are noisy; tools/bench/callgrind_per_step.sh counts
 /// the instructions of one step instead (repeatable).
 
-#include <flextrack/fe_model.hpp>
+#include <flextrack/fe/fe_model.hpp>
 #include <flextrack/integrator.hpp>
 #include <flextrack/motion.hpp>
 #include <flextrack/reduced_model.hpp>

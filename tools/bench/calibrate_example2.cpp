@@ -29,7 +29,7 @@
 /// frequencies, and the equivalent continuous beam, in a form docs/example2-calibration.md and
 /// the reference_models/example2_*.json scenes quote.
 
-#include <flextrack/fe_model.hpp>
+#include <flextrack/fe/fe_model.hpp>
 #include <flextrack/modal.hpp>
 
 #include <gsl/gsl_errno.h>

@@ -30,7 +30,7 @@
 /// integration is split there, the velocity jump is applied by an impulsive projection (see
 /// JumpTreatment) and reported in FullOrderResult::events, and the integrator is restarted.
 
-#include <flextrack/fe_model.hpp>
+#include <flextrack/fe/fe_model.hpp>
 
 #include <Eigen/Core>
 #include <array>

@@ -5,7 +5,7 @@
 // (Eq. 1), written from the element shape functions again (no library code), including the
 // contact offset of a running line beside or above the beam axis.
 
-#include <flextrack/fe_model.hpp>
+#include <flextrack/fe/fe_model.hpp>
 
 #include "simbody/full_order.hpp"
 

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 #include "simbody/full_order.hpp"

@@ -16,7 +16,7 @@
 #include <array>
 #include <vector>
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 namespace flextrack {
 

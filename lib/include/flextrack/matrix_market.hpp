@@ -3,7 +3,7 @@
 /// Matrix Market files (https://math.nist.gov/MatrixMarket/formats.html) and FE models read
 /// from them: M, K (and D) as Matrix Market files plus a JSON mesh naming the DOFs.
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 #include <Eigen/SparseCore>
 #include <string>

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 namespace flextrack {
 

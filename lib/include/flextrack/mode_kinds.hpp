@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "flextrack/modal.hpp"
 
 namespace flextrack {

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "flextrack/contact.hpp"
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "flextrack/integrator.hpp"
 #include "flextrack/irregularity.hpp"
 #include "flextrack/modal.hpp"

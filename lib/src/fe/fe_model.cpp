@@ -1,9 +1,9 @@
 // Beam generator, supports and model helpers (fe_model.hpp). Element matrices: fe_elements.cpp.
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 #include "common/text_detail.hpp"
 
-#include "fe_elements.hpp"
+#include "fe/fe_elements.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "flextrack/rigid_body.hpp"
+#include "flextrack/fe/rigid_body.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>

@@ -2,7 +2,7 @@
 // Private to the library: element matrices of line elements and the assembler shared by the
 // beam and truss generators (fe_model.cpp, fe_truss.cpp). Not installed.
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

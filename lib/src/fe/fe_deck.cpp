@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "fe_elements.hpp"
-#include "flextrack/fe_model.hpp"
+#include "fe/fe_elements.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 namespace flextrack {
 

@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "flextrack/fe_model.hpp"
+#include "flextrack/fe/fe_model.hpp"
 
 namespace flextrack {
 

@@ -4,7 +4,7 @@
 // "A note on mass lumping and related processes in the finite element method", Earthquake
 // Eng. Struct. Dyn. 4 (1976) 245-249 (HRZ lumping).
 
-#include "fe_elements.hpp"
+#include "fe/fe_elements.hpp"
 
 #include <Eigen/Geometry>
 #include <array>
