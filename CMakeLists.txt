@@ -60,7 +60,7 @@ include(GNUInstallDirs)
 # ---- sources begin
 # The library's sources by folder, in layer order: a folder includes only headers of the
 # folders before it (docs/architecture.md).
-set(FLEXTRACK_SOURCE_FOLDERS common linalg fe)
+set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
   progress.cpp)
@@ -74,6 +74,18 @@ set(FLEXTRACK_SOURCES_fe
   fe_model.cpp
   fe_truss.cpp
   rigid_body.cpp)
+set(FLEXTRACK_SOURCES_io
+  fe_labelled.cpp
+  fe_model_io.cpp
+  fortran_format.cpp
+  matrix_market.cpp
+  nastran_cards.cpp
+  nastran_coords.cpp
+  read_abaqus_mtx.cpp
+  read_ansys_hbmat.cpp
+  read_ansys_nodes.cpp
+  read_dmig.cpp
+  unit_systems.cpp)
 set(FLEXTRACK_SOURCES "")
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/case_envelope.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/collocation.cpp)
@@ -81,32 +93,22 @@ list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/collocation_ta
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/contact.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/contact_offset.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/energy_balance.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/fe_labelled.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/fe_model_io.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/fortran_format.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/generalized_alpha.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/gsl_integrator.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/integrator.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/irregularity.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/lift_off.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/matrix_market.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/modal.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/mode_check.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/mode_kinds.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/momentum.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/motion.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/nastran_cards.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/nastran_coords.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/observers.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/output.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility_step.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility_units.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/profile_resolution.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/read_abaqus_mtx.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/read_ansys_hbmat.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/read_ansys_nodes.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/read_dmig.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/reduced_model.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/reduced_model_eval.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/reduced_model_lowrank.cpp)
@@ -134,7 +136,6 @@ list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_plan.cpp
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_sweep.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_table.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/switch_points.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/unit_systems.cpp)
 foreach(folder ${FLEXTRACK_SOURCE_FOLDERS})
   foreach(src ${FLEXTRACK_SOURCES_${folder}})
     list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/${folder}/${src})

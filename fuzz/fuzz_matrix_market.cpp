@@ -12,7 +12,7 @@
 #include <string>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = "/tmp/flextrack_fuzz_mm_" + std::to_string(getpid()) + ".mtx";

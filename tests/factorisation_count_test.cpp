@@ -12,7 +12,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/fe/fe_model.hpp"
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/modal.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"

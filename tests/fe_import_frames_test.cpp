@@ -1,5 +1,5 @@
 // NASTRAN local coordinate systems (CORD1R/C/S, CORD2R/C/S; GRID CP and CD) in the DMIG reader
-// (lib/src/nastran_coords.cpp, the rotation in fe_labelled.cpp):
+// (lib/src/io/nastran_coords.cpp, the rotation in fe_labelled.cpp):
 //   - positions and DOF axes of grids in chained rectangular, cylindrical and spherical systems
 //     against values worked out by hand (rational rotations: cos = 0.8, sin = 0.6),
 //   - the planar beam and the 3D box truss written in local systems (positions in CP, K, M and
@@ -15,7 +15,7 @@
 #include <Eigen/Geometry>
 #include <cstring>
 
-#include "../lib/src/nastran_coords.hpp"
+#include "io/nastran_coords.hpp"
 #include "common/fe_import_common.hpp"
 
 using namespace fe_import;

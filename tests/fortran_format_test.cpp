@@ -1,4 +1,4 @@
-// Fortran FORMAT descriptors and fixed-field input (lib/src/fortran_format.hpp), against the
+// Fortran FORMAT descriptors and fixed-field input (lib/src/io/fortran_format.hpp), against the
 // rules of the Fortran 2008 standard, 10.7.2 (numeric editing on input: blanks ignored, an
 // exponent letter E or D or a bare sign, d implied decimals when the field has no point) and
 // 10.8.5 (the scale factor kP: a real without an exponent is divided by 10^k on input), each
@@ -8,7 +8,7 @@
 
 #include <cstdlib>
 
-#include "../lib/src/fortran_format.hpp"
+#include "io/fortran_format.hpp"
 #include "flextrack/common/errors.hpp"
 
 using namespace flextrack;

@@ -5,7 +5,7 @@
 #include "common/fixtures.hpp"
 #include "flextrack/common/errors.hpp"
 #include "flextrack/fe/fe_model.hpp"
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/scene.hpp"
 
 #include <Eigen/Dense>

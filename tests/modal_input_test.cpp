@@ -19,7 +19,7 @@
 
 #include "common/bridge_scene.hpp"
 #include "flextrack/common/errors.hpp"
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/modal_input.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"

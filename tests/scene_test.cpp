@@ -15,7 +15,7 @@
 #include <fstream>
 #include <string>
 
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"

@@ -12,7 +12,7 @@
 #include "flextrack/plausibility.hpp"
 #include "scene_checks.hpp"
 #include "common/text_detail.hpp"
-#include "unit_systems.hpp"
+#include "io/unit_systems.hpp"
 
 namespace flextrack {
 

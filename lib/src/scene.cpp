@@ -16,7 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/modal.hpp"
 #include "scene_checks.hpp"
 #include "common/json_value.hpp"

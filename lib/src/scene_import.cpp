@@ -6,11 +6,11 @@
 #include <utility>
 #include <vector>
 
-#include "fe_labelled.hpp"
-#include "flextrack/matrix_market.hpp"
+#include "io/fe_labelled.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/common/errors.hpp"
 #include "scene_readers.hpp"
-#include "unit_systems.hpp"
+#include "io/unit_systems.hpp"
 
 namespace flextrack::detail {
 

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/modal_input.hpp"
 
 namespace flextrack {

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/modal.hpp"
 #include "flextrack/fe/rigid_body.hpp"
 #include "common/text_detail.hpp"

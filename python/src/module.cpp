@@ -12,7 +12,7 @@
 #include <cmath>
 #include <string>
 
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/mode_kinds.hpp"
 #include "flextrack/run_report.hpp"
 #include "py_types.hpp"

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/modal.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"

@@ -18,7 +18,7 @@
 /// runs the sizes and formats.
 
 #include <flextrack/fe/fe_model.hpp>
-#include <flextrack/matrix_market.hpp>
+#include <flextrack/io/matrix_market.hpp>
 #include <flextrack/common/progress.hpp>
 
 #include <sys/resource.h>
@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "../../lib/src/fe_labelled.hpp"
+#include "io/fe_labelled.hpp"
 
 namespace {
 

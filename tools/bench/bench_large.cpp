@@ -15,7 +15,7 @@
 
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/integrator.hpp>
-#include <flextrack/matrix_market.hpp>
+#include <flextrack/io/matrix_market.hpp>
 #include <flextrack/motion.hpp>
 #include <flextrack/common/progress.hpp>
 #include <flextrack/reduced_model.hpp>

@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "nastran_cards.hpp"
+#include "io/nastran_cards.hpp"
 
 namespace flextrack::detail {
 

@@ -1,6 +1,6 @@
 // NASTRAN bulk data cards (nastran_cards.hpp).
 
-#include "nastran_cards.hpp"
+#include "io/nastran_cards.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -22,7 +22,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "fe_labelled.hpp"
+#include "io/fe_labelled.hpp"
 #include "flextrack/common/errors.hpp"
 #include "common/text_detail.hpp"
 

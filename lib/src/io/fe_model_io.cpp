@@ -2,7 +2,7 @@
 // (matrix_market.hpp). nlohmann::json is used here only, never in a public header.
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 
 #include <nlohmann/json.hpp>
@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-#include "fe_labelled.hpp"
+#include "io/fe_labelled.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack {

@@ -1,6 +1,6 @@
 // Fortran FORMAT descriptors and fixed-field input conversion (fortran_format.hpp).
 
-#include "fortran_format.hpp"
+#include "io/fortran_format.hpp"
 
 #include <cctype>
 #include <cerrno>

@@ -5,7 +5,7 @@
 // out-of-range index corrupts the triplet list), does not check the number of entries, and
 // accepts NaN/Inf. Input files are where user mistakes arrive, so this reader names them.
 
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 #include "common/text_detail.hpp"
 
 #include "flextrack/common/errors.hpp"

@@ -1,6 +1,6 @@
 // NASTRAN coordinate systems and grid points (nastran_coords.hpp).
 
-#include "nastran_coords.hpp"
+#include "io/nastran_coords.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

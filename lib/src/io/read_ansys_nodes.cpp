@@ -4,9 +4,9 @@
 #include <cctype>
 #include <fstream>
 
-#include "fe_labelled.hpp"
+#include "io/fe_labelled.hpp"
 #include "flextrack/common/errors.hpp"
-#include "fortran_format.hpp"
+#include "io/fortran_format.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack::detail {

@@ -45,9 +45,9 @@
 #include <map>
 #include <unordered_map>
 
-#include "fe_labelled.hpp"
+#include "io/fe_labelled.hpp"
 #include "flextrack/common/errors.hpp"
-#include "fortran_format.hpp"
+#include "io/fortran_format.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack::detail {

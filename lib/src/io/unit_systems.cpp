@@ -1,6 +1,6 @@
 // Consistent unit systems of FE models (unit_systems.hpp).
 
-#include "unit_systems.hpp"
+#include "io/unit_systems.hpp"
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
 // Assembly of models keyed by an FE code's labels (fe_labelled.hpp).
 
-#include "fe_labelled.hpp"
+#include "io/fe_labelled.hpp"
 
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -9,7 +9,7 @@
 #include <unordered_map>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/matrix_market.hpp"
+#include "flextrack/io/matrix_market.hpp"
 
 #include "common/text_detail.hpp"
 

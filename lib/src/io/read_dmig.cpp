@@ -26,10 +26,10 @@
 #include <map>
 #include <set>
 
-#include "fe_labelled.hpp"
+#include "io/fe_labelled.hpp"
 #include "flextrack/common/errors.hpp"
-#include "nastran_cards.hpp"
-#include "nastran_coords.hpp"
+#include "io/nastran_cards.hpp"
+#include "io/nastran_coords.hpp"
 
 namespace flextrack::detail {
 
