@@ -12,7 +12,7 @@
 
 #include "linalg/block_lanczos.hpp"
 #include "common/fixtures.hpp"
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 
 using namespace flextrack;

@@ -20,7 +20,7 @@
 #include "common/bridge_scene.hpp"
 #include "flextrack/common/errors.hpp"
 #include "flextrack/io/matrix_market.hpp"
-#include "flextrack/modal_input.hpp"
+#include "flextrack/reduction/modal_input.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"

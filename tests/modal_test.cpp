@@ -1,4 +1,4 @@
-// Modal reduction of body 1 (flextrack/modal.hpp): rigid-body modes are counted by what they
+// Modal reduction of body 1 (flextrack/reduction/modal.hpp): rigid-body modes are counted by what they
 // are, whatever the mesh; the lowest flexible modes match the analytic free-free beam.
 
 #define BOOST_TEST_MODULE modal
@@ -13,7 +13,7 @@
 #include <string>
 
 #include "flextrack/fe/fe_model.hpp"
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/fe/rigid_body.hpp"
 #include "flextrack/scene.hpp"

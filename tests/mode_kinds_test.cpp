@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "flextrack/mode_kinds.hpp"
+#include "flextrack/reduction/mode_kinds.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 

@@ -12,7 +12,7 @@
 #include <numbers>
 
 #include "flextrack/fe/fe_model.hpp"
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 #include "flextrack/plausibility.hpp"
 
 namespace {

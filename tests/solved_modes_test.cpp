@@ -9,7 +9,7 @@
 #include <cmath>
 #include <string>
 
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 

@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "common/fixtures.hpp"
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 
 using namespace flextrack;

@@ -17,7 +17,7 @@
 #include <stdexcept>
 
 #include "flextrack/io/matrix_market.hpp"
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 #include "scene_checks.hpp"
 #include "common/json_value.hpp"
 #include "scene_modal.hpp"

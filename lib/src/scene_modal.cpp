@@ -14,7 +14,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/io/matrix_market.hpp"
-#include "flextrack/modal_input.hpp"
+#include "flextrack/reduction/modal_input.hpp"
 
 namespace flextrack {
 

@@ -1,7 +1,7 @@
 // rails[r].offset of the scene file (issue 12 item 3; docs/scene-format.md, "rails"): the
 // running line of a rail relative to the beam axis of its elements, in the track frame.
 
-#include "flextrack/mode_kinds.hpp"
+#include "flextrack/reduction/mode_kinds.hpp"
 #include "scene_readers.hpp"
 
 namespace flextrack::detail {

@@ -14,7 +14,7 @@
 #include <stdexcept>
 
 #include "flextrack/io/matrix_market.hpp"
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 #include "flextrack/fe/rigid_body.hpp"
 #include "common/text_detail.hpp"
 

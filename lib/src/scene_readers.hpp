@@ -15,7 +15,7 @@
 #include "flextrack/contact.hpp"
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/irregularity.hpp"
-#include "flextrack/mode_kinds.hpp"
+#include "flextrack/reduction/mode_kinds.hpp"
 #include "flextrack/motion.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"

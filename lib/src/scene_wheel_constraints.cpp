@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/mode_kinds.hpp"
+#include "flextrack/reduction/mode_kinds.hpp"
 #include "scene_readers.hpp"
 
 namespace flextrack::detail {

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "flextrack/io/matrix_market.hpp"
-#include "flextrack/mode_kinds.hpp"
+#include "flextrack/reduction/mode_kinds.hpp"
 #include "flextrack/run_report.hpp"
 #include "py_types.hpp"
 

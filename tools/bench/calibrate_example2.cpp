@@ -30,7 +30,7 @@
 /// the reference_models/example2_*.json scenes quote.
 
 #include <flextrack/fe/fe_model.hpp>
-#include <flextrack/modal.hpp>
+#include <flextrack/reduction/modal.hpp>
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>

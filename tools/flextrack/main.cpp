@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/modal_input.hpp"
+#include "flextrack/reduction/modal_input.hpp"
 #include "flextrack/output.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/common/progress.hpp"

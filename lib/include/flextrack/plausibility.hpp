@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "flextrack/case_envelope.hpp"
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"

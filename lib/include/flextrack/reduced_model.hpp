@@ -19,8 +19,8 @@
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/integrator.hpp"
 #include "flextrack/irregularity.hpp"
-#include "flextrack/modal.hpp"
-#include "flextrack/mode_kinds.hpp"
+#include "flextrack/reduction/modal.hpp"
+#include "flextrack/reduction/mode_kinds.hpp"
 
 namespace flextrack {
 

@@ -1,6 +1,6 @@
 // Mode kinds by kinetic-energy share in the track frame (mode_kinds.hpp).
 
-#include "flextrack/mode_kinds.hpp"
+#include "flextrack/reduction/mode_kinds.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

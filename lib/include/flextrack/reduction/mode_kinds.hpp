@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "flextrack/fe/fe_model.hpp"
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 
 namespace flextrack {
 

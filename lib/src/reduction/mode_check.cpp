@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack {

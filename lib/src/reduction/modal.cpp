@@ -1,4 +1,4 @@
-#include "flextrack/modal.hpp"
+#include "flextrack/reduction/modal.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
