@@ -60,7 +60,7 @@ include(GNUInstallDirs)
 # ---- sources begin
 # The library's sources by folder, in layer order: a folder includes only headers of the
 # folders before it (docs/architecture.md).
-set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction)
+set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
   progress.cpp)
@@ -90,20 +90,21 @@ set(FLEXTRACK_SOURCES_reduction
   modal.cpp
   mode_check.cpp
   mode_kinds.cpp)
+set(FLEXTRACK_SOURCES_track
+  contact.cpp
+  contact_offset.cpp
+  irregularity.cpp
+  motion.cpp)
 set(FLEXTRACK_SOURCES "")
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/case_envelope.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/collocation.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/collocation_tableau.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/contact.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/contact_offset.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/energy_balance.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/generalized_alpha.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/gsl_integrator.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/integrator.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/irregularity.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/lift_off.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/momentum.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/motion.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/observers.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/output.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility.cpp)

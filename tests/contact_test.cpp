@@ -1,4 +1,4 @@
-// Tests of lib/include/flextrack/contact.hpp: the interpolation G(s) of Eqs. (63)-(78).
+// Tests of lib/include/flextrack/track/contact.hpp: the interpolation G(s) of Eqs. (63)-(78).
 #define BOOST_TEST_MODULE contact
 #include <boost/test/unit_test.hpp>
 
@@ -8,7 +8,7 @@
 
 #include "common/core_fixtures.hpp"
 #include "common/fixtures.hpp"
-#include "flextrack/contact.hpp"
+#include "flextrack/track/contact.hpp"
 
 using namespace flextrack;
 

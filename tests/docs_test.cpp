@@ -17,7 +17,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/fe/fe_model.hpp"
-#include "flextrack/irregularity.hpp"
+#include "flextrack/track/irregularity.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/run_report.hpp"
 #include "flextrack/scene.hpp"

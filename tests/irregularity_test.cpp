@@ -1,4 +1,4 @@
-// Tests of the track irregularity (flextrack/irregularity.hpp, issue 12 item 2): the profiles
+// Tests of the track irregularity (flextrack/track/irregularity.hpp, issue 12 item 2): the profiles
 // themselves (spline, harmonics, PSD generator against the spectra's closed-form variance),
 // and whole runs: a sprung mass on a rigid rail against the closed-form base-excitation
 // transmissibility, the energy balance with the profile, and the terms a run uses.
@@ -18,7 +18,7 @@
 #include "common/fixtures.hpp"
 #include "common/run_columns.hpp"
 #include "flextrack/common/errors.hpp"
-#include "flextrack/irregularity.hpp"
+#include "flextrack/track/irregularity.hpp"
 #include "flextrack/scene.hpp"
 #include <nlohmann/json.hpp>
 #include "flextrack/simulation.hpp"

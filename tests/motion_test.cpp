@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/motion.hpp"
+#include "flextrack/track/motion.hpp"
 
 using flextrack::makeConstantAcceleration;
 using flextrack::makeConstantSpeed;

@@ -20,7 +20,7 @@
 
 #include "common/fixtures.hpp"
 #include "common/run_columns.hpp"
-#include "flextrack/irregularity.hpp"
+#include "flextrack/track/irregularity.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

@@ -15,7 +15,7 @@
 
 #include "common/fixtures.hpp"
 #include "common/run_columns.hpp"
-#include "flextrack/irregularity.hpp"
+#include "flextrack/track/irregularity.hpp"
 #include "flextrack/observers.hpp"
 #include "flextrack/simulation.hpp"
 

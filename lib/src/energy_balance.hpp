@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "flextrack/motion.hpp"
+#include "flextrack/track/motion.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 

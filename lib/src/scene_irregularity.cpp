@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/irregularity.hpp"
+#include "flextrack/track/irregularity.hpp"
 #include "scene_readers.hpp"
 
 namespace flextrack::detail {

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/contact.hpp"
+#include "flextrack/track/contact.hpp"
 #include "flextrack/fe/fe_model.hpp"
-#include "flextrack/irregularity.hpp"
+#include "flextrack/track/irregularity.hpp"
 #include "flextrack/reduction/mode_kinds.hpp"
-#include "flextrack/motion.hpp"
+#include "flextrack/track/motion.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 #include "common/json_value.hpp"

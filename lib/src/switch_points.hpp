@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/motion.hpp"
+#include "flextrack/track/motion.hpp"
 #include "flextrack/reduced_model.hpp"
 
 namespace flextrack::detail {

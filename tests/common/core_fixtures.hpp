@@ -6,7 +6,7 @@
 #include <Eigen/SparseCore>
 #include <vector>
 
-#include "flextrack/contact.hpp"
+#include "flextrack/track/contact.hpp"
 #include "flextrack/fe/fe_model.hpp"
 
 namespace flextrack::testing {

@@ -2,7 +2,7 @@
 /// @file
 /// Shared test fixtures: small FE models with known properties.
 
-#include "flextrack/contact.hpp"
+#include "flextrack/track/contact.hpp"
 #include "flextrack/fe/fe_model.hpp"
 
 namespace flextrack {

@@ -19,7 +19,7 @@
 
 #include "common/fixtures.hpp"
 #include "flextrack/integrator.hpp"
-#include "flextrack/motion.hpp"
+#include "flextrack/track/motion.hpp"
 #include "flextrack/observers.hpp"
 #include "flextrack/reduced_model.hpp"
 #include "flextrack/simulation.hpp"

@@ -12,7 +12,7 @@
 ///   --check RATIO: exit 1 if the 1e6-point table costs more than RATIO times the 1e2-point one.
 
 #include <flextrack/fe/fe_model.hpp>
-#include <flextrack/irregularity.hpp>
+#include <flextrack/track/irregularity.hpp>
 #include <flextrack/reduced_model.hpp>
 
 #include "evaluate_timing.hpp"

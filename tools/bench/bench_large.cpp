@@ -16,7 +16,7 @@
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/integrator.hpp>
 #include <flextrack/io/matrix_market.hpp>
-#include <flextrack/motion.hpp>
+#include <flextrack/track/motion.hpp>
 #include <flextrack/common/progress.hpp>
 #include <flextrack/reduced_model.hpp>
 #include <flextrack/simulation.hpp>

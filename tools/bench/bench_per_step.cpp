@@ -20,7 +20,7 @@
 
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/integrator.hpp>
-#include <flextrack/motion.hpp>
+#include <flextrack/track/motion.hpp>
 #include <flextrack/reduced_model.hpp>
 #include <flextrack/simulation.hpp>
 

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/contact.hpp"
+#include "flextrack/track/contact.hpp"
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/integrator.hpp"
-#include "flextrack/irregularity.hpp"
+#include "flextrack/track/irregularity.hpp"
 #include "flextrack/reduction/modal.hpp"
 #include "flextrack/reduction/mode_kinds.hpp"
 

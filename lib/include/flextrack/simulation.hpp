@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "flextrack/integrator.hpp"
-#include "flextrack/motion.hpp"
+#include "flextrack/track/motion.hpp"
 #include "flextrack/observers.hpp"
 #include "flextrack/reduced_model.hpp"
 

@@ -1,6 +1,6 @@
 // Prescribed motion profiles s(t) (motion.hpp).
 
-#include "flextrack/motion.hpp"
+#include "flextrack/track/motion.hpp"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_spline.h>

@@ -8,13 +8,13 @@
 //   Theta(xi) = (dH1/l) [e]x u_a + (N1 P|| + dH2 P_|_) r_a + (dH3/l) [e]x u_b + (N2 P|| + dH4 P_|_) r_b
 // (e x (r x e) = P_|_ r, [e]x P|| = 0). At xi = 0 it is r_a, at xi = 1 r_b.
 
-#include "contact_offset.hpp"
+#include "track/contact_offset.hpp"
 
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
-#include "flextrack/contact.hpp"
+#include "flextrack/track/contact.hpp"
 
 namespace flextrack {
 namespace detail {

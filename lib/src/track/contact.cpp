@@ -1,11 +1,11 @@
-#include "flextrack/contact.hpp"
+#include "flextrack/track/contact.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "contact_offset.hpp"
+#include "track/contact_offset.hpp"
 
 namespace flextrack {
 namespace {

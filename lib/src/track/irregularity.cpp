@@ -1,4 +1,4 @@
-#include "flextrack/irregularity.hpp"
+#include "flextrack/track/irregularity.hpp"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_fft_halfcomplex.h>
