@@ -31,7 +31,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/output.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

@@ -16,7 +16,7 @@
 
 #include "common/fixtures.hpp"
 #include "flextrack/common/errors.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

@@ -18,7 +18,7 @@
 #include "flextrack/common/errors.hpp"
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/track/irregularity.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/run_report.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"

@@ -14,7 +14,7 @@
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/io/matrix_market.hpp"
 #include "flextrack/reduction/modal.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "flextrack/reduction/modal.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

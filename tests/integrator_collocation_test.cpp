@@ -19,7 +19,7 @@
 #include "common/linear_systems.hpp"
 #include "common/run_columns.hpp"
 #include "flextrack/integrator.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

@@ -21,7 +21,7 @@
 #include "flextrack/common/errors.hpp"
 #include "flextrack/io/matrix_market.hpp"
 #include "flextrack/reduction/modal_input.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

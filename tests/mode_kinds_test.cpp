@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "flextrack/reduction/mode_kinds.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 
 using namespace flextrack;

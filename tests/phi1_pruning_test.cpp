@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/bridge_scene.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 #include "flextrack/static_response.hpp"

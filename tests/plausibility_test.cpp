@@ -19,7 +19,7 @@
 #include "common/bridge_scene.hpp"
 #include "flextrack/common/errors.hpp"
 #include "flextrack/plausibility.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

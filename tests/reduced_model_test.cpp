@@ -1,4 +1,4 @@
-// Tests of lib/include/flextrack/reduced_model.hpp: Eq. (62) against the full constrained
+// Tests of lib/include/flextrack/model/reduced_model.hpp: Eq. (62) against the full constrained
 // model built here by direct elimination with Tbar (Eq. 15), with no modal truncation.
 #define BOOST_TEST_MODULE reduced_model
 #include <boost/test/unit_test.hpp>
@@ -9,7 +9,7 @@
 #include "common/core_fixtures.hpp"
 #include "common/full_model.hpp"
 #include "common/fixtures.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 
 using namespace flextrack;

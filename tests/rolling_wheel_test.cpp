@@ -16,7 +16,7 @@
 #include "common/core_fixtures.hpp"
 #include "common/fixtures.hpp"
 #include "common/full_model.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

@@ -16,7 +16,7 @@
 #include <string>
 
 #include "flextrack/io/matrix_market.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

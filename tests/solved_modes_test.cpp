@@ -10,7 +10,7 @@
 #include <string>
 
 #include "flextrack/reduction/modal.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 
 namespace {

@@ -15,7 +15,7 @@
 #include <string>
 #include <thread>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/static_response.hpp"
 #include "common/cli_run.hpp"

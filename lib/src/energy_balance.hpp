@@ -7,7 +7,7 @@
 #include <string>
 
 #include "flextrack/track/motion.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 
 namespace flextrack::detail {

@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 
 namespace flextrack::detail {
 

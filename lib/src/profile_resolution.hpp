@@ -3,7 +3,7 @@
 // acceleration s'' r' + s'^2 r'' the profile imposes on the wheels (docs/theory.md, "Track
 // irregularity: how finely a step must follow the profile").
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 
 namespace flextrack::detail {

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "flextrack/reduced_model.hpp"
-#include "reduced_model_detail.hpp"
+#include "flextrack/model/reduced_model.hpp"
+#include "model/reduced_model_detail.hpp"
 #include "linalg/small_dense.hpp"
 
 namespace flextrack {

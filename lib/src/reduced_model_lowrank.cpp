@@ -2,8 +2,8 @@
 // terms as evaluateBlocks (reduced_model_eval.cpp), kept as the wheels' n_c rows and the vehicle's
 // m2 rows instead of being multiplied out into n x n matrices.
 
-#include "flextrack/reduced_model.hpp"
-#include "reduced_model_detail.hpp"
+#include "flextrack/model/reduced_model.hpp"
+#include "model/reduced_model_detail.hpp"
 #include "linalg/small_dense.hpp"
 
 namespace flextrack {

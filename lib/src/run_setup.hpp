@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 
 namespace flextrack::detail {

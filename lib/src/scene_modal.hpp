@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "common/json_value.hpp"
 #include "scene_readers.hpp"
 

@@ -17,7 +17,7 @@
 #include "flextrack/track/irregularity.hpp"
 #include "flextrack/reduction/mode_kinds.hpp"
 #include "flextrack/track/motion.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 #include "common/json_value.hpp"
 #include "common/text_detail.hpp"

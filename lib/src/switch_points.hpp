@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "flextrack/track/motion.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 
 namespace flextrack::detail {
 

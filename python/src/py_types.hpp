@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 
 namespace flextrack::python {

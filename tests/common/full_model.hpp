@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 
 namespace flextrack::testing {
 

@@ -1,7 +1,7 @@
 // Two 10 t wheels, 3 m apart, cross a 20 m simply supported steel beam at 20 m/s.
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/track/motion.hpp>
-#include <flextrack/reduced_model.hpp>
+#include <flextrack/model/reduced_model.hpp>
 #include <flextrack/simulation.hpp>
 
 #include <algorithm>

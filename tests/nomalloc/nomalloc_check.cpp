@@ -21,7 +21,7 @@
 #include "flextrack/integrator.hpp"
 #include "flextrack/track/motion.hpp"
 #include "flextrack/observers.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 
 using namespace flextrack;

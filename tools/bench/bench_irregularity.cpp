@@ -13,7 +13,7 @@
 
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/track/irregularity.hpp>
-#include <flextrack/reduced_model.hpp>
+#include <flextrack/model/reduced_model.hpp>
 
 #include "evaluate_timing.hpp"
 

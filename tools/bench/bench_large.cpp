@@ -18,7 +18,7 @@
 #include <flextrack/io/matrix_market.hpp>
 #include <flextrack/track/motion.hpp>
 #include <flextrack/common/progress.hpp>
-#include <flextrack/reduced_model.hpp>
+#include <flextrack/model/reduced_model.hpp>
 #include <flextrack/simulation.hpp>
 #include <flextrack/linalg/sparse_cholesky.hpp>
 

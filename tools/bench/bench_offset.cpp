@@ -13,7 +13,7 @@
 ///   times the 100-element one.
 
 #include <flextrack/fe/fe_model.hpp>
-#include <flextrack/reduced_model.hpp>
+#include <flextrack/model/reduced_model.hpp>
 
 #include "evaluate_timing.hpp"
 

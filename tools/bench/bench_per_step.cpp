@@ -21,7 +21,7 @@
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/integrator.hpp>
 #include <flextrack/track/motion.hpp>
-#include <flextrack/reduced_model.hpp>
+#include <flextrack/model/reduced_model.hpp>
 #include <flextrack/simulation.hpp>
 
 #include <algorithm>

@@ -12,7 +12,7 @@
 /// Prints the median of each over R alternating repeats and their ratio. On a shared machine
 /// only the ratio of neighbouring runs means much (docs/benchmarks.md).
 
-#include <flextrack/reduced_model.hpp>
+#include <flextrack/model/reduced_model.hpp>
 #include <flextrack/scene.hpp>
 
 #include <nlohmann/json.hpp>

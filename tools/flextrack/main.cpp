@@ -29,7 +29,7 @@
 #include "flextrack/output.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/common/progress.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/run_report.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 #include "flextrack_vs_reference.hpp"
 #include "wheel_scenes.hpp"

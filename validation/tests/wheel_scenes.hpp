@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "flextrack/fe/fe_model.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 #include "simbody/full_order.hpp"
 

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 
 namespace flextrack {
 

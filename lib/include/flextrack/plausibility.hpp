@@ -10,7 +10,7 @@
 
 #include "flextrack/case_envelope.hpp"
 #include "flextrack/reduction/modal.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 

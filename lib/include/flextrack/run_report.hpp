@@ -13,7 +13,7 @@
 
 #include "flextrack/case_envelope.hpp"
 #include "flextrack/output.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 #include "flextrack/static_response.hpp"

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 
 namespace flextrack {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "flextrack/observers.hpp"
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/static_response.hpp"
 #include "flextrack/study.hpp"
 

@@ -16,7 +16,7 @@
 
 #include <string>
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 
 namespace flextrack {

@@ -2,7 +2,7 @@
 // Private header: the pieces of evaluate() (reduced_model_eval.cpp) that the low-rank form of
 // Eq. (62) (reduced_model_lowrank.cpp) shares with it.
 
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 
 namespace flextrack::detail {
 

@@ -1,4 +1,4 @@
-#include "flextrack/reduced_model.hpp"
+#include "flextrack/model/reduced_model.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
