@@ -14,7 +14,7 @@
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
-#include "flextrack/static_response.hpp"
+#include "flextrack/algorithm/static_response.hpp"
 
 using namespace flextrack;
 

@@ -17,7 +17,7 @@
 
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/static_response.hpp"
+#include "flextrack/algorithm/static_response.hpp"
 #include "common/cli_run.hpp"
 
 

@@ -9,7 +9,7 @@
 
 #include "flextrack/observers.hpp"
 #include "flextrack/plausibility.hpp"
-#include "flextrack/static_response.hpp"
+#include "flextrack/algorithm/static_response.hpp"
 #include "common/text_detail.hpp"
 #include <numbers>
 

@@ -34,7 +34,7 @@
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
-#include "flextrack/static_response.hpp"
+#include "flextrack/algorithm/static_response.hpp"
 #include "sweep_command.hpp"
 
 namespace {

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/static_response.hpp"
+#include "flextrack/algorithm/static_response.hpp"
 #include "flextrack/study.hpp"
 
 namespace flextrack {

@@ -1,7 +1,7 @@
 // Static influence lines at rail-point probes (reciprocity, static_response.hpp), their
 // envelope over every vehicle position, and the reduced model's static deflection.
 
-#include "flextrack/static_response.hpp"
+#include "flextrack/algorithm/static_response.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
