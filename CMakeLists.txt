@@ -60,7 +60,7 @@ include(GNUInstallDirs)
 # ---- sources begin
 # The library's sources by folder, in layer order: a folder includes only headers of the
 # folders before it (docs/architecture.md).
-set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm)
+set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm integrators)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
   progress.cpp)
@@ -101,14 +101,15 @@ set(FLEXTRACK_SOURCES_algorithm
   evaluate.cpp
   evaluate_low_rank.cpp
   static_response.cpp)
+set(FLEXTRACK_SOURCES_integrators
+  collocation.cpp
+  collocation_tableau.cpp
+  generalized_alpha.cpp
+  gsl_integrator.cpp
+  integrator.cpp)
 set(FLEXTRACK_SOURCES "")
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/case_envelope.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/collocation.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/collocation_tableau.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/energy_balance.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/generalized_alpha.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/gsl_integrator.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/integrator.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/lift_off.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/momentum.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/observers.cpp)

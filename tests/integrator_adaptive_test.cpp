@@ -9,7 +9,7 @@
 #include <string>
 
 #include "common/linear_systems.hpp"
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 
 using flextrack::IntegratorKind;
 using flextrack::IntegratorOptions;

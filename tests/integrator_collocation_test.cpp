@@ -14,11 +14,11 @@
 #include <utility>
 #include <vector>
 
-#include "../lib/src/collocation_tableau.hpp"
+#include "integrators/collocation_tableau.hpp"
 #include "linalg/woodbury.hpp"
 #include "common/linear_systems.hpp"
 #include "common/run_columns.hpp"
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
 #include "flextrack/simulation.hpp"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "common/linear_systems.hpp"
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 
 using flextrack::Integrator;
 using flextrack::IntegratorKind;

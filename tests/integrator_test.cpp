@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "common/linear_systems.hpp"
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 
 using flextrack::IntegratorKind;
 using flextrack::IntegratorOptions;

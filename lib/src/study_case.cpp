@@ -10,7 +10,7 @@
 #include "flextrack/output.hpp"
 #include "flextrack/run_report.hpp"
 #include "flextrack/study_sweep.hpp"
-#include "integrator_detail.hpp"  // detail::formatDouble: the shortest round-trip text, as summary.json
+#include "integrators/integrator_detail.hpp"  // detail::formatDouble: the shortest round-trip text, as summary.json
 
 namespace flextrack {
 

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 
 namespace flextrack::testing {
 

@@ -18,7 +18,7 @@
 #include <new>
 
 #include "common/fixtures.hpp"
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 #include "flextrack/track/motion.hpp"
 #include "flextrack/observers.hpp"
 #include "flextrack/model/reduced_model.hpp"

@@ -14,7 +14,7 @@
 /// tools/bench/bench_large.sh runs the sizes and m1 values; docs/benchmarks.md has figures.
 
 #include <flextrack/fe/fe_model.hpp>
-#include <flextrack/integrator.hpp>
+#include <flextrack/integrators/integrator.hpp>
 #include <flextrack/io/matrix_market.hpp>
 #include <flextrack/track/motion.hpp>
 #include <flextrack/common/progress.hpp>

@@ -19,7 +19,7 @@
 /// the instructions of one step instead (repeatable).
 
 #include <flextrack/fe/fe_model.hpp>
-#include <flextrack/integrator.hpp>
+#include <flextrack/integrators/integrator.hpp>
 #include <flextrack/track/motion.hpp>
 #include <flextrack/model/reduced_model.hpp>
 #include <flextrack/simulation.hpp>

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 #include "flextrack/track/motion.hpp"
 #include "flextrack/observers.hpp"
 #include "flextrack/model/reduced_model.hpp"

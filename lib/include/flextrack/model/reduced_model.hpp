@@ -17,7 +17,7 @@
 
 #include "flextrack/track/contact.hpp"
 #include "flextrack/fe/fe_model.hpp"
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 #include "flextrack/track/irregularity.hpp"
 #include "flextrack/reduction/modal.hpp"
 #include "flextrack/reduction/mode_kinds.hpp"

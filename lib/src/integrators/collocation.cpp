@@ -1,13 +1,13 @@
 // The collocation Runge-Kutta integrator (collocation.hpp).
 
-#include "collocation.hpp"
+#include "integrators/collocation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "integrator_detail.hpp"
+#include "integrators/integrator_detail.hpp"
 
 namespace flextrack::detail {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "collocation_tableau.hpp"
-#include "flextrack/integrator.hpp"
+#include "integrators/collocation_tableau.hpp"
+#include "flextrack/integrators/integrator.hpp"
 #include "linalg/woodbury.hpp"
 
 namespace flextrack::detail {

@@ -7,7 +7,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include <string>
 
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 
 namespace flextrack::detail {
 

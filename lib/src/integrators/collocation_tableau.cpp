@@ -1,6 +1,6 @@
 // The Gauss-Legendre and Radau IIA tableaux from their definition (collocation_tableau.hpp).
 
-#include "collocation_tableau.hpp"
+#include "integrators/collocation_tableau.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 
 namespace flextrack::detail {
 

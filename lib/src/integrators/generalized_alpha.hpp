@@ -7,7 +7,7 @@
 #include <Eigen/LU>
 #include <string>
 
-#include "flextrack/integrator.hpp"
+#include "flextrack/integrators/integrator.hpp"
 #include "linalg/small_dense.hpp"
 
 namespace flextrack::detail {

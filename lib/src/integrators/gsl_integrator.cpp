@@ -1,4 +1,4 @@
-#include "gsl_integrator.hpp"
+#include "integrators/gsl_integrator.hpp"
 
 #include <gsl/gsl_errno.h>
 
@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "integrator_detail.hpp"
+#include "integrators/integrator_detail.hpp"
 
 namespace flextrack::detail {
 

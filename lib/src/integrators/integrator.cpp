@@ -7,11 +7,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "collocation.hpp"
-#include "flextrack/integrator.hpp"
-#include "generalized_alpha.hpp"
-#include "gsl_integrator.hpp"
-#include "integrator_detail.hpp"
+#include "integrators/collocation.hpp"
+#include "flextrack/integrators/integrator.hpp"
+#include "integrators/generalized_alpha.hpp"
+#include "integrators/gsl_integrator.hpp"
+#include "integrators/integrator_detail.hpp"
 
 namespace flextrack {
 

@@ -1,4 +1,4 @@
-#include "generalized_alpha.hpp"
+#include "integrators/generalized_alpha.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "integrator_detail.hpp"
+#include "integrators/integrator_detail.hpp"
 
 namespace flextrack::detail {
 
