@@ -60,7 +60,7 @@ include(GNUInstallDirs)
 # ---- sources begin
 # The library's sources by folder, in layer order: a folder includes only headers of the
 # folders before it (docs/architecture.md).
-set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm integrators)
+set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm integrators simulation)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
   progress.cpp)
@@ -107,20 +107,24 @@ set(FLEXTRACK_SOURCES_integrators
   generalized_alpha.cpp
   gsl_integrator.cpp
   integrator.cpp)
+set(FLEXTRACK_SOURCES_simulation
+  energy_balance.cpp
+  lift_off.cpp
+  momentum.cpp
+  observers.cpp
+  profile_resolution.cpp
+  run_observers.cpp
+  run_setup.cpp
+  simulation.cpp
+  stepper.cpp
+  switch_points.cpp)
 set(FLEXTRACK_SOURCES "")
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/case_envelope.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/energy_balance.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/lift_off.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/momentum.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/observers.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/output.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility_step.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility_units.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/profile_resolution.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/run_observers.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/run_report.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/run_setup.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene_exit.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene_import.cpp)
@@ -132,15 +136,12 @@ list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene_rail_off
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene_readers.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene_vehicle.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/scene_wheel_constraints.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/simulation.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/stepper.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/structure_cache.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_case.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_plan.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_sweep.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_table.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/switch_points.cpp)
 foreach(folder ${FLEXTRACK_SOURCE_FOLDERS})
   foreach(src ${FLEXTRACK_SOURCES_${folder}})
     list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/${folder}/${src})

@@ -33,7 +33,7 @@
 #include "flextrack/output.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;

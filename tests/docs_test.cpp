@@ -21,7 +21,7 @@
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/run_report.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 using json = nlohmann::json;

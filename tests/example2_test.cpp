@@ -15,7 +15,7 @@
 
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 

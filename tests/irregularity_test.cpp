@@ -21,7 +21,7 @@
 #include "flextrack/track/irregularity.hpp"
 #include "flextrack/scene.hpp"
 #include <nlohmann/json.hpp>
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 

@@ -23,7 +23,7 @@
 #include "flextrack/reduction/modal_input.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 namespace fs = std::filesystem;

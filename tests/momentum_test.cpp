@@ -1,4 +1,4 @@
-// Angular momentum of both bodies and its balance (lib/src/momentum.hpp): conserved where no
+// Angular momentum of both bodies and its balance (lib/src/simulation/momentum.hpp): conserved where no
 // torque acts (a free-free structure, no loads, no damping, constant speed), and
 // L - L0 - integral of the torques - rail-end jumps ~ 0 to the integrator's second-order error
 // otherwise. The conservation cases are the independent check: nothing in them is integrated
@@ -10,7 +10,7 @@
 
 #include "common/core_fixtures.hpp"
 #include "common/fixtures.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 

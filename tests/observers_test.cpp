@@ -1,4 +1,4 @@
-// Tests of lib/include/flextrack/observers.hpp: the observer form of simulate() against the
+// Tests of lib/include/flextrack/simulation/observers.hpp: the observer form of simulate() against the
 // history form of the same run.
 #define BOOST_TEST_MODULE observers
 #include <boost/test/unit_test.hpp>
@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "common/fixtures.hpp"
-#include "flextrack/observers.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/observers.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 

@@ -1,4 +1,4 @@
-// Tests of the probe quantities (flextrack/simulation.hpp Probe::quantity): velocity and
+// Tests of the probe quantities (flextrack/simulation/simulation.hpp Probe::quantity): velocity and
 // acceleration columns against the differentiated closed-form series of a moving force on a
 // pinned beam, and against finite differences of the displacement history.
 #define BOOST_TEST_MODULE probe_quantities
@@ -8,7 +8,7 @@
 #include <numbers>
 
 #include "common/fixtures.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 

@@ -22,7 +22,7 @@
 #include "common/run_columns.hpp"
 #include "flextrack/track/irregularity.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 

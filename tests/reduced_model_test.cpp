@@ -10,7 +10,7 @@
 #include "common/full_model.hpp"
 #include "common/fixtures.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 using flextrack::testing::buildFull;

@@ -18,7 +18,7 @@
 #include "flextrack/io/matrix_market.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 using json = nlohmann::json;

@@ -1,4 +1,4 @@
-// Tests of lib/include/flextrack/simulation.hpp: whole runs against closed forms and
+// Tests of lib/include/flextrack/simulation/simulation.hpp: whole runs against closed forms and
 // conservation laws.
 #define BOOST_TEST_MODULE simulation
 #include <boost/test/data/test_case.hpp>
@@ -13,7 +13,7 @@
 #include "common/fixtures.hpp"
 #include "common/run_columns.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 

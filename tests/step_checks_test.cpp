@@ -1,5 +1,5 @@
-// Tests of the lift-off check (lib/src/lift_off.cpp) and of what every integrator's steps
-// hand to the run's observers (lib/src/stepper.cpp): the normal force against closed forms
+// Tests of the lift-off check (lib/src/simulation/lift_off.cpp) and of what every integrator's steps
+// hand to the run's observers (lib/src/simulation/stepper.cpp): the normal force against closed forms
 // on a rigid rail, at every step of every method, counted along the rail's normal; and the
 // energy balance integrated on the steps whatever the output grid (docs/theory.md,
 // "Lift-off", "Energy balance", "The run loop: stepper and observers").
@@ -16,8 +16,8 @@
 #include "common/fixtures.hpp"
 #include "common/run_columns.hpp"
 #include "flextrack/track/irregularity.hpp"
-#include "flextrack/observers.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/observers.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 

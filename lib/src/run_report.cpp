@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "flextrack/observers.hpp"
+#include "flextrack/simulation/observers.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/algorithm/static_response.hpp"
 #include "common/text_detail.hpp"

@@ -18,7 +18,7 @@
 #include "flextrack/reduction/mode_kinds.hpp"
 #include "flextrack/track/motion.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 #include "common/json_value.hpp"
 #include "common/text_detail.hpp"
 

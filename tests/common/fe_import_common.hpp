@@ -21,7 +21,7 @@
 #include "flextrack/reduction/modal.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace fe_import {
 

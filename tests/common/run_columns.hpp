@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack {
 

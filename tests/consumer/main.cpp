@@ -2,7 +2,7 @@
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/track/motion.hpp>
 #include <flextrack/model/reduced_model.hpp>
-#include <flextrack/simulation.hpp>
+#include <flextrack/simulation/simulation.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -20,9 +20,9 @@
 #include "common/fixtures.hpp"
 #include "flextrack/integrators/integrator.hpp"
 #include "flextrack/track/motion.hpp"
-#include "flextrack/observers.hpp"
+#include "flextrack/simulation/observers.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;
 

@@ -19,7 +19,7 @@
 #include <flextrack/track/motion.hpp>
 #include <flextrack/common/progress.hpp>
 #include <flextrack/model/reduced_model.hpp>
-#include <flextrack/simulation.hpp>
+#include <flextrack/simulation/simulation.hpp>
 #include <flextrack/linalg/sparse_cholesky.hpp>
 
 #include "linalg/block_lanczos.hpp"  // lastSparseSolve(): the Ritz values, for --modes-out

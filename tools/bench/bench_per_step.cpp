@@ -22,7 +22,7 @@
 #include <flextrack/integrators/integrator.hpp>
 #include <flextrack/track/motion.hpp>
 #include <flextrack/model/reduced_model.hpp>
-#include <flextrack/simulation.hpp>
+#include <flextrack/simulation/simulation.hpp>
 
 #include <algorithm>
 #include <chrono>

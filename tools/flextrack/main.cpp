@@ -32,7 +32,7 @@
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/run_report.hpp"
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 #include "flextrack/algorithm/static_response.hpp"
 #include "sweep_command.hpp"

@@ -18,7 +18,7 @@
 /// Figure 3 (validate_figures) runs the reference scenes as given, with self-weight.
 
 #include <flextrack/scene.hpp>
-#include <flextrack/simulation.hpp>
+#include <flextrack/simulation/simulation.hpp>
 
 #include <Eigen/Dense>
 #include <cmath>

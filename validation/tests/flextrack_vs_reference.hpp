@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "common/run_columns.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack_validation::compare {
 

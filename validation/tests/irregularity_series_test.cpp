@@ -12,7 +12,7 @@
 #include <string>
 
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 #include "series/series.hpp"
 #include "common/run_columns.hpp"
 

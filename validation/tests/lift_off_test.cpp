@@ -1,4 +1,4 @@
-// Lift-off detection (issue 12 item 4, lib/src/lift_off.cpp) against the moving-mass series of
+// Lift-off detection (issue 12 item 4, lib/src/simulation/lift_off.cpp) against the moving-mass series of
 // validation/series (sine-mode Galerkin with full inertial coupling, GSL rk8pd): a single mass
 // crossing an undamped pinned beam (no self weight, as the series) whose contact force the
 // series finds turning tensile; the first lift-off time of flextrack against the series' first
@@ -12,7 +12,7 @@
 #include <string>
 
 #include "flextrack/scene.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 #include "series/series.hpp"
 
 namespace fs = flextrack_validation::series;

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 #include "flextrack_vs_reference.hpp"
 #include "wheel_scenes.hpp"
 

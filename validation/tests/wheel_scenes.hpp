@@ -13,7 +13,7 @@
 
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 #include "simbody/full_order.hpp"
 
 namespace flextrack_validation::scenes {

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/observers.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/observers.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack {
 

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack {
 

@@ -14,7 +14,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack {
 

@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/observers.hpp"
+#include "flextrack/simulation/observers.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 
 namespace flextrack {

@@ -1,4 +1,4 @@
-#include "switch_points.hpp"
+#include "simulation/switch_points.hpp"
 
 #include <algorithm>
 #include <cmath>

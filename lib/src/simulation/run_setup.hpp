@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack::detail {
 

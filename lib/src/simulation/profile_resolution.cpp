@@ -1,4 +1,4 @@
-#include "profile_resolution.hpp"
+#include "simulation/profile_resolution.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // irregularity: how finely a step must follow the profile").
 
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack::detail {
 

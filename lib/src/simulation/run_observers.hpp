@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "energy_balance.hpp"
-#include "flextrack/observers.hpp"
-#include "momentum.hpp"
-#include "run_setup.hpp"
+#include "simulation/energy_balance.hpp"
+#include "flextrack/simulation/observers.hpp"
+#include "simulation/momentum.hpp"
+#include "simulation/run_setup.hpp"
 
 namespace flextrack::detail {
 

@@ -2,7 +2,7 @@
 // The walk of a run (simulate() in simulation.cpp): the output grid, the inner steps of a
 // fixed-step method, the contact switch points with their velocity updates and the motion's
 // breakpoints, in time order. At each point it hands the state to the observers
-// (flextrack/observers.hpp), which make the output rows and keep what they need of them.
+// (flextrack/simulation/observers.hpp), which make the output rows and keep what they need of them.
 
 #include <Eigen/Core>
 #include <limits>
@@ -11,10 +11,10 @@
 
 #include "flextrack/integrators/integrator.hpp"
 #include "flextrack/track/motion.hpp"
-#include "flextrack/observers.hpp"
+#include "flextrack/simulation/observers.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
-#include "switch_points.hpp"
+#include "flextrack/simulation/simulation.hpp"
+#include "simulation/switch_points.hpp"
 
 namespace flextrack::detail {
 

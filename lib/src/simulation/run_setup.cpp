@@ -1,4 +1,4 @@
-#include "run_setup.hpp"
+#include "simulation/run_setup.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>

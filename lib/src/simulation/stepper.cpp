@@ -1,4 +1,4 @@
-#include "stepper.hpp"
+#include "simulation/stepper.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -7,9 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "energy_balance.hpp"
-#include "run_setup.hpp"
-#include "switch_points.hpp"
+#include "simulation/energy_balance.hpp"
+#include "simulation/run_setup.hpp"
+#include "simulation/switch_points.hpp"
 
 namespace flextrack::detail {
 

@@ -1,11 +1,11 @@
 // Observers that keep what a run produced (observers.hpp): the whole history, or only its
 // envelope.
 
-#include "flextrack/observers.hpp"
+#include "flextrack/simulation/observers.hpp"
 
 #include <cmath>
 
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack {
 

@@ -1,4 +1,4 @@
-#include "energy_balance.hpp"
+#include "simulation/energy_balance.hpp"
 
 #include <algorithm>
 #include <cmath>

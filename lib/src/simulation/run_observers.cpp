@@ -1,4 +1,4 @@
-#include "run_observers.hpp"
+#include "simulation/run_observers.hpp"
 
 #include <cmath>
 #include "common/text_detail.hpp"

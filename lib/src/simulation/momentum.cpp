@@ -1,4 +1,4 @@
-#include "momentum.hpp"
+#include "simulation/momentum.hpp"
 
 #include <Eigen/Geometry>
 

@@ -1,4 +1,4 @@
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -7,10 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "lift_off.hpp"
-#include "profile_resolution.hpp"
-#include "run_observers.hpp"
-#include "stepper.hpp"
+#include "simulation/lift_off.hpp"
+#include "simulation/profile_resolution.hpp"
+#include "simulation/run_observers.hpp"
+#include "simulation/stepper.hpp"
 
 namespace flextrack {
 namespace {

@@ -13,7 +13,7 @@
 
 #include "flextrack/integrators/integrator.hpp"
 #include "flextrack/track/motion.hpp"
-#include "flextrack/observers.hpp"
+#include "flextrack/simulation/observers.hpp"
 #include "flextrack/model/reduced_model.hpp"
 
 namespace flextrack {

@@ -8,7 +8,7 @@
 
 #include "flextrack/track/motion.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack::detail {
 
