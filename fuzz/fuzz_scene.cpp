@@ -10,7 +10,7 @@
 #include <string>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -32,7 +32,7 @@
 #include "flextrack/common/errors.hpp"
 #include "flextrack/output.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
 using json = nlohmann::json;

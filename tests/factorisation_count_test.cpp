@@ -15,7 +15,7 @@
 #include "flextrack/io/matrix_market.hpp"
 #include "flextrack/reduction/modal.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 
 namespace {

@@ -20,7 +20,7 @@
 #include "common/run_columns.hpp"
 #include "flextrack/integrators/integrator.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
 using flextrack::IntegratorKind;

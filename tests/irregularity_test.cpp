@@ -19,7 +19,7 @@
 #include "common/run_columns.hpp"
 #include "flextrack/common/errors.hpp"
 #include "flextrack/track/irregularity.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include <nlohmann/json.hpp>
 #include "flextrack/simulation/simulation.hpp"
 

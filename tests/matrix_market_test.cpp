@@ -6,7 +6,7 @@
 #include "flextrack/common/errors.hpp"
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/io/matrix_market.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>

@@ -22,7 +22,7 @@
 #include "flextrack/io/matrix_market.hpp"
 #include "flextrack/reduction/modal_input.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;

@@ -16,7 +16,7 @@
 #include "flextrack/reduction/modal.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/fe/rigid_body.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 using namespace flextrack;
 

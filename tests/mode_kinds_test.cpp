@@ -12,7 +12,7 @@
 
 #include "flextrack/reduction/mode_kinds.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 using namespace flextrack;
 

@@ -17,7 +17,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 using namespace flextrack;
 using json = nlohmann::json;

@@ -12,7 +12,7 @@
 
 #include "common/bridge_scene.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 #include "flextrack/algorithm/static_response.hpp"
 

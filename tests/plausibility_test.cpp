@@ -20,7 +20,7 @@
 #include "flextrack/common/errors.hpp"
 #include "flextrack/plausibility.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;

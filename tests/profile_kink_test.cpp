@@ -21,7 +21,7 @@
 #include "common/fixtures.hpp"
 #include "common/run_columns.hpp"
 #include "flextrack/track/irregularity.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;

@@ -17,7 +17,7 @@
 #include "common/fixtures.hpp"
 #include "common/full_model.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;

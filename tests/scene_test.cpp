@@ -1,4 +1,4 @@
-// Scene reader (flextrack/scene.hpp): the reference models parse to the intended models, and
+// Scene reader (flextrack/scene/scene.hpp): the reference models parse to the intended models, and
 // bad input gives messages naming the file, the JSON path and the offending value.
 
 #define BOOST_TEST_MODULE scene
@@ -17,7 +17,7 @@
 
 #include "flextrack/io/matrix_market.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;

@@ -11,7 +11,7 @@
 
 #include "flextrack/reduction/modal.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 namespace {
 

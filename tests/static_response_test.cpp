@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/algorithm/static_response.hpp"
 #include "common/cli_run.hpp"
 

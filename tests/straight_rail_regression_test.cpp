@@ -17,7 +17,7 @@
 #include <sstream>
 #include <string>
 
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
 using namespace flextrack;

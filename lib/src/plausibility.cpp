@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <sstream>
 
-#include "scene_checks.hpp"
-#include "scene_readers.hpp"
+#include "scene/scene_checks.hpp"
+#include "scene/scene_readers.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack {

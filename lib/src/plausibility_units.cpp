@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "flextrack/plausibility.hpp"
-#include "scene_checks.hpp"
+#include "scene/scene_checks.hpp"
 #include "common/text_detail.hpp"
 #include "io/unit_systems.hpp"
 

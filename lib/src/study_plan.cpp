@@ -14,7 +14,7 @@
 #include <utility>
 
 #include "flextrack/study_sweep.hpp"
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 
 namespace flextrack {
 

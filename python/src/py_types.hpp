@@ -8,7 +8,7 @@
 #include <string>
 
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 namespace flextrack::python {
 

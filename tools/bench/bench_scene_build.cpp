@@ -13,7 +13,7 @@
 /// only the ratio of neighbouring runs means much (docs/benchmarks.md).
 
 #include <flextrack/model/reduced_model.hpp>
-#include <flextrack/scene.hpp>
+#include <flextrack/scene/scene.hpp>
 
 #include <nlohmann/json.hpp>
 

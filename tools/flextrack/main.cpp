@@ -31,7 +31,7 @@
 #include "flextrack/common/progress.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/run_report.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 #include "flextrack/algorithm/static_response.hpp"

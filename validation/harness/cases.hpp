@@ -17,7 +17,7 @@
 /// starts at rest, which is the static state with the front wheel on the left support.
 /// Figure 3 (validate_figures) runs the reference scenes as given, with self-weight.
 
-#include <flextrack/scene.hpp>
+#include <flextrack/scene/scene.hpp>
 #include <flextrack/simulation/simulation.hpp>
 
 #include <Eigen/Dense>

@@ -11,7 +11,7 @@
 #include <numbers>
 #include <string>
 
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 #include "series/series.hpp"
 #include "common/run_columns.hpp"

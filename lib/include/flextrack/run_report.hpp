@@ -14,7 +14,7 @@
 #include "flextrack/case_envelope.hpp"
 #include "flextrack/output.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 #include "flextrack/algorithm/static_response.hpp"
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 namespace flextrack {
 

@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack {

@@ -17,7 +17,7 @@
 #include <string>
 
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 namespace flextrack {
 

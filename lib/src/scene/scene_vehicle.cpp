@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fe/fe_elements.hpp"
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 namespace flextrack {
 

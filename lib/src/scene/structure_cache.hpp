@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "flextrack/scene.hpp"
-#include "scene_readers.hpp"
+#include "flextrack/scene/scene.hpp"
+#include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
 

@@ -1,7 +1,7 @@
 // Readers of the scene file's sections (scene_readers.hpp): structure (with the rigid-body
 // mode check), rails, damping, time functions, motion helpers.
 
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 
 #include <Eigen/SparseCore>
 #include <algorithm>

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <string>
 
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
 

@@ -9,7 +9,7 @@
 #include <map>
 #include <mutex>
 
-#include "structure_cache.hpp"
+#include "scene/structure_cache.hpp"
 
 namespace flextrack {
 

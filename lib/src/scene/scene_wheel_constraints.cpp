@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "flextrack/reduction/mode_kinds.hpp"
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
 namespace {

@@ -2,7 +2,7 @@
 // running line of a rail relative to the beam axis of its elements, in the track frame.
 
 #include "flextrack/reduction/mode_kinds.hpp"
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
 

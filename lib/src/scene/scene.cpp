@@ -4,7 +4,7 @@
 // nondimensional (omega_1 of the structure), vehicle, motion, time, integrator, initial,
 // output, then the rigid approach/exit lengths (they depend on the motion and the time span).
 
-#include "flextrack/scene.hpp"
+#include "flextrack/scene/scene.hpp"
 
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -18,11 +18,11 @@
 
 #include "flextrack/io/matrix_market.hpp"
 #include "flextrack/reduction/modal.hpp"
-#include "scene_checks.hpp"
+#include "scene/scene_checks.hpp"
 #include "common/json_value.hpp"
-#include "scene_modal.hpp"
-#include "scene_readers.hpp"
-#include "structure_cache.hpp"
+#include "scene/scene_modal.hpp"
+#include "scene/scene_readers.hpp"
+#include "scene/structure_cache.hpp"
 
 namespace flextrack {
 

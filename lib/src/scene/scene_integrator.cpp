@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
 

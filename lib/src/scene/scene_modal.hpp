@@ -6,7 +6,7 @@
 
 #include "flextrack/model/reduced_model.hpp"
 #include "common/json_value.hpp"
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
 

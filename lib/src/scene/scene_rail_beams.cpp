@@ -7,7 +7,7 @@
 #include <Eigen/SparseCore>
 
 #include "fe/fe_elements.hpp"
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
 

@@ -9,7 +9,7 @@
 #include "io/fe_labelled.hpp"
 #include "flextrack/io/matrix_market.hpp"
 #include "flextrack/common/errors.hpp"
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 #include "io/unit_systems.hpp"
 
 namespace flextrack::detail {

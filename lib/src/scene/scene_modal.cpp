@@ -1,7 +1,7 @@
 // Modal input (modal_input.hpp): the scene structure type "modal", read from modal.json,
 // mesh.json and shapes.mtx, and the writer that exports a built-in model's modes in that form.
 
-#include "scene_modal.hpp"
+#include "scene/scene_modal.hpp"
 
 #include <nlohmann/json.hpp>
 

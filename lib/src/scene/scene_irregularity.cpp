@@ -8,7 +8,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/track/irregularity.hpp"
-#include "scene_readers.hpp"
+#include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
 namespace {
