@@ -60,7 +60,7 @@ include(GNUInstallDirs)
 # ---- sources begin
 # The library's sources by folder, in layer order: a folder includes only headers of the
 # folders before it (docs/architecture.md).
-set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm integrators simulation scene)
+set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm integrators simulation scene report)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
   progress.cpp)
@@ -131,13 +131,14 @@ set(FLEXTRACK_SOURCES_scene
   scene_vehicle.cpp
   scene_wheel_constraints.cpp
   structure_cache.cpp)
+set(FLEXTRACK_SOURCES_report
+  output.cpp
+  plausibility.cpp
+  plausibility_step.cpp
+  plausibility_units.cpp
+  run_report.cpp)
 set(FLEXTRACK_SOURCES "")
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/case_envelope.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/output.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility_step.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/plausibility_units.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/run_report.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_case.cpp)
 list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_plan.cpp)

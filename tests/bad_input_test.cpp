@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/output.hpp"
+#include "flextrack/report/output.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"

@@ -19,7 +19,7 @@
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/track/irregularity.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/run_report.hpp"
+#include "flextrack/report/run_report.hpp"
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 

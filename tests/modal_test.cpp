@@ -14,7 +14,7 @@
 
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/reduction/modal.hpp"
-#include "flextrack/plausibility.hpp"
+#include "flextrack/report/plausibility.hpp"
 #include "flextrack/fe/rigid_body.hpp"
 #include "flextrack/scene/scene.hpp"
 

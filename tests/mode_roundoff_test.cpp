@@ -13,7 +13,7 @@
 
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/reduction/modal.hpp"
-#include "flextrack/plausibility.hpp"
+#include "flextrack/report/plausibility.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// Output writers (flextrack/output.hpp): CSV header and rows, atomic rename, complete versus
+// Output writers (flextrack/report/output.hpp): CSV header and rows, atomic rename, complete versus
 // incomplete histories, refusal of non-finite values, summary maxima, gnuplot PNG.
 
 #define BOOST_TEST_MODULE output
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/output.hpp"
+#include "flextrack/report/output.hpp"
 
 using namespace flextrack;
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-// Plausibility warnings (flextrack/plausibility.hpp, Scene::notes): runs that complete but
+// Plausibility warnings (flextrack/report/plausibility.hpp, Scene::notes): runs that complete but
 // may mean little get a note naming the cause. Each case checks the note's text (the field,
 // the wheel, the values) and a control scene without the mistake that gets no note, so that
 // no check passes by saying something always.
@@ -18,7 +18,7 @@
 
 #include "common/bridge_scene.hpp"
 #include "flextrack/common/errors.hpp"
-#include "flextrack/plausibility.hpp"
+#include "flextrack/report/plausibility.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"

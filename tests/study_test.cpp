@@ -18,8 +18,8 @@
 #include <sys/wait.h>
 
 #include "flextrack/case_envelope.hpp"
-#include "flextrack/output.hpp"
-#include "flextrack/run_report.hpp"
+#include "flextrack/report/output.hpp"
+#include "flextrack/report/run_report.hpp"
 #include "flextrack/study.hpp"
 #include "flextrack/study_sweep.hpp"
 

@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include "flextrack/case_envelope.hpp"
-#include "flextrack/output.hpp"
-#include "flextrack/run_report.hpp"
+#include "flextrack/report/output.hpp"
+#include "flextrack/report/run_report.hpp"
 #include "flextrack/study_sweep.hpp"
 #include "integrators/integrator_detail.hpp"  // detail::formatDouble: the shortest round-trip text, as summary.json
 

@@ -19,7 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "flextrack/output.hpp"
+#include "flextrack/report/output.hpp"
 
 namespace flextrack {
 

@@ -13,7 +13,7 @@
 #include <map>
 #include <sstream>
 
-#include "flextrack/output.hpp"
+#include "flextrack/report/output.hpp"
 #include "flextrack/study_sweep.hpp"
 
 namespace flextrack {

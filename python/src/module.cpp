@@ -14,7 +14,7 @@
 
 #include "flextrack/io/matrix_market.hpp"
 #include "flextrack/reduction/mode_kinds.hpp"
-#include "flextrack/run_report.hpp"
+#include "flextrack/report/run_report.hpp"
 #include "py_types.hpp"
 
 namespace py = pybind11;

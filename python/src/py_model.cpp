@@ -9,8 +9,8 @@
 #include <string>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/output.hpp"
-#include "flextrack/run_report.hpp"
+#include "flextrack/report/output.hpp"
+#include "flextrack/report/run_report.hpp"
 #include "py_types.hpp"
 
 namespace flextrack::python {

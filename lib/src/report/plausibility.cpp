@@ -1,7 +1,7 @@
-// Plausibility checks (flextrack/plausibility.hpp, scene_checks.hpp): notes on runs that
+// Plausibility checks (flextrack/report/plausibility.hpp, scene_checks.hpp): notes on runs that
 // complete but may mean little. Each note names its cause and the values behind it.
 
-#include "flextrack/plausibility.hpp"
+#include "flextrack/report/plausibility.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <algorithm>

@@ -1,5 +1,5 @@
 // Plausibility checks of the values a scene gives in the wrong unit (scene_checks.hpp,
-// flextrack/plausibility.hpp; docs/scene-format.md, "Warnings"): a speed no rail vehicle
+// flextrack/report/plausibility.hpp; docs/scene-format.md, "Warnings"): a speed no rail vehicle
 // reaches, a static deflection under the vehicle no structure survives, a structure whose
 // length, mass and gravity cannot be SI. Each note names the field, its value in the unit the
 // scene uses and what it is in the unit it was likely meant in.
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/plausibility.hpp"
+#include "flextrack/report/plausibility.hpp"
 #include "scene/scene_checks.hpp"
 #include "common/text_detail.hpp"
 #include "io/unit_systems.hpp"

@@ -1,14 +1,14 @@
 // What `flextrack run` adds to a RunResult before writing it (run_report.hpp). Moved from
 // tools/flextrack/main.cpp unchanged so that `flextrack sweep` writes the same summaries.
 
-#include "flextrack/run_report.hpp"
+#include "flextrack/report/run_report.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "flextrack/simulation/observers.hpp"
-#include "flextrack/plausibility.hpp"
+#include "flextrack/report/plausibility.hpp"
 #include "flextrack/algorithm/static_response.hpp"
 #include "common/text_detail.hpp"
 #include <numbers>

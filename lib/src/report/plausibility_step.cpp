@@ -1,4 +1,4 @@
-// Plausibility check of the time step (flextrack/plausibility.hpp; docs/scene-format.md,
+// Plausibility check of the time step (flextrack/report/plausibility.hpp; docs/scene-format.md,
 // "Warnings"): a fixed step too coarse for the highest kept structure mode the loads excite.
 
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/plausibility.hpp"
+#include "flextrack/report/plausibility.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "flextrack/case_envelope.hpp"
-#include "flextrack/output.hpp"
+#include "flextrack/report/output.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"

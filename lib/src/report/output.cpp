@@ -1,6 +1,6 @@
 // Output files of a run (output.hpp): history CSV, summary JSON, gnuplot PNG.
 
-#include "flextrack/output.hpp"
+#include "flextrack/report/output.hpp"
 
 #include "flextrack/case_envelope.hpp"
 
