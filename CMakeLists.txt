@@ -60,7 +60,7 @@ include(GNUInstallDirs)
 # ---- sources begin
 # The library's sources by folder, in layer order: a folder includes only headers of the
 # folders before it (docs/architecture.md).
-set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm integrators simulation scene report)
+set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm integrators simulation scene report study)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
   progress.cpp)
@@ -137,13 +137,14 @@ set(FLEXTRACK_SOURCES_report
   plausibility_step.cpp
   plausibility_units.cpp
   run_report.cpp)
+set(FLEXTRACK_SOURCES_study
+  case_envelope.cpp
+  study.cpp
+  study_case.cpp
+  study_plan.cpp
+  study_sweep.cpp
+  study_table.cpp)
 set(FLEXTRACK_SOURCES "")
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/case_envelope.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_case.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_plan.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_sweep.cpp)
-list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/study_table.cpp)
 foreach(folder ${FLEXTRACK_SOURCE_FOLDERS})
   foreach(src ${FLEXTRACK_SOURCES_${folder}})
     list(APPEND FLEXTRACK_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/lib/src/${folder}/${src})

@@ -17,11 +17,11 @@
 #include <sstream>
 #include <sys/wait.h>
 
-#include "flextrack/case_envelope.hpp"
+#include "flextrack/study/case_envelope.hpp"
 #include "flextrack/report/output.hpp"
 #include "flextrack/report/run_report.hpp"
-#include "flextrack/study.hpp"
-#include "flextrack/study_sweep.hpp"
+#include "flextrack/study/study.hpp"
+#include "flextrack/study/study_sweep.hpp"
 
 using namespace flextrack;
 namespace fs = std::filesystem;

@@ -10,8 +10,8 @@
 #include <string>
 #include <thread>
 
-#include "flextrack/study.hpp"
-#include "flextrack/study_sweep.hpp"
+#include "flextrack/study/study.hpp"
+#include "flextrack/study/study_sweep.hpp"
 #include "py_types.hpp"
 
 namespace flextrack::python {

@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/study_sweep.hpp"
+#include "flextrack/study/study_sweep.hpp"
 
 namespace flextrack::cli {
 

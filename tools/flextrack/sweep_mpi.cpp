@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/study_sweep.hpp"
+#include "flextrack/study/study_sweep.hpp"
 #endif
 
 namespace flextrack::cli {

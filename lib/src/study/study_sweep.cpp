@@ -1,7 +1,7 @@
 // Running the cases of a sweep on one machine (study_sweep.hpp): the sweep directory, shards,
 // the thread pool and the progress display.
 
-#include "flextrack/study_sweep.hpp"
+#include "flextrack/study/study_sweep.hpp"
 
 #include <algorithm>
 #include <atomic>

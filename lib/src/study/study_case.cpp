@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "flextrack/case_envelope.hpp"
+#include "flextrack/study/case_envelope.hpp"
 #include "flextrack/report/output.hpp"
 #include "flextrack/report/run_report.hpp"
-#include "flextrack/study_sweep.hpp"
+#include "flextrack/study/study_sweep.hpp"
 #include "integrators/integrator_detail.hpp"  // detail::formatDouble: the shortest round-trip text, as summary.json
 
 namespace flextrack {

@@ -13,7 +13,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "flextrack/study_sweep.hpp"
+#include "flextrack/study/study_sweep.hpp"
 #include "scene/scene_readers.hpp"
 
 namespace flextrack {

@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "flextrack/report/output.hpp"
-#include "flextrack/study_sweep.hpp"
+#include "flextrack/study/study_sweep.hpp"
 
 namespace flextrack {
 

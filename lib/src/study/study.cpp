@@ -1,7 +1,7 @@
 // Study files (study.hpp, docs/studies.md): the base scene, the axes and the case scenes.
 
-#include "flextrack/study.hpp"
-#include "flextrack/study_sweep.hpp"
+#include "flextrack/study/study.hpp"
+#include "flextrack/study/study_sweep.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -19,7 +19,7 @@
 
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/algorithm/static_response.hpp"
-#include "flextrack/study.hpp"
+#include "flextrack/study/study.hpp"
 
 namespace flextrack {
 
