@@ -23,7 +23,7 @@ set(build ${WORK_DIR}/build)
 
 run_step("install into ${prefix}"
   ${CMAKE_COMMAND} --install ${BINARY_DIR} --prefix ${prefix} --config ${BUILD_TYPE})
-if(NOT EXISTS ${prefix}/include/flextrack/simulation.hpp)
+if(NOT EXISTS ${prefix}/include/flextrack/simulation/simulation.hpp)
   message(FATAL_ERROR "the install put no headers into ${prefix}/include/flextrack")
 endif()
 
