@@ -216,8 +216,8 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
   phi1b_.resize(rail_dofs.size(), m1_);
   for (size_t i = 0; i < rail_dofs.size(); ++i) phi1b_.row(i) = modes1_.phi.row(rail_dofs[i]);
 
-  // Constant body-2 blocks (READING_NOTES: every s-dependent matrix of Eqs. 51-61 is a
-  // product of these with B(s) = G(s) phi_1b).
+  // Constant body-2 blocks: every s-dependent matrix of Eqs. 51-61 is a product of these with
+  // B(s) = G(s) phi_1b (docs/theory.md, "Constant blocks and the per-step products").
   const Eigen::MatrixXd& Pt = red2_.phiTilde2;
   const Eigen::MatrixXd& Pn = red2_.phi2n;
   Mcc_ = Pt.transpose() * (s2.M * Pt);
@@ -268,7 +268,7 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
   Dcc_p_ = Dcc_ * pdir_;
   Dnc_p_ = Dnc_ * pdir_;
 
-  // Gravity, Eq. (40): F_e = T^T Fbar_e for any load vector (READING_NOTES: the paper's (5),
+  // Gravity, Eq. (40): F_e = T^T Fbar_e for any load vector (docs/theory.md, "Corrections to the paper": the paper's (5),
   // (11) are zero on boundary DOFs; a real scene has weight on the wheels and rails).
   const Eigen::Vector3d g1 = spec_.structure_gravity ? spec_.gravity : Eigen::Vector3d::Zero();
   const Eigen::VectorXd F2 = gravityLoad(s2, spec_.gravity);

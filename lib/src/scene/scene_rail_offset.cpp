@@ -1,4 +1,4 @@
-// rails[r].offset of the scene file (issue 12 item 3; docs/scene-format.md, "rails"): the
+// rails[r].offset of the scene file (docs/scene-format.md, "rails"): the
 // running line of a rail relative to the beam axis of its elements, in the track frame.
 
 #include "flextrack/reduction/mode_kinds.hpp"

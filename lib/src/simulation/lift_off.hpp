@@ -1,5 +1,5 @@
 #pragma once
-// Lift-off detection (issue 12 item 4): the contact is bilateral, so a wheel whose normal force
+// Lift-off detection: the contact is bilateral, so a wheel whose normal force
 // turns tensile is being pulled onto its rail. This observer finds the first such instant on
 // the power grid, reports it (RunResult::lift_off, a note) and, with on_lift_off = "stop",
 // ends the run there.

@@ -1,4 +1,4 @@
-// The contact offset of a rail (issue 12 item 3; docs/theory.md, "Contact offset"): a wheel
+// The contact offset of a rail (docs/theory.md, "Contact offset"): a wheel
 // that runs on the rail's running line, at the offset c from the beam axis, touches the
 // point u_c = u(xi) + theta(xi) x c of the rotating cross-section, so G gains -[c]x Theta(xi)
 // and G_s, G_ss its s-derivatives. Theta is the rotation field of the element that goes with

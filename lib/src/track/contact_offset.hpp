@@ -1,5 +1,5 @@
 #pragma once
-// Private to the library: the contact offset of a rail (issue 12 item 3, docs/theory.md
+// Private to the library: the contact offset of a rail (docs/theory.md
 // "Contact offset"): the checks of Rail::offset and the cross-product matrix that both
 // contact.cpp and contact_offset.cpp use. Not installed.
 

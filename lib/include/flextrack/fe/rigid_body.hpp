@@ -2,7 +2,7 @@
 /// @file
 /// Rigid-body motions of a finite-element body and the number its supports leave free: the
 /// null space of K over the rigid-body fields (docs/theory.md, "Rigid-body modes"). Exact and
-/// mesh independent, unlike a threshold on the eigenvalues (issue 9).
+/// mesh independent, unlike a threshold on the eigenvalues.
 
 #include <Eigen/Core>
 #include <limits>

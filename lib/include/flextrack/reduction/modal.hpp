@@ -134,7 +134,7 @@ struct VehicleReduction {
 /// constrained, kept as a zero column so that the n_c layout stays wheel-major). m2 <= n_2i; m2 = 0 keeps only the constraint modes
 /// (a rigid vehicle or one whose internal dynamics are negligible). n_2i = 0 (point masses)
 /// is allowed. @throws std::invalid_argument naming the vehicle if K_2ii is singular (the
-/// vehicle must be restrained when its contact DOFs are held, READING_NOTES) or m2 > n_2i.
+/// vehicle must be restrained when its contact DOFs are held, docs/theory.md "Body reductions") or m2 > n_2i.
 VehicleReduction reduceVehicle(const FeModel& vehicle, const std::vector<int>& b, int m2);
 
 }  // namespace flextrack

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// What dominates each structure mode (issue 14 item 2): its kinetic energy split among the
+/// What dominates each structure mode: its kinetic energy split among the
 /// DOF families of the track frame (docs/theory.md, "Mode kinds"):
 ///   axial      translation along the track (rails, element axes along it),
 ///   transverse translation along the rail's normal (the gravity direction, in 2D the in-plane

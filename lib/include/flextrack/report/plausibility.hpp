@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Plausibility checks of a run that exits normally but may mean little (issue 14): the
+/// Plausibility checks of a run that exits normally but may mean little: the
 /// checks of the scene itself are made by parseScene (Scene::notes); the check of a finished
 /// run, a wheel whose contact force falls far below its static value, is here. Each note
 /// names its cause (the scene field, the wheel, the value); the run is never refused.

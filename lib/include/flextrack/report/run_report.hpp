@@ -24,7 +24,7 @@ namespace flextrack {
 /// reported (wheelForceNotes): at 10 % the contact is close to being lost.
 constexpr double kWheelForceFraction = 0.1;
 /// The reduced model's static deflection at a probe may differ from the full FE one by this
-/// share before the summary notes it (issue 14 item 2): 1 %.
+/// share before the summary notes it: 1 %.
 constexpr double kStaticAdequacyTolerance = 0.01;
 
 /// The report of one run.

@@ -19,7 +19,7 @@
 namespace flextrack {
 
 /// Reference scales of a scene, for the nondimensional parameters of the paper (Sec. V):
-///   tau = v t / l (READING_NOTES 1), alpha = pi v / (omega_1 l) (Eq. 82, READING_NOTES 2),
+///   tau = v t / l (Eq. 79), alpha = pi v / (omega_1 l) (Eq. 82; docs/theory.md, "Corrections to the paper"),
 ///   mu = m / (rho l) (Eq. 83), gamma = b / l (Eq. 81).
 /// Quantities that a scene does not determine are 0 (omega_1 is only computed when the scene
 /// is given in nondimensional form; the CLI fills it from the reduced model otherwise).

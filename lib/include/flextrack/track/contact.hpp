@@ -10,7 +10,7 @@
 ///   u(xi) = N1 P|| u_a + N2 P|| u_b + H1 P_|_ u_a + H3 P_|_ u_b + l H2 (r_a x e) + l H4 (r_b x e)
 /// with P|| = e e^T, P_|_ = I - e e^T, N = (1-xi, xi), H = Eqs. (74)-(75). The slope of the
 /// transverse displacement is r x e, which is (0, r_z, -r_y) for e = x: the plus sign for y
-/// and the MINUS sign for z of READING_NOTES item 4 (the printed Eq. 71 is wrong there).
+/// and the MINUS sign for z (docs/theory.md, "Corrections to the paper": the printed Eq. 71 is wrong there).
 
 #include <Eigen/Core>
 #include <array>
@@ -26,7 +26,7 @@ struct Rail {
   std::vector<int> elements;   ///< indices into FeModel::elements, in travel order
   double approach_length = 0;  ///< rigid track before the first node [m]
   double exit_length = 0;      ///< rigid track after the last node [m]
-  /// Contact offset (issue 12 item 3): the running line of the rail relative to the beam axis
+  /// Contact offset: the running line of the rail relative to the beam axis
   /// of its elements [m], global components, perpendicular to the rail (a rail on the upper
   /// face of a chord, or beside it). A wheel touches the point axis + offset, which the
   /// rail's rotation theta moves by theta x offset: G gains -[offset]x Theta(s), Theta the

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Track irregularity (issue 12 item 2): a rail profile r(sigma) [m], the offset of the rail's
+/// Track irregularity: a rail profile r(sigma) [m], the offset of the rail's
 /// running line from the straight line of Sec. IV-A, along the track's normal (vertical
 /// profile) and, in 3D, its lateral direction (alignment). The wheels follow it: it enters the
 /// contact position p(s) of Eq. (63) and its s-derivatives (docs/theory.md, "Track
