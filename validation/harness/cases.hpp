@@ -33,7 +33,7 @@
 #include "harness/metrics.hpp"
 #include "simbody/full_order.hpp"
 
-namespace flextrack_validation::harness {
+namespace flextrack::validation::harness {
 
 /// One validation scene: a reference_models/*.json file and its nondimensional parameters.
 struct Case {
@@ -296,7 +296,7 @@ inline History runSimbody(const Prepared& p, const flextrack::validation::FullOr
 /// `tip0`. Probes: the deflection at probe_x; example 2 returns TOTAL deflection (rigid-body
 /// motion included) in `probes` and the elastic part in `elastic` if given.
 inline History runSeries(const Prepared& p, int n, double tip0 = 0, Eigen::MatrixXd* elastic = nullptr) {
-  namespace fs = flextrack_validation::series;
+  namespace fs = flextrack::validation::series;
   const double t0 = processCpuSeconds();
   std::vector<fs::Wheel> wheels;
   for (std::size_t k = 0; k < p.wheel_mass.size(); ++k)
@@ -358,4 +358,4 @@ History timed(int n, F&& f) {
   return last;
 }
 
-}  // namespace flextrack_validation::harness
+}  // namespace flextrack::validation::harness

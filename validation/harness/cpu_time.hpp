@@ -9,7 +9,7 @@
 
 #include <ctime>
 
-namespace flextrack_validation {
+namespace flextrack::validation {
 
 /// Seconds of CPU time used by this process so far (CLOCK_PROCESS_CPUTIME_ID).
 inline double processCpuSeconds() {
@@ -18,4 +18,4 @@ inline double processCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-}  // namespace flextrack_validation
+}  // namespace flextrack::validation

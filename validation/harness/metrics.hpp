@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace flextrack_validation::harness {
+namespace flextrack::validation::harness {
 
 /// Errors of a sampled history `x` against a reference `ref` on the same samples.
 struct HistoryError {
@@ -71,4 +71,4 @@ inline double logLogRate(const std::vector<double>& m, const std::vector<double>
   return -(n * sxy - sx * sy) / den;
 }
 
-}  // namespace flextrack_validation::harness
+}  // namespace flextrack::validation::harness

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace flextrack_validation::harness {
+namespace flextrack::validation::harness {
 
 /// printf-style %.*g of a number; "nan" stays "nan".
 inline std::string num(double v, int digits = 3) {
@@ -92,4 +92,4 @@ inline void gnuplot(const std::string& dir, const std::string& name, const std::
   if (!png || png.tellg() <= 0) throw std::runtime_error("gnuplot wrote no " + dir + "/" + name + ".png");
 }
 
-}  // namespace flextrack_validation::harness
+}  // namespace flextrack::validation::harness

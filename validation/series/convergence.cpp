@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 ConvergenceReport convergenceStudy(const std::function<Eigen::MatrixXd(int)>& run, int n_base) {
   if (n_base < 1) throw std::invalid_argument("convergenceStudy: expected n_base >= 1, got " + std::to_string(n_base));
@@ -27,4 +27,4 @@ ConvergenceReport convergenceStudy(const std::function<Eigen::MatrixXd(int)>& ru
   return rep;
 }
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

@@ -6,7 +6,7 @@
 
 #include <functional>
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 /// Result of a three-level study.
 struct ConvergenceReport {
@@ -23,4 +23,4 @@ struct ConvergenceReport {
 /// @throws std::invalid_argument if n_base < 1 or the shapes differ
 ConvergenceReport convergenceStudy(const std::function<Eigen::MatrixXd(int)>& run, int n_base);
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

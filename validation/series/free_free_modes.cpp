@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 namespace {
 
@@ -144,4 +144,4 @@ double freeFreeShapeTextbook(double betaL, double L, double x) {
   return std::cosh(bx) + std::cos(bx) - sigma * (std::sinh(bx) + std::sin(bx));
 }
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

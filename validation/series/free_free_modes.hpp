@@ -20,7 +20,7 @@
 
 #include <Eigen/Dense>
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 /// beta_n L of the n-th flexible free-free mode, n >= 1: root of cos(x) - 1/cosh(x) = 0 (the
 /// scaled form of cos x cosh x = 1, no overflow) bracketed in [(n+1/2) pi - 1/2, (n+1/2) pi + 1/2]
@@ -74,4 +74,4 @@ class FreeFreeModes {
 /// cross-checking the scaled form at small beta L only (it loses digits as e^{bL} eps).
 double freeFreeShapeTextbook(double betaL, double L, double x);
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

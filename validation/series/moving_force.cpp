@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 namespace {
 
@@ -112,4 +112,4 @@ Eigen::MatrixXd movingForceDeflection(const PinnedBeam& beam, double P, double v
   return w;
 }
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

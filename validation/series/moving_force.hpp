@@ -17,7 +17,7 @@
 
 #include "series/pinned_beam.hpp"
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 /// Value and rate of one modal coordinate.
 struct ModalState {
@@ -50,4 +50,4 @@ Eigen::MatrixXd movingForceDeflection(const PinnedBeam& beam, double P, double v
                                       const Eigen::Ref<const Eigen::VectorXd>& x,
                                       const Eigen::Ref<const Eigen::VectorXd>& t, int n_modes);
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 namespace {
 
@@ -491,4 +491,4 @@ ModalMatrices freeFreeModalMatrices(const FreeBeam& beam, const std::vector<Whee
   return modalMatrices<FreeFreeBasis>(beam, wheels, speed, t, n_flexible);
 }
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

@@ -55,7 +55,7 @@
 #include "series/free_free_modes.hpp"
 #include "series/pinned_beam.hpp"
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 /// One wheel (point mass in bilateral contact with the beam).
 struct Wheel {
@@ -138,4 +138,4 @@ ModalMatrices pinnedModalMatrices(const PinnedBeam& beam, const std::vector<Whee
 ModalMatrices freeFreeModalMatrices(const FreeBeam& beam, const std::vector<Wheel>& wheels, double speed,
                                     double t, int n_flexible);
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

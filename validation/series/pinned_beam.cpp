@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 namespace {
 void require(bool ok, const std::string& what, double got) {
@@ -56,4 +56,4 @@ double staticDeflectionSeries(const PinnedBeam& beam, double P, double a, double
   return w;
 }
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

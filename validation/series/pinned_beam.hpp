@@ -8,7 +8,7 @@
 
 #include <Eigen/Dense>
 
-namespace flextrack_validation::series {
+namespace flextrack::validation::series {
 
 /// Uniform pinned-pinned Euler-Bernoulli beam with modal (per-mode) viscous damping.
 struct PinnedBeam {
@@ -40,4 +40,4 @@ double staticDeflection(const PinnedBeam& beam, double P, double a, double x);
 /// @throws std::invalid_argument if n_modes < 1 or x, a outside [0, L]
 double staticDeflectionSeries(const PinnedBeam& beam, double P, double a, double x, int n_modes);
 
-}  // namespace flextrack_validation::series
+}  // namespace flextrack::validation::series

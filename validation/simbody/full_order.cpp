@@ -591,7 +591,7 @@ double maxAbs(const SimTK::Vector& v) {
 
 FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions& options) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = flextrack_validation::processCpuSeconds();
+  const double cpu0 = processCpuSeconds();
   FullOrderResult res;
   if (options.output_times.empty()) fail("options.output_times is empty");
   for (size_t i = 0; i < options.output_times.size(); ++i)
@@ -753,7 +753,7 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
   res.constraint_error = cerr.head(recorded);
   for (auto& f : fc) res.contact_forces.push_back(f.topRows(recorded));
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  res.cpu_seconds = flextrack_validation::processCpuSeconds() - cpu0;
+  res.cpu_seconds = processCpuSeconds() - cpu0;
   return res;
 }
 

@@ -14,7 +14,7 @@
 #include "common/run_columns.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
-namespace flextrack_validation::compare {
+namespace flextrack::validation::compare {
 
 using flextrack::column;  // tests/common/run_columns.hpp
 
@@ -46,4 +46,4 @@ inline void againstReference(const flextrack::RunResult& a, const flextrack::Run
   }
 }
 
-}  // namespace flextrack_validation::compare
+}  // namespace flextrack::validation::compare

@@ -14,7 +14,7 @@
 #include "harness/cases.hpp"
 #include "harness/metrics.hpp"
 
-namespace h = flextrack_validation::harness;
+namespace h = flextrack::validation::harness;
 
 BOOST_AUTO_TEST_CASE(history_error_of_scaled_and_shifted_sines) {
   // ref = sin(t), x = 1.1 sin(t) + 0.05 on t in [0, 2 pi]: |x - ref| = |0.1 sin t + 0.05| peaks at

@@ -16,7 +16,7 @@
 #include "series/series.hpp"
 #include "common/run_columns.hpp"
 
-namespace fs = flextrack_validation::series;
+namespace fs = flextrack::validation::series;
 using namespace flextrack;
 
 namespace {

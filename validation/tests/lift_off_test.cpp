@@ -15,7 +15,7 @@
 #include "flextrack/simulation/simulation.hpp"
 #include "series/series.hpp"
 
-namespace fs = flextrack_validation::series;
+namespace fs = flextrack::validation::series;
 using namespace flextrack;
 
 namespace {

@@ -16,8 +16,8 @@
 
 using namespace flextrack;
 using namespace flextrack::validation;
-using flextrack_validation::compare::Quantity;
-namespace sc = flextrack_validation::scenes;
+using flextrack::validation::compare::Quantity;
+namespace sc = flextrack::validation::scenes;
 
 namespace {
 
@@ -50,7 +50,7 @@ void check(const Case& c) {
   // of 9.5 s, and no difference printed moves by more than 1 %, e.g. 2.77e-7 vs 2.76e-7 rad
   // for the twist).
   const FullOrderResult s = sc::runSimbody(c, 1e-8);
-  flextrack_validation::compare::againstReference(a, b, quantities(c, s), 1e-5);
+  flextrack::validation::compare::againstReference(a, b, quantities(c, s), 1e-5);
   Case plain = c;
   plain.offset.setZero();
   plain.vehicle.nodes.rowwise() -= c.offset.transpose();

@@ -22,14 +22,14 @@
 
 using namespace flextrack;
 using namespace flextrack::validation;
-using flextrack_validation::compare::column;
-using flextrack_validation::compare::Quantity;
-using flextrack_validation::scenes::beam;
-using flextrack_validation::scenes::triangleVehicle;
-using flextrack_validation::scenes::WheelCase;
-using flextrack_validation::scenes::reducedModel;
-using flextrack_validation::scenes::runFlextrack;
-using flextrack_validation::scenes::runSimbody;
+using flextrack::validation::compare::column;
+using flextrack::validation::compare::Quantity;
+using flextrack::validation::scenes::beam;
+using flextrack::validation::scenes::triangleVehicle;
+using flextrack::validation::scenes::WheelCase;
+using flextrack::validation::scenes::reducedModel;
+using flextrack::validation::scenes::runFlextrack;
+using flextrack::validation::scenes::runSimbody;
 
 namespace {
 
@@ -71,7 +71,7 @@ std::pair<RunResult, FullOrderResult> compareCrossings(const WheelCase& c, int m
   const RunResult a = runFlextrack(model, c, 1e-4), b = runFlextrack(model, c, 5e-5);
   const FullOrderResult s = runSimbody(c, 1e-9);
   BOOST_TEST(s.num_constraints == multipliers);
-  flextrack_validation::compare::againstReference(a, b, simbodyQuantities(s, c.held(1)[0]), 1e-6);
+  flextrack::validation::compare::againstReference(a, b, simbodyQuantities(s, c.held(1)[0]), 1e-6);
   return {b, s};
 }
 
@@ -173,7 +173,7 @@ BOOST_AUTO_TEST_CASE(parked_vehicle_matches_the_dense_constrained_solution) {
     const ReducedModel model = reducedModel(sc);
     const RunResult a = runFlextrack(model, sc, 1e-4), b = runFlextrack(model, sc, 5e-5);
     // The dense solution is exact up to rounding (a 24 x 24 eigen problem, ~1e-12 relative).
-    flextrack_validation::compare::againstReference(a, b, {{"mid [m]", dense}}, 1e-10);
+    flextrack::validation::compare::againstReference(a, b, {{"mid [m]", dense}}, 1e-10);
     // Accuracy 1e-8 (undamped, the top modes bound rkm's step: 1e-9 takes 9 s for the two).
     const FullOrderResult s = runSimbody(sc, 1e-8);
     double diff = 0, peak = 0;

@@ -20,7 +20,7 @@
 
 #include "series/series.hpp"
 
-namespace fs = flextrack_validation::series;
+namespace fs = flextrack::validation::series;
 
 namespace {
 

@@ -16,7 +16,7 @@
 #include "flextrack/simulation/simulation.hpp"
 #include "simbody/full_order.hpp"
 
-namespace flextrack_validation::scenes {
+namespace flextrack::validation::scenes {
 
 /// Two wheels at x = 1.3 and 2.9 m and a 300 kg body at (2.0, 0.8) m joined by three bars (the
 /// wheels to the body, 4e5 N/m, and to each other, 6e5 N/m); 20 kg at each wheel; lumped;
@@ -162,4 +162,4 @@ inline flextrack::validation::FullOrderResult runSimbody(const WheelCase& c, dou
   return r;
 }
 
-}  // namespace flextrack_validation::scenes
+}  // namespace flextrack::validation::scenes

@@ -10,7 +10,7 @@
 
 #include "series/series.hpp"
 
-namespace fs = flextrack_validation::series;
+namespace fs = flextrack::validation::series;
 
 int main() {
   fs::PinnedBeam b;

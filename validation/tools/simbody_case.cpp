@@ -15,7 +15,7 @@
 #include "harness/cases.hpp"
 
 int main(int argc, char** argv) {
-  namespace h = flextrack_validation::harness;
+  namespace h = flextrack::validation::harness;
   namespace fv = flextrack::validation;
   if (argc < 2) {
     std::fprintf(stderr, "usage: simbody_case SCENE.json [accuracy] [integrator] [elements] [example]\n");

@@ -21,7 +21,7 @@
 #include "harness/metrics.hpp"
 #include "harness/report.hpp"
 
-namespace h = flextrack_validation::harness;
+namespace h = flextrack::validation::harness;
 namespace fv = flextrack::validation;
 
 namespace {

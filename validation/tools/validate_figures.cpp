@@ -18,8 +18,8 @@
 #include "harness/metrics.hpp"
 #include "harness/report.hpp"
 
-namespace h = flextrack_validation::harness;
-namespace fs = flextrack_validation::series;
+namespace h = flextrack::validation::harness;
+namespace fs = flextrack::validation::series;
 using h::num;
 
 namespace {
