@@ -24,7 +24,7 @@
 /// phi_k phi_k^T of the pinned case). The contact force reported is
 ///   R_k = W_k + m_k z_k''   (force of the beam on the wheel, +z = up; the wheel pushes the beam
 ///   with -R_k, i.e. R_k is the wheel load, positive in compression).
-/// Rail profile (track irregularity, flextrack issue 12 item 2): the wheel rides on the beam's
+/// Rail profile (track irregularity): the wheel rides on the beam's
 /// running line lifted by a profile r(x) = sum a_i sin(2 pi x / lambda_i + phi_i) (fixed in
 /// space, the beam's reference line is straight): z_k = w(x_k, t) + r(x_k), so
 ///   z_k' = phi_k . q' + v phi'_k . q + v r'(x_k),

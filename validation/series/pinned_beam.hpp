@@ -21,7 +21,7 @@ struct PinnedBeam {
   void validate() const;
   /// Natural circular frequency of sine mode n (n >= 1): omega_n = (n pi / L)^2 sqrt(EI / rho) [rad/s].
   double omega(int n) const;
-  /// Speed v [m/s] for the speed parameter alpha = pi v / (omega_1 L) (READING_NOTES, Eq. (82)).
+  /// Speed v [m/s] for the speed parameter alpha = pi v / (omega_1 L) (Eq. (82), as corrected in docs/theory.md, "Corrections to the paper", "Eq. (82): alpha").
   double speedForAlpha(double alpha) const;
   /// Speed parameter alpha = pi v / (omega_1 L) of a speed v [m/s].
   double alphaForSpeed(double v) const;

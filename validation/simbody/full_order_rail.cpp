@@ -3,7 +3,8 @@
 // Notation: sigma = rail coordinate of a wheel = s + d_k, e = unit rail direction.
 // Rail kinematics of one wheel on the rail element (alpha, beta) of length l_e, xi = (sigma -
 // sigma_alpha) / l_e, written frame-free (equivalent to Eqs. (66)-(75) with C^gamma, and to
-// READING_NOTES item 4: transverse y uses +theta_z, transverse z uses -theta_y):
+// docs/theory.md, "Corrections to the paper", "Eq. (71): the z-row": transverse y uses +theta_z,
+// transverse z uses -theta_y):
 //   t(xi) = E [(1-xi) t_a + xi t_b] + P [H1 t_a + H3 t_b] + l_e [H2 (r_a x e) + H4 (r_b x e)]
 //   E = e e^T (axial, linear, Eq. 73), P = I - E (bending, cubic Hermite, Eqs. 74-75),
 //   H1 = 1 - 3xi^2 + 2xi^3, H2 = xi - 2xi^2 + xi^3, H3 = 3xi^2 - 2xi^3, H4 = -xi^2 + xi^3.

@@ -1,4 +1,4 @@
-// Track irregularity (issue 12 item 2) against the moving-mass series of validation/series:
+// Track irregularity against the moving-mass series of validation/series:
 // reference_models/irregularity_beam.json, a mass (mu = 0.2) crossing the example-1 pinned
 // beam at 25 m/s over a sinusoidal rail profile r = 2 mm sin(2 pi x / 5 m), against the
 // sine-mode Galerkin series with full inertial coupling in which the mass follows

@@ -1,4 +1,4 @@
-// Lift-off detection (issue 12 item 4, lib/src/simulation/lift_off.cpp) against the moving-mass series of
+// Lift-off detection (lib/src/simulation/lift_off.cpp) against the moving-mass series of
 // validation/series (sine-mode Galerkin with full inertial coupling, GSL rk8pd): a single mass
 // crossing an undamped pinned beam (no self weight, as the series) whose contact force the
 // series finds turning tensile; the first lift-off time of flextrack against the series' first

@@ -1,4 +1,4 @@
-// Contact offset (issue 12 item 3) against the Simbody full-order model: wheels on a running line
+// Contact offset against the Simbody full-order model: wheels on a running line
 // above or beside the beam axis (FullOrderRail::contact_offset in Simbody, Rail::offset in
 // flextrack), every mode of both bodies kept in flextrack, so the only differences left are the
 // integrators' errors. The Simbody model writes the offset's kinematics again (the section

@@ -1,4 +1,4 @@
-// Wheels held or rolling along the rail (issue 12 item 1) against the Simbody full-order model
+// Wheels held or rolling along the rail against the Simbody full-order model
 // and against a third, dense computation: a flexible triangle vehicle on a pinned beam under
 // gravity, every mode of both bodies kept in flextrack, so the only differences left are the
 // integrators' errors. The Simbody model (FullOrderScene::wheel_constrained) holds only the

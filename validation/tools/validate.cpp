@@ -1,6 +1,6 @@
-// Validation matrix (issue 3): the reduced model (m1 = 2, 4, 8, 16, 32 and all modes) against the
-// Simbody full-order Lagrange-multiplier model and the GSL series, error against run time, and
-// convergence. Writes DIR/matrix.md and the CSV and PNG files it refers to.
+// Validation matrix (docs/validation/README.md): the reduced model (m1 = 2, 4, 8, 16, 32 and all
+// modes) against the Simbody full-order Lagrange-multiplier model and the GSL series, error
+// against run time, and convergence. Writes DIR/matrix.md and the CSV and PNG files it refers to.
 //
 // Usage: validate [--quick | --full] [--root SOURCE_TREE] [--out DIR] [--only TEXT] [--part K/N]
 //   --part K/N: only the cases i with i mod N = K (tools/validate.sh --jobs N runs N of them)
@@ -52,7 +52,7 @@ struct Settings {
   double rk8pd_work = 2e9;
   // Gauss-Legendre collocation (implicit, A-stable, order 2 gauss_stages) rows with every mode
   // kept: steps over the run. Its step is not bounded by the top FE frequency, so these are the
-  // rows that reach Simbody's tightest errors on the 40-element mesh (issue 10).
+  // rows that reach Simbody's tightest errors on the 40-element mesh.
   int gauss_stages = 3;
   std::vector<int> gauss_steps = {1000, 4000};
   // Example 2 (the truss, 126 modes, 20 s crossing) too: not in the quick (CI) matrix, where its

@@ -1,6 +1,7 @@
-// The paper's figures reproduced from its parameters (issue 3): Fig. 3 (example 1, midspan
-// deflection against tau), Fig. 4 (example 2, truss tips), Fig. 5 (truss against the equivalent
-// free-free beam series), and the classical moving-force dynamic amplification beside ours.
+// The paper's figures reproduced from its parameters (docs/validation/README.md): Fig. 3
+// (example 1, midspan deflection against tau), Fig. 4 (example 2, truss tips), Fig. 5 (truss
+// against the equivalent free-free beam series), and the classical moving-force dynamic
+// amplification beside ours.
 // Writes DIR/figures.md and the CSV and PNG files it refers to.
 //
 // Usage: validate_figures [--quick | --full] [--root SOURCE_TREE] [--out DIR]
@@ -291,7 +292,7 @@ int main(int argc, char** argv) {
             "with 16000 steps. Literature: the classical value DAF ~ 1.74 near alpha ~ 0.62 (L. Fryba, Vibration of "
             "Solids and Structures under Moving Loads, 3rd ed., 1999, Ch. 1) is the ONE-term (first mode) solution, "
             "maximum of the midspan deflection over the whole motion; compare it with the one-mode columns. The value "
-            "quoted was taken from issue 3; the book was not consulted here.\n\n" + t.markdown() + "\n";
+            "is quoted as the literature gives it; the book was not consulted here.\n\n" + t.markdown() + "\n";
     }
 
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
