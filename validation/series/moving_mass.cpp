@@ -206,7 +206,23 @@ class Engine {
   MovingMassResult run(const Eigen::Ref<const Eigen::VectorXd>& times, const Eigen::Ref<const Eigen::VectorXd>& x_out);
 
  private:
+  /// Free flight of free-free wheels after exit: height, rate and time of the exit (t < 0: on
+  /// the beam so far).
+  struct Exits {
+    std::vector<double> z, zd, t;
+  };
+
   static int gslRhs(double s, const double y[], double f[], void* params);
+  void checkRunInputs(const Eigen::Ref<const Eigen::VectorXd>& times, const Eigen::Ref<const Eigen::VectorXd>& x_out) const;
+  void setScales(const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+  std::vector<double> switchTimes() const;
+  MovingMassResult emptyResult(const Eigen::Ref<const Eigen::VectorXd>& times, Eigen::Index nx) const;
+  Eigen::MatrixXd outputShapes(const Eigen::Ref<const Eigen::VectorXd>& x_out);
+  void recordExits(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Exits& exits);
+  void recordSample(Eigen::Index idx, double T, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                    const Eigen::MatrixXd& shapes, const Exits& exits, MovingMassResult& r);
+  void recordWheel(Eigen::Index idx, std::size_t k, double T, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                   const Exits& exits, MovingMassResult& r, double& momentum);
 
   const Basis& b_;
   const std::vector<Wheel>& wheels_;
@@ -239,38 +255,41 @@ int Engine::gslRhs(double s, const double y[], double f[], void* params) {
   return e.qdd_.allFinite() ? GSL_SUCCESS : GSL_EBADFUNC;
 }
 
-MovingMassResult Engine::run(const Eigen::Ref<const Eigen::VectorXd>& times, const Eigen::Ref<const Eigen::VectorXd>& x_out) {
+void Engine::checkRunInputs(const Eigen::Ref<const Eigen::VectorXd>& times,
+                            const Eigen::Ref<const Eigen::VectorXd>& x_out) const {
   const double L = b_.length();
   const double v = opt_.speed;
-  const std::size_t nw = wheels_.size();
-  const Eigen::Index nt = times.size(), nx = x_out.size();
-  for (Eigen::Index i = 0; i < nt; ++i)
+  for (Eigen::Index i = 0; i < times.size(); ++i)
     require(std::isfinite(times[i]) && times[i] >= 0, "times[" + std::to_string(i) + "]: expected a finite time >= 0", times[i]);
-  for (Eigen::Index j = 0; j < nx; ++j)
+  for (Eigen::Index j = 0; j < x_out.size(); ++j)
     require(x_out[j] >= 0 && x_out[j] <= L, "x_out[" + std::to_string(j) + "]: expected a position in [0, L]", x_out[j]);
   require(opt_.q0.size() == 0 || opt_.q0.size() == n_,
           "options.q0: expected size 0 or the number of modes " + std::to_string(n_), double(opt_.q0.size()));
   require(opt_.q_dot0.size() == 0 || opt_.q_dot0.size() == n_,
           "options.q_dot0: expected size 0 or the number of modes " + std::to_string(n_), double(opt_.q_dot0.size()));
   if (b_.freeFree())
-    for (std::size_t k = 0; k < nw; ++k)
+    for (std::size_t k = 0; k < wheels_.size(); ++k)
       require(wheels_[k].offset >= 0 && (wheels_[k].offset < L || v == 0.0),
               "wheels[" + std::to_string(k) + "].offset: a free-free beam needs every wheel on the beam at t = 0 "
               "(offset in [0, L), or [0, L] when parked)",
               wheels_[k].offset);
+}
 
-  Eigen::VectorXd q = opt_.q0.size() ? Eigen::VectorXd(opt_.q0) : Eigen::VectorXd::Zero(n_);
-  Eigen::VectorXd qd = opt_.q_dot0.size() ? Eigen::VectorXd(opt_.q_dot0) : Eigen::VectorXd::Zero(n_);
-
-  // Scales: w_ref the first flexible frequency; q_ref the largest of the initial state and the
-  // first-mode static response to the total load.
+// Scales: w_ref the first flexible frequency; q_ref the largest of the initial state and the
+// first-mode static response to the total load.
+void Engine::setScales(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   w_ref_ = b_.referenceOmega();
   double load = 0.0;
   for (const Wheel& w : wheels_) load += std::abs(w.load);
   q_ref_ = std::max({q.lpNorm<Eigen::Infinity>(), qd.lpNorm<Eigen::Infinity>() / w_ref_, load / (mu_ * w_ref_ * w_ref_)});
   if (!(q_ref_ > 0.0)) q_ref_ = 1.0;  // zero state and no load: the solution is identically zero
+}
 
-  // Entry and exit times (t > 0), the boundaries of the segments with a fixed active set.
+// Entry and exit times (t > 0), the boundaries of the segments with a fixed active set, from
+// t = 0 and closed by +infinity.
+std::vector<double> Engine::switchTimes() const {
+  const double L = b_.length();
+  const double v = opt_.speed;
   std::vector<double> bounds{0.0};
   if (v > 0.0)
     for (const Wheel& w : wheels_)
@@ -278,15 +297,13 @@ MovingMassResult Engine::run(const Eigen::Ref<const Eigen::VectorXd>& times, con
         if (te > 0.0) bounds.push_back(te);
   std::sort(bounds.begin(), bounds.end());
   bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
-  const double t_span = v > 0.0 ? L / v : 1.0;
   bounds.push_back(std::numeric_limits<double>::infinity());
-  auto segmentMid = [&](std::size_t seg) {
-    return std::isinf(bounds[seg + 1]) ? bounds[seg] + t_span : 0.5 * (bounds[seg] + bounds[seg + 1]);
-  };
+  return bounds;
+}
 
-  // Free flight of free-free wheels after exit: height and rate at exit, exit time.
-  std::vector<double> z_exit(nw, 0.0), zd_exit(nw, 0.0), t_exit(nw, -1.0);
-
+MovingMassResult Engine::emptyResult(const Eigen::Ref<const Eigen::VectorXd>& times, Eigen::Index nx) const {
+  const Eigen::Index nt = times.size();
+  const auto nw = static_cast<Eigen::Index>(wheels_.size());
   MovingMassResult r;
   r.time = times;
   r.deflection = Eigen::MatrixXd::Zero(nt, nx);
@@ -300,26 +317,116 @@ MovingMassResult Engine::run(const Eigen::Ref<const Eigen::VectorXd>& times, con
   r.q = Eigen::MatrixXd::Zero(nt, n_);
   r.q_dot = Eigen::MatrixXd::Zero(nt, n_);
   r.momentum = Eigen::VectorXd::Zero(nt);
+  return r;
+}
 
-  // Shapes at the output points, once.
-  Eigen::MatrixXd shapes(nx, n_);
-  for (Eigen::Index j = 0; j < nx; ++j) {
+// Shapes at the output points (one row per point).
+Eigen::MatrixXd Engine::outputShapes(const Eigen::Ref<const Eigen::VectorXd>& x_out) {
+  Eigen::MatrixXd shapes(x_out.size(), n_);
+  for (Eigen::Index j = 0; j < x_out.size(); ++j) {
     b_.eval(x_out[j], phi_, dphi_, ddphi_);
     shapes.row(j) = phi_.transpose();
   }
+  return shapes;
+}
+
+// Wheels leaving a free-free beam at t: freeze their free-flight state (left limit).
+void Engine::recordExits(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Exits& exits) {
+  const double L = b_.length();
+  for (std::size_t k = 0; k < wheels_.size(); ++k) {
+    if (b_.freeFree() && active_[k] && exits.t[k] < 0 && position(k, t) >= L * (1.0 - 1e-14)) {
+      b_.eval(L, phi_, dphi_, ddphi_);
+      exits.z[k] = phi_.dot(q);
+      exits.zd[k] = phi_.dot(qd) + opt_.speed * dphi_.dot(q);
+      exits.t[k] = t;
+    }
+  }
+}
+
+// Output sample idx at time T with the closed rule 0 <= x_k <= L (left limit at an exit, right
+// limit at an entry).
+void Engine::recordSample(Eigen::Index idx, double T, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                          const Eigen::MatrixXd& shapes, const Exits& exits, MovingMassResult& r) {
   const int first_elastic = b_.freeFree() ? 2 : 0;
+  setActiveAt(T);
+  acceleration(T, q, qd, qdd_);
+  r.q.row(idx) = q.transpose();
+  r.q_dot.row(idx) = qd.transpose();
+  r.deflection.row(idx) = (shapes * q).transpose();
+  r.elastic_deflection.row(idx) =
+      (shapes.rightCols(n_ - first_elastic) * q.tail(n_ - first_elastic)).transpose();
+  double momentum = mu_ * (b_.freeFree() ? qd[0] : 0.0);  // rho int w_t dx = rho L q_0' (free-free)
+  for (std::size_t k = 0; k < wheels_.size(); ++k) recordWheel(idx, k, T, q, qd, exits, r, momentum);
+  if (b_.freeFree()) r.momentum[idx] = momentum;
+}
+
+// Wheel k at output sample idx: on the beam, in free flight after leaving a free-free beam, or
+// on the rigid ground off a pinned beam. Adds the wheel's momentum to `momentum`.
+void Engine::recordWheel(Eigen::Index idx, std::size_t k, double T, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd& qd, const Exits& exits, MovingMassResult& r, double& momentum) {
+  const double L = b_.length();
+  const double v = opt_.speed;
+  const double x = position(k, T);
+  r.wheel_position(idx, k) = x;
+  const ProfileAt pr = profileAt(opt_.profile, x);
+  r.wheel_profile(idx, k) = pr.r;
+  if (active_[k]) {
+    b_.eval(x, phi_, dphi_, ddphi_);
+    const double z = phi_.dot(q) + pr.r;
+    const double zd = phi_.dot(qd) + v * dphi_.dot(q) + v * pr.r_x;
+    const double zdd = phi_.dot(qdd_) + 2.0 * v * dphi_.dot(qd) + v * v * ddphi_.dot(q) + v * v * pr.r_xx;
+    r.wheel_height(idx, k) = z;
+    r.wheel_velocity(idx, k) = zd;
+    r.contact_force(idx, k) = wheels_[k].load + wheels_[k].mass * zdd;
+    if (!b_.freeFree())
+      r.force_reliable(idx, k) = x >= opt_.support_margin * L && x <= (1.0 - opt_.support_margin) * L;
+    momentum += wheels_[k].mass * zd;
+  } else if (b_.freeFree()) {
+    // Left the beam: free flight (no force in free space other than the load W_k).
+    const double dt = T - exits.t[k];
+    const double acc = -wheels_[k].load / std::max(wheels_[k].mass, std::numeric_limits<double>::min());
+    const double a = wheels_[k].mass > 0 ? acc : 0.0;
+    r.wheel_height(idx, k) = exits.z[k] + exits.zd[k] * dt + 0.5 * a * dt * dt;
+    r.wheel_velocity(idx, k) = exits.zd[k] + a * dt;
+    r.contact_force(idx, k) = 0.0;
+    momentum += wheels_[k].mass * r.wheel_velocity(idx, k);
+  } else {
+    // Rigid ground off a pinned beam: z = r, the ground carries the load and the profile's inertia.
+    r.wheel_height(idx, k) = pr.r;
+    r.wheel_velocity(idx, k) = v * pr.r_x;
+    r.contact_force(idx, k) = wheels_[k].load + wheels_[k].mass * v * v * pr.r_xx;
+  }
+}
+
+// Integrates segment by segment (the active set is fixed between entry and exit times, and the
+// integrator restarts at each) and records the samples in time order.
+MovingMassResult Engine::run(const Eigen::Ref<const Eigen::VectorXd>& times, const Eigen::Ref<const Eigen::VectorXd>& x_out) {
+  checkRunInputs(times, x_out);
+  const double L = b_.length();
+  const double v = opt_.speed;
+  const std::size_t nw = wheels_.size();
+  const Eigen::Index nt = times.size();
+  Eigen::VectorXd q = opt_.q0.size() ? Eigen::VectorXd(opt_.q0) : Eigen::VectorXd::Zero(n_);
+  Eigen::VectorXd qd = opt_.q_dot0.size() ? Eigen::VectorXd(opt_.q_dot0) : Eigen::VectorXd::Zero(n_);
+  setScales(q, qd);
+  const std::vector<double> bounds = switchTimes();
+  const double t_span = v > 0.0 ? L / v : 1.0;
+  auto segmentMid = [&](std::size_t seg) {
+    return std::isinf(bounds[seg + 1]) ? bounds[seg] + t_span : 0.5 * (bounds[seg] + bounds[seg + 1]);
+  };
+  Exits exits{std::vector<double>(nw, 0.0), std::vector<double>(nw, 0.0), std::vector<double>(nw, -1.0)};
+  MovingMassResult r = emptyResult(times, x_out.size());
+  const Eigen::MatrixXd shapes = outputShapes(x_out);
 
   std::vector<double> y(2 * n_);
   Eigen::Map<Eigen::VectorXd> yq(y.data(), n_), yv(y.data() + n_, n_);
   yq = q / q_ref_;
   yv = qd / (q_ref_ * w_ref_);
-
   gsl_odeiv2_system sys{&Engine::gslRhs, nullptr, static_cast<std::size_t>(2 * n_), this};
   const double tol = opt_.tolerance;
   std::unique_ptr<gsl_odeiv2_driver, decltype(&gsl_odeiv2_driver_free)> driver(
       gsl_odeiv2_driver_alloc_y_new(&sys, gsl_odeiv2_step_rk8pd, 1e-3, tol, tol), &gsl_odeiv2_driver_free);
   if (!driver) throw std::runtime_error("simulate: gsl_odeiv2_driver_alloc_y_new failed");
-
   gsl_error_handler_t* old_handler = gsl_set_error_handler_off();
   struct Restore {
     gsl_error_handler_t* h;
@@ -342,22 +449,13 @@ MovingMassResult Engine::run(const Eigen::Ref<const Eigen::VectorXd>& times, con
   std::vector<Eigen::Index> order(nt);
   std::iota(order.begin(), order.end(), Eigen::Index(0));
   std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index c) { return times[a] < times[c]; });
-
   for (Eigen::Index idx : order) {
     const double T = times[idx];
     while (bounds[seg + 1] <= T) {
       advance(bounds[seg + 1]);
-      // Wheels leaving a free-free beam now: freeze their free-flight state (left limit).
       q = q_ref_ * yq;
       qd = (q_ref_ * w_ref_) * yv;
-      for (std::size_t k = 0; k < nw; ++k) {
-        if (b_.freeFree() && active_[k] && t_exit[k] < 0 && position(k, t) >= L * (1.0 - 1e-14)) {
-          b_.eval(L, phi_, dphi_, ddphi_);
-          z_exit[k] = phi_.dot(q);
-          zd_exit[k] = phi_.dot(qd) + v * dphi_.dot(q);
-          t_exit[k] = t;
-        }
-      }
+      recordExits(t, q, qd, exits);
       ++seg;
       setActiveAt(segmentMid(seg));
       gsl_odeiv2_driver_reset(driver.get());  // restart: the equations change discontinuously here
@@ -365,49 +463,7 @@ MovingMassResult Engine::run(const Eigen::Ref<const Eigen::VectorXd>& times, con
     advance(T);
     q = q_ref_ * yq;
     qd = (q_ref_ * w_ref_) * yv;
-
-    // Output with the closed rule 0 <= x_k <= L (left limit at an exit, right limit at an entry).
-    setActiveAt(T);
-    acceleration(T, q, qd, qdd_);
-    r.q.row(idx) = q.transpose();
-    r.q_dot.row(idx) = qd.transpose();
-    r.deflection.row(idx) = (shapes * q).transpose();
-    r.elastic_deflection.row(idx) =
-        (shapes.rightCols(n_ - first_elastic) * q.tail(n_ - first_elastic)).transpose();
-    double momentum = mu_ * (b_.freeFree() ? qd[0] : 0.0);  // rho int w_t dx = rho L q_0' (free-free)
-    for (std::size_t k = 0; k < nw; ++k) {
-      const double x = position(k, T);
-      r.wheel_position(idx, k) = x;
-      const ProfileAt pr = profileAt(opt_.profile, x);
-      r.wheel_profile(idx, k) = pr.r;
-      if (active_[k]) {
-        b_.eval(x, phi_, dphi_, ddphi_);
-        const double z = phi_.dot(q) + pr.r;
-        const double zd = phi_.dot(qd) + v * dphi_.dot(q) + v * pr.r_x;
-        const double zdd = phi_.dot(qdd_) + 2.0 * v * dphi_.dot(qd) + v * v * ddphi_.dot(q) + v * v * pr.r_xx;
-        r.wheel_height(idx, k) = z;
-        r.wheel_velocity(idx, k) = zd;
-        r.contact_force(idx, k) = wheels_[k].load + wheels_[k].mass * zdd;
-        if (!b_.freeFree())
-          r.force_reliable(idx, k) = x >= opt_.support_margin * L && x <= (1.0 - opt_.support_margin) * L;
-        momentum += wheels_[k].mass * zd;
-      } else if (b_.freeFree()) {
-        // Left the beam: free flight (no force in free space other than the load W_k).
-        const double dt = T - t_exit[k];
-        const double acc = -wheels_[k].load / std::max(wheels_[k].mass, std::numeric_limits<double>::min());
-        const double a = wheels_[k].mass > 0 ? acc : 0.0;
-        r.wheel_height(idx, k) = z_exit[k] + zd_exit[k] * dt + 0.5 * a * dt * dt;
-        r.wheel_velocity(idx, k) = zd_exit[k] + a * dt;
-        r.contact_force(idx, k) = 0.0;
-        momentum += wheels_[k].mass * r.wheel_velocity(idx, k);
-      } else {
-        // Rigid ground off a pinned beam: z = r, the ground carries the load and the profile's inertia.
-        r.wheel_height(idx, k) = pr.r;
-        r.wheel_velocity(idx, k) = v * pr.r_x;
-        r.contact_force(idx, k) = wheels_[k].load + wheels_[k].mass * v * v * pr.r_xx;
-      }
-    }
-    if (b_.freeFree()) r.momentum[idx] = momentum;
+    recordSample(idx, T, q, qd, shapes, exits, r);
     setActiveAt(segmentMid(seg));
   }
   return r;
