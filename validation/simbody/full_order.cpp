@@ -587,12 +587,7 @@ double maxAbs(const SimTK::Vector& v) {
   return m;
 }
 
-}  // namespace
-
-FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions& options) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const double cpu0 = processCpuSeconds();
-  FullOrderResult res;
+void checkRunOptions(const FullOrderScene& scene, const FullOrderOptions& options) {
   if (options.output_times.empty()) fail("options.output_times is empty");
   for (size_t i = 0; i < options.output_times.size(); ++i)
     if (options.output_times[i] < options.t0 || (i > 0 && options.output_times[i] <= options.output_times[i - 1]))
@@ -601,48 +596,180 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
     if (p < 0 || p >= scene.structure.numDofs()) fail("probe " + std::to_string(p) + " is not a structure DOF");
   for (int p : options.vehicle_probes)
     if (p < 0 || p >= scene.vehicle.numDofs()) fail("vehicle probe " + std::to_string(p) + " is not a vehicle DOF");
+}
 
-  Model model(scene);
-  const Shared& sh = model.sh;
-  const int dim = sh.dim, nw = sh.n_wheels;
-  makeIntegrator(options.integrator, model.system);  // validate the name before running
-  res.num_bodies = model.matter.getNumBodies() - 1;
-  res.num_coordinates = model.state.getNQ();
-  res.structure_coordinates = sh.b1.modal ? "modal" : "nodal";
-  res.vehicle_coordinates = sh.b2.modal ? "modal" : "nodal";
-
-  const int nt = static_cast<int>(options.output_times.size());
-  const int np = static_cast<int>(options.probes.size()), nvp = static_cast<int>(options.vehicle_probes.size());
-  Eigen::VectorXd times(nt), cerr(nt);
-  Eigen::MatrixXd probes(nt, np), probe_v(nt, np), vprobes(nt, nvp);
-  std::vector<Eigen::MatrixXd> fc(nw, Eigen::MatrixXd(nt, dim));
+// The sampled outputs of a run, one row per output time recorded so far.
+struct Recorder {
+  const Model& model;
+  const FullOrderOptions& options;
+  Eigen::VectorXd times, cerr;
+  Eigen::MatrixXd probes, probe_v, vprobes;
+  std::vector<Eigen::MatrixXd> fc;
   int recorded = 0;
 
-  auto record = [&](const SimTK::State& st) {
+  Recorder(const Model& m, const FullOrderOptions& o)
+      : model(m), options(o), times(o.output_times.size()), cerr(o.output_times.size()),
+        probes(o.output_times.size(), o.probes.size()), probe_v(o.output_times.size(), o.probes.size()),
+        vprobes(o.output_times.size(), o.vehicle_probes.size()),
+        fc(m.sh.n_wheels, Eigen::MatrixXd(o.output_times.size(), m.sh.dim)) {}
+
+  void record(const SimTK::State& st) {
+    const Shared& sh = model.sh;
     SimTK::State copy = st;
     model.system.realize(copy, SimTK::Stage::Acceleration);
     Eigen::VectorXd z1, z2, zd1, zd2;
     model.getZ(copy, z1, z2, false);
     model.getZ(copy, zd1, zd2, true);
     times[recorded] = copy.getTime();
-    for (int p = 0; p < np; ++p) {
+    for (int p = 0; p < probes.cols(); ++p) {
       probes(recorded, p) = sh.b1.phys(options.probes[p], z1);
       probe_v(recorded, p) = sh.b1.phys(options.probes[p], zd1);
     }
-    for (int p = 0; p < nvp; ++p) vprobes(recorded, p) = sh.b2.phys(options.vehicle_probes[p], z2);
+    for (int p = 0; p < vprobes.cols(); ++p) vprobes(recorded, p) = sh.b2.phys(options.vehicle_probes[p], z2);
     // lambda = force on the structure (Simbody applies -A^T lambda: on the wheel -lambda).
     const SimTK::Vector lam = model.contact.getMultipliersAsVector(copy);
     // Off the rails the multiplier is the force on the rigid track: the structure gets 0.
-    for (int k = 0; k < nw; ++k) {
+    for (int k = 0; k < sh.n_wheels; ++k) {
       const bool on = sh.kin(k, copy.getTime()).on;
-      for (int c = 0; c < dim; ++c) {
+      for (int c = 0; c < sh.dim; ++c) {
         const int j = sh.row_of[3 * k + c];
         fc[k](recorded, c) = on && j >= 0 ? lam[j] : 0.0;
       }
     }
     cerr[recorded] = maxAbs(copy.getQErr());
     ++recorded;
+  }
+
+  void copyTo(FullOrderResult& res) const {
+    res.times = times.head(recorded);
+    res.probes = probes.topRows(recorded);
+    res.probe_velocities = probe_v.topRows(recorded);
+    res.vehicle_probes = vprobes.topRows(recorded);
+    res.constraint_error = cerr.head(recorded);
+    for (const auto& f : fc) res.contact_forces.push_back(f.topRows(recorded));
+  }
+};
+
+// Integrates from `state` to t_end with a fresh integrator, recording every output time up to
+// t_end (next_out: the first output not recorded yet). Returns the state at t_end.
+SimTK::State integrateSegment(Model& model, const FullOrderOptions& options, const SimTK::State& state, double t_end,
+                              Recorder& rec, int& next_out, FullOrderResult& res) {
+  const int nt = static_cast<int>(options.output_times.size());
+  auto integ = makeIntegrator(options.integrator, model.system);
+  integ->setAccuracy(options.accuracy);
+  integ->setConstraintTolerance(options.constraint_tolerance);
+  if (options.max_step > 0) integ->setMaximumStepSize(options.max_step);
+  integ->setFinalTime(t_end);
+  integ->initialize(state);
+  ++res.segments;
+  // stepTo may return before reaching the report time (the first call after initialize
+  // returns StartOfContinuousInterval without stepping): repeat until it is reached.
+  auto advanceTo = [&](double tr) {
+    while (integ->getTime() < tr) {
+      integ->stepTo(tr, t_end);
+      if (std::getenv("FLEXTRACK_SIMBODY_TRACE")) std::fprintf(stderr, "t %.6g steps %d attempts %d fails %d proj %d\n", integ->getTime(), integ->getNumStepsTaken(), integ->getNumStepsAttempted(), integ->getNumErrorTestFailures(), integ->getNumProjectionFailures());
+      if (integ->isSimulationOver() && integ->getTime() < tr)
+        throw std::runtime_error("integrator stopped early: " +
+                                 SimTK::Integrator::getTerminationReasonString(integ->getTerminationReason()));
+    }
   };
+  while (next_out < nt && options.output_times[next_out] <= t_end) {
+    advanceTo(options.output_times[next_out]);
+    rec.record(integ->getState());
+    ++next_out;
+  }
+  advanceTo(t_end);
+  res.steps += integ->getNumStepsTaken();
+  res.realizations += integ->getNumRealizations();
+  return integ->getState();
+}
+
+// Boundary b: moves `state` to the far side of the crossed node (t_hi) and applies the velocity
+// jump, the impulse that makes the velocities satisfy the new constraint.
+void applyBoundaryJump(Model& model, const FullOrderOptions& options, const Boundary& b, SimTK::State& state,
+                       FullOrderResult& res) {
+  const Shared& sh = model.sh;
+  state.setTime(b.t_hi);
+  model.system.realize(state, SimTK::Stage::Position);
+  Eigen::MatrixXd A; Eigen::VectorXd c;
+  model.velocityConstraint(state, A, c);
+  Eigen::VectorXd z1, z2, zd1, zd2;
+  model.getZ(state, z1, z2, false);
+  model.getZ(state, zd1, zd2, true);
+  Eigen::VectorXd zd(model.nu());
+  zd << zd1, zd2;
+  const Eigen::VectorXd verr = A * zd + c;
+  // Position jump (leaving or entering a rail where it is not where the rigid track is)
+  // cannot be fixed by an impulse: report it.
+  const double perr = maxAbs(state.getQErr());
+  if (b.wheel >= 0 && perr > 100 * options.constraint_tolerance) {
+    std::ostringstream m;
+    m << "wheel " << b.wheel << " crosses rail node " << b.rail_node << " at t = " << b.t_hi
+      << " with a position jump " << perr << " m (a wheel may enter or leave a rail only where the "
+      << "rail displacement is zero, e.g. over a support)";
+    throw std::runtime_error(m.str());
+  }
+  Eigen::VectorXd winv(model.nu());
+  winv << sh.b1.mass.cwiseInverse(), sh.b2.mass.cwiseInverse();
+  if (options.jump == JumpTreatment::KeepStructureVelocity) winv.head(sh.b1.n).setZero();
+  const Eigen::MatrixXd AW = A * winv.asDiagonal();
+  const Eigen::MatrixXd S = AW * A.transpose();
+  const Eigen::VectorXd lam = S.ldlt().solve(verr);  // impulse (A M^-1 A^T)^-1 verr
+  zd -= AW.transpose() * lam;                           // u+ = u- - M^-1 A^T lambda
+  for (int i = 0; i < sh.b1.n; ++i) state.updU()[sh.b1.u_index[i]] = zd[i];
+  for (int i = 0; i < sh.b2.n; ++i) state.updU()[sh.b2.u_index[i]] = zd[sh.b1.n + i];
+  if (b.wheel >= 0) res.events.push_back({b.t_hi, b.wheel, b.rail_node, verr.norm(), lam.norm()});
+  if (std::getenv("FLEXTRACK_SIMBODY_TRACE")) std::fprintf(stderr, "boundary t %.9g wheel %d node %d perr %g verr %g impulse %g\n", b.t_hi, b.wheel, b.rail_node, perr, verr.norm(), lam.norm());
+}
+
+// Integrates segment by segment between the boundaries (the last one at t1), applying each
+// boundary's velocity jump. Returns the number of output times recorded.
+int integrateSegments(Model& model, const FullOrderOptions& options, const std::vector<Boundary>& bounds, double t0,
+                      double t1, SimTK::State& state, Recorder& rec, FullOrderResult& res) {
+  const int nt = static_cast<int>(options.output_times.size());
+  int next_out = 0;
+  // Release the initial state: the constraint is satisfied by construction (setInitial).
+  for (size_t seg = 0; seg < bounds.size(); ++seg) {
+    const double t_end = bounds[seg].t_lo;
+    if (t_end < state.getTime()) continue;
+    state = integrateSegment(model, options, state, t_end, rec, next_out, res);
+    if (seg + 1 == bounds.size()) break;
+    const Boundary& b = bounds[seg];
+    // A wheel leaving the rail at the last output time (a run that ends "at exit"): there is
+    // nothing to integrate beyond it, and the far side may not be reachable (a free structure
+    // whose rail end is displaced from the rigid exit track). The remaining outputs, a few ulp
+    // after t_lo, are the state at t_lo: the left limit, as the last step of the reduced run.
+    // (1e-9 of the run: the exit time of the scene and the root of s(t) + offset = L found
+    // here differ by rounding; the wheel travels 1e-9 of the run in between.)
+    if (b.wheel >= 0 && b.t_hi >= t1 - 1e-9 * (t1 - t0)) {
+      while (next_out < nt) {
+        rec.record(state);
+        rec.times[rec.recorded - 1] = options.output_times[next_out];
+        ++next_out;
+      }
+      break;
+    }
+    applyBoundaryJump(model, options, b, state, res);
+  }
+  return next_out;
+}
+
+}  // namespace
+
+FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions& options) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0 = processCpuSeconds();
+  FullOrderResult res;
+  checkRunOptions(scene, options);
+
+  Model model(scene);
+  const Shared& sh = model.sh;
+  makeIntegrator(options.integrator, model.system);  // validate the name before running
+  res.num_bodies = model.matter.getNumBodies() - 1;
+  res.num_coordinates = model.state.getNQ();
+  res.structure_coordinates = sh.b1.modal ? "modal" : "nodal";
+  res.vehicle_coordinates = sh.b2.modal ? "modal" : "nodal";
+  Recorder rec(model, options);
 
   const double t0 = options.t0, t1 = options.output_times.back();
   model.setInitial(scene, t0);
@@ -652,91 +779,9 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
   bounds.push_back({t1, t1, -1, -1});
 
   SimTK::State state = model.state;
-  int next_out = 0;
   try {
-    // Release the initial state: the constraint is satisfied by construction (setInitial).
-    for (size_t seg = 0; seg < bounds.size(); ++seg) {
-      const double t_end = bounds[seg].t_lo;
-      if (t_end < state.getTime()) continue;
-      auto integ = makeIntegrator(options.integrator, model.system);
-      integ->setAccuracy(options.accuracy);
-      integ->setConstraintTolerance(options.constraint_tolerance);
-      if (options.max_step > 0) integ->setMaximumStepSize(options.max_step);
-      integ->setFinalTime(t_end);
-      integ->initialize(state);
-      ++res.segments;
-      // stepTo may return before reaching the report time (the first call after initialize
-      // returns StartOfContinuousInterval without stepping): repeat until it is reached.
-      auto advanceTo = [&](double tr) {
-        while (integ->getTime() < tr) {
-          integ->stepTo(tr, t_end);
-          if (std::getenv("FLEXTRACK_SIMBODY_TRACE")) std::fprintf(stderr, "t %.6g steps %d attempts %d fails %d proj %d\n", integ->getTime(), integ->getNumStepsTaken(), integ->getNumStepsAttempted(), integ->getNumErrorTestFailures(), integ->getNumProjectionFailures());
-          if (integ->isSimulationOver() && integ->getTime() < tr)
-            throw std::runtime_error("integrator stopped early: " +
-                                     SimTK::Integrator::getTerminationReasonString(integ->getTerminationReason()));
-        }
-      };
-      while (next_out < nt && options.output_times[next_out] <= t_end) {
-        const double tr = options.output_times[next_out];
-        advanceTo(tr);
-        record(integ->getState());
-        ++next_out;
-      }
-      advanceTo(t_end);
-      res.steps += integ->getNumStepsTaken();
-      res.realizations += integ->getNumRealizations();
-      state = integ->getState();
-      if (seg + 1 == bounds.size()) break;
-
-      // Boundary: move to the far side of the crossed node and apply the velocity jump.
-      const Boundary& b = bounds[seg];
-      // A wheel leaving the rail at the last output time (a run that ends "at exit"): there is
-      // nothing to integrate beyond it, and the far side may not be reachable (a free structure
-      // whose rail end is displaced from the rigid exit track). The remaining outputs, a few ulp
-      // after t_lo, are the state at t_lo: the left limit, as the last step of the reduced run.
-      // (1e-9 of the run: the exit time of the scene and the root of s(t) + offset = L found
-      // here differ by rounding; the wheel travels 1e-9 of the run in between.)
-      if (b.wheel >= 0 && b.t_hi >= t1 - 1e-9 * (t1 - t0)) {
-        while (next_out < nt) {
-          record(state);
-          times[recorded - 1] = options.output_times[next_out];
-          ++next_out;
-        }
-        break;
-      }
-      state.setTime(b.t_hi);
-      model.system.realize(state, SimTK::Stage::Position);
-      Eigen::MatrixXd A; Eigen::VectorXd c;
-      model.velocityConstraint(state, A, c);
-      Eigen::VectorXd z1, z2, zd1, zd2;
-      model.getZ(state, z1, z2, false);
-      model.getZ(state, zd1, zd2, true);
-      Eigen::VectorXd zd(model.nu());
-      zd << zd1, zd2;
-      const Eigen::VectorXd verr = A * zd + c;
-      // Position jump (leaving or entering a rail where it is not where the rigid track is)
-      // cannot be fixed by an impulse: report it.
-      const double perr = maxAbs(state.getQErr());
-      if (b.wheel >= 0 && perr > 100 * options.constraint_tolerance) {
-        std::ostringstream m;
-        m << "wheel " << b.wheel << " crosses rail node " << b.rail_node << " at t = " << b.t_hi
-          << " with a position jump " << perr << " m (a wheel may enter or leave a rail only where the "
-          << "rail displacement is zero, e.g. over a support)";
-        throw std::runtime_error(m.str());
-      }
-      Eigen::VectorXd winv(model.nu());
-      winv << sh.b1.mass.cwiseInverse(), sh.b2.mass.cwiseInverse();
-      if (options.jump == JumpTreatment::KeepStructureVelocity) winv.head(sh.b1.n).setZero();
-      const Eigen::MatrixXd AW = A * winv.asDiagonal();
-      const Eigen::MatrixXd S = AW * A.transpose();
-      const Eigen::VectorXd lam = S.ldlt().solve(verr);  // impulse (A M^-1 A^T)^-1 verr
-      zd -= AW.transpose() * lam;                           // u+ = u- - M^-1 A^T lambda
-      for (int i = 0; i < sh.b1.n; ++i) state.updU()[sh.b1.u_index[i]] = zd[i];
-      for (int i = 0; i < sh.b2.n; ++i) state.updU()[sh.b2.u_index[i]] = zd[sh.b1.n + i];
-      if (b.wheel >= 0) res.events.push_back({b.t_hi, b.wheel, b.rail_node, verr.norm(), lam.norm()});
-      if (std::getenv("FLEXTRACK_SIMBODY_TRACE")) std::fprintf(stderr, "boundary t %.9g wheel %d node %d perr %g verr %g impulse %g\n", b.t_hi, b.wheel, b.rail_node, perr, verr.norm(), lam.norm());
-    }
-    res.ok = next_out == nt;
+    const int reached = integrateSegments(model, options, bounds, t0, t1, state, rec, res);
+    res.ok = reached == static_cast<int>(options.output_times.size());
     if (!res.ok) res.message = "not all output times were reached";
   } catch (const std::exception& ex) {
     res.ok = false;
@@ -746,12 +791,7 @@ FullOrderResult runFullOrder(const FullOrderScene& scene, const FullOrderOptions
       << state.getTime() << ": " << ex.what();
     res.message = m.str();
   }
-  res.times = times.head(recorded);
-  res.probes = probes.topRows(recorded);
-  res.probe_velocities = probe_v.topRows(recorded);
-  res.vehicle_probes = vprobes.topRows(recorded);
-  res.constraint_error = cerr.head(recorded);
-  for (auto& f : fc) res.contact_forces.push_back(f.topRows(recorded));
+  rec.copyTo(res);
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.cpu_seconds = processCpuSeconds() - cpu0;
   return res;
