@@ -184,32 +184,24 @@ FeModel readMesh(const std::string& mesh_path) {
   return model;
 }
 
-void readMeshInto(FeModel& model, const std::string& mesh_path) {
-  Mesh mesh(mesh_path);
-  json root;
-  {
-    std::ifstream in(mesh_path);
-    if (!in) throw InputError(mesh_path, "", "cannot open the file for reading");
-    try {
-      root = json::parse(in);
-    } catch (const json::parse_error& e) {
-      throw InputError(mesh_path, "byte " + std::to_string(e.byte), std::string("invalid JSON: ") + e.what());
-    }
-  }
-  if (!root.is_object()) mesh.fail("", "expected a JSON object at the top level, got " + root.dump());
+namespace {
 
-  const long long dim = mesh.integer(mesh.member(root, "", "dim"), "dim", "(2 or 3)");
-  if (dim != 2 && dim != 3) mesh.fail("dim", "expected 2 or 3, got " + std::to_string(dim));
-  model.dim = static_cast<int>(dim);
-  model.name = mesh_path;
-  if (root.contains("name")) {
-    if (!root["name"].is_string()) mesh.fail("name", "expected a string, got " + root["name"].dump());
-    model.name = root["name"].get<std::string>();
+json parseMeshFile(const std::string& mesh_path) {
+  std::ifstream in(mesh_path);
+  if (!in) throw InputError(mesh_path, "", "cannot open the file for reading");
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(mesh_path, "byte " + std::to_string(e.byte), std::string("invalid JSON: ") + e.what());
   }
+}
 
+// "nodes": [x, y, z] per node ([x, y] allowed in a planar model, whose z must be 0).
+void readMeshNodes(const Mesh& mesh, const json& root, FeModel& model) {
   const json& nodes = mesh.member(root, "", "nodes");
   mesh.array(nodes, "nodes", 0, "an array of [x, y, z] node positions");
   const int nn = static_cast<int>(nodes.size());
+  const int dim = model.dim;
   model.nodes.setZero(nn, 3);
   for (int k = 0; k < nn; ++k) {
     const std::string w = at("nodes", k);
@@ -220,10 +212,29 @@ void readMeshInto(FeModel& model, const std::string& mesh_path) {
     if (dim == 2 && model.nodes(k, 2) != 0)
       mesh.fail(at(w, 2), "expected z = 0 in a planar (dim 2) model, got " + p[2].dump());
   }
+}
 
+// The component (Ux .. Rz) that `d[1]` names; a planar model takes Ux, Uy, Rz only.
+int meshComponent(const Mesh& mesh, const json& d, const std::string& w, int dim) {
+  if (!d[1].is_string()) mesh.fail(at(w, 1), "expected a component name, got " + d[1].dump());
+  const std::string cname = d[1].get<std::string>();
+  int comp = -1;
+  for (int c = 0; c < 6; ++c)
+    if (cname == detail::componentName(c)) comp = c;
+  const bool planar_ok = comp == Ux || comp == Uy || comp == Rz;
+  if (comp < 0 || (dim == 2 && !planar_ok))
+    mesh.fail(at(w, 1), "component \"" + cname + "\" is not valid, expected " +
+                            (dim == 2 ? "\"Ux\", \"Uy\" or \"Rz\" (dim 2)"
+                                      : "one of \"Ux\", \"Uy\", \"Uz\", \"Rx\", \"Ry\", \"Rz\""));
+  return comp;
+}
+
+// "dofs": [node, component, index] per DOF; each index 0..n-1 once, each (node, component) once.
+void readMeshDofs(const Mesh& mesh, const json& root, FeModel& model) {
   const json& dofs = mesh.member(root, "", "dofs");
   mesh.array(dofs, "dofs", 0, "an array of [node, component, index]");
   const int n = static_cast<int>(dofs.size());
+  const int nn = static_cast<int>(model.nodes.rows());
   model.dof.setConstant(nn, 6, -1);
   std::vector<std::string> owner(n);  // JSON path that claimed each index
   for (int k = 0; k < n; ++k) {
@@ -233,16 +244,7 @@ void readMeshInto(FeModel& model, const std::string& mesh_path) {
     if (node < 0 || node >= nn)
       mesh.fail(at(w, 0), "node " + std::to_string(node) + " does not exist, expected 0.." +
                               std::to_string(nn - 1));
-    if (!d[1].is_string()) mesh.fail(at(w, 1), "expected a component name, got " + d[1].dump());
-    const std::string cname = d[1].get<std::string>();
-    int comp = -1;
-    for (int c = 0; c < 6; ++c)
-      if (cname == detail::componentName(c)) comp = c;
-    const bool planar_ok = comp == Ux || comp == Uy || comp == Rz;
-    if (comp < 0 || (dim == 2 && !planar_ok))
-      mesh.fail(at(w, 1), "component \"" + cname + "\" is not valid, expected " +
-                              (dim == 2 ? "\"Ux\", \"Uy\" or \"Rz\" (dim 2)"
-                                        : "one of \"Ux\", \"Uy\", \"Uz\", \"Rx\", \"Ry\", \"Rz\""));
+    const int comp = meshComponent(mesh, d, w, model.dim);
     const long long index = mesh.integer(d[2], at(w, 2), "DOF index");
     if (index < 0 || index >= n)
       mesh.fail(at(w, 2), "index " + std::to_string(index) + " is out of range, expected 0.." +
@@ -251,36 +253,58 @@ void readMeshInto(FeModel& model, const std::string& mesh_path) {
       mesh.fail(at(w, 2), "index " + std::to_string(index) + " is already used by " + owner[index] +
                               "; expected unique indices");
     if (model.dof(node, comp) >= 0)
-      mesh.fail(w, "node " + std::to_string(node) + " component " + cname +
+      mesh.fail(w, "node " + std::to_string(node) + " component " + d[1].get<std::string>() +
                        " is listed twice; expected each (node, component) once");
     owner[index] = w;
     model.dof(node, comp) = static_cast<int>(index);
   }
+}
 
-  if (root.contains("elements")) {
-    const json& els = mesh.array(root["elements"], "elements", 0, "an array of [a, b, \"beam\"|\"bar\"]");
-    for (std::size_t k = 0; k < els.size(); ++k) {
-      const std::string w = at("elements", k);
-      const json& e = mesh.array(els[k], w, 3, "[a, b, \"beam\"|\"bar\"]");
-      Element el;
-      for (int s = 0; s < 2; ++s) {
-        const long long node = mesh.integer(e[s], at(w, s), "node number");
-        if (node < 0 || node >= nn)
-          mesh.fail(at(w, s), "node " + std::to_string(node) + " does not exist, expected 0.." +
-                                  std::to_string(nn - 1));
-        (s == 0 ? el.a : el.b) = static_cast<int>(node);
-      }
-      if (el.a == el.b) mesh.fail(w, "expected two different nodes, got " + e.dump());
-      if (e[2] == "beam")
-        el.kind = ElementKind::Beam;
-      else if (e[2] == "bar")
-        el.kind = ElementKind::Bar;
-      else
-        mesh.fail(at(w, 2), "expected \"beam\" or \"bar\", got " + e[2].dump());
-      model.elements.push_back(el);
+// "elements" (optional): [a, b, "beam"|"bar"] per element, a != b.
+void readMeshElements(const Mesh& mesh, const json& root, FeModel& model) {
+  if (!root.contains("elements")) return;
+  const int nn = static_cast<int>(model.nodes.rows());
+  const json& els = mesh.array(root.at("elements"), "elements", 0, "an array of [a, b, \"beam\"|\"bar\"]");
+  for (std::size_t k = 0; k < els.size(); ++k) {
+    const std::string w = at("elements", k);
+    const json& e = mesh.array(els[k], w, 3, "[a, b, \"beam\"|\"bar\"]");
+    Element el;
+    for (int s = 0; s < 2; ++s) {
+      const long long node = mesh.integer(e[s], at(w, s), "node number");
+      if (node < 0 || node >= nn)
+        mesh.fail(at(w, s), "node " + std::to_string(node) + " does not exist, expected 0.." +
+                                std::to_string(nn - 1));
+      (s == 0 ? el.a : el.b) = static_cast<int>(node);
     }
+    if (el.a == el.b) mesh.fail(w, "expected two different nodes, got " + e.dump());
+    if (e[2] == "beam")
+      el.kind = ElementKind::Beam;
+    else if (e[2] == "bar")
+      el.kind = ElementKind::Bar;
+    else
+      mesh.fail(at(w, 2), "expected \"beam\" or \"bar\", got " + e[2].dump());
+    model.elements.push_back(el);
   }
+}
 
+}  // namespace
+
+void readMeshInto(FeModel& model, const std::string& mesh_path) {
+  Mesh mesh(mesh_path);
+  const json root = parseMeshFile(mesh_path);
+  if (!root.is_object()) mesh.fail("", "expected a JSON object at the top level, got " + root.dump());
+
+  const long long dim = mesh.integer(mesh.member(root, "", "dim"), "dim", "(2 or 3)");
+  if (dim != 2 && dim != 3) mesh.fail("dim", "expected 2 or 3, got " + std::to_string(dim));
+  model.dim = static_cast<int>(dim);
+  model.name = mesh_path;
+  if (root.contains("name")) {
+    if (!root.at("name").is_string()) mesh.fail("name", "expected a string, got " + root.at("name").dump());
+    model.name = root.at("name").get<std::string>();
+  }
+  readMeshNodes(mesh, root, model);
+  readMeshDofs(mesh, root, model);
+  readMeshElements(mesh, root, model);
 }
 
 void checkFeMatrices(FeModel& model, const std::string& mass_path, const std::string& stiffness_path,

@@ -105,7 +105,7 @@ long long parseInt(const LineReader& r, std::string_view tok, const char* what) 
   return v;
 }
 
-double parseReal(const LineReader& r, std::string_view tok, bool integer_field) {
+double parseEntryValue(const LineReader& r, std::string_view tok, bool integer_field) {
   if (integer_field) return static_cast<double>(parseInt(r, tok, "value (field 'integer')"));
   double v = 0;
   const char* b = tok.data();
@@ -125,10 +125,15 @@ struct MatrixEntry {
   int line;
 };
 
-}  // namespace
+// What the banner and the size line announce.
+struct MatrixHeader {
+  bool coordinate = false, integer = false, symmetric = false;
+  long long rows = 0, cols = 0, count = 0;
+  int size_line = 0;  // the line of the size line, for the messages on the entry count
+};
 
-Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
-  LineReader r(path);
+// The banner '%%MatrixMarket matrix <format> <field> <symmetry>'.
+void readBanner(LineReader& r, MatrixHeader& h) {
   std::string line;
   const std::string expected_banner =
       "'%%MatrixMarket matrix coordinate|array real|integer|double general|symmetric'";
@@ -143,102 +148,139 @@ Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
     r.fail("field '" + head[3] + "' is not supported, expected 'real', 'integer' or 'double'");
   if (symmetry != "general" && symmetry != "symmetric")
     r.fail("symmetry '" + head[4] + "' is not supported, expected 'general' or 'symmetric'");
-  const bool coordinate = format == "coordinate";
-  const bool integer = field == "integer";
-  const bool symmetric = symmetry == "symmetric";
+  h.coordinate = format == "coordinate";
+  h.integer = field == "integer";
+  h.symmetric = symmetry == "symmetric";
+}
 
+// The size line: 'rows cols entries' (coordinate) or 'rows cols' (array).
+void readSizeLine(LineReader& r, MatrixHeader& h) {
+  std::string line;
   if (!r.nextData(line)) r.fail("the file ends before the size line");
   const auto sz = tokens(line);
-  const std::size_t want = coordinate ? 3 : 2;
+  const std::size_t want = h.coordinate ? 3 : 2;
   if (sz.size() != want)
-    r.fail(std::string("expected the size line '") + (coordinate ? "rows cols entries" : "rows cols") +
+    r.fail(std::string("expected the size line '") + (h.coordinate ? "rows cols entries" : "rows cols") +
            "', got '" + line + "'");
-  const long long rows = parseInt(r, sz[0], "row count"), cols = parseInt(r, sz[1], "column count");
+  h.rows = parseInt(r, sz[0], "row count");
+  h.cols = parseInt(r, sz[1], "column count");
   // The sparse storage takes 4 bytes per column however few the entries, so a size line alone
   // could ask for gigabytes (found by fuzz_matrix_market: "77777 1342163635 0" allocated
   // 5.4 GB). 1e8 is far beyond the FE models this library reduces (the factorization of K
   // for the modal solve would need much more) and keeps that storage below 0.4 GB.
   constexpr long long kMaxDim = 100000000;
-  if (rows < 0 || cols < 0 || rows > kMaxDim || cols > kMaxDim)
+  if (h.rows < 0 || h.cols < 0 || h.rows > kMaxDim || h.cols > kMaxDim)
     r.fail("expected row and column counts in [0, 1e8], got " + sz[0] + " x " + sz[1]);
-  if (symmetric && rows != cols)
+  if (h.symmetric && h.rows != h.cols)
     r.fail("a symmetric matrix must be square, got " + sz[0] + " x " + sz[1]);
-  const long long capacity = symmetric ? rows * (rows + 1) / 2 : rows * cols;
-  long long count = capacity;
-  if (coordinate) {
-    count = parseInt(r, sz[2], "entry count");
-    if (count < 0 || count > capacity)
+  const long long capacity = h.symmetric ? h.rows * (h.rows + 1) / 2 : h.rows * h.cols;
+  h.count = capacity;
+  if (h.coordinate) {
+    h.count = parseInt(r, sz[2], "entry count");
+    if (h.count < 0 || h.count > capacity)
       r.fail("expected an entry count in [0, " + std::to_string(capacity) + "] for a " +
-             (symmetric ? "symmetric " : "") + sz[0] + " x " + sz[1] + " matrix, got " + sz[2]);
+             (h.symmetric ? "symmetric " : "") + sz[0] + " x " + sz[1] + " matrix, got " + sz[2]);
   }
-  const int size_line = r.lineNo();
+  h.size_line = r.lineNo();
+}
 
+// One coordinate data line 'row col value' (1-based indices), stored 0-based.
+MatrixEntry coordinateEntry(const LineReader& r, const MatrixHeader& h, const std::string& line) {
+  std::string_view t[3];
+  const std::size_t nt = fields(line, t, 3);
+  MatrixEntry e{};
+  e.line = r.lineNo();
+  if (nt != 3) r.fail("expected 'row col value', got '" + line + "'");
+  e.row = parseInt(r, t[0], "row index");
+  e.col = parseInt(r, t[1], "column index");
+  if (e.row < 1 || e.row > h.rows || e.col < 1 || e.col > h.cols)
+    r.fail("index (" + std::string(t[0]) + ", " + std::string(t[1]) + ") is out of range, expected rows 1.." +
+           std::to_string(h.rows) + " and columns 1.." + std::to_string(h.cols));
+  if (h.symmetric && e.row < e.col)
+    r.fail("entry (" + std::string(t[0]) + ", " + std::string(t[1]) +
+           ") is above the diagonal; a symmetric file stores the lower triangle (row >= col)");
+  e.row -= 1;
+  e.col -= 1;
+  e.value = parseEntryValue(r, t[2], h.integer);
+  return e;
+}
+
+// The data lines after the size line: exactly h.count entries. Array entries run column by
+// column (a symmetric array holds the lower triangle of each column).
+std::vector<MatrixEntry> readEntries(LineReader& r, const MatrixHeader& h) {
+  std::string line;
   std::vector<MatrixEntry> entries;
-  entries.reserve(static_cast<std::size_t>(std::min<long long>(count, 50000000)));
+  entries.reserve(static_cast<std::size_t>(std::min<long long>(h.count, 50000000)));
   long long ai = 0, aj = 0;  // array position (0-based), column by column
   while (r.nextData(line)) {
-    if (static_cast<long long>(entries.size()) == count)
-      r.fail("more entries than the " + std::to_string(count) + " announced at line " +
-             std::to_string(size_line) + ", got '" + line + "'");
-    std::string_view t[3];
-    const std::size_t nt = fields(line, t, 3);
+    if (static_cast<long long>(entries.size()) == h.count)
+      r.fail("more entries than the " + std::to_string(h.count) + " announced at line " +
+             std::to_string(h.size_line) + ", got '" + line + "'");
+    if (h.coordinate) {
+      entries.push_back(coordinateEntry(r, h, line));
+      continue;
+    }
+    std::string_view t[1];
+    const std::size_t nt = fields(line, t, 1);
     MatrixEntry e{};
     e.line = r.lineNo();
-    if (coordinate) {
-      if (nt != 3) r.fail("expected 'row col value', got '" + line + "'");
-      e.row = parseInt(r, t[0], "row index");
-      e.col = parseInt(r, t[1], "column index");
-      if (e.row < 1 || e.row > rows || e.col < 1 || e.col > cols)
-        r.fail("index (" + std::string(t[0]) + ", " + std::string(t[1]) + ") is out of range, expected rows 1.." +
-               std::to_string(rows) + " and columns 1.." + std::to_string(cols));
-      if (symmetric && e.row < e.col)
-        r.fail("entry (" + std::string(t[0]) + ", " + std::string(t[1]) +
-               ") is above the diagonal; a symmetric file stores the lower triangle (row >= col)");
-      e.row -= 1;
-      e.col -= 1;
-      e.value = parseReal(r, t[2], integer);
-    } else {
-      if (nt != 1) r.fail("expected one value per line (array format), got '" + line + "'");
-      e.row = ai;
-      e.col = aj;
-      e.value = parseReal(r, t[0], integer);
-      if (++ai == rows) {
-        ++aj;
-        ai = symmetric ? aj : 0;
-      }
+    if (nt != 1) r.fail("expected one value per line (array format), got '" + line + "'");
+    e.row = ai;
+    e.col = aj;
+    e.value = parseEntryValue(r, t[0], h.integer);
+    if (++ai == h.rows) {
+      ++aj;
+      ai = h.symmetric ? aj : 0;
     }
     entries.push_back(e);
   }
-  if (static_cast<long long>(entries.size()) != count)
+  if (static_cast<long long>(entries.size()) != h.count)
     r.fail("the file ends after " + std::to_string(entries.size()) + " entries, but " +
-           std::to_string(count) + " were announced at line " + std::to_string(size_line));
+           std::to_string(h.count) + " were announced at line " + std::to_string(h.size_line));
+  return entries;
+}
 
-  if (coordinate) {
-    std::vector<const MatrixEntry*> order(entries.size());
-    for (std::size_t k = 0; k < entries.size(); ++k) order[k] = &entries[k];
-    std::sort(order.begin(), order.end(), [](const MatrixEntry* a, const MatrixEntry* b) {
-      return a->col != b->col ? a->col < b->col : a->row < b->row;
-    });
-    for (std::size_t k = 1; k < order.size(); ++k)
-      if (order[k]->row == order[k - 1]->row && order[k]->col == order[k - 1]->col)
-        throw InputError(path, "line " + std::to_string(order[k]->line),
-                         "duplicate entry (" + std::to_string(order[k]->row + 1) + ", " +
-                             std::to_string(order[k]->col + 1) + "), first given at line " +
-                             std::to_string(order[k - 1]->line) + "; expected each entry once");
-  }
+// Throws on the first coordinate (row, col) given twice, naming both lines.
+void rejectDuplicates(const std::string& path, const std::vector<MatrixEntry>& entries) {
+  std::vector<const MatrixEntry*> order(entries.size());
+  for (std::size_t k = 0; k < entries.size(); ++k) order[k] = &entries[k];
+  std::sort(order.begin(), order.end(), [](const MatrixEntry* a, const MatrixEntry* b) {
+    return a->col != b->col ? a->col < b->col : a->row < b->row;
+  });
+  for (std::size_t k = 1; k < order.size(); ++k)
+    if (order[k]->row == order[k - 1]->row && order[k]->col == order[k - 1]->col)
+      throw InputError(path, "line " + std::to_string(order[k]->line),
+                       "duplicate entry (" + std::to_string(order[k]->row + 1) + ", " +
+                           std::to_string(order[k]->col + 1) + "), first given at line " +
+                           std::to_string(order[k - 1]->line) + "; expected each entry once");
+}
 
+// The sparse matrix of the nonzero entries; a symmetric file's lower triangle is mirrored.
+Eigen::SparseMatrix<double> toSparse(const MatrixHeader& h, const std::vector<MatrixEntry>& entries) {
   std::vector<Eigen::Triplet<double>> trip;
-  trip.reserve(entries.size() * (symmetric ? 2 : 1));
+  trip.reserve(entries.size() * (h.symmetric ? 2 : 1));
   for (const MatrixEntry& e : entries) {
     if (e.value == 0) continue;
     trip.emplace_back(static_cast<int>(e.row), static_cast<int>(e.col), e.value);
-    if (symmetric && e.row != e.col)
+    if (h.symmetric && e.row != e.col)
       trip.emplace_back(static_cast<int>(e.col), static_cast<int>(e.row), e.value);
   }
-  Eigen::SparseMatrix<double> A(static_cast<int>(rows), static_cast<int>(cols));
+  Eigen::SparseMatrix<double> A(static_cast<int>(h.rows), static_cast<int>(h.cols));
   A.setFromTriplets(trip.begin(), trip.end());
   A.makeCompressed();
   return A;
+}
+
+}  // namespace
+
+Eigen::SparseMatrix<double> readMatrixMarket(const std::string& path) {
+  LineReader r(path);
+  MatrixHeader h;
+  readBanner(r, h);
+  readSizeLine(r, h);
+  const std::vector<MatrixEntry> entries = readEntries(r, h);
+  if (h.coordinate) rejectDuplicates(path, entries);
+  return toSparse(h, entries);
 }
 
 void writeMatrixMarket(const std::string& path, const Eigen::SparseMatrix<double>& matrix) {

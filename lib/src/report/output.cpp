@@ -48,7 +48,7 @@ void checkFinite(const RunResult& r) {
             ", expected a finite value; no history written");
 }
 
-void requireFinite(double x, const std::string& what) {
+void requireFiniteSummaryField(double x, const std::string& what) {
   if (!std::isfinite(x))
     throw std::invalid_argument("summary field " + what + ": found " + num(x, 12) +
                                 ", expected a finite value; no summary written");
@@ -156,8 +156,8 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
   j["history"] = r.ok ? "history.csv" : "history.incomplete.csv";
   j["rows"] = env.rows;
   if (env.rows > 0) {
-    requireFinite(env.t_first, "t_first");
-    requireFinite(env.t_last, "t_last");
+    requireFiniteSummaryField(env.t_first, "t_first");
+    requireFiniteSummaryField(env.t_last, "t_last");
     j["t_first [s]"] = env.t_first;
     j["t_last [s]"] = env.t_last;
   }
@@ -167,44 +167,44 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
   j["evaluations"] = r.stats.evaluations;
   j["factorizations"] = r.stats.factorizations;
   if (r.stats.iterations > 0) j["iterations"] = r.stats.iterations;  // collocation only
-  requireFinite(r.wall_seconds, "wall_seconds");
-  requireFinite(r.build_seconds, "build_seconds");
+  requireFiniteSummaryField(r.wall_seconds, "wall_seconds");
+  requireFiniteSummaryField(r.build_seconds, "build_seconds");
   j["wall_seconds"] = r.wall_seconds;
   j["build_seconds"] = r.build_seconds;
   j["build_peak_rss_mb"] = r.build_peak_rss / 1e6;
   j["terms"] = r.terms.names();
   json maxima = json::object();
   for (const ColumnEnvelope& m : env.columns) {
-    requireFinite(m.abs_max, "maxima." + m.column);
-    requireFinite(m.max, "maxima." + m.column);
-    requireFinite(m.min, "maxima." + m.column);
+    requireFiniteSummaryField(m.abs_max, "maxima." + m.column);
+    requireFiniteSummaryField(m.max, "maxima." + m.column);
+    requireFiniteSummaryField(m.min, "maxima." + m.column);
     maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t_abs}, {"max", m.max}, {"t_max [s]", m.t_max},
                         {"min", m.min}, {"t_min [s]", m.t_min}};
   }
   j["maxima"] = maxima;
-  requireFinite(r.max_velocity_jump, "velocity_jumps.max_norm");
-  requireFinite(r.work_jumps, "velocity_jumps.work");
-  requireFinite(r.jump_dissipation, "velocity_jumps.dissipated");
+  requireFiniteSummaryField(r.max_velocity_jump, "velocity_jumps.max_norm");
+  requireFiniteSummaryField(r.work_jumps, "velocity_jumps.work");
+  requireFiniteSummaryField(r.jump_dissipation, "velocity_jumps.dissipated");
   // W_jumps: the kinetic energy the plastic velocity updates added (<= 0: removed) [J].
   j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"updates_applied", r.velocity_updates}, {"max_norm", r.max_velocity_jump}, {"work [J]", r.work_jumps}, {"dissipated [J]", r.jump_dissipation}};
   // The first tensile normal contact force (lift-off), on the power grid (simulation.hpp, LiftOff).
   json lift = {{"checked", r.lift_off.checked}, {"detected", r.lift_off.detected}};
   if (r.lift_off.checked) {
-    requireFinite(r.lift_off.min_normal, "lift_off.min_normal_force");
+    requireFiniteSummaryField(r.lift_off.min_normal, "lift_off.min_normal_force");
     lift["min_normal_force [N]"] = r.lift_off.min_normal;
   }
   if (r.lift_off.detected) {
-    requireFinite(r.lift_off.t, "lift_off.t");
-    requireFinite(r.lift_off.s, "lift_off.s");
+    requireFiniteSummaryField(r.lift_off.t, "lift_off.t");
+    requireFiniteSummaryField(r.lift_off.s, "lift_off.s");
     lift["wheel"] = r.lift_off.wheel;
     lift["t [s]"] = r.lift_off.t;
     lift["s [m]"] = r.lift_off.s;
     lift["on_structure"] = r.lift_off.on_structure;
   }
   j["lift_off"] = lift;
-  requireFinite(r.energy_balance_max, "energy_balance_max");
-  requireFinite(r.energy_scale, "energy_scale");
-  requireFinite(r.vibration_energy_max, "vibration_energy_max");
+  requireFiniteSummaryField(r.energy_balance_max, "energy_balance_max");
+  requireFiniteSummaryField(r.energy_scale, "energy_scale");
+  requireFiniteSummaryField(r.vibration_energy_max, "vibration_energy_max");
   j["energy_balance_max"] = r.energy_balance_max;
   j["energy_scale [J]"] = r.energy_scale;
   j["vibration_energy_max [J]"] = r.vibration_energy_max;
@@ -213,7 +213,7 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
   j["notes"] = notes;
   json info = json::object();
   for (const auto& [k, v] : extra.numbers) {
-    requireFinite(v, "scene_info." + k);
+    requireFiniteSummaryField(v, "scene_info." + k);
     info[k] = v;
   }
   for (const auto& [k, v] : extra.texts) info[k] = v;
@@ -242,6 +242,87 @@ bool gnuplotAvailable() {
   return std::system("command -v gnuplot >/dev/null 2>&1") == 0;
 }
 
+namespace {
+
+/// The columns of a history CSV (its header line), for the plot script's column numbers.
+class HistoryColumns {
+ public:
+  HistoryColumns(std::istream& in, const fs::path& csv) : csv_(csv) {
+    std::string header;
+    if (!in || !std::getline(in, header)) throw std::runtime_error(csv.string() + ": cannot read the header");
+    std::stringstream ss(header);
+    std::string item;
+    while (std::getline(ss, item, ',')) names_.push_back(item);
+  }
+  /// The 1-based (gnuplot) column of `name`.
+  int index(const std::string& name) const {
+    for (std::size_t i = 0; i < names_.size(); ++i)
+      if (names_[i] == name) return static_cast<int>(i) + 1;
+    throw std::runtime_error(csv_.string() + ": no column \"" + name + "\" in the header");
+  }
+
+ private:
+  fs::path csv_;
+  std::vector<std::string> names_;
+};
+
+/// Whether column `ti` (0-based) of a data line of `in` is non-zero: tau moves.
+bool columnMoves(std::istream& in, int ti) {
+  std::string line;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string item;
+    for (int i = 0; i <= ti && std::getline(ss, item, ','); ++i)
+      if (i == ti && std::strtod(item.c_str(), nullptr) != 0) return true;
+  }
+  return false;
+}
+
+// One panel per unit: a rotation, a velocity or an acceleration on a "displacement [m]" axis
+// would read as metres. Probe columns end in " [unit]" (run_setup.cpp, probeUnit).
+const std::vector<std::pair<std::string, std::string>>& plotUnits() {
+  static const std::vector<std::pair<std::string, std::string>> units = {
+      {"[m]", "displacement [m]"},          {"[rad]", "rotation [rad]"},
+      {"[m/s]", "velocity [m/s]"},          {"[rad/s]", "angular velocity [rad/s]"},
+      {"[m/s^2]", "acceleration [m/s^2]"}, {"[rad/s^2]", "angular acceleration [rad/s^2]"}};
+  return units;
+}
+
+/// The probe columns by unit (plotUnits order); a column without a known unit goes with the
+/// displacements.
+std::vector<std::vector<std::string>> groupByUnit(const std::vector<std::string>& probe_columns) {
+  const auto& units = plotUnits();
+  std::vector<std::vector<std::string>> groups(units.size());
+  for (const std::string& c : probe_columns) {
+    std::size_t g = 0;
+    for (std::size_t u = 0; u < units.size(); ++u) {
+      const std::string& tail = units[u].first;
+      if (c.size() >= tail.size() && c.compare(c.size() - tail.size(), tail.size(), tail) == 0) g = u;
+    }
+    groups[g].push_back(c);
+  }
+  return groups;
+}
+
+/// Runs `dir`/plot.gp, which writes plot.png.tmp, and renames that to plot.png.
+std::string runPlotScript(const std::string& dir, const fs::path& script) {
+  const std::string cmd = "cd " + shellQuote(dir) + " && gnuplot plot.gp 2>plot.log";
+  if (std::system(cmd.c_str()) != 0) {
+    std::error_code ec;
+    fs::remove(fs::path(dir) / "plot.png.tmp", ec);
+    throw std::runtime_error("plot: gnuplot failed on " + script.string() + " (see " +
+                             (fs::path(dir) / "plot.log").string() + ")");
+  }
+  const fs::path png = fs::path(dir) / "plot.png";
+  std::error_code ec;
+  fs::rename(fs::path(dir) / "plot.png.tmp", png, ec);
+  if (ec) throw std::runtime_error(png.string() + ": gnuplot wrote no image (" + ec.message() + ")");
+  fs::remove(fs::path(dir) / "plot.log", ec);
+  return png.string();
+}
+
+}  // namespace
+
 std::string writePlot(const std::string& dir, const std::string& history_file,
                       const std::vector<std::string>& probe_columns,
                       const std::vector<std::string>& force_columns, const std::string& title) {
@@ -250,47 +331,12 @@ std::string writePlot(const std::string& dir, const std::string& history_file,
   if (!gnuplotAvailable()) throw std::runtime_error("plot: gnuplot is not on PATH");
   const fs::path csv = fs::path(dir) / history_file;
   std::ifstream in(csv);
-  std::string header;
-  if (!in || !std::getline(in, header)) throw std::runtime_error(csv.string() + ": cannot read the header");
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(header);
-    std::string item;
-    while (std::getline(ss, item, ',')) names.push_back(item);
-  }
-  auto index = [&](const std::string& name) {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == name) return static_cast<int>(i) + 1;  // gnuplot columns are 1-based
-    throw std::runtime_error(csv.string() + ": no column \"" + name + "\" in the header");
-  };
+  const HistoryColumns columns(in, csv);
   // x axis: tau when it moves, else t.
-  bool tau_moves = false;
-  {
-    const int ti = index("tau [-]") - 1;
-    std::string line;
-    while (!tau_moves && std::getline(in, line)) {
-      std::stringstream ss(line);
-      std::string item;
-      for (int i = 0; i <= ti && std::getline(ss, item, ','); ++i)
-        if (i == ti && std::strtod(item.c_str(), nullptr) != 0) tau_moves = true;
-    }
-  }
-  const int x = tau_moves ? index("tau [-]") : index("t [s]");
-  // One panel per unit: a rotation, a velocity or an acceleration on a "displacement [m]" axis
-  // would read as metres. Probe columns end in " [unit]" (run_setup.cpp, probeUnit).
-  const std::vector<std::pair<std::string, std::string>> units = {
-      {"[m]", "displacement [m]"},          {"[rad]", "rotation [rad]"},
-      {"[m/s]", "velocity [m/s]"},          {"[rad/s]", "angular velocity [rad/s]"},
-      {"[m/s^2]", "acceleration [m/s^2]"}, {"[rad/s^2]", "angular acceleration [rad/s^2]"}};
-  std::vector<std::vector<std::string>> groups(units.size());
-  for (const std::string& c : probe_columns) {
-    std::size_t g = 0;  // a column without a known unit goes with the displacements
-    for (std::size_t u = 0; u < units.size(); ++u) {
-      const std::string& tail = units[u].first;
-      if (c.size() >= tail.size() && c.compare(c.size() - tail.size(), tail.size(), tail) == 0) g = u;
-    }
-    groups[g].push_back(c);
-  }
+  const bool tau_moves = columnMoves(in, columns.index("tau [-]") - 1);
+  const int x = tau_moves ? columns.index("tau [-]") : columns.index("t [s]");
+  const auto& units = plotUnits();
+  const std::vector<std::vector<std::string>> groups = groupByUnit(probe_columns);
   int panels = force_columns.empty() ? 0 : 1;
   for (const auto& g : groups) panels += g.empty() ? 0 : 1;
   std::ostringstream gp;
@@ -308,7 +354,7 @@ std::string writePlot(const std::string& dir, const std::string& history_file,
        << "plot ";
     for (std::size_t i = 0; i < cols.size(); ++i)
       gp << (i ? ", \\\n     " : "") << detail::gnuplotQuote(history_file) << " every ::1 using " << x << ":"
-         << index(cols[i]) << " with lines lw 2 title " << detail::gnuplotQuote(cols[i]);
+         << columns.index(cols[i]) << " with lines lw 2 title " << detail::gnuplotQuote(cols[i]);
     gp << "\n";
   };
   for (std::size_t u = 0; u < units.size(); ++u) panel(groups[u], units[u].second);
@@ -317,19 +363,7 @@ std::string writePlot(const std::string& dir, const std::string& history_file,
   gp << "set output\n";
   const fs::path script = fs::path(dir) / "plot.gp";
   writeFileAtomic(script.string(), gp.str());
-  const std::string cmd = "cd " + shellQuote(dir) + " && gnuplot plot.gp 2>plot.log";
-  if (std::system(cmd.c_str()) != 0) {
-    std::error_code ec;
-    fs::remove(fs::path(dir) / "plot.png.tmp", ec);
-    throw std::runtime_error("plot: gnuplot failed on " + script.string() + " (see " +
-                             (fs::path(dir) / "plot.log").string() + ")");
-  }
-  const fs::path png = fs::path(dir) / "plot.png";
-  std::error_code ec;
-  fs::rename(fs::path(dir) / "plot.png.tmp", png, ec);
-  if (ec) throw std::runtime_error(png.string() + ": gnuplot wrote no image (" + ec.message() + ")");
-  fs::remove(fs::path(dir) / "plot.log", ec);
-  return png.string();
+  return runPlotScript(dir, script);
 }
 
 }  // namespace flextrack

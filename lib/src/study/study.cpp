@@ -233,14 +233,9 @@ std::string setKey(ojson& doc, const std::string& key, const ojson& value, bool 
   return "";
 }
 
-}  // namespace
-
-Study parseStudy(const std::string& text, const std::string& path) {
-  const ojson doc = parseJson(text, path);
-  if (!doc.is_object()) throw InputError(path, "", "expected a JSON object at the top level");
-  requireKeys(doc, path, "", {"description", "scene", "axes", "combine", "keep_histories", "plots"});
-  Study st;
-  st.path = path;
+/// The base scene: "scene" is a file path (relative to the study) or an inline scene object.
+/// Sets st.scene_path and st.scene_text.
+ojson readBaseScene(const ojson& doc, const std::string& path, Study& st) {
   ojson scene;
   const auto sc = doc.find("scene");
   if (sc == doc.end()) throw InputError(path, "scene", "missing, expected a scene file path or an inline scene");
@@ -258,7 +253,11 @@ Study parseStudy(const std::string& text, const std::string& path) {
     throw InputError(path, "scene", "found " + sc->dump() + ", expected a scene file path or an inline scene object");
   }
   if (!scene.is_object()) throw InputError(st.scene_path, "", "expected a scene object at the top level");
+  return scene;
+}
 
+/// "axes": each a distinct key whose path fits the base scene.
+void readAxes(const ojson& doc, const std::string& path, const ojson& scene, Study& st) {
   const auto ax = doc.find("axes");
   if (ax == doc.end() || !ax->is_array() || ax->empty())
     throw InputError(path, "axes", "missing or empty, expected a list of axes [{\"key\", \"values\"}, ...]");
@@ -272,6 +271,11 @@ Study parseStudy(const std::string& text, const std::string& path) {
     if (!why.empty()) throw InputError(path, a.where + ".key", "\"" + a.key + "\": " + why);
     st.axes.push_back(std::move(a));
   }
+}
+
+/// "combine" (zipped axes of equal lengths, or a grid of at most kMaxCases cases),
+/// "keep_histories" and "plots".
+void readStudyOptions(const ojson& doc, const std::string& path, Study& st) {
   if (auto c = doc.find("combine"); c != doc.end()) {
     if (!c->is_string() || (*c != "grid" && *c != "zip"))
       throw InputError(path, "combine", "found " + c->dump() + ", expected \"grid\" or \"zip\"");
@@ -297,7 +301,11 @@ Study parseStudy(const std::string& text, const std::string& path) {
     for (std::size_t i = 0; i < p->size(); ++i)
       st.plots.push_back(readPlot((*p)[i], path, "plots[" + std::to_string(i) + "]"));
   }
+}
 
+/// The study in a canonical form (study.json of a sweep directory): what makes two studies
+/// the same study.
+std::string canonicalStudy(const Study& st, const ojson& scene) {
   ojson canon = ojson::object();
   canon["scene"] = scene;
   // The scene's path as an absolute path without symbolic links: the same study started as
@@ -324,7 +332,21 @@ Study parseStudy(const std::string& text, const std::string& path) {
     if (!p.limit_label.empty()) o["limit_label"] = p.limit_label;
     canon["plots"].push_back(o);
   }
-  st.canonical = canon.dump(2) + "\n";
+  return canon.dump(2) + "\n";
+}
+
+}  // namespace
+
+Study parseStudy(const std::string& text, const std::string& path) {
+  const ojson doc = parseJson(text, path);
+  if (!doc.is_object()) throw InputError(path, "", "expected a JSON object at the top level");
+  requireKeys(doc, path, "", {"description", "scene", "axes", "combine", "keep_histories", "plots"});
+  Study st;
+  st.path = path;
+  const ojson scene = readBaseScene(doc, path, st);
+  readAxes(doc, path, scene, st);
+  readStudyOptions(doc, path, st);
+  st.canonical = canonicalStudy(st, scene);
   st.structures = std::make_shared<StructureCache>();
   return st;
 }

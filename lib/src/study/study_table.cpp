@@ -138,6 +138,78 @@ std::string plotColumn(const Study& st, const std::vector<RowData>& rows, const 
   return png.string();
 }
 
+/// The rows of DIR/cases/NNNN/row.json and their columns in the order they first appear
+/// (status and message are appended last).
+struct SweepRows {
+  std::vector<RowData> rows;
+  std::vector<std::string> header;
+  std::map<std::string, bool> seen;
+};
+
+/// Reads the row in `f` into `r` and its new columns into `all`; false when the case has no row yet.
+bool readRow(const fs::path& f, RowData& r, TableOutcome& out, SweepRows& all) {
+  std::ifstream in(f);
+  if (!in) return false;
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(f.string(), "", std::string("malformed row: ") + e.what() +
+                                         " (the sweep with --resume runs the case again)");
+  }
+  r.present = true;
+  r.ok = j.value("status", "") == "ok";
+  if (!r.ok) ++out.failed;
+  const auto cols = j.at("columns").get<std::vector<std::string>>();
+  const auto cells = j.at("cells").get<std::vector<std::string>>();
+  for (std::size_t c = 0; c < cols.size() && c < cells.size(); ++c) {
+    r.cells[cols[c]] = cells[c];
+    if (!all.seen[cols[c]]) {
+      all.seen[cols[c]] = true;
+      if (cols[c] != "status" && cols[c] != "message") all.header.push_back(cols[c]);
+    }
+  }
+  if (j.contains("probe_columns")) r.probe_columns = j["probe_columns"].get<std::vector<std::string>>();
+  return true;
+}
+
+/// cases.csv: the header, then one line per case, an empty cell where a case lacks a column.
+std::string casesCsv(const SweepRows& all) {
+  std::ostringstream os;
+  for (std::size_t c = 0; c < all.header.size(); ++c) os << (c ? "," : "") << csvField(all.header[c]);
+  os << "\n";
+  for (const RowData& r : all.rows) {
+    for (std::size_t c = 0; c < all.header.size(); ++c) {
+      const auto it = r.cells.find(all.header[c]);
+      os << (c ? "," : "") << (it == r.cells.end() ? "" : csvField(it->second));
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+/// The plots to draw: every probe's peak |value| and its DAF, then the study's own.
+std::vector<StudyPlot> wantedPlots(const Study& st, const SweepRows& all) {
+  std::vector<StudyPlot> wanted;
+  std::vector<std::string> probes;
+  for (const RowData& r : all.rows)
+    for (const std::string& p : r.probe_columns)
+      if (std::find(probes.begin(), probes.end(), p) == probes.end()) probes.push_back(p);
+  for (const std::string& p : probes) {
+    wanted.push_back({p + " peak", false, 0, ""});
+    const std::string label = p.substr(0, p.find(" ["));
+    if (all.seen.count(label + kDafSuffix)) wanted.push_back({label + kDafSuffix, false, 0, ""});
+  }
+  // A study plot of a column that a default plot shows replaces it (the same curves with the
+  // study's limit line): one file per column, not the default drawn and then overwritten.
+  for (const StudyPlot& p : st.plots) {
+    wanted.erase(std::remove_if(wanted.begin(), wanted.end(), [&](const StudyPlot& w) { return w.column == p.column; }),
+                 wanted.end());
+    wanted.push_back(p);
+  }
+  return wanted;
+}
+
 }  // namespace
 
 TableOutcome writeSweepTable(const Study& st, const std::string& dir, bool plots) {
@@ -153,82 +225,27 @@ TableOutcome writeSweepTable(const Study& st, const std::string& dir, bool plots
   for (std::size_t m = out.cases > 0 ? out.cases - 1 : 0; m >= 10; m /= 10) ++digits;
   names.width = std::max<std::size_t>(4, digits);
 
-  std::vector<RowData> rows(out.cases);
-  std::vector<std::string> header;
-  std::map<std::string, bool> seen;
-  for (std::size_t i = 0; i < out.cases; ++i) {
-    const fs::path f = root / "cases" / caseDirName(names, i) / "row.json";
-    std::ifstream in(f);
-    if (!in) {
+  SweepRows all;
+  all.rows.resize(out.cases);
+  for (std::size_t i = 0; i < out.cases; ++i)
+    if (!readRow(root / "cases" / caseDirName(names, i) / "row.json", all.rows[i], out, all))
       out.missing.push_back(i);
-      continue;
-    }
-    json j;
-    try {
-      j = json::parse(in);
-    } catch (const json::exception& e) {
-      throw InputError(f.string(), "", std::string("malformed row: ") + e.what() +
-                                           " (the sweep with --resume runs the case again)");
-    }
-    RowData& r = rows[i];
-    r.present = true;
-    r.ok = j.value("status", "") == "ok";
-    if (!r.ok) ++out.failed;
-    const auto cols = j.at("columns").get<std::vector<std::string>>();
-    const auto cells = j.at("cells").get<std::vector<std::string>>();
-    for (std::size_t c = 0; c < cols.size() && c < cells.size(); ++c) {
-      r.cells[cols[c]] = cells[c];
-      if (!seen[cols[c]]) {
-        seen[cols[c]] = true;
-        if (cols[c] != "status" && cols[c] != "message") header.push_back(cols[c]);
-      }
-    }
-    if (j.contains("probe_columns")) r.probe_columns = j["probe_columns"].get<std::vector<std::string>>();
-  }
   if (!out.missing.empty()) return out;  // nothing that looks complete
-  header.push_back("status");
-  header.push_back("message");
-  std::ostringstream os;
-  for (std::size_t c = 0; c < header.size(); ++c) os << (c ? "," : "") << csvField(header[c]);
-  os << "\n";
-  for (const RowData& r : rows) {
-    for (std::size_t c = 0; c < header.size(); ++c) {
-      const auto it = r.cells.find(header[c]);
-      os << (c ? "," : "") << (it == r.cells.end() ? "" : csvField(it->second));
-    }
-    os << "\n";
-  }
+  all.header.push_back("status");
+  all.header.push_back("message");
   out.table = (root / "cases.csv").string();
-  writeFileAtomic(out.table, os.str());
+  writeFileAtomic(out.table, casesCsv(all));
 
   if (!plots) return out;
   if (!gnuplotAvailable()) {
     out.notes.push_back("gnuplot is not on PATH: no plots");
     return out;
   }
-  // Default plots: every probe's peak |value| and its DAF, then the study's own.
-  std::vector<StudyPlot> wanted;
-  std::vector<std::string> probes;
-  for (const RowData& r : rows)
-    for (const std::string& p : r.probe_columns)
-      if (std::find(probes.begin(), probes.end(), p) == probes.end()) probes.push_back(p);
-  for (const std::string& p : probes) {
-    wanted.push_back({p + " peak", false, 0, ""});
-    const std::string label = p.substr(0, p.find(" ["));
-    if (seen.count(label + kDafSuffix)) wanted.push_back({label + kDafSuffix, false, 0, ""});
-  }
-  // A study plot of a column that a default plot shows replaces it (the same curves with the
-  // study's limit line): one file per column, not the default drawn and then overwritten.
-  for (const StudyPlot& p : st.plots) {
-    wanted.erase(std::remove_if(wanted.begin(), wanted.end(), [&](const StudyPlot& w) { return w.column == p.column; }),
-                 wanted.end());
-    wanted.push_back(p);
-  }
   const fs::path pdir = root / "plots";
   fs::create_directories(pdir);
-  for (const StudyPlot& p : wanted) {
+  for (const StudyPlot& p : wantedPlots(st, all)) {
     std::string why;
-    const std::string png = plotColumn(st, rows, p, pdir, why);
+    const std::string png = plotColumn(st, all.rows, p, pdir, why);
     if (!png.empty()) out.plots.push_back(png);
     else out.notes.push_back(why);
   }
