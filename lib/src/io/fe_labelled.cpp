@@ -118,10 +118,18 @@ const char* componentName(int c) {
   return c >= 0 && c < 6 ? names[c] : "?";
 }
 
+}  // namespace flextrack::detail
+
+namespace flextrack {
+
 int LabelledModel::nodeIndex(long long label) const {
   const auto it = std::lower_bound(node_labels.begin(), node_labels.end(), label);
   return it != node_labels.end() && *it == label ? static_cast<int>(it - node_labels.begin()) : -1;
 }
+
+}  // namespace flextrack
+
+namespace flextrack::detail {
 
 namespace {
 
@@ -182,12 +190,11 @@ std::vector<int> basicComponents(long long label, unsigned present, const NodeCo
   return out;
 }
 
-}  // namespace
-
-LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledMatrix& M, const NodeTable& nodes,
-                               const std::string& nodes_source) {
-  // The DOFs of the files: every (node, component) either matrix names, ascending (sorted
-  // and made unique, then checked once each; on a fault, the first entry naming it).
+// The DOFs of the files: every (node, component) either matrix names, ascending (sorted
+// and made unique, then checked once each; on a fault, the first entry naming it). The
+// indices are 0 here and numbered by the caller.
+std::map<DofLabel, int> fileDofs(int dim, const LabelledMatrix& K, const LabelledMatrix& M, const NodeTable& nodes,
+                                 const std::string& nodes_source) {
   std::vector<DofLabel> all;
   all.reserve(2 * (K.entries.size() + M.entries.size()));
   for (const LabelledMatrix* A : {&K, &M})
@@ -215,18 +222,27 @@ LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledM
   std::map<DofLabel, int> file_index;
   for (const DofLabel& d : all) file_index.emplace_hint(file_index.end(), d, 0);
   if (file_index.empty()) throw InputError(K.file, "", K.name + " has no entries; expected a stiffness matrix");
-  // The model's DOFs, in the basic system (the same as the files' unless a node has a frame).
+  return file_index;
+}
+
+// The model's DOFs, in the basic system (the same as the files' unless a node has a frame),
+// with index 0; `terms` receives the frame terms of u_file = T u_basic.
+std::map<DofLabel, int> basicDofs(const std::map<DofLabel, int>& file_index, const NodeTable& nodes, int dim,
+                                  std::vector<FrameTerm>& terms) {
   std::map<DofLabel, int> index;
-  std::vector<FrameTerm> terms;
   for (auto it = file_index.begin(); it != file_index.end();) {
     const long long label = it->first.node;
     unsigned present = 0;
     for (; it != file_index.end() && it->first.node == label; ++it) present |= 1u << it->first.component;
     for (int c : basicComponents(label, present, nodes.at(label), dim, terms)) index.emplace(DofLabel{label, c}, 0);
   }
-  LabelledModel lm;
+  return index;
+}
+
+// The model's nodes (the labels of `index`, ascending, with their coordinates) and its DOF
+// table; numbers `index` 0..n-1 in (label, component) order.
+void placeNodes(LabelledModel& lm, std::map<DofLabel, int>& index, const NodeTable& nodes, int dim) {
   FeModel& m = lm.model;
-  m.dim = dim;
   for (const auto& [d, i] : index)
     if (lm.node_labels.empty() || lm.node_labels.back() != d.node) lm.node_labels.push_back(d.node);
   const int nn = static_cast<int>(lm.node_labels.size());
@@ -245,30 +261,33 @@ LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledM
     i = next++;
     m.dof(lm.nodeIndex(d.node), d.component) = i;
   }
-  next = 0;
-  for (auto& [d, i] : file_index) i = next++;
-  m.K = assemble(K, file_index);
-  m.M = assemble(M, file_index);
-  if (!terms.empty()) {
-    // u_file = T u: per node, its frame's axes (identity for the nodes without one); then
-    // K = T^T K_file T, M the same, made exactly symmetric (the two triangles of the product
-    // differ by the order of the sums: round-off).
-    std::vector<Eigen::Triplet<double>> t;
-    for (const FrameTerm& f : terms) t.emplace_back(file_index.at(f.file), index.at(f.basic), f.value);
-    for (const auto& [d, i] : file_index)
-      if (nodes.at(d.node).frame == 0) t.emplace_back(i, index.at(d), 1.0);
-    lm.to_file.resize(static_cast<Eigen::Index>(file_index.size()), static_cast<Eigen::Index>(index.size()));
-    lm.to_file.setFromTriplets(t.begin(), t.end());
-    for (Eigen::SparseMatrix<double>* A : {&m.K, &m.M}) {
-      const Eigen::SparseMatrix<double> B = lm.to_file.transpose() * (*A) * lm.to_file;
-      *A = 0.5 * (B + Eigen::SparseMatrix<double>(B.transpose()));
-      A->prune([](Eigen::Index, Eigen::Index, double v) { return v != 0; });
-      A->makeCompressed();
-    }
-    lm.file_dofs = std::move(file_index);
+}
+
+// u_file = T u: per node, its frame's axes (identity for the nodes without one); then
+// K = T^T K_file T, M the same, made exactly symmetric (the two triangles of the product
+// differ by the order of the sums: round-off).
+void rotateToBasic(LabelledModel& lm, std::map<DofLabel, int>& file_index, const std::map<DofLabel, int>& index,
+                   const std::vector<FrameTerm>& terms, const NodeTable& nodes) {
+  FeModel& m = lm.model;
+  std::vector<Eigen::Triplet<double>> t;
+  for (const FrameTerm& f : terms) t.emplace_back(file_index.at(f.file), index.at(f.basic), f.value);
+  for (const auto& [d, i] : file_index)
+    if (nodes.at(d.node).frame == 0) t.emplace_back(i, index.at(d), 1.0);
+  lm.to_file.resize(static_cast<Eigen::Index>(file_index.size()), static_cast<Eigen::Index>(index.size()));
+  lm.to_file.setFromTriplets(t.begin(), t.end());
+  for (Eigen::SparseMatrix<double>* A : {&m.K, &m.M}) {
+    const Eigen::SparseMatrix<double> B = lm.to_file.transpose() * (*A) * lm.to_file;
+    *A = 0.5 * (B + Eigen::SparseMatrix<double>(B.transpose()));
+    A->prune([](Eigen::Index, Eigen::Index, double v) { return v != 0; });
+    A->makeCompressed();
   }
-  // A DOF without mass (a lumped mass matrix without rotary inertia, NASTRAN's default
-  // COUPMASS) makes M singular; name it before the factorisation's pivot does (by index).
+  lm.file_dofs = std::move(file_index);
+}
+
+// A DOF without mass (a lumped mass matrix without rotary inertia, NASTRAN's default
+// COUPMASS) makes M singular; name it before the factorisation's pivot does (by index).
+void requireMassOnEveryDof(const FeModel& m, const std::map<DofLabel, int>& index, const LabelledMatrix& M,
+                           const NodeTable& nodes) {
   for (const auto& [d, i] : index)
     if (!(m.M.coeff(i, i) > 0))
       throw InputError(M.file, "",
@@ -276,6 +295,25 @@ LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledM
                            (nodes.at(d.node).frame ? " (rotated to the basic system)" : "") +
                            ": a DOF without mass; M must be positive definite (export a consistent mass, "
                            "e.g. NASTRAN PARAM,COUPMASS,1, or give rotations rotary inertia)");
+}
+
+}  // namespace
+
+LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledMatrix& M, const NodeTable& nodes,
+                               const std::string& nodes_source) {
+  std::map<DofLabel, int> file_index = fileDofs(dim, K, M, nodes, nodes_source);
+  std::vector<FrameTerm> terms;
+  std::map<DofLabel, int> index = basicDofs(file_index, nodes, dim, terms);
+  LabelledModel lm;
+  FeModel& m = lm.model;
+  m.dim = dim;
+  placeNodes(lm, index, nodes, dim);
+  int next = 0;
+  for (auto& [d, i] : file_index) i = next++;
+  m.K = assemble(K, file_index);
+  m.M = assemble(M, file_index);
+  if (!terms.empty()) rotateToBasic(lm, file_index, index, terms, nodes);
+  requireMassOnEveryDof(m, index, M, nodes);
   // These readers build scene structures only: the structure's eigen-solve factorises K and
   // refuses one that is not positive semidefinite, so K + sigma M is not factorised here too
   // (readFeModel's factorise_stiffness; tests/factorisation_count_test.cpp).

@@ -170,8 +170,13 @@ void readNodes(const std::string& path, NodeTable& nodes) {
 
 }  // namespace
 
+}  // namespace flextrack::detail
+
+namespace flextrack {
+
 LabelledModel readAbaqusMatrices(const std::string& stiffness, const std::string& mass, const std::string& input,
                                  int dim) {
+  using namespace detail;  // the reader's helpers (fe_labelled.hpp and this file)
   const LabelledMatrix K = readMatrixInput(stiffness, "stiffness");
   const LabelledMatrix M = readMatrixInput(mass, "mass");
   NodeTable nodes;
@@ -179,4 +184,4 @@ LabelledModel readAbaqusMatrices(const std::string& stiffness, const std::string
   return assembleLabelled(dim, K, M, nodes, "the *NODE blocks of " + input);
 }
 
-}  // namespace flextrack::detail
+}  // namespace flextrack

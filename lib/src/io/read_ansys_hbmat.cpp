@@ -436,6 +436,10 @@ LabelledMatrix readHarwellBoeing(const std::string& path, const Mapping& m, cons
 
 void readAnsysNodes(const std::string& path, NodeTable& nodes);  // read_ansys_nodes.cpp
 
+}  // namespace flextrack::detail
+
+namespace flextrack {
+
 std::string hbmatMappingPath(const std::string& matrix) {
   const auto slash = matrix.find_last_of("/\\");
   const auto dot = matrix.find_last_of('.');
@@ -446,6 +450,7 @@ std::string hbmatMappingPath(const std::string& matrix) {
 LabelledModel readAnsysHbmat(const std::string& stiffness, const std::string& mass, const std::string& k_mapping,
                              const std::string& m_mapping, const std::string& input, int dim, int rhs_axis,
                              double rhs_gravity) {
+  using namespace detail;  // the reader's helpers (fe_labelled.hpp and this file)
   const Mapping mk = readMapping(k_mapping);
   const bool one_mapping = m_mapping == k_mapping;
   const Mapping mm = one_mapping ? mk : readMapping(m_mapping);
@@ -490,4 +495,4 @@ LabelledModel readAnsysHbmat(const std::string& stiffness, const std::string& ma
   return lm;
 }
 
-}  // namespace flextrack::detail
+}  // namespace flextrack

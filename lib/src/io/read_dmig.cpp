@@ -134,9 +134,14 @@ LabelledMatrix symmetric(const Dmig& d, const std::string& name, const std::stri
 
 }  // namespace
 
+}  // namespace flextrack::detail
+
+namespace flextrack {
+
 LabelledModel readNastranDmig(const std::string& punch, const std::vector<std::string>& grid_files,
                               const std::string& k_name, const std::string& m_name, const std::string& load_name,
                               int dim) {
+  using namespace detail;  // the reader's helpers (fe_labelled.hpp and this file)
   std::set<std::string> names{k_name, m_name};
   if (!load_name.empty()) names.insert(load_name);
   std::vector<std::vector<NastranCard>> grid_cards(1);
@@ -169,4 +174,4 @@ LabelledModel readNastranDmig(const std::string& punch, const std::vector<std::s
   return lm;
 }
 
-}  // namespace flextrack::detail
+}  // namespace flextrack
