@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/max_abs.hpp"
 #include "integrators/integrator_detail.hpp"
 
 namespace flextrack::detail {
@@ -28,8 +29,6 @@ constexpr double kStagnationFloor = 1e-11;
 // Kept factors are reused for a step within this relative difference of theirs: the iteration
 // matrix is then off by 2e-3 relative, which costs a contraction of about 2e-3 per iteration.
 constexpr double kSameStep = 1e-3;
-
-double maxAbs(const Eigen::MatrixXd& x) { return x.size() ? x.cwiseAbs().maxCoeff() : 0.0; }
 
 }  // namespace
 

@@ -1,6 +1,5 @@
 // makeIntegrator: option validation and dispatch; helpers shared by the integrators.
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -16,13 +15,6 @@
 namespace flextrack {
 
 namespace detail {
-
-std::string formatDouble(double x) {
-  // The shortest form that reads back to the same double (0.9, not 0.90000000000000002).
-  char buffer[32];
-  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return std::string(buffer, r.ptr);
-}
 
 void checkState(int n, const Eigen::VectorXd& d, const Eigen::VectorXd& v, const char* who) {
   const std::pair<const Eigen::VectorXd*, const char*> vectors[] = {{&d, "d"}, {&v, "v"}};
@@ -54,7 +46,7 @@ namespace {
 
 using detail::formatDouble;
 
-void require(bool ok, const char* field, double value, const char* expected) {
+void requireOption(bool ok, const char* field, double value, const char* expected) {
   if (!ok) {
     throw std::invalid_argument(std::string("makeIntegrator: IntegratorOptions::") + field + " = " +
                                 formatDouble(value) + ", expected " + expected);
@@ -80,10 +72,10 @@ void SecondOrderSystem::evaluateLowRank(double, LowRankForm&) {
 
 std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
   // dt is the step of the fixed-step methods and the first trial step of the adaptive ones.
-  require(std::isfinite(o.dt) && o.dt > 0, "dt", o.dt, "a finite step > 0 [s]");
+  requireOption(std::isfinite(o.dt) && o.dt > 0, "dt", o.dt, "a finite step > 0 [s]");
   switch (o.kind) {
     case IntegratorKind::GeneralizedAlpha: {
-      require(o.rho_inf >= 0 && o.rho_inf <= 1, "rho_inf", o.rho_inf, "a value in [0, 1]");
+      requireOption(o.rho_inf >= 0 && o.rho_inf <= 1, "rho_inf", o.rho_inf, "a value in [0, 1]");
       const detail::AlphaParameters p = detail::chungHulbertParameters(o.rho_inf);
       return std::make_unique<detail::GeneralizedAlphaIntegrator>(
           o.dt, p, o.alpha_acceleration_form,
@@ -95,8 +87,8 @@ std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
     case IntegratorKind::Newmark: {
       // gamma < 1/2 is negatively damped (unstable); gamma > 1 and beta > 1/2 are far outside
       // any use. beta = 0 (central difference, conditionally stable) is allowed.
-      require(o.gamma >= 0.5 && o.gamma <= 1, "gamma", o.gamma, "a value in [0.5, 1]");
-      require(o.beta >= 0 && o.beta <= 0.5, "beta", o.beta, "a value in [0, 0.5]");
+      requireOption(o.gamma >= 0.5 && o.gamma <= 1, "gamma", o.gamma, "a value in [0.5, 1]");
+      requireOption(o.beta >= 0 && o.beta <= 0.5, "beta", o.beta, "a value in [0, 0.5]");
       detail::AlphaParameters p;
       p.alpha_m = 0;
       p.alpha_f = 0;
@@ -110,9 +102,9 @@ std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
     case IntegratorKind::RungeKutta:
     case IntegratorKind::RungeKutta8:
     case IntegratorKind::Bdf: {
-      require(std::isfinite(o.rtol) && o.rtol > 0, "rtol", o.rtol, "a finite value > 0");
-      require(std::isfinite(o.atol) && o.atol > 0, "atol", o.atol, "a finite value > 0");
-      require(o.max_steps > 0, "max_steps", static_cast<double>(o.max_steps), "a count > 0");
+      requireOption(std::isfinite(o.rtol) && o.rtol > 0, "rtol", o.rtol, "a finite value > 0");
+      requireOption(std::isfinite(o.atol) && o.atol > 0, "atol", o.atol, "a finite value > 0");
+      requireOption(o.max_steps > 0, "max_steps", static_cast<double>(o.max_steps), "a count > 0");
       using Method = detail::GslIntegrator::Method;
       const Method method = o.kind == IntegratorKind::Bdf          ? Method::Msbdf
                             : o.kind == IntegratorKind::RungeKutta8 ? Method::Rk8pd
@@ -121,7 +113,7 @@ std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
     }
     case IntegratorKind::Gauss:
     case IntegratorKind::Radau: {
-      require(o.stages >= 1 && o.stages <= 5, "stages", o.stages, "a whole number in 1..5");
+      requireOption(o.stages >= 1 && o.stages <= 5, "stages", o.stages, "a whole number in 1..5");
       return std::make_unique<detail::CollocationIntegrator>(
           o.kind == IntegratorKind::Gauss ? detail::CollocationFamily::Gauss : detail::CollocationFamily::Radau,
           o.stages, o.dt, o.low_rank);

@@ -5,12 +5,10 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "common/format_double.hpp"
 #include "flextrack/integrators/integrator.hpp"
 
 namespace flextrack::detail {
-
-/// Shortest text that reads back to the same double ("%.17g").
-std::string formatDouble(double x);
 
 /// Check the initial (or reset) state against the system size and for finiteness.
 /// @param who the calling method, for the message ("GeneralizedAlphaIntegrator::initialize").

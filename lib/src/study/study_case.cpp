@@ -10,7 +10,7 @@
 #include "flextrack/report/output.hpp"
 #include "flextrack/report/run_report.hpp"
 #include "flextrack/study/study_sweep.hpp"
-#include "integrators/integrator_detail.hpp"  // detail::formatDouble: the shortest round-trip text, as summary.json
+#include "common/format_double.hpp"  // detail::formatDouble: the shortest round-trip text, as summary.json
 
 namespace flextrack {
 
