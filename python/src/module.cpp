@@ -110,7 +110,7 @@ void bindModel(py::module_& m) {
                                    p.model->vehicleReduction().lambda2.cwiseMax(0.0).cwiseSqrt());
                              },
                              "fixed-interface vehicle frequencies [rad/s] (wheels held)")
-      .def_property_readonly("omega1", [](const PyModel& p) { return firstFlexibleOmega(*p.model); },
+      .def_property_readonly("omega1", [](const PyModel& p) { return firstKeptFlexibleOmega(*p.model); },
                              "first flexible structure frequency [rad/s]")
       .def_property_readonly("nondimensional",
                              [](const PyModel& p) {
@@ -126,7 +126,7 @@ void bindModel(py::module_& m) {
            [](const PyModel& p) {
              return "<flextrack.ReducedModel " + p.scene.path + ": m1 = " + std::to_string(p.model->m1()) +
                     ", m2 = " + std::to_string(p.model->m2()) + ", omega_1 = " +
-                    std::to_string(firstFlexibleOmega(*p.model)) + " rad/s>";
+                    std::to_string(firstKeptFlexibleOmega(*p.model)) + " rad/s>";
            })
       .def(py::pickle(
           [](const PyModel& p) {

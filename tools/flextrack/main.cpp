@@ -112,7 +112,7 @@ std::string fmt(double x, int digits = 6) {
 
 void printScales(const Scene& scene, const ReducedModel& model) {
   const SceneScales& s = scene.scales;
-  const double w1 = firstFlexibleOmega(model);
+  const double w1 = firstKeptFlexibleOmega(model);
   std::cout << "  l = " << fmt(s.length) << " m, rho l = " << fmt(s.structure_mass) << " kg ("
             << s.structure_mass_source << "), omega_1 = " << fmt(w1) << " rad/s\n";
   if (s.length > 0 && w1 > 0 && s.speed != 0)

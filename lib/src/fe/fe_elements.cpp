@@ -19,7 +19,7 @@ namespace flextrack::detail {
 namespace {
 
 
-void requirePositive(double v, const std::string& what, const char* field) {
+void requirePositiveSection(double v, const std::string& what, const char* field) {
   if (!(v > 0) || !std::isfinite(v))
     throw std::invalid_argument(what + ": section." + field + " must be positive and finite, got " +
                                 num(v));
@@ -100,18 +100,18 @@ Eigen::Matrix3d localFrame(const Eigen::Vector3d& axis_unit) {
 }
 
 void checkSection(const BeamSection& s, int dim, bool bar, const std::string& what) {
-  requirePositive(s.E, what, "E");
-  requirePositive(s.A, what, "A");
-  requirePositive(s.rho, what, "rho");
+  requirePositiveSection(s.E, what, "E");
+  requirePositiveSection(s.A, what, "A");
+  requirePositiveSection(s.rho, what, "rho");
   if (!(s.added_mass_per_length >= 0) || !std::isfinite(s.added_mass_per_length))
     throw std::invalid_argument(what + ": section.added_mass_per_length must be >= 0 and finite, got " +
                                 num(s.added_mass_per_length));
   if (bar) return;
-  requirePositive(s.Iz, what, "Iz");
+  requirePositiveSection(s.Iz, what, "Iz");
   if (dim == 3) {
-    requirePositive(s.Iy, what, "Iy");
-    requirePositive(s.J, what, "J");
-    requirePositive(s.G, what, "G");
+    requirePositiveSection(s.Iy, what, "Iy");
+    requirePositiveSection(s.J, what, "J");
+    requirePositiveSection(s.G, what, "G");
   }
 }
 

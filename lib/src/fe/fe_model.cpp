@@ -16,7 +16,7 @@ namespace {
 
 using detail::num;
 
-std::string vec(const Eigen::Vector3d& v) {
+std::string pointText(const Eigen::Vector3d& v) {
   return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")";
 }
 
@@ -62,7 +62,7 @@ FeModel pointMasses(int dim, const Eigen::VectorXd& masses, const Eigen::MatrixX
     if (!positions.row(k).allFinite() || (dim == 2 && positions(k, 2) != 0))
       throw std::invalid_argument(std::string(where) + ": position " + std::to_string(k) +
                                   " must be finite (z = 0 in 2D), got " +
-                                  vec(positions.row(k).transpose()));
+                                  pointText(positions.row(k).transpose()));
   }
   FeModel model;
   model.dim = dim;
@@ -100,10 +100,10 @@ FeModel makeBeam(int dim, double length, int elements, const BeamSection& sectio
   if (!(dn > 0) || !std::isfinite(dn) || (dim == 2 && direction.z() != 0))
     throw std::invalid_argument(std::string("makeBeam: direction must be a non-zero finite vector") +
                                 (dim == 2 ? " with z = 0 (planar model)" : "") + ", got " +
-                                vec(direction));
+                                pointText(direction));
   if (!start.allFinite() || (dim == 2 && start.z() != 0))
     throw std::invalid_argument(std::string("makeBeam: start must be finite") +
-                                (dim == 2 ? " with z = 0 (planar model)" : "") + ", got " + vec(start));
+                                (dim == 2 ? " with z = 0 (planar model)" : "") + ", got " + pointText(start));
   const Eigen::Vector3d d = direction / dn;
 
   // Axis index for the pinned supports (a coordinate axis, see the header).
@@ -113,7 +113,7 @@ FeModel makeBeam(int dim, double length, int elements, const BeamSection& sectio
   if (ends == BeamEnds::PinnedPinned && axis < 0)
     throw std::invalid_argument(
         "makeBeam: PinnedPinned supports are global DOFs and need a beam parallel to a coordinate "
-        "axis, got direction " + vec(direction) +
+        "axis, got direction " + pointText(direction) +
         " (use FreeFree and applySupports, or rotate the model)");
 
   Eigen::MatrixX3d nodes(elements + 1, 3);
@@ -224,7 +224,7 @@ std::vector<int> translationalDofs(const FeModel& model, const std::vector<int>&
 Eigen::VectorXd gravityLoad(const FeModel& model, const Eigen::Vector3d& g) {
   if (!g.allFinite() || (model.dim == 2 && g.z() != 0))
     throw std::invalid_argument(std::string("gravityLoad: g must be finite") +
-                                (model.dim == 2 ? " with z = 0 (planar model)" : "") + ", got " + vec(g));
+                                (model.dim == 2 ? " with z = 0 (planar model)" : "") + ", got " + pointText(g));
   const int n = model.numDofs();
   if (model.rigid_load.rows() == n) return model.rigid_load * g;
   Eigen::VectorXd r = Eigen::VectorXd::Zero(n);

@@ -1,5 +1,5 @@
-// What `flextrack run` adds to a RunResult before writing it (run_report.hpp). Moved from
-// tools/flextrack/main.cpp unchanged so that `flextrack sweep` writes the same summaries.
+// What `flextrack run` adds to a RunResult before writing it (run_report.hpp). `flextrack run`
+// and `flextrack sweep` both call it, so a sweep's cases write the same summaries as a run.
 
 #include "flextrack/report/run_report.hpp"
 
@@ -93,14 +93,14 @@ std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedMode
 
 }  // namespace
 
-double firstFlexibleOmega(const ReducedModel& model) {
+double firstKeptFlexibleOmega(const ReducedModel& model) {
   const Modes& m = model.structureModes();
   return m.firstFlexible() < m.lambda.size() ? std::sqrt(std::max(0.0, m.lambda(m.firstFlexible()))) : 0.0;
 }
 
 std::vector<std::pair<std::string, double>> sceneNumbers(const Scene& scene, const ReducedModel& model) {
   const SceneScales& s = scene.scales;
-  const double w1 = firstFlexibleOmega(model);
+  const double w1 = firstKeptFlexibleOmega(model);
   std::vector<std::pair<std::string, double>> out = {
       {"l [m]", s.length}, {"rho_l [kg]", s.structure_mass}, {"omega_1 [rad/s]", w1},
       {"v [m/s]", s.speed}, {"m [kg]", s.vehicle_mass}, {"b [m]", s.wheel_spacing},

@@ -34,8 +34,9 @@ struct RunReport {
   std::vector<std::string> static_lines;  ///< "  midspan: static deflection ..." lines to print
 };
 
-/// First flexible structure frequency of the kept modes [rad/s] (0 if none is kept).
-double firstFlexibleOmega(const ReducedModel& model);
+/// The first flexible structure frequency among the modes the model keeps, sqrt(lambda) of
+/// the first flexible mode [rad/s] (0 if none is kept).
+double firstKeptFlexibleOmega(const ReducedModel& model);
 
 /// The scales and nondimensional parameters of a scene on its model, as summary.json's
 /// scene_info numbers: "l [m]", "rho_l [kg]", "omega_1 [rad/s]", "v [m/s]", "m [kg]", "b [m]",
