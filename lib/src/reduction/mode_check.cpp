@@ -1,4 +1,4 @@
-// checkModes (modal.hpp): modes read back from a serialised model checked against the
+// checkModes (mode_check.hpp): modes read back from a serialised model checked against the
 // structure's K and M, instead of solving for them again.
 
 #include <Eigen/Dense>
@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "flextrack/reduction/mode_check.hpp"
 
 #include "flextrack/reduction/modal.hpp"
 #include "common/text_detail.hpp"

@@ -135,7 +135,7 @@ class ReducedModel {
   /// Build from a spec with the structure modes given instead of solved for: a model rebuilt
   /// from its serialised form (the Python module's pickle), the eigen-solve of body 1 skipped.
   /// They must be the modes the spec asks for (the lowest ones, or those of the kinds): that is
-  /// not checked; checkModes (modal.hpp) checks that they are M-orthonormal eigenpairs of this
+  /// not checked; checkModes (mode_check.hpp) checks that they are M-orthonormal eigenpairs of this
   /// structure. The vehicle reduction is computed as usual.
   /// @throws std::invalid_argument as the other constructor, or from checkModes.
   ReducedModel(ModelSpec spec, Modes structure_modes);
