@@ -209,7 +209,7 @@ BOOST_AUTO_TEST_CASE(a_shared_static_stiffness_is_factorised_once_and_gives_the_
     BOOST_TEST(g.reduced == ref.reduced);
     BOOST_TEST(g.self_weight_kept == ref.self_weight_kept);
   }
-  BOOST_TEST(shared->factorisations() == 1);
+  BOOST_TEST(shared->factorizations() == 1);
 }
 
 namespace {

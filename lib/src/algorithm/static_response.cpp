@@ -58,9 +58,9 @@ struct StaticStiffness::Impl {
   SparseCholesky chol;  ///< of the full K (supported structure: positive definite)
   Eigen::VectorXd u_self;  ///< K^-1 F_self (empty if the self weight is not applied)
   std::mutex solve_mutex;
-  int factorisations = 0;
+  int factorizations = 0;
 
-  void factorise() {
+  void factorize() {
     const ModelSpec& spec = model.spec();
     if (spec.gravity.norm() == 0) {
       reason = "no gravity: the vehicle has no static weight";
@@ -71,7 +71,7 @@ struct StaticStiffness::Impl {
     }
     if (!reason.empty()) return;
     const Eigen::SparseMatrix<double> lower = spec.structure.K.triangularView<Eigen::Lower>();
-    ++factorisations;
+    ++factorizations;
     if (!chol.factorize(lower)) {
       reason = "the structure's stiffness could not be factorised (not positive definite: a mechanism?)";
       return;
@@ -87,7 +87,7 @@ StaticStiffness::StaticStiffness(const ReducedModel& model) : impl_(std::make_un
 StaticStiffness::~StaticStiffness() = default;
 
 const std::string& StaticStiffness::reason() const {
-  std::call_once(impl_->once, [this] { impl_->factorise(); });
+  std::call_once(impl_->once, [this] { impl_->factorize(); });
   return impl_->reason;
 }
 
@@ -102,9 +102,9 @@ const Eigen::VectorXd& StaticStiffness::selfWeight() const {
   return impl_->u_self;
 }
 
-int StaticStiffness::factorisations() const {
+int StaticStiffness::factorizations() const {
   reason();
-  return impl_->factorisations;
+  return impl_->factorizations;
 }
 
 StaticResponse::StaticResponse(const ReducedModel& model, std::vector<double> wheel_weights,

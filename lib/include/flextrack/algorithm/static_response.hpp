@@ -64,14 +64,14 @@ class StaticStiffness {
   StaticStiffness(const StaticStiffness&) = delete;
   StaticStiffness& operator=(const StaticStiffness&) = delete;
   /// Why there is no static solution, "" when there is: no gravity, a free structure, modal
-  /// input, or a stiffness that would not factorise. Factorises on the first call.
+  /// input, or a stiffness that would not factorise. Factorizes on the first call.
   const std::string& reason() const;
   /// K^-1 b in place. @pre reason() is empty.
   void solveInPlace(Eigen::VectorXd& b) const;
   /// K^-1 F_self, empty if the self weight is not applied. @pre reason() is empty.
   const Eigen::VectorXd& selfWeight() const;
-  /// Factorisations made (0 or 1), for tests of the sharing.
-  int factorisations() const;
+  /// Factorizations made (0 or 1), for tests of the sharing.
+  int factorizations() const;
 
  private:
   struct Impl;
