@@ -147,13 +147,26 @@ const SolvedModes* reusableModes(const ModelSpec& spec) {
 void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor) {
   const auto t_start = std::chrono::steady_clock::now();
   const ProgressScope progress("flextrack: build");
-  const FeModel& s1 = spec_.structure;
-  const FeModel& s2 = spec_.vehicle;
   if (!spec_.gravity.allFinite())
     throw std::invalid_argument("loads.gravity: found a non-finite component, expected finite [m/s^2]");
+  const TrackFrame frame = trackFrame(spec_.structure.dim, contact_.direction(), spec_.gravity);
+  buildStructureModes(given, structure_donor, frame);
+  buildVehicleReduction();
+  buildRailRows();
+  buildVehicleBlocks();
+  buildStructureDamping();
+  buildTravelProducts();
+  buildLoadProjections();
+  buildRunProjections();
+  buildModelTerms(frame);
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  build_peak_rss_ = peakRssBytes();
+}
 
+void ReducedModel::buildStructureModes(const Modes* given, const ReducedModel* structure_donor,
+                                       const TrackFrame& frame) {
   // Body 1: modal reduction, Eqs. (19)-(20) (or the modes given, checked by the caller).
-  const TrackFrame frame = trackFrame(s1.dim, contact_.direction(), spec_.gravity);
+  const FeModel& s1 = spec_.structure;
   const GivenModes* modal_input = spec_.structure_given.get();
   if (structure_donor && structure_donor->phi1Pruned())
     throw std::invalid_argument("ReducedModel: the structure donor's phi_1 was pruned (prune_phi1): it cannot lend its modes");
@@ -182,8 +195,11 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
   // The model's copy of the spec lets go of the solved modes: it keeps its own m1 columns only
   // (the n x k matrix is 400 MB at 1e6 DOFs and 50 modes).
   spec_.structure_solved.reset();
+}
 
+void ReducedModel::buildVehicleReduction() {
   // Body 2: boundary coordinates retained, Eqs. (23)-(25).
+  const FeModel& s2 = spec_.vehicle;
   const std::vector<int> b = contactDofs(s2, spec_.wheels);
   if (contact_.allConstrained()) {
     red2_ = reduceVehicle(s2, b, spec_.vehicle_modes);
@@ -200,8 +216,11 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
   }
   m2_ = static_cast<int>(red2_.lambda2.size());
   nc_ = static_cast<int>(b.size());
+}
 
+void ReducedModel::buildRailRows() {
   // phi_1b: the rows of phi_1 at the rail DOFs, the only ones G touches.
+  const FeModel& s1 = spec_.structure;
   dof_to_row_.assign(s1.numDofs(), -1);
   std::vector<int> rail_dofs;
   for (int r = 0; r < static_cast<int>(spec_.rails.size()); ++r)
@@ -215,9 +234,12 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
       }
   phi1b_.resize(rail_dofs.size(), m1_);
   for (size_t i = 0; i < rail_dofs.size(); ++i) phi1b_.row(i) = modes1_.phi.row(rail_dofs[i]);
+}
 
+void ReducedModel::buildVehicleBlocks() {
   // Constant body-2 blocks: every s-dependent matrix of Eqs. 51-61 is a product of these with
   // B(s) = G(s) phi_1b (docs/theory.md, "Constant blocks and the per-step products").
+  const FeModel& s2 = spec_.vehicle;
   const Eigen::MatrixXd& Pt = red2_.phiTilde2;
   const Eigen::MatrixXd& Pn = red2_.phi2n;
   Mcc_ = Pt.transpose() * (s2.M * Pt);
@@ -226,8 +248,11 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
   Mcc_ = 0.5 * (Mcc_ + Mcc_.transpose()).eval();
   Kcc_ = 0.5 * (Kcc_ + Kcc_.transpose()).eval();
   vehicleDamping(spec_, red2_, Mcc_, Kcc_, Mnc_, Dcc_, Dnc_, Dnn_);
+}
 
+void ReducedModel::buildStructureDamping() {
   // Body-1 damping, Eq. (21) or its generalisations.
+  const FeModel& s1 = spec_.structure;
   D1_ = Eigen::MatrixXd::Zero(m1_, m1_);
   const DampingSpec& d1 = spec_.structure_damping;
   switch (d1.kind) {
@@ -244,7 +269,8 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
       D1_.diagonal() += d1.beta * modes1_.lambda;
       break;
     case DampingSpec::Kind::Matrix:
-      if (!s1.D || modal_input) throw std::invalid_argument("structure.damping: 'matrix' given but the structure has no damping matrix");
+      if (!s1.D || spec_.structure_given)
+        throw std::invalid_argument("structure.damping: 'matrix' given but the structure has no damping matrix");
       D1_ = modes1_.phi.transpose() * (*s1.D * modes1_.phi);
       break;
   }
@@ -257,9 +283,11 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
     D1_.topRows(modes1_.rigid).setZero();
     D1_.leftCols(modes1_.rigid).setZero();
   }
+}
 
+void ReducedModel::buildTravelProducts() {
   // p(s) = s p_s on straight parallel rails (the vehicle mesh is given at s = 0).
-  const int dim = s1.dim;
+  const int dim = spec_.structure.dim;
   pdir_.resize(nc_);
   for (int k = 0; k < contact_.numWheels(); ++k) pdir_.segment(k * dim, dim) = contact_.direction().head(dim);
   Kcc_p_ = Kcc_ * pdir_;
@@ -267,9 +295,16 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
   Mnc_p_ = Mnc_ * pdir_;
   Dcc_p_ = Dcc_ * pdir_;
   Dnc_p_ = Dnc_ * pdir_;
+}
 
+void ReducedModel::buildLoadProjections() {
   // Gravity, Eq. (40): F_e = T^T Fbar_e for any load vector (docs/theory.md, "Corrections to the paper": the paper's (5),
   // (11) are zero on boundary DOFs; a real scene has weight on the wheels and rails).
+  const FeModel& s1 = spec_.structure;
+  const FeModel& s2 = spec_.vehicle;
+  const GivenModes* modal_input = spec_.structure_given.get();
+  const Eigen::MatrixXd& Pt = red2_.phiTilde2;
+  const Eigen::MatrixXd& Pn = red2_.phi2n;
   const Eigen::Vector3d g1 = spec_.structure_gravity ? spec_.gravity : Eigen::Vector3d::Zero();
   const Eigen::VectorXd F2 = gravityLoad(s2, spec_.gravity);
   if (modal_input) {
@@ -303,9 +338,13 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
       if (m2_ > 0) load_proj_.col(j).tail(m2_) = L.value * Pn.row(d).transpose();  // (m2 = 0: no storage)
     }
   }
+}
 
+void ReducedModel::buildRunProjections() {
   // What a run reads of the whole phi_1 besides rows: each mode's largest translation (the
   // "mode" initial state) and the rigid-body projections (momentum balance).
+  const FeModel& s1 = spec_.structure;
+  const int dim = s1.dim;
   peak_translation_ = Eigen::VectorXd::Zero(m1_);
   for (int j = 0; j < m1_; ++j) {
     double peak = 0;
@@ -319,7 +358,7 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
       }
   }
   phi1_m_rigid_ = Eigen::MatrixXd::Zero(m1_, 6);
-  if (modal_input) {
+  if (const GivenModes* modal_input = spec_.structure_given.get()) {
     phi1_m_rigid_ = modal_input->rigid_projections.topRows(m1_);
   } else {
     const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
@@ -329,8 +368,11 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
       phi1_m_rigid_.col(3 + ax) = modes1_.phi.transpose() * (s1.M * rigidBodyField(s1, zero, Eigen::Vector3d::Unit(ax)));
   }
   if (spec_.prune_phi1) pruneStructureModes();
+}
 
+void ReducedModel::buildModelTerms(const TrackFrame& frame) {
   // Terms that can be non-zero for this model (the motion narrows them in termsForRun).
+  const FeModel& s2 = spec_.vehicle;
   const double tiny = 1e-12;
   model_terms_.structure_damping = maxAbs(D1_) > 0;
   model_terms_.vehicle_damping = maxAbs(Dnn_) > 0 || maxAbs(Dcc_) > 0 || maxAbs(Dnc_) > 0;
@@ -370,8 +412,6 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
     model_terms_.k0_tilde_r = maxAbs(Kcc_) > tiny * (k2_scale + 1e-300);
     model_terms_.k_alpha_tilde = model_terms_.vehicle_contact_damping;  // s' [B^T Dcc; Dnc] r_s
   }
-  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  build_peak_rss_ = peakRssBytes();
 }
 
 void ReducedModel::checkIrregularity() const {

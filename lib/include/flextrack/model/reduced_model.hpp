@@ -208,6 +208,17 @@ class ReducedModel {
   /// The constructors' body. given: the structure modes (or null); structure_donor: a model of the
   /// same structure whose modes are taken (or null).
   void build(const Modes* given, const ReducedModel* structure_donor);
+  // The build's phases, in the order build() runs them (each reads what the ones before set).
+  /// modes1_, kinds1_, shares1_, m1_: Eqs. (19)-(20), or the modes given or lent.
+  void buildStructureModes(const Modes* given, const ReducedModel* structure_donor, const TrackFrame& frame);
+  void buildVehicleReduction();   ///< red2_, m2_, nc_: Eqs. (23)-(25)
+  void buildRailRows();           ///< phi1b_, dof_to_row_
+  void buildVehicleBlocks();      ///< Mcc_, Kcc_, Mnc_ and the body-2 damping blocks
+  void buildStructureDamping();   ///< D1_: Eq. (21) or its generalisations
+  void buildTravelProducts();     ///< pdir_ and the blocks times it
+  void buildLoadProjections();    ///< gravity (Eq. (40)) and the nodal loads' columns
+  void buildRunProjections();     ///< peak translations, phi_1^T M_1 r; prunes phi_1 if asked
+  void buildModelTerms(const TrackFrame& frame);  ///< model_terms_, the profile directions
   ModelSpec spec_;
   ContactKinematics contact_;
   Modes modes1_;
