@@ -12,6 +12,84 @@ namespace {
 
 std::string railName(int r) { return "rails[" + std::to_string(r) + "]"; }
 
+// Rail r's scalar fields and element list: finite approach and exit lengths, beam elements of
+// the structure.
+void checkRail(const FeModel& structure, const Rail& rail, int r) {
+  const int n_el = static_cast<int>(structure.elements.size());
+  if (rail.elements.empty())
+    throw std::invalid_argument(railName(r) + ".elements: found none, expected a chain of beam elements");
+  if (!(rail.approach_length >= 0) || !std::isfinite(rail.approach_length))
+    throw std::invalid_argument(railName(r) + ".approach: found " + std::to_string(rail.approach_length) +
+                                ", expected a finite length >= 0");
+  if (!(rail.exit_length >= 0) || !std::isfinite(rail.exit_length))
+    throw std::invalid_argument(railName(r) + ".exit: found " + std::to_string(rail.exit_length) +
+                                ", expected a finite length >= 0");
+  for (int j = 0; j < static_cast<int>(rail.elements.size()); ++j) {
+    const int e = rail.elements[j];
+    if (e < 0 || e >= n_el)
+      throw std::invalid_argument(railName(r) + ".elements[" + std::to_string(j) + "]: found " +
+                                  std::to_string(e) + ", expected an element index in [0, " +
+                                  std::to_string(n_el) + ")");
+    if (structure.elements[e].kind != ElementKind::Beam)
+      throw std::invalid_argument(railName(r) + ".elements[" + std::to_string(j) + "]: element " +
+                                  std::to_string(e) +
+                                  " is an axial-only bar, expected a beam element (a bar has no "
+                                  "rotations, so G_s and G_ss are not usable on it)");
+  }
+}
+
+// Rail r's node chain in travel order (its elements connected end to end).
+std::vector<int> railNodeChain(const FeModel& structure, const Rail& rail, int r) {
+  const Element& first = structure.elements[rail.elements[0]];
+  if (rail.elements.size() == 1) return {first.a, first.b};
+  const Element& second = structure.elements[rail.elements[1]];
+  const int shared = (first.b == second.a || first.b == second.b) ? first.b
+                     : (first.a == second.a || first.a == second.b) ? first.a
+                                                                    : -1;
+  if (shared < 0)
+    throw std::invalid_argument(railName(r) + ".elements[1]: element " + std::to_string(rail.elements[1]) +
+                                " shares no node with element " + std::to_string(rail.elements[0]) +
+                                ", expected consecutive connected elements");
+  std::vector<int> nodes = {shared == first.b ? first.a : first.b, shared};
+  for (size_t j = 1; j < rail.elements.size(); ++j) {
+    const Element& el = structure.elements[rail.elements[j]];
+    const int last = nodes.back();
+    if (el.a == last) {
+      nodes.push_back(el.b);
+    } else if (el.b == last) {
+      nodes.push_back(el.a);
+    } else {
+      throw std::invalid_argument(railName(r) + ".elements[" + std::to_string(j) + "]: element " +
+                                  std::to_string(rail.elements[j]) + " does not start at node " +
+                                  std::to_string(last) +
+                                  " where the previous element ends, expected connected elements in order");
+    }
+  }
+  return nodes;
+}
+
+// Stations of rail r's nodes along its unit direction e from x0, checked collinear and increasing.
+std::vector<double> railStations(const FeModel& structure, const std::vector<int>& nodes, int r,
+                                 const Eigen::Vector3d& x0, const Eigen::Vector3d& e, double length) {
+  std::vector<double> st;
+  for (size_t j = 0; j < nodes.size(); ++j) {
+    const Eigen::Vector3d x = structure.nodes.row(nodes[j]).transpose();
+    const double sig = (x - x0).dot(e);
+    const double off = (x - x0 - sig * e).norm();
+    // Collinearity to 1e-9 of the rail length: a straight (rectilinear) track, paper Sec. IV-A.
+    if (off > 1e-9 * length)
+      throw std::invalid_argument(railName(r) + ": node " + std::to_string(nodes[j]) + " is " +
+                                  std::to_string(off) +
+                                  " m off the rail line, expected a straight rail (curved track is not supported)");
+    if (j > 0 && !(sig > st.back()))
+      throw std::invalid_argument(railName(r) + ".elements[" + std::to_string(j - 1) +
+                                  "]: the rail turns back at node " + std::to_string(nodes[j]) +
+                                  ", expected elements in order along the rail");
+    st.push_back(sig);
+  }
+  return st;
+}
+
 }  // namespace
 
 ContactKinematics::ContactKinematics(const FeModel& structure, const FeModel& vehicle,
@@ -23,80 +101,16 @@ ContactKinematics::ContactKinematics(const FeModel& structure, const FeModel& ve
   }
   if (rails_.empty()) throw std::invalid_argument("rails: found none, expected at least one rail");
   if (wheels_.empty()) throw std::invalid_argument("vehicle.wheels: found none, expected at least one");
-  const int n_el = static_cast<int>(structure.elements.size());
   for (int r = 0; r < static_cast<int>(rails_.size()); ++r) {
     const Rail& rail = rails_[r];
-    if (rail.elements.empty())
-      throw std::invalid_argument(railName(r) + ".elements: found none, expected a chain of beam elements");
-    if (!(rail.approach_length >= 0) || !std::isfinite(rail.approach_length))
-      throw std::invalid_argument(railName(r) + ".approach: found " + std::to_string(rail.approach_length) +
-                                  ", expected a finite length >= 0");
-    if (!(rail.exit_length >= 0) || !std::isfinite(rail.exit_length))
-      throw std::invalid_argument(railName(r) + ".exit: found " + std::to_string(rail.exit_length) +
-                                  ", expected a finite length >= 0");
-    for (int j = 0; j < static_cast<int>(rail.elements.size()); ++j) {
-      const int e = rail.elements[j];
-      if (e < 0 || e >= n_el)
-        throw std::invalid_argument(railName(r) + ".elements[" + std::to_string(j) + "]: found " +
-                                    std::to_string(e) + ", expected an element index in [0, " +
-                                    std::to_string(n_el) + ")");
-      if (structure.elements[e].kind != ElementKind::Beam)
-        throw std::invalid_argument(railName(r) + ".elements[" + std::to_string(j) + "]: element " +
-                                    std::to_string(e) +
-                                    " is an axial-only bar, expected a beam element (a bar has no "
-                                    "rotations, so G_s and G_ss are not usable on it)");
-    }
-    // Node chain in travel order.
-    std::vector<int> nodes;
-    const Element& first = structure.elements[rail.elements[0]];
-    if (rail.elements.size() == 1) {
-      nodes = {first.a, first.b};
-    } else {
-      const Element& second = structure.elements[rail.elements[1]];
-      const int shared = (first.b == second.a || first.b == second.b) ? first.b
-                         : (first.a == second.a || first.a == second.b) ? first.a
-                                                                        : -1;
-      if (shared < 0)
-        throw std::invalid_argument(railName(r) + ".elements[1]: element " + std::to_string(rail.elements[1]) +
-                                    " shares no node with element " + std::to_string(rail.elements[0]) +
-                                    ", expected consecutive connected elements");
-      nodes = {shared == first.b ? first.a : first.b, shared};
-      for (size_t j = 1; j < rail.elements.size(); ++j) {
-        const Element& el = structure.elements[rail.elements[j]];
-        const int last = nodes.back();
-        if (el.a == last) {
-          nodes.push_back(el.b);
-        } else if (el.b == last) {
-          nodes.push_back(el.a);
-        } else {
-          throw std::invalid_argument(railName(r) + ".elements[" + std::to_string(j) + "]: element " +
-                                      std::to_string(rail.elements[j]) + " does not start at node " +
-                                      std::to_string(last) +
-                                      " where the previous element ends, expected connected elements in order");
-        }
-      }
-    }
+    checkRail(structure, rail, r);
+    std::vector<int> nodes = railNodeChain(structure, rail, r);
     const Eigen::Vector3d x0 = structure.nodes.row(nodes.front()).transpose();
     const Eigen::Vector3d x1 = structure.nodes.row(nodes.back()).transpose();
     const double length = (x1 - x0).norm();
     if (!(length > 0)) throw std::invalid_argument(railName(r) + ": has zero length");
     const Eigen::Vector3d e = (x1 - x0) / length;
-    std::vector<double> st;
-    for (size_t j = 0; j < nodes.size(); ++j) {
-      const Eigen::Vector3d x = structure.nodes.row(nodes[j]).transpose();
-      const double sig = (x - x0).dot(e);
-      const double off = (x - x0 - sig * e).norm();
-      // Collinearity to 1e-9 of the rail length: a straight (rectilinear) track, paper Sec. IV-A.
-      if (off > 1e-9 * length)
-        throw std::invalid_argument(railName(r) + ": node " + std::to_string(nodes[j]) + " is " +
-                                    std::to_string(off) +
-                                    " m off the rail line, expected a straight rail (curved track is not supported)");
-      if (j > 0 && !(sig > st.back()))
-        throw std::invalid_argument(railName(r) + ".elements[" + std::to_string(j - 1) +
-                                    "]: the rail turns back at node " + std::to_string(nodes[j]) +
-                                    ", expected elements in order along the rail");
-      st.push_back(sig);
-    }
+    std::vector<double> st = railStations(structure, nodes, r, x0, e, length);
     if (r == 0) {
       direction_ = e;
     } else if (e.dot(direction_) < 1 - 1e-12) {
