@@ -55,6 +55,79 @@ void multiplyInPlace(Eigen::MatrixXd& Q, Eigen::Index k, const Eigen::MatrixXd& 
   }
 }
 
+// Full re-orthogonalisation of the new block W = Op Q_cur against the basis Q (columns [0, k)),
+// block classical Gram-Schmidt twice ("twice is enough": the second pass removes what round-off
+// left of the first). The coefficients H (k x p) fill T's column block cur and its transpose.
+// @return ||H||_F = ||Op Q_cur||_F.
+double orthogonalizeAgainstBasis(const SpMat& M, const Eigen::MatrixXd& Q, int k, int cur, Eigen::MatrixXd& W,
+                                 Eigen::MatrixXd& MW, Eigen::MatrixXd& T) {
+  const Eigen::Index p = W.cols();
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(k, p);
+  for (int pass = 0; pass < 2; ++pass) {
+    sparseTimesBlock(M, W, MW);
+    const Eigen::MatrixXd h = Q.leftCols(k).transpose() * MW;
+    W.noalias() -= Q.leftCols(k) * h;
+    H += h;
+  }
+  T.block(0, cur, k, p) = H;
+  T.block(cur, 0, p, k) = H.transpose();
+  const Eigen::MatrixXd Hcc = H.middleRows(cur, p);
+  T.block(cur, cur, p, p) = 0.5 * (Hcc + Hcc.transpose());
+  return H.norm();
+}
+
+// The Ritz values theta (ascending: the wanted ones, largest, last) and vectors S of T's leading
+// k x k block, and whether the nev largest have converged. Ritz pair (theta_i, Q s_i):
+// Op Q s_i - theta_i Q s_i = Q_next R s_i(cur block), whose M-norm is ||R s_i(cur block)||_2
+// (Q_next M-orthonormal). Converged as in Spectra (SymEigsBase): residual <= tol *
+// max(eps^(2/3), |theta|).
+struct RitzCheck {
+  bool solved = false;     ///< the eigen-solve of T succeeded
+  bool converged = false;  ///< all nev wanted pairs converged
+  double worst = 0;        ///< largest relative residual of the wanted pairs
+};
+RitzCheck ritzPairs(const Eigen::MatrixXd& T, int k, int cur, const Eigen::MatrixXd& R, int nev, double tol,
+                    Eigen::VectorXd& theta, Eigen::MatrixXd& S) {
+  RitzCheck out;
+  const Eigen::Index p = R.rows();
+  const double eps23 = std::pow(kEps, 2.0 / 3.0);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(T.topLeftCorner(k, k));
+  if (es.info() != Eigen::Success) return out;
+  out.solved = true;
+  theta = es.eigenvalues();
+  S = es.eigenvectors();
+  bool all = true;
+  for (int j = 0; j < nev; ++j) {
+    const Eigen::Index i = k - 1 - j;
+    const double r = (R * S.block(cur, i, p, 1)).norm();
+    const double scale = std::max(eps23, std::abs(theta(i)));
+    out.worst = std::max(out.worst, r / scale);
+    if (!(r <= tol * scale)) all = false;
+  }
+  out.converged = all;
+  return out;
+}
+
+// Thick restart (Wu & Simon 2000, in block form): keep the kk best Ritz vectors, whose T is
+// diag(theta); the residual block W = Q_next couples to them through R S(cur block, kept).
+// Sets k and cur for the basis [kept Ritz vectors, Q_next].
+void thickRestart(Eigen::MatrixXd& Q, Eigen::MatrixXd& T, int& k, int& cur, int ncv, int nev,
+                  const Eigen::MatrixXd& R, const Eigen::MatrixXd& S, const Eigen::VectorXd& theta,
+                  const Eigen::MatrixXd& W) {
+  const int p = static_cast<int>(W.cols());
+  const int kk = std::min(ncv - 2 * p, nev + p);
+  const Eigen::MatrixXd Sk = S.rightCols(kk);
+  const Eigen::MatrixXd C = R * Sk.middleRows(cur, p);
+  multiplyInPlace(Q, k, Sk);
+  T.setZero();
+  T.diagonal().head(kk) = theta.tail(kk);
+  T.block(kk, 0, p, kk) = C;
+  T.block(0, kk, kk, p) = C.transpose();
+  Q.middleCols(kk, p) = W;
+  cur = kk;
+  k = kk + p;
+}
+
 }  // namespace
 
 EigenMethod eigenMethod() {
@@ -139,29 +212,16 @@ BlockLanczosResult blockLanczos(const SpMat& M, const std::function<void(Eigen::
   MV.swap(MW);
   MW.resize(n, p);
   int cur = 0, k = p;
-  const double eps23 = std::pow(kEps, 2.0 / 3.0);
   for (;;) {
     op(MV, W);  // W = Op Q_cur (MV = M Q_cur, consumed)
     ++res.block_solves;
     res.solves += p;
-    // Full re-orthogonalisation against the whole basis, block classical Gram-Schmidt twice
-    // ("twice is enough": the second pass removes what round-off left of the first).
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(k, p);
-    for (int pass = 0; pass < 2; ++pass) {
-      sparseTimesBlock(M, W, MW);
-      const Eigen::MatrixXd h = Q.leftCols(k).transpose() * MW;
-      W.noalias() -= Q.leftCols(k) * h;
-      H += h;
-    }
-    T.block(0, cur, k, p) = H;
-    T.block(cur, 0, p, k) = H.transpose();
-    const Eigen::MatrixXd Hcc = H.middleRows(cur, p);
-    T.block(cur, cur, p, p) = 0.5 * (Hcc + Hcc.transpose());
+    const double hnorm = orthogonalizeAgainstBasis(M, Q, k, cur, W, MW, T);
     // What is left is Q_next R. An (exactly) invariant basis leaves round-off only: 1e-12 of
     // ||Op Q_cur||_F (= ||H||_F, 1 ulp ~ 1e-16 times the O(k) terms of the sums, with margin).
     sparseTimesBlock(M, W, MW);
     const double wnorm = std::sqrt(std::max(0.0, (W.transpose() * MW).trace()));
-    const bool invariant = !(wnorm > 1e-12 * H.norm());
+    const bool invariant = !(wnorm > 1e-12 * hnorm);
     bool orthonormal = false;
     if (invariant) R = Eigen::MatrixXd::Zero(p, p);
     else orthonormal = mOrthonormalize(M, W, MW, R);
@@ -169,24 +229,10 @@ BlockLanczosResult blockLanczos(const SpMat& M, const std::function<void(Eigen::
     Eigen::VectorXd theta;
     Eigen::MatrixXd S;
     if (k >= nev) {
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(T.topLeftCorner(k, k));
-      if (es.info() != Eigen::Success) return res;
-      theta = es.eigenvalues();  // ascending: the wanted ones (largest) last
-      S = es.eigenvectors();
-      // Ritz pair (theta_i, Q s_i): Op Q s_i - theta_i Q s_i = Q_next R s_i(cur block), whose
-      // M-norm is ||R s_i(cur block)||_2 (Q_next M-orthonormal). Converged as in Spectra
-      // (SymEigsBase): residual <= tol * max(eps^(2/3), |theta|).
-      bool all = true;
-      double worst = 0;
-      for (int j = 0; j < nev; ++j) {
-        const Eigen::Index i = k - 1 - j;
-        const double r = (R * S.block(cur, i, p, 1)).norm();
-        const double scale = std::max(eps23, std::abs(theta(i)));
-        worst = std::max(worst, r / scale);
-        if (!(r <= tol * scale)) all = false;
-      }
-      res.max_residual = worst;
-      if (all) {
+      const RitzCheck ritz = ritzPairs(T, k, cur, R, nev, tol, theta, S);
+      if (!ritz.solved) return res;
+      res.max_residual = ritz.worst;
+      if (ritz.converged) {
         res.converged = true;
         res.theta = theta.tail(nev).reverse();
         // The Ritz vectors in place in Q, whose storage then shrinks to n x nev (realloc: Eigen's
@@ -207,21 +253,9 @@ BlockLanczosResult blockLanczos(const SpMat& M, const std::function<void(Eigen::
       cur = k;
       k += p;
     } else {
-      // Thick restart (Wu & Simon 2000, in block form): keep the kk best Ritz vectors, whose T is
-      // diag(theta); the residual block Q_next couples to them through R S(cur block, kept).
       if (res.restarts >= max_restarts) return res;
       ++res.restarts;
-      const int kk = std::min(ncv - 2 * p, nev + p);
-      const Eigen::MatrixXd Sk = S.rightCols(kk);
-      const Eigen::MatrixXd C = R * Sk.middleRows(cur, p);
-      multiplyInPlace(Q, k, Sk);
-      T.setZero();
-      T.diagonal().head(kk) = theta.tail(kk);
-      T.block(kk, 0, p, kk) = C;
-      T.block(0, kk, kk, p) = C.transpose();
-      Q.middleCols(kk, p) = W;
-      cur = kk;
-      k = kk + p;
+      thickRestart(Q, T, k, cur, ncv, nev, R, S, theta, W);
     }
     MV.swap(MW);  // M Q_cur for the next application
     MW.resize(n, p);
