@@ -240,19 +240,51 @@ bool spectraVectors(DeflatedShiftInvert& op, const SpMat& M, const Eigen::Vector
   return true;
 }
 
+// r DOFs on which the r rigid modes Z are best conditioned (column-pivoted QR of Z^T): K
+// restricted to the others is positive definite unless there is a mechanism.
+std::vector<int> heldDofs(const Eigen::MatrixXd& Z) {
+  std::vector<int> held;
+  const int r = static_cast<int>(Z.cols());
+  if (r > 0) {
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Z.transpose());
+    for (int j = 0; j < r; ++j) held.push_back(qr.colsPermutation().indices()(j));
+  }
+  return held;
+}
+
+// The shift delta for a K_ff with a non-positive pivot (a DOF nothing holds, a mechanism):
+// sigma = -delta with K + delta M positive definite in floating point. The rigid modes are
+// deflated, so delta only has to dominate the round-off of K in the zero-energy directions,
+// about w eps max(K_ii) per unit of max(M_ii); 1e3 above that. (Only a refused model takes
+// this path: convergence may be slower when delta is above the lowest flexible eigenvalues.)
+double mechanismShift(const SpMat& K, const SpMat& M) {
+  const int n = static_cast<int>(K.rows());
+  double kmax = 0, mmax = 0;
+  for (int i = 0; i < n; ++i) {
+    kmax = std::max(kmax, std::abs(K.coeff(i, i)));
+    mmax = std::max(mmax, std::abs(M.coeff(i, i)));
+  }
+  return 1e3 * 64 * kEps * (mmax > 0 ? kmax / mmax : 1.0);
+}
+
+// The Cholesky of K + delta M itself is the test: an eigenvalue of K x = lambda M x below
+// -delta (well beyond round-off), so K is not positive semidefinite.
+[[noreturn]] void throwNotSemidefinite(double delta, int bad_dof) {
+  std::ostringstream os;
+  os << "stiffness: K + delta M (delta = " << delta << ") is not positive definite: its Cholesky factorisation ("
+     << SparseCholesky::backend() << ") found a non-positive pivot"
+     << (bad_dof >= 0 ? " at DOF " + std::to_string(bad_dof) : std::string())
+     << "; expected K positive semidefinite";
+  throw std::invalid_argument(os.str());
+}
+
 // Sparse solve of the nf lowest flexible modes (block shift-and-invert Lanczos, Spectra's as the
 // fallback; deflated).
 // spread: |lambda - the Lanczos Ritz values| (Modes::lambda_spread), empty if the solver gave none.
 void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, const Eigen::MatrixXd& MZ, int nf,
                     Eigen::VectorXd& lambda, Eigen::MatrixXd& phi, Eigen::VectorXd& spread, double& shift) {
   const int n = static_cast<int>(K.rows()), r = static_cast<int>(Z.cols());
-  // Hold r DOFs on which Z is best conditioned (column-pivoted QR of Z^T): K restricted to the
-  // others is positive definite unless there is a mechanism.
-  std::vector<int> held;
-  if (r > 0) {
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Z.transpose());
-    for (int j = 0; j < r; ++j) held.push_back(qr.colsPermutation().indices()(j));
-  }
+  const std::vector<int> held = heldDofs(Z);
   const int ncv = std::min(n - r, std::max(2 * nf + 1, nf + 20));
   // Start vector: fixed pseudo-random (repeatable), M-projected off the rigid modes.
   Eigen::VectorXd v0(n);
@@ -297,30 +329,12 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
   shift = 0;
   const SolveStatus held_status = solve(held, 0.0);
   if (held_status == SolveStatus::Converged) return;
-  // A non-positive pivot of K_ff (a DOF nothing holds, a mechanism): shift instead,
-  // sigma = -delta with K + delta M positive definite in floating point. The rigid modes are
-  // deflated, so delta only has to dominate the round-off of K in the zero-energy directions,
-  // about w eps max(K_ii) per unit of max(M_ii); 1e3 above that. (Only a refused model takes
-  // this path: convergence may be slower when delta is above the lowest flexible eigenvalues.)
-  double kmax = 0, mmax = 0;
-  for (int i = 0; i < n; ++i) {
-    kmax = std::max(kmax, std::abs(K.coeff(i, i)));
-    mmax = std::max(mmax, std::abs(M.coeff(i, i)));
-  }
-  const double delta = 1e3 * 64 * kEps * (mmax > 0 ? kmax / mmax : 1.0);
+  // A non-positive pivot of K_ff (a DOF nothing holds, a mechanism): shift instead.
+  const double delta = mechanismShift(K, M);
   shift = delta;
   const SolveStatus shifted_status = solve({}, -delta);
   if (shifted_status == SolveStatus::Converged) return;
-  if (shifted_status == SolveStatus::NotPositiveDefinite) {
-    // The Cholesky of K + delta M itself is the test: an eigenvalue of K x = lambda M x below
-    // -delta (well beyond round-off), so K is not positive semidefinite.
-    std::ostringstream os;
-    os << "stiffness: K + delta M (delta = " << delta << ") is not positive definite: its Cholesky factorisation ("
-       << SparseCholesky::backend() << ") found a non-positive pivot"
-       << (bad_dof >= 0 ? " at DOF " + std::to_string(bad_dof) : std::string())
-       << "; expected K positive semidefinite";
-    throw std::invalid_argument(os.str());
-  }
+  if (shifted_status == SolveStatus::NotPositiveDefinite) throwNotSemidefinite(delta, bad_dof);
   throw std::runtime_error("modal reduction: Spectra shift-invert Lanczos did not converge for " + std::to_string(nf) +
                            " flexible modes of a " + std::to_string(n) + "-DOF model");
 }
