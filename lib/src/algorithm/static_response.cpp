@@ -136,31 +136,13 @@ double StaticResponse::vehicleAt(const Eigen::VectorXd& u, double s) const {
   return w;
 }
 
-ProbeStatics StaticResponse::probe(const Probe& p) const {
-  ProbeStatics out;
-  if (p.kind != Probe::Kind::RailPoint) {
-    out.reason = "not a rail-point probe";
-    return out;
-  }
-  const std::string& why = reason_.empty() ? stiffness_->reason() : reason_;
-  if (!why.empty()) {
-    out.reason = why;
-    return out;
-  }
-  const Eigen::VectorXd e = probeLoad(model_, p);
-  Eigen::VectorXd u = e;
-  stiffness_->solveInPlace(u);
-  if (!u.allFinite()) {
-    out.reason = "the static solve gave a non-finite deflection";
-    return out;
-  }
-  const Eigen::VectorXd& u_self = stiffness_->selfWeight();
-  out.self_weight_applied = u_self.size() > 0;
-  if (out.self_weight_applied) out.self_weight = e.dot(u_self);
+namespace {
 
-  // Envelope: between breakpoints w(s) is a cubic; fit it through 4 values and take its
-  // stationary points, so the maximum is exact (not sampled).
-  const std::vector<double> s = breakpoints(model_.contact());
+// Envelope of w(s) over the breakpoints s: between two of them w is a cubic; fit it through 4
+// values and take its stationary points, so the maximum is exact (not sampled). Sets
+// out.envelope (the largest |w|, signed) and out.envelope_s where it is reached.
+template <class VehicleAt>
+void staticEnvelope(const std::vector<double>& s, const VehicleAt& w_at, ProbeStatics& out) {
   Eigen::Matrix4d W;  // the cubic through t = 1/8, 3/8, 5/8, 7/8 of an interval
   for (int j = 0; j < 4; ++j)
     for (int c = 0; c < 4; ++c) W(j, c) = std::pow(0.125 + 0.25 * j, c);
@@ -170,7 +152,7 @@ ProbeStatics StaticResponse::probe(const Probe& p) const {
     Eigen::Vector4d f;
     // Interior points only (the stencil at a breakpoint takes the element ahead, which is the
     // right one at a but not at b); the cubic gives the end values as limits.
-    for (int j = 0; j < 4; ++j) f(j) = vehicleAt(u, a + h * (0.125 + 0.25 * j));
+    for (int j = 0; j < 4; ++j) f(j) = w_at(a + h * (0.125 + 0.25 * j));
     const Eigen::Vector4d cf = Wlu.solve(f);
     auto poly = [&](double t) { return cf(0) + t * (cf(1) + t * (cf(2) + t * cf(3))); };
     std::vector<double> ts = {0.0, 1.0};
@@ -196,29 +178,63 @@ ProbeStatics StaticResponse::probe(const Probe& p) const {
       }
     }
   }
+}
+
+// The reduced model's static deflection under the load e: the flexible kept modes (a
+// zero-energy mode carries no static load), u_red = phi Lambda^-1 phi^T e. e and the stencils
+// vehicleAt reads live on the rail DOFs, so only phi_1b is needed: c = Lambda^-1 phi_1b^T e_b,
+// u_red = phi_1b c on the rail DOFs (zero elsewhere). Sets c (m1) and returns u_red (n1).
+Eigen::VectorXd reducedDeflection(const ReducedModel& model, const Eigen::VectorXd& e, Eigen::VectorXd& c) {
+  const Modes& m = model.structureModes();
+  const Eigen::MatrixXd& phi1b = model.phi1b();
+  const int n1 = static_cast<int>(e.size());
+  Eigen::VectorXd eb = Eigen::VectorXd::Zero(phi1b.rows());
+  for (int d = 0; d < n1; ++d)
+    if (e(d) != 0) {
+      if (model.phi1bRow(d) < 0) throw std::logic_error("StaticResponse: a rail-point load off the rail DOFs");
+      eb(model.phi1bRow(d)) = e(d);  // e is non-zero on rail DOFs only
+    }
+  c = phi1b.transpose() * eb;
+  for (int j = 0; j < c.size(); ++j) c(j) = (j >= m.firstFlexible() && m.lambda(j) > 0) ? c(j) / m.lambda(j) : 0.0;
+  const Eigen::VectorXd ub = phi1b * c;
+  Eigen::VectorXd u_red = Eigen::VectorXd::Zero(n1);
+  for (int d = 0; d < n1; ++d)
+    if (model.phi1bRow(d) >= 0) u_red(d) = ub(model.phi1bRow(d));
+  return u_red;
+}
+
+}  // namespace
+
+ProbeStatics StaticResponse::probe(const Probe& p) const {
+  ProbeStatics out;
+  if (p.kind != Probe::Kind::RailPoint) {
+    out.reason = "not a rail-point probe";
+    return out;
+  }
+  const std::string& why = reason_.empty() ? stiffness_->reason() : reason_;
+  if (!why.empty()) {
+    out.reason = why;
+    return out;
+  }
+  const Eigen::VectorXd e = probeLoad(model_, p);
+  Eigen::VectorXd u = e;
+  stiffness_->solveInPlace(u);
+  if (!u.allFinite()) {
+    out.reason = "the static solve gave a non-finite deflection";
+    return out;
+  }
+  const Eigen::VectorXd& u_self = stiffness_->selfWeight();
+  out.self_weight_applied = u_self.size() > 0;
+  if (out.self_weight_applied) out.self_weight = e.dot(u_self);
+
+  staticEnvelope(breakpoints(model_.contact()), [&](double s) { return vehicleAt(u, s); }, out);
   if (out.envelope == 0) {
     out.reason = "the vehicle's weight gives no static deflection at the probe";
     return out;
   }
 
-  // The reduced model: the flexible kept modes (a zero-energy mode carries no static load),
-  // u_red = phi Lambda^-1 phi^T e. e and the stencils vehicleAt reads live on the rail DOFs,
-  // so only phi_1b is needed: c = Lambda^-1 phi_1b^T e_b, u_red = phi_1b c on the rail DOFs.
-  const Modes& m = model_.structureModes();
-  const Eigen::MatrixXd& phi1b = model_.phi1b();
-  const int n1 = static_cast<int>(e.size());
-  Eigen::VectorXd eb = Eigen::VectorXd::Zero(phi1b.rows());
-  for (int d = 0; d < n1; ++d)
-    if (e(d) != 0) {
-      if (model_.phi1bRow(d) < 0) throw std::logic_error("StaticResponse: a rail-point load off the rail DOFs");
-      eb(model_.phi1bRow(d)) = e(d);  // e is non-zero on rail DOFs only
-    }
-  Eigen::VectorXd c = phi1b.transpose() * eb;
-  for (int j = 0; j < c.size(); ++j) c(j) = (j >= m.firstFlexible() && m.lambda(j) > 0) ? c(j) / m.lambda(j) : 0.0;
-  const Eigen::VectorXd ub = phi1b * c;
-  Eigen::VectorXd u_red = Eigen::VectorXd::Zero(n1);
-  for (int d = 0; d < n1; ++d)
-    if (model_.phi1bRow(d) >= 0) u_red(d) = ub(model_.phi1bRow(d));
+  Eigen::VectorXd c;
+  const Eigen::VectorXd u_red = reducedDeflection(model_, e, c);
   out.reduced = vehicleAt(u_red, out.envelope_s);
   // The kept modes' self-weight sag at the probe, e_P^T phi Lambda^-1 phi^T F_self =
   // c . f1 with f1 = phi^T F_self the reduced model's gravity load (Eq. (40)): the structure
