@@ -269,14 +269,17 @@ Recovered::Recovered(const ReducedModel& model) {
   tmp_2 = Eigen::VectorXd::Zero(model.m2());
 }
 
-void recover(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
-             const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot, double t, Recovered& out) {
-  const int m1 = model.m1(), m2 = model.m2(), nc = model.nc();
+namespace {
+
+// Wheel kinematics from Eq. (63) and its time derivatives (cf. Eqs. 35-36): out.q2b (without
+// the travel s p_s, which recover adds last), out.work = G_s q_1b (+ r_s), q2b', q2b'' and the
+// velocity relative to the rigid travel.
+void recoverWheels(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
+                   const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot, Recovered& out) {
+  const int m1 = model.m1();
   const auto e1 = eta.head(m1), e1d = eta_dot.head(m1), e1dd = eta_ddot.head(m1);
-  const auto e2 = eta.tail(m2), e2d = eta_dot.tail(m2), e2dd = eta_ddot.tail(m2);
-  const double s = ws.s, sd = ws.s_dot, sdd = ws.s_ddot;
+  const double sd = ws.s_dot, sdd = ws.s_ddot;
   const Eigen::VectorXd& pdir = model.pdir();
-  // Wheel kinematics from Eq. (63) and its time derivatives (cf. Eqs. 35-36).
   out.q2b.noalias() = ws.B * e1;          // elastic part; p = s p_s added below
   out.work.noalias() = ws.B_s * e1;       // G_s q_1b
   if (model.irregular()) {                // p = s e + r: q2b gains r, the slope term G_s q_1b + p_s gains r_s
@@ -292,13 +295,21 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
   if (model.irregular()) out.q2b_ddot += (sd * sd) * ws.r_ss;
   // Relative to the rigid travel s' p_s: what body-2 damping acts on.
   out.q2b_rel_dot = out.q2b_dot - sd * pdir;
-  // Contact force from the body-2 equation (9) with E_2 of (11), projected on phi~_2
-  // (phi~_2^T E_2 = -I):  F_c = phi~2^T (F_2e - M_2 q2'' - D_2 q2' - K_2 q2).
+}
+
+// Contact force from the body-2 equation (9) with E_2 of (11), projected on phi~_2
+// (phi~_2^T E_2 = -I):  F_c = phi~2^T (F_2e - M_2 q2'' - D_2 q2' - K_2 q2), into
+// out.contact_force. @return the power of the time-varying nodal loads at t [W].
+double recoverContactForce(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta_dot,
+                           const Eigen::VectorXd& eta_ddot, double t, Recovered& out) {
+  const int m1 = model.m1(), m2 = model.m2(), nc = model.nc();
+  const auto e1d = eta_dot.head(m1);
+  const auto e2d = eta_dot.tail(m2), e2dd = eta_ddot.tail(m2);
   Eigen::VectorXd& Fc = out.contact_force;
   Fc = model.f2c();
   Fc.noalias() -= model.Mcc() * out.q2b_ddot;
   Fc.noalias() -= model.Kcc() * out.q2b;
-  if (ws.terms.k0_tilde) Fc -= s * model.KccP();
+  if (ws.terms.k0_tilde) Fc -= ws.s * model.KccP();
   if (m2 > 0) Fc.noalias() -= model.Mnc().transpose() * e2dd;
   if (ws.terms.vehicle_damping) {
     Fc.noalias() -= model.Dcc() * out.q2b_rel_dot;
@@ -315,7 +326,19 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
                          P.col(j).tail(m2).dot(e2d));
     }
   }
-  // Energies: body 1 in modal coordinates (phi_1^T M_1 phi_1 = I), body 2 in (eta_2, q_2b).
+  return load_power;
+}
+
+// Energies: body 1 in modal coordinates (phi_1^T M_1 phi_1 = I), body 2 in (eta_2, q_2b), into
+// out.kinetic, potential, vibration and damping_power (q2b without the travel s p_s).
+// @return p~^T D2 v_rel: the drive's power on the vehicle's dampers is s' times it.
+double recoverEnergies(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
+                       const Eigen::VectorXd& eta_dot, Recovered& out) {
+  const int m1 = model.m1(), m2 = model.m2();
+  const auto e1 = eta.head(m1), e1d = eta_dot.head(m1);
+  const auto e2 = eta.tail(m2), e2d = eta_dot.tail(m2);
+  const double s = ws.s;
+  const Eigen::VectorXd& pdir = model.pdir();
   // Products go through the preallocated scratch vectors (a dot with a product expression
   // would allocate a temporary).
   const Eigen::VectorXd& lam1 = model.structureModes().lambda;
@@ -359,10 +382,21 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
   out.potential = pot;
   out.vibration = kin_rel + strain;
   out.damping_power = pdamp;
-  out.load_power = load_power;
+  return p_frame;
+}
+
+}  // namespace
+
+void recover(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
+             const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot, double t, Recovered& out) {
+  const double s = ws.s, sd = ws.s_dot;
+  const Eigen::VectorXd& pdir = model.pdir();
+  recoverWheels(model, ws, eta, eta_dot, eta_ddot, out);
+  out.load_power = recoverContactForce(model, ws, eta_dot, eta_ddot, t, out);
+  const double p_frame = recoverEnergies(model, ws, eta, eta_dot, out);
   // Power of the eliminated constraint forces (the drive): F_c^T (G q1' - q2b') = -s' F_c^T
   // (G_s q_1b + p_s), and the drive's share of the vehicle's damper forces.
-  out.drive_power = -sd * Fc.dot(out.work + pdir) - sd * p_frame;
+  out.drive_power = -sd * out.contact_force.dot(out.work + pdir) - sd * p_frame;
   out.q2b += s * pdir;
 }
 
