@@ -1,12 +1,16 @@
-// The per-step evaluation of Eq. (62) (reduced_model.hpp): the workspace, the contact
-// matrices B(s) and their s-derivatives, the blocks of M0, C, K, the right-hand side, the
-// recovery of wheel kinematics, contact forces and energies, and the velocity update at a
-// switch point. The invariant model they read is built in reduced_model.cpp.
+// The per-step evaluation of Eq. (62) (evaluate.hpp, recover.hpp, velocity_jump.hpp): the
+// workspace, the contact matrices B(s) and their s-derivatives, the blocks of M0, C, K, the
+// right-hand side, the recovery of wheel kinematics, contact forces and energies, and the
+// velocity update at a switch point. The invariant model they read is built in
+// reduced_model.cpp.
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
+#include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/recover.hpp"
+#include "flextrack/algorithm/velocity_jump.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "model/reduced_model_detail.hpp"
 #include "linalg/small_dense.hpp"

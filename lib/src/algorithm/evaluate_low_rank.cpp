@@ -1,7 +1,8 @@
-// Eq. (62) in its diagonal-plus-low-rank form (reduced_model.hpp, evaluateLowRank): the same
-// terms as evaluateBlocks (reduced_model_eval.cpp), kept as the wheels' n_c rows and the vehicle's
+// Eq. (62) in its diagonal-plus-low-rank form (low_rank.hpp, evaluateLowRank): the same
+// terms as evaluateBlocks (evaluate.cpp), kept as the wheels' n_c rows and the vehicle's
 // m2 rows instead of being multiplied out into n x n matrices.
 
+#include "flextrack/algorithm/low_rank.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "model/reduced_model_detail.hpp"
 #include "linalg/small_dense.hpp"

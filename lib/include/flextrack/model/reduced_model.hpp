@@ -21,104 +21,10 @@
 #include "flextrack/track/irregularity.hpp"
 #include "flextrack/reduction/modal.hpp"
 #include "flextrack/reduction/mode_kinds.hpp"
+#include "flextrack/model/model_spec.hpp"
+#include "flextrack/model/term_set.hpp"
 
 namespace flextrack {
-
-/// Damping of one body.
-struct DampingSpec {
-  enum class Kind { None, Modal, Rayleigh, Matrix };
-  Kind kind = Kind::None;
-  double ratio = 0;  ///< Modal: the same ratio zeta for every mode (Eqs. 21, 28)
-  Eigen::VectorXd ratios;  ///< Modal: per-mode ratios (overrides `ratio` where given)
-  double alpha = 0;  ///< Rayleigh: D = alpha M + beta K
-  double beta = 0;
-  // Matrix: FeModel::D is used.
-  /// Structure only: damp its rigid-body modes too. Off by default: damping acts on the
-  /// deformation, and a free structure has no inertial ground for a damper to push on (the
-  /// alpha M of Rayleigh damping, or a given matrix, would otherwise drag on its rigid-body
-  /// motion and remove momentum). Modal damping never touches them (2 zeta sqrt(0) = 0).
-  bool rigid_body_modes = false;
-};
-
-/// A nodal force component f(t) = value * shape(t) on one body.
-struct NodalLoad {
-  int body = 1;        ///< 1 structure, 2 vehicle
-  int node = 0;
-  int component = Uy;  ///< Component
-  double value = 0;    ///< [N] or [N m]
-  std::function<double(double)> shape;  ///< time function; empty = constant 1
-};
-
-/// Everything that defines the reduced model (built once).
-struct ModelSpec {
-  FeModel structure;                 ///< body 1 (supports already applied)
-  int structure_modes = 10;          ///< m1 (with structure_mode_kinds: flexible modes of those kinds)
-  /// Empty: keep the lowest structure_modes modes. Else keep the rigid ones and the lowest
-  /// structure_modes flexible modes of these kinds (lowestModesOfKinds, mode_kinds.hpp).
-  std::vector<ModeKind> structure_mode_kinds;
-  DampingSpec structure_damping;
-  FeModel vehicle;                   ///< body 2
-  int vehicle_modes = 0;             ///< m2 (fixed-interface modes kept)
-  DampingSpec vehicle_damping;
-  std::vector<Rail> rails;
-  std::vector<Wheel> wheels;         ///< contact nodes of body 2 (n_c = dim * wheels)
-  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< [m/s^2], on the vehicle and (see below) the structure
-  /// Gravity on the structure too (its self-weight sag). false: weight on the vehicle only, as
-  /// in the classical moving-mass solutions that neglect the beam's own weight.
-  bool structure_gravity = true;
-  std::vector<NodalLoad> loads;
-  /// After the build keep only the rows of phi_1 a run reads: the rail DOFs (phi1b) and
-  /// `phi1_rows` (structure probes). structureModes().phi is then emptied (0 x m1; at 1e6 DOFs
-  /// and 50 modes it is 400 MB) and phi1Row() serves the kept rows. false (the default) keeps
-  /// the whole n_1 x m1 phi_1 for callers that recover full fields.
-  bool prune_phi1 = false;
-  /// Modal input: body 1's modes given (the first structure_modes of them are kept) instead
-  /// of computed from structure.K, M; `structure` then holds only the partial mesh the modes
-  /// are given on (K empty, M the diagonal masses used for the mode kinds).
-  std::shared_ptr<const GivenModes> structure_given;
-  /// The structure's lowest modes solved already (by the scene reader's mechanism check). The
-  /// build takes its first structure_modes of them instead of solving again when they are
-  /// enough, no structure_mode_kinds are asked for, and their fingerprint is that of
-  /// structure.K, M (matrixFingerprint: a structure changed after the solve is solved anew).
-  std::shared_ptr<const SolvedModes> structure_solved;
-  std::vector<int> phi1_rows;  ///< body-1 DOFs kept besides the rail DOFs (with prune_phi1)
-  /// Track irregularity (irregularity.hpp): one entry per rail, or null for straight rails
-  /// (then p(s) = s p_s and nothing of it is computed).
-  std::shared_ptr<const TrackIrregularity> irregularity;
-};
-
-/// Which terms of Eq. (62) a run needs: a term whose factor vanishes for the scene is not
-/// computed (paper: "one can simply bypass that part of the computation").
-struct TermSet {
-  bool motion_damping = false;   ///< 2 s' D_alpha        (s' != 0)
-  bool k_beta = false;           ///< s'' K_beta          (s'' != 0)
-  bool k_gamma = false;          ///< s'^2 K_gamma        (s' != 0)
-  bool k_alpha = false;          ///< s' K_alpha          (body-2 damping coupling contact DOFs, s' != 0)
-  /// The body-2 damping blocks on the contact coordinates in D0 (B^T Dcc B, Dnc B): present
-  /// whenever Dcc or Dnc is non-zero, whatever the motion (a parked vehicle is damped too).
-  bool vehicle_contact_damping = false;
-  bool structure_damping = false;///< phi_1^T D_1 phi_1
-  bool vehicle_damping = false;  ///< D_2 blocks (Eq. 28 form or general)
-  bool vehicle_modes = false;    ///< eta_2 block present (m2 > 0)
-  bool k0_tilde = false;         ///< K~0 p       (body 2 not translation invariant on its rails)
-  /// s' K~_alpha r_s: only the rail profile's part of p_s. Body-2 damping acts on the velocity
-  /// relative to the rigid travel (q2b' - s' e), so the travel itself is not damped and the
-  /// straight part of K~_alpha p_s cancels (docs/theory.md, "Damping acts on the
-  /// deformation"); the profile's slope r_s is a real motion of the wheels and is damped.
-  /// Needs a track irregularity and body-2 damping on the contact DOFs.
-  bool k_alpha_tilde = false;
-  bool k_beta_tilde = false;     ///< s'' K~_beta p_s  (drive reaction while accelerating; with a profile, r_s too)
-  bool k_gamma_tilde = false;    ///< s'^2 K~_gamma p_ss (p_ss = r_ss: only with a track irregularity)
-  bool time_loads = false;       ///< time-varying nodal loads
-  /// A track irregularity: p(s) = s e + r(s), the profile evaluated at the wheels per step.
-  bool irregularity = false;
-  bool k0_tilde_r = false;       ///< K~0 r = B^T Kcc r (a vehicle strained by the profile's differences between wheels)
-  /// A contact offset on some rail (Rail::offset): G, G_s, G_ss gain theta x offset (set by the
-  /// model; the terms of Eq. 62 are the same, with the offset inside B, B_s, B_ss).
-  bool contact_offset = false;
-  /// Names of the terms in use, e.g. {"M0", "D0", "2s'D_alpha", "s'^2K_gamma"}.
-  std::vector<std::string> names() const;
-};
 
 /// The invariant part of the reduced model: modes, constant body-2 blocks, rail tables,
 /// load projections. Never modified by the per-step evaluation.
@@ -243,95 +149,12 @@ class ReducedModel {
   void checkIrregularity() const;
 };
 
-/// Per-step buffers, sized once from a model (Pinocchio's Data). evaluate() fills M0, C, K, F
-/// and the contact matrices B, B_s, B_ss without allocating.
-struct Workspace {
-  explicit Workspace(const ReducedModel& model);
-  Eigen::MatrixXd M0, C, K;   ///< n x n, n = m1 + m2
-  Eigen::VectorXd F;          ///< n
-  Eigen::MatrixXd B, B_s, B_ss;  ///< n_c x m1: G phi_1b and its s-derivatives
-  Eigen::MatrixXd McB, McBs, McBss, DcB, DcBs, KcB;  ///< n_c x m1 products with the constant blocks
-  Eigen::VectorXd p;          ///< n_c, p(s) = s e + r(s) (e the travel direction per wheel; r = 0 on straight rails)
-  /// Track irregularity (sized n_c only when the model has one): the profile offsets of the
-  /// wheels r(s), and r_s, r_ss; r_acc, r_force scratch. p_s = e + r_s, p_ss = r_ss.
-  Eigen::VectorXd r, r_s, r_ss, r_acc, r_force;
-  /// Per wheel: the vertical and lateral profile r at its rail coordinate [m] (output columns).
-  Eigen::VectorXd wheel_r_vertical, wheel_r_lateral;
-  std::vector<std::size_t> profile_cache;  ///< per wheel x {vertical, lateral}: the table lookup's cached interval
-  Eigen::MatrixXd Bt, B_st, B_sst;  ///< m1 x n_c: B, B_s, B_ss transposed (built first, contiguous wheel rows)
-  Eigen::VectorXd phi_row;    ///< m1 scratch: one row of phi_1b
-  std::vector<WheelStencil> stencils;
-  TermSet terms;              ///< the terms evaluate() computes (set by the caller once)
-  double s = 0, s_dot = 0, s_ddot = 0;  ///< where the buffers were last evaluated
-};
-
-/// Fill ws.B, ws.B_s, ws.B_ss at s (wheel stencils, `side` as ContactKinematics::stencil).
-void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int side);
-
-/// Eq. (62) at (s, s', s'') and time t (for time-varying loads): fills ws.M0, ws.C, ws.K, ws.F.
-/// Only the terms in ws.terms are computed. No allocation.
-void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot,
-              double t, int side = +1);
-
-/// true when Eq. (62) of this model, with these terms, has the diagonal-plus-low-rank form of
-/// evaluateLowRank: the structure's damping diagonal in its modes (none, modal, Rayleigh; a
-/// damping matrix projected on the modes is dense).
-bool hasLowRankForm(const ReducedModel& model, const TermSet& terms);
-/// Rank of that form: r = n_c + m2.
-int lowRankOf(const ReducedModel& model);
-
-/// Eq. (62) at (s, s', s'') and t in the form X = diag(dX) + L Y_X (integrator.hpp,
-/// LowRankForm), with L = [B^T 0; 0 I_m2] (n x (n_c + m2)): every coupling of the modal
-/// coordinates runs through the wheels' n_c rows B = G phi_1b and the vehicle's m2 modes, so
-///   M0 = diag(1) + L [Mcc B, Mnc^T; Mnc B, 0],
-///   C  = diag(D1, diag Dnn) + L [Dcc B + 2 s' Mcc B_s, Dnc^T; Dnc B + 2 s' Mnc B_s, Dnn - diag Dnn],
-///   K  = diag(Lambda_1, Lambda_2) + L [Kcc B + s'' Mcc B_s + s'^2 Mcc B_ss + s' Dcc B_s, 0; (the same with Mnc, Dnc), 0]
-/// (each term only when ws.terms has it, as evaluate()). Also fills ws.B, B_s, B_ss and ws.F;
-/// not ws.M0, C, K. O(n r^2); no allocation. Requires hasLowRankForm (not checked per call)
-/// and form sized n x r (form.resize(model.size(), lowRankOf(model))).
-void evaluateLowRank(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t,
-                     int side, LowRankForm& form);
-
-/// Physical quantities recovered from (eta, eta', eta'') after evaluate() at the same s.
-struct Recovered {
-  /// Wheel displacements, velocities, accelerations (Eq. 63: G q1b + p and its derivatives).
-  /// At a component the wheel leaves free (Wheel::constrained) this is the motion of the rail
-  /// point under the wheel, not the wheel's own (an internal DOF: probe the vehicle node).
-  Eigen::VectorXd q2b, q2b_dot, q2b_ddot;
-  Eigen::VectorXd q2b_rel_dot;  ///< q2b' - s' p_s: wheel velocities relative to the rigid travel (damped)
-  Eigen::VectorXd contact_force;          ///< F_c (n_c): force of body 2 on body 1 [N], Eq. (9); 0 at a free component
-  double kinetic = 0, potential = 0;      ///< energies [J] (potential includes gravity)
-  /// Vibration energy [J]: the kinetic energy relative to the rigid travel plus the elastic
-  /// energy of both bodies (no gravity, no travel). The scale of the energy balance.
-  double vibration = 0;
-  double damping_power = 0;               ///< v_rel^T D v_rel [W] (>= 0), v_rel relative to the travel
-  /// Power of the drive [W]: the constraint forces, -s' F_c.(G_s q_1b + p_s), plus the power
-  /// it spends on the vehicle's dampers through the travelling frame, -s' p~^T D2 v_rel.
-  double drive_power = 0;
-  double load_power = 0;                  ///< power of time-varying nodal loads [W]
-  Eigen::VectorXd work;                   ///< scratch (G_s q_1b), sized once
-  Eigen::VectorXd tmp_c, tmp_1, tmp_2;    ///< scratch of sizes n_c, m1, m2
-  explicit Recovered(const ReducedModel& model);
-};
-
-/// Contact forces (Eq. 9 with E_2 of Eq. 11, projected on phi~2), energies and powers.
-void recover(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
-             const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot, double t,
-             Recovered& out);
-
-/// Velocity jump where B_s jumps (a wheel entering or leaving the structure over a support
-/// with non-zero slope, or crossing an element boundary where the axial rows of G_s jump) or
-/// the profile's slope r_s does (a kink of a piecewise-linear table): plastic impulse along the
-/// eliminated constraint, T^T Mbar (qbar'+ - qbar'-) = 0, i.e.
-///   M0 (eta'+ - eta'-) = -s' [B^T Mcc dBe; Mnc dBe],  dBe = (B_s+ - B_s-) eta_1 + (r_s+ - r_s-).
-/// `before` holds B_s behind the switch point (evaluateContact with side -1 for forward
-/// travel) and `after` the full evaluate() ahead of it (side +1). Updates eta_dot in place.
-/// Runs only at switch points, so it may allocate (one small LDLT).
-/// @return the kinetic energy the impact dissipates [J], 1/2 |qbar'+ - qbar'-|^2 in the Mbar
-///   norm (>= 0): with T^T Mbar (qbar'+ - qbar'-) = 0 it is
-///   1/2 (s'^2 dBe^T Mcc dBe - d_eta'^T M0 d_eta'). The rest of the
-///   kinetic-energy change at the switch point is the impulsive work of the prescribed travel.
-double velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after,
-                    double s_dot, const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot);
-
 }  // namespace flextrack
+
+// The per-step buffers and the algorithms on a model, declared in their own headers; included
+// here so that a file including this header sees the whole model API.
+#include "flextrack/model/workspace.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/low_rank.hpp"
+#include "flextrack/algorithm/recover.hpp"
+#include "flextrack/algorithm/velocity_jump.hpp"
