@@ -119,6 +119,17 @@ set(FLEXTRACK_SOURCES_simulation
   stepper.cpp
   switch_points.cpp)
 set(FLEXTRACK_SOURCES_scene
+  read_contact.cpp
+  read_initial.cpp
+  read_loads.cpp
+  read_motion.cpp
+  read_nondimensional.cpp
+  read_output.cpp
+  read_rails.cpp
+  read_structure.cpp
+  read_time.cpp
+  read_track.cpp
+  read_vehicle.cpp
   scene.cpp
   scene_exit.cpp
   scene_import.cpp

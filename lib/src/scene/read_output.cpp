@@ -1,0 +1,81 @@
+// The scene's "output" section (docs/scene-format.md): the sampling of history.csv, its
+// optional columns and the probes.
+
+#include <set>
+
+#include "scene/scene_context.hpp"
+
+namespace flextrack::detail {
+
+namespace {
+
+/// A probe of a structure or vehicle DOF: body, node, component.
+void readDofProbe(const SceneContext& cx, const JsonValue& p, Probe& pr) {
+  const ModelSpec& spec = cx.scene.model;
+  p.requireKeys({"label", "body", "node", "component", "quantity"});
+  const bool s1 = p.at("body").choice({"structure", "vehicle"}) == "structure";
+  const FeModel& body = s1 ? spec.structure : spec.vehicle;
+  pr.kind = s1 ? Probe::Kind::StructureDof : Probe::Kind::VehicleDof;
+  pr.node = cx.nodeIndex(p.at("node"), s1 ? 1 : 2);
+  pr.component = readComponent(p.at("component", "a component name"), cx.dim);
+  if (body.dof(pr.node, pr.component) < 0)
+    p.at("component").failMessage(
+        "node " + (s1 ? structureNodeName(pr.node, cx.sinfo) : std::to_string(pr.node)) + " has no free " +
+        kComponentNames[pr.component] + " DOF (fixed by a support?)");
+}
+
+/// A probe of a point of a rail: rail, position or fraction, component (default `vertical`).
+void readRailProbe(const SceneContext& cx, const JsonValue& p, int vertical, Probe& pr) {
+  p.requireKeys({"label", "rail", "position", "fraction", "component", "quantity"});
+  pr.kind = Probe::Kind::RailPoint;
+  pr.rail = cx.railIndex(p.at("rail", "a rail index (or give body, node, component)"));
+  const double L = cx.geo[pr.rail].length;
+  if (p.exactlyOne({"position", "fraction"}) == "position")
+    pr.position = p.at("position").inRange(0, L, false, false);
+  else
+    pr.position = p.at("fraction").inRange(0, 1, false, false) * L;
+  pr.component = p.has("component") ? readComponent(p.at("component"), cx.dim) : vertical;
+  if (pr.component >= 3) p.at("component").fail("a translation (Ux, Uy, Uz) for a rail point");
+}
+
+Probe readProbe(const SceneContext& cx, const JsonValue& p, int vertical, std::set<std::string>& labels) {
+  Probe pr;
+  const JsonValue lab = p.at("label", "a column name");
+  pr.label = lab.string();
+  if (pr.label.empty() || pr.label.find_first_of(",\"\n\r") != std::string::npos)
+    lab.fail("a non-empty label without commas, quotes or line breaks");
+  if (!labels.insert(pr.label).second) lab.fail("a label not used by another probe");
+  if (p.has("body")) readDofProbe(cx, p, pr);
+  else readRailProbe(cx, p, vertical, pr);
+  if (p.has("quantity")) {
+    const std::string q = p.at("quantity").choice({"displacement", "velocity", "acceleration"});
+    pr.quantity = q == "velocity"       ? Probe::Quantity::Velocity
+                  : q == "acceleration" ? Probe::Quantity::Acceleration
+                                        : Probe::Quantity::Displacement;
+  }
+  return pr;
+}
+
+}  // namespace
+
+void readOutputSection(SceneContext& cx) {
+  auto ou = cx.root.find("output");
+  if (!ou) return;
+  RunSpec& run = cx.scene.run;
+  const Eigen::Vector3d& gravity = cx.scene.model.gravity;
+  ou->requireKeys({"dt", "samples", "probes", "wheel_forces", "energy", "momentum"});
+  const std::string ok = ou->atMostOne({"dt", "samples"});
+  if (ok == "dt") run.output_dt = ou->at("dt").positive();
+  else if (ok == "samples") run.output_dt = cx.span / ou->at("samples").integerAtLeast(1);
+  run.wheel_forces = ou->boolean("wheel_forces", true);
+  run.energy = ou->boolean("energy", true);
+  run.momentum = ou->boolean("momentum", false);
+  std::set<std::string> labels;
+  // Default component of rail-point probes: the axis of gravity (vertical), else Uy.
+  int vertical = Uy;
+  if (gravity.norm() > 0) gravity.cwiseAbs().maxCoeff(&vertical);
+  if (auto pv = ou->find("probes"))
+    for (const JsonValue& p : pv->array()) run.probes.push_back(readProbe(cx, p, vertical, labels));
+}
+
+}  // namespace flextrack::detail
