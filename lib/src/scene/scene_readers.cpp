@@ -214,6 +214,132 @@ std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const J
   return solved;
 }
 
+namespace {
+
+/// structure.type "beam" (makeBeam); its rho l is the member's mass per length times length.
+FeModel readBeamStructure(const JsonValue& o, StructureInfo& info) {
+  int dim = 2;
+  if (auto d = o.find("dim")) {
+    dim = d->integer();
+    if (dim != 2 && dim != 3) d->fail("2 or 3");
+  }
+  const double length = o.at("length", "beam length > 0 [m]").positive();
+  const int elements = o.at("elements", "number of beam elements >= 1").integerAtLeast(1);
+  // The section keys sit on the structure object itself: read them through a filtered copy.
+  json sec = json::object();
+  for (const char* k : {"E", "A", "I", "Iz", "Iy", "J", "G", "rho", "mass_per_length",
+                        "added_mass_per_length"})
+    if (o.has(k)) sec[k] = o.json()[k];
+  const JsonValue sec_v(sec, o.path(), o.file());
+  const BeamSection section = readSection(sec_v, dim, false);
+  BeamEnds ends = BeamEnds::PinnedPinned;
+  if (auto e = o.find("ends")) {
+    const std::string s =
+        e->choice({"pinned-pinned", "clamped-clamped", "clamped-free", "free-free"});
+    ends = s == "pinned-pinned"     ? BeamEnds::PinnedPinned
+           : s == "clamped-clamped" ? BeamEnds::ClampedClamped
+           : s == "clamped-free"    ? BeamEnds::ClampedFree
+                                    : BeamEnds::FreeFree;
+  }
+  Eigen::Vector3d start = Eigen::Vector3d::Zero(), dir = Eigen::Vector3d::UnitX();
+  if (auto v = o.find("start")) start = v->vector3(dim == 2);
+  if (auto v = o.find("direction")) dir = v->vector3(dim == 2);
+  FeModel m = wrap(o, [&] { return makeBeam(dim, length, elements, section, readMassKind(o), ends, start, dir); });
+  info.total_mass = section.massPerLength() * length;
+  info.mass_source = "mass per length x length of the beam";
+  return m;
+}
+
+/// structure.type "planar_truss" (makePlanarTruss).
+FeModel readPlanarTruss(const JsonValue& o, StructureInfo& info) {
+  info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
+  const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
+  const double depth = o.at("depth", "truss depth > 0 [m]").positive();
+  const bool web_beams = o.boolean("web_as_beams", false);
+  const BeamSection chord = readSection(o.at("chord", "a section object"), 2, false);
+  const BeamSection web = readSection(o.at("web", "a section object"), 2, !web_beams);
+  return wrap(o, [&] { return makePlanarTruss(info.bays, bay, depth, chord, web, readMassKind(o), web_beams); });
+}
+
+/// structure.type "box_truss" (makeBoxTruss).
+FeModel readBoxTruss(const JsonValue& o, StructureInfo& info) {
+  info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
+  const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
+  const double width = o.at("width", "cross-section side > 0 [m]").positive();
+  const BeamSection lon = readSection(o.at("longeron", "a section object"), 3, false);
+  const JsonValue web_v = o.at("web", "a section object");
+  // The battens and diagonals are bars (makeBoxTruss): axial only, no bending or torsion.
+  for (const char* k : {"I", "Iz", "Iy", "J", "G"})
+    if (web_v.has(k))
+      web_v.at(k).failMessage(std::string("the web of a box truss is made of bars (axial only): \"") + k +
+                              "\" is not used; give \"E\", \"A\", \"rho\" or \"mass_per_length\" and "
+                              "optionally \"added_mass_per_length\"");
+  const BeamSection web = readSection(web_v, 3, true);
+  return wrap(o, [&] { return makeBoxTruss(info.bays, bay, width, lon, web, readMassKind(o)); });
+}
+
+/// The FE model of structure.type (every type but "modal"), its own keys checked.
+FeModel readStructureModel(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
+  const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses", "rigid_body_modes",
+                                        "rho_l"};
+  auto keys = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    o.requireKeys(extra);
+  };
+  if (info.type == "beam") {
+    keys({"dim", "length", "elements", "E", "A", "I", "Iz", "Iy", "J", "G", "rho",
+          "mass_per_length", "added_mass_per_length", "mass", "ends", "start", "direction"});
+    return readBeamStructure(o, info);
+  }
+  if (info.type == "planar_truss") {
+    keys({"bays", "bay_length", "depth", "chord", "web", "web_as_beams", "mass"});
+    return readPlanarTruss(o, info);
+  }
+  if (info.type == "box_truss") {
+    keys({"bays", "bay_length", "width", "longeron", "web", "mass"});
+    return readBoxTruss(o, info);
+  }
+  if (isImportedType(info.type)) {
+    keys(importedKeys(info.type));
+    return readImportedStructure(scene_path, o, info);  // scene_import.cpp: node labels in info
+  }
+  keys({"mass", "stiffness", "mesh", "damping_matrix", "gravity_load"});
+  return readMatrixMarketBody(scene_path, o, true);  // rigid_load from the full M, before the supports
+}
+
+/// structure.nodal_masses: concentrated masses (and rotary inertias) at nodes.
+void readNodalMasses(const JsonValue& nm, FeModel& m, const StructureInfo& info) {
+  for (const JsonValue& e : nm.array()) {
+    e.requireKeys({"node", "mass", "rotary_inertia"});
+    const int node = structureNode(e.at("node"), m, info);
+    const double mass = e.at("mass", "mass >= 0 [kg]").nonNegative();
+    const double rot = e.number("rotary_inertia", 0.0);
+    if (e.has("rotary_inertia")) e.at("rotary_inertia").nonNegative();
+    wrap(e, [&] { addNodalMass(m, node, mass, rot); });
+  }
+}
+
+/// structure.supports: the fixed components of each node (applySupports).
+void readSupports(const JsonValue& sup, FeModel& m, const StructureInfo& info) {
+  std::vector<Support> supports;
+  for (const JsonValue& e : sup.array()) {
+    e.requireKeys({"node", "fix"});
+    Support s;
+    s.node = structureNode(e.at("node"), m, info);
+    const JsonValue fix = e.at("fix", "\"all\", \"translations\" or a list of components");
+    if (fix.json().is_string()) {
+      const std::string f = fix.choice({"all", "translations"});
+      for (int c = 0; c < 6; ++c) s.fixed[c] = f == "all" || c < 3;
+    } else {
+      for (const JsonValue& c : fix.array(1)) s.fixed[readComponent(c, m.dim)] = true;
+    }
+    supports.push_back(s);
+  }
+  wrap(sup, [&] { applySupports(m, supports); });
+}
+
+}  // namespace
+
 FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info) {
   // "modal" (given modes) is read by readModalStructure (scene_modal.cpp) before this; it is in
   // the list so that a misspelt type names every type there is.
@@ -224,88 +350,10 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     listed += (i == 0 ? "" : i + 1 == types.size() ? " or " : ", ") + ("\"" + types[i] + "\"");
   info.type = o.at("type", listed).choice(types);
   if (info.type == "modal") throw std::logic_error("readStructure: a modal structure goes to readModalStructure");
-  const std::vector<std::string> common{"type", "supports", "modes", "damping", "nodal_masses", "rigid_body_modes",
-                                        "rho_l"};
-  auto keys = [&](std::vector<std::string> extra) {
-    extra.insert(extra.end(), common.begin(), common.end());
-    o.requireKeys(extra);
-  };
-  FeModel m;
-  if (info.type == "beam") {
-    keys({"dim", "length", "elements", "E", "A", "I", "Iz", "Iy", "J", "G", "rho",
-          "mass_per_length", "added_mass_per_length", "mass", "ends", "start", "direction"});
-    int dim = 2;
-    if (auto d = o.find("dim")) {
-      dim = d->integer();
-      if (dim != 2 && dim != 3) d->fail("2 or 3");
-    }
-    const double length = o.at("length", "beam length > 0 [m]").positive();
-    const int elements = o.at("elements", "number of beam elements >= 1").integerAtLeast(1);
-    // The section keys sit on the structure object itself: read them through a filtered copy.
-    json sec = json::object();
-    for (const char* k : {"E", "A", "I", "Iz", "Iy", "J", "G", "rho", "mass_per_length",
-                          "added_mass_per_length"})
-      if (o.has(k)) sec[k] = o.json()[k];
-    const JsonValue sec_v(sec, o.path(), o.file());
-    const BeamSection section = readSection(sec_v, dim, false);
-    BeamEnds ends = BeamEnds::PinnedPinned;
-    if (auto e = o.find("ends")) {
-      const std::string s =
-          e->choice({"pinned-pinned", "clamped-clamped", "clamped-free", "free-free"});
-      ends = s == "pinned-pinned"     ? BeamEnds::PinnedPinned
-             : s == "clamped-clamped" ? BeamEnds::ClampedClamped
-             : s == "clamped-free"    ? BeamEnds::ClampedFree
-                                      : BeamEnds::FreeFree;
-    }
-    Eigen::Vector3d start = Eigen::Vector3d::Zero(), dir = Eigen::Vector3d::UnitX();
-    if (auto v = o.find("start")) start = v->vector3(dim == 2);
-    if (auto v = o.find("direction")) dir = v->vector3(dim == 2);
-    m = wrap(o, [&] { return makeBeam(dim, length, elements, section, readMassKind(o), ends, start, dir); });
-    info.total_mass = section.massPerLength() * length;
-    info.mass_source = "mass per length x length of the beam";
-  } else if (info.type == "planar_truss") {
-    keys({"bays", "bay_length", "depth", "chord", "web", "web_as_beams", "mass"});
-    info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
-    const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
-    const double depth = o.at("depth", "truss depth > 0 [m]").positive();
-    const bool web_beams = o.boolean("web_as_beams", false);
-    const BeamSection chord = readSection(o.at("chord", "a section object"), 2, false);
-    const BeamSection web = readSection(o.at("web", "a section object"), 2, !web_beams);
-    m = wrap(o, [&] { return makePlanarTruss(info.bays, bay, depth, chord, web, readMassKind(o), web_beams); });
-  } else if (info.type == "box_truss") {
-    keys({"bays", "bay_length", "width", "longeron", "web", "mass"});
-    info.bays = o.at("bays", "number of bays >= 1").integerAtLeast(1);
-    const double bay = o.at("bay_length", "bay length > 0 [m]").positive();
-    const double width = o.at("width", "cross-section side > 0 [m]").positive();
-    const BeamSection lon = readSection(o.at("longeron", "a section object"), 3, false);
-    const JsonValue web_v = o.at("web", "a section object");
-    // The battens and diagonals are bars (makeBoxTruss): axial only, no bending or torsion.
-    for (const char* k : {"I", "Iz", "Iy", "J", "G"})
-      if (web_v.has(k))
-        web_v.at(k).failMessage(std::string("the web of a box truss is made of bars (axial only): \"") + k +
-                                "\" is not used; give \"E\", \"A\", \"rho\" or \"mass_per_length\" and "
-                                "optionally \"added_mass_per_length\"");
-    const BeamSection web = readSection(web_v, 3, true);
-    m = wrap(o, [&] { return makeBoxTruss(info.bays, bay, width, lon, web, readMassKind(o)); });
-  } else if (isImportedType(info.type)) {
-    keys(importedKeys(info.type));
-    m = readImportedStructure(scene_path, o, info);  // scene_import.cpp: node labels in info
-  } else {
-    keys({"mass", "stiffness", "mesh", "damping_matrix", "gravity_load"});
-    m = readMatrixMarketBody(scene_path, o, true);  // rigid_load from the full M, before the supports
-  }
+  FeModel m = readStructureModel(scene_path, o, info);
   m.name = "structure";
 
-  if (auto nm = o.find("nodal_masses")) {
-    for (const JsonValue& e : nm->array()) {
-      e.requireKeys({"node", "mass", "rotary_inertia"});
-      const int node = structureNode(e.at("node"), m, info);
-      const double mass = e.at("mass", "mass >= 0 [kg]").nonNegative();
-      const double rot = e.number("rotary_inertia", 0.0);
-      if (e.has("rotary_inertia")) e.at("rotary_inertia").nonNegative();
-      wrap(e, [&] { addNodalMass(m, node, mass, rot); });
-    }
-  }
+  if (auto nm = o.find("nodal_masses")) readNodalMasses(*nm, m, info);
   // A beam keeps rho l of the member itself (Eq. 83); the others count every mass, the nodal
   // masses included. The scene may give rho l itself (structure.rho_l).
   if (info.type != "beam") {
@@ -319,23 +367,7 @@ FeModel readStructure(const std::string& scene_path, const JsonValue& o, Structu
     info.mass_source = "structure.rho_l";
   }
 
-  if (auto sup = o.find("supports")) {
-    std::vector<Support> supports;
-    for (const JsonValue& e : sup->array()) {
-      e.requireKeys({"node", "fix"});
-      Support s;
-      s.node = structureNode(e.at("node"), m, info);
-      const JsonValue fix = e.at("fix", "\"all\", \"translations\" or a list of components");
-      if (fix.json().is_string()) {
-        const std::string f = fix.choice({"all", "translations"});
-        for (int c = 0; c < 6; ++c) s.fixed[c] = f == "all" || c < 3;
-      } else {
-        for (const JsonValue& c : fix.array(1)) s.fixed[readComponent(c, m.dim)] = true;
-      }
-      supports.push_back(s);
-    }
-    wrap(*sup, [&] { applySupports(m, supports); });
-  }
+  if (auto sup = o.find("supports")) readSupports(*sup, m, info);
   if (m.numDofs() < 1) o.failMessage("the structure has no free DOFs left after the supports");
   info.solved = checkRigidBodyModes(m, o, info.type);
   return m;
@@ -389,6 +421,74 @@ std::vector<int> elementsOfPath(const FeModel& m, const std::vector<int>& path, 
   return els;
 }
 
+namespace {
+
+/// The elements of one rail, given `how` ("elements", "nodes", "path", "along", "chord" or
+/// "longeron", with value hv); `beam`: the rail's own beam section (imported models).
+std::vector<int> readRailElements(const std::string& how, const JsonValue& hv, FeModel& m, StructureInfo& info,
+                                  const std::optional<BeamSection>& beam, bool imported) {
+  std::vector<int> els;
+  if (how == "elements") {
+    for (const JsonValue& e : hv.array(1)) els.push_back(e.index(static_cast<int>(m.elements.size()), "an element"));
+  } else if (how == "nodes" || how == "path") {
+    std::vector<int> path;
+    const std::vector<JsonValue> items = hv.array(2);
+    if (how == "nodes") {
+      if (items.size() != 2) hv.fail("[first, last] (a consecutive node range)");
+      const int a = items[0].index(m.numNodes(), "a structure node");
+      const int b = items[1].index(m.numNodes(), "a structure node");
+      if (a == b) hv.fail("two different nodes");
+      for (int n = a; n != b; n += (b > a ? 1 : -1)) path.push_back(n);
+      path.push_back(b);
+    } else {
+      for (const JsonValue& n : items) path.push_back(structureNode(n, m, info));
+    }
+    els = imported ? importedRailElements(m, path, info, beam, hv) : elementsOfPath(m, path, hv);
+  } else if (how == "along") {
+    hv.choice({"beam"});
+    if (info.type != "beam") hv.failMessage("\"along\": \"beam\" needs structure.type \"beam\"");
+    for (std::size_t i = 0; i < m.elements.size(); ++i) els.push_back(static_cast<int>(i));
+  } else if (how == "chord") {
+    const std::string c = hv.choice({"bottom", "top"});
+    if (info.type != "planar_truss") hv.failMessage("\"chord\" needs structure.type \"planar_truss\"");
+    std::vector<int> path;
+    const int first = c == "bottom" ? 0 : info.bays + 1;
+    for (int i = 0; i <= info.bays; ++i) path.push_back(first + i);
+    els = elementsOfPath(m, path, hv);
+  } else {
+    if (info.type != "box_truss") hv.failMessage("\"longeron\" needs structure.type \"box_truss\"");
+    const int j = hv.index(4, "a longeron (0..3)");
+    std::vector<int> path;
+    for (int i = 0; i <= info.bays; ++i) path.push_back(j * (info.bays + 1) + i);
+    els = elementsOfPath(m, path, hv);
+  }
+  return els;
+}
+
+/// The geometry of a rail on elements `els`: a straight chain of beam elements.
+RailGeometry railGeometry(const FeModel& m, const std::vector<int>& els, const JsonValue& hv,
+                          const StructureInfo& info) {
+  for (std::size_t i = 0; i < els.size(); ++i)
+    if (m.elements[els[i]].kind != ElementKind::Beam)
+      hv.failMessage("element " + std::to_string(els[i]) +
+                     " is a bar (axial only): rails must run on beam elements (G_s, G_ss need rotations)");
+  RailGeometry g;
+  g.nodes = chainNodes(m, els, hv);
+  g.origin = m.nodes.row(g.nodes.front()).transpose();
+  const Eigen::Vector3d span = m.nodes.row(g.nodes.back()).transpose() - g.origin;
+  g.length = span.norm();
+  if (!(g.length > 0)) hv.failMessage("the rail has zero length");
+  g.direction = span / g.length;
+  for (int n : g.nodes) {
+    const Eigen::Vector3d d = m.nodes.row(n).transpose() - g.origin;
+    if ((d - d.dot(g.direction) * g.direction).norm() > 1e-9 * g.length)
+      hv.failMessage("node " + structureNodeName(n, info) + " is off the straight rail line (rails are rectilinear)");
+  }
+  return g;
+}
+
+}  // namespace
+
 std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonValue& root,
                             FeModel& m, StructureInfo& info,
                             std::vector<RailGeometry>& geo) {
@@ -406,7 +506,6 @@ std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonV
     r.requireKeys({"elements", "nodes", "path", "along", "chord", "longeron", "approach", "exit", "beam", "offset"});
     const std::string how = r.exactlyOne({"elements", "nodes", "path", "along", "chord", "longeron"});
     const JsonValue hv = r.at(how);
-    std::vector<int> els;
     const bool imported = !info.node_labels.empty();
     if (imported && how != "path")
       hv.failMessage("a model from an FE code (structure.type \"" + info.type +
@@ -416,56 +515,8 @@ std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonV
       if (!imported) b->failMessage("\"beam\" (the rail's own beam elements) is for structures from FE codes");
       beam = readSection(*b, m.dim, false);
     }
-    if (how == "elements") {
-      for (const JsonValue& e : hv.array(1)) els.push_back(e.index(static_cast<int>(m.elements.size()), "an element"));
-    } else if (how == "nodes" || how == "path") {
-      std::vector<int> path;
-      const std::vector<JsonValue> items = hv.array(2);
-      if (how == "nodes") {
-        if (items.size() != 2) hv.fail("[first, last] (a consecutive node range)");
-        const int a = items[0].index(m.numNodes(), "a structure node");
-        const int b = items[1].index(m.numNodes(), "a structure node");
-        if (a == b) hv.fail("two different nodes");
-        for (int n = a; n != b; n += (b > a ? 1 : -1)) path.push_back(n);
-        path.push_back(b);
-      } else {
-        for (const JsonValue& n : items) path.push_back(structureNode(n, m, info));
-      }
-      els = imported ? importedRailElements(m, path, info, beam, hv) : elementsOfPath(m, path, hv);
-    } else if (how == "along") {
-      hv.choice({"beam"});
-      if (info.type != "beam") hv.failMessage("\"along\": \"beam\" needs structure.type \"beam\"");
-      for (std::size_t i = 0; i < m.elements.size(); ++i) els.push_back(static_cast<int>(i));
-    } else if (how == "chord") {
-      const std::string c = hv.choice({"bottom", "top"});
-      if (info.type != "planar_truss") hv.failMessage("\"chord\" needs structure.type \"planar_truss\"");
-      std::vector<int> path;
-      const int first = c == "bottom" ? 0 : info.bays + 1;
-      for (int i = 0; i <= info.bays; ++i) path.push_back(first + i);
-      els = elementsOfPath(m, path, hv);
-    } else {
-      if (info.type != "box_truss") hv.failMessage("\"longeron\" needs structure.type \"box_truss\"");
-      const int j = hv.index(4, "a longeron (0..3)");
-      std::vector<int> path;
-      for (int i = 0; i <= info.bays; ++i) path.push_back(j * (info.bays + 1) + i);
-      els = elementsOfPath(m, path, hv);
-    }
-    for (std::size_t i = 0; i < els.size(); ++i)
-      if (m.elements[els[i]].kind != ElementKind::Beam)
-        hv.failMessage("element " + std::to_string(els[i]) +
-                       " is a bar (axial only): rails must run on beam elements (G_s, G_ss need rotations)");
-    RailGeometry g;
-    g.nodes = chainNodes(m, els, hv);
-    g.origin = m.nodes.row(g.nodes.front()).transpose();
-    const Eigen::Vector3d span = m.nodes.row(g.nodes.back()).transpose() - g.origin;
-    g.length = span.norm();
-    if (!(g.length > 0)) hv.failMessage("the rail has zero length");
-    g.direction = span / g.length;
-    for (int n : g.nodes) {
-      const Eigen::Vector3d d = m.nodes.row(n).transpose() - g.origin;
-      if ((d - d.dot(g.direction) * g.direction).norm() > 1e-9 * g.length)
-        hv.failMessage("node " + structureNodeName(n, info) + " is off the straight rail line (rails are rectilinear)");
-    }
+    const std::vector<int> els = readRailElements(how, hv, m, info, beam, imported);
+    RailGeometry g = railGeometry(m, els, hv, info);
     if (r.has("approach")) g.approach = r.at("approach").nonNegative();
     if (r.has("exit")) g.exit = r.at("exit").nonNegative();
     Rail rail;
