@@ -63,7 +63,8 @@ include(GNUInstallDirs)
 set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm integrators simulation scene report study)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
-  progress.cpp)
+  progress.cpp
+  suggest.cpp)
 set(FLEXTRACK_SOURCES_linalg
   block_lanczos.cpp
   exact_energy.cpp

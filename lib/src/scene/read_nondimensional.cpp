@@ -3,7 +3,7 @@
 
 #include "scene/scene_context.hpp"
 #include "scene/scene_modal.hpp"
-#include "scene/structure_cache.hpp"
+#include "scene/structure_cache_access.hpp"
 
 namespace flextrack::detail {
 

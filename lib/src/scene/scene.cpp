@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/json_value.hpp"
+#include "common/suggest.hpp"
 #include "scene/scene_checks.hpp"
 #include "scene/scene_context.hpp"
 #include "scene/scene_readers.hpp"

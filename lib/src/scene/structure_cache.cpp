@@ -1,4 +1,5 @@
-// StructureCache (scene.hpp): the structures a study's cases share, read and checked once.
+// StructureCache (flextrack/scene/structure_cache.hpp): the structures a study's cases share,
+// read and checked once.
 //
 // Why: every case of a study is read by parseScene, twice (planSweep's key, then the run), and
 // reading a structure is the costly part of reading a scene: its files, and the dense or
@@ -9,7 +10,8 @@
 #include <map>
 #include <mutex>
 
-#include "scene/structure_cache.hpp"
+#include "flextrack/scene/structure_cache.hpp"
+#include "scene/structure_cache_access.hpp"
 
 namespace flextrack {
 

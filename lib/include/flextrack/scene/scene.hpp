@@ -14,6 +14,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/model/reduced_model.hpp"
+#include "flextrack/scene/structure_cache.hpp"
 #include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack {
@@ -65,32 +66,6 @@ struct Scene {
   std::vector<std::string> notes;
 };
 
-namespace detail {
-struct StructureCacheAccess;
-}
-
-/// Structures already read and checked, for scenes that share one (the cases of a study): the
-/// FE model after its supports with its rigid-body and mechanism checks, and the first flexible
-/// frequency of a nondimensional scene. An entry is found by the scene path and the structure's
-/// JSON ("modes" and "damping" left out: every scene reads those itself) and, for the
-/// frequency, the rails' JSON (rails may add beam elements). Files are read when a structure is
-/// first met: keep a cache for one study's run, not across edits of its files. A structure
-/// that fails to read is not kept, so every scene that names it reports the error. Thread safe.
-class StructureCache {
- public:
-  StructureCache();
-  ~StructureCache();
-  StructureCache(const StructureCache&) = delete;
-  StructureCache& operator=(const StructureCache&) = delete;
-  int structuresRead() const;  ///< structures read from their JSON and files (cache misses)
-  int frequenciesComputed() const;  ///< first-frequency eigen-solves (cache misses)
-
- private:
-  friend struct detail::StructureCacheAccess;
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
-
 /// Read and validate a scene file. Relative file paths inside it (Matrix Market matrices) are
 /// resolved against the scene file's directory.
 /// @throws InputError naming the file, the JSON path and the offending value (bad content,
@@ -104,6 +79,8 @@ Scene parseScene(const std::string& text, const std::string& path);
 /// parseScene that takes the structure from `cache` when an earlier scene read the same one
 /// (nullptr: no cache). The scene is the one parseScene(text, path) gives.
 Scene parseScene(const std::string& text, const std::string& path, StructureCache* cache);
+
+// The text helpers of the readers' messages (defined in the library's common/suggest.cpp).
 
 /// Convert a byte offset (0-based) of `text` into 1-based line and column.
 void lineColumn(const std::string& text, std::size_t offset, int& line, int& column);

@@ -1,11 +1,11 @@
 #pragma once
-// The scene reader's access to StructureCache (scene.hpp): readStructure and
-// firstFlexibleOmega of scene_readers.hpp, through the cache when there is one.
+// The scene reader's access to StructureCache (flextrack/scene/structure_cache.hpp):
+// readStructure and firstFlexibleOmega of scene_readers.hpp, through the cache when there is one.
 
 #include <optional>
 #include <string>
 
-#include "flextrack/scene/scene.hpp"
+#include "flextrack/scene/structure_cache.hpp"
 #include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
