@@ -120,6 +120,7 @@ set(FLEXTRACK_SOURCES_simulation
   stepper.cpp
   switch_points.cpp)
 set(FLEXTRACK_SOURCES_scene
+  frame_vehicle.cpp
   read_contact.cpp
   read_initial.cpp
   read_loads.cpp
@@ -137,10 +138,10 @@ set(FLEXTRACK_SOURCES_scene
   scene_integrator.cpp
   scene_irregularity.cpp
   scene_modal.cpp
+  scene_notes.cpp
   scene_rail_beams.cpp
   scene_rail_offset.cpp
   scene_readers.cpp
-  scene_vehicle.cpp
   scene_wheel_constraints.cpp
   structure_cache.cpp)
 set(FLEXTRACK_SOURCES_report

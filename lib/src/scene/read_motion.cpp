@@ -1,6 +1,7 @@
 // The scene's "motion" section (docs/scene-format.md): s(t) of the vehicle, or the constant
 // speed of nondimensional.alpha (Eq. (82)); and the speed v of tau = v t / l (Eq. (79)).
 
+#include <algorithm>
 #include <cmath>
 
 #include "scene/scene_context.hpp"
@@ -73,6 +74,16 @@ double readMotionTable(SceneContext& cx, const JsonValue& mo) {
 }
 
 }  // namespace
+
+void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, double& s_max) {
+  s_min = s_max = mp.s(t0);
+  const int n = 4000;
+  for (int i = 1; i <= n; ++i) {
+    const double s = mp.s(t0 + (t1 - t0) * i / n);
+    s_min = std::min(s_min, s);
+    s_max = std::max(s_max, s);
+  }
+}
 
 void readMotionSection(SceneContext& cx) {
   RunSpec& run = cx.scene.run;

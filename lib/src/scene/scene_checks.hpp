@@ -1,6 +1,7 @@
 #pragma once
 // Plausibility checks of a scene that reads (Scene::notes, docs/scene-format.md "Warnings"),
-// made by parseScene once the whole scene is known. Internal to the library: not installed.
+// made by parseScene once the whole scene is known (addSceneNotes: scene_notes.cpp; speedNote and
+// unitsNote: report/plausibility_units.cpp). Internal to the library: not installed.
 
 #include <string>
 #include <vector>

@@ -3,11 +3,41 @@
 // end, past the start of its rail.
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "scene/scene_readers.hpp"
 
 namespace flextrack::detail {
+
+namespace {
+
+/// First time after t0 with s(t) >= target (the motion assumed non-decreasing), or -1.
+/// direction -1: the first time with s(t) <= target (a motion assumed non-increasing).
+double timeToReach(const MotionProfile& mp, double t0, double target, int direction = +1) {
+  auto reached = [&](double t) { return direction * mp.s(t) >= direction * target; };
+  if (reached(t0)) return t0;
+  double lo = t0, hi = t0;
+  double h = 1e-3;
+  bool found = false;
+  for (int k = 0; k < 60; ++k) {
+    hi = t0 + h;
+    if (reached(hi)) {
+      found = true;
+      break;
+    }
+    lo = hi;
+    h *= 2;
+  }
+  if (!found) return -1;
+  for (int k = 0; k < 200 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (reached(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+}  // namespace
 
 double exitTime(const MotionProfile& motion, double t0, const std::vector<Wheel>& wheels,
                 const std::vector<double>& offsets, const std::vector<RailGeometry>& geo,

@@ -631,41 +631,4 @@ double firstFlexibleOmega(const FeModel& m, const JsonValue& where) {
   return std::sqrt(std::max(0.0, modes.lambda(modes.firstFlexible())));
 }
 
-// ---------------------------------------------------------------- motion helpers
-
-/// s(t) range over [t0, t1] (sampled; motions are smooth between breakpoints).
-void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, double& s_max) {
-  s_min = s_max = mp.s(t0);
-  const int n = 4000;
-  for (int i = 1; i <= n; ++i) {
-    const double s = mp.s(t0 + (t1 - t0) * i / n);
-    s_min = std::min(s_min, s);
-    s_max = std::max(s_max, s);
-  }
-}
-
-/// First time after t0 with s(t) >= target (the motion assumed non-decreasing), or -1.
-double timeToReach(const MotionProfile& mp, double t0, double target, int direction) {
-  auto reached = [&](double t) { return direction * mp.s(t) >= direction * target; };
-  if (reached(t0)) return t0;
-  double lo = t0, hi = t0;
-  double h = 1e-3;
-  bool found = false;
-  for (int k = 0; k < 60; ++k) {
-    hi = t0 + h;
-    if (reached(hi)) {
-      found = true;
-      break;
-    }
-    lo = hi;
-    h *= 2;
-  }
-  if (!found) return -1;
-  for (int k = 0; k < 200 && hi - lo > 1e-13 * (1 + std::abs(hi)); ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (reached(mid) ? hi : lo) = mid;
-  }
-  return hi;
-}
-
 }  // namespace flextrack::detail

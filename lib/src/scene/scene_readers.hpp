@@ -1,6 +1,7 @@
 #pragma once
 // Readers of the scene file's sections (structure, rails, damping, time functions, motion
-// helpers) used by parseScene (scene.cpp). Internal to the library: not installed.
+// helpers) used by parseScene's section readers (scene_context.hpp), grouped below by the file
+// that implements them. Internal to the library: not installed.
 
 #include <nlohmann/json.hpp>
 
@@ -66,31 +67,7 @@ auto wrap(const JsonValue& where, F&& f) -> decltype(f()) {
 
 inline std::string fmt(double x) { return num(x, 12); }
 
-/// The "track" object: its "irregularity" (scene_irregularity.cpp), or null. sigma_lo/hi: per
-/// rail, the rail coordinates the wheels visit during the run (tables must cover them; PSD
-/// profiles are generated over them). @throws InputError naming the file, key and value.
-std::shared_ptr<const TrackIrregularity> readTrackIrregularity(const std::string& scene_path, const JsonValue& track,
-                                                               int dim, const std::vector<double>& sigma_lo,
-                                                               const std::vector<double>& sigma_hi);
-
-/// One wheel's "constrain" list (component names "along", "normal", "lateral" of the track
-/// frame, or "Ux", "Uy", "Uz") -> Wheel::constrained (scene_wheel_constraints.cpp).
-std::array<bool, 3> readWheelConstraint(const JsonValue& v, int dim, const TrackFrame& frame);
-/// The vehicle's "constrain": one list for every wheel, or one list (or null: all) per wheel;
-/// checked by checkWheelConstraints. @throws InputError naming the file, key and value.
-std::vector<std::array<bool, 3>> readWheelConstraints(const JsonValue& v, int count, int dim,
-                                                      const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity);
-/// A free component must be along or across the travel (else item(k) fails), and some wheel
-/// must be constrained along the travel (else `where` fails: s(t) would not be prescribed).
-void checkWheelConstraints(const JsonValue& where, const std::vector<std::array<bool, 3>>& constrained, int dim,
-                           const Eigen::Vector3d& travel, const std::function<JsonValue(int)>& item);
-/// The matrix_market vehicle's "wheels": [{"node", "rail", "constrain"}], checked as above.
-std::vector<Wheel> readVehicleWheels(const JsonValue& wv, int vehicle_nodes, int rails, int dim,
-                                     const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity);
-/// A rigid wheel set (makeWheelSet) whose wheels leave components free: join each free
-/// component to the same component of the wheels that constrain it (its constraint mode is
-/// then their mean motion, a rigid translation; the stiffness does not enter).
-void linkFreeWheels(FeModel& wheel_set, const std::vector<Wheel>& wheels);
+// ---- common readers, structure, rails (scene_readers.cpp)
 
 /// Component name -> Component, valid in `dim`.
 int readComponent(const JsonValue& v, int dim);
@@ -111,11 +88,54 @@ std::string resolvePath(const std::string& scene_path, const JsonValue& v);
 /// false); a vehicle's K is factorised by the reader.
 FeModel readMatrixMarketBody(const std::string& scene_path, const JsonValue& o, bool structure);
 
+/// A `damping` object. `structure`: the object may also say `"rigid_body_modes": true` (damp
+/// the structure's rigid-body modes too, as against an inertial ground; default false).
+/// `type`: the body's structure.type or vehicle.type, for the message when `"matrix": true`
+/// asks for a damping matrix the body does not have.
+DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure, const std::string& type);
+
+std::function<double(double)> readTimeFunction(const JsonValue& v);
+
+int readModes(const JsonValue& o, const std::string& key, int fallback, int available,
+              const std::string& what);
+
+/// structure.modes: an integer (the lowest m1 modes), or {"count": N, "kind": K or [K, ...]}
+/// (the rigid modes and the lowest N flexible modes of kinds K, mode_kinds.hpp). Fills
+/// spec.structure_modes and spec.structure_mode_kinds.
+void readStructureModes(const JsonValue& structure, ModelSpec& spec);
+
+/// vehicle.axle_loads = {"kN": [F...]} or {"N": [F...]}, one load per wheel: the wheel masses
+/// F / g [kg] (g = |loads.gravity|, which must be given).
+std::vector<double> readAxleLoadMasses(const JsonValue& v, int count, double g);
+
+/// First flexible frequency of the structure [rad/s].
+double firstFlexibleOmega(const FeModel& m, const JsonValue& where);
+
+/// The number of rigid-body (zero-frequency) modes must match the supports: `rigid_body_modes`
+/// when given, else 0 for a structure with `supports` or a beam with supported ends. A
+/// mismatch is a mechanism (a missing support, a node held by nothing) or a support where none
+/// was meant. Free structures without the key are not checked.
+std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type);
+
+FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info);
+
+/// Element chain -> node chain, checking connectivity.
+std::vector<int> chainNodes(const FeModel& m, const std::vector<int>& elements, const JsonValue& where);
+
+/// The element joining two nodes (preferring Beam elements), or -1.
+int elementBetween(const FeModel& m, int a, int b);
+
+std::vector<int> elementsOfPath(const FeModel& m, const std::vector<int>& path, const JsonValue& where);
+
+std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonValue& root,
+                            FeModel& m, StructureInfo& info,
+                            std::vector<RailGeometry>& geo);
+
+// ---- models from FE codes (scene_import.cpp)
+
 /// readGravityLoad from the Matrix Market file named by `v` (a path relative to the scene),
 /// its errors naming the scene field too.
 void readGravityLoadFile(FeModel& m, const std::string& scene_path, const JsonValue& v);
-
-// ---- models from FE codes (scene_import.cpp)
 
 /// "nastran_dmig", "abaqus_matrix" or "ansys_hbmat".
 bool isImportedType(const std::string& type);
@@ -140,6 +160,8 @@ std::string structureNodeName(int node, const StructureInfo& info);
 std::vector<int> importedRailElements(FeModel& m, const std::vector<int>& path, StructureInfo& info,
                                       const std::optional<BeamSection>& beam, const JsonValue& where);
 
+// ---- rail beams on imported models (scene_rail_beams.cpp)
+
 /// Frame elements of `section` (consistent mass) between consecutive nodes of `path`, added
 /// to K and M (scene_rail_beams.cpp). A node without any rotational DOF gets the rotations of the
 /// model's dim as new DOFs (appended); rigid_load gains each element's consistent load (its
@@ -147,11 +169,40 @@ std::vector<int> importedRailElements(FeModel& m, const std::vector<int>& path, 
 /// mass [kg]; `elements` receives the rail's elements.
 double addRailBeams(FeModel& m, const std::vector<int>& path, const BeamSection& section, std::vector<int>& elements);
 
-/// A `damping` object. `structure`: the object may also say `"rigid_body_modes": true` (damp
-/// the structure's rigid-body modes too, as against an inertial ground; default false).
-/// `type`: the body's structure.type or vehicle.type, for the message when `"matrix": true`
-/// asks for a damping matrix the body does not have.
-DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool structure, const std::string& type);
+// ---- rail offsets (scene_rail_offset.cpp)
+
+/// rails[r].offset = {"normal": h, "lateral": e} [m] (scene_rail_offset.cpp): the running line of
+/// each rail in the track frame of `gravity` (mode_kinds.hpp, trackFrame), into rails[r].offset
+/// and geo[r].offset as a global vector. Needs gravity, so it runs after loads.gravity is read.
+void readRailOffsets(const JsonValue& root, const FeModel& structure, const Eigen::Vector3d& gravity,
+                     std::vector<Rail>& rails, std::vector<RailGeometry>& geo);
+
+// ---- wheels and their constraints (scene_wheel_constraints.cpp)
+
+/// One wheel's "constrain" list (component names "along", "normal", "lateral" of the track
+/// frame, or "Ux", "Uy", "Uz") -> Wheel::constrained (scene_wheel_constraints.cpp).
+std::array<bool, 3> readWheelConstraint(const JsonValue& v, int dim, const TrackFrame& frame);
+
+/// The vehicle's "constrain": one list for every wheel, or one list (or null: all) per wheel;
+/// checked by checkWheelConstraints. @throws InputError naming the file, key and value.
+std::vector<std::array<bool, 3>> readWheelConstraints(const JsonValue& v, int count, int dim,
+                                                      const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity);
+
+/// A free component must be along or across the travel (else item(k) fails), and some wheel
+/// must be constrained along the travel (else `where` fails: s(t) would not be prescribed).
+void checkWheelConstraints(const JsonValue& where, const std::vector<std::array<bool, 3>>& constrained, int dim,
+                           const Eigen::Vector3d& travel, const std::function<JsonValue(int)>& item);
+
+/// The matrix_market vehicle's "wheels": [{"node", "rail", "constrain"}], checked as above.
+std::vector<Wheel> readVehicleWheels(const JsonValue& wv, int vehicle_nodes, int rails, int dim,
+                                     const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity);
+
+/// A rigid wheel set (makeWheelSet) whose wheels leave components free: join each free
+/// component to the same component of the wheels that constrain it (its constraint mode is
+/// then their mean motion, a rigid translation; the stiffness does not enter).
+void linkFreeWheels(FeModel& wheel_set, const std::vector<Wheel>& wheels);
+
+// ---- integrator (scene_integrator.cpp)
 
 /// The keys an `integrator` object may hold with `"type": type` (scene_integrator.cpp): the
 /// common ones (type, dt, steps, velocity_jumps) and that method's parameters; type "" gives
@@ -163,55 +214,21 @@ std::vector<std::string> integratorKeys(const std::string& type);
 /// naming the key and the methods that read it.
 void readIntegrator(const JsonValue& integrator, double span, RunSpec& run);
 
-/// The number of rigid-body (zero-frequency) modes must match the supports: `rigid_body_modes`
-/// when given, else 0 for a structure with `supports` or a beam with supported ends. A
-/// mismatch is a mechanism (a missing support, a node held by nothing) or a support where none
-/// was meant. Free structures without the key are not checked.
-std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type);
+// ---- track irregularity (scene_irregularity.cpp)
 
-FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info);
+/// The "track" object: its "irregularity" (scene_irregularity.cpp), or null. sigma_lo/hi: per
+/// rail, the rail coordinates the wheels visit during the run (tables must cover them; PSD
+/// profiles are generated over them). @throws InputError naming the file, key and value.
+std::shared_ptr<const TrackIrregularity> readTrackIrregularity(const std::string& scene_path, const JsonValue& track,
+                                                               int dim, const std::vector<double>& sigma_lo,
+                                                               const std::vector<double>& sigma_hi);
 
-/// Element chain -> node chain, checking connectivity.
-std::vector<int> chainNodes(const FeModel& m, const std::vector<int>& elements, const JsonValue& where);
-
-/// The element joining two nodes (preferring Beam elements), or -1.
-int elementBetween(const FeModel& m, int a, int b);
-
-std::vector<int> elementsOfPath(const FeModel& m, const std::vector<int>& path, const JsonValue& where);
-
-std::vector<Rail> readRails(const std::optional<JsonValue>& rails_v, const JsonValue& root,
-                            FeModel& m, StructureInfo& info,
-                            std::vector<RailGeometry>& geo);
-
-/// rails[r].offset = {"normal": h, "lateral": e} [m] (scene_rail_offset.cpp): the running line of
-/// each rail in the track frame of `gravity` (mode_kinds.hpp, trackFrame), into rails[r].offset
-/// and geo[r].offset as a global vector. Needs gravity, so it runs after loads.gravity is read.
-void readRailOffsets(const JsonValue& root, const FeModel& structure, const Eigen::Vector3d& gravity,
-                     std::vector<Rail>& rails, std::vector<RailGeometry>& geo);
-
-std::function<double(double)> readTimeFunction(const JsonValue& v);
-
-int readModes(const JsonValue& o, const std::string& key, int fallback, int available,
-              const std::string& what);
-
-/// structure.modes: an integer (the lowest m1 modes), or {"count": N, "kind": K or [K, ...]}
-/// (the rigid modes and the lowest N flexible modes of kinds K, mode_kinds.hpp). Fills
-/// spec.structure_modes and spec.structure_mode_kinds.
-void readStructureModes(const JsonValue& structure, ModelSpec& spec);
-
-/// vehicle.axle_loads = {"kN": [F...]} or {"N": [F...]}, one load per wheel: the wheel masses
-/// F / g [kg] (g = |loads.gravity|, which must be given).
-std::vector<double> readAxleLoadMasses(const JsonValue& v, int count, double g);
-
-/// First flexible frequency of the structure [rad/s].
-double firstFlexibleOmega(const FeModel& m, const JsonValue& where);
+// ---- motion (read_motion.cpp)
 
 /// s(t) range over [t0, t1] (sampled; motions are smooth between breakpoints).
 void motionRange(const MotionProfile& mp, double t0, double t1, double& s_min, double& s_max);
 
-/// First time after t0 with s(t) >= target (the motion assumed non-decreasing), or -1.
-/// direction -1: the first time with s(t) <= target (a motion assumed non-increasing).
-double timeToReach(const MotionProfile& mp, double t0, double target, int direction = +1);
+// ---- time.end "exit" (scene_exit.cpp)
 
 /// time.end "exit": the first time every wheel has passed the end of its rail, or, for a
 /// motion running backwards at t0 (s' < 0), the start of its rail (scene_exit.cpp).

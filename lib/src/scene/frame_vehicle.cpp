@@ -1,4 +1,4 @@
-// The flexible "frame" vehicle of scene files: chassis, mast, arm, payload (scene.hpp).
+// The flexible "frame" vehicle of scene files: chassis, mast, arm, payload (frame_vehicle.hpp).
 
 #include <cmath>
 #include <stdexcept>
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fe/fe_elements.hpp"
-#include "flextrack/scene/scene.hpp"
+#include "flextrack/scene/frame_vehicle.hpp"
 
 namespace flextrack {
 
