@@ -63,7 +63,8 @@ include(GNUInstallDirs)
 set(FLEXTRACK_SOURCE_FOLDERS common linalg fe io reduction track model algorithm integrators simulation scene report study)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
-  progress.cpp)
+  progress.cpp
+  suggest.cpp)
 set(FLEXTRACK_SOURCES_linalg
   block_lanczos.cpp
   exact_energy.cpp
@@ -119,16 +120,28 @@ set(FLEXTRACK_SOURCES_simulation
   stepper.cpp
   switch_points.cpp)
 set(FLEXTRACK_SOURCES_scene
+  frame_vehicle.cpp
+  read_contact.cpp
+  read_initial.cpp
+  read_loads.cpp
+  read_motion.cpp
+  read_nondimensional.cpp
+  read_output.cpp
+  read_rails.cpp
+  read_structure.cpp
+  read_time.cpp
+  read_track.cpp
+  read_vehicle.cpp
   scene.cpp
   scene_exit.cpp
   scene_import.cpp
   scene_integrator.cpp
   scene_irregularity.cpp
   scene_modal.cpp
+  scene_notes.cpp
   scene_rail_beams.cpp
   scene_rail_offset.cpp
   scene_readers.cpp
-  scene_vehicle.cpp
   scene_wheel_constraints.cpp
   structure_cache.cpp)
 set(FLEXTRACK_SOURCES_report
