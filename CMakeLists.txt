@@ -170,11 +170,12 @@ add_library(flextrack::internal ALIAS flextrack_internal)
 target_link_libraries(flextrack_internal INTERFACE flextrack)
 target_include_directories(flextrack_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/lib/src ${SPECTRA_INCLUDE_DIR})
 target_compile_options(flextrack PRIVATE -Wall -Wextra)
-# The library's ~60 translation units each parse Eigen, nlohmann-json and Spectra and
-# instantiate the same templates; compiled 8 to a unit they build in about half the CPU time
-# (7 of them: 29.5 s apart, 12.2 s together), which the CI's two builds (Release, sanitizers)
-# need. Off for a developer who wants one file recompiled alone.
-option(FLEXTRACK_UNITY_BUILD "Compile the library's sources 8 to a translation unit" ON)
+# Unity build: the library's translation units each parse Eigen, nlohmann-json and Spectra and
+# instantiate the same templates; compiled 8 to a unit they build in about half the CPU time.
+# Off by default (CMake leaves CMAKE_UNITY_BUILD to the developer, and a developer wants one
+# edited file recompiled alone); tools/build.sh turns it on. The sanitizer stage of the CI
+# (tools/sanitize.sh) builds without it, so every source is also compiled on its own.
+option(FLEXTRACK_UNITY_BUILD "Compile the library's sources 8 to a translation unit" OFF)
 if(FLEXTRACK_UNITY_BUILD)
   set_target_properties(flextrack PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()

@@ -26,7 +26,11 @@ export LDFLAGS="-fsanitize=address,undefined"
 # The test programs' own sources are built without UBSan (FLEXTRACK_TEST_COMPILE_OPTIONS,
 # tests/CMakeLists.txt): it is a quarter of their build time; the library, tests/common and the
 # CLI keep both sanitizers, the test sources keep ASan.
+# No unity build here (FLEXTRACK_UNITY_BUILD=OFF): the Release stage (tools/build.sh) compiles
+# the library 8 sources to a unit, this one every source alone, so that a source that compiles
+# only beside the others in its unit (a missing include) fails the CI.
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
+  -DFLEXTRACK_UNITY_BUILD=OFF \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 $dbg" -DFLEXTRACK_BUILD_VALIDATION=OFF \
   -DFLEXTRACK_BUILD_BENCHMARKS=OFF -DFLEXTRACK_NOMALLOC_TEST=OFF -DFLEXTRACK_WITH_MPI=OFF \
   -DFLEXTRACK_TEST_COMPILE_OPTIONS=-fno-sanitize=undefined
