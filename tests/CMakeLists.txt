@@ -8,7 +8,9 @@ if(FLEXTRACK_TEST_COMMON)
   target_include_directories(flextrack_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
-# Every tests/*_test.cpp is one Boost.Test executable and one ctest test.
+# Every tests/<folder>/*_test.cpp is one Boost.Test executable and one ctest test named after
+# the file (tests/<folder>/ is the folder of lib/ whose code the test checks; tests/cli the
+# end-to-end runs of the command line).
 # FLEXTRACK_TEST_COMPILE_OPTIONS: extra flags for those test programs' own sources (not the
 # library, not tests/common). The sanitizer stage (tools/sanitize.sh) gives them
 # -fno-sanitize=undefined: the library and tests/common keep ASan and UBSan, the test sources
@@ -17,7 +19,7 @@ endif()
 # test programs' unoptimised copies of the Eigen templates they share with the library are the
 # ones the linker keeps, and the sanitizer tests took 570 s instead of 175.)
 set(FLEXTRACK_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the tests/*_test.cpp programs")
-file(GLOB FLEXTRACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+file(GLOB_RECURSE FLEXTRACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${FLEXTRACK_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
