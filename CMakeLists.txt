@@ -174,7 +174,7 @@ target_compile_options(flextrack PRIVATE -Wall -Wextra)
 # instantiate the same templates; compiled 8 to a unit they build in about half the CPU time.
 # Off by default (CMake leaves CMAKE_UNITY_BUILD to the developer, and a developer wants one
 # edited file recompiled alone); tools/build.sh turns it on. The sanitizer stage of the CI
-# (tools/sanitize.sh) builds without it, so every source is also compiled on its own.
+# (tools/dev/sanitize.sh) builds without it, so every source is also compiled on its own.
 option(FLEXTRACK_UNITY_BUILD "Compile the library's sources 8 to a translation unit" OFF)
 if(FLEXTRACK_UNITY_BUILD)
   set_target_properties(flextrack PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

@@ -12,7 +12,7 @@ endif()
 # the file (tests/<folder>/ is the folder of lib/ whose code the test checks; tests/cli the
 # end-to-end runs of the command line).
 # FLEXTRACK_TEST_COMPILE_OPTIONS: extra flags for those test programs' own sources (not the
-# library, not tests/common). The sanitizer stage (tools/sanitize.sh) gives them
+# library, not tests/common). The sanitizer stage (tools/dev/sanitize.sh) gives them
 # -fno-sanitize=undefined: the library and tests/common keep ASan and UBSan, the test sources
 # keep ASan; UBSan's checks cost a quarter of a test source's build (clang 14 -O1: 34.4 s with
 # both, 26.2 s with ASan only, scene_test.cpp). (-O0 instead was tried: 15 s a source, but the
@@ -45,7 +45,8 @@ endforeach()
 # Allocation check of the per-step path (Pinocchio's unittest/crba.cpp pattern, with a
 # counting allocator instead of Eigen's EIGEN_RUNTIME_NO_MALLOC): the executable interposes
 # malloc and operator new and links the library as built. Not under AddressSanitizer, which
-# owns malloc itself (tools/sanitize.sh sets FLEXTRACK_NOMALLOC_TEST=OFF; the Release stage runs it).
+# owns malloc itself (tools/dev/sanitize.sh sets FLEXTRACK_NOMALLOC_TEST=OFF; the Release stage
+# runs it).
 set(_flextrack_nomalloc_default ON)
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set(_flextrack_nomalloc_default OFF)

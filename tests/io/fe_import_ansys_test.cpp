@@ -1,5 +1,5 @@
 // Models from ANSYS (structure.type "ansys_hbmat"; docs/scene-format.md): the 10-element pinned
-// beam of tools/fe_code_fixtures.py as HBMAT writes it (Harwell-Boeing RSA stiffness in HBMAT's
+// beam of tools/dev/fe_code_fixtures.py as HBMAT writes it (Harwell-Boeing RSA stiffness in HBMAT's
 // (I14) (I14) (d25.15), mass in (16I5) (16I5) (1P,3E26.16), both in a solver equation order that
 // is not the node order, the mapping files, the NBLOCK of a .cdb file), against flextrack's
 // built-in beam it was written from, as fe_import_test.cpp does for NASTRAN and Abaqus:

@@ -1,5 +1,5 @@
 // Models from FE codes (structure.type "nastran_dmig", "abaqus_matrix"; docs/own-model.md):
-// the 10-element pinned beam of tools/fe_code_fixtures.py, exported as a NASTRAN DMIG punch
+// the 10-element pinned beam of tools/dev/fe_code_fixtures.py, exported as a NASTRAN DMIG punch
 // (g-set with the supports in the scene; a-set with the PAX gravity load) and as Abaqus
 // matrix output, against flextrack's built-in beam it was written from:
 //   - the matrices entry by entry, to the precision of the printed digits,

@@ -2,7 +2,7 @@
 // of 1e4 and 1e5 omega_1 and on the 150-mode structure. It is stable and accurate there, but
 // its steps still follow the stiff mode (docs/stability.md), so these runs take 8-60 s each in
 // a Release build (1 min 46 s in all); they have their own executable, labelled "slow", which
-// the sanitizer job leaves out (tools/sanitize.sh: the same msbdf code runs there on the 1e2
+// the sanitizer job leaves out (tools/dev/sanitize.sh: the same msbdf code runs there on the 1e2
 // and 1e3 scenes of extreme_stiff_test.cpp).
 
 #define BOOST_TEST_MODULE extreme_bdf

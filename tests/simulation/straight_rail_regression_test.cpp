@@ -49,7 +49,7 @@ std::string historyHash(const std::string& scene) {
 }  // namespace
 
 // The hashes are those of GCC in an optimised build without sanitizers (the configuration
-// they were made in); another compiler or a sanitizer build (clang -O1 in tools/sanitize.sh)
+// they were made in); another compiler or a sanitizer build (clang -O1 in tools/dev/sanitize.sh)
 // may round differently, so the comparison is made only in that configuration.
 #if defined(__clang__) || !defined(__OPTIMIZE__) || defined(__SANITIZE_ADDRESS__)
 #define FLEXTRACK_HASHES_APPLY 0

@@ -2,9 +2,10 @@
 # Build the library, the CLI and every test with AddressSanitizer and UndefinedBehaviorSanitizer
 # in build-asan/ (clang if installed, else gcc) and run the ctest suite there (all but the
 # test labelled "slow", below). Any sanitizer report aborts the test that triggers it
-# (halt_on_error), so the exit status is ctest's. Usage: tools/sanitize.sh [extra ctest args, e.g. -R bad_input]
+# (halt_on_error), so the exit status is ctest's.
+# Usage: tools/dev/sanitize.sh [extra ctest args, e.g. -R bad_input]
 set -euo pipefail
-cd "$(dirname "${BASH_SOURCE[0]}")/.."
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 
 tools/deps.sh
 cxx=${CXX:-$(command -v clang++ || command -v g++)}

@@ -110,7 +110,7 @@ def symmetric_columns(A, keep):
 
 
 def write_punch(path, K, M, keep, load=None):
-    lines = ["$ flextrack fixture (tools/fe_code_fixtures.py): the 10-element pinned beam,",
+    lines = ["$ flextrack fixture (tools/dev/fe_code_fixtures.py): the 10-element pinned beam,",
              "$ DMIG punch as PARAM,EXTOUT,DMIGPCH writes it (large field, double precision)",
              "$--------------------------- COLUMN NUMBERS ----------------------------",
              "$00000000111111111122222222223333333333444444444455555555556666666666777",
@@ -129,7 +129,7 @@ def write_punch(path, K, M, keep, load=None):
 
 def write_bdf(path):
     h = L / N
-    lines = ["$ flextrack fixture (tools/fe_code_fixtures.py): bulk data of the 10-element beam",
+    lines = ["$ flextrack fixture (tools/dev/fe_code_fixtures.py): bulk data of the 10-element beam",
              "SOL 103", "CEND", "BEGIN BULK",
              "MAT1    1       2.1+11          .3      10000.",
              "PBAR    1       1       .1      .01"]
@@ -151,7 +151,7 @@ def write_bdf(path):
 
 def write_abaqus_mtx(path, A, what):
     n = A.shape[0]
-    lines = ["** flextrack fixture (tools/fe_code_fixtures.py): %s of the 10-element beam," % what,
+    lines = ["** flextrack fixture (tools/dev/fe_code_fixtures.py): %s of the 10-element beam," % what,
              "** *MATRIX OUTPUT, FORMAT=MATRIX INPUT: row node, row DOF, column node, column DOF, value"]
     for i in range(n):
         for j in range(i + 1):
@@ -164,7 +164,7 @@ def write_abaqus_mtx(path, A, what):
 
 def write_inp(path):
     h = L / N
-    lines = ["*HEADING", " flextrack fixture (tools/fe_code_fixtures.py): the 10-element pinned beam",
+    lines = ["*HEADING", " flextrack fixture (tools/dev/fe_code_fixtures.py): the 10-element pinned beam",
              "*NODE, NSET=ALL"]
     lines += ["%d, %r, 0." % (lab, k * h) for k, lab in enumerate(LABELS)]
     lines.append("*ELEMENT, TYPE=B23, ELSET=BEAM")
@@ -250,7 +250,7 @@ def e21_13e3(v):
 
 def write_cdb(path):
     h = L / N
-    lines = ["/COM,flextrack fixture (tools/fe_code_fixtures.py): the nodes of the 10-element beam as CDWRITE",
+    lines = ["/COM,flextrack fixture (tools/dev/fe_code_fixtures.py): the nodes of the 10-element beam as CDWRITE",
              "/COM,writes them (NBLOCK, trailing zero fields left out)",
              "/PREP7",
              "NBLOCK,6,SOLID,%10d,%10d" % (LABELS[-1], len(LABELS)),
@@ -266,7 +266,7 @@ def write_cdb(path):
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--outdir", default=os.path.join(here, "..", "tests", "fixtures", "fe_codes"))
+    p.add_argument("--outdir", default=os.path.join(here, "..", "..", "tests", "fixtures", "fe_codes"))
     a = p.parse_args()
     os.makedirs(a.outdir, exist_ok=True)
     K, M = assemble()
@@ -284,9 +284,9 @@ def main():
     write_inp(os.path.join(a.outdir, "beam.inp"))
     order = ansys_order()
     write_hbmat(os.path.join(a.outdir, "beam_stiff.matrix"), K, order,
-                "flextrack fixture (tools/fe_code_fixtures.py): 10-element beam, K", "ansys")
+                "flextrack fixture (tools/dev/fe_code_fixtures.py): 10-element beam, K", "ansys")
     write_hbmat(os.path.join(a.outdir, "beam_mass.matrix"), M, order,
-                "flextrack fixture (tools/fe_code_fixtures.py): 10-element beam, M", "16i5")
+                "flextrack fixture (tools/dev/fe_code_fixtures.py): 10-element beam, M", "16i5")
     for name in ("beam_stiff.mapping", "beam_mass.mapping"):
         write_mapping(os.path.join(a.outdir, name), order)
     write_cdb(os.path.join(a.outdir, "beam.cdb"))
