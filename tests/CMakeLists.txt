@@ -15,9 +15,9 @@ endif()
 # library, not tests/common). The sanitizer stage (tools/dev/sanitize.sh) gives them
 # -fno-sanitize=undefined: the library and tests/common keep ASan and UBSan, the test sources
 # keep ASan; UBSan's checks cost a quarter of a test source's build (clang 14 -O1: 34.4 s with
-# both, 26.2 s with ASan only, scene_test.cpp). (-O0 instead was tried: 15 s a source, but the
-# test programs' unoptimised copies of the Eigen templates they share with the library are the
-# ones the linker keeps, and the sanitizer tests took 570 s instead of 175.)
+# both, 26.2 s with ASan only, scene_test.cpp). (-O0 would build a source in 15 s, but the test
+# programs' unoptimised copies of the Eigen templates they share with the library are the ones
+# the linker keeps: the sanitizer tests run about 3 times as long, 570 s against 175.)
 set(FLEXTRACK_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the tests/*_test.cpp programs")
 file(GLOB_RECURSE FLEXTRACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${FLEXTRACK_TESTS})

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Validation harness (issue 3). Sets itself up like tools/build.sh (dependencies, Release build in
+# Validation harness. Sets itself up like tools/build.sh (dependencies, Release build in
 # build/), runs the validation matrix (validation/tools/validate.cpp) and the paper's figures
 # (validation/tools/validate_figures.cpp), and writes docs/validation/<quick|full>/report.md with
 # the CSV and PNG files it shows.

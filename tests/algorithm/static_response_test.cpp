@@ -1,4 +1,4 @@
-// Static response at the probes and the dynamic amplification factor (issue 14, item 1):
+// Static response at the probes and the dynamic amplification factor:
 //  - a single moving force on a simply supported beam against the classical series solution,
 //    with and without the structure's self weight, through the `flextrack run` command line
 //    (FLEXTRACK_CLI, set by tests/cmake/static_response.cmake) and its summary.json;
@@ -282,19 +282,18 @@ BOOST_AUTO_TEST_CASE(daf_with_few_modes_is_measured_from_their_own_self_weight_s
   BOOST_TEST(many.err.find("self-weight sag") == std::string::npos, many.err);
 }
 
-// The kept modes' self-weight sag, the DAF's baseline, and its distance from the full FE sag
-// (the summary's self_weight_sag_truncation) against the closed forms of the pinned beam of the
-// quasi-static scene (q = rho l g / l = 9810 N/m, P = mu rho l g = 1962 N, EI = 2.1e9 N m^2):
-// full sag at midspan 5 q l^4 / (384 EI) (Hermite elements with work-equivalent loads are exact
-// at the nodes), the sine series of a uniform load on the kept modes j = 1, 2, 3,
-// (4 q l^4 / (pi^5 EI)) sum over odd j <= 3 of j^-5 sin(j pi / 2) = (4 q l^4 / (pi^5 EI)) (1 - 3^-5),
-// and the vehicle's envelope P l^3 / (48 EI) at midspan.
-// Tolerances: the full sag and envelope to the round-off of the solve, 1e-6 as in the 4-axle
-// case. The kept sag to 1e-6: the 40-element modes 1 and 3 differ from the sines by at most
-// O((j pi / 40)^4 / 720) in omega^2 and shape, 5e-8 and 4e-6, and mode 3 carries 3^-5 of the
-// sag; x20 margin on 5e-8 (an upper estimate: the run agrees to 1e-10). The truncation figure is a difference 62.5 x 2.7e-4 of the sag,
-// so the same absolute error 1e-6 x 62.5 of the envelope gives 6.25e-5 absolute on it
-// (4e-3 relative).
+// The kept modes' self-weight sag, the DAF's baseline, and its distance from the full FE sag (the
+// summary's self_weight_sag_truncation) against the closed forms of the pinned beam of the
+// quasi-static scene (q = rho l g / l = 9810 N/m, P = mu rho l g = 1962 N, EI = 2.1e9 N m^2): full
+// sag at midspan 5 q l^4 / (384 EI) (Hermite elements with work-equivalent loads are exact at the
+// nodes), the sine series of a uniform load on the kept modes j = 1, 2, 3, (4 q l^4 / (pi^5 EI))
+// sum over odd j <= 3 of j^-5 sin(j pi / 2) = (4 q l^4 / (pi^5 EI)) (1 - 3^-5), and the vehicle's
+// envelope P l^3 / (48 EI) at midspan. Tolerances: the full sag and envelope to the round-off of
+// the solve, 1e-6 as in the 4-axle case. The kept sag to 1e-6: the 40-element modes 1 and 3 differ
+// from the sines by at most O((j pi / 40)^4 / 720) in omega^2 and shape, 5e-8 and 4e-6, and mode 3
+// carries 3^-5 of the sag; x20 margin on 5e-8 (an upper estimate: the run agrees to 1e-10). The
+// truncation figure is a difference 62.5 x 2.7e-4 of the sag, so the same absolute error 1e-6 x
+// 62.5 of the envelope gives 6.25e-5 absolute on it (4e-3 relative).
 BOOST_AUTO_TEST_CASE(kept_modes_self_weight_sag_against_the_truncated_sine_series) {
   constexpr double L = 20.0, EI = 2.1e9, q = 1000.0 * 9.81, P = 0.01 * 20000.0 * 9.81;
   const double full = -5 * q * std::pow(L, 4) / (384 * EI);

@@ -302,7 +302,7 @@ const std::vector<BadInput> kCases = {
      "", 2, {"line 19", "expected a finite real value, got 'inf'", "(the file given as structure.gravity_load in "}, "bad_inf_gravity_load.mtx"},
     {"gravity_load_on_a_beam", kBeam, {{"/structure/gravity_load", "\"@DATA@/beam4_gravity_load.mtx\""}}, "", 2,
      {"structure.gravity_load", "unknown key \"gravity_load\""}},
-    // -- contact offset (issue 12 item 3)
+    // -- contact offset (rails[r].offset)
     {"rail_offset_inf", kBeam, {{"/rails/0/offset", R"({"normal": 1e999})"}}, "", 2,
      {"json:rails[0].offset.normal: found 1e999, expected a finite number (it overflows a double)"}},
     {"rail_offset_lateral_on_a_planar_model", kBeam, {{"/rails/0/offset", R"({"normal": 0.2, "lateral": 0.1})"}}, "", 2,
@@ -326,7 +326,7 @@ const std::vector<BadInput> kCases = {
     {"mm_K2ii_singular", kMatrixMarket,
      {{"/vehicle/stiffness", "\"@DATA@/vehicle2_K_singular.mtx\""}, {"/vehicle/mass", "\"@DATA@/vehicle2_M.mtx\""}}, "",
      2, {"vehicle: K_2ii (stiffness of the internal DOFs with the contact DOFs held) is singular", "expected the vehicle to be restrained"}, "", "", false},
-    // -- wheels that roll (issue 12 item 1): vehicle constrain
+    // -- wheels that roll along the rail: vehicle constrain
     {"constrain_unknown_component", kBeam, {{"/vehicle/constrain", R"(["normal", "axial"])"}}, "", 2,
      {"vehicle.constrain[1]", "found \"axial\"", "one of", "\"along\""}},
     {"constrain_no_wheel_along_track", kBeam, {{"/vehicle/constrain", R"(["normal"])"}}, "", 2,
@@ -347,7 +347,7 @@ const std::vector<BadInput> kCases = {
     {"constrain_mm_no_wheel_along", kMatrixMarket,
      {{"/vehicle/wheels", R"([{"node": 0, "constrain": ["normal"]}, {"node": 1, "constrain": ["Uy"]}])"}}, "", 2,
      {"vehicle.wheels", "no wheel is constrained along the track"}},
-    // -- track irregularity (issue 12 item 2)
+    // -- track irregularity (track.irregularity)
     {"irregularity_table_not_increasing", kBeam,
      {{"/track", R"({"irregularity": {"type": "table", "sigma": [0, 5, 4, 12], "r": [0, 0.001, 0, 0]}})"}}, "", 2,
      {"track.irregularity.sigma[2]", "found 4", "expected a rail coordinate greater than the previous one, 5 m"}},

@@ -35,7 +35,7 @@ bool notesContain(const nlohmann::json& summary, const std::string& text) {
 
 }  // namespace
 
-// Issue 14 item 2: E = 1 and I = EI (a units slip) makes the beam axially soft: every one of the
+// E = 1 and I = EI (a units slip) makes the beam axially soft: every one of the
 // 10 kept modes is axial, the vehicle's vertical weight excites none of them, and the midspan
 // maximum is ~1e-37 m while the full FE static deflection is P L^3 / (48 EI) = 9810 x 1000 /
 // (48 x 2e7) = 10 mm. The kept modes' static deflection at the probe is compared with the full
@@ -72,11 +72,11 @@ BOOST_AUTO_TEST_CASE(modes_by_kind_carry_the_static_response) {
   BOOST_TEST(r.out.find("10 modes: 10 transverse") != std::string::npos, r.out);
 }
 
-// Issue 14 item 5: velocity updates are reported only when they matter. A moving force (wheel
-// mass 1e-9 of its weight's) on the steel beam: its updates at the 19 inner element boundaries
-// change the kinetic energy by round-off only (|delta eta'| ~ 4e-24 was reported as 19 velocity
-// jumps); a moving MASS leaving the vibrating beam loses kinetic energy to the plastic update
-// (its velocity is not in eta, so |delta eta'| is 0 there): that one is reported.
+// Velocity updates are reported only when they matter. A moving force (wheel mass 1e-9 of its
+// weight's) on the steel beam: its updates at the 19 inner element boundaries change the kinetic
+// energy by round-off only (|delta eta'| ~ 4e-24, which a count of every update would report as 19
+// velocity jumps); a moving MASS leaving the vibrating beam loses kinetic energy to the plastic
+// update (its velocity is not in eta, so |delta eta'| is 0 there): that one is reported.
 BOOST_AUTO_TEST_CASE(velocity_updates_reported_only_when_they_matter) {
   std::string force = beamScene("2.0e11", "1.0e-4", "10");
   const std::string mass = R"("mass": 1000.0})";
@@ -111,7 +111,7 @@ BOOST_AUTO_TEST_CASE(velocity_updates_reported_only_when_they_matter) {
   BOOST_TEST(t.out.find("enters the structure at t =") == std::string::npos, t.out);
 }
 
-// Issue 14 item 1, the other way a DAF is meaningless: self weight on a structure that starts
+// The other way a DAF is meaningless: self weight on a structure that starts
 // at rest, undeformed (initial rest) drops it into a free vibration about its sag, which the
 // dynamic response then contains. The beam scene above has that (no "initial"): a note names
 // the initial state; the same scene with "initial": {"type": "static"} gets none.

@@ -31,7 +31,7 @@ if(TARGET flextrack_cli)
   "output": {"samples": 100, "probes": [{"label": "mid", "rail": 0, "fraction": 0.5}]}
 }
 ]=])
-  # Offsets of the wrong sign (issue 14): the run completes (exit 0) with a warning on stderr
+  # Offsets of the wrong sign: the run completes (exit 0) with a warning on stderr
   # that names the wheels and where they start, and the same note in the summary.
   file(WRITE ${FT_CLI_DIR}/positive_offsets.json [=[
 {
@@ -97,10 +97,11 @@ if(TARGET flextrack_cli)
   set_tests_properties(cli_modes_example1 PROPERTIES
     PASS_REGULAR_EXPRESSION "omega \\[rad/s\\].*\n +1 +35\\.756 +5\\.6907.*0 internal DOFs")
 
-  # Issue 9: the free-free steel beam (10 m, E 2.1e11, A 0.01, I 1e-5, rho 7850) at 1500
-  # elements has 3 rigid-body modes, counted from the geometry (the command says so), and its
-  # first flexible mode is the analytic 22.373 sqrt(EI / (rho A L^4)) = 36.5936 rad/s
-  # (Hermite FE error 2e-10, round-off 5e-6 at this size). Before the fix: 6 "rigid" modes.
+  # The free-free steel beam (10 m, E 2.1e11, A 0.01, I 1e-5, rho 7850) at 1500 elements has
+  # 3 rigid-body modes, counted from the geometry (the command says so), and its first flexible
+  # mode is the analytic 22.373 sqrt(EI / (rho A L^4)) = 36.5936 rad/s (Hermite FE error
+  # 2e-10, round-off 5e-6 at this size). A count by a threshold on the eigenvalues instead of
+  # the geometry finds 6 "rigid" modes at this mesh.
   file(WRITE ${FT_CLI_DIR}/free_beam_1500.json [=[
 {
   "structure": {"type": "beam", "length": 10.0, "elements": 1500, "E": 2.1e11, "A": 0.01,

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The 30 m railway bridge of issue 14 as a scene: a simply supported span (15 elements,
+/// A 30 m railway bridge as a scene: a simply supported span (15 elements,
 /// EI = 1.05e10 N m^2, 5 t/m, 8 modes, 2 % modal damping) crossed by a 4-axle locomotive
 /// (4 x 20 t, axles at 0, -2.5, -10.5, -13 m behind the first) at 20 m/s from the static state,
 /// to "exit", with a midspan probe. Tests edit the keys they vary.

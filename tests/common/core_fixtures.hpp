@@ -25,11 +25,12 @@ void denseG(const ContactKinematics& ck, int n1, double s, int side, Eigen::Matr
             Eigen::MatrixXd& G_ss);
 
 /// Dense G, G_s, G_ss of wheels on rails with a contact offset (Rail::offset), built without the
-/// library's offset code (issue 12 item 3): the axis interpolation of a ContactKinematics whose
-/// rails have no offset (the wheel nodes moved back onto the axes), plus theta x c with the
-/// section's rotation theta = (linear twist about e) + e x (transverse slope, from the axis
-/// G_s); G_s and G_ss by exact five-point differentiation of that cubic in s, at steps of h
-/// into the element being entered (the samples must stay in one element: checked, throws).
+/// library's offset code (docs/theory.md, "Contact offset"): the axis interpolation of a
+/// ContactKinematics whose rails have no offset (the wheel nodes moved back onto the axes), plus
+/// theta x c with the section's rotation theta = (linear twist about e) + e x (transverse slope,
+/// from the axis G_s); G_s and G_ss by exact five-point differentiation of that cubic in s, at
+/// steps of h into the element being entered (the samples must stay in one element: checked,
+/// throws).
 void denseGOffsetReference(const FeModel& structure, const FeModel& vehicle, const std::vector<Rail>& rails,
                            const std::vector<Wheel>& wheels, double s, int side, Eigen::MatrixXd& G,
                            Eigen::MatrixXd& G_s, Eigen::MatrixXd& G_ss, double h = 0.01);

@@ -371,7 +371,7 @@ BOOST_AUTO_TEST_CASE(one_evaluation_per_step) {
   }
 }
 
-// Issue 14 item 5: the method's description prints its parameters with the fewest digits that
+// The method's description prints its parameters with the fewest digits that
 // give the number back (0.9, not 0.90000000000000002), and still exactly.
 BOOST_AUTO_TEST_CASE(the_description_prints_numbers_in_shortest_exact_form) {
   const std::string d = makeIntegrator(alphaOptions(0.9, 1e-3))->describe();

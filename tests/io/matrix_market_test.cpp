@@ -351,7 +351,7 @@ double midspanSag(const Scene& scene, int elements, double& cond) {
 
 }  // namespace
 
-// Issue 9 item 4. A pinned-pinned Hermite beam exported as FULL Matrix Market matrices, its
+// A pinned-pinned Hermite beam exported as FULL Matrix Market matrices, its
 // supports applied by the scene: the self-weight sag at midspan must be the closed form
 // 5 w L^4 / (384 EI), w = rho A g. Consistent (work-equivalent) loads on Hermite elements give
 // exact nodal deflections for a uniform load, so only round-off remains: this needs the load
@@ -362,8 +362,8 @@ double midspanSag(const Scene& scene, int elements, double& cond) {
 // own: a backward-stable solve has a relative error of order eps cond(K_b), K_b that block.
 // cond(K_b) is computed here (5.4e3 for 10 elements, printed) and the test requires
 // 100 eps cond(K_b) <= 1e-9 (a factor 100 over the first-order bound for the growth
-// constants of its n = 20 DOFs), so 1e-9 relative is a round-off bound; a lost load share (1.4%
-// of the sag before the fix) fails it by 7 orders of magnitude.
+// constants of its n = 20 DOFs), so 1e-9 relative is a round-off bound; a lost load share (with
+// the load M_ff r_f the sag is 1.4% short) fails it by 7 orders of magnitude.
 BOOST_AUTO_TEST_CASE(gravity_sag_of_a_matrix_market_beam_with_scene_supports_is_exact) {
   const double L = 10, g = 9.81, eps = std::numeric_limits<double>::epsilon();
   const int elements = 10;

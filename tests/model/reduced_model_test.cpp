@@ -50,12 +50,12 @@ BOOST_AUTO_TEST_CASE(all_modes_reduced_model_equals_full_constrained_model) {
   }
 }
 
-// The same with a rail profile on every rail (issue 12 item 2): p = s e + r(s), so the full model
-// has pbar, pbar_s, pbar_ss of the profile, and the reduced model's K~0 r (the spring vehicles
-// are statically indeterminate on their wheels: Kcc != 0), s' K~_alpha r_s (Rayleigh vehicle
-// damping), s'' K~_beta p_s and s'^2 K~_gamma p_ss must reproduce it. Planar: a harmonic
-// vertical profile; spatial: a table (vertical) and a harmonic lateral profile on rail 0, a
-// harmonic on rail 1. Same tolerance as above.
+// The same with a rail profile on every rail (docs/theory.md, "Track irregularity: the rail profile
+// in p(s)"): p = s e + r(s), so the full model has pbar, pbar_s, pbar_ss of the profile, and the
+// reduced model's K~0 r (the spring vehicles are statically indeterminate on their wheels: Kcc !=
+// 0), s' K~_alpha r_s (Rayleigh vehicle damping), s'' K~_beta p_s and s'^2 K~_gamma p_ss must
+// reproduce it. Planar: a harmonic vertical profile; spatial: a table (vertical) and a harmonic
+// lateral profile on rail 0, a harmonic on rail 1. Same tolerance as above.
 BOOST_AUTO_TEST_CASE(all_modes_reduced_model_with_a_rail_profile_equals_full_constrained_model) {
   std::mt19937 rng(12);
   for (int dim : {2, 3}) {
@@ -112,16 +112,16 @@ BOOST_AUTO_TEST_CASE(all_modes_reduced_model_with_a_rail_profile_equals_full_con
   }
 }
 
-// The same with a contact offset on every rail (issue 12 item 3): the wheels run on a line off
-// the beam axis and the full model's G, G_s, G_ss are built independently of the library's
-// offset code (testing::denseGOffsetReference: axis interpolation + theta x c, derivatives by
-// exact polynomial differentiation). Planar beam, offset along the normal (the axial row gains
-// -h theta_z); the spatial box truss of makeSpec (longerons without twist: bending rotations
-// only), offsets above and beside both longerons; a spatial beam with its twist, wheel set on a
-// rail above and beside the axis (torsion couples to the vertical and lateral rows). Same
-// tolerance as above: the polynomial derivatives add round-off ~ 320 eps / (12 h^2) = 6e-11
-// (h = 0.01 m) relative to G_ss ~ 12 / l^2, well below it. Control: without the offset's share
-// of G_s (Rail::offset_slope) the reduced model differs by far more.
+// The same with a contact offset on every rail (docs/theory.md, "Contact offset"): the wheels run
+// on a line off the beam axis and the full model's G, G_s, G_ss are built independently of the
+// library's offset code (testing::denseGOffsetReference: axis interpolation + theta x c,
+// derivatives by exact polynomial differentiation). Planar beam, offset along the normal (the axial
+// row gains -h theta_z); the spatial box truss of makeSpec (longerons without twist: bending
+// rotations only), offsets above and beside both longerons; a spatial beam with its twist, wheel
+// set on a rail above and beside the axis (torsion couples to the vertical and lateral rows). Same
+// tolerance as above: the polynomial derivatives add round-off ~ 320 eps / (12 h^2) = 6e-11 (h =
+// 0.01 m) relative to G_ss ~ 12 / l^2, well below it. Control: without the offset's share of G_s
+// (Rail::offset_slope) the reduced model differs by far more.
 BOOST_AUTO_TEST_CASE(all_modes_reduced_model_with_a_contact_offset_equals_full_constrained_model) {
   std::mt19937 rng(13);
   for (int variant = 0; variant < 3; ++variant) {
@@ -167,16 +167,17 @@ BOOST_AUTO_TEST_CASE(all_modes_reduced_model_with_a_contact_offset_equals_full_c
   }
 }
 
-// Issue 9 item 2: a parked vehicle (s' = s'' = 0 throughout) keeps all of its damping. The run
-// drops the motion terms (termsForRun), but the body-2 damping blocks of D0 on the contact
-// coordinates (B^T Dcc B, Dnc B) do not depend on the motion. Before the fix they were gated on
-// the s' K_alpha term and vanished with it: the accelerations differed from the full model by
-// up to 4.8e-7 of their scale and the contact forces by 2.4e-5 (D2 = 2 M2 + 1e-4 K2).
+// A parked vehicle (s' = s'' = 0 throughout) keeps all of its damping. The run drops the
+// motion terms (termsForRun), but the body-2 damping blocks of D0 on the contact coordinates
+// (B^T Dcc B, Dnc B) do not depend on the motion. Gated on the s' K_alpha term, they would
+// vanish with it: the accelerations would differ from the full model by up to 4.8e-7 of their
+// scale and the contact forces by 2.4e-5 (D2 = 2 M2 + 1e-4 K2).
 BOOST_AUTO_TEST_CASE(parked_vehicle_keeps_its_contact_damping) {
   std::mt19937 rng(5);
   for (int dim : {2, 3}) {
     ModelSpec spec = makeSpec(dim, true);
-    spec.vehicle_damping.alpha = 2.0;  // D2 = 2 M2 + 1e-4 K2: the issue's case (was "unstable")
+    // D2 = 2 M2 + 1e-4 K2: with the blocks gated on s' K_alpha, a run with it stops as "unstable".
+    spec.vehicle_damping.alpha = 2.0;
     const ReducedModel model(spec);
     Workspace ws(model);
     const std::shared_ptr<const MotionProfile> parked = makeConstantSpeed(0.8, 0.0);
@@ -293,10 +294,10 @@ BOOST_AUTO_TEST_CASE(evaluate_is_repeatable_and_bad_specs_throw) {
   }
 }
 
-// The velocity update at a switch point (issue 9 item 5): in the full coordinates it is a
-// plastic impulse along the eliminated constraint, T^T Mbar (qbar'+ - qbar'-) = 0, and the
-// energy it dissipates, returned by velocityJump, is 1/2 |qbar'+ - qbar'-|^2 in the Mbar norm,
-// both computed here from the FE matrices and the dense G of each side.
+// The velocity update at a switch point (docs/theory.md, "Switch points: the velocity jump"): in
+// the full coordinates it is a plastic impulse along the eliminated constraint, T^T Mbar (qbar'+ -
+// qbar'-) = 0, and the energy it dissipates, returned by velocityJump, is 1/2 |qbar'+ - qbar'-|^2
+// in the Mbar norm, both computed here from the FE matrices and the dense G of each side.
 BOOST_AUTO_TEST_CASE(velocity_update_is_a_plastic_impulse_and_reports_its_loss) {
   std::mt19937 rng(3);
   std::normal_distribution<double> nd;

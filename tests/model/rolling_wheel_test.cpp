@@ -1,4 +1,4 @@
-// Wheels that roll along the rail (issue 12 item 1): per-wheel constrained components
+// Wheels that roll along the rail: per-wheel constrained components
 // (Wheel::constrained). A component left free is an internal DOF of the vehicle in the
 // boundary-retained reduction (Eqs. 23-25); the contact constrains only the others
 // (docs/theory.md, "Wheels that roll along the rail").
@@ -118,13 +118,13 @@ BOOST_AUTO_TEST_CASE(constraining_the_rolling_wheels_changes_the_dynamics) {
   }
 }
 
-// (b) The plastic velocity update at a node (issue 9 item 5) where only a wheel that rolls
-// crosses: the axial rows of G_s jump there (linear axial interpolation), but the wheel's
-// along-track velocity is an internal vehicle DOF, not tied to the rail's strain, so there is
-// nothing to update. Before (the same wheel constrained along the track) the update dissipated
-// `loss_held` > 0; now the loss and |delta eta'| are round-off: the bending rows of G_s agree on
-// both sides of a node to ~eps / l (Hermite is C1), so delta eta' ~ eps relative to the update
-// of the constrained wheel and the loss (quadratic in it) ~ eps^2: bounds 1e-12 and 1e-20.
+// (b) The plastic velocity update at a node where only a wheel that rolls crosses: the axial rows
+// of G_s jump there (linear axial interpolation), but the wheel's along-track velocity is an
+// internal vehicle DOF, not tied to the rail's strain, so there is nothing to update. The same
+// wheel constrained along the track dissipates `loss_held` > 0 there; rolling, the loss and |delta
+// eta'| are round-off: the bending rows of G_s agree on both sides of a node to ~eps / l (Hermite
+// is C1), so delta eta' ~ eps relative to the update of the constrained wheel and the loss
+// (quadratic in it) ~ eps^2: bounds 1e-12 and 1e-20.
 BOOST_AUTO_TEST_CASE(a_rolling_wheel_crossing_a_node_needs_no_velocity_update) {
   std::mt19937 rng(3);
   std::normal_distribution<double> nd;
@@ -275,7 +275,7 @@ BOOST_AUTO_TEST_CASE(two_wheel_rigid_vehicle_with_a_rolling_wheel_on_a_beam) {
 }
 
 // (b) On the example-2 truss (reference_models/example2_alpha0.4_mu1.json: free-free, coarse
-// chords with large axial strain, where issue 9 item 5 found the axial velocity updates) a
+// chords with large axial strain, where the axial velocity updates matter) a
 // two-wheel rigid vehicle (mu = 1 split on two wheels, 2.5 bays apart) rides the top chord,
 // both wheels on the truss from start to end, so every switch point is a rail node crossing.
 // Held along the track, every crossing of either wheel fires a plastic update that matters

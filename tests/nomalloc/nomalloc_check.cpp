@@ -377,7 +377,7 @@ BOOST_AUTO_TEST_CASE(the_track_irregularity_does_not_allocate_per_step) {
   BOOST_TEST(guard.during == 0);
 }
 
-// The contact offset (issue 12 item 3) adds fixed-size 3 x 3 work to each wheel stencil: no
+// The contact offset (rails[r].offset) adds fixed-size 3 x 3 work to each wheel stencil: no
 // allocation in evaluate and recover.
 BOOST_AUTO_TEST_CASE(the_contact_offset_does_not_allocate_per_step) {
   ModelSpec spec = scene();

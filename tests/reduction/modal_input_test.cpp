@@ -121,7 +121,7 @@ BOOST_AUTO_TEST_CASE(box_truss_crossing_from_its_modes) {
 }
 
 BOOST_AUTO_TEST_CASE(box_truss_crossing_with_a_contact_offset_from_its_modes) {
-  // The rails' contact offsets (issue 12 item 3) are carried into the modal scene: the same
+  // The rails' contact offsets (rails[r].offset) are carried into the modal scene: the same
   // crossing with the wheels above and beside the longerons' axes.
   json j = boxTrussScene();
   j["rails"][0]["offset"] = {{"normal", 0.12}, {"lateral", -0.05}};

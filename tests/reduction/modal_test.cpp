@@ -1,5 +1,5 @@
-// Modal reduction of body 1 (flextrack/reduction/modal.hpp): rigid-body modes are counted by what they
-// are, whatever the mesh; the lowest flexible modes match the analytic free-free beam.
+// Modal reduction of body 1 (flextrack/reduction/modal.hpp): rigid-body modes are counted by what
+// they are, whatever the mesh; the lowest flexible modes match the analytic free-free beam.
 
 #define BOOST_TEST_MODULE modal
 #include <boost/test/unit_test.hpp>
@@ -25,7 +25,7 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kBetaL1 = 4.730040744862704;  // first root of cos(bL) cosh(bL) = 1
 
-/// The steel beam of issue 9: 10 m, E 2.1e11, A 0.01, I 1e-5, rho 7850.
+/// A steel beam: 10 m, E 2.1e11, A 0.01, I 1e-5, rho 7850.
 BeamSection steel() {
   BeamSection s;
   s.E = 2.1e11;

@@ -163,7 +163,7 @@ BOOST_AUTO_TEST_CASE(summary_maxima_and_fields) {
   BOOST_TEST(j["plot"]["probes"][0].get<std::string>() == "mid [m]");
 }
 
-// Issue 14 item 5: the signed maximum and minimum of every column, with their times (a
+// The signed maximum and minimum of every column, with their times (a
 // deflection is negative, a wheel force may change sign: |max| alone hides which).
 // mid = -sin(pi t) on t = 0, 0.1, ..., 1: max 0 at t = 0 (-sin(pi) = -1.2e-16 < 0 at t = 1),
 // min -1 at t = 0.5; F = -1000 (1 + t^2): max -1000 at t = 0, min -2000 at t = 1.
@@ -213,7 +213,7 @@ BOOST_AUTO_TEST_CASE(gnuplot_png) {
   BOOST_CHECK_THROW(writePlot(dir.string(), "history.csv", {}, {}, "x"), std::invalid_argument);
 }
 
-// Issue 14 item 5: rotation probes ([rad]) get their own panel and axis, not "displacement [m]".
+// Rotation probes ([rad]) get their own panel and axis, not "displacement [m]".
 BOOST_AUTO_TEST_CASE(rotation_probes_on_their_own_axis) {
   if (!gnuplotAvailable()) {
     BOOST_TEST_MESSAGE("gnuplot not on PATH: plot test skipped");

@@ -57,8 +57,8 @@ BOOST_AUTO_TEST_CASE(all_modes_and_fifteen_modes_tell_the_same_story) {
       const Peaks few = run(scene, 15), full = run(scene, all);
       BOOST_TEST(few.ok, few.message);
       BOOST_TEST(full.ok, full.message);
-      // Energy balance, relative to the vibration energy and the work exchanged (issue 9 item
-      // 6; it was relative to the travel's kinetic energy, 100 times larger here):
+      // Energy balance, relative to the vibration energy and the work exchanged (not to the
+      // travel's kinetic energy, 100 times larger here, which would hide a residual):
       // generalized-alpha at the scene's 4000 steps measured 5.0e-5 / 7.1e-5 (15 modes,
       // alpha 0.2 / 0.4) and 5.6e-4 / 9.0e-4 (126 modes, whose upper truss modes are not
       // resolved by the step and are dissipated by rho_inf = 0.9): bounds 3e-4 and 3e-3 leave

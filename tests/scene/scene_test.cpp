@@ -384,9 +384,10 @@ BOOST_AUTO_TEST_CASE(matrix_market_structure_paths_are_relative_to_the_scene) {
   }
 }
 
-// Issue 9 item 7: a value quoted in a message is shortened to about 60 characters; a path
-// keeps its file name wherever the tree lives (a checkout in a deep folder once lost it:
-// bad_input_test's mm_file_missing failed). Synthetic paths, independent of the checkout.
+// A value quoted in a message is shortened to about 60 characters; a path keeps its file name
+// wherever the tree lives (a shortening that cuts the end off loses it in a checkout in a deep
+// folder, and bad_input_test's mm_file_missing then fails). Synthetic paths, independent of the
+// checkout.
 BOOST_AUTO_TEST_CASE(long_values_in_messages_keep_the_file_name) {
   std::string deep = "/tmp";
   for (int k = 0; k < 8; ++k) deep += "/very_long_directory_name_" + std::to_string(k);
@@ -568,7 +569,7 @@ BOOST_AUTO_TEST_CASE(backward_from_the_far_end_mirrors_the_forward_run) {
   BOOST_TEST(diff <= 1e-9 * peak);
 }
 
-// Issue 14 item 5: axle loads as engineers get them from a load model, in kN or N, instead of
+// Axle loads as engineers get them from a load model, in kN or N, instead of
 // masses: m_k = F_k / |g|. 4 axles of 200, 200, 160, 160 kN under g = 9.81 m/s^2.
 BOOST_AUTO_TEST_CASE(axle_loads_in_kN_or_N) {
   auto scene = [](const std::string& loads) {

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the extreme-case tests (tests/extreme_*_test.cpp): load a scene of
+// Helpers of the extreme-case tests (tests/simulation/extreme_*_test.cpp): load a scene of
 // reference_models/extreme/, run it, read columns, compare with a refined run.
 
 #include <boost/test/unit_test.hpp>
@@ -68,7 +68,7 @@ inline double relativeDifference(const flextrack::RunResult& a, const flextrack:
   return d / maxAbs(b, c);
 }
 
-/// The energy balance as a check that can fail (issue 9 item 6). The residual E - E0 - W_drive
+/// The energy balance as a check that can fail. The residual E - E0 - W_drive
 /// - W_loads + W_damp - W_jumps of a consistent model is the integrator's truncation error, of
 /// the method's order p = 2 in the step: at a quarter of the step it falls 4^2 = 16 times
 /// (observed 10.8-16 on the extreme scenes). A missing or wrong term in the equations leaves a

@@ -55,7 +55,7 @@ BOOST_AUTO_TEST_CASE(all_wheels_on_nodes) {
   // boundaries together, 40 times each on the beam (the front wheel from node 20 on: 20,
   // the others more), and the run applies one velocity update per shared switch point
   // (velocity_updates: all applied; velocity_jumps counts only those whose energy effect is
-  // above round-off, issue 14 item 5).
+  // above round-off).
   BOOST_CHECK_GE(r.velocity_updates, 20);
 }
 

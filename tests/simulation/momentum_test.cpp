@@ -1,8 +1,7 @@
-// Angular momentum of both bodies and its balance (lib/src/simulation/momentum.hpp): conserved where no
-// torque acts (a free-free structure, no loads, no damping, constant speed), and
-// L - L0 - integral of the torques - rail-end jumps ~ 0 to the integrator's second-order error
-// otherwise. The conservation cases are the independent check: nothing in them is integrated
-// but the state.
+// Angular momentum of both bodies and its balance (lib/src/simulation/momentum.hpp): conserved
+// where no torque acts (a free-free structure, no loads, no damping, constant speed), and L - L0 -
+// integral of the torques - rail-end jumps ~ 0 to the integrator's second-order error otherwise.
+// The conservation cases are the independent check: nothing in them is integrated but the state.
 #define BOOST_TEST_MODULE momentum
 #include <boost/test/unit_test.hpp>
 
@@ -151,7 +150,7 @@ BOOST_AUTO_TEST_CASE(spatial_free_free_truss_conserves_all_three_components) {
   BOOST_TEST(fine.L < 1e-5 * scale);
 }
 
-// With a contact offset (issue 12 item 3) on a free-free 3D beam (twist included): the rail
+// With a contact offset (rails[r].offset) on a free-free 3D beam (twist included): the rail
 // point the wheel touches is X_axis + c, and a rigid rotation a moves it by a x (X_axis + c)
 // (Theta reproduces rigid rotations), the wheel's own motion: the contact torques still cancel
 // and L is conserved to the integrator's second-order error, as without the offset.

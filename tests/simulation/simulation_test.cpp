@@ -82,7 +82,7 @@ BOOST_AUTO_TEST_CASE(massless_moving_force_matches_the_closed_form_modal_series)
   spec.loads = {f};
   const ReducedModel model(spec);
   for (double alpha : {0.25, 0.5, 0.8, 2.0}) {  // alpha = 1 is the n = 1 resonance (0/0 here)
-    const double v = alpha * w1 * L / kPi;  // Eq. (82) as corrected in READING_NOTES item 2
+    const double v = alpha * w1 * L / kPi;  // Eq. (82): docs/theory.md, "Eq. (82): alpha"
     RunSpec run;
     run.motion = makeConstantSpeed(0.0, v);
     run.integrator.kind = IntegratorKind::GeneralizedAlpha;
@@ -231,10 +231,10 @@ BOOST_AUTO_TEST_CASE(a_motion_breakpoint_on_a_step_boundary_keeps_the_balance_se
   BOOST_TEST(residual[0] / residual[1] < 5.5);
 }
 
-// Undamped, and with Rayleigh damping D1 = a M1 + b K1 on the structure (issue 9 item 3):
-// damping acts on the deformation, so the a M1 part does not touch the rigid-body modes (a
-// free structure has no ground to push on) and the momentum is kept. Before that fix the
-// damped run lost momentum at the rate a P_structure: drift 242.6 N s (scale 600 N s).
+// Undamped, and with Rayleigh damping D1 = a M1 + b K1 on the structure: damping acts on the
+// deformation, so the a M1 part does not touch the rigid-body modes (a free structure has no
+// ground to push on) and the momentum is kept. An a M1 acting on the rigid-body modes too
+// loses momentum at the rate a P_structure: a drift of 242.6 N s (scale 600 N s).
 BOOST_DATA_TEST_CASE(free_free_structure_conserves_total_linear_momentum, boost::unit_test::data::make({false, true}),
                      damped) {
   // No external force: the contact and drive forces are internal, so the total linear
@@ -278,11 +278,11 @@ BOOST_DATA_TEST_CASE(free_free_structure_conserves_total_linear_momentum, boost:
   BOOST_TEST(drift < 1e-6 * scale, "momentum drift " << drift << " N s");
 }
 
-// Issue 9 item 2: a parked vehicle with Rayleigh damping D2 = a M2 on a pinned-pinned beam
-// that vibrates in its first mode. The run at s' = 0 drops the motion terms; it must still
-// integrate all of D0 and agree with the same scene crawling at s' = 1e-13 m/s (whose motion
-// terms are 1e-13 relative, and whose travel over the run, 2e-13 m, moves nothing). Before
-// the fix the parked run lost B^T Dcc B and stopped as "energy balance violated at t = 0.33 s ... unstable".
+// A parked vehicle with Rayleigh damping D2 = a M2 on a pinned-pinned beam that vibrates in
+// its first mode. The run at s' = 0 drops the motion terms; it must still integrate all of D0
+// and agree with the same scene crawling at s' = 1e-13 m/s (whose motion terms are 1e-13
+// relative, and whose travel over the run, 2e-13 m, moves nothing). A parked run without
+// B^T Dcc B stops as "energy balance violated at t = 0.33 s ... unstable".
 BOOST_AUTO_TEST_CASE(a_parked_damped_vehicle_is_damped_as_one_that_crawls) {
   std::vector<Eigen::VectorXd> rows[2];
   std::string status[2];
@@ -318,14 +318,14 @@ BOOST_AUTO_TEST_CASE(a_parked_damped_vehicle_is_damped_as_one_that_crawls) {
   BOOST_TEST(diff < 1e-9 * peak);
 }
 
-// Issue 9 item 3: mass-proportional damping of a rigid vehicle, D2 = a M2, acts on its
-// velocity relative to the prescribed travel, not on the travel itself: crossing a straight
-// beam at constant speed, the along-track wheel force is the same as without damping. (It was
-// the drag -a m v = -5000 N before the fix: no real damper pulls on the travel.) A straight
+// Mass-proportional damping of a rigid vehicle, D2 = a M2, acts on its velocity relative to
+// the prescribed travel, not on the travel itself: crossing a straight beam at constant speed,
+// the along-track wheel force is the same as without damping. (Acting on the travel, it would
+// be the drag -a m v = -5000 N: no real damper pulls on the travel.) A straight
 // pinned-pinned beam under vertical loads has no axial response in linear theory (the axial
 // and bending DOFs are uncoupled in K and M), so F_x is zero to round-off in both runs:
-// 1e-9 m g is far above round-off (1e-16 relative of forces of order m g) and far below the
-// old drag (5e3 N = 0.5 m g).
+// 1e-9 m g is far above round-off (1e-16 relative of forces of order m g) and far below that
+// drag (5e3 N = 0.5 m g).
 BOOST_AUTO_TEST_CASE(mass_proportional_vehicle_damping_does_not_drag_on_the_travel) {
   const double m = 1000, v = 10, a = 0.5, g = 9.81;
   double fx[2] = {0, 0}, fy_diff = 0, fy_max = 0;
@@ -451,11 +451,11 @@ BOOST_AUTO_TEST_CASE(the_growth_stop_does_not_depend_on_writing_the_energy_colum
   BOOST_TEST(without.rows.size() == with.rows.size());
 }
 
-// Issue 14 item 5: a velocity-update note only when the jump matters. A 100 kg mass starts
-// 1 m before a beam at rest with no self weight (gravity on the vehicle only): the beam is
-// flat where the wheel enters, so the update there is round-off (|delta eta'| was noted at
-// 1e-19); it leaves a vibrating beam, where the update is physical (the wheel's vertical
-// velocity s' w_x jumps to 0 on the rigid exit track) and is noted.
+// A velocity-update note only when the jump matters. A 100 kg mass starts 1 m before a beam at rest
+// with no self weight (gravity on the vehicle only): the beam is flat where the wheel enters, so
+// the update there is round-off (|delta eta'| of order 1e-19, which gets no note); it leaves a
+// vibrating beam, where the update is physical (the wheel's vertical velocity s' w_x jumps to 0 on
+// the rigid exit track) and is noted.
 BOOST_AUTO_TEST_CASE(velocity_update_notes_only_when_the_jump_matters) {
   ModelSpec spec = pointMassOnBeam(20, 8, 100.0, -1.0, 2.0, 2.0);
   spec.gravity = Eigen::Vector3d(0, -9.81, 0);
@@ -476,7 +476,7 @@ BOOST_AUTO_TEST_CASE(velocity_update_notes_only_when_the_jump_matters) {
   BOOST_TEST(leaving_only);
 }
 
-// Issue 14 item 5: a wheel-force column says when its wheel is off the structure. The mass
+// A wheel-force column says when its wheel is off the structure. The mass
 // starts 1 m before the beam (10 m/s: on it for 0.1 s < t < 1.1 s): on_w0 is 0 on the
 // approach, 1 on the beam, 0 on the exit track, and F_w0_y there is its weight on the rigid
 // track (m g = 981 N: no dynamics on the rigid track), which the 0 in on_w0 tells apart.

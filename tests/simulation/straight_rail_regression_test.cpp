@@ -1,7 +1,7 @@
-// A scene without a track irregularity computes exactly what it did before the irregularity
-// existed (issue 12 item 2): the histories of three reference models, hashed bit for bit
+// A scene without a track irregularity computes exactly what the library without the
+// irregularity code computes: the histories of three reference models, hashed bit for bit
 // (FNV-1a over the bytes of every double of every row and the column names), equal the hashes
-// of the same runs with the library of commit f5558ba (main before the feature), built here
+// of the same runs with the library of commit f5558ba (the last without it), built here
 // in Release with GCC 12 (the hashes depend on the compiler and its flags: a build with other
 // flags or another compiler may differ by round-off and fail this test without any change in
 // the method; then regenerate them with that commit's library and this program). Scenes:

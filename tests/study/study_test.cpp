@@ -568,7 +568,7 @@ BOOST_AUTO_TEST_CASE(cases_on_different_tracks_do_not_share_a_model) {
   BOOST_TEST(d0.model.irregularity->rails[0].vertical->eval(7.3).r != d1.model.irregularity->rails[0].vertical->eval(7.3).r);
 }
 
-// A sweep over a rail's contact offset (issue 12 item 3) builds one model per offset, all on the
+// A sweep over a rail's contact offset (rails[r].offset) builds one model per offset, all on the
 // structure's one eigen-solve (the offset changes G, not the structure). The offset is hashed in
 // the model digest; the wheel nodes, which sit on the running line, move with it too.
 BOOST_AUTO_TEST_CASE(cases_with_different_contact_offsets_do_not_share_a_model) {

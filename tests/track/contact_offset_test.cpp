@@ -1,4 +1,4 @@
-// Contact offset (issue 12 item 3; docs/theory.md, "Contact offset"): a wheel on the running
+// Contact offset (docs/theory.md, "Contact offset"): a wheel on the running
 // line of a rail, at the offset c from the beam axis, touches u + theta x c. Checked here:
 // the kinematics against closed-form fields (rigid motion, torsion, bending cubics), G_s and
 // G_ss against exact polynomial differentiation of G, a static eccentric load against the
@@ -149,7 +149,7 @@ BOOST_AUTO_TEST_CASE(offset_G_s_and_G_ss_are_the_derivatives_of_G) {
   }
 }
 
-// A static eccentric load (issue 12 item 3): a point mass m on a rail beside the axis of a
+// A static eccentric load: a point mass m on a rail beside the axis of a
 // simply supported 3D beam (node 0 holds the translations and the twist Rx, the last node the
 // transverse translations), offset e along the lateral l = e_x x n (n = z, up: l = -y). The
 // weight W = m g at the contact point is the force -W z at X_axis(a) + e l: its moment about

@@ -60,7 +60,8 @@ double pointLoadDeflection(double P, double a, double L, double EI, double x) {
 // coordinates ascending in x), from the nodal displacements q, by the element shape
 // functions written out here (independent of contact.cpp): axial linear, transverse cubic
 // Hermite with v' = theta_z and w' = -theta_y (Euler-Bernoulli). `printed_sign`: the plus
-// sign of the printed Eq. (71) for w (wrong: READING_NOTES item 4), for a control.
+// sign of the printed Eq. (71) for w (wrong: docs/theory.md, "Corrections to the paper",
+// "Eq. (71): the z-row"), for a control.
 Eigen::Vector3d hermiteRailPoint(const FeModel& beam, double x, const Eigen::VectorXd& q, bool printed_sign) {
   auto value = [&](int node, int c) { return beam.dof(node, c) >= 0 ? q(beam.dof(node, c)) : 0.0; };
   for (const Element& e : beam.elements) {
@@ -130,7 +131,8 @@ BOOST_AUTO_TEST_CASE(G_is_continuous_and_bending_slope_is_continuous_at_element_
       // Both sides give the nodal displacement exactly (xi = 1 of one element, 0 of the next).
       BOOST_TEST((Gm * q - Gp * q).norm() < 1e-13 * q.norm());
       // Bending rows of G_s (transverse slope = r x e) are continuous; the axial row of a
-      // linear interpolation jumps (READING_NOTES), so only the transverse rows are compared.
+      // linear interpolation jumps (docs/theory.md, "Corrections to the paper", "G(s) at element
+      // boundaries"), so only the transverse rows are compared.
       const Eigen::VectorXd sm = Gsm * q, sp = Gsp * q;
       BOOST_TEST((sm.tail(dim - 1) - sp.tail(dim - 1)).norm() < 1e-12 * q.norm());
       BOOST_TEST(std::abs(sm(0) - sp(0)) > 1e-6);  // a random field has an axial strain jump
@@ -179,7 +181,8 @@ BOOST_AUTO_TEST_CASE(virtual_work_Tbar_transpose_Ebar_vanishes_eq18) {
   // delta q_1 = e_m, u_c the displacement of the rail at the wheel, evaluated here by the
   // shape functions of the element under the wheel (hermiteRailPoint). Tbar^T Ebar =
   // [E_1 - G^T; 0]: it vanishes only if G is the interpolation that virtual work gives, i.e.
-  // Eq. (8) E_1b = G^T. 2D and 3D (the minus sign of the z row, READING_NOTES item 4).
+  // Eq. (8) E_1b = G^T. 2D and 3D (the minus sign of the z row: docs/theory.md, "Corrections to
+  // the paper", "Eq. (71): the z-row").
   for (int dim : {2, 3}) {
     FeModel beam = makeBeam(dim, 6.0, 3, testBeamSection(), MassKind::Consistent, BeamEnds::PinnedPinned);
     Eigen::MatrixX3d wheels(2, 3);

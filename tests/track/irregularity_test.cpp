@@ -1,4 +1,4 @@
-// Tests of the track irregularity (flextrack/track/irregularity.hpp, issue 12 item 2): the profiles
+// Tests of the track irregularity (flextrack/track/irregularity.hpp): the profiles
 // themselves (spline, harmonics, PSD generator against the spectra's closed-form variance),
 // and whole runs: a sprung mass on a rigid rail against the closed-form base-excitation
 // transmissibility, the energy balance with the profile, and the terms a run uses.

@@ -1,5 +1,5 @@
 /// @file
-/// The FE-code readers at size (issue 11 item 3; docs/benchmarks.md, "FE-code readers"): the
+/// The FE-code readers at size (docs/benchmarks.md, "FE-code readers"): the
 /// space-frame deck of bench_large (Matrix Market + mesh, `bench_large generate`) written as a
 /// NASTRAN DMIG punch with GRID* cards, as Abaqus MATRIX INPUT with a *NODE file, and as ANSYS
 /// HBMAT (Harwell-Boeing RSA, (I14) (I14) (d25.15) as HBMAT writes them) with its mapping file
@@ -12,10 +12,10 @@
 ///   bench_fe_readers time DIR FORMAT      FORMAT: mm, dmig, abaqus, hbmat; prints one line
 ///
 /// `time` prints the format, the DOFs, the bytes of the files read, the CPU time of the reader
-/// (parse, assembly and the checks every reader makes: symmetry, Cholesky of M and of K + sigma
-/// M), the CPU time of those checks alone (checkFeMatrices run again on the model read), the
-/// parse rate (bytes / (read - checks)), the process's peak RSS and the reader's wall time. tools/bench/bench_fe_readers.sh
-/// runs the sizes and formats.
+/// (parse, assembly and the checks every reader makes: symmetry, Cholesky of M and of K + sigma M),
+/// the CPU time of those checks alone (checkFeMatrices run again on the model read), the parse rate
+/// (bytes / (read - checks)), the process's peak RSS and the reader's wall time.
+/// tools/bench/bench_fe_readers.sh runs the sizes and formats.
 
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/io/matrix_market.hpp>

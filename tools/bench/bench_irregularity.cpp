@@ -1,6 +1,6 @@
 /// @file
 /// Benchmark: the per-step cost of a track irregularity must not grow with the profile's
-/// table size (issue 12 item 2: the profile is evaluated at the wheels only, with the table
+/// table size (the profile is evaluated at the wheels only, with the table
 /// interval cached per wheel). A 2-wheel vehicle on a 100 m pinned beam (200 elements,
 /// m1 = 16); flextrack::evaluate() (Eq. 62 at one s) timed while the wheels sweep the span,
 /// for: straight rails (the baseline), and tables of 1e2, 1e4 and 1e6 points over the track,

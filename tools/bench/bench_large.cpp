@@ -1,5 +1,5 @@
 /// @file
-/// Benchmark of the reduction at scale (issue 11 item 2): a long space-frame deck
+/// Benchmark of the reduction at scale: a long space-frame deck
 /// (makeSpaceFrameDeck: 3 x 2 nodes per station, 36 DOFs a station, all 3D beams, two rails on
 /// the top chords) of a given size is written as Matrix Market + JSON mesh (the files a user
 /// brings), then read back in a separate process and reduced, and the per-step cost is timed.

@@ -1,5 +1,5 @@
 /// @file
-/// Benchmark: the per-step cost of a contact offset (issue 12 item 3) must not grow with the
+/// Benchmark: the per-step cost of a contact offset (rails[r].offset) must not grow with the
 /// structure's size: the offset adds fixed 3 x 3 work to each wheel stencil, and B, B_s, B_ss
 /// are formed from the stencils as before (O(n_c x 12 x m1)). A 2-wheel vehicle on a 3D
 /// pinned beam of 100 m with 100, 1000 and 10000 elements (606 .. 60006 DOFs), m1 = 16;

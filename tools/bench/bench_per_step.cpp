@@ -1,6 +1,6 @@
 /// @file
 /// Benchmark: the per-step cost of the reduced model must not grow with the finite-element
-/// model (READING_NOTES: "Nothing per step may scale with n_1 or n_2").
+/// model: nothing per step may scale with n_1 or n_2, the DOF counts of the two FE models.
 ///
 /// Pinned-pinned planar beams of 1e2, 1e3 and 1e4 elements, the same m1 modes kept, a point
 /// mass crossing at constant speed with gravity. For each size it times

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The 1000-case sweep benchmark of issue 10 item 7: an alpha x mu grid of example 1 (paper's
+# The 1000-case sweep benchmark (docs/benchmarks.md): an alpha x mu grid of example 1 (paper's
 # beam, 40 elements, 12 modes, 4000 generalized-alpha steps a case, envelopes only), timed as
 #   1. `flextrack sweep --jobs 1`,
 #   2. `flextrack sweep --jobs 2` (the table must be identical to 1's: cmp),

@@ -1,8 +1,8 @@
 /// @file
-/// Calibration of the planar truss of the paper's example 2 (Sec. V; READING_NOTES, "The
-/// paper's examples"): a free-free truss 100 ft long, 65,000 lbm, aluminium, first flexible
-/// frequency 0.66 rad/s. The paper gives no geometry; this program fixes a bay layout and
-/// solves for the member area that gives the stated frequency at the stated mass.
+/// Calibration of the planar truss of the paper's example 2 (Sec. V; docs/example2-calibration.md):
+/// a free-free truss 100 ft long, 65,000 lbm, aluminium, first flexible frequency 0.66 rad/s. The
+/// paper gives no geometry; this program fixes a bay layout and solves for the member area that
+/// gives the stated frequency at the stated mass.
 ///
 /// Layout (makePlanarTruss): `bays` equal bays over l = 30.48 m, depth h (default: square
 /// bays, 20 bays of 5 ft), two chords of Beam elements (the rails run on the top chord),
@@ -25,9 +25,9 @@
 /// Usage: calibrate_example2 [--bays N] [--depth H] [--E PA] [--omega W] [--mass KG]
 ///                           [--write-scenes DIR]
 /// --write-scenes writes DIR/example2_alpha{0.2,0.4}_mu{0.1,0.5,1}.json (docs/scene-format.md)
-/// with the calibrated truss. Prints the calibrated section, the mass check from the assembled M, the lowest
-/// frequencies, and the equivalent continuous beam, in a form docs/example2-calibration.md and
-/// the reference_models/example2_*.json scenes quote.
+/// with the calibrated truss. Prints the calibrated section, the mass check from the assembled M,
+/// the lowest frequencies, and the equivalent continuous beam, in a form
+/// docs/example2-calibration.md and the reference_models/example2_*.json scenes quote.
 
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/reduction/modal.hpp>
@@ -387,7 +387,8 @@ int main(int argc, char** argv) {
                   "tip/mid = %.4f (beam: -1.6466)\n",
                   uy(left), uy(mid), uy(right), uy(left) / uy(mid));
     }
-    // Speeds of the paper's runs: alpha = pi v / (omega_1 l) (Eq. 82, READING_NOTES 2).
+    // Speeds of the paper's runs: alpha = pi v / (omega_1 l) (Eq. (82), as docs/theory.md,
+    // "Corrections to the paper", reads it).
     for (double alpha : {0.2, 0.4})
       std::printf("  alpha = %.1f: v = %.6f m/s, crossing time l/v = %.4f s\n", alpha,
                   alpha * fr.omega[0] * p.length / kPi, kPi / (alpha * fr.omega[0]));

@@ -13,7 +13,7 @@ san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-fram
 # The flags also go to the environment: the consumer_package test configures a separate CMake
 # project against the installed (instrumented) library, and CMake seeds its flags from them.
 # Line tables are all a sanitizer stack trace needs (file:line per frame); full debug info
-# (-g) made the build and its links slower for nothing the reports print.
+# (-g) makes the build and its links slower for nothing the reports print.
 case "$($cxx --version)" in *clang*) dbg=-gline-tables-only ;; *) dbg=-g1 ;; esac
 export CXXFLAGS="$san $dbg -O1"
 export LDFLAGS="-fsanitize=address,undefined"
@@ -21,8 +21,8 @@ export LDFLAGS="-fsanitize=address,undefined"
 # (Simbody), the benchmark programs, the allocation check (it interposes malloc, which
 # AddressSanitizer owns), and the MPI sweep: OpenMPI's own start-up allocations (in MCA
 # components it dlopens and closes again) are reported by LeakSanitizer as leaks from
-# "<unknown module>" frames that no suppression can name (CI at dac8a0c: study_test failed on
-# 7 such leaks, none in flextrack's code). The sweep's rank-independent code (plan, shards,
+# "<unknown module>" frames that no suppression can name (study_test then fails on such leaks,
+# none of them in flextrack's code). The sweep's rank-independent code (plan, shards,
 # merge) still runs here, in study_test's other cases.
 # The test programs' own sources are built without UBSan (FLEXTRACK_TEST_COMPILE_OPTIONS,
 # tests/CMakeLists.txt): it is a quarter of their build time; the library, tests/common and the
