@@ -18,7 +18,7 @@ endif()
 # both, 26.2 s with ASan only, scene_test.cpp). (-O0 would build a source in 15 s, but the test
 # programs' unoptimised copies of the Eigen templates they share with the library are the ones
 # the linker keeps: the sanitizer tests run about 3 times as long, 570 s against 175.)
-set(FLEXTRACK_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the tests/*_test.cpp programs")
+set(FLEXTRACK_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the tests/<folder>/*_test.cpp programs")
 file(GLOB_RECURSE FLEXTRACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${FLEXTRACK_TESTS})
   get_filename_component(name ${src} NAME_WE)

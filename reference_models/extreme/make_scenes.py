@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Writes the extreme-case scenes of this directory (run from anywhere; python3 only).
 
-Each scene's "description" states the case and the behaviour expected; tests/extreme_*_test.cpp
-checks it and docs/stability.md lists the figures. Base: the paper's example 1 beam
+Each scene's "description" states the case and the behaviour expected;
+tests/simulation/extreme_*_test.cpp checks it and docs/stability.md lists the figures. Base: the paper's example 1 beam
 (l = 20 m, rho l = 20 t, EI = 2.1e9 N m^2, 40 elements, omega_1 = 35.756 rad/s)."""
 import copy, json, math, os
 
@@ -61,7 +61,7 @@ write("quasistatic_alpha0.001", scene(
     "equilibrium. Expected: the midspan deflection follows the static deflection of the parked "
     "vehicle at each position s(t) (full FE stiffness) to within the modal truncation plus the "
     "free vibration started by the entry over the sloped support (bound 4.3e-6 m, 1.4e-3 of the "
-    "vehicle's static deflection, derived in tests/extreme_speed_test.cpp).",
+    "vehicle's static deflection, derived in tests/simulation/extreme_speed_test.cpp).",
     nondimensional={"alpha": 0.001, "mu": 0.2, "gamma": 0.0},
     integrator={"type": "generalized_alpha", "dt": 0.005, "rho_inf": 0.9},
     output={"samples": 200, "probes": copy.deepcopy(PROBES), "wheel_forces": True, "energy": True}))

@@ -128,10 +128,10 @@ BOOST_AUTO_TEST_CASE(self_weight_released_from_rest) {
 }
 
 
-// Modes the model cannot know (modeRoundoffNotes, tests/mode_roundoff_test.cpp): a 100 m pinned
-// beam, r = sqrt(I / A) = 1 m deep, in 16,000 elements of 6.25 mm. K in double precision then
-// cancels to a share of lambda_1 (its round-off floor is 57 % of it, and lambda_1 is 27 % below
-// the closed form). The run completes and says so, naming mode 1; the same beam in 1000
+// Modes the model cannot know (modeRoundoffNotes, tests/reduction/mode_roundoff_test.cpp): a 100 m
+// pinned beam, r = sqrt(I / A) = 1 m deep, in 16,000 elements of 6.25 mm. K in double precision
+// then cancels to a share of lambda_1 (its round-off floor is 57 % of it, and lambda_1 is 27 %
+// below the closed form). The run completes and says so, naming mode 1; the same beam in 1000
 // elements (floor 2.5e-5 of lambda_1) gets no such note.
 BOOST_AUTO_TEST_CASE(modes_at_the_round_off_of_k_are_reported) {
   auto scene = [](int elements) {
