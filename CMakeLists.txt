@@ -27,8 +27,8 @@ endif()
 # CHOLMOD (SuiteSparse, optional): the supernodal sparse Cholesky of the body-1 eigen-solve
 # (sparse_cholesky.hpp). Debian 12's libsuitesparse-dev ships no CMake config, so the header
 # and library are found directly. OFF, or not found: Eigen's SimplicialLLT (same results to
-# round-off, slower and more memory on large models). flextrack_cholmod carries the settings
-# for every target that compiles lib/src (the library and the no-malloc copy in tests/).
+# round-off, slower and more memory on large models). flextrack_use_cholmod gives the settings
+# to the library target.
 option(FLEXTRACK_USE_CHOLMOD "Use CHOLMOD (libsuitesparse-dev) for sparse Cholesky if found" ON)
 set(FLEXTRACK_CHOLMOD_LINK "")
 if(FLEXTRACK_USE_CHOLMOD)
@@ -44,7 +44,7 @@ else()
   message(STATUS "flextrack: FLEXTRACK_USE_CHOLMOD=OFF, sparse Cholesky with Eigen SimplicialLLT")
 endif()
 # Only sparse_cholesky.cpp sees CHOLMOD (so the two configurations share every other object in
-# ccache). Called for each target that compiles lib/src (the library, tests' no-malloc copy).
+# ccache).
 function(flextrack_use_cholmod target)
   if(FLEXTRACK_CHOLMOD_LINK)
     set_source_files_properties(${PROJECT_SOURCE_DIR}/lib/src/linalg/sparse_cholesky.cpp
