@@ -27,8 +27,8 @@ endif()
 # CHOLMOD (SuiteSparse, optional): the supernodal sparse Cholesky of the body-1 eigen-solve
 # (sparse_cholesky.hpp). Debian 12's libsuitesparse-dev ships no CMake config, so the header
 # and library are found directly. OFF, or not found: Eigen's SimplicialLLT (same results to
-# round-off, slower and more memory on large models). flextrack_cholmod carries the settings
-# for every target that compiles lib/src (the library and the no-malloc copy in tests/).
+# round-off, slower and more memory on large models). flextrack_use_cholmod gives the settings
+# to the library target.
 option(FLEXTRACK_USE_CHOLMOD "Use CHOLMOD (libsuitesparse-dev) for sparse Cholesky if found" ON)
 set(FLEXTRACK_CHOLMOD_LINK "")
 if(FLEXTRACK_USE_CHOLMOD)
@@ -44,7 +44,7 @@ else()
   message(STATUS "flextrack: FLEXTRACK_USE_CHOLMOD=OFF, sparse Cholesky with Eigen SimplicialLLT")
 endif()
 # Only sparse_cholesky.cpp sees CHOLMOD (so the two configurations share every other object in
-# ccache). Called for each target that compiles lib/src (the library, tests' no-malloc copy).
+# ccache).
 function(flextrack_use_cholmod target)
   if(FLEXTRACK_CHOLMOD_LINK)
     set_source_files_properties(${PROJECT_SOURCE_DIR}/lib/src/linalg/sparse_cholesky.cpp
@@ -183,11 +183,12 @@ add_library(flextrack::internal ALIAS flextrack_internal)
 target_link_libraries(flextrack_internal INTERFACE flextrack)
 target_include_directories(flextrack_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/lib/src ${SPECTRA_INCLUDE_DIR})
 target_compile_options(flextrack PRIVATE -Wall -Wextra)
-# The library's ~60 translation units each parse Eigen, nlohmann-json and Spectra and
-# instantiate the same templates; compiled 8 to a unit they build in about half the CPU time
-# (7 of them: 29.5 s apart, 12.2 s together), which the CI's two builds (Release, sanitizers)
-# need. Off for a developer who wants one file recompiled alone.
-option(FLEXTRACK_UNITY_BUILD "Compile the library's sources 8 to a translation unit" ON)
+# Unity build: the library's translation units each parse Eigen, nlohmann-json and Spectra and
+# instantiate the same templates; compiled 8 to a unit they build in about half the CPU time.
+# Off by default (CMake leaves CMAKE_UNITY_BUILD to the developer, and a developer wants one
+# edited file recompiled alone); tools/build.sh turns it on. The sanitizer stage of the CI
+# (tools/dev/sanitize.sh) builds without it, so every source is also compiled on its own.
+option(FLEXTRACK_UNITY_BUILD "Compile the library's sources 8 to a translation unit" OFF)
 if(FLEXTRACK_UNITY_BUILD)
   set_target_properties(flextrack PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()

@@ -8,16 +8,18 @@ if(FLEXTRACK_TEST_COMMON)
   target_include_directories(flextrack_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
-# Every tests/*_test.cpp is one Boost.Test executable and one ctest test.
+# Every tests/<folder>/*_test.cpp is one Boost.Test executable and one ctest test named after
+# the file (tests/<folder>/ is the folder of lib/ whose code the test checks; tests/cli the
+# end-to-end runs of the command line).
 # FLEXTRACK_TEST_COMPILE_OPTIONS: extra flags for those test programs' own sources (not the
-# library, not tests/common). The sanitizer stage (tools/sanitize.sh) gives them
+# library, not tests/common). The sanitizer stage (tools/dev/sanitize.sh) gives them
 # -fno-sanitize=undefined: the library and tests/common keep ASan and UBSan, the test sources
 # keep ASan; UBSan's checks cost a quarter of a test source's build (clang 14 -O1: 34.4 s with
-# both, 26.2 s with ASan only, scene_test.cpp). (-O0 instead was tried: 15 s a source, but the
-# test programs' unoptimised copies of the Eigen templates they share with the library are the
-# ones the linker keeps, and the sanitizer tests took 570 s instead of 175.)
-set(FLEXTRACK_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the tests/*_test.cpp programs")
-file(GLOB FLEXTRACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# both, 26.2 s with ASan only, scene_test.cpp). (-O0 would build a source in 15 s, but the test
+# programs' unoptimised copies of the Eigen templates they share with the library are the ones
+# the linker keeps: the sanitizer tests run about 3 times as long, 570 s against 175.)
+set(FLEXTRACK_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the tests/<folder>/*_test.cpp programs")
+file(GLOB_RECURSE FLEXTRACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${FLEXTRACK_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -43,7 +45,8 @@ endforeach()
 # Allocation check of the per-step path (Pinocchio's unittest/crba.cpp pattern, with a
 # counting allocator instead of Eigen's EIGEN_RUNTIME_NO_MALLOC): the executable interposes
 # malloc and operator new and links the library as built. Not under AddressSanitizer, which
-# owns malloc itself (tools/sanitize.sh sets FLEXTRACK_NOMALLOC_TEST=OFF; the Release stage runs it).
+# owns malloc itself (tools/dev/sanitize.sh sets FLEXTRACK_NOMALLOC_TEST=OFF; the Release stage
+# runs it).
 set(_flextrack_nomalloc_default ON)
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set(_flextrack_nomalloc_default OFF)
