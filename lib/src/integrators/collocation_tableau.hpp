@@ -22,7 +22,7 @@ enum class CollocationFamily { Gauss, Radau };
 /// The roots are found in long double (Newton from the Chebyshev-Gauss guesses, deflating the
 /// found ones) and every integral is exact polynomial arithmetic in long double, so the table is
 /// correct to a few ulps of double (checked against Hairer & Wanner's Tables 5.2 and 5.5 in
-/// tests/integrator_collocation_test.cpp).
+/// tests/integrators/integrator_collocation_test.cpp).
 struct CollocationTableau {
   CollocationFamily family = CollocationFamily::Gauss;
   int s = 0;

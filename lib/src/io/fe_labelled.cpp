@@ -316,7 +316,7 @@ LabelledModel assembleLabelled(int dim, const LabelledMatrix& K, const LabelledM
   requireMassOnEveryDof(m, index, M, nodes);
   // These readers build scene structures only: the structure's eigen-solve factorises K and
   // refuses one that is not positive semidefinite, so K + sigma M is not factorised here too
-  // (readFeModel's factorise_stiffness; tests/factorisation_count_test.cpp).
+  // (readFeModel's factorise_stiffness; tests/reduction/factorisation_count_test.cpp).
   checkFeMatrices(m, M.file, K.file, "", false);
   return lm;
 }

@@ -5,7 +5,7 @@
 /// Eigen expressions they replace, without Eigen's general-size overhead (GEMM packing and
 /// blocking for a 2 x 16 operand, the blocked-LU dispatch).
 ///
-/// Why the bits are the same (checked bit for bit against Eigen by tests/small_dense_test.cpp):
+/// Why the bits are the same (checked bit for bit against Eigen by tests/linalg/small_dense_test.cpp):
 ///  - Eigen 3.4 evaluates a dynamic-size product whose rhs.rows() + dst.rows() + dst.cols() is
 ///    at least 20 with its GEMM kernel (gebp). Without FMA every gebp micro-kernel forms
 ///    acc = ((0 + a_0 b_0) + a_1 b_1) + ... in the order of the inner index, then

@@ -352,7 +352,7 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
 // The test evaluates rho exactly (exactEnergy: double-double, none of the first round-off) and
 // compares it with the second: |rho| <= floor(j) / w is a mechanism (lambda set to 0);
 // rho < -floor(j) / w means K is not positive semidefinite. On the 100 m pinned 3D beam of
-// tests/modal_test.cpp (I = 0.004 m^4, 800 kg/m, lambda_1 = 1.023 rad^2/s^2 closed form) the
+// tests/reduction/modal_test.cpp (I = 0.004 m^4, 800 kg/m, lambda_1 = 1.023 rad^2/s^2 closed form) the
 // double floor reaches lambda_1 near 24,000 elements (floor 1.77 at 24,000, 2.86 at 30,000:
 // the earlier test, |rho| or |lambda| <= floor(j) in double, took both first modes for a
 // mechanism there), while the exact rho is 1.61 and 0.858 against floor / w = 0.29 and 0.47.

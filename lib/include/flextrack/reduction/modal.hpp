@@ -44,7 +44,7 @@ struct Modes {
   /// the rigid modes). The zero-energy test evaluates phi^T K phi exactly instead and takes
   /// this over w, the round-off of K's entries (modal.cpp, classifyZeroEnergy). Every evaluation of K phi in double precision cancels
   /// to about this level, so lambda_roundoff(j) / lambda(j) bounds how well the model knows
-  /// mode j. Measured on pinned beams against the closed form (tests/mode_roundoff_test.cpp):
+  /// mode j. Measured on pinned beams against the closed form (tests/reduction/mode_roundoff_test.cpp):
   /// 4.6x to 550x the actual error of lambda_1 while below 1 % (the large factors on slender
   /// beams), and of the error's order beyond (0.27x to 2.1x on deep beams with very short
   /// elements, whose lambda_1 was off by 27 % and 138 %), while lambda_spread fell 3.7x to 550x

@@ -90,7 +90,7 @@ std::vector<std::string> stepNotes(const Scene& scene, const ReducedModel& model
 /// A kept structure mode whose round-off floor (Modes::lambda_roundoff) exceeds this share of
 /// its omega^2 is noted: 1 %, i.e. its frequency possibly off by 0.5 % or more from round-off
 /// alone. Below 1 % the floor lay 4.6x to 550x above the actual error on the pinned beams of
-/// tests/mode_roundoff_test.cpp; past it the error was 0.27x to 2.1x the floor there and about
+/// tests/reduction/mode_roundoff_test.cpp; past it the error was 0.27x to 2.1x the floor there and about
 /// 30x it on the 1e6-DOF benchmark deck (docs/theory.md): a note means the tool cannot vouch
 /// for the mode, whatever the floor's value.
 constexpr double kModeRoundoffTolerance = 0.01;

@@ -7,7 +7,7 @@
 /// lifts off). What summary.json's maxima, the DAF, the wheel-force notes (reportRun) and a
 /// sweep's table row are made of. A sweep case takes it from an EnvelopeRecorder of the run
 /// loop (no history in memory); `flextrack run`, which keeps the history, from the rows. The
-/// two give the same doubles (tests/observers_test.cpp, tests/study_test.cpp).
+/// two give the same doubles (tests/simulation/observers_test.cpp, tests/study/study_test.cpp).
 
 #include <Eigen/Core>
 #include <string>
