@@ -33,19 +33,27 @@ TermSet restrictTerms(const TermSet& asked, const TermSet& possible) {
   return t;
 }
 
+// The range [s_lo, s_hi] of s over the run, sampled at the motion's breakpoints and 2001 equally
+// spaced times (as termsForRun samples the motion).
+void sampledTravel(const RunSpec& run, double& s_lo, double& s_hi) {
+  std::vector<double> ts = run.motion->breakpoints(run.t_start, run.t_end);
+  const int n = 2000;
+  for (int i = 0; i <= n; ++i) ts.push_back(run.t_start + (run.t_end - run.t_start) * i / n);
+  s_lo = run.motion->s(run.t_start);
+  s_hi = s_lo;
+  for (double t : ts) {
+    s_lo = std::min(s_lo, run.motion->s(t));
+    s_hi = std::max(s_hi, run.motion->s(t));
+  }
+}
+
 // A table profile must cover every rail coordinate a wheel visits during the run (sampled as
 // termsForRun samples the motion, plus a margin of one part in 1e9 for the last step).
 void checkProfileCoverage(const ReducedModel& model, const RunSpec& run) {
   const TrackIrregularity* ti = model.irregularity();
   if (!ti) return;
-  std::vector<double> ts = run.motion->breakpoints(run.t_start, run.t_end);
-  const int n = 2000;
-  for (int i = 0; i <= n; ++i) ts.push_back(run.t_start + (run.t_end - run.t_start) * i / n);
-  double s_lo = run.motion->s(run.t_start), s_hi = s_lo;
-  for (double t : ts) {
-    s_lo = std::min(s_lo, run.motion->s(t));
-    s_hi = std::max(s_hi, run.motion->s(t));
-  }
+  double s_lo = 0, s_hi = 0;
+  sampledTravel(run, s_lo, s_hi);
   const ContactKinematics& ck = model.contact();
   for (int k = 0; k < ck.numWheels(); ++k) {
     const int r = ck.wheels()[k].rail;
@@ -69,14 +77,8 @@ void checkProfileCoverage(const ReducedModel& model, const RunSpec& run) {
 // / .exit and the length needed), for the failure message; "" when the track suffices. The
 // motion is sampled as checkProfileCoverage samples it.
 std::string trackCoverage(const ReducedModel& model, const RunSpec& run) {
-  std::vector<double> ts = run.motion->breakpoints(run.t_start, run.t_end);
-  const int n = 2000;
-  for (int i = 0; i <= n; ++i) ts.push_back(run.t_start + (run.t_end - run.t_start) * i / n);
-  double s_lo = run.motion->s(run.t_start), s_hi = s_lo;
-  for (double t : ts) {
-    s_lo = std::min(s_lo, run.motion->s(t));
-    s_hi = std::max(s_hi, run.motion->s(t));
-  }
+  double s_lo = 0, s_hi = 0;
+  sampledTravel(run, s_lo, s_hi);
   const ContactKinematics& ck = model.contact();
   for (int k = 0; k < ck.numWheels(); ++k) {
     const int r = ck.wheels()[k].rail;
