@@ -163,24 +163,30 @@ BOOST_AUTO_TEST_CASE(rigid_body_count_follows_the_supports) {
   BOOST_TEST(rb.rigid_residual <= 1.0);
 }
 
+// Adds a node at (x, y) joined to nothing: two translations of 100 kg each with no stiffness
+// (K gains two empty rows), and no rigid-load rows (rigid_load is cleared).
+static void addLooseNode(FeModel& b, double x, double y) {
+  const int n = b.numDofs(), node = b.numNodes();
+  b.nodes.conservativeResize(node + 1, 3);
+  b.nodes.row(node) << x, y, 0;
+  b.dof.conservativeResize(node + 1, 6);
+  b.dof.row(node).setConstant(-1);
+  b.dof(node, Ux) = n;
+  b.dof(node, Uy) = n + 1;
+  b.K.conservativeResize(n + 2, n + 2);
+  b.M.conservativeResize(n + 2, n + 2);
+  b.M.coeffRef(n, n) = b.M.coeffRef(n + 1, n + 1) = 100;
+  b.M.makeCompressed();
+  b.rigid_load.resize(0, 3);
+}
+
 BOOST_AUTO_TEST_CASE(a_node_nothing_holds_is_a_zero_energy_mode_not_a_rigid_one) {
   // A free-free beam plus a point mass at (5, 1) joined to nothing: K has two extra zero
   // rows. Rigid motions move the mass too, so there are still 3 rigid-body modes; the mass's
   // own two translations are zero-energy modes that are not rigid motions (a mechanism).
   for (int elements : {20, 400}) {  // dense and sparse branches
     FeModel b = makeBeam(2, 10, elements, steel(), MassKind::Consistent, BeamEnds::FreeFree);
-    const int n = b.numDofs(), node = b.numNodes();
-    b.nodes.conservativeResize(node + 1, 3);
-    b.nodes.row(node) << 5, 1, 0;
-    b.dof.conservativeResize(node + 1, 6);
-    b.dof.row(node).setConstant(-1);
-    b.dof(node, Ux) = n;
-    b.dof(node, Uy) = n + 1;
-    b.K.conservativeResize(n + 2, n + 2);
-    b.M.conservativeResize(n + 2, n + 2);
-    b.M.coeffRef(n, n) = b.M.coeffRef(n + 1, n + 1) = 100;
-    b.M.makeCompressed();
-    b.rigid_load.resize(0, 3);
+    addLooseNode(b, 5, 1);
     BOOST_TEST(rigidBodyModes(b).count() == 3);
     const Modes modes = lowestModes(b, 7);
     BOOST_TEST(modes.rigid == 3);
@@ -215,18 +221,7 @@ BOOST_AUTO_TEST_CASE(a_fine_3d_pinned_beam_is_no_mechanism_and_a_loose_node_on_i
   BOOST_TEST(modes.lambda(0) > 0);
   BOOST_TEST(modes.lambda_roundoff(0) > 0.01 * modes.lambda(0));
   BOOST_TEST(!modeRoundoffNotes(modes).empty());
-  const int n = b.numDofs(), node = b.numNodes();
-  b.nodes.conservativeResize(node + 1, 3);
-  b.nodes.row(node) << 50, 1, 0;
-  b.dof.conservativeResize(node + 1, 6);
-  b.dof.row(node).setConstant(-1);
-  b.dof(node, Ux) = n;
-  b.dof(node, Uy) = n + 1;
-  b.K.conservativeResize(n + 2, n + 2);
-  b.M.conservativeResize(n + 2, n + 2);
-  b.M.coeffRef(n, n) = b.M.coeffRef(n + 1, n + 1) = 100;
-  b.M.makeCompressed();
-  b.rigid_load.resize(0, 3);
+  addLooseNode(b, 50, 1);
   BOOST_TEST(rigidBodyModes(b).count() == 0);
   const Modes loose = lowestModes(b, 6);
   BOOST_TEST_MESSAGE("with a loose node: " << loose.zero_energy << " zero-energy modes");
