@@ -41,12 +41,6 @@ std::string beamScene(const std::string& speed, const std::string& dt = "2e-4", 
 })";
 }
 
-bool notesContain(const nlohmann::json& summary, const std::string& text) {
-  for (const auto& n : summary.at("notes"))
-    if (n.get<std::string>().find(text) != std::string::npos) return true;
-  return false;
-}
-
 }  // namespace
 
 // 300 typed into motion.speed [m/s] for 300 km/h: 1080 km/h, beyond any rail vehicle
@@ -59,7 +53,7 @@ BOOST_AUTO_TEST_CASE(speed_in_km_per_h_typed_as_m_per_s) {
   BOOST_TEST(bad.err.find("warning") != std::string::npos, bad.err);
   BOOST_TEST(bad.err.find("300 m/s = 1080 km/h (motion.speed)") != std::string::npos, bad.err);
   BOOST_TEST(bad.err.find("it is 83.3333 m/s") != std::string::npos, bad.err);
-  BOOST_TEST(notesContain(bad.summary, "km/h"));
+  BOOST_TEST(cli_run::notesContain(bad.summary, "km/h"));
 
   const cli_run::Result good = cli_run::run("input_warning_test", "speed_83", beamScene("83.3333"));
   BOOST_REQUIRE_EQUAL(good.exit_code, 0);
@@ -84,7 +78,7 @@ BOOST_AUTO_TEST_CASE(axle_loads_in_the_wrong_unit) {
   BOOST_TEST(bad.err.find("the wheel loads are 17000, 17000 kN (from vehicle.axle_loads in \"kN\")") !=
                  std::string::npos,
              bad.err);
-  BOOST_TEST(notesContain(bad.summary, "which no structure survives"));
+  BOOST_TEST(cli_run::notesContain(bad.summary, "which no structure survives"));
 
   const cli_run::Result good =
       cli_run::run("input_warning_test", "axle_loads_17kN", beamScene("20.0", "2e-4", "6", wheels("17")));

@@ -27,12 +27,6 @@ std::string beamScene(const std::string& E, const std::string& I, const std::str
 })";
 }
 
-bool notesContain(const nlohmann::json& summary, const std::string& text) {
-  for (const auto& n : summary.at("notes"))
-    if (n.get<std::string>().find(text) != std::string::npos) return true;
-  return false;
-}
-
 }  // namespace
 
 // E = 1 and I = EI (a units slip) makes the beam axially soft: every one of the
@@ -47,7 +41,7 @@ BOOST_AUTO_TEST_CASE(kept_modes_that_miss_the_static_response) {
   BOOST_TEST(bad.err.find("warning") != std::string::npos);
   BOOST_TEST(bad.err.find("probe mid") != std::string::npos);
   BOOST_TEST(bad.err.find("kept modes") != std::string::npos);
-  BOOST_TEST(notesContain(bad.summary, "kept modes give a static deflection"));
+  BOOST_TEST(cli_run::notesContain(bad.summary, "kept modes give a static deflection"));
 
   // The same beam with E = 2e11, I = 1e-4 (the same EI): 10 kept modes hold the bending ones
   // that carry the static midspan deflection to within (2 / pi^4) sum_{odd n >= 9} n^-4 x 48
@@ -55,7 +49,7 @@ BOOST_AUTO_TEST_CASE(kept_modes_that_miss_the_static_response) {
   const cli_run::Result good = cli_run::run("warning_test", "steel", beamScene("2.0e11", "1.0e-4", "10"));
   BOOST_REQUIRE_EQUAL(good.exit_code, 0);
   BOOST_TEST(good.err.find("kept modes") == std::string::npos);
-  BOOST_TEST(!notesContain(good.summary, "kept modes give"));
+  BOOST_TEST(!cli_run::notesContain(good.summary, "kept modes give"));
 }
 
 // The remedy the warning points to: the same units-slip beam keeping the 10 lowest transverse
@@ -151,7 +145,7 @@ BOOST_AUTO_TEST_CASE(modes_at_the_round_off_of_k_are_reported) {
   BOOST_REQUIRE_EQUAL(bad.exit_code, 0);
   BOOST_TEST(bad.err.find("warning") != std::string::npos, bad.err);
   BOOST_TEST(bad.err.find("structure modes 1, 2 of the 4 kept") != std::string::npos, bad.err);
-  BOOST_TEST(notesContain(bad.summary, "the round-off floor of K phi in double precision"));
+  BOOST_TEST(cli_run::notesContain(bad.summary, "the round-off floor of K phi in double precision"));
   // `flextrack modes` lists the same modes and gives the same warning.
   const cli_run::Result listed = cli_run::run("warning_test", "roundoff_modes_listed", scene(16000), "modes");
   BOOST_REQUIRE_EQUAL(listed.exit_code, 0);
@@ -159,5 +153,5 @@ BOOST_AUTO_TEST_CASE(modes_at_the_round_off_of_k_are_reported) {
   const cli_run::Result good = cli_run::run("warning_test", "coarse_beam", scene(1000));
   BOOST_REQUIRE_EQUAL(good.exit_code, 0);
   BOOST_TEST(good.err.find("round-off") == std::string::npos, good.err);
-  BOOST_TEST(!notesContain(good.summary, "round-off floor of K phi"));
+  BOOST_TEST(!cli_run::notesContain(good.summary, "round-off floor of K phi"));
 }

@@ -62,4 +62,11 @@ inline double info(const nlohmann::json& summary, const std::string& prefix) {
   return 0;
 }
 
+// Whether one of summary.json's notes contains text.
+inline bool notesContain(const nlohmann::json& summary, const std::string& text) {
+  for (const auto& n : summary.at("notes"))
+    if (n.get<std::string>().find(text) != std::string::npos) return true;
+  return false;
+}
+
 }  // namespace cli_run
