@@ -378,6 +378,42 @@ BOOST_AUTO_TEST_CASE(a_study_plot_replaces_the_default_plot_of_its_column) {
   BOOST_TEST(readText(kWork / "limit" / "plots" / "midspan_m_peak.gp").find("L/2000") != std::string::npos);
 }
 
+// A misspelt plot column is an input error once the first case of each model has run, not a
+// note after every case: the small study has 6 cases in 2 model groups, so at most 2 run.
+BOOST_AUTO_TEST_CASE(a_misspelt_plot_column_stops_the_sweep_after_the_first_cases) {
+  std::string text = smallStudy();
+  text.insert(text.rfind('}'), R"(, "plots": [{"column": "midspan [m] peek", "limit": 0.005}])");
+  const fs::path study = writeFile("misspelt.json", text);
+  fs::remove_all(kWork / "misspelt");
+  const Cmd c = sh("sweep " + study.string() + " --out " + (kWork / "misspelt").string() + " --quiet --jobs 1");
+  BOOST_TEST(c.code == 2, c.err);
+  BOOST_TEST(c.err.find("plots[0].column") != std::string::npos, c.err);
+  BOOST_TEST(c.err.find("did you mean \"midspan [m] peak\"") != std::string::npos, c.err);
+  BOOST_TEST(!fs::exists(kWork / "misspelt" / "cases.csv"));
+  std::size_t done = 0;
+  for (const auto& e : fs::directory_iterator(kWork / "misspelt" / "cases"))
+    if (fs::exists(e.path() / "row.json")) ++done;
+  BOOST_TEST(done <= 2u);  // the first case of each of the 2 models, not all 6
+  // The same over 2 MPI ranks (when the tool was built with it): rank 0 runs the first cases.
+  if (const char* mpirun = std::getenv("FLEXTRACK_MPIRUN"); mpirun && *mpirun) {
+    fs::remove_all(kWork / "misspelt_mpi");
+    const std::string cmd = std::string(mpirun) + " --allow-run-as-root --oversubscribe -np 2 " +
+                            std::getenv("FLEXTRACK_CLI") + " sweep " + study.string() + " --out " +
+                            (kWork / "misspelt_mpi").string() + " --quiet > " + (kWork / "mpi.txt").string() + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    BOOST_TEST((WIFEXITED(rc) ? WEXITSTATUS(rc) : -1) == 2, readText(kWork / "mpi.txt"));
+    BOOST_TEST(readText(kWork / "mpi.txt").find("plots[0].column") != std::string::npos, readText(kWork / "mpi.txt"));
+    BOOST_TEST(!fs::exists(kWork / "misspelt_mpi" / "cases.csv"));
+  }
+  // Corrected, the same directory resumes: the cases already run are kept.
+  text.replace(text.find("peek"), 4, "peak");
+  writeFile("misspelt.json", text);
+  const Cmd r = sh("sweep " + study.string() + " --out " + (kWork / "misspelt").string() + " --quiet --jobs 1 --resume");
+  BOOST_TEST(r.code == 0, r.err);
+  BOOST_TEST(r.out.find("; 4 to run") != std::string::npos, r.out);
+  BOOST_TEST(fs::exists(kWork / "misspelt" / "cases.csv"));
+}
+
 BOOST_AUTO_TEST_CASE(tables_are_identical_for_any_way_of_running) {
   const std::string whole = sweepTable("j1", "--jobs 1");
   BOOST_TEST(sweepTable("j2", "--jobs 2") == whole);

@@ -152,9 +152,19 @@ int sweepMpi(const SweepArgs& a) {
   if (rank == 0) {
     try {
       todo = prepareSweepDir(plan, a.out, shardCases(caseCount(plan.study), 0, 1), a.resume);
-      count = static_cast<long>(todo.size());
       std::cout << "study " << plan.study.path << ": " << caseCount(plan.study) << " cases, " << plan.groups.size()
                 << " reduced model(s); " << todo.size() << " to run on " << size << " MPI ranks\n";
+      // The study's plot columns are checked on the first case of each model, run here first
+      // (runSweep does the same on one machine), before the ranks share out the others.
+      if (!plan.study.plots.empty()) {
+        const std::vector<std::size_t> mine = shardCases(caseCount(plan.study), 0, 1);
+        const std::size_t first = firstCaseOfEachModelFirst(plan, mine, todo);
+        SweepProgress quiet(first, false);
+        runCasesThreaded(plan, {todo.begin(), todo.begin() + static_cast<long>(first)}, a.jobs, a.out, quiet);
+        checkPlotColumns(plan, a.out, mine);
+        todo.erase(todo.begin(), todo.begin() + static_cast<long>(first));
+      }
+      count = static_cast<long>(todo.size());
     } catch (const std::exception& e) {
       std::cerr << "flextrack: error: " << e.what() << "\n";
       count = -2;

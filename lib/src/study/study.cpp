@@ -416,6 +416,18 @@ Study loadSweepStudy(const std::string& dir) {
 
 Study loadStudy(const std::string& path) { return parseStudy(readText(path, ""), path); }
 
+bool sameCases(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  try {
+    ojson ja = ojson::parse(a), jb = ojson::parse(b);
+    ja.erase("plots");
+    jb.erase("plots");
+    return ja == jb;
+  } catch (const ojson::exception&) {
+    return false;  // a study.json that is not JSON is not this study
+  }
+}
+
 std::string axisColumn(const StudyAxis& a) { return a.unit.empty() ? a.key : a.key + " [" + a.unit + "]"; }
 
 std::size_t caseCount(const Study& st) {

@@ -81,9 +81,12 @@ std::vector<std::size_t> prepareSweepDir(const SweepPlan& plan, const std::strin
   fs::create_directories(root / "cases", ec);
   if (ec) throw std::runtime_error(dir + ": cannot create the sweep directory (" + ec.message() + ")");
   if (fs::exists(study_file)) {
-    if (readFile(study_file) != plan.study.canonical)
+    const std::string on_disk = readFile(study_file);
+    if (!sameCases(on_disk, plan.study.canonical))
       throw InputError(study_file.string(), "",
                        "holds another study than " + plan.study.path + ": choose another --out directory");
+    // The same cases with other plots: the table and a later --merge draw the new ones.
+    if (on_disk != plan.study.canonical) writeFileAtomic(study_file.string(), plan.study.canonical);
   } else {
     writeFileAtomic(study_file.string(), plan.study.canonical);
   }
@@ -165,16 +168,18 @@ void SweepProgress::print(bool final) {
 std::size_t runCasesThreaded(const SweepPlan& plan, const std::vector<std::size_t>& cases, int jobs,
                              const std::string& dir, SweepProgress& progress,
                              const std::function<void()>& after_case, std::size_t* models_built,
-                             std::size_t* structure_solves) {
+                             std::size_t* structure_solves, std::size_t first_wave,
+                             const std::function<void()>& after_first_wave) {
   std::vector<std::size_t> per_group(plan.groups.size(), 0);
   for (std::size_t i : cases) ++per_group[plan.group[i]];
-  ModelCache models(plan, per_group);
+  ModelCache models(plan, per_group);  // a model lives until its last case, over both waves
   std::atomic<std::size_t> next{0}, failed{0};
   std::atomic<bool> stop{false};
   std::exception_ptr error;
   std::mutex error_mutex;
+  std::size_t end = 0;  // the cases [next, end) of the current wave
   auto work = [&] {
-    for (std::size_t k; !stop && (k = next++) < cases.size();) {
+    for (std::size_t k; !stop && (k = next++) < end;) {
       try {
         const bool ok = runCase(plan, cases[k], models, dir);
         if (!ok) ++failed;
@@ -188,15 +193,46 @@ std::size_t runCasesThreaded(const SweepPlan& plan, const std::vector<std::size_
     }
   };
   if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int nt = std::max(1, std::min<int>(jobs, static_cast<int>(cases.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  auto wave = [&](std::size_t from, std::size_t to) {
+    next = from;
+    end = to;
+    const int nt = std::max(1, std::min<int>(jobs, static_cast<int>(to - from)));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < nt; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
+  };
+  first_wave = std::min(first_wave, cases.size());
+  if (first_wave > 0) {
+    wave(0, first_wave);
+    if (after_first_wave) after_first_wave();
+  }
+  wave(first_wave, cases.size());
   if (models_built) *models_built = models.built();
   if (structure_solves) *structure_solves = models.structureSolves();
   return failed;
+}
+
+std::size_t firstCaseOfEachModelFirst(const SweepPlan& plan, const std::vector<std::size_t>& mine,
+                                      std::vector<std::size_t>& todo) {
+  std::vector<bool> has_row(plan.groups.size(), false), chosen(plan.groups.size(), false);
+  const std::set<std::size_t> pending(todo.begin(), todo.end());
+  for (std::size_t i : mine)
+    if (!pending.count(i)) has_row[plan.group[i]] = true;
+  std::vector<std::size_t> first, rest;
+  for (std::size_t i : todo) {
+    const std::size_t g = plan.group[i];
+    if (!has_row[g] && !chosen[g]) {
+      chosen[g] = true;
+      first.push_back(i);
+    } else {
+      rest.push_back(i);
+    }
+  }
+  todo = first;
+  todo.insert(todo.end(), rest.begin(), rest.end());
+  return first.size();
 }
 
 SweepRun runSweep(const SweepPlan& plan, const SweepOptions& o,
@@ -207,10 +243,19 @@ SweepRun runSweep(const SweepPlan& plan, const SweepOptions& o,
   run.todo = prepareSweepDir(plan, o.out, run.mine, o.resume);
   const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   run.threads = static_cast<int>(std::min<std::size_t>(jobs, std::max<std::size_t>(1, run.todo.size())));
+  // A study plot names a column of the table: checked once a row of each model is on disk,
+  // before the other cases run (a misspelt column is an input error, not a note at the end).
+  std::size_t first_wave = 0;
+  std::function<void()> check_plots;
+  if (!plan.study.plots.empty()) {
+    first_wave = firstCaseOfEachModelFirst(plan, run.mine, run.todo);
+    check_plots = [&] { checkPlotColumns(plan, o.out, run.mine); };
+    if (first_wave == 0) check_plots();  // resumed: a row of every model is there already
+  }
   if (before_cases) before_cases(run);
   SweepProgress progress(run.todo.size(), o.progress);
   run.failed = runCasesThreaded(plan, run.todo, jobs, o.out, progress, o.after_case, &run.models_built,
-                                &run.structure_solves);
+                                &run.structure_solves, first_wave, check_plots);
   progress.finish();
   if (o.shard_count == 1) {
     run.table_attempted = true;

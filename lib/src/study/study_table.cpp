@@ -18,6 +18,7 @@
 #include "flextrack/study/study_sweep.hpp"
 #include "study/study_table_detail.hpp"
 #include "study/study_envelope.hpp"
+#include "common/suggest.hpp"
 
 namespace flextrack {
 
@@ -196,10 +197,55 @@ std::vector<StudyPlot> wantedPlots(const Study& st, const SweepRows& all) {
 
 }  // namespace
 
+void checkPlotColumns(const SweepPlan& plan, const std::string& dir, const std::vector<std::size_t>& cases) {
+  const Study& st = plan.study;
+  TableOutcome unused;
+  SweepRows all;
+  std::vector<RowData> ok_rows;
+  std::string first_row;  // a row file to point at, for the whole list of columns
+  for (std::size_t i : cases) {
+    const fs::path f = fs::path(dir) / "cases" / caseDirName(plan, i) / "row.json";
+    RowData r;
+    if (!readRow(f, r, unused, all) || !r.ok) continue;
+    if (first_row.empty()) first_row = f.string();
+    ok_rows.push_back(std::move(r));
+  }
+  if (ok_rows.empty()) return;  // failed cases only: the table's notes say what is missing
+  // The names a plot can take: the numeric columns, and "X peak" for each "X max", "X min" pair.
+  std::vector<std::string> names, peaks;
+  for (const std::string& c : all.header) {
+    names.push_back(c);
+    const std::string max = " max";
+    if (c.size() > max.size() && c.compare(c.size() - max.size(), max.size(), max) == 0) {
+      const std::string base = c.substr(0, c.size() - max.size());
+      if (all.seen.count(base + " min")) peaks.push_back(base + " peak");
+    }
+  }
+  names.insert(names.end(), peaks.begin(), peaks.end());
+  for (std::size_t k = 0; k < st.plots.size(); ++k) {
+    const std::string& column = st.plots[k].column;
+    double v = 0;
+    const bool numeric = std::any_of(ok_rows.begin(), ok_rows.end(),
+                                     [&](const RowData& r) { return cellValue(r, column, v); });
+    if (numeric) continue;
+    const bool known = std::find(names.begin(), names.end(), column) != names.end();
+    const std::string near = known ? "" : nearestKey(column, names);
+    std::string peak_list;
+    for (const std::string& p : peaks) peak_list += (peak_list.empty() ? "\"" : ", \"") + p + "\"";
+    throw InputError(st.path, "plots[" + std::to_string(k) + "].column",
+                     "\"" + column + "\" " +
+                         (known ? std::string("holds no number in the cases run so far")
+                                : "is not a column of this study's cases" +
+                                      (near.empty() ? std::string() : " (did you mean \"" + near + "\"?)")) +
+                         "; the peaks that can be plotted: " + peak_list + "; every column: " + first_row +
+                         " (the sweep directory keeps the cases run: fix the column and run again with --resume)");
+  }
+}
+
 TableOutcome writeSweepTable(const Study& st, const std::string& dir, bool plots) {
   const fs::path root(dir);
   const Study on_disk = loadSweepStudy(dir);
-  if (on_disk.canonical != st.canonical)
+  if (!sameCases(on_disk.canonical, st.canonical))
     throw InputError((root / "study.json").string(), "", "holds another study than " + st.path);
   SweepPlan names;  // only for the directory names
   names.study = st;

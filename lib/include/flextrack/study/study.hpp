@@ -72,6 +72,11 @@ Study loadStudy(const std::string& path);
 /// @throws as loadStudy.
 Study parseStudy(const std::string& text, const std::string& path);
 
+/// Whether two canonical study texts (Study::canonical) run the same cases: the same base scene,
+/// axes, combination and kept histories. The plots are not part of it: they are drawn from the
+/// finished table, so a corrected plot column resumes the sweep instead of starting it again.
+bool sameCases(const std::string& canonical_a, const std::string& canonical_b);
+
 /// Number of cases: the product of the axis lengths (grid) or their common length (zip).
 std::size_t caseCount(const Study& study);
 

@@ -124,12 +124,28 @@ class SweepProgress {
 };
 
 /// Run `cases` on `jobs` threads (0: all cores). `after_case` (optional) is called after each
-/// case is written, under no lock (the test hook that stops a sweep).
+/// case is written, under no lock (the test hook that stops a sweep). With `first_wave` > 0 the
+/// first `first_wave` cases run to the end before `after_first_wave` is called and the others
+/// start (the models stay built in between); an exception from it stops the sweep there.
 /// @return the number of failed cases. @throws std::runtime_error on an output error.
 std::size_t runCasesThreaded(const SweepPlan& plan, const std::vector<std::size_t>& cases, int jobs,
                              const std::string& dir, SweepProgress& progress,
                              const std::function<void()>& after_case = {},
-                             std::size_t* models_built = nullptr, std::size_t* structure_solves = nullptr);
+                             std::size_t* models_built = nullptr, std::size_t* structure_solves = nullptr,
+                             std::size_t first_wave = 0, const std::function<void()>& after_first_wave = {});
+
+/// Put the first case to run of each model group that has no finished case in `mine` at the
+/// front of `todo`: once they are done, every kind of row the sweep writes is on disk (the
+/// columns of a row depend on its model's scene: probes, vehicle, envelope). @return how many.
+std::size_t firstCaseOfEachModelFirst(const SweepPlan& plan, const std::vector<std::size_t>& mine,
+                                      std::vector<std::size_t>& todo);
+
+/// Check the study's plot columns against the rows of the finished `cases` in DIR: each
+/// column must be one those rows hold with a number ("X peak" stands for the pair "X max",
+/// "X min"). Rows of failed cases do not count; with no successful row there is nothing to
+/// check against and nothing is thrown.
+/// @throws InputError naming plots[k].column, the nearest column and where the columns are.
+void checkPlotColumns(const SweepPlan& plan, const std::string& dir, const std::vector<std::size_t>& cases);
 
 /// How runSweep runs a study on this machine.
 struct SweepOptions {
