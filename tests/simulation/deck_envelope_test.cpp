@@ -38,7 +38,7 @@ ModelSpec movingForce(FeModel beam) {
   spec.wheels = {Wheel{0, 0}};
   spec.rails = {wholeBeamRail(spec.structure, 0, 1)};
   NodalLoad f;
-  f.body = 2;
+  f.body = NodalLoad::Body::Vehicle;
   f.node = 0;
   f.component = Uy;
   f.value = -P;

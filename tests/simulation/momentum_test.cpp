@@ -218,8 +218,8 @@ BOOST_AUTO_TEST_CASE(a_supported_damped_loaded_run_closes_the_balance) {
   spec.vehicle_damping.kind = DampingSpec::Kind::Rayleigh;
   spec.vehicle_damping.alpha = 0.5;
   spec.vehicle_damping.beta = 2e-3;
-  NodalLoad on_beam{1, 3, Uy, -500.0, [](double t) { return std::sin(9.0 * t); }};
-  NodalLoad on_body{2, 2, Ux, 200.0, [](double t) { return std::cos(5.0 * t); }};
+  NodalLoad on_beam{NodalLoad::Body::Structure, 3, Uy, -500.0, [](double t) { return std::sin(9.0 * t); }};
+  NodalLoad on_body{NodalLoad::Body::Vehicle, 2, Ux, 200.0, [](double t) { return std::cos(5.0 * t); }};
   spec.loads = {on_beam, on_body};
   const ReducedModel model(spec);
   RunSpec run;

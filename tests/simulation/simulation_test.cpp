@@ -75,7 +75,7 @@ BOOST_AUTO_TEST_CASE(massless_moving_force_matches_the_closed_form_modal_series)
   spec.wheels = {Wheel{0, 0}};
   spec.rails = {wholeBeamRail(spec.structure, 0, 1)};
   NodalLoad f;
-  f.body = 2;
+  f.body = NodalLoad::Body::Vehicle;
   f.node = 0;
   f.component = Uy;
   f.value = -P;

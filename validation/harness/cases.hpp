@@ -123,7 +123,7 @@ inline Prepared prepare(const Case& c, const std::string& root) {
     spec.gravity.setZero();
     spec.loads.clear();
     for (std::size_t k = 0; k < spec.wheels.size(); ++k)
-      spec.loads.push_back({2, spec.wheels[k].node, flextrack::Uy, -p.wheel_weight[k], {}});
+      spec.loads.push_back({flextrack::NodalLoad::Body::Vehicle, spec.wheels[k].node, flextrack::Uy, -p.wheel_weight[k], {}});
     if (!(g > 0)) throw std::runtime_error(c.scene + ": example 1 needs gravity");
     run.initial.kind = flextrack::InitialState::Kind::Rest;
     p.probe_names = {"midspan", "quarter"};
@@ -253,7 +253,7 @@ inline History runSimbody(const Prepared& p, const flextrack::validation::FullOr
   sc.structure_load = Eigen::VectorXd::Zero(spec.structure.numDofs());
   for (const flextrack::NodalLoad& l : spec.loads) {
     if (l.shape) throw std::runtime_error("runSimbody: time-varying loads are not supported");
-    if (l.body == 2) sc.vehicle_load[spec.vehicle.dof(l.node, l.component)] += l.value;
+    if (l.body == flextrack::NodalLoad::Body::Vehicle) sc.vehicle_load[spec.vehicle.dof(l.node, l.component)] += l.value;
     else sc.structure_load[spec.structure.dof(l.node, l.component)] += l.value;
   }
   using DK = flextrack::DampingSpec::Kind;

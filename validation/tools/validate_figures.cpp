@@ -251,7 +251,7 @@ std::string movingForceDaf(const std::string& root, bool quick) {
       sc.model.structure_modes = k == 0 ? 1 : 32;
       sc.model.structure_damping = flextrack::DampingSpec{};  // undamped, as the classical curve
       sc.model.gravity.setZero();
-      sc.model.loads = {{2, sc.model.wheels[0].node, flextrack::Uy, -W, {}}};
+      sc.model.loads = {{flextrack::NodalLoad::Body::Vehicle, sc.model.wheels[0].node, flextrack::Uy, -W, {}}};
       sc.run.initial.kind = flextrack::InitialState::Kind::Rest;
       sc.run.motion = flextrack::makeConstantSpeed(0.0, v);
       sc.model.rails[0].exit_length = v * T1 + L;  // the free vibration after the exit

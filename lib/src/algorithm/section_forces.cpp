@@ -131,7 +131,7 @@ SectionForces::SectionForces(const ReducedModel& model, std::vector<Section> sec
   const ContactKinematics& ck = model.contact();
   e_ = ck.direction();
   for (const NodalLoad& l : model.spec().loads)
-    if (l.body == 1) shapes_.push_back(l.shape);
+    if (l.body == NodalLoad::Body::Structure) shapes_.push_back(l.shape);
   if (!stiffness_) stiffness_ = std::make_shared<const StaticStiffness>(model);
   sec_.resize(sections_.size());
   for (std::size_t i = 0; i < sections_.size(); ++i)
@@ -180,7 +180,7 @@ void SectionForces::build(PerSection& p, const Section& s, const std::string& na
   }
   std::vector<double> ql;
   for (const NodalLoad& l : spec.loads) {
-    if (l.body != 1) continue;
+    if (l.body != NodalLoad::Body::Structure) continue;
     const int d = fe.dof(l.node, l.component);
     double q = d >= 0 ? z(d) * l.value : 0.0;
     if (s.kind == Section::Kind::Reaction && l.node == s.node && l.component == s.component) q -= l.value;

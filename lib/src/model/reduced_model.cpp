@@ -6,11 +6,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/max_abs.hpp"
 #include "flextrack/common/progress.hpp"
 #include "flextrack/fe/rigid_body.hpp"
 
 
 namespace flextrack {
+
+using detail::maxAbs;
+
 namespace {
 
 std::vector<int> contactDofs(const FeModel& vehicle, const std::vector<Wheel>& wheels) {
@@ -32,8 +36,6 @@ std::vector<int> contactDofs(const FeModel& vehicle, const std::vector<Wheel>& w
   }
   return b;
 }
-
-double maxAbs(const Eigen::MatrixXd& A) { return A.size() ? A.cwiseAbs().maxCoeff() : 0.0; }
 
 // Body-2 damping blocks in the (eta_2, q_2b) coordinates.
 void vehicleDamping(const ModelSpec& spec, const VehicleReduction& red, const Eigen::MatrixXd& Mcc,
@@ -96,7 +98,7 @@ std::vector<std::string> TermSet::names() const {
 namespace {
 
 // The kept modes of a modal input: the first structure_modes (all rigid ones among them).
-Modes givenModes(const GivenModes& g, const ModelSpec& spec) {
+Modes keptGivenModes(const GivenModes& g, const ModelSpec& spec) {
   const int available = static_cast<int>(g.modes.lambda.size());
   const int m = spec.structure_modes;
   if (m < 1 || m > available)
@@ -179,7 +181,7 @@ void ReducedModel::buildStructureModes(const Modes* given, const ReducedModel* s
     if (given)
       modes1_ = *given;
     else if (modal_input)
-      modes1_ = givenModes(*modal_input, spec_);
+      modes1_ = keptGivenModes(*modal_input, spec_);
     else if (const SolvedModes* solved = reusableModes(spec_)) {
       modes1_ = leadingModes(solved->modes, spec_.structure_modes);  // solved by the scene's check
       modes_reused_ = true;
@@ -324,9 +326,10 @@ void ReducedModel::buildLoadProjections() {
     const NodalLoad& L = spec_.loads[j];
     const std::string name = "loads.nodal[" + std::to_string(j) + "]";
     if (!std::isfinite(L.value)) throw std::invalid_argument(name + ".value: found a non-finite value");
-    const FeModel& body = L.body == 1 ? s1 : s2;
-    if (L.body != 1 && L.body != 2)
-      throw std::invalid_argument(name + ".body: found " + std::to_string(L.body) + ", expected structure or vehicle");
+    const FeModel& body = L.body == NodalLoad::Body::Structure ? s1 : s2;
+    if (L.body != NodalLoad::Body::Structure && L.body != NodalLoad::Body::Vehicle)
+      throw std::invalid_argument(name + ".body: found " + std::to_string(static_cast<int>(L.body)) +
+                                  ", expected structure or vehicle");
     if (L.node < 0 || L.node >= body.numNodes())
       throw std::invalid_argument(name + ".node: found " + std::to_string(L.node) + ", expected a node in [0, " +
                                   std::to_string(body.numNodes()) + ")");
@@ -334,7 +337,7 @@ void ReducedModel::buildLoadProjections() {
       throw std::invalid_argument(name + ".component: found " + std::to_string(L.component) + ", expected 0..5");
     const int d = body.dof(L.node, L.component);
     if (d < 0) continue;  // a load on a fixed DOF does no work on the system
-    if (L.body == 1) {
+    if (L.body == NodalLoad::Body::Structure) {
       load_proj_.col(j).head(m1_) = L.value * modes1_.phi.row(d).transpose();
     } else {
       load_proj_.col(j).segment(m1_, nc_) = L.value * Pt.row(d).transpose();

@@ -32,13 +32,16 @@ void readNodalLoads(SceneContext& cx) {
   for (const JsonValue& l : cx.loads->at("nodal").array()) {
     l.requireKeys({"body", "node", "component", "value", "time"});
     NodalLoad nl;
-    nl.body = l.at("body", "\"structure\" or \"vehicle\"").choice({"structure", "vehicle"}) == "structure" ? 1 : 2;
-    const FeModel& body = nl.body == 1 ? spec.structure : spec.vehicle;
-    nl.node = cx.nodeIndex(l.at("node"), nl.body);
-    nl.component = readComponent(l.at("component", "a component name"), cx.dim);
+    nl.body = l.at("body", "\"structure\" or \"vehicle\"").choice({"structure", "vehicle"}) == "structure"
+                  ? NodalLoad::Body::Structure
+                  : NodalLoad::Body::Vehicle;
+    const bool on_structure = nl.body == NodalLoad::Body::Structure;
+    const FeModel& body = on_structure ? spec.structure : spec.vehicle;
+    nl.node = cx.nodeIndex(l.at("node"), on_structure ? 1 : 2);
+    nl.component = static_cast<Component>(readComponent(l.at("component", "a component name"), cx.dim));
     if (body.dof(nl.node, nl.component) < 0)
       l.at("component").failMessage(
-          "node " + (nl.body == 1 ? structureNodeName(nl.node, cx.sinfo) : std::to_string(nl.node)) + " has no free " +
+          "node " + (on_structure ? structureNodeName(nl.node, cx.sinfo) : std::to_string(nl.node)) + " has no free " +
           kComponentNames[nl.component] + " DOF (fixed by a support?)");
     nl.value = l.at("value", "force [N] or moment [N m]").number();
     if (auto t = l.find("time")) nl.shape = readTimeFunction(*t);

@@ -132,7 +132,7 @@ void readRigidVehicle(SceneContext& cx, const JsonValue& ve, const std::string& 
     for (int k = 0; k < nw; ++k)
       for (int c = 0; c < dim; ++c)
         if (spec.gravity(c) != 0)
-          spec.loads.push_back({2, k, c, masses[k] * spec.gravity(c) * (1 - kMovingForceMassFraction), {}});
+          spec.loads.push_back({NodalLoad::Body::Vehicle, k, static_cast<Component>(c), masses[k] * spec.gravity(c) * (1 - kMovingForceMassFraction), {}});
   }
   for (double m : masses) cx.scene.scales.vehicle_mass += m;
 }

@@ -102,7 +102,7 @@ Eigen::MatrixXd readShapes(const JsonValue& root, const std::string& modal_path,
 
 /// The given modes, mass-normalised: the modal masses phi_j^T M phi_j of the given shapes are
 /// scaled to 1 here (Eq. 20), with the participations and gravity loads.
-std::shared_ptr<GivenModes> givenModes(const JsonValue& root, Eigen::VectorXd lambda, Eigen::MatrixXd phi, int rigid) {
+std::shared_ptr<GivenModes> massNormalisedGivenModes(const JsonValue& root, Eigen::VectorXd lambda, Eigen::MatrixXd phi, int rigid) {
   const int nm = static_cast<int>(lambda.size());
   Eigen::VectorXd mu = Eigen::VectorXd::Ones(nm);
   if (auto v = root.find("modal_masses")) {
@@ -172,7 +172,7 @@ void readModalStructure(const std::string& scene_path, const JsonValue& st, Mode
   Eigen::VectorXd lambda = readEigenvalues(root, rigid, which);
   const int nm = static_cast<int>(lambda.size());
   Eigen::MatrixXd phi = readShapes(root, modal_path, m.numDofs(), nm, which);
-  std::shared_ptr<GivenModes> given = givenModes(root, std::move(lambda), std::move(phi), rigid);
+  std::shared_ptr<GivenModes> given = massNormalisedGivenModes(root, std::move(lambda), std::move(phi), rigid);
   setDofMasses(root, m);
 
   info.total_mass = 0;
@@ -231,7 +231,7 @@ KeptMesh keptMesh(const Scene& scene, const ModelSpec& spec, const ContactKinema
   for (const Probe& p : scene.run.probes)
     if (p.kind == Probe::Kind::StructureDof) keep.insert(p.node);
   for (const NodalLoad& l : spec.loads)
-    if (l.body == 1) keep.insert(l.node);
+    if (l.body == NodalLoad::Body::Structure) keep.insert(l.node);
   KeptMesh k;
   for (int node : keep) k.new_node[node] = static_cast<int>(k.new_node.size());
   for (int node : keep) {

@@ -36,7 +36,7 @@ EnergyBalance::EnergyBalance(const ReducedModel& model, const MotionProfile& mot
   }
   double F = model.f2c().cwiseAbs().sum();  // the vehicle's gravity, and its nodal loads (a moving force's weights)
   for (const NodalLoad& l : model.spec().loads)
-    if (l.body == 2) F += std::abs(l.value);
+    if (l.body == NodalLoad::Body::Vehicle) F += std::abs(l.value);
   E_floor_ = std::max(E_floor_, 0.5 * F * F * flex);
 }
 

@@ -35,9 +35,10 @@ struct DampingSpec {
 
 /// A nodal force component f(t) = value * shape(t) on one body.
 struct NodalLoad {
-  int body = 1;        ///< 1 structure, 2 vehicle
+  enum class Body { Structure = 1, Vehicle = 2 };  ///< body 1 and body 2 of the paper
+  Body body = Body::Structure;
   int node = 0;
-  int component = Uy;  ///< Component
+  Component component = Uy;
   double value = 0;    ///< [N] or [N m]
   std::function<double(double)> shape;  ///< time function; empty = constant 1
 };
