@@ -269,11 +269,18 @@ void detail::evaluateLoad(const ReducedModel& model, Workspace& ws, double s, do
   F1.noalias() += B.transpose() * model.f2c();
   if (on.k0_tilde) F1.noalias() -= s * (B.transpose() * model.KccP());                 // K~0 p, Eq. (58)
   if (on.k_beta_tilde && accel) F1.noalias() -= s_ddot * (B.transpose() * model.MccP());  // K~_beta p_s, Eq. (60)
+  // The nodal loads: the constant ones as one summed column (a train's axle weights: one
+  // product with B^T, not one per axle), then each load with a time function.
+  const Eigen::MatrixXd& P = model.loadProjections();
+  const Eigen::VectorXd& P0 = model.constantLoadProjection();
+  const bool constant_loads = on.time_loads && model.shapedLoads().size() < model.spec().loads.size();
+  if (constant_loads) {
+    F1 += P0.head(m1);
+    F1.noalias() += B.transpose() * P0.segment(m1, model.nc());
+  }
   if (on.time_loads) {
-    const Eigen::MatrixXd& P = model.loadProjections();
-    for (int j = 0; j < P.cols(); ++j) {
-      const NodalLoad& L = model.spec().loads[j];
-      const double f = L.shape ? L.shape(t) : 1.0;
+    for (int j : model.shapedLoads()) {
+      const double f = model.spec().loads[j].shape(t);
       F1.noalias() += f * P.col(j).head(m1);
       F1.noalias() += f * (B.transpose() * P.col(j).segment(m1, model.nc()));
     }
@@ -282,13 +289,9 @@ void detail::evaluateLoad(const ReducedModel& model, Workspace& ws, double s, do
     auto F2 = ws.F.tail(m2);
     F2 = model.f2n();
     if (on.k_beta_tilde && accel) F2.noalias() -= s_ddot * model.MncP();
-    if (on.time_loads) {
-      const Eigen::MatrixXd& P = model.loadProjections();
-      for (int j = 0; j < P.cols(); ++j) {
-        const NodalLoad& L = model.spec().loads[j];
-        F2.noalias() += (L.shape ? L.shape(t) : 1.0) * P.col(j).tail(m2);
-      }
-    }
+    if (constant_loads) F2 += P0.tail(m2);
+    if (on.time_loads)
+      for (int j : model.shapedLoads()) F2.noalias() += model.spec().loads[j].shape(t) * P.col(j).tail(m2);
   }
   if (on.irregularity) evaluateProfileForces(model, ws, s_dot, s_ddot);
 }
@@ -360,14 +363,14 @@ double recoverContactForce(const ReducedModel& model, const Workspace& ws, const
   }
   double load_power = 0;
   if (ws.terms.time_loads) {
+    // The constant loads as their summed column (evaluateLoad), then each load with a time function.
     const Eigen::MatrixXd& P = model.loadProjections();
-    for (int j = 0; j < P.cols(); ++j) {
-      const NodalLoad& L = model.spec().loads[j];
-      const double f = L.shape ? L.shape(t) : 1.0;
-      Fc += f * P.col(j).segment(m1, nc);
-      load_power += f * (P.col(j).head(m1).dot(e1d) + P.col(j).segment(m1, nc).dot(out.q2b_dot) +
-                         P.col(j).tail(m2).dot(e2d));
-    }
+    auto add = [&](double f, const auto& col) {
+      Fc += f * col.segment(m1, nc);
+      load_power += f * (col.head(m1).dot(e1d) + col.segment(m1, nc).dot(out.q2b_dot) + col.tail(m2).dot(e2d));
+    };
+    if (model.shapedLoads().size() < model.spec().loads.size()) add(1.0, model.constantLoadProjection());
+    for (int j : model.shapedLoads()) add(model.spec().loads[j].shape(t), P.col(j));
   }
   return load_power;
 }

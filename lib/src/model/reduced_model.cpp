@@ -341,6 +341,13 @@ void ReducedModel::buildLoadProjections() {
       if (m2_ > 0) load_proj_.col(j).tail(m2_) = L.value * Pn.row(d).transpose();  // (m2 = 0: no storage)
     }
   }
+  // The constant loads summed into one column, the others listed (evaluateLoad, recover).
+  const_load_proj_ = Eigen::VectorXd::Zero(m1_ + nc_ + m2_);
+  shaped_loads_.clear();
+  for (size_t j = 0; j < spec_.loads.size(); ++j) {
+    if (spec_.loads[j].shape) shaped_loads_.push_back(static_cast<int>(j));
+    else const_load_proj_ += load_proj_.col(j);
+  }
 }
 
 void ReducedModel::buildRunProjections() {

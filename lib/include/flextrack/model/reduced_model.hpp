@@ -113,6 +113,12 @@ class ReducedModel {
   const Eigen::Vector3d& profileLateral() const { return profile_lateral_; }
   /// Projections of the time-varying nodal loads: column j = [phi_1^T f_j ; phi~2^T f_j ; phi_2n^T f_j].
   const Eigen::MatrixXd& loadProjections() const { return load_proj_; }
+  /// The sum of the columns of loadProjections() whose load has no time function (constant
+  /// loads, e.g. the weights of moving forces): Eq. (62) and the recovery add it once instead
+  /// of one column per load.
+  const Eigen::VectorXd& constantLoadProjection() const { return const_load_proj_; }
+  /// The indices of the loads that have a time function (the columns added one by one).
+  const std::vector<int>& shapedLoads() const { return shaped_loads_; }
 
  private:
   /// The constructors' body. given: the structure modes (or null); structure_donor: a model of the
@@ -150,6 +156,8 @@ class ReducedModel {
   std::vector<int> dof_to_row_;
   Eigen::MatrixXd Mcc_, Kcc_, Dcc_, Mnc_, Dnc_, D1_, Dnn_, load_proj_;
   Eigen::VectorXd pdir_, f1_, f2c_, f2n_, Kcc_p_, Mcc_p_, Mnc_p_, Dcc_p_, Dnc_p_;
+  Eigen::VectorXd const_load_proj_;
+  std::vector<int> shaped_loads_;
   Eigen::Vector3d profile_normal_ = Eigen::Vector3d::UnitY(), profile_lateral_ = Eigen::Vector3d::UnitZ();
   void checkIrregularity() const;
 };
