@@ -305,8 +305,10 @@ void Stepper::breakpoint(double te) {
 void Stepper::switchPoint(double te, double s_e, int side_before) {
   const ContactKinematics& ck = model_.contact();
   const double sd = motion_.sDot(te), sdd = motion_.sDdot(te);
-  evaluate(model_, ws_b_, s_e, sd, sdd, te, side_before);
-  evaluate(model_, ws_, s_e, sd, sdd, te, -side_before);
+  // Both sides' M0, C, K only where they change with s (evaluateReusing): moving forces keep
+  // the run's constant matrices, and a switch point costs the stencils and the load.
+  evaluateReusing(model_, ws_b_, s_e, sd, sdd, te, side_before);
+  evaluateReusing(model_, ws_, s_e, sd, sdd, te, -side_before);
   SwitchEvent e;
   e.t = te;
   e.s = s_e;
