@@ -77,12 +77,19 @@ void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int sid
   // Each entry is the same sum over the stencil slots c in the same order as B.row(r) +=
   // N(i, c) phi_1b.row(row); a slot with N(i, c) == 0 is skipped, which leaves the sum's bits
   // unchanged (adding +-0 to an entry that starts at +0 never changes it, phi_1b is finite).
-  ws.Bt.setZero();
-  ws.B_st.setZero();
-  ws.B_sst.setZero();
+  // Only the rows of the wheels on the structure are non-zero (G = 0 on the rigid approach and
+  // exit track): a wheel's rows are cleared where its stencil (the last call's) was on the
+  // structure and filled where it is now, so that a long train costs its axles on the
+  // structure, not all of them (ws.stencils and B start together: off the structure, zero).
   double* row = ws.phi_row.data();
   for (int k = 0; k < ck.numWheels(); ++k) {
     WheelStencil& st = ws.stencils[k];
+    if (st.zone == TrackZone::Structure)
+      for (int i = 0; i < dim; ++i) {
+        const Eigen::Index r = k * dim + i;
+        for (Eigen::MatrixXd* A : {&ws.Bt, &ws.B_st, &ws.B_sst}) A->col(r).setZero();
+        for (Eigen::MatrixXd* A : {&ws.B, &ws.B_s, &ws.B_ss}) A->row(r).setZero();
+      }
     ck.stencil(k, s, side, st);
     if (st.zone != TrackZone::Structure) continue;  // rigid approach/exit track: G = 0
     for (int c = 0; c < 12; ++c) {
@@ -107,9 +114,14 @@ void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int sid
       }
     }
   }
-  ws.B = ws.Bt.transpose();
-  ws.B_s = ws.B_st.transpose();
-  ws.B_ss = ws.B_sst.transpose();
+  for (int k = 0; k < ck.numWheels(); ++k)
+    if (ws.stencils[k].zone == TrackZone::Structure)
+      for (int i = 0; i < dim; ++i) {
+        const Eigen::Index r = k * dim + i;
+        ws.B.row(r) = ws.Bt.col(r).transpose();
+        ws.B_s.row(r) = ws.B_st.col(r).transpose();
+        ws.B_ss.row(r) = ws.B_sst.col(r).transpose();
+      }
   ws.p = s * model.pdir();
   if (model.irregular()) {
     evaluateProfile(model, ws, s, side);

@@ -326,11 +326,14 @@ std::vector<double> ContactKinematics::switchPoints(double s_lo, double s_hi) co
   std::vector<double> out;
   for (int k = 0; k < numWheels(); ++k) {
     // The same tolerance as zone(): a station within 1e-12 L of hi counts as reached.
-    const double tol = 1e-12 * stations_[wheels_[k].rail].back();
-    for (double st : stations_[wheels_[k].rail]) {
-      const double s = st - offset_[k];
-      if (s > lo + tol && s <= hi + tol) out.push_back(s);
-    }
+    const std::vector<double>& stations = stations_[wheels_[k].rail];
+    const double tol = 1e-12 * stations.back();
+    // st - offset_k rises with st (a rounded difference is monotone): the stations inside are
+    // one run of the sorted list, found by bisection with the same comparisons, so that a long
+    // train costs its axles near the structure, not every station of every axle.
+    const auto first = std::partition_point(stations.begin(), stations.end(),
+                                            [&](double st) { return !(st - offset_[k] > lo + tol); });
+    for (auto it = first; it != stations.end() && *it - offset_[k] <= hi + tol; ++it) out.push_back(*it - offset_[k]);
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end(), [](double a, double b) { return std::abs(a - b) <= 1e-12 * (1 + std::abs(a)); }),
