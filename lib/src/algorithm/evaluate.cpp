@@ -66,6 +66,19 @@ void evaluateProfile(const ReducedModel& model, Workspace& ws, double s, int sid
   }
 }
 
+// Wheel k at s stays strictly off the structure on the stretch of rigid track its stencil (one
+// cleared by an earlier call) says: ContactKinematics::stencil would write nothing new (the
+// same zone, xi = 0, N zero), so a long train's axles on the approach and exit track cost a
+// few comparisons each. The tolerances are stencil()'s (1e-12 of the rail's length).
+bool staysOffStructure(const ContactKinematics& ck, int k, double s, const WheelStencil& st) {
+  if (st.element != -1 || st.dof[0] != -1) return false;
+  const int r = ck.wheels()[k].rail;
+  const double L = ck.stations(r).back(), tol = 1e-12 * L, sig = ck.sigma(k, s);
+  if (st.zone == TrackZone::Approach) return sig < -tol && !(sig < -ck.rails()[r].approach_length - tol);
+  if (st.zone == TrackZone::Exit) return sig > L + tol && !(sig > L + ck.rails()[r].exit_length + tol);
+  return false;
+}
+
 }  // namespace
 
 void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int side) {
@@ -90,6 +103,7 @@ void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int sid
         for (Eigen::MatrixXd* A : {&ws.Bt, &ws.B_st, &ws.B_sst}) A->col(r).setZero();
         for (Eigen::MatrixXd* A : {&ws.B, &ws.B_s, &ws.B_ss}) A->row(r).setZero();
       }
+    if (staysOffStructure(ck, k, s, st)) continue;
     ck.stencil(k, s, side, st);
     if (st.zone != TrackZone::Structure) continue;  // rigid approach/exit track: G = 0
     for (int c = 0; c < 12; ++c) {
