@@ -348,18 +348,36 @@ void recoverWheels(const ReducedModel& model, const Workspace& ws, const Eigen::
   const auto e1 = eta.head(m1), e1d = eta_dot.head(m1), e1dd = eta_ddot.head(m1);
   const double sd = ws.s_dot, sdd = ws.s_ddot;
   const Eigen::VectorXd& pdir = model.pdir();
-  out.q2b.noalias() = ws.B * e1;          // elastic part; p = s p_s added below
-  out.work.noalias() = ws.B_s * e1;       // G_s q_1b
+  // The products with B, B_s, B_ss over the rows of the wheels on the structure only (the
+  // other rows are zero, evaluateContact): y = alpha y0 + beta (A x) row by row, the sum over
+  // the modes in their order (as Eigen's column-major product forms it).
+  const ContactKinematics& ck = model.contact();
+  const int dim = ck.dim();
+  const Eigen::Index m1i = m1;
+  auto rows = [&](Eigen::VectorXd& y, bool add, double beta, const Eigen::MatrixXd& A, const auto& x) {
+    if (!add) y.setZero();
+    for (int k = 0; k < ck.numWheels(); ++k) {
+      if (ws.stencils[k].zone != TrackZone::Structure) continue;
+      for (int i = 0; i < dim; ++i) {
+        const Eigen::Index r = k * dim + i;
+        double acc = 0;
+        for (Eigen::Index j = 0; j < m1i; ++j) acc += A(r, j) * x(j);
+        y(r) = add ? y(r) + beta * acc : acc;
+      }
+    }
+  };
+  rows(out.q2b, false, 1.0, ws.B, e1);    // elastic part; p = s p_s added below
+  rows(out.work, false, 1.0, ws.B_s, e1); // G_s q_1b
   if (model.irregular()) {                // p = s e + r: q2b gains r, the slope term G_s q_1b + p_s gains r_s
     out.q2b += ws.r;
     out.work += ws.r_s;
   }
-  out.q2b_dot.noalias() = ws.B * e1d;
+  rows(out.q2b_dot, false, 1.0, ws.B, e1d);
   out.q2b_dot += sd * (out.work + pdir);
-  out.q2b_ddot.noalias() = ws.B * e1dd;
-  out.q2b_ddot.noalias() += (2 * sd) * (ws.B_s * e1d);
+  rows(out.q2b_ddot, false, 1.0, ws.B, e1dd);
+  rows(out.q2b_ddot, true, 2 * sd, ws.B_s, e1d);
   out.q2b_ddot += sdd * (out.work + pdir);
-  out.q2b_ddot.noalias() += (sd * sd) * (ws.B_ss * e1);
+  rows(out.q2b_ddot, true, sd * sd, ws.B_ss, e1);
   if (model.irregular()) out.q2b_ddot += (sd * sd) * ws.r_ss;
   // Relative to the rigid travel s' p_s: what body-2 damping acts on.
   out.q2b_rel_dot = out.q2b_dot - sd * pdir;
