@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Moving-force trains (docs/benchmarks.md, "Trains of moving forces"): the 25-case HSLM-A1 speed
-# sweep of reference_models/studies/train_speed_sweep.json (38 axles as moving forces, 4 modes,
+# sweep of reference_models/studies/train_speed_sweep.json (50 axles as moving forces, 4 modes,
 # the 15 m bridge, 40-100 m/s) and the 1000-case example-1 grid of bench_sweep.sh, each timed
 # with a BASELINE flextrack executable (e.g. a build of an older commit) and with this build's,
 # in this one script, so that the ratios do not depend on the load of the machine:
 #   1. the study with generalized-alpha (dt = 0.5 ms), `sweep --jobs 1`, baseline and new;
 #   2. the study with "integrator": {"type": "modal_exact"} (new only), its maxima against 1.;
 #   3. the 1000-case grid, `sweep --jobs 2`, baseline and new (tables compared).
-# Each timing is the median of REPEATS runs (default 3).
+# Each timing is the median of REPEATS runs (default 3): wall time and the CPU time (user + sys)
+# of the process and its children, which a loaded machine inflates less than the wall time.
 #
 # usage: tools/bench/bench_trains.sh BASELINE_CLI NEW_CLI WORK_DIR [REPEATS]
 set -euo pipefail
@@ -54,18 +55,24 @@ study = {"description": "bench_trains.sh: 40 x 25 alpha x mu grid of example 1",
 json.dump(study, open(sys.argv[1] + "/study.json", "w"), indent=1)
 PY
 
-# median wall time [s] of `CLI sweep STUDY --out DIR --jobs J` over the repeats
+# median wall and CPU (user + sys) time [s] of `CLI sweep STUDY --out DIR --jobs J` over the
+# repeats, as "WALL CPU"
 timed() {
-  local cli=$1 study=$2 out=$3 jobs=$4 times=()
-  for ((i = 0; i < repeats; i++)); do
-    rm -rf "$out"
-    local t0 t1
-    t0=$(date +%s.%N)
-    "$cli" sweep "$study" --out "$out" --jobs "$jobs" --quiet --no-plots >/dev/null
-    t1=$(date +%s.%N)
-    times+=("$(python3 -c "print($t1 - $t0)")")
-  done
-  python3 -c "import statistics, sys; print(statistics.median(map(float, sys.argv[1:])))" "${times[@]}"
+  python3 - "$repeats" "$3" "$@" <<'PY'
+import os, resource, shutil, statistics, subprocess, sys, time
+repeats, out, cli, study, _, jobs = int(sys.argv[1]), sys.argv[2], *sys.argv[3:7]
+walls, cpus = [], []
+for _ in range(repeats):
+    shutil.rmtree(out, ignore_errors=True)
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run([cli, "sweep", study, "--out", out, "--jobs", jobs, "--quiet", "--no-plots"],
+                   check=True, stdout=subprocess.DEVNULL)
+    walls.append(time.perf_counter() - t0)
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+print(statistics.median(walls), statistics.median(cpus))
+PY
 }
 
 tb=$(timed "$base" "$work/study_galpha.json" "$work/base_galpha" 1)
@@ -77,7 +84,7 @@ gn=$(timed "$new" "$work/grid/study.json" "$work/new_grid" 2)
 python3 - "$work" "$tb" "$tn" "$te" "$gb" "$gn" "$repeats" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import csv, json, sys
 work = sys.argv[1]
-tb, tn, te, gb, gn = map(float, sys.argv[2:7])
+(tb, cb), (tn, cn), (te, ce), (gb, gcb), (gn, gcn) = (map(float, a.split()) for a in sys.argv[2:7])
 repeats, cores, load = sys.argv[7], sys.argv[8], sys.argv[9]
 def table(d):
     return list(csv.DictReader(open(work + "/" + d + "/cases.csv")))
@@ -87,11 +94,12 @@ def counters(d):
         s["steps"], s["evaluations"], s.get("load_evaluations", "-"), s["factorizations"])
 n = 25
 print("bench_trains: medians of %s runs, %s cores, load %s" % (repeats, cores, load))
-print("HSLM-A1 study (25 cases, 38 axles, 4 modes), sweep --jobs 1:")
-print("  baseline generalized-alpha   %7.2f s  %8.2f ms/case   case 0: %s" % (tb, 1e3 * tb / n, counters("base_galpha")))
-print("  new generalized-alpha        %7.2f s  %8.2f ms/case   case 0: %s" % (tn, 1e3 * tn / n, counters("new_galpha")))
-print("  new modal_exact              %7.2f s  %8.2f ms/case   case 0: %s" % (te, 1e3 * te / n, counters("new_exact")))
-print("  ratios: baseline / new generalized-alpha %.1fx;  baseline / modal_exact %.1fx" % (tb / tn, tb / te))
+print("HSLM-A1 study (25 cases, 50 axles, 4 modes), sweep --jobs 1 (wall; CPU):")
+print("  baseline generalized-alpha   %7.2f s  %8.2f ms/case; CPU %8.2f ms/case   case 0: %s" % (tb, 1e3 * tb / n, 1e3 * cb / n, counters("base_galpha")))
+print("  new generalized-alpha        %7.2f s  %8.2f ms/case; CPU %8.2f ms/case   case 0: %s" % (tn, 1e3 * tn / n, 1e3 * cn / n, counters("new_galpha")))
+print("  new modal_exact              %7.2f s  %8.2f ms/case; CPU %8.2f ms/case   case 0: %s" % (te, 1e3 * te / n, 1e3 * ce / n, counters("new_exact")))
+print("  ratios: baseline / new generalized-alpha %.1fx (CPU %.1fx);  baseline / modal_exact %.1fx (CPU %.1fx)"
+      % (tb / tn, cb / cn, tb / te, cb / ce))
 a, b, c = table("base_galpha"), table("new_galpha"), table("new_exact")
 for col in ("midspan [m] min", "midspan acc [m/s^2] max"):
     d_new = max(abs(float(x[col]) - float(y[col])) for x, y in zip(a, b))
@@ -99,7 +107,8 @@ for col in ("midspan [m] min", "midspan acc [m/s^2] max"):
     print("  %-24s max |new - baseline| %.3g;  max |modal_exact - generalized-alpha| / |value| %.3g"
           % (col, d_new, d_ex))
 print("example-1 grid (1000 cases, moving masses, 12 modes, 4000 steps), sweep --jobs 2:")
-print("  baseline %7.2f s   new %7.2f s   ratio %.2fx" % (gb, gn, gb / gn))
+print("  baseline %7.2f s (CPU %7.2f s)   new %7.2f s (CPU %7.2f s)   ratio %.2fx (CPU %.2fx)"
+      % (gb, gcb, gn, gcn, gb / gn, gcb / gcn))
 same = open(work + "/base_grid/cases.csv").read() == open(work + "/new_grid/cases.csv").read()
 print("  cases.csv of baseline and new: %s" % ("identical" if same else "DIFFERENT"))
 PY
