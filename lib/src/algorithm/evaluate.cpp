@@ -66,6 +66,19 @@ void evaluateProfile(const ReducedModel& model, Workspace& ws, double s, int sid
   }
 }
 
+// Wheel k at s stays strictly off the structure on the stretch of rigid track its stencil (one
+// cleared by an earlier call) says: ContactKinematics::stencil would write nothing new (the
+// same zone, xi = 0, N zero), so a long train's axles on the approach and exit track cost a
+// few comparisons each. The tolerances are stencil()'s (1e-12 of the rail's length).
+bool staysOffStructure(const ContactKinematics& ck, int k, double s, const WheelStencil& st) {
+  if (st.element != -1 || st.dof[0] != -1) return false;
+  const int r = ck.wheels()[k].rail;
+  const double L = ck.stations(r).back(), tol = 1e-12 * L, sig = ck.sigma(k, s);
+  if (st.zone == TrackZone::Approach) return sig < -tol && !(sig < -ck.rails()[r].approach_length - tol);
+  if (st.zone == TrackZone::Exit) return sig > L + tol && !(sig > L + ck.rails()[r].exit_length + tol);
+  return false;
+}
+
 }  // namespace
 
 void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int side) {
@@ -77,12 +90,20 @@ void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int sid
   // Each entry is the same sum over the stencil slots c in the same order as B.row(r) +=
   // N(i, c) phi_1b.row(row); a slot with N(i, c) == 0 is skipped, which leaves the sum's bits
   // unchanged (adding +-0 to an entry that starts at +0 never changes it, phi_1b is finite).
-  ws.Bt.setZero();
-  ws.B_st.setZero();
-  ws.B_sst.setZero();
+  // Only the rows of the wheels on the structure are non-zero (G = 0 on the rigid approach and
+  // exit track): a wheel's rows are cleared where its stencil (the last call's) was on the
+  // structure and filled where it is now, so that a long train costs its axles on the
+  // structure, not all of them (ws.stencils and B start together: off the structure, zero).
   double* row = ws.phi_row.data();
   for (int k = 0; k < ck.numWheels(); ++k) {
     WheelStencil& st = ws.stencils[k];
+    if (st.zone == TrackZone::Structure)
+      for (int i = 0; i < dim; ++i) {
+        const Eigen::Index r = k * dim + i;
+        for (Eigen::MatrixXd* A : {&ws.Bt, &ws.B_st, &ws.B_sst}) A->col(r).setZero();
+        for (Eigen::MatrixXd* A : {&ws.B, &ws.B_s, &ws.B_ss}) A->row(r).setZero();
+      }
+    if (staysOffStructure(ck, k, s, st)) continue;
     ck.stencil(k, s, side, st);
     if (st.zone != TrackZone::Structure) continue;  // rigid approach/exit track: G = 0
     for (int c = 0; c < 12; ++c) {
@@ -107,9 +128,14 @@ void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int sid
       }
     }
   }
-  ws.B = ws.Bt.transpose();
-  ws.B_s = ws.B_st.transpose();
-  ws.B_ss = ws.B_sst.transpose();
+  for (int k = 0; k < ck.numWheels(); ++k)
+    if (ws.stencils[k].zone == TrackZone::Structure)
+      for (int i = 0; i < dim; ++i) {
+        const Eigen::Index r = k * dim + i;
+        ws.B.row(r) = ws.Bt.col(r).transpose();
+        ws.B_s.row(r) = ws.B_st.col(r).transpose();
+        ws.B_ss.row(r) = ws.B_sst.col(r).transpose();
+      }
   ws.p = s * model.pdir();
   if (model.irregular()) {
     evaluateProfile(model, ws, s, side);
@@ -269,11 +295,18 @@ void detail::evaluateLoad(const ReducedModel& model, Workspace& ws, double s, do
   F1.noalias() += B.transpose() * model.f2c();
   if (on.k0_tilde) F1.noalias() -= s * (B.transpose() * model.KccP());                 // K~0 p, Eq. (58)
   if (on.k_beta_tilde && accel) F1.noalias() -= s_ddot * (B.transpose() * model.MccP());  // K~_beta p_s, Eq. (60)
+  // The nodal loads: the constant ones as one summed column (a train's axle weights: one
+  // product with B^T, not one per axle), then each load with a time function.
+  const Eigen::MatrixXd& P = model.loadProjections();
+  const Eigen::VectorXd& P0 = model.constantLoadProjection();
+  const bool constant_loads = on.time_loads && model.shapedLoads().size() < model.spec().loads.size();
+  if (constant_loads) {
+    F1 += P0.head(m1);
+    F1.noalias() += B.transpose() * P0.segment(m1, model.nc());
+  }
   if (on.time_loads) {
-    const Eigen::MatrixXd& P = model.loadProjections();
-    for (int j = 0; j < P.cols(); ++j) {
-      const NodalLoad& L = model.spec().loads[j];
-      const double f = L.shape ? L.shape(t) : 1.0;
+    for (int j : model.shapedLoads()) {
+      const double f = model.spec().loads[j].shape(t);
       F1.noalias() += f * P.col(j).head(m1);
       F1.noalias() += f * (B.transpose() * P.col(j).segment(m1, model.nc()));
     }
@@ -282,13 +315,9 @@ void detail::evaluateLoad(const ReducedModel& model, Workspace& ws, double s, do
     auto F2 = ws.F.tail(m2);
     F2 = model.f2n();
     if (on.k_beta_tilde && accel) F2.noalias() -= s_ddot * model.MncP();
-    if (on.time_loads) {
-      const Eigen::MatrixXd& P = model.loadProjections();
-      for (int j = 0; j < P.cols(); ++j) {
-        const NodalLoad& L = model.spec().loads[j];
-        F2.noalias() += (L.shape ? L.shape(t) : 1.0) * P.col(j).tail(m2);
-      }
-    }
+    if (constant_loads) F2 += P0.tail(m2);
+    if (on.time_loads)
+      for (int j : model.shapedLoads()) F2.noalias() += model.spec().loads[j].shape(t) * P.col(j).tail(m2);
   }
   if (on.irregularity) evaluateProfileForces(model, ws, s_dot, s_ddot);
 }
@@ -319,18 +348,36 @@ void recoverWheels(const ReducedModel& model, const Workspace& ws, const Eigen::
   const auto e1 = eta.head(m1), e1d = eta_dot.head(m1), e1dd = eta_ddot.head(m1);
   const double sd = ws.s_dot, sdd = ws.s_ddot;
   const Eigen::VectorXd& pdir = model.pdir();
-  out.q2b.noalias() = ws.B * e1;          // elastic part; p = s p_s added below
-  out.work.noalias() = ws.B_s * e1;       // G_s q_1b
+  // The products with B, B_s, B_ss over the rows of the wheels on the structure only (the
+  // other rows are zero, evaluateContact): y = alpha y0 + beta (A x) row by row, the sum over
+  // the modes in their order (as Eigen's column-major product forms it).
+  const ContactKinematics& ck = model.contact();
+  const int dim = ck.dim();
+  const Eigen::Index m1i = m1;
+  auto rows = [&](Eigen::VectorXd& y, bool add, double beta, const Eigen::MatrixXd& A, const auto& x) {
+    if (!add) y.setZero();
+    for (int k = 0; k < ck.numWheels(); ++k) {
+      if (ws.stencils[k].zone != TrackZone::Structure) continue;
+      for (int i = 0; i < dim; ++i) {
+        const Eigen::Index r = k * dim + i;
+        double acc = 0;
+        for (Eigen::Index j = 0; j < m1i; ++j) acc += A(r, j) * x(j);
+        y(r) = add ? y(r) + beta * acc : acc;
+      }
+    }
+  };
+  rows(out.q2b, false, 1.0, ws.B, e1);    // elastic part; p = s p_s added below
+  rows(out.work, false, 1.0, ws.B_s, e1); // G_s q_1b
   if (model.irregular()) {                // p = s e + r: q2b gains r, the slope term G_s q_1b + p_s gains r_s
     out.q2b += ws.r;
     out.work += ws.r_s;
   }
-  out.q2b_dot.noalias() = ws.B * e1d;
+  rows(out.q2b_dot, false, 1.0, ws.B, e1d);
   out.q2b_dot += sd * (out.work + pdir);
-  out.q2b_ddot.noalias() = ws.B * e1dd;
-  out.q2b_ddot.noalias() += (2 * sd) * (ws.B_s * e1d);
+  rows(out.q2b_ddot, false, 1.0, ws.B, e1dd);
+  rows(out.q2b_ddot, true, 2 * sd, ws.B_s, e1d);
   out.q2b_ddot += sdd * (out.work + pdir);
-  out.q2b_ddot.noalias() += (sd * sd) * (ws.B_ss * e1);
+  rows(out.q2b_ddot, true, sd * sd, ws.B_ss, e1);
   if (model.irregular()) out.q2b_ddot += (sd * sd) * ws.r_ss;
   // Relative to the rigid travel s' p_s: what body-2 damping acts on.
   out.q2b_rel_dot = out.q2b_dot - sd * pdir;
@@ -360,14 +407,14 @@ double recoverContactForce(const ReducedModel& model, const Workspace& ws, const
   }
   double load_power = 0;
   if (ws.terms.time_loads) {
+    // The constant loads as their summed column (evaluateLoad), then each load with a time function.
     const Eigen::MatrixXd& P = model.loadProjections();
-    for (int j = 0; j < P.cols(); ++j) {
-      const NodalLoad& L = model.spec().loads[j];
-      const double f = L.shape ? L.shape(t) : 1.0;
-      Fc += f * P.col(j).segment(m1, nc);
-      load_power += f * (P.col(j).head(m1).dot(e1d) + P.col(j).segment(m1, nc).dot(out.q2b_dot) +
-                         P.col(j).tail(m2).dot(e2d));
-    }
+    auto add = [&](double f, const auto& col) {
+      Fc += f * col.segment(m1, nc);
+      load_power += f * (col.head(m1).dot(e1d) + col.segment(m1, nc).dot(out.q2b_dot) + col.tail(m2).dot(e2d));
+    };
+    if (model.shapedLoads().size() < model.spec().loads.size()) add(1.0, model.constantLoadProjection());
+    for (int j : model.shapedLoads()) add(model.spec().loads[j].shape(t), P.col(j));
   }
   return load_power;
 }
