@@ -8,6 +8,7 @@
 
 #include "common/text_detail.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -188,11 +189,26 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
   requireFiniteSummaryField(r.jump_dissipation, "velocity_jumps.dissipated");
   // W_jumps: the kinetic energy the plastic velocity updates added (<= 0: removed) [J].
   j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"updates_applied", r.velocity_updates}, {"max_norm", r.max_velocity_jump}, {"work [J]", r.work_jumps}, {"dissipated [J]", r.jump_dissipation}};
+  // Each update that mattered: where, |delta eta'|, the kinetic energy change with its sign
+  // (< 0 a fall) and the plastic loss (>= 0); their sum is the travel's impulsive work.
+  json events = json::array();
+  for (const VelocityJumpEvent& e : r.velocity_jump_events) {
+    requireFiniteSummaryField(e.jump, "velocity_jumps.events.delta_eta_dot_norm");
+    requireFiniteSummaryField(e.energy_change, "velocity_jumps.events.kinetic_energy_change");
+    requireFiniteSummaryField(e.dissipated, "velocity_jumps.events.plastic_loss");
+    events.push_back({{"t [s]", e.t},
+                      {"wheel", e.wheel >= 0 ? json(e.wheel) : json(nullptr)},
+                      {"where", e.wheel < 0 ? "element boundary or profile kink" : e.entering ? "enters" : "leaves"},
+                      {"delta_eta_dot_norm", e.jump},
+                      {"kinetic_energy_change [J]", e.energy_change},
+                      {"plastic_loss [J]", e.dissipated}});
+  }
+  j["velocity_jumps"]["events"] = events;
   // The first tensile normal contact force (lift-off), on the power grid (simulation.hpp, LiftOff).
   json lift = {{"checked", r.lift_off.checked}, {"detected", r.lift_off.detected}};
   if (r.lift_off.checked) {
     requireFiniteSummaryField(r.lift_off.min_normal, "lift_off.min_normal_force");
-    lift["min_normal_force [N]"] = r.lift_off.min_normal;
+    lift["min_normal_force (compression > 0) [N]"] = r.lift_off.min_normal;
   }
   if (r.lift_off.detected) {
     requireFiniteSummaryField(r.lift_off.t, "lift_off.t");
@@ -282,16 +298,18 @@ class HistoryColumns {
   std::vector<std::string> names_;
 };
 
-/// Whether column `ti` (0-based) of a data line of `in` is non-zero: tau moves.
-bool columnMoves(std::istream& in, int ti) {
-  std::string line;
+/// The largest |value| of each column (0-based) over the data lines of `in`.
+std::vector<double> columnPeaks(std::istream& in) {
+  std::vector<double> peak;
+  std::string line, item;
   while (std::getline(in, line)) {
     std::stringstream ss(line);
-    std::string item;
-    for (int i = 0; i <= ti && std::getline(ss, item, ','); ++i)
-      if (i == ti && std::strtod(item.c_str(), nullptr) != 0) return true;
+    for (std::size_t i = 0; std::getline(ss, item, ','); ++i) {
+      if (peak.size() <= i) peak.resize(i + 1, 0.0);
+      peak[i] = std::max(peak[i], std::abs(std::strtod(item.c_str(), nullptr)));
+    }
   }
-  return false;
+  return peak;
 }
 
 // One panel per unit: a rotation, a velocity or an acceleration on a "displacement [m]" axis
@@ -318,6 +336,33 @@ std::vector<std::vector<std::string>> groupByUnit(const std::vector<std::string>
     groups[g].push_back(c);
   }
   return groups;
+}
+
+/// Columns of one unit whose peaks differ by more than this factor get their own axes: on a
+/// shared axis the smaller curve would be a flat line (a car body's 0.4 m sag on its springs
+/// against a deck's 1.7 mm deflection), and within it each curve spans a tenth of the axis or more.
+constexpr double kSharedAxisRange = 10;
+
+/// `cols` (one unit) split into panels whose columns' peaks lie within kSharedAxisRange of the
+/// panel's largest, the largest first; the columns keep their order within a panel.
+std::vector<std::vector<std::string>> panelsByMagnitude(const std::vector<std::string>& cols,
+                                                        const std::vector<double>& peak_of) {
+  std::vector<std::size_t> order(cols.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return peak_of[a] > peak_of[b]; });
+  std::vector<int> panel(cols.size(), -1);
+  std::vector<double> top;
+  for (std::size_t i : order) {
+    for (std::size_t p = 0; p < top.size() && panel[i] < 0; ++p)
+      if (peak_of[i] * kSharedAxisRange >= top[p] && peak_of[i] > 0) panel[i] = static_cast<int>(p);
+    if (panel[i] < 0) {
+      panel[i] = static_cast<int>(top.size());
+      top.push_back(peak_of[i]);
+    }
+  }
+  std::vector<std::vector<std::string>> out(top.size());
+  for (std::size_t i = 0; i < cols.size(); ++i) out[panel[i]].push_back(cols[i]);
+  return out;
 }
 
 /// Runs `dir`/plot.gp, which writes plot.png.tmp, and renames that to plot.png.
@@ -348,23 +393,38 @@ std::string writePlot(const std::string& dir, const std::string& history_file,
   const fs::path csv = fs::path(dir) / history_file;
   std::ifstream in(csv);
   const HistoryColumns columns(in, csv);
+  const std::vector<double> peaks = columnPeaks(in);
+  auto peak = [&](const std::string& c) {
+    const std::size_t i = static_cast<std::size_t>(columns.index(c) - 1);
+    return i < peaks.size() ? peaks[i] : 0.0;
+  };
   // x axis: tau when it moves, else t.
-  const bool tau_moves = columnMoves(in, columns.index("tau [-]") - 1);
+  const bool tau_moves = peak("tau [-]") > 0;
   const int x = tau_moves ? columns.index("tau [-]") : columns.index("t [s]");
   const auto& units = plotUnits();
   const std::vector<std::vector<std::string>> groups = groupByUnit(probe_columns);
-  int panels = force_columns.empty() ? 0 : 1;
-  for (const auto& g : groups) panels += g.empty() ? 0 : 1;
+  // The panels: per unit, and within a unit per order of magnitude (panelsByMagnitude), each
+  // with its own y axis; the wheel forces last.
+  std::vector<std::pair<std::vector<std::string>, std::string>> panels;
+  for (std::size_t u = 0; u < units.size(); ++u) {
+    std::vector<double> p;
+    for (const std::string& c : groups[u]) p.push_back(peak(c));
+    for (auto& cols : panelsByMagnitude(groups[u], p)) panels.push_back({std::move(cols), units[u].second});
+  }
+  if (!force_columns.empty()) panels.push_back({force_columns, "wheel force [N]"});
+  const std::size_t n = panels.size();
   std::ostringstream gp;
+  // Margins fixed in character widths, so that every panel's y label and tick labels fit
+  // (gnuplot's automatic margins differ between panels and clip long tick labels), and the key
+  // below each panel's plot area, where long column names do not shrink it.
   gp << "# flextrack plot: " << history_file << "\n"
-     << "set terminal pngcairo size 1000," << 500 + 400 * (panels - 1) << " noenhanced\n"
+     << "set terminal pngcairo size 1100," << 120 + 380 * n << " noenhanced\n"
      << "set output 'plot.png.tmp'\n"
      << "set datafile separator ','\n"
-     << "set grid\nset key outside right\n";
-  if (panels > 1) gp << "set multiplot layout " << panels << ",1 title " << detail::gnuplotQuote(title) << "\n";
+     << "set grid\nset key below horizontal\nset lmargin 14\nset rmargin 4\nset format y '%.4g'\n";
+  if (n > 1) gp << "set multiplot layout " << n << ",1 title " << detail::gnuplotQuote(title) << "\n";
   else gp << "set title " << detail::gnuplotQuote(title) << "\n";
-  auto panel = [&](const std::vector<std::string>& cols, const std::string& ylabel) {
-    if (cols.empty()) return;
+  for (const auto& [cols, ylabel] : panels) {
     gp << "set xlabel " << detail::gnuplotQuote(tau_moves ? "tau = v t / l [-]" : "t [s]") << "\n"
        << "set ylabel " << detail::gnuplotQuote(ylabel) << "\n"
        << "plot ";
@@ -372,10 +432,8 @@ std::string writePlot(const std::string& dir, const std::string& history_file,
       gp << (i ? ", \\\n     " : "") << detail::gnuplotQuote(history_file) << " every ::1 using " << x << ":"
          << columns.index(cols[i]) << " with lines lw 2 title " << detail::gnuplotQuote(cols[i]);
     gp << "\n";
-  };
-  for (std::size_t u = 0; u < units.size(); ++u) panel(groups[u], units[u].second);
-  panel(force_columns, "wheel force [N] (on the structure while on_wK = 1, else on the rigid track)");
-  if (panels > 1) gp << "unset multiplot\n";
+  }
+  if (n > 1) gp << "unset multiplot\n";
   gp << "set output\n";
   const fs::path script = fs::path(dir) / "plot.gp";
   writeFileAtomic(script.string(), gp.str());

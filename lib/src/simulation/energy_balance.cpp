@@ -125,18 +125,23 @@ void EnergyBalance::finish(RunResult& res) const {
           "falls 4 times";
     res.notes.push_back(os.str());
   }
-  // The work of the velocity updates, stated when it matters: more than 1e-3 of the peak
-  // vibration energy (the energy balance itself is closed to ~1e-6 of it at the scenes' steps,
-  // so such a share is the update's, not round-off or truncation), and above the round-off of
-  // the kinetic energy (an axially soft beam has next to no vibration energy to compare with).
+  // The work of the velocity updates against the vibration, stated when it matters: more than
+  // 1e-3 of the peak vibration energy (the energy balance itself is closed to ~1e-6 of it at the
+  // scenes' steps, so such a share is the update's, not round-off or truncation), and above the
+  // round-off of the kinetic energy (an axially soft beam has next to no vibration energy to
+  // compare with). The run's own note counts the updates and their losses; this one is only for
+  // updates at element boundaries or profile kinks, where the jump of G_s is an artefact of the
+  // axial interpolation (the updates where wheels enter or leave are the physics of the model).
   const double share = std::max(std::abs(W_jump_), dissipated_);
   if (res.velocity_jumps == 0 || !(share > 1e-3 * vibration_max_) || !(share > kJumpEnergyShare * ke_max_)) return;
+  const auto inner = std::count_if(res.velocity_jump_events.begin(), res.velocity_jump_events.end(),
+                                   [](const VelocityJumpEvent& e) { return e.wheel < 0; });
+  if (inner == 0) return;
   std::ostringstream os;
-  os << "the velocity updates at " << res.velocity_jumps << " switch points changed the kinetic energy by W_jumps = "
-     << W_jump_ << " J (plastic loss " << dissipated_ << " J, the rest the travel's impulsive work), "
-     << 100 * share / vibration_max_
-     << " % of the peak vibration energy: each is a plastic impulse where G_s jumps (docs/theory.md, \"Velocity "
-        "updates\"); on element boundaries it is an artefact of the axial interpolation";
+  os << "the velocity updates changed the kinetic energy by W_jumps = " << W_jump_ << " J, "
+     << 100 * share / vibration_max_ << " % of the peak vibration energy, and " << inner
+     << " of them are at element boundaries or profile kinks (at an element boundary the jump of G_s is an "
+        "artefact of the axial interpolation) (docs/theory.md, \"Velocity updates\")";
   res.notes.push_back(os.str());
 }
 

@@ -201,7 +201,7 @@ void Stepper::run() {
   }
   res_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   integ_.setStepListener(nullptr);
-  if (entry_exit_.count > 0) res_.notes.push_back(entry_exit_.note());
+  if (jump_log_.count > 0) res_.notes.push_back(jump_log_.note());
 }
 
 // The integrator's steps inside one advance never straddle an event (stepTo and reach advance
@@ -340,7 +340,7 @@ void Stepper::switchPoint(double te, double s_e, int side_before) {
   if (std::abs(dW) + dissipated > kJumpEnergyShare * std::max(ke_before, rec_.kinetic)) {
     res_.velocity_jumps++;
     res_.max_velocity_jump = std::max(res_.max_velocity_jump, jump);
-    entry_exit_.add(model_, ws_b_, ws_, te, dW, dissipated);
+    jump_log_.add(model_, ws_b_, ws_, te, jump, dW, dissipated, res_.velocity_jump_events);
   }
   for (RunObserver* o : obs_) o->afterSwitch(state(te, ws_, integ_.a()), e);
 }

@@ -99,7 +99,7 @@ class Stepper final : private StepListener {
   Eigen::VectorXd row_;     // the output row, filled in place
   std::vector<Event> events_;
   std::string stop_message_;
-  EntryExitUpdates entry_exit_;  // the velocity updates where wheels enter or leave, for one note
+  VelocityUpdateLog jump_log_;  // the velocity updates that mattered, for one note and the summary's list
   int dir_ = +1;            // travel direction at the start
 };
 

@@ -93,37 +93,64 @@ void noteDisplacedRailEnds(const ReducedModel& model, const Workspace& before, c
   }
 }
 
-void EntryExitUpdates::add(const ReducedModel& model, const Workspace& before, const Workspace& after, double te,
-                           double dW, double lost) {
-  int wheel = -1;
-  bool enters = false;
+void VelocityUpdateLog::add(const ReducedModel& model, const Workspace& before, const Workspace& after, double te,
+                            double jump, double dW, double lost, std::vector<VelocityJumpEvent>& events) {
+  VelocityJumpEvent e;
+  e.t = te;
+  e.jump = jump;
+  e.energy_change = dW;
+  e.dissipated = lost;
   for (int w = 0; w < model.contact().numWheels(); ++w) {
     if (!entersOrLeaves(before, after, w)) continue;
     const bool in = after.stencils[w].zone == TrackZone::Structure;
     (in ? entering : leaving)++;
-    if (wheel < 0) wheel = w, enters = in;
+    if (e.wheel < 0) e.wheel = w, e.entering = in;
   }
-  if (wheel < 0) return;
+  if (e.wheel >= 0) ++at_ends;
+  if (count == 0 || std::abs(dW) > std::abs(largest.energy_change)) largest = e;
+  if (count == 0 || jump > largest_jump.jump) largest_jump = e;
   ++count;
   change += dW;
   dissipated += lost;
-  if (wheel_largest < 0 || std::abs(dW) > std::abs(largest)) {
-    largest = dW;
-    t_largest = te;
-    wheel_largest = wheel;
-    entering_largest = enters;
-  }
+  if (events.size() < RunResult::kMaxListedJumps) events.push_back(e);
 }
 
-std::string EntryExitUpdates::note() const {
+namespace {
+
+/// "wheel 3 entering at t = 0.25 s", or "at an element boundary or profile kink at t = ...".
+std::string where(const VelocityJumpEvent& e) {
+  std::ostringstream os;
+  if (e.wheel >= 0) os << "wheel " << e.wheel << (e.entering ? " entering" : " leaving");
+  else os << "an element boundary or profile kink";
+  os << " at t = " << e.t << " s";
+  return os.str();
+}
+
+/// An energy change named by its sign: "a fall of 9.02 J", "a rise of 0.3 J", "no change".
+std::string energyChange(double dW) {
+  std::ostringstream os;
+  if (dW < 0) os << "a fall of " << -dW << " J";
+  else if (dW > 0) os << "a rise of " << dW << " J";
+  else os << "no change";
+  return os.str();
+}
+
+}  // namespace
+
+// One line for the run: a fall of the kinetic energy is not all loss (the prescribed travel
+// does impulsive work at the same update, docs/theory.md, "Velocity updates"), and a rise is
+// none: the loss named is the plastic one alone, >= 0.
+std::string VelocityUpdateLog::note() const {
   if (count == 0) return "";
   std::ostringstream os;
-  os << count << " velocity update" << (count == 1 ? "" : "s") << " (momentum-consistent, plastic) where wheels enter"
-     << " or leave the structure (" << entering << " entering, " << leaving << " leaving): the kinetic energy changes by "
-     << change << " J in all, the largest change " << largest << " J (wheel " << wheel_largest
-     << (entering_largest ? " entering" : " leaving") << " at t = " << t_largest << " s); the plastic update dissipates "
-     << dissipated << " J of it, the rest is the impulsive work of the prescribed travel (summary.json "
-     << "velocity_jumps; docs/theory.md, \"Velocity updates\")";
+  os << count << " velocity update" << (count == 1 ? "" : "s") << " (momentum-consistent, plastic): " << at_ends
+     << " where wheels enter or leave the structure (" << entering << " entering, " << leaving << " leaving), "
+     << count - at_ends << " at element boundaries or profile kinks; kinetic energy: " << energyChange(change)
+     << " in all, the largest " << energyChange(largest.energy_change) << " (" << where(largest)
+     << "); largest |delta eta'| " << largest_jump.jump << " (" << where(largest_jump)
+     << "); plastic loss " << dissipated << " J in all (>= 0), impulsive work of the prescribed travel "
+     << change + dissipated << " J; each update in summary.json velocity_jumps.events (docs/theory.md, "
+     << "\"Velocity updates\")";
   return os.str();
 }
 

@@ -9,6 +9,7 @@
 
 #include "flextrack/track/motion.hpp"
 #include "flextrack/model/reduced_model.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack::detail {
 
@@ -32,21 +33,23 @@ void noteDisplacedRailEnds(const ReducedModel& model, const Workspace& before, c
                            const Eigen::VectorXd& eta, const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot,
                            double te, Recovered& rec, std::vector<std::string>& notes);
 
-/// The velocity updates of a run where wheels enter or leave the structure, summed for one
-/// note per run: a long train has two per axle, each with the same story.
-struct EntryExitUpdates {
-  long count = 0, entering = 0, leaving = 0;  ///< updates, and the wheels that entered / left at them
-  double change = 0;       ///< total change of the kinetic energy [J]
-  double dissipated = 0;   ///< total plastic loss [J] (>= 0)
-  double largest = 0;      ///< the change of largest magnitude [J], with its sign
-  double t_largest = 0;    ///< its time [s]
-  int wheel_largest = -1;  ///< a wheel entering or leaving there
-  bool entering_largest = false;
-  /// One update at te that changed the kinetic energy by dW and dissipated `dissipated`; does
-  /// nothing when no wheel enters or leaves there.
-  void add(const ReducedModel& model, const Workspace& before, const Workspace& after, double te, double dW,
-           double dissipated);
-  /// "N velocity updates where wheels enter or leave the structure ...", "" when count is 0.
+/// The velocity updates of a run that mattered, summed for one note per run (a long train has
+/// two per axle where its wheels enter and leave, each with the same story) and listed one by
+/// one in RunResult::velocity_jump_events.
+struct VelocityUpdateLog {
+  long count = 0;                      ///< updates
+  long at_ends = 0;                    ///< of them, where a wheel enters or leaves the structure
+  long entering = 0, leaving = 0;      ///< the wheels that entered / left at them
+  double change = 0;                   ///< total change of the kinetic energy [J]
+  double dissipated = 0;               ///< total plastic loss [J] (>= 0)
+  VelocityJumpEvent largest;           ///< the update whose energy change is of largest magnitude
+  VelocityJumpEvent largest_jump;      ///< the update of largest |delta eta'|
+  /// One update at te: |delta eta'| = jump, the kinetic energy changed by dW, the plastic
+  /// impulse dissipated `lost`; appended to `events` while it holds fewer than
+  /// RunResult::kMaxListedJumps.
+  void add(const ReducedModel& model, const Workspace& before, const Workspace& after, double te, double jump,
+           double dW, double lost, std::vector<VelocityJumpEvent>& events);
+  /// "N velocity updates ...: ...", "" when count is 0.
   std::string note() const;
 };
 

@@ -109,6 +109,18 @@ struct RunSpec {
   std::shared_ptr<const StaticStiffness> stiffness;
 };
 
+/// One velocity update that mattered (RunResult::velocity_jumps): a switch point where G_s
+/// jumps and the plastic impulse along the constraint changes the velocities (docs/theory.md,
+/// "Velocity updates").
+struct VelocityJumpEvent {
+  double t = 0;                ///< [s]
+  int wheel = -1;              ///< a wheel entering or leaving there; -1: an element boundary or profile kink
+  bool entering = false;       ///< that wheel enters the structure (else it leaves)
+  double jump = 0;             ///< |delta eta'| (2-norm; a rigid wheel's own velocity is not in eta)
+  double energy_change = 0;    ///< kinetic energy after minus before [J]: < 0 a fall, > 0 a rise
+  double dissipated = 0;       ///< plastic loss [J] (>= 0); energy_change + dissipated is the travel's impulsive work
+};
+
 /// What a run produced. On failure `ok` is false, `message` says when and why, and the
 /// history holds the rows up to the last good step.
 struct RunResult {
@@ -129,6 +141,10 @@ struct RunResult {
   long velocity_jumps = 0;
   long velocity_updates = 0;          ///< switch points where a velocity update was applied (all)
   double max_velocity_jump = 0;       ///< largest |delta eta'| (2-norm) among velocity_jumps
+  /// The velocity_jumps in time order, the first kMaxListedJumps of them (summary.json
+  /// velocity_jumps.events).
+  std::vector<VelocityJumpEvent> velocity_jump_events;
+  static constexpr std::size_t kMaxListedJumps = 10000;
   /// max_t |E - E0 - W_drive - W_loads + W_damp - W_jumps| / energy_scale: the energy balance
   /// residual relative to the energy that takes part in the vibration (not to the kinetic
   /// energy of the rigid travel, which would hide a missing term).

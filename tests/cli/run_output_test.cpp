@@ -1,0 +1,128 @@
+// What `flextrack run` prints and writes for an engineer to read, end to end (FLEXTRACK_CLI,
+// tests/cmake/cli_summary.cmake): the velocity updates as one line of the run with each update
+// in summary.json, the steps the integrator actually took, and the plot script.
+
+#define BOOST_TEST_MODULE run_output
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "common/cli_run.hpp"
+
+namespace {
+
+/// The lines of `text` that contain `what`.
+int linesContaining(const std::string& text, const std::string& what) {
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += line.find(what) != std::string::npos;
+  return n;
+}
+
+/// A 20 m pinned beam (40 elements, 12 modes, 1 % damping) crossed at 40 m/s by `wheels`
+/// masses of 2000 kg, 3 m apart, under gravity: every wheel enters and leaves the structure.
+std::string wheelsScene(int wheels) {
+  std::string masses, offsets;
+  for (int k = 0; k < wheels; ++k) {
+    masses += (k ? ", " : "") + std::string("2000.0");
+    offsets += (k ? ", " : "") + std::to_string(-3.0 * k);
+  }
+  return R"({
+  "structure": {"type": "beam", "length": 20.0, "elements": 40, "E": 2.1e11, "A": 0.1, "I": 0.01,
+                "mass_per_length": 1000.0, "ends": "pinned-pinned", "modes": 12, "damping": {"modal_ratio": 0.01}},
+  "vehicle": {"type": "wheels", "masses": [)" + masses + R"(], "offsets": [)" + offsets + R"(]},
+  "motion": {"type": "constant_speed", "speed": 40.0},
+  "loads": {"gravity": [0.0, -9.81]},
+  "initial": {"type": "static"},
+  "integrator": {"type": "generalized_alpha", "dt": 2e-4},
+  "time": {"end": "exit"},
+  "output": {"dt": 1e-3, "probes": [{"label": "mid", "rail": 0, "fraction": 0.5}], "energy": true}
+})";
+}
+
+}  // namespace
+
+// Six wheels entering and leaving make up to 12 velocity updates that matter. The run says so
+// in one line (not one per update, nor a second line restating the same energies), and the
+// summary lists each update: their number is velocity_jumps.count, and their energy changes
+// and plastic losses sum to the run's totals (accumulated separately: the energy balance's
+// W_jumps and the stepper's losses), to the round-off of a sum of a dozen terms of the
+// kinetic energy (1e-9 relative covers it with margin). A plastic loss is >= 0 whatever the
+// sign of the energy change (a rise is the travel's impulsive work, not a loss).
+BOOST_AUTO_TEST_CASE(velocity_updates_are_one_line_and_listed_in_the_summary) {
+  const cli_run::Result r = cli_run::run("run_output_test", "six_wheels", wheelsScene(6));
+  BOOST_TEST_MESSAGE("stdout: " << r.out);
+  BOOST_REQUIRE_EQUAL(r.exit_code, 0);
+  BOOST_TEST(linesContaining(r.out, "velocity update") == 1);
+  BOOST_TEST(linesContaining(r.out, "dissipates") == 0);  // a total that can rise is no loss
+  const auto& vj = r.summary.at("velocity_jumps");
+  BOOST_REQUIRE(vj.contains("events"));
+  const auto& events = vj.at("events");
+  BOOST_TEST(vj.at("count").get<long>() >= 6);
+  BOOST_TEST(events.size() == vj.at("count").get<std::size_t>());
+  double change = 0, loss = 0;
+  int enters = 0, leaves = 0;
+  for (const auto& e : events) {
+    BOOST_TEST(e.at("t [s]").get<double>() >= 0);
+    BOOST_TEST(e.at("plastic_loss [J]").get<double>() >= 0);
+    change += e.at("kinetic_energy_change [J]").get<double>();
+    loss += e.at("plastic_loss [J]").get<double>();
+    const std::string where = e.at("where").get<std::string>();
+    enters += where == "enters";
+    leaves += where == "leaves";
+    if (where != "element boundary or profile kink") BOOST_TEST(e.at("wheel").is_number_integer());
+  }
+  BOOST_TEST(enters + leaves >= 6);
+  const double work = vj.at("work [J]").get<double>(), dissipated = vj.at("dissipated [J]").get<double>();
+  BOOST_TEST(std::abs(change - work) <= 1e-9 * (std::abs(work) + dissipated));
+  BOOST_TEST(std::abs(loss - dissipated) <= 1e-9 * dissipated);
+  // The line names the totals with their signs: "a fall of" or "a rise of", "plastic loss".
+  BOOST_TEST(linesContaining(r.out, work < 0 ? "a fall of" : "a rise of") == 1);
+  BOOST_TEST(linesContaining(r.out, "plastic loss") == 1);
+}
+
+// The plot: the midspan deflection (about 2 mm) and the deflection 0.5 m from a support
+// (sin(pi 0.5 / 20) / sin(pi / 2) = 0.078 of it, so more than 10 times smaller) are both in
+// metres but do not share an axis; the wheel forces have theirs. Every axis label names a unit.
+BOOST_AUTO_TEST_CASE(plot_has_an_axis_per_magnitude_and_units_on_every_axis) {
+  std::string scene = wheelsScene(2);
+  const std::string probes = R"("probes": [{"label": "mid", "rail": 0, "fraction": 0.5}])";
+  scene.replace(scene.find(probes), probes.size(),
+                R"("probes": [{"label": "mid", "rail": 0, "fraction": 0.5}, {"label": "near support", "rail": 0, "fraction": 0.025}])");
+  const cli_run::Result r = cli_run::run("run_output_test", "plot", scene);
+  BOOST_REQUIRE_EQUAL(r.exit_code, 0);
+  namespace fs = std::filesystem;
+  const fs::path out = fs::path(FLEXTRACK_BINARY_DIR) / "run_output_test" / "plot" / "out";
+  const std::string plot = std::string(std::getenv("FLEXTRACK_CLI")) + " plot '" + out.string() + "' > /dev/null";
+  BOOST_REQUIRE(std::system(plot.c_str()) == 0);
+  BOOST_REQUIRE(fs::exists(out / "plot.png"));
+  const std::string gp = cli_run::readText(out / "plot.gp");
+  BOOST_TEST_MESSAGE("plot.gp:\n" << gp);
+  std::istringstream in(gp);
+  std::string line;
+  int plots = 0, ylabels = 0;
+  std::vector<std::string> panel_of_mid, panel_of_support;
+  while (std::getline(in, line)) {
+    if (line.rfind("plot ", 0) == 0) ++plots;
+    if (line.rfind("set ylabel ", 0) == 0 || line.rfind("set xlabel ", 0) == 0) {
+      ylabels += line.rfind("set ylabel ", 0) == 0;
+      BOOST_TEST((line.find('[') != std::string::npos && line.find(']') != std::string::npos), line);
+    }
+    if (line.find("title \"mid [m]\"") != std::string::npos) panel_of_mid.push_back(std::to_string(plots));
+    if (line.find("title \"near support [m]\"") != std::string::npos) panel_of_support.push_back(std::to_string(plots));
+  }
+  BOOST_TEST(plots == 3);  // two displacement axes and the wheel forces
+  BOOST_TEST(ylabels == plots);
+  BOOST_REQUIRE(panel_of_mid.size() == 1);
+  BOOST_REQUIRE(panel_of_support.size() == 1);
+  BOOST_TEST(panel_of_mid[0] != panel_of_support[0]);
+  // gnuplot draws it without a warning (plot.log is kept only on failure: run it again).
+  const std::string cmd = "cd '" + out.string() + "' && gnuplot plot.gp 2> gnuplot.err";
+  BOOST_REQUIRE(std::system(cmd.c_str()) == 0);
+  BOOST_TEST(cli_run::readText(out / "gnuplot.err").empty(), cli_run::readText(out / "gnuplot.err"));
+}
