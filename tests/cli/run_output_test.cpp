@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -125,4 +127,39 @@ BOOST_AUTO_TEST_CASE(plot_has_an_axis_per_magnitude_and_units_on_every_axis) {
   const std::string cmd = "cd '" + out.string() + "' && gnuplot plot.gp 2> gnuplot.err";
   BOOST_REQUIRE(std::system(cmd.c_str()) == 0);
   BOOST_TEST(cli_run::readText(out / "gnuplot.err").empty(), cli_run::readText(out / "gnuplot.err"));
+}
+
+// A sweep plot's limit line lies inside its y range, with a margin: here the peak midspan
+// deflections of two speeds (a few mm, negative) against a limit of -0.05 m, far below them.
+// gnuplot's own range would end near the data and leave the limit off the plot; the script's
+// y range holds both, 8 % of their span beyond them on each side.
+BOOST_AUTO_TEST_CASE(sweep_plot_range_holds_the_limit_with_a_margin) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(FLEXTRACK_BINARY_DIR) / "run_output_test" / "sweep";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "scene.json") << wheelsScene(2);
+  const double limit = -0.05;
+  std::ofstream(dir / "study.json") << R"({"scene": "scene.json",
+    "axes": [{"key": "motion.speed", "values": [30.0, 40.0]}],
+    "plots": [{"column": "mid [m] min", "limit": )" << limit << R"(, "limit_label": "limit"}]})";
+  const std::string cmd = std::string(std::getenv("FLEXTRACK_CLI")) + " sweep '" + (dir / "study.json").string() +
+                          "' --out '" + (dir / "out").string() + "' --jobs 1 --quiet > '" + (dir / "stdout.txt").string() +
+                          "' 2>&1";
+  BOOST_REQUIRE_MESSAGE(std::system(cmd.c_str()) == 0, cli_run::readText(dir / "stdout.txt"));
+  fs::path gp;
+  for (const auto& e : fs::directory_iterator(dir / "out" / "plots"))
+    if (e.path().extension() == ".gp" && e.path().filename().string().find("min") != std::string::npos) gp = e.path();
+  BOOST_REQUIRE(!gp.empty());
+  const std::string script = cli_run::readText(gp);
+  BOOST_TEST_MESSAGE(script);
+  const std::size_t at = script.find("set yrange [");
+  BOOST_REQUIRE(at != std::string::npos);
+  double lo = 0, hi = 0;
+  BOOST_REQUIRE(std::sscanf(script.c_str() + at, "set yrange [%lf:%lf]", &lo, &hi) == 2);
+  // The data lie in (limit, 0): the span is at most |limit|, its 8 % margin at most 0.004 m.
+  BOOST_TEST(lo < limit);
+  BOOST_TEST(lo > limit + 0.08 * limit - 1e-12);
+  BOOST_TEST(hi < 0.0);
+  BOOST_TEST(hi > limit);
 }
