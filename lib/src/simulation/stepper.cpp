@@ -201,7 +201,9 @@ void Stepper::run() {
   }
   res_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   integ_.setStepListener(nullptr);
-  if (jump_log_.count > 0) res_.notes.push_back(jump_log_.note());
+  // The line of the run where wheels enter or leave (the updates inside the structure alone are
+  // stated by the energy balance when they matter, EnergyBalance::finish).
+  if (jump_log_.at_ends > 0) res_.notes.push_back(jump_log_.note());
 }
 
 // The integrator's steps inside one advance never straddle an event (stepTo and reach advance
