@@ -163,3 +163,39 @@ BOOST_AUTO_TEST_CASE(sweep_plot_range_holds_the_limit_with_a_margin) {
   BOOST_TEST(hi < 0.0);
   BOOST_TEST(hi > limit);
 }
+
+// integrator.dt = 0.05 s with an output every 1 ms: the steps taken are 1 ms (every output
+// interval is cut into the fewest equal steps no longer than dt), and the summary says so,
+// measured from the steps the integrator accepted (step_taken), not from the scene: the
+// longest equals the step the plausibility check computes (scene_info dt_step) to the
+// round-off of t_next - t at t <= 1 s (1e-12 s covers it), the shortest is no longer, and
+// their count is the summary's step count. 1 ms makes 19 steps per period of the third mode
+// (51 Hz): no step warning; at a 10 ms output interval the 10 ms steps make 2: the warning names
+// the step taken, not integrator.dt alone.
+BOOST_AUTO_TEST_CASE(summary_reports_the_steps_actually_taken) {
+  auto scene = [](const std::string& out_dt) {
+    std::string s = wheelsScene(2);
+    const std::string integ = R"("dt": 2e-4)", out = R"("output": {"dt": 1e-3)";
+    s.replace(s.find(integ), integ.size(), R"("dt": 0.05)");
+    s.replace(s.find(out), out.size(), R"("output": {"dt": )" + out_dt);
+    return s;
+  };
+  const cli_run::Result fine = cli_run::run("run_output_test", "output_cuts_dt", scene("1e-3"));
+  BOOST_REQUIRE_EQUAL(fine.exit_code, 0);
+  BOOST_REQUIRE(fine.summary.contains("step_taken"));
+  const auto& st = fine.summary.at("step_taken");
+  const double h_max = st.at("largest [s]").get<double>(), h_min = st.at("smallest [s]").get<double>();
+  BOOST_TEST(std::abs(h_max - 1e-3) <= 1e-12);
+  BOOST_TEST(std::abs(h_max - cli_run::info(fine.summary, "dt_step")) <= 1e-12);
+  BOOST_TEST(h_min <= h_max);
+  BOOST_TEST(h_min > 0);
+  BOOST_TEST(st.at("count").get<long>() == fine.summary.at("steps").get<long>());
+  BOOST_TEST(fine.err.find("steps per period") == std::string::npos);
+  BOOST_TEST(fine.out.find("taken from") != std::string::npos);
+
+  const cli_run::Result coarse = cli_run::run("run_output_test", "output_10ms", scene("1e-2"));
+  BOOST_REQUIRE_EQUAL(coarse.exit_code, 0);
+  BOOST_TEST(std::abs(coarse.summary.at("step_taken").at("largest [s]").get<double>() - 1e-2) <= 1e-12);
+  BOOST_TEST(coarse.err.find("steps per period") != std::string::npos, coarse.err);
+  BOOST_TEST(coarse.err.find("the step of 0.01 s") != std::string::npos, coarse.err);
+}

@@ -241,7 +241,8 @@ int commandRun(const Args& a) {
                                : std::string())
               << "\n";
   std::cout << "integrator: " << result.integrator << ", " << result.stats.steps << " steps ("
-            << result.stats.rejected << " rejected), wall " << fmt(result.wall_seconds, 4)
+            << result.stats.rejected << " rejected; taken from " << fmt(result.stats.h_min, 4) << " to "
+            << fmt(result.stats.h_max, 4) << " s), wall " << fmt(result.wall_seconds, 4)
             << " s, build " << fmt(result.build_seconds, 4) << " s, peak RSS after the build "
             << formatBytes(model.buildPeakRss()) << ", at the end " << formatBytes(peakRssBytes()) << "\n";
   std::cout << "terms used:";

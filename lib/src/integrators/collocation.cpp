@@ -413,8 +413,8 @@ bool CollocationIntegrator::step(double h, double t_next) {
   A_prev_ = A_;
   h_prev_ = h;
   have_prev_ = true;
+  stats_.countStep(t_next - t_);
   t_ = t_next;
-  ++stats_.steps;
   return true;
 }
 

@@ -266,8 +266,8 @@ bool GeneralizedAlphaIntegrator::step(double h, double t_next) {
   d_.swap(d_new_);
   v_.swap(v_new_);
   a_alg_.swap(a_new_);
+  stats_.countStep(t_next - t_);
   t_ = t_next;
-  ++stats_.steps;
   return true;
 }
 

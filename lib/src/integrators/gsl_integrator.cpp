@@ -254,9 +254,9 @@ StepStatus GslIntegrator::advanceTo(double t_target) {
       stats_.rejected += static_cast<long>(driver_->e->failed_steps - failed_before);
       if (status == GSL_SUCCESS && !y_.allFinite()) status = GSL_EBADFUNC;
       if (status == GSL_SUCCESS) {
+        stats_.countStep(t - t_);
         t_ = t;
         y_good_ = y_;
-        ++stats_.steps;
         ++steps_this_call;
         stepped = true;
         if (t_ < t_target && listening()) {

@@ -172,9 +172,9 @@ bool ModalExactIntegrator::step(double t_next) {
     modeStep(m_(i), c_(i), k_(i), h, F, d_(i), v_(i));
   }
   F_ = Fs_.col(3);
+  stats_.countStep(t_next - t_);
   t_ = t_next;
   accelerationFromLoad();
-  ++stats_.steps;
   return d_.allFinite() && v_.allFinite();
 }
 

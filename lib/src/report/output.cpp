@@ -164,6 +164,13 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
   }
   j["integrator"] = r.integrator;
   j["steps"] = r.stats.steps;
+  // The steps the integrator took (measured, not integrator.dt): the longest limits the
+  // accuracy; the shortest are the remainders at switch points and output times.
+  if (r.stats.steps > 0) {
+    requireFiniteSummaryField(r.stats.h_max, "step_taken.largest");
+    requireFiniteSummaryField(r.stats.h_min, "step_taken.smallest");
+    j["step_taken"] = {{"count", r.stats.steps}, {"largest [s]", r.stats.h_max}, {"smallest [s]", r.stats.h_min}};
+  }
   j["rejected_steps"] = r.stats.rejected;
   j["evaluations"] = r.stats.evaluations;
   j["load_evaluations"] = r.stats.load_evaluations;

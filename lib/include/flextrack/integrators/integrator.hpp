@@ -5,6 +5,7 @@
 /// which is the form of the reduced equation (62) once s(t) is prescribed.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -87,6 +88,14 @@ struct IntegratorStats {
   /// Calls that evaluated F only, the system's M, C, K unchanged (evaluateVersioned).
   long load_evaluations = 0;
   long iterations = 0;       ///< stage-equation iterations (collocation: simplified Newton)
+  double h_min = 0;          ///< shortest accepted step [s] (0 before the first)
+  double h_max = 0;          ///< longest accepted step [s]: the step that limits the accuracy
+  /// An accepted step of length h.
+  void countStep(double h) {
+    h_min = steps == 0 ? h : std::min(h_min, h);
+    h_max = std::max(h_max, h);
+    ++steps;
+  }
 };
 
 /// RungeKutta: GSL rkf45; RungeKutta8: GSL rk8pd (Prince-Dormand 8(9), for tight tolerances on
