@@ -143,6 +143,44 @@ std::string writeHistoryCsv(const std::string& dir, const RunResult& r) {
   return target.string();
 }
 
+namespace {
+
+/// summary.json "velocity_jumps": the counts and energies of the run's velocity updates, and
+/// each update that mattered.
+json velocityJumpsJson(const RunResult& r) {
+  requireFiniteSummaryField(r.max_velocity_jump, "velocity_jumps.max_norm");
+  requireFiniteSummaryField(r.work_jumps, "velocity_jumps.work");
+  requireFiniteSummaryField(r.jump_dissipation, "velocity_jumps.dissipated");
+  // W_jumps: the kinetic energy the plastic velocity updates added (<= 0: removed) [J].
+  json vj = {{"count", r.velocity_jumps}, {"updates_applied", r.velocity_updates}, {"max_norm", r.max_velocity_jump}, {"work [J]", r.work_jumps}, {"dissipated [J]", r.jump_dissipation}};
+  // Each update that mattered: where, |delta eta'|, the kinetic energy change with its sign
+  // (< 0 a fall) and the plastic loss (>= 0); their sum is the travel's impulsive work.
+  json events = json::array();
+  for (const VelocityJumpEvent& e : r.velocity_jump_events) {
+    requireFiniteSummaryField(e.jump, "velocity_jumps.events.delta_eta_dot_norm");
+    requireFiniteSummaryField(e.energy_change, "velocity_jumps.events.kinetic_energy_change");
+    requireFiniteSummaryField(e.dissipated, "velocity_jumps.events.plastic_loss");
+    events.push_back({{"t [s]", e.t},
+                      {"wheel", e.wheel >= 0 ? json(e.wheel) : json(nullptr)},
+                      {"where", e.wheel < 0 ? "element boundary or profile kink" : e.entering ? "enters" : "leaves"},
+                      {"delta_eta_dot_norm", e.jump},
+                      {"kinetic_energy_change [J]", e.energy_change},
+                      {"plastic_loss [J]", e.dissipated}});
+  }
+  vj["events"] = events;
+  return vj;
+}
+
+/// summary.json "step_taken": the steps the integrator took (measured, not integrator.dt): the
+/// longest limits the accuracy; the shortest are the remainders at switch points and output times.
+json stepTakenJson(const IntegratorStats& s) {
+  requireFiniteSummaryField(s.h_max, "step_taken.largest");
+  requireFiniteSummaryField(s.h_min, "step_taken.smallest");
+  return {{"count", s.steps}, {"largest [s]", s.h_max}, {"smallest [s]", s.h_min}};
+}
+
+}  // namespace
+
 std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra) {
   checkShape(r);
   // The maxima need no gravity: the wheels' normal forces are not part of the summary.
@@ -164,13 +202,7 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
   }
   j["integrator"] = r.integrator;
   j["steps"] = r.stats.steps;
-  // The steps the integrator took (measured, not integrator.dt): the longest limits the
-  // accuracy; the shortest are the remainders at switch points and output times.
-  if (r.stats.steps > 0) {
-    requireFiniteSummaryField(r.stats.h_max, "step_taken.largest");
-    requireFiniteSummaryField(r.stats.h_min, "step_taken.smallest");
-    j["step_taken"] = {{"count", r.stats.steps}, {"largest [s]", r.stats.h_max}, {"smallest [s]", r.stats.h_min}};
-  }
+  if (r.stats.steps > 0) j["step_taken"] = stepTakenJson(r.stats);
   j["rejected_steps"] = r.stats.rejected;
   j["evaluations"] = r.stats.evaluations;
   j["load_evaluations"] = r.stats.load_evaluations;
@@ -191,26 +223,7 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
                         {"min", m.min}, {"t_min [s]", m.t_min}};
   }
   j["maxima"] = maxima;
-  requireFiniteSummaryField(r.max_velocity_jump, "velocity_jumps.max_norm");
-  requireFiniteSummaryField(r.work_jumps, "velocity_jumps.work");
-  requireFiniteSummaryField(r.jump_dissipation, "velocity_jumps.dissipated");
-  // W_jumps: the kinetic energy the plastic velocity updates added (<= 0: removed) [J].
-  j["velocity_jumps"] = {{"count", r.velocity_jumps}, {"updates_applied", r.velocity_updates}, {"max_norm", r.max_velocity_jump}, {"work [J]", r.work_jumps}, {"dissipated [J]", r.jump_dissipation}};
-  // Each update that mattered: where, |delta eta'|, the kinetic energy change with its sign
-  // (< 0 a fall) and the plastic loss (>= 0); their sum is the travel's impulsive work.
-  json events = json::array();
-  for (const VelocityJumpEvent& e : r.velocity_jump_events) {
-    requireFiniteSummaryField(e.jump, "velocity_jumps.events.delta_eta_dot_norm");
-    requireFiniteSummaryField(e.energy_change, "velocity_jumps.events.kinetic_energy_change");
-    requireFiniteSummaryField(e.dissipated, "velocity_jumps.events.plastic_loss");
-    events.push_back({{"t [s]", e.t},
-                      {"wheel", e.wheel >= 0 ? json(e.wheel) : json(nullptr)},
-                      {"where", e.wheel < 0 ? "element boundary or profile kink" : e.entering ? "enters" : "leaves"},
-                      {"delta_eta_dot_norm", e.jump},
-                      {"kinetic_energy_change [J]", e.energy_change},
-                      {"plastic_loss [J]", e.dissipated}});
-  }
-  j["velocity_jumps"]["events"] = events;
+  j["velocity_jumps"] = velocityJumpsJson(r);
   // The first tensile normal contact force (lift-off), on the power grid (simulation.hpp, LiftOff).
   json lift = {{"checked", r.lift_off.checked}, {"detected", r.lift_off.detected}};
   if (r.lift_off.checked) {

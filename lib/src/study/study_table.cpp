@@ -42,6 +42,24 @@ std::string csvField(const std::string& s) {
 
 namespace detail {
 
+namespace {
+
+/// "set yrange [lo:hi]" holding the curves' values and `limit` with a margin of 8 % of their
+/// span on both sides: gnuplot's own range ends at the data's extreme tick, where a limit on
+/// the border hides in the frame.
+std::string limitRange(const std::map<std::vector<std::size_t>, std::vector<std::pair<double, double>>>& curves,
+                       double limit) {
+  double lo = limit, hi = limit;
+  for (const auto& [key, points] : curves)
+    for (const auto& pt : points) lo = std::min(lo, pt.second), hi = std::max(hi, pt.second);
+  const double pad = 0.08 * (hi > lo ? hi - lo : std::max(std::abs(hi), 1.0));
+  char range[96];
+  std::snprintf(range, sizeof range, "set yrange [%.17g:%.17g]\n", lo - pad, hi + pad);
+  return range;
+}
+
+}  // namespace
+
 std::string plotColumn(const Study& st, const std::vector<RowData>& rows, const StudyPlot& plot,
                        const fs::path& dir, std::string& why, std::size_t x_axis) {
   const StudyAxis& x = st.axes[x_axis];
@@ -78,18 +96,7 @@ std::string plotColumn(const Study& st, const std::vector<RowData>& rows, const 
   script << "set terminal pngcairo noenhanced size 1000,650\nset output " << detail::gnuplotQuote(png.filename().string()) << "\n"
          << "set grid\nset key top left box opaque\nset xlabel " << detail::gnuplotQuote(axisColumn(x)) << "\nset ylabel "
          << detail::gnuplotQuote(plot.column) << "\nset title " << detail::gnuplotQuote(fs::path(st.path).filename().string() + ": " + plot.column) << "\n";
-  if (plot.has_limit) {
-    // The y range holds the data and the limit with a margin of 8 % of their span on both
-    // sides: gnuplot's own range ends at the data's extreme tick, where a limit on the border
-    // hides in the frame.
-    double lo = plot.limit, hi = plot.limit;
-    for (const auto& key : order)
-      for (const auto& pt : curves[key]) lo = std::min(lo, pt.second), hi = std::max(hi, pt.second);
-    const double pad = 0.08 * (hi > lo ? hi - lo : std::max(std::abs(hi), 1.0));
-    char range[96];
-    std::snprintf(range, sizeof range, "set yrange [%.17g:%.17g]\n", lo - pad, hi + pad);
-    script << range;
-  }
+  if (plot.has_limit) script << limitRange(curves, plot.limit);
   script << "plot ";
   std::size_t block = 0;
   for (const auto& key : order) {
