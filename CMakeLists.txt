@@ -131,8 +131,10 @@ set(FLEXTRACK_SOURCES_simulation
   stepper.cpp
   switch_points.cpp)
 set(FLEXTRACK_SOURCES_scene
+  frame_payload.cpp
   frame_vehicle.cpp
   read_contact.cpp
+  read_frame_payload.cpp
   read_initial.cpp
   read_loads.cpp
   read_motion.cpp

@@ -8,6 +8,7 @@
 
 #include "fe/fe_elements.hpp"
 #include "flextrack/scene/frame_vehicle.hpp"
+#include "scene/frame_payload.hpp"
 
 namespace flextrack {
 
@@ -41,9 +42,7 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument("frame vehicle: " + message);
 }
 
-}  // namespace
-
-FrameVehicle makeFrameVehicle(const FrameVehicleSpec& spec) {
+void checkSpec(const FrameVehicleSpec& spec) {
   require(spec.wheelbase > 0 && std::isfinite(spec.wheelbase),
           "wheelbase must be > 0, found " + std::to_string(spec.wheelbase));
   require(spec.elements_per_member >= 2 && spec.elements_per_member % 2 == 0,
@@ -63,7 +62,21 @@ FrameVehicle makeFrameVehicle(const FrameVehicleSpec& spec) {
   require(track.norm() > 0, "the two front wheels coincide: the rails must be distinct");
   require(std::abs(track.dot(spec.direction)) < 1e-9 * (1 + track.norm()),
           "the front wheels must face each other across the track (rails at the same station)");
+  require(spec.arm.allFinite(), "arm must be finite");
+  require(spec.arm_length == 0 || spec.arm.isZero(0.0), "give the arm as arm_length (along the travel) or as a vector, not both");
+  const FrameJoint& j = spec.arm_joint;
+  require(!j.present || spec.arm_length > 0 || !spec.arm.isZero(0.0), "an arm joint needs an arm");
+  require(!j.present || (j.translational > 0 && std::isfinite(j.translational) && j.rotational.allFinite() &&
+                         j.rotational.minCoeff() > 0),
+          "the arm joint's translational and rotational stiffnesses must be > 0 and finite (a zero one is a "
+          "mechanism: the arm would move freely)");
+  detail::checkInertiaTensor(spec.payload_inertia_tensor);
+}
 
+}  // namespace
+
+FrameVehicle makeFrameVehicle(const FrameVehicleSpec& spec) {
+  checkSpec(spec);
   const int n = spec.elements_per_member;
   const Eigen::Vector3d back = -spec.wheelbase * spec.direction;
   FrameLayout f;
@@ -79,10 +92,12 @@ FrameVehicle makeFrameVehicle(const FrameVehicleSpec& spec) {
   const int base = centre[n / 2];
   const int top = f.addNode(f.nodes[base] + spec.mast_height * spec.up);
   f.addMember(base, top, n, true);
-  int tip = top;
-  if (spec.arm_length > 0) {
-    tip = f.addNode(f.nodes[top] + spec.arm_length * spec.direction);
-    f.addMember(top, tip, n, true);
+  int tip = top, root = top;
+  const Eigen::Vector3d arm = spec.arm_length > 0 ? Eigen::Vector3d(spec.arm_length * spec.direction) : spec.arm;
+  if (!arm.isZero(0.0)) {
+    if (spec.arm_joint.present) root = f.addNode(f.nodes[top]);  // the joint's arm side
+    tip = f.addNode(f.nodes[top] + arm);
+    f.addMember(root, tip, n, true);
   }
 
   Eigen::MatrixX3d nodes(static_cast<int>(f.nodes.size()), 3);
@@ -97,11 +112,15 @@ FrameVehicle makeFrameVehicle(const FrameVehicleSpec& spec) {
   out.model = assembler.finish("vehicle (frame)");
   if (spec.payload_mass > 0 || spec.payload_inertia > 0)
     addNodalMass(out.model, tip, spec.payload_mass, spec.payload_inertia);
+  detail::addRotaryInertia(out.model, tip, spec.payload_inertia_tensor);
+  if (root != top) detail::addJointSprings(out.model, top, root, spec.arm_joint);
   out.wheel_nodes = {lf, rf, lr, rr};
   if (spec.wheel_mass > 0)
     for (int w : out.wheel_nodes) addNodalMass(out.model, w, spec.wheel_mass, 0);
   out.payload_node = tip;
   out.mast_base_node = base;
+  out.mast_top_node = top;
+  out.arm_root_node = root;
   return out;
 }
 

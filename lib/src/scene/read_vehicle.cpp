@@ -8,6 +8,9 @@
 
 namespace flextrack::detail {
 
+/// vehicle.type "frame": arm_length or arm, payload_inertia, arm_joint (read_frame_payload.cpp).
+void readFramePayload(const JsonValue& ve, FrameVehicleSpec& fs);
+
 namespace {
 
 void ndConflict(const JsonValue& ve, const char* si_key, const char* nd_key) {
@@ -157,8 +160,8 @@ void readFrameRails(const SceneContext& cx, const JsonValue& ve, int& rl, int& r
 void readFrameVehicleSection(SceneContext& cx, const JsonValue& ve) {
   ModelSpec& spec = cx.scene.model;
   ve.requireKeys({"type", "rails", "front_offset", "wheelbase", "elements_per_member", "chassis", "mast",
-                  "mast_height", "arm_length", "payload_mass", "payload_inertia", "wheel_mass", "mass", "up",
-                  "modes", "damping", "constrain"});
+                  "mast_height", "arm_length", "arm", "arm_joint", "payload_mass", "payload_inertia", "wheel_mass",
+                  "mass", "up", "modes", "damping", "constrain"});
   if (cx.dim != 3) ve.at("type").failMessage("the frame vehicle is spatial: structure dim must be 3");
   if (cx.nd.mu || cx.nd.gamma)
     cx.nd.v->failMessage("mu and gamma are not used with a frame vehicle (give its masses and wheelbase)");
@@ -182,14 +185,14 @@ void readFrameVehicleSection(SceneContext& cx, const JsonValue& ve) {
   fs.chassis = readSection(ve.at("chassis", "a section object"), 3, false);
   fs.mast = readSection(ve.at("mast", "a section object"), 3, false);
   fs.mast_height = ve.at("mast_height", "mast height > 0 [m]").positive();
-  if (ve.has("arm_length")) fs.arm_length = ve.at("arm_length").nonNegative();
+  readFramePayload(ve, fs);
   if (ve.has("payload_mass")) fs.payload_mass = ve.at("payload_mass").nonNegative();
-  if (ve.has("payload_inertia")) fs.payload_inertia = ve.at("payload_inertia").nonNegative();
   if (ve.has("wheel_mass")) fs.wheel_mass = ve.at("wheel_mass").nonNegative();
   fs.mass = readMassKind(ve);
   FrameVehicle fv = wrap(ve, [&] { return makeFrameVehicle(fs); });
   spec.vehicle = std::move(fv.model);
-  cx.vehicle_node_names = {{"payload", fv.payload_node}, {"mast_base", fv.mast_base_node}};
+  cx.vehicle_node_names = {{"payload", fv.payload_node}, {"mast_base", fv.mast_base_node},
+                           {"mast_top", fv.mast_top_node}, {"arm_root", fv.arm_root_node}};
   for (int k = 0; k < 4; ++k) cx.vehicle_node_names["wheel" + std::to_string(k)] = fv.wheel_nodes[k];
   spec.wheels = {{fv.wheel_nodes[0], rl}, {fv.wheel_nodes[1], rr}, {fv.wheel_nodes[2], rl}, {fv.wheel_nodes[3], rr}};
   if (auto cv = ve.find("constrain")) {  // the chassis holds the wheels' free components
