@@ -125,6 +125,7 @@ set(FLEXTRACK_SOURCES_simulation
   momentum.cpp
   observers.cpp
   profile_resolution.cpp
+  rigid_motion.cpp
   run_observers.cpp
   run_setup.cpp
   simulation.cpp

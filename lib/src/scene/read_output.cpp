@@ -29,7 +29,7 @@ void readReactionProbe(const SceneContext& cx, const JsonValue& p, Probe& pr) {
 /// the bending plane, and the node's DOF may be fixed.
 void readDofProbe(const SceneContext& cx, const JsonValue& p, int vertical, bool section, Probe& pr) {
   const ModelSpec& spec = cx.scene.model;
-  p.requireKeys({"label", "body", "node", "part", "x", "component", "quantity", "acceleration_cutoff"});
+  p.requireKeys({"label", "body", "node", "part", "x", "component", "quantity", "acceleration_cutoff", "relative_to"});
   const bool s1 = p.at("body").choice({"structure", "vehicle"}) == "structure";
   if (section && !s1) p.at("body").fail("\"structure\" (section forces are of the structure)");
   const FeModel& body = s1 ? spec.structure : spec.vehicle;
@@ -63,7 +63,7 @@ void readDofProbe(const SceneContext& cx, const JsonValue& p, int vertical, bool
 
 /// A probe of a point of a rail: rail, position or fraction, component (default `vertical`).
 void readRailProbe(const SceneContext& cx, const JsonValue& p, int vertical, Probe& pr) {
-  p.requireKeys({"label", "rail", "position", "fraction", "component", "quantity", "acceleration_cutoff"});
+  p.requireKeys({"label", "rail", "position", "fraction", "component", "quantity", "acceleration_cutoff", "relative_to"});
   pr.kind = Probe::Kind::RailPoint;
   pr.rail = cx.railIndex(p.at("rail", "a rail index (or give body, node, component)"));
   const double L = cx.geo[pr.rail].length;
@@ -132,6 +132,13 @@ Probe readProbe(const SceneContext& cx, const JsonValue& p, int vertical, std::s
                     "structure node)");
     pr.acceleration_cutoff = readCutoff(c);
   }
+  if (auto rel = p.find("relative_to")) {
+    rel->choice({"rigid"});
+    if (pr.sectionForce()) rel->failMessage("applies to displacements and their rates, not to section forces");
+    if (pr.kind == Probe::Kind::VehicleDof && pr.quantity != Probe::Quantity::Displacement)
+      rel->failMessage("a vehicle probe is relative to the structure's rigid motion as a displacement only");
+    pr.relative_to_rigid = true;
+  }
   return pr;
 }
 
@@ -171,7 +178,8 @@ void readOutputSection(SceneContext& cx) {
   }
   RunSpec& run = cx.scene.run;
   const Eigen::Vector3d& gravity = cx.scene.model.gravity;
-  ou->requireKeys({"dt", "samples", "probes", "wheel_forces", "energy", "momentum", "determinant_length", "envelope"});
+  ou->requireKeys({"dt", "samples", "probes", "wheel_forces", "energy", "momentum", "rigid_body", "modal_amplitudes",
+                   "determinant_length", "envelope"});
   if (ou->has("determinant_length")) cx.scene.determinant_length = ou->at("determinant_length").inRange(0.04, 1e6, true, false);
   const std::string ok = ou->atMostOne({"dt", "samples"});
   if (ok == "dt") run.output_dt = ou->at("dt").positive();
@@ -179,6 +187,8 @@ void readOutputSection(SceneContext& cx) {
   run.wheel_forces = ou->boolean("wheel_forces", true);
   run.energy = ou->boolean("energy", true);
   run.momentum = ou->boolean("momentum", false);
+  run.rigid_body = ou->boolean("rigid_body", false);
+  run.modal_amplitudes = ou->boolean("modal_amplitudes", false);
   std::set<std::string> labels;
   // Default component of rail-point probes: the axis of gravity (vertical), else Uy.
   int vertical = Uy;

@@ -54,7 +54,8 @@ void ProbeColumns::fill(const RunState& x, Eigen::Ref<Eigen::VectorXd> own) {
         own(c++) = section_values_(section++);
         break;
       case Probe::Quantity::Displacement:  // the vehicle's relative to the rigid travel
-        own(c++) = r.r1.dot(x.eta.head(m1)) + r.rc.dot(q2b_el_) + r.rn.dot(x.eta.tail(m2));
+        own(c++) = r.r1.dot(x.eta.head(m1)) + r.rc.dot(q2b_el_) + r.rn.dot(x.eta.tail(m2)) +
+                   (r.r1_s.size() > 0 ? x.ws.s * r.r1_s.dot(x.eta.head(m1)) : 0.0);
         break;
       case Probe::Quantity::Velocity:  // absolute: q_2b' includes s' p_s
         own(c++) = r.r1.dot(x.eta_dot.head(m1)) + r.rc.dot(x.rec.q2b_dot) + r.rn.dot(x.eta_dot.tail(m2));

@@ -1,4 +1,5 @@
 #include "simulation/run_setup.hpp"
+#include "simulation/rigid_motion.hpp"
 
 #include "flextrack/algorithm/section_forces.hpp"
 
@@ -142,6 +143,7 @@ std::vector<ProbeRows> probeRows(const ReducedModel& model, const RunSpec& run, 
         throw std::invalid_argument(name + ".acceleration_cutoff: applies to a structure acceleration only");
       r.r1 = r.r1.cwiseProduct(resolveCutoff(p.acceleration_cutoff, model.structureModes(), name).mask);
     }
+    if (p.relative_to_rigid) makeRelativeToRigid(model, p, name, r);
     prow.push_back(std::move(r));
     columns.push_back((p.label.empty() ? "probe" + std::to_string(j) : p.label) + " [" + probeUnit(p) + "]");
   }

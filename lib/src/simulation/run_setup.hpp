@@ -17,6 +17,9 @@ namespace flextrack::detail {
 struct ProbeRows {
   Eigen::VectorXd r1, rc, rn;  ///< on eta_1, on q_2b (elastic part), on eta_2
   Probe::Quantity quantity = Probe::Quantity::Displacement;  ///< the same rows on the derivatives
+  /// On s eta_1 (displacements only; empty if none): a vehicle probe relative to the structure's
+  /// rigid motion, whose rigid field at the travelling point X + s e grows with s.
+  Eigen::VectorXd r1_s;
 };
 
 /// The unit of a probe's column: m, m/s, m/s^2 (translations), rad, rad/s, rad/s^2.

@@ -9,6 +9,7 @@
 
 #include "simulation/lift_off.hpp"
 #include "simulation/profile_resolution.hpp"
+#include "simulation/rigid_motion.hpp"
 #include "simulation/run_observers.hpp"
 #include "simulation/stepper.hpp"
 
@@ -156,8 +157,11 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run, const std::vec
   std::optional<detail::MomentumObserver> momentum;
   if (run.momentum) momentum.emplace(model);
   detail::EnergyObserver energy(model, run, fixed);
+  std::optional<detail::RigidMotionColumns> rigid;
+  if (run.rigid_body || run.modal_amplitudes) rigid.emplace(model, run);
   std::vector<RunObserver*> all = {&probes};
   if (momentum) all.push_back(&*momentum);
+  if (rigid) all.push_back(&*rigid);
   all.push_back(&energy);
   detail::LiftOffObserver lift_off;
   all.push_back(&lift_off);

@@ -51,6 +51,11 @@ struct Probe {
   /// whose translation is u + theta x arm (small rotations theta, the node's rotational DOFs;
   /// e.g. a car body's acceleration above a bogie). Zero: the node itself.
   Eigen::Vector3d arm = Eigen::Vector3d::Zero();
+  /// Relative to the free structure's rigid motion (rigid_motion.hpp, docs/theory.md "Rigid
+  /// and elastic motion of a free structure"): a structure DOF or rail point gives its elastic
+  /// part (the flexible modes' sum, the rigid fit removed); a vehicle displacement is taken from
+  /// the structure's rigid field at the vehicle point instead of the rigid travel alone.
+  bool relative_to_rigid = false;
 };
 
 /// Initial state of eta.
@@ -93,6 +98,10 @@ struct RunSpec {
   bool wheel_forces = true;    ///< one column per wheel and component
   bool energy = true;          ///< energy, drive work, balance residual columns
   bool momentum = false;       ///< total linear momentum of both bodies, one column per axis
+  /// A free structure's centre of mass and attitude (its rigid fit) and the centre of mass of
+  /// both bodies (rigid_motion.hpp), columns after the momentum ones.
+  bool rigid_body = false;
+  bool modal_amplitudes = false;  ///< eta_1 and eta_2, one column per kept mode
   bool velocity_jumps = true;  ///< apply velocityJump at switch points
   LiftOffPolicy on_lift_off = LiftOffPolicy::Warn;
   double explicit_step_limit = 5e6;  ///< most steps an explicit Runge-Kutta run (rk45, rk8pd) may need at its stability limit (else refused)
