@@ -169,7 +169,8 @@ set(FLEXTRACK_SOURCES_report
   rail_vehicle_checks.cpp
   railway_dynamic_factor.cpp
   run_report.cpp
-  section_report.cpp)
+  section_report.cpp
+  window_metrics.cpp)
 set(FLEXTRACK_SOURCES_study
   case_envelope.cpp
   study.cpp

@@ -183,6 +183,15 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
                         {"min", m.min}, {"t_min [s]", m.t_min}};
   }
   j["maxima"] = maxima;
+  if (!extra.window.empty()) {
+    json w = {{"from [s]", extra.window_from}, {"to [s]", extra.window_to}};
+    for (const WindowMetric& m : extra.window) {
+      requireFiniteSummaryField(m.peak, "window." + m.column);
+      requireFiniteSummaryField(m.rms, "window." + m.column);
+      w["columns"][m.column] = {{"peak", m.peak}, {"rms", m.rms}};
+    }
+    j["window"] = w;
+  }
   requireFiniteSummaryField(r.max_velocity_jump, "velocity_jumps.max_norm");
   requireFiniteSummaryField(r.work_jumps, "velocity_jumps.work");
   requireFiniteSummaryField(r.jump_dissipation, "velocity_jumps.dissipated");

@@ -152,7 +152,16 @@ std::vector<std::string> accelerationCutoffNotes(const Scene& scene, const Reduc
 }  // namespace
 
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result) {
-  return reportRun(scene, model, result, envelopeOf(result, contactNormal(model), scene.model.structure.dim));
+  RunReport report = reportRun(scene, model, result, envelopeOf(result, contactNormal(model), scene.model.structure.dim));
+  if (scene.window_from) {
+    report.extra.window = windowMetrics(result, *scene.window_from);
+    report.extra.window_from = *scene.window_from;
+    if (!result.rows.empty()) report.extra.window_to = result.rows.back()(0);
+    if (report.extra.window.empty())
+      report.extra.notes.push_back("output.window: fewer than two output rows from t = " + num(*scene.window_from, 6) +
+                                   " s on: no window metrics");
+  }
+  return report;
 }
 
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& env,

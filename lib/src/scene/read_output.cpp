@@ -142,6 +142,35 @@ Probe readProbe(const SceneContext& cx, const JsonValue& p, int vertical, std::s
   return pr;
 }
 
+/// output.window {"from": "stop" | t [s], "after": N [s]}: the start of the summary's window,
+/// from + after, before time.end. "stop": where the vehicle comes to rest for good (s' = 0
+/// from there to time.end): the last motion breakpoint with the vehicle moving before it.
+double readWindow(const SceneContext& cx, const JsonValue& w) {
+  w.requireKeys({"from", "after"});
+  const RunSpec& run = cx.scene.run;
+  const JsonValue f = w.at("from", "\"stop\" or a time [s]");
+  double from = 0;
+  if (f.json().is_string()) {
+    f.choice({"stop"});
+    const MotionProfile& m = *run.motion;
+    if (m.sDot(run.t_end) != 0)
+      f.failMessage("the vehicle does not stop by time.end = " + fmt(run.t_end) + " s (s' = " + fmt(m.sDot(run.t_end)) +
+                    " m/s there)");
+    from = run.t_start;
+    double prev = run.t_start;
+    for (double t : m.breakpoints(run.t_start, run.t_end)) {
+      if (t > prev && m.sDot(0.5 * (prev + t)) != 0) from = t;  // moving on (prev, t)
+      prev = t;
+    }
+  } else {
+    from = f.number();
+  }
+  const double after = w.has("after") ? w.at("after").nonNegative() : 0.0;
+  if (!(from + after < run.t_end))
+    w.failMessage("the window starts at " + fmt(from + after) + " s, not before time.end = " + fmt(run.t_end) + " s");
+  return from + after;
+}
+
 /// The labels of the comfort probes start with this.
 constexpr const char* kComfortProbePrefix = "comfort_";
 
@@ -179,7 +208,7 @@ void readOutputSection(SceneContext& cx) {
   RunSpec& run = cx.scene.run;
   const Eigen::Vector3d& gravity = cx.scene.model.gravity;
   ou->requireKeys({"dt", "samples", "probes", "wheel_forces", "energy", "momentum", "rigid_body", "modal_amplitudes",
-                   "determinant_length", "envelope"});
+                   "window", "determinant_length", "envelope"});
   if (ou->has("determinant_length")) cx.scene.determinant_length = ou->at("determinant_length").inRange(0.04, 1e6, true, false);
   const std::string ok = ou->atMostOne({"dt", "samples"});
   if (ok == "dt") run.output_dt = ou->at("dt").positive();
@@ -196,6 +225,7 @@ void readOutputSection(SceneContext& cx) {
   if (auto pv = ou->find("probes"))
     for (const JsonValue& p : pv->array()) run.probes.push_back(readProbe(cx, p, vertical, labels));
   if (auto ev = ou->find("envelope")) cx.scene.envelope = readEnvelope(cx, *ev, vertical);
+  if (auto wv = ou->find("window")) cx.scene.window_from = readWindow(cx, *wv);
   for (const std::string& l : labels)
     if (l.rfind(kComfortProbePrefix, 0) == 0)
       ou->at("probes").failMessage("the label \"" + l + "\" starts with \"" + kComfortProbePrefix +

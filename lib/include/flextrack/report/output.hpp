@@ -29,6 +29,18 @@ struct ColumnMaximum {
 /// @throws std::invalid_argument if a row's size differs from the number of columns.
 std::vector<ColumnMaximum> columnMaxima(const RunResult& result);
 
+/// The peak max |x| and the RMS sqrt(int x^2 dt / T) (trapezoidal rule on the rows) of a
+/// history column over a window of the run.
+struct WindowMetric {
+  std::string column;
+  double peak = 0;
+  double rms = 0;
+};
+
+/// The WindowMetric of every column but t over the rows with t >= t_from; empty when fewer than
+/// two rows lie in the window (an RMS needs an interval).
+std::vector<WindowMetric> windowMetrics(const RunResult& result, double t_from);
+
 /// What the caller adds to summary.json besides the RunResult (all optional).
 struct SummaryExtra {
   std::string scene;                                        ///< scene file
@@ -40,6 +52,11 @@ struct SummaryExtra {
   std::vector<std::string> force_columns;  ///< columns to plot as wheel forces
   std::vector<std::string> notes;          ///< appended to the run's notes (checks of the caller)
   std::string envelope;                    ///< the envelope file written ("envelope.csv"), if any
+  /// output.window: peak and RMS of every column over t >= window_from (window_metrics.cpp);
+  /// summary "window". Empty: no window.
+  std::vector<WindowMetric> window;
+  double window_from = 0;  ///< [s]
+  double window_to = 0;    ///< [s], the last row's time
   /// The peak deck acceleration of the envelope against its limit (summary "deck_acceleration").
   std::optional<DeckAccelerationCheck> deck_acceleration;
 };

@@ -53,6 +53,9 @@ struct Scene {
   /// output.envelope: the envelope along the deck (DeckEnvelope) that `flextrack run` and a
   /// sweep case keep besides the history; empty when the scene asks for none.
   std::optional<DeckEnvelopeSpec> envelope;
+  /// output.window: the summary's peak and RMS of every column from this time on [s] (the
+  /// vehicle's stop or a given time, plus "after"); none without the key.
+  std::optional<double> window_from;
   SceneScales scales;
   std::string structure_type;   ///< "beam", "planar_truss", "box_truss", "matrix_market", "nastran_dmig", "abaqus_matrix"
   std::string vehicle_type;     ///< "point_mass", "wheels", "frame", "matrix_market", "rail_vehicle"
