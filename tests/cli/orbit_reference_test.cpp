@@ -122,4 +122,9 @@ BOOST_AUTO_TEST_CASE(free_truss_translates_and_pitches_as_the_exact_rigid_bodies
   BOOST_TEST(maxAbs(h.at("cm_total_x [m]")) < 1e-6 * d);
   BOOST_TEST(maxAbs(h.at("cm_total_z [m]")) < 1e-6 * d);
   BOOST_TEST(maxAbs(h.at("P_x [N s]")) < 1e-6 * v0.m * 0.05);
+  // The window of the residual vibration: from the stop (15 / 0.05 + 0.05 / 0.01 = 305 s) + 30 s.
+  BOOST_TEST(run.summary.at("window").at("from [s]").get<double>() == 335.0);
+  const double el = run.summary.at("window").at("columns").at("truss_end_uz_elastic [m]").at("peak").get<double>();
+  BOOST_TEST_MESSAGE("residual elastic peak at the truss end after the stop + 30 s: " << el << " m");
+  BOOST_TEST(el < 1e-5 * std::abs(h.at("truss_end_uz [m]").back()));
 }
