@@ -152,17 +152,23 @@ std::vector<std::string> accelerationCutoffNotes(const Scene& scene, const Reduc
 }  // namespace
 
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result) {
-  RunReport report = reportRun(scene, model, result, envelopeOf(result, contactNormal(model), scene.model.structure.dim));
-  if (scene.window_from) {
-    report.extra.window = windowMetrics(result, *scene.window_from);
-    report.extra.window_from = *scene.window_from;
-    if (!result.rows.empty()) report.extra.window_to = result.rows.back()(0);
-    if (report.extra.window.empty())
-      report.extra.notes.push_back("output.window: fewer than two output rows from t = " + num(*scene.window_from, 6) +
-                                   " s on: no window metrics");
-  }
-  return report;
+  return reportRun(scene, model, result, envelopeOf(result, contactNormal(model), scene.model.structure.dim));
 }
+
+namespace {
+
+// output.window over the run's rows (a sweep's case keeps none: its summary has no window).
+void addWindow(const Scene& scene, const RunResult& result, SummaryExtra& extra) {
+  if (!scene.window_from || result.rows.empty()) return;
+  extra.window = windowMetrics(result, *scene.window_from);
+  extra.window_from = *scene.window_from;
+  extra.window_to = result.rows.back()(0);
+  if (extra.window.empty())
+    extra.notes.push_back("output.window: fewer than two output rows from t = " + num(*scene.window_from, 6) +
+                          " s on: no window metrics");
+}
+
+}  // namespace
 
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& env,
                     std::shared_ptr<const StaticStiffness> stiffness) {
@@ -226,6 +232,7 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
   // Static response of rail-point probes and the DAF (before writing, so they go in the summary).
   report.static_lines = addStaticResponse(scene, model, result, env, std::move(stiffness), extra);
   detail::addRailVehicleChecks(scene, env, extra);
+  addWindow(scene, result, extra);
   return report;
 }
 
