@@ -125,14 +125,17 @@ set(FLEXTRACK_SOURCES_simulation
   momentum.cpp
   observers.cpp
   profile_resolution.cpp
+  rigid_motion.cpp
   run_observers.cpp
   run_setup.cpp
   simulation.cpp
   stepper.cpp
   switch_points.cpp)
 set(FLEXTRACK_SOURCES_scene
+  frame_payload.cpp
   frame_vehicle.cpp
   read_contact.cpp
+  read_frame_payload.cpp
   read_initial.cpp
   read_loads.cpp
   read_motion.cpp
@@ -166,7 +169,8 @@ set(FLEXTRACK_SOURCES_report
   rail_vehicle_checks.cpp
   railway_dynamic_factor.cpp
   run_report.cpp
-  section_report.cpp)
+  section_report.cpp
+  window_metrics.cpp)
 set(FLEXTRACK_SOURCES_study
   case_envelope.cpp
   study.cpp

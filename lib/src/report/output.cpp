@@ -145,6 +145,17 @@ std::string writeHistoryCsv(const std::string& dir, const RunResult& r) {
 
 namespace {
 
+/// summary.json's `window`: the peak and RMS of every column over output.window's rows.
+json windowJson(const SummaryExtra& extra) {
+  json w = {{"from [s]", extra.window_from}, {"to [s]", extra.window_to}};
+  for (const WindowMetric& m : extra.window) {
+    requireFiniteSummaryField(m.peak, "window." + m.column);
+    requireFiniteSummaryField(m.rms, "window." + m.column);
+    w["columns"][m.column] = {{"peak", m.peak}, {"rms", m.rms}};
+  }
+  return w;
+}
+
 /// summary.json "velocity_jumps": the counts and energies of the run's velocity updates, and
 /// each update that mattered.
 json velocityJumpsJson(const RunResult& r) {
@@ -223,6 +234,7 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
                         {"min", m.min}, {"t_min [s]", m.t_min}};
   }
   j["maxima"] = maxima;
+  if (!extra.window.empty()) j["window"] = windowJson(extra);
   j["velocity_jumps"] = velocityJumpsJson(r);
   // The first tensile normal contact force (lift-off), on the power grid (simulation.hpp, LiftOff).
   json lift = {{"checked", r.lift_off.checked}, {"detected", r.lift_off.detected}};
