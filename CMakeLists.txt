@@ -154,6 +154,7 @@ set(FLEXTRACK_SOURCES_scene
   scene_notes.cpp
   scene_rail_beams.cpp
   scene_rail_offset.cpp
+  scene_track_normal.cpp
   scene_readers.cpp
   scene_wheel_constraints.cpp
   structure_cache.cpp)

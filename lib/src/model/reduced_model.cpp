@@ -150,7 +150,7 @@ void ReducedModel::build(const Modes* given, const ReducedModel* structure_donor
   const ProgressScope progress("flextrack: build");
   if (!spec_.gravity.allFinite())
     throw std::invalid_argument("loads.gravity: found a non-finite component, expected finite [m/s^2]");
-  const TrackFrame frame = trackFrame(spec_.structure.dim, contact_.direction(), spec_.gravity);
+  const TrackFrame frame = trackFrame(spec_.structure.dim, contact_.direction(), spec_.gravity, spec_.track_up);
   buildStructureModes(given, structure_donor, frame);
   buildVehicleReduction();
   buildRailRows();

@@ -36,14 +36,19 @@ bool parseModeKind(const std::string& name, ModeKind& kind) {
   return false;
 }
 
-TrackFrame trackFrame(int dim, const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity) {
+TrackFrame trackFrame(int dim, const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity,
+                      const Eigen::Vector3d& up) {
   TrackFrame f;
   f.along = travel.normalized();
   if (dim == 2) {
     f.normal = Eigen::Vector3d(-f.along.y(), f.along.x(), 0);
   } else {
-    Eigen::Vector3d n = -gravity + gravity.dot(f.along) * f.along;  // -g without its part along the track
-    if (!(n.norm() > 1e-6 * gravity.norm()) || gravity.norm() == 0) {
+    // The given up without its part along the track (the scene reader refuses an up within
+    // 1e-6 of the track direction), else -g without it.
+    const Eigen::Vector3d u = up - up.dot(f.along) * f.along;
+    Eigen::Vector3d n = -gravity + gravity.dot(f.along) * f.along;
+    if (u.norm() > 1e-6 * up.norm()) n = u;
+    else if (!(n.norm() > 1e-6 * gravity.norm()) || gravity.norm() == 0) {
       const Eigen::Vector3d ref = std::abs(f.along.y()) > 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
       n = ref - ref.dot(f.along) * f.along;
     }

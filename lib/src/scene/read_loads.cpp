@@ -23,7 +23,8 @@ void readGravity(SceneContext& cx) {
     if (dim == 2 && spec.gravity.z() != 0) g.fail("gz = 0 for a planar (dim 2) model");
   }
   if (loads_v) spec.structure_gravity = loads_v->boolean("gravity_on_structure", true);
-  readRailOffsets(cx.root, spec.structure, spec.gravity, spec.rails, cx.geo);  // the track frame needs gravity
+  readTrackNormal(cx);  // the track frame needs gravity and the track's up
+  readRailOffsets(cx.root, spec.structure, spec.gravity, spec.track_up, spec.rails, cx.geo);
 }
 
 void readNodalLoads(SceneContext& cx) {

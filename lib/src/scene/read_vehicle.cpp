@@ -119,7 +119,7 @@ void readRigidVehicle(SceneContext& cx, const JsonValue& ve, const std::string& 
   }
   spec.vehicle = wrap(ve, [&] { return makeWheelSet(dim, mv, pos); });
   if (auto cv = ve.find("constrain")) {  // wheels that roll: the rigid set's free components follow
-    const auto cs = readWheelConstraints(*cv, nw, dim, cx.e, spec.gravity);
+    const auto cs = readWheelConstraints(*cv, nw, dim, cx.e, spec.gravity, spec.track_up);
     for (int k = 0; k < nw; ++k) spec.wheels[k].constrained = cs[k];
     linkFreeWheels(spec.vehicle, spec.wheels);
   }
@@ -193,7 +193,7 @@ void readFrameVehicleSection(SceneContext& cx, const JsonValue& ve) {
   for (int k = 0; k < 4; ++k) cx.vehicle_node_names["wheel" + std::to_string(k)] = fv.wheel_nodes[k];
   spec.wheels = {{fv.wheel_nodes[0], rl}, {fv.wheel_nodes[1], rr}, {fv.wheel_nodes[2], rl}, {fv.wheel_nodes[3], rr}};
   if (auto cv = ve.find("constrain")) {  // the chassis holds the wheels' free components
-    const auto cs = readWheelConstraints(*cv, 4, cx.dim, cx.e, spec.gravity);
+    const auto cs = readWheelConstraints(*cv, 4, cx.dim, cx.e, spec.gravity, spec.track_up);
     for (int k = 0; k < 4; ++k) spec.wheels[k].constrained = cs[k];
   }
   cx.scene.scales.vehicle_mass = totalMass(spec.vehicle);
@@ -209,7 +209,7 @@ void readMatrixMarketVehicle(SceneContext& cx, const JsonValue& ve) {
     ve.at("mesh").failMessage("vehicle dim " + std::to_string(spec.vehicle.dim) + " differs from the structure dim " +
                               std::to_string(cx.dim));
   spec.wheels = readVehicleWheels(ve.at("wheels", "a list of {\"node\", \"rail\"}"), spec.vehicle.numNodes(),
-                                  static_cast<int>(cx.geo.size()), cx.dim, cx.e, spec.gravity);
+                                  static_cast<int>(cx.geo.size()), cx.dim, cx.e, spec.gravity, spec.track_up);
   cx.scene.scales.vehicle_mass = totalMass(spec.vehicle);
 }
 

@@ -79,6 +79,10 @@ void readApproachAndExit(SceneContext& cx);
 /// loads.gravity and loads.gravity_on_structure, then the rails' offsets (the track frame
 /// needs gravity).
 void readGravity(SceneContext& cx);
+/// The track normal's up (scene_track_normal.cpp): track.normal, else the frame vehicle's up,
+/// into ModelSpec::track_up, with the warnings where it and gravity disagree. After the rails
+/// and gravity, before the rail offsets.
+void readTrackNormal(SceneContext& cx);
 /// loads.nodal (after the vehicle: a load may name a vehicle node).
 void readNodalLoads(SceneContext& cx);
 

@@ -181,7 +181,7 @@ RailIrregularity readRail(const std::string& scene_path, const JsonValue& v, int
 std::shared_ptr<const TrackIrregularity> readTrackIrregularity(const std::string& scene_path, const JsonValue& track,
                                                                int dim, const std::vector<double>& sigma_lo,
                                                                const std::vector<double>& sigma_hi) {
-  track.requireKeys({"irregularity"});
+  track.requireKeys({"irregularity", "normal"});  // "normal": scene_track_normal.cpp
   const std::optional<JsonValue> iv = track.find("irregularity");
   if (!iv) return nullptr;
   const int nr = static_cast<int>(sigma_lo.size());

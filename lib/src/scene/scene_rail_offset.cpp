@@ -7,7 +7,7 @@
 namespace flextrack::detail {
 
 void readRailOffsets(const JsonValue& root, const FeModel& structure, const Eigen::Vector3d& gravity,
-                     std::vector<Rail>& rails, std::vector<RailGeometry>& geo) {
+                     const Eigen::Vector3d& up, std::vector<Rail>& rails, std::vector<RailGeometry>& geo) {
   const std::optional<JsonValue> rv = root.find("rails");
   if (!rv) return;  // the default rail along a beam has no offset
   const std::vector<JsonValue> items = rv->array(1);
@@ -24,9 +24,9 @@ void readRailOffsets(const JsonValue& root, const FeModel& structure, const Eige
       if (dim == 2 && lateral != 0)
         lv->fail("0 on a planar (dim 2) model: it has no lateral direction (give the in-plane \"normal\" only)");
     }
-    // The frame of the track irregularity and of the mode kinds: n = -g made perpendicular to
-    // the travel (planar: the in-plane normal), l = e x n.
-    const TrackFrame f = trackFrame(dim, geo[r].direction, gravity);
+    // The frame of the track irregularity and of the mode kinds: n = the track's up (else -g)
+    // made perpendicular to the travel (planar: the in-plane normal), l = e x n.
+    const TrackFrame f = trackFrame(dim, geo[r].direction, gravity, up);
     Eigen::Vector3d c = h * f.normal + lateral * f.lateral;
     if (dim == 2) c.z() = 0;
     if (c.isZero(0.0)) continue;

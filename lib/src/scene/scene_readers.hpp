@@ -181,10 +181,11 @@ double addRailBeams(FeModel& m, const std::vector<int>& path, const BeamSection&
 // ---- rail offsets (scene_rail_offset.cpp)
 
 /// rails[r].offset = {"normal": h, "lateral": e} [m] (scene_rail_offset.cpp): the running line of
-/// each rail in the track frame of `gravity` (mode_kinds.hpp, trackFrame), into rails[r].offset
-/// and geo[r].offset as a global vector. Needs gravity, so it runs after loads.gravity is read.
+/// each rail in the track frame of `gravity` and `up` (mode_kinds.hpp, trackFrame), into
+/// rails[r].offset and geo[r].offset as a global vector. Needs gravity and the track's up
+/// (ModelSpec::track_up), so it runs after loads.gravity and the track normal are read.
 void readRailOffsets(const JsonValue& root, const FeModel& structure, const Eigen::Vector3d& gravity,
-                     std::vector<Rail>& rails, std::vector<RailGeometry>& geo);
+                     const Eigen::Vector3d& up, std::vector<Rail>& rails, std::vector<RailGeometry>& geo);
 
 // ---- wheels and their constraints (scene_wheel_constraints.cpp)
 
@@ -195,7 +196,8 @@ std::array<bool, 3> readWheelConstraint(const JsonValue& v, int dim, const Track
 /// The vehicle's "constrain": one list for every wheel, or one list (or null: all) per wheel;
 /// checked by checkWheelConstraints. @throws InputError naming the file, key and value.
 std::vector<std::array<bool, 3>> readWheelConstraints(const JsonValue& v, int count, int dim,
-                                                      const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity);
+                                                      const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity,
+                                                      const Eigen::Vector3d& up);
 
 /// A free component must be along or across the travel (else item(k) fails), and some wheel
 /// must be constrained along the travel (else `where` fails: s(t) would not be prescribed).
@@ -204,7 +206,8 @@ void checkWheelConstraints(const JsonValue& where, const std::vector<std::array<
 
 /// The matrix_market vehicle's "wheels": [{"node", "rail", "constrain"}], checked as above.
 std::vector<Wheel> readVehicleWheels(const JsonValue& wv, int vehicle_nodes, int rails, int dim,
-                                     const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity);
+                                     const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity,
+                                     const Eigen::Vector3d& up);
 
 /// A rigid wheel set (makeWheelSet) whose wheels leave components free: join each free
 /// component to the same component of the wheels that constrain it (its constraint mode is

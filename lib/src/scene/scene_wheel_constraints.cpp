@@ -57,8 +57,9 @@ std::array<bool, 3> readWheelConstraint(const JsonValue& v, int dim, const Track
 }
 
 std::vector<std::array<bool, 3>> readWheelConstraints(const JsonValue& v, int count, int dim,
-                                                      const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity) {
-  const TrackFrame frame = trackFrame(dim, travel, gravity);
+                                                      const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity,
+                                                      const Eigen::Vector3d& up) {
+  const TrackFrame frame = trackFrame(dim, travel, gravity, up);
   std::vector<std::array<bool, 3>> out;
   const std::vector<JsonValue> items = v.array(1);
   if (items[0].json().is_string()) {  // one list for every wheel
@@ -97,9 +98,10 @@ void checkWheelConstraints(const JsonValue& where, const std::vector<std::array<
 }
 
 std::vector<Wheel> readVehicleWheels(const JsonValue& wv, int vehicle_nodes, int rails, int dim,
-                                     const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity) {
+                                     const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity,
+                                     const Eigen::Vector3d& up) {
   const std::vector<JsonValue> items = wv.array(1);
-  const TrackFrame frame = trackFrame(dim, travel, gravity);
+  const TrackFrame frame = trackFrame(dim, travel, gravity, up);
   std::vector<Wheel> wheels;
   for (const JsonValue& w : items) {
     w.requireKeys({"node", "rail", "constrain"});

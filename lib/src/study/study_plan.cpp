@@ -128,6 +128,7 @@ std::pair<std::uint64_t, std::uint64_t> modelDigest(const ModelSpec& s, const st
       for (bool c : w.constrained) d.pod(c);
   }
   d.dense(s.gravity);
+  d.dense(s.track_up);
   d.pod(s.structure_gravity);
   d.pod(s.loads.size());
   for (const NodalLoad& l : s.loads) {
@@ -151,7 +152,8 @@ std::pair<std::uint64_t, std::uint64_t> modelDigest(const ModelSpec& s, const st
 }
 
 /// Digest of what the structure's modes are computed from: the structure FE model, the modes
-/// kept and their kinds, the rails (their direction sets the frame of the kinds) and gravity.
+/// kept and their kinds, the rails (their direction sets the frame of the kinds), gravity and
+/// the track's up.
 std::pair<std::uint64_t, std::uint64_t> structureDigest(const ModelSpec& s) {
   Digest d;
   addFeModel(d, s.structure);
@@ -164,6 +166,7 @@ std::pair<std::uint64_t, std::uint64_t> structureDigest(const ModelSpec& s) {
     for (int e : r.elements) d.pod(e);
   }
   d.dense(s.gravity);
+  d.dense(s.track_up);
   return d.value();
 }
 

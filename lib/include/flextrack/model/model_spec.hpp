@@ -56,6 +56,10 @@ struct ModelSpec {
   std::vector<Rail> rails;
   std::vector<Wheel> wheels;         ///< contact nodes of body 2 (n_c = dim * wheels)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< [m/s^2], on the vehicle and (see below) the structure
+  /// The track's up in 3D (the scene's track.normal or the frame vehicle's up): the track
+  /// normal is this made perpendicular to the rails (trackFrame, mode_kinds.hpp). Zero: -gravity,
+  /// or global y without gravity.
+  Eigen::Vector3d track_up = Eigen::Vector3d::Zero();
   /// Gravity on the structure too (its self-weight sag). false: weight on the vehicle only, as
   /// in the classical moving-mass solutions that neglect the beam's own weight.
   bool structure_gravity = true;

@@ -3,8 +3,9 @@
 /// What dominates each structure mode: its kinetic energy split among the
 /// DOF families of the track frame (docs/theory.md, "Mode kinds"):
 ///   axial      translation along the track (rails, element axes along it),
-///   transverse translation along the rail's normal (the gravity direction, in 2D the in-plane
-///              normal) and rotation about the lateral axis: bending in the vertical plane,
+///   transverse translation along the rail's normal (the vehicle's up, else the gravity
+///              direction; in 2D the in-plane normal) and rotation about the lateral axis:
+///              bending in the vertical plane,
 ///              the motion that wheel loads excite,
 ///   lateral    translation along the lateral axis and rotation about the normal: bending out of
 ///              that plane (3D only),
@@ -36,9 +37,12 @@ struct TrackFrame {
   Eigen::Vector3d lateral = Eigen::Vector3d::UnitZ();
 };
 
-/// The frame for a travel direction: normal = -gravity made perpendicular to it (2D: the
-/// in-plane normal; no usable gravity in 3D: global y, or z for travel along y).
-TrackFrame trackFrame(int dim, const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity);
+/// The frame for a travel direction: in 3D normal = `up` made perpendicular to it when `up` is
+/// given (non-zero: the vehicle's up or the scene's track.normal, ModelSpec::track_up), else
+/// -gravity made perpendicular to it, else (no usable gravity) global y, or z for travel along
+/// y. 2D: the in-plane normal whatever `up` and gravity say.
+TrackFrame trackFrame(int dim, const Eigen::Vector3d& travel, const Eigen::Vector3d& gravity,
+                      const Eigen::Vector3d& up = Eigen::Vector3d::Zero());
 
 /// Kinetic-energy shares of one mode (sum 1).
 struct ModeShares {
