@@ -96,7 +96,8 @@ set(FLEXTRACK_SOURCES_io
 set(FLEXTRACK_SOURCES_reduction
   modal.cpp
   mode_check.cpp
-  mode_kinds.cpp)
+  mode_kinds.cpp
+  section_rotation.cpp)
 set(FLEXTRACK_SOURCES_track
   contact.cpp
   contact_offset.cpp

@@ -2,6 +2,8 @@
 
 #include "flextrack/reduction/mode_kinds.hpp"
 
+#include "reduction/section_rotation.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -88,15 +90,38 @@ std::vector<ModeShares> modeShares(const FeModel& body, const Modes& m, const Tr
     if (nt > 0) mt[node] /= nt;
     if (nr > 0) mr[node] /= nr;
   }
+  // A section of several nodes (a truss, a deck) twists by turning: its rotation about the
+  // track, fitted to the node translations by least squares (theta = sum m_t (r x u) . along /
+  // I_p), is torsion, and the translations left after it are the bending and axial ones. The
+  // rotation field theta along x r is M-orthogonal (lumped) to what is left, so the shares
+  // still sum to one.
+  const detail::TrackSections sec = frame.along.isZero() || body.dim != 3
+                                        ? detail::TrackSections{}
+                                        : detail::trackSections(body, mt, frame.along);
+  std::vector<double> theta(sec.count());
+  auto translation = [&](const double* phi, int node) {
+    Eigen::Vector3d u = Eigen::Vector3d::Zero();
+    for (int c = 0; c < 3; ++c)
+      if (const int d = dofs[node][c]; d >= 0) u(c) = phi[d];
+    return u;
+  };
   for (int j = 0; j < n_modes; ++j) {
     const double* phi = m.phi.col(j).data();
     ModeShares& s = out[j];
+    std::fill(theta.begin(), theta.end(), 0.0);
+    for (int node = 0; node < nn && sec.count() > 0; ++node)
+      if (const int k = sec.section[node]; k >= 0)
+        theta[k] += mt[node] * sec.arm[node].cross(translation(phi, node)).dot(frame.along);
+    for (int k = 0; k < sec.count(); ++k) {
+      theta[k] /= sec.polar[k];
+      s.torsion += sec.polar[k] * theta[k] * theta[k];
+    }
     for (int node = 0; node < nn; ++node) {
-      Eigen::Vector3d u = Eigen::Vector3d::Zero(), r = Eigen::Vector3d::Zero();
-      for (int c = 0; c < 6; ++c) {
-        const int d = dofs[node][c];
-        if (d >= 0) (c < 3 ? u(c) : r(c - 3)) = phi[d];
-      }
+      Eigen::Vector3d u = translation(phi, node), r = Eigen::Vector3d::Zero();
+      for (int c = 3; c < 6; ++c)
+        if (const int d = dofs[node][c]; d >= 0) r(c - 3) = phi[d];
+      if (!sec.section.empty() && sec.section[node] >= 0)
+        u -= theta[sec.section[node]] * frame.along.cross(sec.arm[node]);
       s.axial += mt[node] * std::pow(u.dot(frame.along), 2);
       s.transverse += mt[node] * std::pow(u.dot(frame.normal), 2) + mr[node] * std::pow(r.dot(frame.lateral), 2);
       s.lateral += mt[node] * std::pow(u.dot(frame.lateral), 2) + mr[node] * std::pow(r.dot(frame.normal), 2);

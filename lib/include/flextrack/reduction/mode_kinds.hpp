@@ -9,7 +9,9 @@
 ///              the motion that wheel loads excite,
 ///   lateral    translation along the lateral axis and rotation about the normal: bending out of
 ///              that plane (3D only),
-///   torsion    rotation about the track direction.
+///   torsion    rotation about the track direction: the nodal rotations, and in 3D the turn of
+///              each cross-section of several nodes fitted to their translations
+///              (section_rotation.hpp; a truss twists that way).
 /// Shares use the diagonal of M (a lumped view; the partition is exact for a lumped mass and
 /// sums to one), with each node's translation (rotation) vector projected on the track frame.
 /// Rigid-body modes (Modes::rigid) and zero-energy modes are tagged as such, not by share.
