@@ -166,6 +166,7 @@ set(FLEXTRACK_SOURCES_report
   plausibility_step.cpp
   plausibility_units.cpp
   rail_vehicle_checks.cpp
+  momentum_notes.cpp
   railway_dynamic_factor.cpp
   run_report.cpp
   section_report.cpp)

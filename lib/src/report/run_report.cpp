@@ -3,6 +3,8 @@
 
 #include "flextrack/report/run_report.hpp"
 
+#include "flextrack/report/momentum_notes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -167,6 +169,7 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
   for (std::string& n : stepNotes(scene, model)) warnings.push_back(std::move(n));
   for (std::string& n : spanFrequencyNotes(scene, model)) warnings.push_back(std::move(n));
   for (std::string& n : accelerationCutoffNotes(scene, model)) warnings.push_back(std::move(n));
+  for (std::string& n : momentumBalanceNotes(result)) warnings.push_back(std::move(n));
   result.notes.insert(result.notes.begin(), warnings.begin(), warnings.end());
 
   SummaryExtra& extra = report.extra;

@@ -1,6 +1,7 @@
 #include "simulation/momentum.hpp"
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 #include "flextrack/fe/rigid_body.hpp"
 #include "common/text_detail.hpp"
@@ -103,7 +104,8 @@ void MomentumBalance::angular(const Workspace& ws, const Recovered& rec, const E
 }
 
 void MomentumBalance::torque(const Workspace& ws, const Recovered& rec, const Eigen::VectorXd& eta,
-                             const Eigen::VectorXd& eta_dot, double t, Eigen::Ref<Eigen::VectorXd> tau) const {
+                             const Eigen::VectorXd& eta_dot, double t, Eigen::Ref<Eigen::VectorXd> tau,
+                             Eigen::VectorXd* gross) const {
   const int m1 = model_.m1(), m2 = model_.m2();
   const double s = ws.s, sdd = ws.s_ddot;
   const TermSet& on = ws.terms;
@@ -114,32 +116,41 @@ void MomentumBalance::torque(const Workspace& ws, const Recovered& rec, const Ei
     rs_ = r.r0 - s * r.h;  // R_2b(s)
     // Structure: gravity, damping, elastic (zero for a free body: Lambda = 0 on the rigid modes;
     // on a supported one the support reactions).
-    double T = r.g1 - r.d1_l1.dot(e1d) - r.lam_l1.dot(e1);
+    double T = 0, G = 0;
+    auto add = [&T, &G](double x) {
+      T += x;
+      G += std::abs(x);
+    };
+    add(r.g1);
+    add(-r.d1_l1.dot(e1d));
+    add(-r.lam_l1.dot(e1));
     // Vehicle: gravity, elastic (K~0: the same split of q_2b as recover() makes), damping.
-    T += r.gr0 - s * r.gh;
-    T -= (r.Kr0 - s * r.Kh).dot(rec.q2b - s * pdir);
-    if (on.k0_tilde) T -= s * rs_.dot(model_.KccP());
+    add(r.gr0 - s * r.gh);
+    add(-(r.Kr0 - s * r.Kh).dot(rec.q2b - s * pdir));
+    if (on.k0_tilde) add(-s * rs_.dot(model_.KccP()));
     if (on.vehicle_damping) {
-      T -= (r.Dr0 - s * r.Dh).dot(rec.q2b_rel_dot);  // damping acts on the velocity relative to the travel
-      if (m2 > 0) T -= (r.Er0 - s * r.Eh).dot(e2d);
+      add(-(r.Dr0 - s * r.Dh).dot(rec.q2b_rel_dot));  // damping acts on the velocity relative to the travel
+      if (m2 > 0) add(-(r.Er0 - s * r.Eh).dot(e2d));
     }
     if (on.time_loads) {
       for (int j = 0; j < r.load1.size(); ++j) {
         const NodalLoad& load = model_.spec().loads[j];
-        T += (load.shape ? load.shape(t) : 1.0) * (r.load1(j) + r.loadr0(j) - s * r.loadh(j));
+        add((load.shape ? load.shape(t) : 1.0) * (r.load1(j) + r.loadr0(j) - s * r.loadh(j)));
       }
     }
-    // Contact forces: on the structure at the rail point, on the vehicle at the wheel.
+    // Contact forces: on the structure at the rail point, on the vehicle at the wheel (one
+    // term: on the structure the pair cancels, its parts are no scale of the balance).
     Bl_.noalias() = ws.B * r.l1;
-    T += (Bl_ - rs_).dot(rec.contact_force);
+    add((Bl_ - rs_).dot(rec.contact_force));
     // Drive: moment of the along-track traction about the displaced vehicle.
     if (sdd != 0.0) {
-      T += sdd * r.Mh.dot(rec.q2b);
-      if (m2 > 0) T += sdd * r.Nh.dot(e2);
+      add(sdd * r.Mh.dot(rec.q2b));
+      if (m2 > 0) add(sdd * r.Nh.dot(e2));
     }
     // Drive on a free structure's rotation: l_1 . Q_1 (free_rotation.hpp).
-    if (on.free_rotation && sdd != 0.0) T += r.l1.dot(rec.rot_force.head(m1));
+    if (on.free_rotation && sdd != 0.0) add(r.l1.dot(rec.rot_force.head(m1)));
     tau(k) = T;
+    if (gross) (*gross)(k) = G;
   }
 }
 

@@ -51,9 +51,10 @@ class MomentumBalance {
   /// Angular momentum about the origin (see the file comment). ws evaluated at the state's s.
   void angular(const Workspace& ws, const Recovered& rec, const Eigen::VectorXd& eta, const Eigen::VectorXd& eta_dot,
                Eigen::Ref<Eigen::VectorXd> L) const;
-  /// dL/dt from the forces of the model at time t (see the file comment).
+  /// dL/dt from the forces of the model at time t (see the file comment); with `gross`, also
+  /// the sum of the magnitudes of its terms per axis (the scale of the momentum balance).
   void torque(const Workspace& ws, const Recovered& rec, const Eigen::VectorXd& eta, const Eigen::VectorXd& eta_dot,
-              double t, Eigen::Ref<Eigen::VectorXd> tau) const;
+              double t, Eigen::Ref<Eigen::VectorXd> tau, Eigen::VectorXd* gross = nullptr) const;
 
  private:
   struct LinearRows {

@@ -1,6 +1,8 @@
 #include "simulation/run_observers.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include "common/text_detail.hpp"
 
 namespace flextrack::detail {
@@ -82,6 +84,7 @@ MomentumObserver::MomentumObserver(const ReducedModel& model) : mom_(model) {
   n_ang_ = mom_.numAngular();
   L0_ = Eigen::VectorXd::Zero(n_ang_);
   L_torque_ = L_jump_ = tau_prev_ = tau_now_ = L_before_ = L_after_ = L0_;
+  gross_impulse_ = gross_jump_ = dL_max_ = gross_prev_ = gross_now_ = L_now_ = L0_;
 }
 
 void MomentumObserver::addColumns(const ReducedModel&, const RunSpec&, std::vector<std::string>& columns) {
@@ -99,14 +102,25 @@ void MomentumObserver::start(const RunState& x) {
 bool MomentumObserver::advance(const RunState& x) {  // trapezoidal rule on the torques over (t_prev, t]
   const double h = x.t - t_prev_;
   t_prev_ = x.t;
-  mom_.torque(x.ws, x.rec, x.eta, x.eta_dot, x.t, tau_now_);
+  mom_.torque(x.ws, x.rec, x.eta, x.eta_dot, x.t, tau_now_, &gross_now_);
   L_torque_ += 0.5 * h * (tau_prev_ + tau_now_);
+  gross_impulse_ += 0.5 * h * (gross_prev_ + gross_now_);
   tau_prev_ = tau_now_;
+  gross_prev_ = gross_now_;
+  // The balance at every step, not only at the output rows.
+  mom_.angular(x.ws, x.rec, x.eta, x.eta_dot, L_now_);
+  for (int k = 0; k < n_ang_; ++k) {
+    residual_max_ = std::max(residual_max_, std::abs(L_now_(k) - L0_(k) - L_torque_(k) - L_jump_(k)));
+    dL_max_(k) = std::max(dL_max_(k), std::abs(L_now_(k) - L0_(k)));
+    L_max_ = std::max(L_max_, std::abs(L_now_(k)));
+  }
   return true;
 }
 
 // The torque after an event (s'' or the contact changed): the start of the next interval.
-void MomentumObserver::restart(const RunState& x) { mom_.torque(x.ws, x.rec, x.eta, x.eta_dot, x.t, tau_prev_); }
+void MomentumObserver::restart(const RunState& x) {
+  mom_.torque(x.ws, x.rec, x.eta, x.eta_dot, x.t, tau_prev_, &gross_prev_);
+}
 
 void MomentumObserver::beforeSwitch(const RunState& x) { mom_.angular(x.ws, x.rec, x.eta, x.eta_dot, L_before_); }
 
@@ -114,7 +128,10 @@ void MomentumObserver::beforeSwitch(const RunState& x) { mom_.angular(x.ws, x.re
 // takes an impulse from the fixed track, booked as a jump of L.
 void MomentumObserver::afterSwitch(const RunState& x, const SwitchEvent& e) {
   mom_.angular(x.ws, x.rec, x.eta, x.eta_dot, L_after_);
-  if (e.enters_or_leaves) L_jump_ += L_after_ - L_before_;
+  if (e.enters_or_leaves) {
+    L_jump_ += L_after_ - L_before_;
+    gross_jump_ += (L_after_ - L_before_).cwiseAbs();
+  }
   restart(x);
 }
 
@@ -122,6 +139,14 @@ void MomentumObserver::fill(const RunState& x, Eigen::Ref<Eigen::VectorXd> own) 
   mom_.linear(x.rec, x.eta_dot, own.segment(0, n_lin_));
   mom_.angular(x.ws, x.rec, x.eta, x.eta_dot, own.segment(n_lin_, n_ang_));
   own.segment(n_lin_ + n_ang_, n_ang_) = own.segment(n_lin_, n_ang_) - L0_ - L_torque_ - L_jump_;
+}
+
+void MomentumObserver::finish(RunResult& result) {
+  result.momentum_residual_max = residual_max_;
+  result.momentum_scale = (gross_impulse_ + gross_jump_ + dL_max_).maxCoeff();
+  // L is a sum of dot products over at most m1 + m2 + n_c terms, each off by n eps of its
+  // magnitude (as the energy's round-off, energy_balance.cpp): 1e3 eps max |L|.
+  result.momentum_roundoff = 1e3 * std::numeric_limits<double>::epsilon() * std::max(L_max_, L0_.cwiseAbs().maxCoeff());
 }
 
 // ---- energy

@@ -51,6 +51,8 @@ class MomentumObserver final : public RunObserver {
   void beforeSwitch(const RunState& x) override;
   void afterSwitch(const RunState& x, const SwitchEvent& e) override;
   void fill(const RunState& x, Eigen::Ref<Eigen::VectorXd> own) override;
+  /// RunResult::momentum_residual_max, momentum_scale, momentum_roundoff.
+  void finish(RunResult& result) override;
 
  private:
   MomentumBalance mom_;
@@ -58,7 +60,10 @@ class MomentumObserver final : public RunObserver {
   // L0, the integral of dL/dt (trapezoidal, on the power grid), the jumps where a wheel enters
   // or leaves the structure (the fixed track's impulse), the torque at the last sample.
   Eigen::VectorXd L0_, L_torque_, L_jump_, tau_prev_, tau_now_, L_before_, L_after_;
-  double t_prev_ = 0;
+  // The balance's scale per axis: the integral of the torque terms' magnitudes, the jumps'
+  // magnitudes, max |L - L0|; the gross torque at the last sample; L at the step.
+  Eigen::VectorXd gross_impulse_, gross_jump_, dL_max_, gross_prev_, gross_now_, L_now_;
+  double t_prev_ = 0, residual_max_ = 0, L_max_ = 0;
 };
 
 /// The energy balance (energy_balance.hpp) on the power grid; with run.energy its columns

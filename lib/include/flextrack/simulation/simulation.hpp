@@ -138,6 +138,13 @@ struct RunResult {
   /// |W_jumps| and |W_drive - the change of the travel's kinetic energy 1/2 m s'^2| [J].
   double energy_scale = 0;
   double vibration_energy_max = 0;    ///< max over the run of the vibration energy alone [J]
+  /// With RunSpec::momentum: max over the steps and axes of |L_residual| (L - L0 - integral of
+  /// dL/dt - jumps) [N m s], and its scale, the largest over the axes of the gross angular
+  /// impulse: the integral of the sum of the torque terms' magnitudes, the jumps' magnitudes
+  /// and max |L - L0| (docs/theory.md, "Momentum"). 0 without RunSpec::momentum.
+  double momentum_residual_max = 0;
+  double momentum_scale = 0;
+  double momentum_roundoff = 0;       ///< 1e3 eps max |L| over the run: below it a residual is round-off [N m s]
   /// W_jumps [J]: the change of kinetic energy at the switch points where G_s jumps (the
   /// velocity updates), summed over the run: a plastic impulse along the eliminated
   /// constraint, with the prescribed travel doing impulsive work (docs/theory.md).

@@ -1,0 +1,111 @@
+// The warning of an angular-momentum balance that does not close (docs/scene-format.md,
+// "Warnings"; momentum_notes.hpp): its logic on given figures, and a free box truss in orbit
+// with a frame vehicle that travels 5 m and stops, whose consistent run stays quiet.
+#define BOOST_TEST_MODULE momentum_warning
+#include <boost/test/unit_test.hpp>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "flextrack/model/reduced_model.hpp"
+#include "flextrack/report/momentum_notes.hpp"
+#include "flextrack/report/run_report.hpp"
+#include "flextrack/scene/scene.hpp"
+#include "flextrack/simulation/simulation.hpp"
+
+using namespace flextrack;
+using nlohmann::json;
+
+namespace {
+
+json section(double E, double A, double I, double rho) {
+  return {{"E", E}, {"A", A}, {"Iz", I}, {"Iy", I}, {"J", 2 * I}, {"G", E / 2.6}, {"rho", rho}};
+}
+
+// A free 10-bay box truss (20 m, 2 m square) in orbit; the frame vehicle on its top longerons,
+// its mast along +z; chassis modulus E_chassis.
+json orbitScene(double E_chassis, double dt) {
+  json j;
+  j["structure"] = {{"type", "box_truss"},
+                    {"bays", 10},
+                    {"bay_length", 2.0},
+                    {"width", 2.0},
+                    {"longeron", section(7e10, 2e-3, 2e-6, 2700)},
+                    {"web", {{"E", 7e10}, {"A", 1e-3}, {"rho", 2700}}},
+                    {"modes", 20}};
+  j["rails"] = {{{"longeron", 3}}, {{"longeron", 2}}};
+  j["vehicle"] = {{"type", "frame"},
+                  {"rails", {0, 1}},
+                  {"wheelbase", 3.0},
+                  {"chassis", section(E_chassis, 3e-3, 5e-6, 7850)},
+                  {"mast", section(2.1e11, 2e-3, 2e-6, 7850)},
+                  {"mast_height", 2.0},
+                  {"payload_mass", 500.0},
+                  {"up", {0, 0, 1}},
+                  {"modes", 4}};
+  j["motion"] = {{"type", "trapezoidal"}, {"s0", 4.0}, {"distance", 5.0}, {"v_max", 0.5},
+                 {"accel", 0.25}, {"decel", 0.25}};
+  j["initial"] = {{"type", "rest"}};
+  j["integrator"] = {{"type", "generalized_alpha"}, {"dt", dt}, {"rho_inf", 1.0}};
+  j["time"] = {{"end", 16.0}};
+  j["output"] = {{"dt", 0.02}, {"momentum", true}};
+  return j;
+}
+
+struct Outcome {
+  double share = 0;  // momentum_residual_max / momentum_scale
+  bool warned = false;
+};
+
+Outcome runScene(double E_chassis, double dt) {
+  const Scene scene = parseScene(orbitScene(E_chassis, dt).dump(), "orbit.json");
+  const ReducedModel model(scene.model);
+  RunResult result = simulate(model, scene.run);
+  BOOST_REQUIRE_MESSAGE(result.ok, result.message);
+  const RunReport report = reportRun(scene, model, result);
+  Outcome o;
+  o.share = result.momentum_residual_max / result.momentum_scale;
+  std::string all;
+  for (const std::string& n : result.notes) {
+    all += n + "\n";
+    if (n.find("angular momentum balance closes only") != std::string::npos) o.warned = true;
+  }
+  BOOST_TEST_MESSAGE("E_chassis " << E_chassis << " Pa, dt " << dt << " s: |L_residual| max "
+                                  << result.momentum_residual_max << " N m s, scale " << result.momentum_scale
+                                  << " N m s, share " << o.share << "; energy_balance_max "
+                                  << result.energy_balance_max << "\n" << all);
+  return o;
+}
+
+}  // namespace
+
+// The note's logic on given figures: above 1e-2 of the scale and above round-off it fires,
+// naming the share; at the threshold, below round-off or without a scale (no RunSpec::momentum)
+// it does not.
+BOOST_AUTO_TEST_CASE(the_note_fires_above_its_threshold_only) {
+  RunResult r;
+  r.momentum_scale = 100.0;
+  r.momentum_roundoff = 1e-10;
+  r.momentum_residual_max = 1.5;
+  const std::vector<std::string> n = momentumBalanceNotes(r);
+  BOOST_REQUIRE_EQUAL(n.size(), 1u);
+  BOOST_TEST(n[0].find("closes only to 0.015 of its scale") != std::string::npos, n[0]);
+  r.momentum_residual_max = kMomentumBalanceWarning * r.momentum_scale;
+  BOOST_TEST(momentumBalanceNotes(r).empty());
+  r.momentum_residual_max = 1.5;
+  r.momentum_roundoff = 2.0;
+  BOOST_TEST(momentumBalanceNotes(r).empty());
+  r = RunResult{};
+  BOOST_TEST(momentumBalanceNotes(r).empty());
+}
+
+// A consistent run: 1.8e-5 of the scale measured (0.0022 N m s against 124 N m s), far below
+// 1e-2; the run must not warn. (The same truss with the chassis 1e4 times as stiff measures
+// 2.1e-4 at this step: its balance still closes here.)
+BOOST_AUTO_TEST_CASE(the_normal_vehicle_closes_the_balance_quietly) {
+  const Outcome normal = runScene(2.1e11, 0.01);
+  BOOST_TEST(!normal.warned);
+  BOOST_TEST(normal.share < kMomentumBalanceWarning);
+  BOOST_TEST(normal.share > 0.0);
+}
