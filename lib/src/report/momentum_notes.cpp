@@ -14,11 +14,11 @@ namespace flextrack {
 // gross angular impulse (the integral of the torque terms' magnitudes, the jumps' and
 // max |L - L0|), so at the 10 steps per period of the highest excited mode the step check asks
 // for (kMinStepsPerPeriod), a torque wholly at that mode leaves (2 pi / 10)^2 / 12 = 3.3e-2; the
-// drive's torques vary at the motion's own, far lower rates, and the consistent runs measured
-// close to 1e-4 to 1e-6 of the scale (docs/theory.md, "Momentum", "Its scale"). A model whose
-// stiff modes the step does not resolve (a vehicle 1e4 times as stiff as the normal one) or that
-// misses a torque term leaves 1e-1 and more. 1e-2 lies between, as kEnergyBalanceWarning does
-// for the energy.
+// drive's torques vary at the motion's own, far lower rates: a free box truss in orbit under a
+// frame vehicle that travels and stops closes to 1.8e-5 of the scale at dt = 0.01 s, and to
+// 2.1e-4 with the chassis 1e4 times as stiff (tests/report/momentum_warning_test.cpp). 1e-2, as
+// kEnergyBalanceWarning for the energy, lies well above a consistent run and below the 3.3e-2 a
+// torque at an unresolved mode leaves.
 std::vector<std::string> momentumBalanceNotes(const RunResult& r) {
   if (!(r.momentum_scale > 0) || !(r.momentum_residual_max > kMomentumBalanceWarning * r.momentum_scale) ||
       !(r.momentum_residual_max > r.momentum_roundoff))
