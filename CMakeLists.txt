@@ -96,7 +96,8 @@ set(FLEXTRACK_SOURCES_io
 set(FLEXTRACK_SOURCES_reduction
   modal.cpp
   mode_check.cpp
-  mode_kinds.cpp)
+  mode_kinds.cpp
+  section_rotation.cpp)
 set(FLEXTRACK_SOURCES_track
   contact.cpp
   contact_offset.cpp
@@ -157,6 +158,7 @@ set(FLEXTRACK_SOURCES_scene
   scene_notes.cpp
   scene_rail_beams.cpp
   scene_rail_offset.cpp
+  scene_track_normal.cpp
   scene_readers.cpp
   scene_wheel_constraints.cpp
   structure_cache.cpp)
@@ -167,6 +169,7 @@ set(FLEXTRACK_SOURCES_report
   plausibility_step.cpp
   plausibility_units.cpp
   rail_vehicle_checks.cpp
+  momentum_notes.cpp
   railway_dynamic_factor.cpp
   run_report.cpp
   section_report.cpp
