@@ -77,7 +77,9 @@ set(FLEXTRACK_SOURCES_fe
   rigid_body.cpp)
 set(FLEXTRACK_SOURCES_railway
   coach.cpp
+  coach_3d.cpp
   en1991_damping.cpp
+  hertz_contact.cpp
   hslm.cpp
   suspension.cpp
   train_file.cpp)

@@ -55,7 +55,7 @@ FeModel assembleSuspension(const SuspensionLayout& layout, const std::string& na
   int n = 0;
   for (int k = 0; k < nb; ++k) {
     const SuspensionBody& b = layout.bodies[k];
-    require(finiteNonNegative(b.mass) && finiteNonNegative(b.rotary_inertia), name,
+    require(finiteNonNegative(b.mass) && b.rotary_inertia.allFinite() && b.rotary_inertia.minCoeff() >= 0, name,
             "body " + std::to_string(k) + ": mass and rotary inertia must be >= 0 and finite");
     m.nodes.row(k) = b.position.transpose();
     for (int c = 0; c < 6; ++c) {
@@ -69,7 +69,7 @@ FeModel assembleSuspension(const SuspensionLayout& layout, const std::string& na
   for (int k = 0; k < nb; ++k)
     for (int c = 0; c < 6; ++c)
       if (m.dof(k, c) >= 0) {
-        const double v = c < 3 ? layout.bodies[k].mass : layout.bodies[k].rotary_inertia;
+        const double v = c < 3 ? layout.bodies[k].mass : layout.bodies[k].rotary_inertia(c - 3);
         if (v != 0) mt.emplace_back(m.dof(k, c), m.dof(k, c), v);
       }
   m.M.resize(n, n);

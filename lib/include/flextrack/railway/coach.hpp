@@ -29,6 +29,12 @@ struct CoachSpec {
   double bogie_distance = 0;          ///< 2a, between the bogie centres [m]
   double axle_distance = 0;           ///< 2b, between the axles of a bogie [m]
   double length = 0;                  ///< car-body length over its ends (couplings of a conventional train) [m]
+  // Spatial coaches only (makeRailVehicle3d): the rolls and the lateral spring positions.
+  double car_body_roll_inertia = 0;   ///< about the travel direction through its centre [kg m^2]
+  double bogie_roll_inertia = 0;      ///< [kg m^2]
+  /// Lateral half-distance of the two secondary springs of a bogie from the centre line [m];
+  /// 0: the half gauge (above the rails).
+  double secondary_half_spacing = 0;
 };
 
 /// A train of coaches, front to rear.
@@ -43,6 +49,9 @@ struct TrainSpec {
   /// Per wheel, a linearised Hertz spring between the wheelset mass and its contact point
   /// [N/m]; 0 (the default) makes the wheelset the contact point (rigid contact).
   double contact_stiffness = 0;
+  /// Per wheel (in RailVehicle::contact_nodes order), contact stiffnesses that replace
+  /// contact_stiffness (withHertzContact fills them from the static loads); empty: none.
+  std::vector<double> wheel_contact_stiffness;
   double offset = 0;  ///< rail coordinate of the first car body's centre at s = 0 [m]
 };
 
@@ -61,6 +70,8 @@ struct RailVehicle {
   std::vector<CarBody> car_bodies;  ///< front to rear
   std::vector<int> contact_nodes;   ///< one per wheelset, front to rear (the wheels)
   std::vector<double> contact_offsets;  ///< their rail coordinates at s = 0 [m]
+  /// Per contact node: 0 on the left rail (planar: the one rail), 1 on the right (spatial).
+  std::vector<int> contact_sides;
 };
 
 /// Build a train (or one coach) on a straight rail through `origin` (the running line at rail
@@ -78,6 +89,22 @@ struct RailVehicle {
 ///   needs it, n and e not perpendicular unit vectors along coordinate axes, or dim != 2.
 RailVehicle makeRailVehicle(const TrainSpec& train, int dim, const Eigen::Vector3d& origin,
                             const Eigen::Vector3d& direction, const Eigen::Vector3d& up);
+
+/// The spatial train (dim 3) on two parallel straight rails: `left` and `right` are the points
+/// of their running lines at rail coordinate 0 (facing the travel e with the vertical n up, the
+/// right rail lies at +h l, l = e x n, the left one at -h l from the centre line; h the half
+/// gauge). Car bodies and bogies are nodes on the centre line with bounce, pitch and roll (about
+/// e); each suspension element of the planar coach is two springs of half its stiffness and
+/// damping, one per side: the secondary at -+ secondary_half_spacing (0: h), the primary above
+/// the wheels (-+ h). With rigid contact a wheelset is two wheel nodes (left, right) with every
+/// translation and m_w / 2 each (its roll inertia m_w h^2 / 2); with contact springs it is a node
+/// with bounce and roll (m_w, m_w h^2 / 2) on two massless contact nodes. Wheels are numbered
+/// front to rear, left before right (RailVehicle::contact_sides).
+/// @throws std::invalid_argument as makeRailVehicle, and on a non-positive roll inertia, rails
+///   not side by side across the travel (their points at rail coordinate 0 differ along e or
+///   n), the left rail not on the -l side, or e, n, l not along coordinate axes.
+RailVehicle makeRailVehicle3d(const TrainSpec& train, const Eigen::Vector3d& left, const Eigen::Vector3d& right,
+                              const Eigen::Vector3d& direction, const Eigen::Vector3d& up);
 
 /// The static load Q0 of each wheel [N], along gravity (> 0 in compression): the vehicle's
 /// weight (g on every translation, M g) carried to its contact points held fixed, F_c - K_cn

@@ -2,8 +2,8 @@
 /// @file
 /// Rigid bodies joined by spring-dampers between points of them, as an FE vehicle: the
 /// assembly behind the rail-vehicle models (coach.hpp; docs/theory.md, "Rail vehicles").
-/// A body is one node carrying its mass on its translations and its rotary inertia on the
-/// rotation it has; a spring-damper acts along one direction between a point of one body and
+/// A body is one node carrying its mass on its translations and its rotary inertia about each
+/// axis on the rotation about it; a spring-damper acts along one direction between a point of one body and
 /// a point of another. For small rotations the displacement of the point at r from the body's
 /// node is u + theta x r, so the spring's extension is the linear form
 ///   delta = d^T q,  d = n . (u_b + theta_b x r_b) - n . (u_a + theta_a x r_a),
@@ -23,7 +23,8 @@ struct SuspensionBody {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< node position at s = 0 [m]
   std::array<bool, 6> dofs{};  ///< the components (Component) the body has
   double mass = 0;             ///< on each translation it has [kg]
-  double rotary_inertia = 0;   ///< on each rotation it has [kg m^2]
+  /// On the rotations it has, about the global x, y, z axes [kg m^2].
+  Eigen::Vector3d rotary_inertia = Eigen::Vector3d::Zero();
 };
 
 /// A spring-damper along `direction` between the point a + ra of body a and b + rb of body b.
