@@ -1,8 +1,12 @@
 // vehicle.type "rail_vehicle" (docs/scene-format.md): a coach or a train of coaches of rigid
 // bodies on their suspension (makeRailVehicle, flextrack/railway/coach.hpp), its wheelsets on
-// one rail.
+// one rail; on a spatial structure (makeRailVehicle3d) with rolling bodies and a wheel on each
+// of two rails; the contact rigid, a spring, or a linearised Hertz spring (hertz_contact.hpp).
+
+#include <tuple>
 
 #include "flextrack/railway/coach.hpp"
+#include "flextrack/railway/hertz_contact.hpp"
 #include "scene/scene_context.hpp"
 
 namespace flextrack::detail {
@@ -29,10 +33,15 @@ void readField(const JsonValue& v, const char* key, const char* field, bool inhe
 /// One coach from `v`; `inherit`: the fields `v` leaves out are those of `c` as given.
 void readCoach(const JsonValue& v, bool inherit, CoachSpec& c) {
   for (const char* k : {"car_body", "bogie"})
-    if (v.has(k)) v.at(k).requireKeys({"mass", "pitch_inertia"});
+    if (v.has(k)) v.at(k).requireKeys({"mass", "pitch_inertia", "roll_inertia"});
   if (v.has("wheelset")) v.at("wheelset").requireKeys({"mass"});
-  for (const char* k : {"primary", "secondary"})
-    if (v.has(k)) v.at(k).requireKeys({"stiffness", "damping"});
+  if (v.has("primary")) v.at("primary").requireKeys({"stiffness", "damping"});
+  if (v.has("secondary")) v.at("secondary").requireKeys({"stiffness", "damping", "half_spacing"});
+  // The spatial coach's keys (checked against the structure's dim by readRailVehicleSection).
+  for (const auto& [k, out] : {std::pair{"car_body", &c.car_body_roll_inertia}, std::pair{"bogie", &c.bogie_roll_inertia}})
+    if (v.has(k) && v.at(k).has("roll_inertia")) *out = v.at(k).at("roll_inertia").positive();
+  if (v.has("secondary") && v.at("secondary").has("half_spacing"))
+    c.secondary_half_spacing = v.at("secondary").at("half_spacing").positive();
   readField(v, "car_body", "mass", inherit, false, c.car_body_mass);
   readField(v, "car_body", "pitch_inertia", inherit, false, c.car_body_pitch_inertia);
   readField(v, "bogie", "mass", inherit, false, c.bogie_mass);
@@ -94,9 +103,46 @@ TrainSpec readTrain(const JsonValue& ve) {
       where.failMessage("the coupling sits at the car-body ends: the length must be at least bogie_distance + "
                         "axle_distance = " + fmt(c.bogie_distance + c.axle_distance) + " m, found " + fmt(c.length));
     }
+  ve.atMostOne({"contact_stiffness", "contact"});
   if (auto k = ve.find("contact_stiffness")) t.contact_stiffness = k->positive();
   t.offset = ve.number("offset", 0.0);
   return t;
+}
+
+/// A spatial coach's rails: vehicle.rails [left, right] (default [0, 1]), two different ones.
+std::pair<int, int> readSideRails(const SceneContext& cx, const JsonValue& ve) {
+  if (auto rv = ve.find("rails")) {
+    const std::vector<JsonValue> items = rv->array();
+    if (items.size() != 2) rv->fail("[left rail, right rail]");
+    const int rl = cx.railIndex(items[0]), rr = cx.railIndex(items[1]);
+    if (rl == rr) rv->fail("two different rails");
+    return {rl, rr};
+  }
+  if (cx.geo.size() < 2) ve.at("rails", "[left rail, right rail] (the scene has fewer than 2 rails)");
+  return {0, 1};
+}
+
+/// The spatial keys on a planar structure, or missing roll inertias on a spatial one.
+void checkDimKeys(const SceneContext& cx, const JsonValue& ve, const TrainSpec& train) {
+  const auto refuse = [&](const JsonValue& v) {
+    for (const char* k : {"car_body", "bogie"})
+      if (v.has(k) && v.at(k).has("roll_inertia"))
+        v.at(k).at("roll_inertia").failMessage("a planar coach does not roll (structure dim 2)");
+    if (v.has("secondary") && v.at("secondary").has("half_spacing"))
+      v.at("secondary").at("half_spacing").failMessage("a planar coach has no lateral spring positions");
+  };
+  if (cx.dim == 2) {
+    refuse(ve);
+    if (ve.has("coaches"))
+      for (const JsonValue& c : ve.at("coaches").array()) refuse(c);
+    if (ve.has("rails")) ve.at("rails").failMessage("a planar coach runs on one rail: give \"rail\"");
+    return;
+  }
+  if (ve.has("rail")) ve.at("rail").failMessage("a spatial coach runs on two rails: give \"rails\": [left, right]");
+  for (const CoachSpec& c : train.coaches)
+    for (const char* k : {"car_body", "bogie"})
+      if ((k[0] == 'c' ? c.car_body_roll_inertia : c.bogie_roll_inertia) <= 0)
+        ve.at(k).at("roll_inertia", "the roll inertia [kg m^2] > 0 of a spatial coach (structure dim 3)");
 }
 
 }  // namespace
@@ -104,27 +150,40 @@ TrainSpec readTrain(const JsonValue& ve) {
 void readRailVehicleSection(SceneContext& cx, const JsonValue& ve) {
   ModelSpec& spec = cx.scene.model;
   std::vector<std::string> keys = kCoachKeys;
-  for (const char* k : {"type", "rail", "offset", "coaches", "count", "coach_length", "articulated", "coupling",
-                        "contact_stiffness", "modes"})
+  for (const char* k : {"type", "rail", "rails", "offset", "coaches", "count", "coach_length", "articulated",
+                        "coupling", "contact_stiffness", "contact", "modes"})
     keys.push_back(k);
   ve.requireKeys(keys);
-  if (cx.dim != 2) ve.at("type").failMessage("the rail vehicle is planar (bounce and pitch): structure dim must be 2");
+  if (cx.dim != 2 && cx.dim != 3) ve.at("type").failMessage("a rail vehicle needs a structure of dim 2 or 3");
   if (cx.nd.mu || cx.nd.gamma) cx.nd.v->failMessage("mu and gamma are not used with a rail vehicle (give its masses)");
   if (spec.gravity.norm() == 0)
     ve.at("type").failMessage("a rail vehicle stands on its wheels under its weight: give loads.gravity");
-  const TrainSpec train = readTrain(ve);
-  const int rail = ve.has("rail") ? cx.railIndex(ve.at("rail")) : 0;
+  TrainSpec train = readTrain(ve);
+  checkDimKeys(cx, ve, train);
+  int rail = 0, right = 0;
+  if (cx.dim == 2) rail = ve.has("rail") ? cx.railIndex(ve.at("rail")) : 0;
+  else std::tie(rail, right) = readSideRails(cx, ve);
   // The vertical: -gravity made perpendicular to the rail (the track normal).
   const Eigen::Vector3d e = cx.geo[rail].direction;
   Eigen::Vector3d up = -spec.gravity + spec.gravity.dot(e) * e;
   if (!(up.norm() > 0)) ve.at("type").failMessage("gravity is along the rail: a rail vehicle needs a vertical");
   up.normalize();
-  RailVehicle rv = wrap(ve, [&] { return makeRailVehicle(train, cx.dim, cx.onRail(rail, 0.0), e, up); });
+  const auto build = [&](const TrainSpec& t) {
+    return cx.dim == 2 ? makeRailVehicle(t, cx.dim, cx.onRail(rail, 0.0), e, up)
+                       : makeRailVehicle3d(t, cx.onRail(rail, 0.0), cx.onRail(right, 0.0), e, up);
+  };
+  if (auto c = ve.find("contact")) {  // a linearised Hertz spring at every wheel
+    c->requireKeys({"hertz_coefficient"});
+    const double G = c->at("hertz_coefficient", "the Hertz coefficient G [m/N^(2/3)] > 0").positive();
+    train = wrap(*c, [&] { return withHertzContact(train, G, spec.gravity, build); });
+  }
+  RailVehicle rv = wrap(ve, [&] { return build(train); });
   const std::vector<double> q0 = wrap(ve, [&] { return staticWheelLoads(rv, spec.gravity); });
   spec.vehicle = std::move(rv.model);
   spec.vehicle_damping.kind = DampingSpec::Kind::Matrix;  // the suspension's dampers
   for (const auto& [name, node] : rv.parts) cx.vehicle_node_names[name] = node;
-  for (int w : rv.contact_nodes) spec.wheels.push_back({w, rail});
+  for (std::size_t k = 0; k < rv.contact_nodes.size(); ++k)
+    spec.wheels.push_back({rv.contact_nodes[k], rv.contact_sides[k] == 0 ? rail : right});
   for (double q : q0) cx.weight_mass.push_back(q / spec.gravity.norm());
   cx.car_bodies = rv.car_bodies;
   cx.scene.scales.vehicle_mass = totalMass(spec.vehicle, nullptr);
