@@ -1,0 +1,8 @@
+set terminal pngcairo noenhanced size 1000,650
+set output "reaction_left_DAF_max_Q_Q_self_max_s_Q_vehicle_static_s.png"
+set grid
+set key top left box opaque
+set xlabel "motion.speed [km/h]"
+set ylabel "reaction left: DAF max|Q - Q_self| / max_s|Q_vehicle,static(s)|"
+set title "hslm_bridge_15m_coaches_study.json: reaction left: DAF max|Q - Q_self| / max_s|Q_vehicle,static(s)|"
+plot "reaction_left_DAF_max_Q_Q_self_max_s_Q_vehicle_static_s.dat" index 0 using 1:2 with linespoints pt 7 ps 0.6 title "reaction left: DAF max|Q - Q_self| / max_s|Q_vehicle,static(s)|"
