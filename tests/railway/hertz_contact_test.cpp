@@ -94,6 +94,10 @@ BOOST_AUTO_TEST_CASE(every_wheel_gets_the_stiffness_of_its_static_load) {
   // The springs in series with the primary suspension leave the static loads of the coach as
   // they were (statically determinate).
   for (double q : staticWheelLoads(v, kGravity)) BOOST_TEST(std::abs(q - q0) <= 1e-10 * q0);
+  // One stiffness per wheel, or none.
+  TrainSpec short_list = t;
+  short_list.wheel_contact_stiffness.pop_back();
+  BOOST_CHECK_THROW(planar(short_list), std::invalid_argument);
   // A wheel with no static load has no tangent stiffness.
   BOOST_CHECK_THROW(withHertzContact(oneCoach(), kHertz, Eigen::Vector3d(0, 0, -kG), planar), std::invalid_argument);
 }

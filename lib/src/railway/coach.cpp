@@ -184,6 +184,9 @@ void buildTrain(TrainBuilder& t, const TrainSpec& train) {
     }
     shared_bogie = rear;
   }
+  require(train.wheel_contact_stiffness.empty() || train.wheel_contact_stiffness.size() == t.out.contact_nodes.size(),
+          "wheel_contact_stiffness has " + std::to_string(train.wheel_contact_stiffness.size()) +
+              " entries for " + std::to_string(t.out.contact_nodes.size()) + " wheels");
 }
 
 }  // namespace detail

@@ -50,7 +50,8 @@ struct TrainSpec {
   /// [N/m]; 0 (the default) makes the wheelset the contact point (rigid contact).
   double contact_stiffness = 0;
   /// Per wheel (in RailVehicle::contact_nodes order), contact stiffnesses that replace
-  /// contact_stiffness (withHertzContact fills them from the static loads); empty: none.
+  /// contact_stiffness (withHertzContact fills them from the static loads), one per wheel;
+  /// empty: none.
   std::vector<double> wheel_contact_stiffness;
   double offset = 0;  ///< rail coordinate of the first car body's centre at s = 0 [m]
 };
@@ -86,7 +87,8 @@ struct RailVehicle {
 /// @throws std::invalid_argument naming the coach and the field on a non-positive mass,
 ///   inertia, stiffness or distance, a negative damping, axle_distance >= bogie_distance
 ///   (conventional), a length shorter than bogie_distance + axle_distance where a coupling
-///   needs it, n and e not perpendicular unit vectors along coordinate axes, or dim != 2.
+///   needs it, a wheel_contact_stiffness list that is not one entry per wheel, n and e not
+///   perpendicular unit vectors along coordinate axes, or dim != 2.
 RailVehicle makeRailVehicle(const TrainSpec& train, int dim, const Eigen::Vector3d& origin,
                             const Eigen::Vector3d& direction, const Eigen::Vector3d& up);
 
