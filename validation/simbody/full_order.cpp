@@ -603,7 +603,7 @@ struct Recorder {
   const Model& model;
   const FullOrderOptions& options;
   Eigen::VectorXd times, cerr;
-  Eigen::MatrixXd probes, probe_v, vprobes;
+  Eigen::MatrixXd probes, probe_v, vprobes, vprobes_a;
   std::vector<Eigen::MatrixXd> fc;
   int recorded = 0;
 
@@ -611,6 +611,7 @@ struct Recorder {
       : model(m), options(o), times(o.output_times.size()), cerr(o.output_times.size()),
         probes(o.output_times.size(), o.probes.size()), probe_v(o.output_times.size(), o.probes.size()),
         vprobes(o.output_times.size(), o.vehicle_probes.size()),
+        vprobes_a(o.output_times.size(), o.vehicle_probes.size()),
         fc(m.sh.n_wheels, Eigen::MatrixXd(o.output_times.size(), m.sh.dim)) {}
 
   void record(const SimTK::State& st) {
@@ -625,7 +626,13 @@ struct Recorder {
       probes(recorded, p) = sh.b1.phys(options.probes[p], z1);
       probe_v(recorded, p) = sh.b1.phys(options.probes[p], zd1);
     }
-    for (int p = 0; p < vprobes.cols(); ++p) vprobes(recorded, p) = sh.b2.phys(options.vehicle_probes[p], z2);
+    // The vehicle's accelerations: u-dot of its coordinates (realized above), mapped like z.
+    Eigen::VectorXd zdd2(sh.b2.n);
+    for (int i = 0; i < sh.b2.n; ++i) zdd2[i] = copy.getUDot()[sh.b2.u_index[i]];
+    for (int p = 0; p < vprobes.cols(); ++p) {
+      vprobes(recorded, p) = sh.b2.phys(options.vehicle_probes[p], z2);
+      vprobes_a(recorded, p) = sh.b2.phys(options.vehicle_probes[p], zdd2);
+    }
     // lambda = force on the structure (Simbody applies -A^T lambda: on the wheel -lambda).
     const SimTK::Vector lam = model.contact.getMultipliersAsVector(copy);
     // Off the rails the multiplier is the force on the rigid track: the structure gets 0.
@@ -645,6 +652,7 @@ struct Recorder {
     res.probes = probes.topRows(recorded);
     res.probe_velocities = probe_v.topRows(recorded);
     res.vehicle_probes = vprobes.topRows(recorded);
+    res.vehicle_probe_accelerations = vprobes_a.topRows(recorded);
     res.constraint_error = cerr.head(recorded);
     for (const auto& f : fc) res.contact_forces.push_back(f.topRows(recorded));
   }

@@ -148,6 +148,9 @@ struct FullOrderResult {
   Eigen::MatrixXd probes;                       ///< times x probes, structure displacement
   Eigen::MatrixXd probe_velocities;             ///< times x probes
   Eigen::MatrixXd vehicle_probes;               ///< times x vehicle probes
+  /// times x vehicle probes, the second time derivative of the same DOFs (absolute, Simbody's
+  /// constrained u-dot at the output time: e.g. a car body's vertical acceleration)
+  Eigen::MatrixXd vehicle_probe_accelerations;
   /// contact_forces[k]: times x dim, force of wheel k ON the structure, global components,
   /// positive along +axis (the paper's F_c; a parked mass m under gravity g gives m g);
   /// 0 while the wheel is on the rigid approach/exit track.
