@@ -196,6 +196,15 @@ std::vector<Quantity> quantities(const FullOrderResult& s) {
   return qs;
 }
 
+/// The Simbody crossing at accuracy 1e-9, run once for the test cases (16 s of CPU).
+const FullOrderResult& simbodyReference() {
+  static const FullOrderResult r = [] {
+    const CoachSpec c = testing::exampleCoach();
+    return runSimbody(parseScene(coachScene(c).dump(), "coach_simbody.json"), c, 1e-9);
+  }();
+  return r;
+}
+
 }  // namespace
 
 // Every mode of both bodies: the reduced model is the full-order one (Eqs. (12)-(15) with the
@@ -205,9 +214,8 @@ std::vector<Quantity> quantities(const FullOrderResult& s) {
 // two steps) plus 1e-6 of the peak for Simbody (rkm at accuracy 1e-9 per step, over ~1e4 steps
 // of a lightly damped system: the allowance rolling_simbody_test measures for the same setting).
 BOOST_AUTO_TEST_CASE(all_modes_coach_matches_the_simbody_full_order_model) {
-  const CoachSpec c = testing::exampleCoach();
-  const Scene scene = parseScene(coachScene(c).dump(), "coach_simbody.json");
-  const FullOrderResult s = runSimbody(scene, c, 1e-9);
+  const Scene scene = parseScene(coachScene(testing::exampleCoach()).dump(), "coach_simbody.json");
+  const FullOrderResult& s = simbodyReference();
   BOOST_TEST(s.num_constraints == 8);  // 4 wheels x (Ux, Uy) on the planar rail
   const RunResult a = runFlextrack(scene, -1, 5e-4), b = runFlextrack(scene, -1, 2.5e-4);
   for (const Quantity& q : quantities(s)) {
@@ -217,4 +225,46 @@ BOOST_AUTO_TEST_CASE(all_modes_coach_matches_the_simbody_full_order_model) {
     BOOST_TEST(d.peak > 0);
     BOOST_TEST(d.diff <= 3 * d.estimate + 1e-6 * d.peak, q.column << ": " << d.diff << " > " << 3 * d.estimate + 1e-6 * d.peak);
   }
+}
+
+// A few structure modes (every coach mode): the reduced model's own error, against the same
+// reference. The omitted modes (omega_i beyond the kept ones) respond to the wheel loads nearly
+// quasi-statically, so the midspan deflection misses about their static share: the largest over
+// the load's node j of |(K^-1 - sum_{i <= m1} phi_i phi_i^T / omega_i^2) e_j| at midspan, relative
+// to the midspan deflection under a midspan load. Twice that share of the peak is allowed (the
+// dynamic amplification of the lowest omitted modes: the axles pass at up to 100 rad/s, the
+// third bending mode is at 143 rad/s). The car-body acceleration has no such simple bound: it
+// must converge, 12 modes at least 10 times closer to the full-order model than 1 mode.
+BOOST_AUTO_TEST_CASE(few_modes_coach_against_the_simbody_full_order_model) {
+  const Scene scene = parseScene(coachScene(testing::exampleCoach()).dump(), "coach_simbody.json");
+  const FullOrderResult& s = simbodyReference();
+  const FeModel& beam = scene.model.structure;
+  const Eigen::MatrixXd K(beam.K), M(beam.M);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> modes(K, M);
+  const Eigen::MatrixXd flexibility = K.inverse();
+  const int mid = beam.dof(kMidNode, Uy);
+  auto staticShare = [&](int m1) {
+    Eigen::MatrixXd residual = flexibility;
+    for (int i = 0; i < m1; ++i)
+      residual -= modes.eigenvectors().col(i) * modes.eigenvectors().col(i).transpose() / modes.eigenvalues()(i);
+    double worst = 0;
+    for (int node = 1; node < beam.numNodes() - 1; ++node)
+      worst = std::max(worst, std::abs(residual(mid, beam.dof(node, Uy))));
+    return worst / flexibility(mid, mid);
+  };
+  std::vector<double> cb_error;
+  for (int m1 : {1, 2, 4, 8, 12}) {
+    const RunResult a = runFlextrack(scene, m1, 5e-4), b = runFlextrack(scene, m1, 2.5e-4);
+    for (const Quantity& q : quantities(s)) {
+      const Difference d = compare(a, b, q);
+      BOOST_TEST_MESSAGE("m1 " << m1 << ", " << q.column << ": flextrack - Simbody " << d.diff << " of peak " << d.peak
+                               << " (" << d.diff / d.peak << "), flextrack's error estimate " << d.estimate);
+      if (q.column == "mid [m]") {
+        BOOST_TEST_MESSAGE("m1 " << m1 << ": static share of the omitted modes " << staticShare(m1));
+        BOOST_TEST(d.diff <= 2 * staticShare(m1) * d.peak, "m1 " << m1 << ": " << d.diff / d.peak);
+      }
+      if (q.column == "cb_y [m/s^2]") cb_error.push_back(d.diff);
+    }
+  }
+  BOOST_TEST(cb_error.back() < cb_error.front() / 10);
 }
