@@ -1,10 +1,12 @@
 // The paper's figures reproduced from its parameters (docs/validation/README.md): Fig. 3
 // (example 1, midspan deflection against tau), Fig. 4 (example 2, truss tips), Fig. 5 (truss
 // against the equivalent free-free beam series), and the classical moving-force dynamic
-// amplification beside ours.
+// amplification beside ours; trains of coaches against moving forces and masses
+// (harness/coach_train.hpp).
 // Writes DIR/figures.md and the CSV and PNG files it refers to.
 //
-// Usage: validate_figures [--quick | --full] [--root SOURCE_TREE] [--out DIR]
+// Usage: validate_figures [--quick | --full] [--root SOURCE_TREE] [--out DIR] [--only SECTION]
+//   --only coach_train: that section alone (into DIR/figures.md)
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "harness/cases.hpp"
+#include "harness/coach_train.hpp"
 #include "harness/metrics.hpp"
 #include "harness/report.hpp"
 
@@ -280,6 +283,7 @@ std::string movingForceDaf(const std::string& root, bool quick) {
 struct Arguments {
   bool quick = true;
   std::string root = ".", out;
+  std::string only;  ///< "" = every section; "coach_train": the trains of coaches alone
 };
 
 Arguments parseArguments(int argc, char** argv) {
@@ -290,6 +294,7 @@ Arguments parseArguments(int argc, char** argv) {
     else if (v == "--full") a.quick = false;
     else if (v == "--root" && i + 1 < argc) a.root = argv[++i];
     else if (v == "--out" && i + 1 < argc) a.out = argv[++i];
+    else if (v == "--only" && i + 1 < argc && std::string(argv[i + 1]) == "coach_train") a.only = argv[++i];
     else throw std::invalid_argument("unknown argument '" + v + "'");
   }
   if (a.out.empty()) a.out = a.root + "/docs/validation/" + (a.quick ? "quick" : "full");
@@ -306,14 +311,22 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out);
     const auto t_all = std::chrono::steady_clock::now();
     std::string md = "## The paper's figures from its parameters\n\n";
-    md += fig3(root, out);
-    md += fig4(root, out);
-    md += fig5(root, out);
-    md += movingForceDaf(root, args.quick);
+    if (args.only.empty()) {
+      md += fig3(root, out);
+      md += fig4(root, out);
+      md += fig5(root, out);
+      md += movingForceDaf(root, args.quick);
+    }
+    bool coaches_ok = true;
+    md += h::coachTrainSection(root, out, coaches_ok);
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
     md += "Figures run time: " + num(total, 4) + " s.\n";
     h::writeText(out + "/figures.md", md);
     std::fprintf(stderr, "validate_figures: wrote %s/figures.md in %.1f s\n", out.c_str(), total);
+    if (!coaches_ok) {
+      std::fprintf(stderr, "validate_figures: a coach-train check failed (coach_train.csv)\n");
+      return 1;
+    }
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "validate_figures: %s\n", e.what());
