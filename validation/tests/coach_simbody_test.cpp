@@ -35,11 +35,12 @@ namespace {
 
 // Car-body centre at s = 0: the front wheel 1.13 m before the beam. The wheels enter at
 // t = 0.028, 0.091, 0.466, 0.528 s and leave 0.75 s later, none on an output time (0.005 s).
-constexpr double kOffset = -11.13, kSpeed = 40.0, kEnd = 1.3, kOutputDt = 5e-3;
-constexpr int kSamples = 260;
+constexpr double kOffset = -11.13, kSpeed = 40.0, kOutputDt = 5e-3;
+constexpr int kSamples = 260;  // to 1.3 s: the last wheel leaves at 1.278 s
 constexpr int kMidNode = 5;  // x = 15 m of the 10 elements of 3 m
 
-nlohmann::json coachScene(const CoachSpec& c) {
+/// The scene; contact_stiffness > 0: a linearised Hertz spring under every wheelset.
+nlohmann::json coachScene(const CoachSpec& c, double contact_stiffness = 0) {
   nlohmann::json j = nlohmann::json::parse(R"({
     "structure": {"type": "beam", "length": 30.0, "elements": 10, "E": 2.1e11, "A": 0.1,
                   "I": 0.05, "mass_per_length": 5000.0, "damping": {"modal_ratio": 0.02}},
@@ -62,6 +63,7 @@ nlohmann::json coachScene(const CoachSpec& c) {
                   {"secondary", {{"stiffness", c.secondary_stiffness}, {"damping", c.secondary_damping}}},
                   {"bogie_distance", c.bogie_distance},
                   {"axle_distance", c.axle_distance}};
+  if (contact_stiffness > 0) j["vehicle"]["contact_stiffness"] = contact_stiffness;
   return j;
 }
 
@@ -70,29 +72,49 @@ nlohmann::json coachScene(const CoachSpec& c) {
 /// DOFs 0..9 in the order of coachMatrices (y_c, theta_c, y_b1, theta_b1, y_b2, theta_b2,
 /// w_1..w_4), then the wheelsets' Ux (10..13: their mass m_w, held along the rail as in the
 /// library's coach, whose contact points have every translation).
-FeModel simbodyCoach(const CoachSpec& c) {
+/// With a contact stiffness k_H: nodes 7..10 are the contact points under the wheelsets (Ux
+/// 10..13, Uy 14..17), each joined to its wheelset's w_k by k_H; the wheelsets keep only their
+/// bounce. Simbody's sliders need a mass: the contact points get 1e-8 m_w, whose only effect
+/// (they move with the rail: both components held) is an inertia force ~2e-5 kg x the rail's
+/// acceleration in the wheel force, below 1e-7 of the wheel load.
+FeModel simbodyCoach(const CoachSpec& c, double contact_stiffness = 0) {
   const double a = c.bogie_distance / 2, b = c.axle_distance / 2;
+  const bool spring = contact_stiffness > 0;
   const testing::CoachMatrices m = testing::coachMatrices(c);
   FeModel v;
   v.dim = 2;
   v.name = "10-DOF coach (hand-written)";
   const double x[7] = {kOffset, kOffset + a, kOffset - a, kOffset + a + b, kOffset + a - b, kOffset - a + b, kOffset - a - b};
-  v.nodes = Eigen::MatrixX3d::Zero(7, 3);
-  v.dof = Eigen::Matrix<int, Eigen::Dynamic, 6>::Constant(7, 6, -1);
-  for (int k = 0; k < 7; ++k) v.nodes(k, 0) = x[k];
+  const int nodes = spring ? 11 : 7, n = spring ? 18 : 14;
+  v.nodes = Eigen::MatrixX3d::Zero(nodes, 3);
+  v.dof = Eigen::Matrix<int, Eigen::Dynamic, 6>::Constant(nodes, 6, -1);
+  for (int k = 0; k < nodes; ++k) v.nodes(k, 0) = x[k < 7 ? k : k - 4];
   for (int k = 0; k < 3; ++k) {
     v.dof(k, Uy) = 2 * k;
     v.dof(k, Rz) = 2 * k + 1;
   }
   for (int w = 0; w < 4; ++w) {
     v.dof(3 + w, Uy) = 6 + w;
-    v.dof(3 + w, Ux) = 10 + w;
+    if (spring) {
+      v.dof(7 + w, Ux) = 10 + w;
+      v.dof(7 + w, Uy) = 14 + w;
+    } else {
+      v.dof(3 + w, Ux) = 10 + w;
+    }
   }
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(14, 14), K = M, D = M;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n), K = M, D = M;
   M.topLeftCorner(10, 10) = m.M;
   K.topLeftCorner(10, 10) = m.K;
   D.topLeftCorner(10, 10) = m.C;
-  for (int w = 0; w < 4; ++w) M(10 + w, 10 + w) = c.wheelset_mass;
+  for (int w = 0; w < 4; ++w) {
+    M(10 + w, 10 + w) = spring ? 1e-8 * c.wheelset_mass : c.wheelset_mass;
+    if (!spring) continue;
+    M(14 + w, 14 + w) = 1e-8 * c.wheelset_mass;
+    K(6 + w, 6 + w) += contact_stiffness;
+    K(14 + w, 14 + w) += contact_stiffness;
+    K(6 + w, 14 + w) -= contact_stiffness;
+    K(14 + w, 6 + w) -= contact_stiffness;
+  }
   v.M = M.sparseView();
   v.K = K.sparseView();
   v.D = Eigen::SparseMatrix<double>(D.sparseView());
@@ -101,15 +123,17 @@ FeModel simbodyCoach(const CoachSpec& c) {
 
 /// The Simbody run of the scene's crossing from the static equilibrium at t = 0 (the beam under
 /// its weight, the coach's suspension compressed on the rigid approach track).
-FullOrderResult runSimbody(const Scene& scene, const CoachSpec& c, double accuracy) {
+FullOrderResult runSimbody(const Scene& scene, const CoachSpec& c, double accuracy, double contact_stiffness = 0,
+                           int samples = kSamples) {
   FullOrderScene f;
   f.structure = scene.model.structure;
-  f.vehicle = simbodyCoach(c);
+  f.vehicle = simbodyCoach(c, contact_stiffness);
+  const int first_wheel = contact_stiffness > 0 ? 7 : 3;
   for (int w = 0; w < 4; ++w) {
-    f.wheel_nodes.push_back(3 + w);
+    f.wheel_nodes.push_back(first_wheel + w);
     FullOrderRail r;
     r.elements = scene.model.rails[0].elements;
-    r.offset = f.vehicle.nodes(3 + w, 0);
+    r.offset = f.vehicle.nodes(first_wheel + w, 0);
     f.rails.push_back(r);
   }
   f.s = [](double t) { return kSpeed * t; };
@@ -126,12 +150,12 @@ FullOrderResult runSimbody(const Scene& scene, const CoachSpec& c, double accura
   FullOrderOptions o;
   o.integrator = "rkm";
   o.accuracy = accuracy;
-  for (int i = 0; i <= kSamples; ++i) o.output_times.push_back(i * kOutputDt);
+  for (int i = 0; i <= samples; ++i) o.output_times.push_back(i * kOutputDt);
   o.probes = {f.structure.dof(kMidNode, Uy)};
   o.vehicle_probes = {0, 1};
   const FullOrderResult r = runFullOrder(f, o);
   BOOST_REQUIRE_MESSAGE(r.ok, r.message);
-  BOOST_REQUIRE(r.times.size() == kSamples + 1);
+  BOOST_REQUIRE(r.times.size() == samples + 1);
   BOOST_TEST_MESSAGE("Simbody (rkm " << accuracy << "): " << r.num_coordinates << " coordinates, "
                                      << r.num_constraints << " multipliers, " << r.steps << " steps, "
                                      << r.events.size() << " velocity jumps, " << r.cpu_seconds << " s CPU");
@@ -139,7 +163,7 @@ FullOrderResult runSimbody(const Scene& scene, const CoachSpec& c, double accura
 }
 
 /// flextrack's crossing with m1 structure modes (-1: all) and every coach mode.
-RunResult runFlextrack(const Scene& scene, int m1, double dt) {
+RunResult runFlextrack(const Scene& scene, int m1, double dt, int samples = kSamples) {
   ModelSpec spec = scene.model;
   spec.structure_modes = m1 < 0 ? spec.structure.numDofs() : m1;
   spec.vehicle_modes = spec.vehicle.numDofs() - 2 * static_cast<int>(spec.wheels.size());
@@ -148,11 +172,11 @@ RunResult runFlextrack(const Scene& scene, int m1, double dt) {
   run.integrator.kind = IntegratorKind::GeneralizedAlpha;
   run.integrator.rho_inf = 0.9;
   run.integrator.dt = dt;
-  run.t_end = kEnd;
+  run.t_end = samples * kOutputDt;
   run.output_dt = kOutputDt;
   RunResult r = simulate(model, run);
   BOOST_REQUIRE_MESSAGE(r.ok, r.message);
-  BOOST_REQUIRE(r.rows.size() == static_cast<size_t>(kSamples + 1));
+  BOOST_REQUIRE(r.rows.size() == static_cast<size_t>(samples + 1));
   return r;
 }
 
@@ -174,7 +198,7 @@ struct Difference {
 Difference compare(const RunResult& a, const RunResult& b, const Quantity& q) {
   const int c = column(b, q.column), on = q.on_column.empty() ? -1 : column(b, q.on_column);
   Difference d;
-  for (int i = 0; i <= kSamples; ++i) {
+  for (std::size_t i = 0; i < b.rows.size(); ++i) {
     if (on >= 0 && b.rows[i](on) != 1.0) continue;
     d.peak = std::max(d.peak, std::abs(b.rows[i](c)));
     d.diff = std::max(d.diff, std::abs(b.rows[i](c) - q.reference(i)));
@@ -267,4 +291,28 @@ BOOST_AUTO_TEST_CASE(few_modes_coach_against_the_simbody_full_order_model) {
     }
   }
   BOOST_TEST(cb_error.back() < cb_error.front() / 10);
+}
+
+// Contact springs (a linearised Hertz spring of 1.5e9 N/m under every wheelset, the wheelset
+// bouncing on it at 920 rad/s): every mode, to 0.65 s (every wheel on the beam from 0.528 s),
+// the tolerance of the rigid-contact case above (the contact points' slider mass adds < 1e-7
+// of the wheel load). The wheel forces peak at 2.7-3.5 times the static load: the plastic
+// impact of the contact point at the entry kink now loads the contact spring, which rings.
+BOOST_AUTO_TEST_CASE(coach_on_contact_springs_matches_the_simbody_full_order_model) {
+  const CoachSpec c = testing::exampleCoach();
+  const double k_H = 1.5e9;
+  const int samples = 130;
+  const Scene scene = parseScene(coachScene(c, k_H).dump(), "coach_simbody.json");
+  const FullOrderResult s = runSimbody(scene, c, 1e-9, k_H, samples);
+  BOOST_TEST(s.num_constraints == 8);
+  // Steps of 0.1 and 0.05 ms: the wheelset on its spring (920 rad/s) at omega dt <= 0.09 (at
+  // 0.5 ms the entry impacts' ringing leaves 5-14 % of the peak wheel force to the integrator).
+  const RunResult a = runFlextrack(scene, -1, 1e-4, samples), b = runFlextrack(scene, -1, 5e-5, samples);
+  for (const Quantity& q : quantities(s)) {
+    const Difference d = compare(a, b, q);
+    BOOST_TEST_MESSAGE("contact springs, " << q.column << ": flextrack - Simbody " << d.diff << " of peak " << d.peak
+                                           << " (" << d.diff / d.peak << "), flextrack's error estimate " << d.estimate);
+    BOOST_TEST(d.peak > 0);
+    BOOST_TEST(d.diff <= 3 * d.estimate + 1e-6 * d.peak, q.column << ": " << d.diff << " > " << 3 * d.estimate + 1e-6 * d.peak);
+  }
 }
