@@ -153,87 +153,56 @@ inline json axleVehicle(const Scene& coach, bool inertia) {
   return {{"type", "wheels"}, {"axle_loads", {{"N", loads}}}, {"offsets", offsets}, {"inertia", inertia}};
 }
 
-}  // namespace coach_train
+/// The table's cells of a run: the peaks with their error estimates, the ratio to `forces`.
+inline std::vector<std::string> peakCells(const Run& r, const Run& forces) {
+  return {num(r.peak, 4) + " (" + num(r.estimate, 2) + ")", num(r.peak / forces.peak, 4),
+          num(1e3 * r.w_peak, 5) + " (" + num(1e3 * r.w_estimate, 2) + ")"};
+}
 
-/// The section of the report; writes DIR/coach_train.csv, coach_train_history.csv and its plot.
-/// `ok` is set false when the sprung train's peak deck acceleration is not below the moving
-/// forces', or a stiffened coach train is outside its moving-mass-limit allowance.
-inline std::string coachTrainSection(const std::string& root, const std::string& out, bool& ok) {
-  using namespace coach_train;
-  const double g = 9.81, pi = std::numbers::pi;
-  const int count = 10;
-  const std::string path = root + "/reference_models/studies/hslm_bridge_15m.json";
-  // The bridge's f1 and the resonance speed v = f1 D (the car bodies pass once per period).
-  const Scene coach = parseScene(bridgeScene(root, trainVehicle(count, 1, -1, g), 1.0).dump(), path);
-  const double omega1 = frequencyRange(coach.model.structure, std::vector<bool>(coach.model.structure.numDofs(), false)).first;
-  const double v = omega1 / (2 * pi) * kD;
-  std::vector<bool> wheel(coach.model.vehicle.numDofs(), false);
-  for (const Wheel& w : coach.model.wheels)
-    for (int c = 0; c < 6; ++c)
-      if (coach.model.vehicle.dof(w.node, c) >= 0) wheel[coach.model.vehicle.dof(w.node, c)] = true;
+/// What the stiffened rows are compared with.
+struct Limit {
+  std::string root, path;
+  int count = 0;
+  double omega1 = 0, v = 0;
+  std::vector<bool> wheel;  ///< the coach's DOFs at its wheels (fixed for f_s)
+  Run forces, rigid;
+};
 
-  const Run forces = run(root, bridgeScene(root, axleVehicle(coach, false), v));
-  const Run masses = run(root, bridgeScene(root, axleVehicle(coach, true), v));
-  const Run rigid = run(root, bridgeScene(root, trainVehicle(count, 1, 0, g), v));
-  const Run sprung = run(root, bridgeScene(root, trainVehicle(count, 1, -1, g), v));
-  Table t{{"vehicle model", "peak deck acceleration [m/s^2] (error estimate)", "/ moving forces",
-           "peak midspan deflection [mm] (error estimate)", "lowest suspension frequency f_s [Hz]", "f1 / f_s",
-           "deflection: abs(w - w_rigid) [mm]", "allowance [mm]", "within"}};
-  auto peaks = [&](const Run& r) {
-    return std::vector<std::string>{num(r.peak, 4) + " (" + num(r.estimate, 2) + ")", num(r.peak / forces.peak, 4),
-                                    num(1e3 * r.w_peak, 5) + " (" + num(1e3 * r.w_estimate, 2) + ")"};
-  };
-  auto row = [&](const std::string& name, const Run& r) {
-    std::vector<std::string> cells = {name};
-    for (const std::string& c : peaks(r)) cells.push_back(c);
-    for (int k = 0; k < 5; ++k) cells.push_back("");
-    t.add(cells);
-  };
-  row("moving forces (Q0)", forces);
-  row("moving masses (Q0 / g)", masses);
-  row("rigid coaches (suspension condensed, modes 0)", rigid);
-  row("sprung coaches", sprung);
-  // The known reduction: the suspension keeps most of the car bodies' inertia off the deck and
-  // detunes the resonance less than rigid masses do, and its dampers dissipate; the sprung
-  // train's peak deck acceleration is below the moving forces' (checked).
-  ok = ok && sprung.peak < forces.peak;
-  const double inertia = std::abs(rigid.w_peak - forces.w_peak);
-  for (double s : {1e2, 1e4, 1e6}) {
-    const Scene stiff = parseScene(bridgeScene(root, trainVehicle(count, s, -1, g), v).dump(), path);
-    const auto [omega_s, omega_max] = frequencyRange(stiff.model.vehicle, wheel);
-    // The step resolves the stiffest suspension mode, omega_max dt <= 0.3, at most 0.1 ms.
-    const Run r = run(root, bridgeScene(root, trainVehicle(count, s, -1, g), v, std::min(1e-4, 0.3 / omega_max)));
-    const double ratio = omega1 / omega_s;
-    // Allowance for the midspan deflection. Steadily shaken at the bridge's omega_1, a
-    // suspension of frequency omega_s transmits the inertia of what it carries amplified by
-    // 1 / (1 - (omega_1/omega_s)^2): second order. The wheels that enter over the vibrating
-    // deck's support meet a kink (plastic impact, docs/theory.md "Velocity updates"): the rigid
-    // coach takes the impulse J at once, the stiffened one rings at ~omega_s with a force
-    // ~J omega_s, which moves the deck by ~J omega_s / (M omega_s^2) = J / (M omega_s) against
-    // the impulse's own J / (M omega_1): first order, omega_1 / omega_s. So the vehicle's
-    // inertia effect on the deck (rigid coaches against moving forces) may change by that
-    // fraction, plus three times both runs' integrator error estimates. It holds only in the
-    // limit: the rows with omega_s >= 10 omega_1 are checked. (The deck acceleration has no such
-    // limit: a deck mode forced far above its frequency has the acceleration F / M, so the
-    // ringing's ~J omega_s grows with the stiffness.)
-    const double diff = std::abs(r.w_peak - rigid.w_peak), allow = ratio * inertia + 3 * (r.w_estimate + rigid.w_estimate);
-    const bool checked = ratio <= 0.1;
-    if (checked) ok = ok && diff <= allow;
-    std::vector<std::string> cells = {"coaches, suspension x " + num(s, 3)};
-    for (const std::string& c : peaks(r)) cells.push_back(c);
-    for (const std::string& c : {num(omega_s / (2 * pi), 4), num(ratio, 3), num(1e3 * diff, 3), num(1e3 * allow, 3),
-                                 std::string(!checked ? "(f_s < 10 f1: not checked)" : diff <= allow ? "yes" : "**no**")})
-      cells.push_back(c);
-    t.add(cells);
-  }
-  writeText(out + "/coach_train.csv", t.csv());
-  writeColumns(out + "/coach_train_history.csv", {"t [s]", "moving forces", "moving masses", "rigid coaches", "sprung coaches"},
-               {forces.t, forces.a, masses.a, rigid.a, sprung.a});
-  gnuplot(out, "coach_train_history",
-          "set xlabel 't [s]'\nset ylabel 'midspan deck acceleration, modes to 54 Hz [m/s^2]'\nset grid\n"
-          "plot 'coach_train_history.csv' u 1:2 w l t 'moving forces', '' u 1:3 w l t 'moving masses', "
-          "'' u 1:4 w l t 'rigid coaches', '' u 1:5 w l lw 2 t 'sprung coaches'\n");
-  const double f1 = omega1 / (2 * pi);
+/// The row of the coach train with both suspensions multiplied by `stiffening`; `ok` is set
+/// false when a row in the limit (f_s >= 10 f1) is outside its allowance.
+inline std::vector<std::string> stiffenedRow(const Limit& l, double stiffening, bool& ok) {
+  const double g = 9.81;
+  const Scene stiff = parseScene(bridgeScene(l.root, trainVehicle(l.count, stiffening, -1, g), l.v).dump(), l.path);
+  const auto [omega_s, omega_max] = frequencyRange(stiff.model.vehicle, l.wheel);
+  // The step resolves the stiffest suspension mode, omega_max dt <= 0.3, at most 0.1 ms.
+  const Run r = run(l.root, bridgeScene(l.root, trainVehicle(l.count, stiffening, -1, g), l.v, std::min(1e-4, 0.3 / omega_max)));
+  const double ratio = l.omega1 / omega_s;
+  // Allowance for the midspan deflection. Steadily shaken at the bridge's omega_1, a
+  // suspension of frequency omega_s transmits the inertia of what it carries amplified by
+  // 1 / (1 - (omega_1/omega_s)^2): second order. The wheels that enter over the vibrating
+  // deck's support meet a kink (plastic impact, docs/theory.md "Velocity updates"): the rigid
+  // coach takes the impulse J at once, the stiffened one rings at ~omega_s with a force
+  // ~J omega_s, which moves the deck by ~J omega_s / (M omega_s^2) = J / (M omega_s) against
+  // the impulse's own J / (M omega_1): first order, omega_1 / omega_s. So the vehicle's
+  // inertia effect on the deck (rigid coaches against moving forces) may change by that
+  // fraction, plus three times both runs' integrator error estimates. It holds only in the
+  // limit: the rows with omega_s >= 10 omega_1 are checked. (The deck acceleration has no such
+  // limit: a deck mode forced far above its frequency has the acceleration F / M, so the
+  // ringing's ~J omega_s grows with the stiffness.)
+  const double inertia = std::abs(l.rigid.w_peak - l.forces.w_peak);
+  const double diff = std::abs(r.w_peak - l.rigid.w_peak), allow = ratio * inertia + 3 * (r.w_estimate + l.rigid.w_estimate);
+  const bool checked = ratio <= 0.1;
+  if (checked) ok = ok && diff <= allow;
+  std::vector<std::string> cells = {"coaches, suspension x " + num(stiffening, 3)};
+  for (const std::string& c : peakCells(r, l.forces)) cells.push_back(c);
+  for (const std::string& c : {num(omega_s / (2 * std::numbers::pi), 4), num(ratio, 3), num(1e3 * diff, 3), num(1e3 * allow, 3),
+                               std::string(!checked ? "(f_s < 10 f1: not checked)" : diff <= allow ? "yes" : "**no**")})
+    cells.push_back(c);
+  return cells;
+}
+
+/// The section's text above its table.
+inline std::string description(int count, double f1, double v) {
   return "### Trains of coaches on the 15 m bridge at resonance\n\n"
          "An articulated train of " + std::to_string(count) + " car bodies on " + std::to_string(count + 1) +
          " bogies (vehicle type `rail_vehicle`): bogies D = 18 m apart, 2.0 m between the axles of a bogie (the "
@@ -252,7 +221,60 @@ inline std::string coachTrainSection(const std::string& root, const std::string&
          "estimates), f_s the lowest natural frequency of the coach on fixed wheels, for f_s >= 10 f1 (the "
          "derivation, and why the deck acceleration has no such limit, is in validation/harness/coach_train.hpp). "
          "Generalized-alpha at dt = 0.1 ms, for the stiffened coaches 0.3 / omega_max (their stiffest mode); the "
-         "error estimate is |peak(2 dt) - peak(dt)| / 3.\n\n" + t.markdown() +
+         "error estimate is |peak(2 dt) - peak(dt)| / 3.\n\n";
+}
+
+}  // namespace coach_train
+
+/// The section of the report; writes DIR/coach_train.csv, coach_train_history.csv and its plot.
+/// `ok` is set false when the sprung train's peak deck acceleration is not below the moving
+/// forces', or a stiffened coach train is outside its moving-mass-limit allowance.
+inline std::string coachTrainSection(const std::string& root, const std::string& out, bool& ok) {
+  using namespace coach_train;
+  const double g = 9.81, pi = std::numbers::pi;
+  Limit l;
+  l.root = root;
+  l.path = root + "/reference_models/studies/hslm_bridge_15m.json";
+  l.count = 10;
+  // The bridge's f1 and the resonance speed v = f1 D (the car bodies pass once per period).
+  const Scene coach = parseScene(bridgeScene(root, trainVehicle(l.count, 1, -1, g), 1.0).dump(), l.path);
+  l.omega1 = frequencyRange(coach.model.structure, std::vector<bool>(coach.model.structure.numDofs(), false)).first;
+  l.v = l.omega1 / (2 * pi) * kD;
+  l.wheel.assign(coach.model.vehicle.numDofs(), false);
+  for (const Wheel& w : coach.model.wheels)
+    for (int c = 0; c < 6; ++c)
+      if (coach.model.vehicle.dof(w.node, c) >= 0) l.wheel[coach.model.vehicle.dof(w.node, c)] = true;
+
+  l.forces = run(root, bridgeScene(root, axleVehicle(coach, false), l.v));
+  const Run masses = run(root, bridgeScene(root, axleVehicle(coach, true), l.v));
+  l.rigid = run(root, bridgeScene(root, trainVehicle(l.count, 1, 0, g), l.v));
+  const Run sprung = run(root, bridgeScene(root, trainVehicle(l.count, 1, -1, g), l.v));
+  Table t{{"vehicle model", "peak deck acceleration [m/s^2] (error estimate)", "/ moving forces",
+           "peak midspan deflection [mm] (error estimate)", "lowest suspension frequency f_s [Hz]", "f1 / f_s",
+           "deflection: abs(w - w_rigid) [mm]", "allowance [mm]", "within"}};
+  auto row = [&](const std::string& name, const Run& r) {
+    std::vector<std::string> cells = {name};
+    for (const std::string& c : peakCells(r, l.forces)) cells.push_back(c);
+    for (int k = 0; k < 5; ++k) cells.push_back("");
+    t.add(cells);
+  };
+  row("moving forces (Q0)", l.forces);
+  row("moving masses (Q0 / g)", masses);
+  row("rigid coaches (suspension condensed, modes 0)", l.rigid);
+  row("sprung coaches", sprung);
+  // The known reduction: the suspension keeps most of the car bodies' inertia off the deck and
+  // its dampers dissipate; the sprung train's peak deck acceleration is below the moving
+  // forces' (checked).
+  ok = ok && sprung.peak < l.forces.peak;
+  for (double s : {1e2, 1e4, 1e6}) t.add(stiffenedRow(l, s, ok));
+  writeText(out + "/coach_train.csv", t.csv());
+  writeColumns(out + "/coach_train_history.csv", {"t [s]", "moving forces", "moving masses", "rigid coaches", "sprung coaches"},
+               {l.forces.t, l.forces.a, masses.a, l.rigid.a, sprung.a});
+  gnuplot(out, "coach_train_history",
+          "set xlabel 't [s]'\nset ylabel 'midspan deck acceleration, modes to 54 Hz [m/s^2]'\nset grid\n"
+          "plot 'coach_train_history.csv' u 1:2 w l t 'moving forces', '' u 1:3 w l t 'moving masses', "
+          "'' u 1:4 w l t 'rigid coaches', '' u 1:5 w l lw 2 t 'sprung coaches'\n");
+  return description(l.count, l.omega1 / (2 * pi), l.v) + t.markdown() +
          "\n![deck acceleration, coach train](coach_train_history.png)\n\n";
 }
 
