@@ -234,9 +234,9 @@ const FullOrderResult& simbodyReference() {
 // Every mode of both bodies: the reduced model is the full-order one (Eqs. (12)-(15) with the
 // complete bases), so the two differ by their integrators' errors alone. Tolerance per
 // quantity: 3 times flextrack's step-halving error estimate (the pre-asymptotic mix of modes:
-// generalized-alpha damps the beam's top modes, omega dt up to 4 at 2.5e-4 s, differently at the
-// two steps) plus 1e-6 of the peak for Simbody (rkm at accuracy 1e-9 per step, over ~1e4 steps
-// of a lightly damped system: the allowance rolling_simbody_test measures for the same setting).
+// generalized-alpha damps the beam's top modes, which neither step resolves, differently at the
+// two steps) plus 1e-6 of the peak for Simbody (rkm at accuracy 1e-9 per step, over ~1.5e4 steps
+// of a lightly damped system: the allowance rolling_simbody_test uses for the same setting).
 BOOST_AUTO_TEST_CASE(all_modes_coach_matches_the_simbody_full_order_model) {
   const Scene scene = parseScene(coachScene(testing::exampleCoach()).dump(), "coach_simbody.json");
   const FullOrderResult& s = simbodyReference();
