@@ -34,7 +34,7 @@ def bits(a):
     return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
 
 
-@pytest.mark.parametrize("name", ["example1.json", "two_span.json"])
+@pytest.mark.parametrize("name", ["example1.json", "two_span.json", "rail_vehicle_train.json"])
 def test_history_and_summary_equal_the_cli(name, tmp_dir):
     header, table, summary = cli_run(MODELS / name, tmp_dir)
     res = flextrack.run_scene(str(MODELS / name))

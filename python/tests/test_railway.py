@@ -32,3 +32,21 @@ def test_a_train_in_km_per_h_is_the_wheel_set_in_m_per_s():
     # At midspan the envelope's moment is the probe's largest value (the same section, bit for bit).
     k = int(np.argmin(np.abs(env["s [m]"] - 7.5)))
     assert env["bending_moment [N m] max"][k] == a["history"]["midspan moment [N m]"].max()
+
+
+def test_a_rail_vehicle_reports_comfort_and_wheel_unloading_from_its_own_history():
+    # The summary's comfort figure is the largest |car-body vertical acceleration| over the
+    # comfort probes' columns of the same rows (the same doubles: equal, not close), its level
+    # the EN 1990 A2.4.4.3 band it falls in (1.0 / 1.3 / 2.0 m/s^2), and the maximum dQ/Q0 the
+    # largest of the per-wheel ones.
+    res = flextrack.run_scene(str(MODELS / "rail_vehicle_train.json"))
+    h, info = res["history"], res["summary"]["scene_info"]
+    comfort = [c for c in h if c.startswith("comfort_")]
+    assert len(comfort) == 8  # front and rear of each of the 4 car bodies
+    b_v = max(np.abs(h[c]).max() for c in comfort)
+    assert info["comfort: max car-body vertical acceleration [m/s^2]"] == b_v
+    bands = [(1.0, "very good"), (1.3, "good"), (2.0, "acceptable"), (np.inf, "beyond acceptable")]
+    assert info["comfort: EN 1990 A2.4.4.3 level"] == next(name for lim, name in bands if b_v <= lim)
+    per_wheel = [v for k, v in info.items() if k.startswith("wheel unloading: w") and k.endswith(" dQ/Q0")]
+    assert len(per_wheel) == 16
+    assert info["wheel unloading: max dQ/Q0"] == max(per_wheel)
