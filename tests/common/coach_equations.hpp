@@ -10,7 +10,9 @@
 /// K, C written entry by entry from the spring energies below.
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <complex>
+#include <vector>
 
 #include "flextrack/railway/coach.hpp"
 
@@ -87,6 +89,29 @@ inline Eigen::VectorXcd coachResponse(const CoachMatrices& m, double omega, cons
   const Eigen::VectorXcd f =
       -(m.K.topRightCorner(6, 4).cast<cd>() + iw * m.C.topRightCorner(6, 4).cast<cd>()) * W;
   return A.partialPivLu().solve(f);
+}
+
+/// The eigenvalues omega^2 of (K_nn, M_nn), the vehicle with its contact points held (the
+/// fixed-interface problem of the vehicle's reduction, solved densely).
+inline Eigen::VectorXd fixedInterfaceEigenvalues(const RailVehicle& v) {
+  const FeModel& m = v.model;
+  std::vector<bool> held(m.numDofs(), false);
+  for (int w : v.contact_nodes)
+    for (int c = 0; c < 3; ++c)
+      if (m.dof(w, c) >= 0) held[m.dof(w, c)] = true;
+  std::vector<int> in;
+  for (int i = 0; i < m.numDofs(); ++i)
+    if (!held[i]) in.push_back(i);
+  const Eigen::MatrixXd K(m.K), M(m.M);
+  Eigen::MatrixXd Kn(in.size(), in.size()), Mn(in.size(), in.size());
+  for (std::size_t p = 0; p < in.size(); ++p)
+    for (std::size_t q = 0; q < in.size(); ++q) Kn(p, q) = K(in[p], in[q]), Mn(p, q) = M(in[p], in[q]);
+  return Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(Kn, Mn, Eigen::EigenvaluesOnly).eigenvalues();
+}
+
+/// The distance from lambda to the nearest of `values`, relative to lambda.
+inline double nearest(const Eigen::VectorXd& values, double lambda) {
+  return (values.array() - lambda).abs().minCoeff() / lambda;
 }
 
 }  // namespace flextrack::testing

@@ -33,29 +33,11 @@ TrainSpec oneCoach() {
   return t;
 }
 
-/// The eigenvalues omega^2 of (K_nn, M_nn), the vehicle with its contact points held.
-Eigen::VectorXd fixedInterfaceEigenvalues(const RailVehicle& v) {
-  const FeModel& m = v.model;
-  std::vector<bool> held(m.numDofs(), false);
-  for (int w : v.contact_nodes)
-    for (int c = 0; c < 3; ++c)
-      if (m.dof(w, c) >= 0) held[m.dof(w, c)] = true;
-  std::vector<int> in;
-  for (int i = 0; i < m.numDofs(); ++i)
-    if (!held[i]) in.push_back(i);
-  const Eigen::MatrixXd K(m.K), M(m.M);
-  Eigen::MatrixXd Kn(in.size(), in.size()), Mn(in.size(), in.size());
-  for (std::size_t p = 0; p < in.size(); ++p)
-    for (std::size_t q = 0; q < in.size(); ++q) Kn(p, q) = K(in[p], in[q]), Mn(p, q) = M(in[p], in[q]);
-  return Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd>(Kn, Mn, Eigen::EigenvaluesOnly).eigenvalues();
-}
-
-/// The distance from lambda to the nearest of `values`, relative to lambda.
-double nearest(const Eigen::VectorXd& values, double lambda) {
-  return (values.array() - lambda).abs().minCoeff() / lambda;
-}
 
 }  // namespace
+
+using testing::fixedInterfaceEigenvalues;
+using testing::nearest;
 
 BOOST_AUTO_TEST_CASE(linearised_stiffness_is_the_tangent_of_hertz_law) {
   // delta = G P^(2/3), so P(delta) = (delta / G)^(3/2) and dP/d delta = (3 / (2 G)) (delta / G)^(1/2)

@@ -22,6 +22,12 @@ inline std::string upper(std::string s) {
   return s;
 }
 
+/// `s` in ASCII lower case (keywords read case-insensitively: Matrix Market banners, CSV headers).
+inline std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
 /// The comma-separated fields of a line, each trimmed (an empty field stays, as "").
 inline std::vector<std::string> splitCommas(const std::string& l) {
   std::vector<std::string> out;

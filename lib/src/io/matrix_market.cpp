@@ -28,10 +28,7 @@ namespace {
 
 using detail::num;
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
+using detail::lower;
 
 std::vector<std::string> tokens(const std::string& line) {
   std::istringstream is(line);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/text_detail.hpp"
 #include "flextrack/common/errors.hpp"
 
 namespace flextrack {
@@ -22,10 +23,7 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a);
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
+using detail::lower;
 
 /// The comma-separated fields of a line, trimmed.
 std::vector<std::string> fields(const std::string& line) {

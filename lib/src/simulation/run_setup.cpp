@@ -91,7 +91,8 @@ std::vector<ProbeRows> probeRows(const ReducedModel& model, const RunSpec& run, 
   for (size_t j = 0; j < run.probes.size(); ++j) {
     const Probe& p = run.probes[j];
     const std::string name = "output.probes[" + std::to_string(j) + "]";
-    ProbeRows r{Eigen::VectorXd::Zero(m1), Eigen::VectorXd::Zero(nc), Eigen::VectorXd::Zero(m2), p.quantity};
+    ProbeRows r{Eigen::VectorXd::Zero(m1), Eigen::VectorXd::Zero(nc), Eigen::VectorXd::Zero(m2), p.quantity,
+                Eigen::VectorXd()};  // r1_s: only for a vehicle probe relative to the rigid motion
     if (p.component < 0 || p.component > 5)
       throw std::invalid_argument(name + ".component: found " + std::to_string(p.component) + ", expected 0..5");
     if (p.kind == Probe::Kind::StructureDof || p.kind == Probe::Kind::VehicleDof) {
