@@ -22,7 +22,7 @@ using detail::axisOf;
 
 namespace {
 
-void require(bool ok, const std::string& message) {
+void requireCoach(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument("rail vehicle: " + message);
 }
 
@@ -31,10 +31,10 @@ std::string num6(double v) { return detail::num(v, 6); }
 
 void checkCoach(const CoachSpec& c, const std::string& who, bool articulated, bool needs_length, bool spatial) {
   const auto positive = [&](double v, const char* field) {
-    require(std::isfinite(v) && v > 0, who + "." + field + " must be > 0, found " + num6(v));
+    requireCoach(std::isfinite(v) && v > 0, who + "." + field + " must be > 0, found " + num6(v));
   };
   const auto nonNegative = [&](double v, const char* field) {
-    require(std::isfinite(v) && v >= 0, who + "." + field + " must be >= 0, found " + num6(v));
+    requireCoach(std::isfinite(v) && v >= 0, who + "." + field + " must be >= 0, found " + num6(v));
   };
   positive(c.car_body_mass, "car_body.mass");
   positive(c.car_body_pitch_inertia, "car_body.pitch_inertia");
@@ -54,11 +54,11 @@ void checkCoach(const CoachSpec& c, const std::string& who, bool articulated, bo
   }
   // The wheelsets of a coach's two bogies must not overlap (a shared bogie of an articulated
   // train has one axle set: its neighbours' axles are a bogie distance away).
-  require(c.axle_distance < c.bogie_distance,
+  requireCoach(c.axle_distance < c.bogie_distance,
           who + ".axle_distance (" + num6(c.axle_distance) + ") must be less than bogie_distance (" +
               num6(c.bogie_distance) + ")");
   if (needs_length && !articulated)
-    require(std::isfinite(c.length) && c.length >= c.bogie_distance + c.axle_distance,
+    requireCoach(std::isfinite(c.length) && c.length >= c.bogie_distance + c.axle_distance,
             who + ".length (" + num6(c.length) + ") must be at least bogie_distance + axle_distance (" +
                 num6(c.bogie_distance + c.axle_distance) + "): the coupling sits at the car-body ends");
 }
@@ -141,15 +141,15 @@ int TrainBuilder::addBogie(double sigma, const CoachSpec& c) {
 }
 
 void buildTrain(TrainBuilder& t, const TrainSpec& train) {
-  require(!train.coaches.empty(), "a train needs at least one coach");
-  require(std::isfinite(train.contact_stiffness) && train.contact_stiffness >= 0,
+  requireCoach(!train.coaches.empty(), "a train needs at least one coach");
+  requireCoach(std::isfinite(train.contact_stiffness) && train.contact_stiffness >= 0,
           "contact_stiffness must be >= 0 (0: rigid contact), found " + num6(train.contact_stiffness));
   for (double k : train.wheel_contact_stiffness)
-    require(std::isfinite(k) && k > 0, "a wheel's contact stiffness must be > 0, found " + num6(k));
-  require(std::isfinite(train.coupling_stiffness) && train.coupling_stiffness >= 0 &&
+    requireCoach(std::isfinite(k) && k > 0, "a wheel's contact stiffness must be > 0, found " + num6(k));
+  requireCoach(std::isfinite(train.coupling_stiffness) && train.coupling_stiffness >= 0 &&
               std::isfinite(train.coupling_damping) && train.coupling_damping >= 0,
           "the coupling stiffness and damping must be >= 0");
-  require(std::isfinite(train.offset), "offset must be finite");
+  requireCoach(std::isfinite(train.offset), "offset must be finite");
   t.contact_stiffness = train.contact_stiffness;
   t.wheel_contact_stiffness = train.wheel_contact_stiffness;
   const int nc = static_cast<int>(train.coaches.size());
@@ -184,7 +184,7 @@ void buildTrain(TrainBuilder& t, const TrainSpec& train) {
     }
     shared_bogie = rear;
   }
-  require(train.wheel_contact_stiffness.empty() || train.wheel_contact_stiffness.size() == t.out.contact_nodes.size(),
+  requireCoach(train.wheel_contact_stiffness.empty() || train.wheel_contact_stiffness.size() == t.out.contact_nodes.size(),
           "wheel_contact_stiffness has " + std::to_string(train.wheel_contact_stiffness.size()) +
               " entries for " + std::to_string(t.out.contact_nodes.size()) + " wheels");
 }
@@ -193,7 +193,7 @@ void buildTrain(TrainBuilder& t, const TrainSpec& train) {
 
 RailVehicle makeRailVehicle(const TrainSpec& train, int dim, const Eigen::Vector3d& origin,
                             const Eigen::Vector3d& direction, const Eigen::Vector3d& up) {
-  require(dim == 2, "the rail vehicle is planar (bounce and pitch): dim must be 2, found " + std::to_string(dim) +
+  requireCoach(dim == 2, "the rail vehicle is planar (bounce and pitch): dim must be 2, found " + std::to_string(dim) +
                         " (makeRailVehicle3d builds the spatial one)");
   TrainBuilder t;
   t.layout.dim = dim;
@@ -202,7 +202,7 @@ RailVehicle makeRailVehicle(const TrainSpec& train, int dim, const Eigen::Vector
   t.n = up;
   t.l = direction.cross(up);
   const int v_axis = axisOf(up), p_axis = axisOf(t.l);
-  require(v_axis >= 0 && p_axis >= 0 && std::abs(direction.dot(up)) < 1e-12,
+  requireCoach(v_axis >= 0 && p_axis >= 0 && std::abs(direction.dot(up)) < 1e-12,
           "the travel direction and the vertical must be perpendicular unit vectors along coordinate axes");
   t.vertical = v_axis;
   t.pitch = 3 + p_axis;
@@ -212,7 +212,7 @@ RailVehicle makeRailVehicle(const TrainSpec& train, int dim, const Eigen::Vector
 }
 
 std::vector<double> staticWheelLoads(const RailVehicle& v, const Eigen::Vector3d& g) {
-  require(g.norm() > 0, "the static wheel loads need gravity");
+  requireCoach(g.norm() > 0, "the static wheel loads need gravity");
   const FeModel& m = v.model;
   const int n = m.numDofs();
   Eigen::VectorXd F = Eigen::VectorXd::Zero(n);  // M g on every translation (M is diagonal)
@@ -234,7 +234,7 @@ std::vector<double> staticWheelLoads(const RailVehicle& v, const Eigen::Vector3d
     for (std::size_t q = 0; q < in.size(); ++q) Knn(p, q) = K(in[p], in[q]);
   }
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(Knn);
-  require(ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.vectorD().minCoeff() > 0,
+  requireCoach(ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.vectorD().minCoeff() > 0,
           "the suspension does not hold the bodies when the wheels are held (K_nn singular)");
   const Eigen::VectorXd un = ldlt.solve(Fn);
   const Eigen::Vector3d gd = g.normalized();

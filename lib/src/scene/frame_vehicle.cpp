@@ -38,35 +38,35 @@ struct FrameLayout {
   }
 };
 
-void require(bool ok, const std::string& message) {
+void requireFrame(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument("frame vehicle: " + message);
 }
 
 void checkSpec(const FrameVehicleSpec& spec) {
-  require(spec.wheelbase > 0 && std::isfinite(spec.wheelbase),
+  requireFrame(spec.wheelbase > 0 && std::isfinite(spec.wheelbase),
           "wheelbase must be > 0, found " + std::to_string(spec.wheelbase));
-  require(spec.elements_per_member >= 2 && spec.elements_per_member % 2 == 0,
+  requireFrame(spec.elements_per_member >= 2 && spec.elements_per_member % 2 == 0,
           "elements_per_member must be even and >= 2 (the cross member and the sides need a "
           "middle node), found " + std::to_string(spec.elements_per_member));
-  require(spec.mast_height > 0 && std::isfinite(spec.mast_height),
+  requireFrame(spec.mast_height > 0 && std::isfinite(spec.mast_height),
           "mast_height must be > 0, found " + std::to_string(spec.mast_height));
-  require(spec.arm_length >= 0 && std::isfinite(spec.arm_length),
+  requireFrame(spec.arm_length >= 0 && std::isfinite(spec.arm_length),
           "arm_length must be >= 0, found " + std::to_string(spec.arm_length));
-  require(spec.payload_mass >= 0 && spec.payload_inertia >= 0 && spec.wheel_mass >= 0,
+  requireFrame(spec.payload_mass >= 0 && spec.payload_inertia >= 0 && spec.wheel_mass >= 0,
           "payload_mass, payload_inertia and wheel_mass must be >= 0");
-  require(std::abs(spec.direction.norm() - 1) < 1e-9 && std::abs(spec.up.norm() - 1) < 1e-9,
+  requireFrame(std::abs(spec.direction.norm() - 1) < 1e-9 && std::abs(spec.up.norm() - 1) < 1e-9,
           "direction and up must be unit vectors");
-  require(std::abs(spec.direction.dot(spec.up)) < 1e-6,
+  requireFrame(std::abs(spec.direction.dot(spec.up)) < 1e-6,
           "the mast direction (up) must be perpendicular to the travel direction");
   const Eigen::Vector3d track = spec.right_front - spec.left_front;
-  require(track.norm() > 0, "the two front wheels coincide: the rails must be distinct");
-  require(std::abs(track.dot(spec.direction)) < 1e-9 * (1 + track.norm()),
+  requireFrame(track.norm() > 0, "the two front wheels coincide: the rails must be distinct");
+  requireFrame(std::abs(track.dot(spec.direction)) < 1e-9 * (1 + track.norm()),
           "the front wheels must face each other across the track (rails at the same station)");
-  require(spec.arm.allFinite(), "arm must be finite");
-  require(spec.arm_length == 0 || spec.arm.isZero(0.0), "give the arm as arm_length (along the travel) or as a vector, not both");
+  requireFrame(spec.arm.allFinite(), "arm must be finite");
+  requireFrame(spec.arm_length == 0 || spec.arm.isZero(0.0), "give the arm as arm_length (along the travel) or as a vector, not both");
   const FrameJoint& j = spec.arm_joint;
-  require(!j.present || spec.arm_length > 0 || !spec.arm.isZero(0.0), "an arm joint needs an arm");
-  require(!j.present || (j.translational > 0 && std::isfinite(j.translational) && j.rotational.allFinite() &&
+  requireFrame(!j.present || spec.arm_length > 0 || !spec.arm.isZero(0.0), "an arm joint needs an arm");
+  requireFrame(!j.present || (j.translational > 0 && std::isfinite(j.translational) && j.rotational.allFinite() &&
                          j.rotational.minCoeff() > 0),
           "the arm joint's translational and rotational stiffnesses must be > 0 and finite (a zero one is a "
           "mechanism: the arm would move freely)");
