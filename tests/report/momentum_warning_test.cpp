@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/frame_vehicle_scene.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/report/momentum_notes.hpp"
 #include "flextrack/report/run_report.hpp"
@@ -19,9 +20,7 @@ using nlohmann::json;
 
 namespace {
 
-json section(double E, double A, double I, double rho) {
-  return {{"E", E}, {"A", A}, {"Iz", I}, {"Iy", I}, {"J", 2 * I}, {"G", E / 2.6}, {"rho", rho}};
-}
+using testing::section;
 
 // A free 10-bay box truss (20 m, 2 m square) in orbit; the frame vehicle on its top longerons,
 // its mast along +z; chassis modulus E_chassis.
@@ -35,18 +34,7 @@ json orbitScene(double E_chassis, double dt) {
                     {"web", {{"E", 7e10}, {"A", 1e-3}, {"rho", 2700}}},
                     {"modes", 20}};
   j["rails"] = {{{"longeron", 3}}, {{"longeron", 2}}};
-  j["vehicle"] = {{"type", "frame"},
-                  {"rails", {0, 1}},
-                  {"wheelbase", 3.0},
-                  {"chassis", section(E_chassis, 3e-3, 5e-6, 7850)},
-                  {"mast", section(2.1e11, 2e-3, 2e-6, 7850)},
-                  {"mast_height", 2.0},
-                  {"payload_mass", 500.0},
-                  {"up", {0, 0, 1}},
-                  {"modes", 4}};
-  j["motion"] = {{"type", "trapezoidal"}, {"s0", 4.0}, {"distance", 5.0}, {"v_max", 0.5},
-                 {"accel", 0.25}, {"decel", 0.25}};
-  j["initial"] = {{"type", "rest"}};
+  testing::addFrameTransporter(j, E_chassis);
   j["integrator"] = {{"type", "generalized_alpha"}, {"dt", dt}, {"rho_inf", 1.0}};
   j["time"] = {{"end", 16.0}};
   j["output"] = {{"dt", 0.02}, {"momentum", true}};

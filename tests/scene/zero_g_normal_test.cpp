@@ -11,6 +11,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/frame_vehicle_scene.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"
 
@@ -19,9 +20,7 @@ using nlohmann::json;
 
 namespace {
 
-json section(double E, double A, double I, double rho) {
-  return {{"E", E}, {"A", A}, {"Iz", I}, {"Iy", I}, {"J", 2 * I}, {"G", E / 2.6}, {"rho", rho}};
-}
+using testing::section;
 
 // A free 3D beam (20 m) in orbit whose bending in the x-z plane (Iy) is 10 times as stiff as
 // in the x-y plane (Iz), so the two families of bending modes are apart (omega ratio
@@ -36,18 +35,7 @@ json orbitScene() {
                     {"modes", {{"count", 3}, {"kind", "transverse"}}}};
   j["rails"] = {{{"along", "beam"}, {"offset", {{"lateral", -1.0}}}},
                 {{"along", "beam"}, {"offset", {{"lateral", 1.0}}}}};
-  j["vehicle"] = {{"type", "frame"},
-                  {"rails", {0, 1}},
-                  {"wheelbase", 3.0},
-                  {"chassis", section(2.1e11, 3e-3, 5e-6, 7850)},
-                  {"mast", section(2.1e11, 2e-3, 2e-6, 7850)},
-                  {"mast_height", 2.0},
-                  {"payload_mass", 500.0},
-                  {"up", {0, 0, 1}},
-                  {"modes", 4}};
-  j["motion"] = {{"type", "trapezoidal"}, {"s0", 4.0}, {"distance", 5.0}, {"v_max", 0.5},
-                 {"accel", 0.25}, {"decel", 0.25}};
-  j["initial"] = {{"type", "rest"}};
+  testing::addFrameTransporter(j);
   j["integrator"] = {{"type", "generalized_alpha"}, {"dt", 0.01}};
   j["time"] = {{"end", 14.0}};
   return j;
