@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <complex>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "flextrack/railway/coach.hpp"
@@ -89,6 +91,14 @@ inline Eigen::VectorXcd coachResponse(const CoachMatrices& m, double omega, cons
   const Eigen::VectorXcd f =
       -(m.K.topRightCorner(6, 4).cast<cd>() + iw * m.C.topRightCorner(6, 4).cast<cd>()) * W;
   return A.partialPivLu().solve(f);
+}
+
+/// The node of the vehicle's part `name` ("car_body", "bogie_1", "wheelset_2", ...).
+/// @throws std::out_of_range when it has none (a failed check in a Boost test).
+inline int part(const RailVehicle& v, const std::string& name) {
+  for (const auto& [n, node] : v.parts)
+    if (n == name) return node;
+  throw std::out_of_range("the rail vehicle has no part " + name);
 }
 
 /// The eigenvalues omega^2 of (K_nn, M_nn), the vehicle with its contact points held (the

@@ -42,12 +42,7 @@ TrainSpec oneCoach() {
   return t;
 }
 
-int part(const RailVehicle& v, const std::string& name) {
-  for (const auto& [n, node] : v.parts)
-    if (n == name) return node;
-  BOOST_FAIL("no part " + name);
-  return -1;
-}
+using testing::part;
 
 /// The library's DOF of each hand-written coordinate: q = [y_c, theta_c, phi_c, y_b1, theta_b1,
 /// phi_b1, y_b2, theta_b2, phi_b2, w_1L, w_1R, ..., w_4L, w_4R].

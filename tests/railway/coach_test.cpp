@@ -18,12 +18,7 @@ namespace {
 constexpr double kG = 9.81;
 const Eigen::Vector3d kOrigin(0, 0, 0), kE = Eigen::Vector3d::UnitX(), kUp = Eigen::Vector3d::UnitY();
 
-int part(const RailVehicle& v, const std::string& name) {
-  for (const auto& [n, node] : v.parts)
-    if (n == name) return node;
-  BOOST_FAIL("no part " + name);
-  return -1;
-}
+using testing::part;
 
 /// The library's DOF of each hand-written coordinate (y_c, theta_c, y_b1, ..., w_4).
 std::vector<int> handOrder(const RailVehicle& v) {
