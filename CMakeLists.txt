@@ -122,6 +122,7 @@ set(FLEXTRACK_SOURCES_integrators
   integrator.cpp)
 set(FLEXTRACK_SOURCES_simulation
   acceleration_cutoff.cpp
+  case_envelope.cpp
   deck_envelope.cpp
   energy_balance.cpp
   lift_off.cpp
@@ -177,7 +178,6 @@ set(FLEXTRACK_SOURCES_report
   section_report.cpp
   window_metrics.cpp)
 set(FLEXTRACK_SOURCES_study
-  case_envelope.cpp
   study.cpp
   study_case.cpp
   study_envelope.cpp

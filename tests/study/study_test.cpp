@@ -17,7 +17,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
-#include "flextrack/study/case_envelope.hpp"
+#include "flextrack/simulation/case_envelope.hpp"
 #include "flextrack/report/output.hpp"
 #include "flextrack/report/run_report.hpp"
 #include "flextrack/study/study.hpp"

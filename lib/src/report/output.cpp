@@ -2,7 +2,7 @@
 
 #include "flextrack/report/output.hpp"
 
-#include "flextrack/study/case_envelope.hpp"
+#include "flextrack/simulation/case_envelope.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -5,7 +5,7 @@
 
 #include "flextrack/report/output.hpp"
 #include "flextrack/scene/scene.hpp"
-#include "flextrack/study/case_envelope.hpp"
+#include "flextrack/simulation/case_envelope.hpp"
 
 namespace flextrack::detail {
 

@@ -9,7 +9,7 @@
 #include "flextrack/algorithm/static_response.hpp"
 #include "flextrack/report/output.hpp"
 #include "flextrack/scene/scene.hpp"
-#include "flextrack/study/case_envelope.hpp"
+#include "flextrack/simulation/case_envelope.hpp"
 
 namespace flextrack::detail {
 

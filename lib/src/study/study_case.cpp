@@ -7,7 +7,7 @@
 #include <optional>
 #include <unistd.h>
 
-#include "flextrack/study/case_envelope.hpp"
+#include "flextrack/simulation/case_envelope.hpp"
 #include "flextrack/report/envelope_output.hpp"
 #include "flextrack/report/output.hpp"
 #include "flextrack/report/run_report.hpp"

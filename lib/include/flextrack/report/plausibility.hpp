@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/study/case_envelope.hpp"
+#include "flextrack/simulation/case_envelope.hpp"
 #include "flextrack/reduction/modal.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "flextrack/study/case_envelope.hpp"
+#include "flextrack/simulation/case_envelope.hpp"
 #include "flextrack/report/output.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"

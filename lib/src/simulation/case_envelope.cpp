@@ -1,7 +1,7 @@
 // Envelope of one run (case_envelope.hpp), from the rows of a history or from the run loop's
 // EnvelopeRecorder. Both reduce with ColumnEnvelope::add, so they agree to the bit.
 
-#include "flextrack/study/case_envelope.hpp"
+#include "flextrack/simulation/case_envelope.hpp"
 
 #include <algorithm>
 
