@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "flextrack/common/errors.hpp"
-#include "flextrack/reduction/modal_input.hpp"
+#include "flextrack/scene/modal_input.hpp"
 #include "flextrack/report/output.hpp"
 #include "flextrack/report/plausibility.hpp"
 #include "flextrack/common/progress.hpp"

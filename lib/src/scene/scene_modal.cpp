@@ -14,7 +14,7 @@
 
 #include "flextrack/common/errors.hpp"
 #include "flextrack/io/matrix_market.hpp"
-#include "flextrack/reduction/modal_input.hpp"
+#include "flextrack/scene/modal_input.hpp"
 
 namespace flextrack {
 

@@ -20,7 +20,7 @@
 #include "common/bridge_scene.hpp"
 #include "flextrack/common/errors.hpp"
 #include "flextrack/io/matrix_market.hpp"
-#include "flextrack/reduction/modal_input.hpp"
+#include "flextrack/scene/modal_input.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
