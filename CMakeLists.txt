@@ -60,7 +60,7 @@ include(GNUInstallDirs)
 # ---- sources begin
 # The library's sources by folder, in layer order: a folder includes only headers of the
 # folders before it (docs/architecture.md).
-set(FLEXTRACK_SOURCE_FOLDERS common linalg fe railway io reduction track model algorithm integrators simulation scene report study)
+set(FLEXTRACK_SOURCE_FOLDERS common linalg integrators fe railway io reduction track model algorithm simulation scene report study)
 set(FLEXTRACK_SOURCES_common
   json_value.cpp
   progress.cpp
@@ -69,6 +69,13 @@ set(FLEXTRACK_SOURCES_linalg
   block_lanczos.cpp
   exact_energy.cpp
   sparse_cholesky.cpp)
+set(FLEXTRACK_SOURCES_integrators
+  collocation.cpp
+  collocation_tableau.cpp
+  generalized_alpha.cpp
+  modal_exact.cpp
+  gsl_integrator.cpp
+  integrator.cpp)
 set(FLEXTRACK_SOURCES_fe
   fe_deck.cpp
   fe_elements.cpp
@@ -113,13 +120,6 @@ set(FLEXTRACK_SOURCES_algorithm
   evaluate_low_rank.cpp
   section_forces.cpp
   static_response.cpp)
-set(FLEXTRACK_SOURCES_integrators
-  collocation.cpp
-  collocation_tableau.cpp
-  generalized_alpha.cpp
-  modal_exact.cpp
-  gsl_integrator.cpp
-  integrator.cpp)
 set(FLEXTRACK_SOURCES_simulation
   acceleration_cutoff.cpp
   case_envelope.cpp
