@@ -116,12 +116,12 @@ set(FLEXTRACK_SOURCES_model
   free_rotation.cpp
   reduced_model.cpp)
 set(FLEXTRACK_SOURCES_algorithm
+  acceleration_cutoff.cpp
   evaluate.cpp
   evaluate_low_rank.cpp
   section_forces.cpp
   static_response.cpp)
 set(FLEXTRACK_SOURCES_simulation
-  acceleration_cutoff.cpp
   case_envelope.cpp
   deck_envelope.cpp
   energy_balance.cpp

@@ -11,6 +11,8 @@
 #include "common/core_fixtures.hpp"
 #include "common/fixtures.hpp"
 #include "flextrack/model/reduced_model.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/recover.hpp"
 
 using namespace flextrack;
 

@@ -5,6 +5,8 @@
 
 #include "common/core_fixtures.hpp"
 #include "common/fixtures.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/recover.hpp"
 
 namespace flextrack::testing {
 

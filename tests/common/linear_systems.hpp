@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "flextrack/integrators/integrator.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
 
 namespace flextrack::testing {
 

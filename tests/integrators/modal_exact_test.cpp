@@ -15,6 +15,7 @@
 
 #include "common/linear_systems.hpp"
 #include "flextrack/integrators/integrator.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
 
 using namespace flextrack;
 

@@ -11,6 +11,10 @@
 #include "common/fixtures.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation/simulation.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/low_rank.hpp"
+#include "flextrack/algorithm/recover.hpp"
+#include "flextrack/algorithm/velocity_jump.hpp"
 
 using namespace flextrack;
 using flextrack::testing::buildFull;

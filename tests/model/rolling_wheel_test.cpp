@@ -19,6 +19,8 @@
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/velocity_jump.hpp"
 
 using namespace flextrack;
 

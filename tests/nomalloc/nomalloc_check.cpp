@@ -24,6 +24,8 @@
 #include "flextrack/simulation/observers.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation/simulation.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/recover.hpp"
 
 using namespace flextrack;
 

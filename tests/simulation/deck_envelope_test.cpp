@@ -1,5 +1,5 @@
 // Tests of the envelope along the deck and of the acceleration cutoff
-// (flextrack/simulation/deck_envelope.hpp, flextrack/simulation/acceleration_cutoff.hpp): the
+// (flextrack/simulation/deck_envelope.hpp, flextrack/algorithm/acceleration_cutoff.hpp): the
 // envelope at a probe's node against the probe's history, the points kept by "every", a
 // filtered acceleration against a modal sum written here from the model's modes, and the
 // EN 1990 cutoff on pinned beams against their closed-form frequencies.

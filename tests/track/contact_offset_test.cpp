@@ -19,6 +19,7 @@
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
 
 using namespace flextrack;
 

@@ -23,6 +23,7 @@
 #include <flextrack/linalg/sparse_cholesky.hpp>
 
 #include "linalg/block_lanczos.hpp"  // lastSparseSolve(): the Ritz values, for --modes-out
+#include "flextrack/algorithm/evaluate.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -3,6 +3,7 @@
 // median seconds per flextrack::evaluate() over `repeats` batches of `steps` calls at
 // successive s from 0 to `length` (a first batch warms up and is dropped).
 
+#include <flextrack/algorithm/evaluate.hpp>
 #include <flextrack/model/reduced_model.hpp>
 
 #include <algorithm>

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "series/series.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
 
 namespace fs = flextrack::validation::series;
 

@@ -4,6 +4,7 @@
 
 #include "flextrack/algorithm/low_rank.hpp"
 #include "flextrack/model/reduced_model.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
 #include "model/reduced_model_detail.hpp"
 #include "linalg/small_dense.hpp"
 

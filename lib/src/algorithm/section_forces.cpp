@@ -2,6 +2,7 @@
 // "Section forces: the mode-acceleration method").
 
 #include "flextrack/algorithm/section_forces.hpp"
+#include "flextrack/algorithm/recover.hpp"
 #include "algorithm/static_envelope.hpp"
 
 #include <algorithm>

@@ -188,13 +188,13 @@ ProbeStatics StaticResponse::probe(const Probe& p) const {
   return out;
 }
 
-double dynamicAmplification(const ColumnEnvelope& column, const ProbeStatics& st) {
+double dynamicAmplification(double w_max, double w_min, const ProbeStatics& st) {
   if (!st.available) return 0;
   // The baseline is the kept modes' sag, not the full FE one: the reduced model's response
   // starts from (or vibrates about) its own truncated sag, and the difference of the two sags
   // is a static truncation error, reported apart (selfWeightTruncation), not a dynamic response.
   const double base = st.self_weight_kept;
-  const double peak = std::max(std::abs(column.max - base), std::abs(column.min - base));
+  const double peak = std::max(std::abs(w_max - base), std::abs(w_min - base));
   return peak / std::abs(st.envelope);
 }
 

@@ -58,7 +58,7 @@ std::vector<std::string> addStaticResponse(const Scene& scene, const ReducedMode
     if (!st.available || env.rows == 0 || !result.ok) continue;  // ratios of a full run only
     const ColumnEnvelope* col = 3 + j < result.columns.size() ? env.column(result.columns[3 + j]) : nullptr;
     if (!col) continue;
-    const double daf = dynamicAmplification(*col, st);
+    const double daf = dynamicAmplification(col->max, col->min, st);
     const std::string& lab = scene.run.probes[j].label;
     if (st.self_weight_applied) extra.numbers.push_back({lab + ": static self-weight [m]", st.self_weight});
     extra.numbers.push_back({lab + ": static vehicle envelope [m]", st.envelope});

@@ -1,4 +1,5 @@
 #include "simulation/energy_balance.hpp"
+#include "flextrack/algorithm/recover.hpp"
 
 #include <algorithm>
 #include <cmath>

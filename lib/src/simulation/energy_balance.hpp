@@ -9,6 +9,7 @@
 #include "flextrack/track/motion.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation/simulation.hpp"
+#include "flextrack/algorithm/recover.hpp"
 
 namespace flextrack::detail {
 

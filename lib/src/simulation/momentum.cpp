@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "flextrack/fe/rigid_body.hpp"
+#include "flextrack/algorithm/recover.hpp"
 #include "common/text_detail.hpp"
 
 namespace flextrack::detail {

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "flextrack/model/reduced_model.hpp"
+#include "flextrack/algorithm/recover.hpp"
 
 namespace flextrack::detail {
 

@@ -2,6 +2,7 @@
 #include "simulation/rigid_motion.hpp"
 
 #include "flextrack/algorithm/section_forces.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
 
 #include <Eigen/Dense>
 #include <Eigen/Geometry>

@@ -10,6 +10,10 @@
 #include "simulation/energy_balance.hpp"
 #include "simulation/run_setup.hpp"
 #include "simulation/switch_points.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/low_rank.hpp"
+#include "flextrack/algorithm/recover.hpp"
+#include "flextrack/algorithm/velocity_jump.hpp"
 
 namespace flextrack::detail {
 

@@ -14,6 +14,9 @@
 #include "flextrack/simulation/observers.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation/simulation.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/low_rank.hpp"
+#include "flextrack/algorithm/recover.hpp"
 #include "simulation/switch_points.hpp"
 
 namespace flextrack::detail {

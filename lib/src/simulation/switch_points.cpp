@@ -1,4 +1,5 @@
 #include "simulation/switch_points.hpp"
+#include "flextrack/algorithm/recover.hpp"
 
 #include <algorithm>
 #include <cmath>

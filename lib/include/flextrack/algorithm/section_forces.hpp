@@ -36,6 +36,7 @@
 #include "flextrack/algorithm/recover.hpp"
 #include "flextrack/algorithm/static_response.hpp"
 #include "flextrack/model/reduced_model.hpp"
+#include "flextrack/algorithm/evaluate.hpp"
 
 namespace flextrack {
 

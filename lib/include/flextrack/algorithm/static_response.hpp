@@ -21,9 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "flextrack/simulation/observers.hpp"
+#include "flextrack/algorithm/probe.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation/simulation.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
 
 namespace flextrack {
@@ -109,9 +108,9 @@ class StaticResponse {
 /// DAF of a probe column of a run: max over the rows of |w(t) - w_self,kept| / |envelope|, the
 /// dynamic response over the crossing, measured from the kept modes' own self-weight sag (the
 /// state the run starts in), against the largest static response over all vehicle positions
-/// (0 if `st` is not available). From the column's extremes: |w - w_self,kept| is largest
-/// at the largest or the smallest w (rounded subtraction is monotone), so this is the maximum
-/// over the rows to the bit.
-double dynamicAmplification(const ColumnEnvelope& column, const ProbeStatics& st);
+/// (0 if `st` is not available). From the column's extremes `w_max` and `w_min` (a
+/// ColumnEnvelope's max and min): |w - w_self,kept| is largest at the largest or the smallest w
+/// (rounded subtraction is monotone), so this is the maximum over the rows to the bit.
+double dynamicAmplification(double w_max, double w_min, const ProbeStatics& st);
 
 }  // namespace flextrack

@@ -164,10 +164,6 @@ class ReducedModel {
 
 }  // namespace flextrack
 
-// The per-step buffers and the algorithms on a model, declared in their own headers; included
-// here so that a file including this header sees the whole model API.
+// The per-step buffers, declared in their own header; the algorithms on a model (evaluate,
+// recover, the low-rank products, the velocity jump) are in algorithm/, one layer up.
 #include "flextrack/model/workspace.hpp"
-#include "flextrack/algorithm/evaluate.hpp"
-#include "flextrack/algorithm/low_rank.hpp"
-#include "flextrack/algorithm/recover.hpp"
-#include "flextrack/algorithm/velocity_jump.hpp"

@@ -19,7 +19,7 @@
 
 #include "flextrack/algorithm/static_response.hpp"
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation/acceleration_cutoff.hpp"
+#include "flextrack/algorithm/acceleration_cutoff.hpp"
 #include "flextrack/simulation/observers.hpp"
 
 namespace flextrack {

@@ -1,4 +1,4 @@
-#include "flextrack/simulation/acceleration_cutoff.hpp"
+#include "flextrack/algorithm/acceleration_cutoff.hpp"
 
 #include <algorithm>
 #include <cmath>
