@@ -151,6 +151,7 @@ set(FLEXTRACK_SOURCES_scene
   read_time.cpp
   read_track.cpp
   read_train.cpp
+  rail_paths.cpp
   read_vehicle.cpp
   scene.cpp
   scene_exit.cpp
@@ -164,6 +165,7 @@ set(FLEXTRACK_SOURCES_scene
   scene_track_normal.cpp
   scene_readers.cpp
   scene_wheel_constraints.cpp
+  structure_body.cpp
   structure_cache.cpp)
 set(FLEXTRACK_SOURCES_report
   envelope_output.cpp

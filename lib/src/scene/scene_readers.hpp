@@ -71,7 +71,7 @@ auto wrap(const JsonValue& where, F&& f) -> decltype(f()) {
 
 inline std::string fmt(double x) { return num(x, 12); }
 
-// ---- common readers, structure, rails (scene_readers.cpp)
+// ---- common readers (scene_readers.cpp)
 
 /// Component name -> Component, valid in `dim`.
 int readComponent(const JsonValue& v, int dim);
@@ -120,6 +120,8 @@ double readSpeed(const JsonValue& v);
 /// First flexible frequency of the structure [rad/s].
 double firstFlexibleOmega(const FeModel& m, const JsonValue& where);
 
+// ---- the structure body (structure_body.cpp)
+
 /// The number of rigid-body (zero-frequency) modes must match the supports: `rigid_body_modes`
 /// when given, else 0 for a structure with `supports` or a beam with supported ends. A
 /// mismatch is a mechanism (a missing support, a node held by nothing) or a support where none
@@ -127,6 +129,8 @@ double firstFlexibleOmega(const FeModel& m, const JsonValue& where);
 std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type);
 
 FeModel readStructure(const std::string& scene_path, const JsonValue& o, StructureInfo& info);
+
+// ---- rails (rail_paths.cpp)
 
 /// Element chain -> node chain, checking connectivity.
 std::vector<int> chainNodes(const FeModel& m, const std::vector<int>& elements, const JsonValue& where);
