@@ -1,6 +1,7 @@
 // What `flextrack run` prints and writes for an engineer to read, end to end (FLEXTRACK_CLI,
 // tests/cmake/cli_summary.cmake): the velocity updates as one line of the run with each update
-// in summary.json, the steps the integrator actually took, and the plot script.
+// in summary.json, the steps the integrator actually took, the plot script, and the wheel
+// forces in one sign convention in history, summary and sweep table.
 
 #define BOOST_TEST_MODULE run_output
 #include <boost/test/unit_test.hpp>
@@ -11,11 +12,49 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "common/cli_run.hpp"
 
 namespace {
+
+/// A CSV file (history.csv, cases.csv; a cell in double quotes may hold commas, "" a quote):
+/// its header and its rows.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const {
+    for (std::size_t c = 0; c < header.size(); ++c)
+      if (header[c] == name) return static_cast<int>(c);
+    BOOST_FAIL("no column \"" + name + "\"");
+    return -1;
+  }
+  double number(std::size_t row, int column) const { return std::stod(rows[row][column]); }
+};
+
+Csv readCsv(const std::filesystem::path& path) {
+  std::istringstream in(cli_run::readText(path));
+  std::string line;
+  Csv csv;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      const char c = l[i];
+      if (quoted && c == '"' && i + 1 < l.size() && l[i + 1] == '"') out.back() += '"', ++i;
+      else if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) out.emplace_back();
+      else out.back() += c;
+    }
+    return out;
+  };
+  if (std::getline(in, line)) csv.header = split(line);
+  while (std::getline(in, line))
+    if (!line.empty()) csv.rows.push_back(split(line));
+  return csv;
+}
 
 /// The lines of `text` that contain `what`.
 int linesContaining(const std::string& text, const std::string& what) {
@@ -198,4 +237,52 @@ BOOST_AUTO_TEST_CASE(summary_reports_the_steps_actually_taken) {
   BOOST_TEST(std::abs(coarse.summary.at("step_taken").at("largest [s]").get<double>() - 1e-2) <= 1e-12);
   BOOST_TEST(coarse.err.find("steps per period") != std::string::npos, coarse.err);
   BOOST_TEST(coarse.err.find("the step of 0.01 s") != std::string::npos, coarse.err);
+}
+
+// One sign convention for the wheel forces, named in the column. The history's F_wK_x, F_wK_y
+// are the global components of the force of the vehicle on the rail (F_wK_y < 0 in
+// compression under gravity along -y); N_wK (compression > 0) is the normal force F_c . n that
+// the summary's lift_off and a sweep's "min wheel normal force (compression > 0)" report. On
+// this level track n = (0, -1) exactly (gravity divided by its own norm), so N_wK = -F_wK_y
+// to the bit; the sweep's per-wheel minima of N_wK and its "min wheel normal force" are made
+// by the same products from the same output rows, so they agree to the bit; the summary's
+// minimum is taken at every inner step (5 a row here), so it is at most the rows' minimum.
+BOOST_AUTO_TEST_CASE(wheel_forces_have_one_sign_convention_named_in_the_column) {
+  namespace fs = std::filesystem;
+  const cli_run::Result r = cli_run::run("run_output_test", "wheel_normal", wheelsScene(2));
+  BOOST_REQUIRE_EQUAL(r.exit_code, 0);
+  const fs::path dir = fs::path(FLEXTRACK_BINARY_DIR) / "run_output_test" / "wheel_normal";
+  const Csv h = readCsv(dir / "out" / "history.csv");
+  double rows_min = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 2; ++k) {
+    const std::string w = std::to_string(k);
+    const int n = h.column("N_w" + w + " (compression > 0) [N]"), fy = h.column("F_w" + w + "_y [N]");
+    for (std::size_t i = 0; i < h.rows.size(); ++i) {
+      BOOST_TEST(h.number(i, n) == -h.number(i, fy));
+      rows_min = std::min(rows_min, h.number(i, n));
+    }
+  }
+  BOOST_TEST(rows_min > 0);  // 2000 kg wheels at 40 m/s on a 20 m beam stay in compression
+  const double summary_min = r.summary.at("lift_off").at("min_normal_force (compression > 0) [N]").get<double>();
+  BOOST_TEST(summary_min <= rows_min);
+  BOOST_TEST(summary_min > 0);
+
+  const fs::path sweep = dir / "sweep";
+  fs::remove_all(sweep);
+  fs::create_directories(sweep);
+  std::ofstream(sweep / "scene.json") << wheelsScene(2);
+  std::ofstream(sweep / "study.json") << R"({"scene": "scene.json", "axes": [{"key": "motion.speed", "values": [30.0, 40.0]}]})";
+  const std::string cmd = std::string(std::getenv("FLEXTRACK_CLI")) + " sweep '" + (sweep / "study.json").string() +
+                          "' --out '" + (sweep / "out").string() + "' --jobs 1 --quiet --no-plots > '" +
+                          (sweep / "stdout.txt").string() + "' 2>&1";
+  BOOST_REQUIRE_MESSAGE(std::system(cmd.c_str()) == 0, cli_run::readText(sweep / "stdout.txt"));
+  const Csv cases = readCsv(sweep / "out" / "cases.csv");
+  BOOST_REQUIRE_EQUAL(cases.rows.size(), 2u);
+  const int all = cases.column("min wheel normal force (compression > 0) [N]");
+  for (std::size_t i = 0; i < cases.rows.size(); ++i) {
+    const double w0 = cases.number(i, cases.column("N_w0 (compression > 0) [N] min"));
+    const double w1 = cases.number(i, cases.column("N_w1 (compression > 0) [N] min"));
+    BOOST_TEST(cases.number(i, all) == std::min(w0, w1));
+    BOOST_TEST(cases.number(i, cases.column("F_w0_y [N] max")) == -w0);
+  }
 }

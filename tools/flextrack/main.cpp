@@ -260,7 +260,8 @@ int commandRun(const Args& a) {
   for (const ColumnMaximum& m : maxima) {
     const bool probe = std::find(extra.probe_columns.begin(), extra.probe_columns.end(), m.column) !=
                        extra.probe_columns.end();
-    const bool force = m.column.rfind("F_w", 0) == 0;
+    const bool force = std::find(extra.force_columns.begin(), extra.force_columns.end(), m.column) !=
+                       extra.force_columns.end();
     if (probe || force)
       std::cout << (result.ok ? "  max |" : "  max so far (partial run) |") << m.column << "| = " << fmt(m.abs_max)
                 << " at t = " << fmt(m.t) << " s (max " << fmt(m.max) << ", min " << fmt(m.min) << ")\n";

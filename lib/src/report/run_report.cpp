@@ -218,7 +218,11 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
   const std::size_t np = scene.run.probes.size();
   for (std::size_t j = 0; j < np && 3 + j < result.columns.size(); ++j)
     extra.probe_columns.push_back(result.columns[3 + j]);
-  // Wheel forces to plot: all of them, or under gravity only the vertical (gravity-axis) ones.
+  // Wheel forces to plot: the normal forces (> 0 in compression) where the run has a contact
+  // normal; else all global components, or under gravity only the gravity-axis ones.
+  for (const std::string& c : result.columns)
+    if (c.rfind("N_w", 0) == 0) extra.force_columns.push_back(c);
+  const bool normal_forces = !extra.force_columns.empty();
   std::string vertical_suffix;
   if (scene.model.gravity.norm() > 0) {
     int axis = 0;
@@ -226,7 +230,7 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
     vertical_suffix = std::string("_") + "xyz"[axis] + " [N]";
   }
   for (const std::string& c : result.columns)
-    if (c.rfind("F_w", 0) == 0 && (vertical_suffix.empty() ||
+    if (!normal_forces && c.rfind("F_w", 0) == 0 && (vertical_suffix.empty() ||
                                    (c.size() > vertical_suffix.size() &&
                                     c.compare(c.size() - vertical_suffix.size(), vertical_suffix.size(),
                                               vertical_suffix) == 0)))

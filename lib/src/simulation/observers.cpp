@@ -23,6 +23,8 @@ Eigen::Vector3d contactNormal(const ReducedModel& model) {
   return contactNormal(model.spec().gravity, model.contact().direction());
 }
 
+std::string normalForceColumn(int wheel) { return "N_w" + std::to_string(wheel) + " (compression > 0) [N]"; }
+
 bool HistoryRecorder::record(const RunState&, const Eigen::VectorXd& row) {
   rows_.push_back(row);
   return true;

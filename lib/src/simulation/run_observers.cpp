@@ -21,6 +21,11 @@ ProbeColumns::ProbeColumns(const ReducedModel& model, const RunSpec& run)
       for (int c = 0; c < model.dim(); ++c) names_.push_back("F_w" + std::to_string(k) + "_" + kAxisNames[c] + " [N]");
   if (wheel_forces_)  // 1: wheel k on the structure (F_wk is on it), 0: on the rigid track
     for (int k = 0; k < nw; ++k) names_.push_back("on_w" + std::to_string(k) + " [-]");
+  // Each wheel's normal force, the sign convention of the summary's lift-off and of a sweep's
+  // "min wheel normal force" named in the column (the F_w columns are global components).
+  if (wheel_forces_) normal_ = contactNormal(model);
+  if (normal_.squaredNorm() > 0)
+    for (int k = 0; k < nw; ++k) names_.push_back(normalForceColumn(k));
   // Track irregularity: the profile under each wheel, r_wK (vertical) and r_lat_wK (lateral).
   if (const TrackIrregularity* ti = model.irregularity()) {
     profile_vertical_ = true;
@@ -71,6 +76,14 @@ void ProbeColumns::fill(const RunState& x, Eigen::Ref<Eigen::VectorXd> own) {
   if (wheel_forces_) {
     for (int k = 0; k < nc; ++k) own(c++) = x.rec.contact_force(k);
     for (int k = 0; k < nw; ++k) own(c++) = x.ws.stencils[k].zone == TrackZone::Structure ? 1.0 : 0.0;
+  }
+  if (normal_.squaredNorm() > 0) {
+    const int dim = model_.dim();
+    for (int k = 0; k < nw; ++k) {
+      double N = 0;  // F_c is the force of the vehicle on the rail: > 0 along n in compression
+      for (int a = 0; a < dim; ++a) N += x.rec.contact_force(k * dim + a) * normal_(a);
+      own(c++) = N;
+    }
   }
   if (profile_vertical_)
     for (int k = 0; k < nw; ++k) own(c++) = x.ws.wheel_r_vertical(k);

@@ -33,6 +33,9 @@ class ProbeColumns final : public RunObserver {
   std::vector<std::string> names_;
   std::vector<ProbeRows> rows_;
   bool wheel_forces_;
+  // The contact normal n of contactNormal(): with it each wheel's normal force N_wK = F_c . n
+  // (> 0 in compression) is a column; zero without gravity (no normal, no such column).
+  Eigen::Vector3d normal_ = Eigen::Vector3d::Zero();
   std::unique_ptr<SectionForces> sections_;  // the section-force probes, in probe order (or null)
   Eigen::VectorXd section_values_;
   bool profile_vertical_ = false, profile_lateral_ = false;  // track irregularity columns

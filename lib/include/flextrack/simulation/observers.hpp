@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "flextrack/model/reduced_model.hpp"
+#include "flextrack/algorithm/recover.hpp"
 
 namespace flextrack {
 
@@ -93,6 +94,9 @@ class RunObserver {
 Eigen::Vector3d contactNormal(const Eigen::Vector3d& gravity, const Eigen::Vector3d& travel);
 /// contactNormal(gravity, travel) of the model's gravity and travel direction.
 Eigen::Vector3d contactNormal(const ReducedModel& model);
+/// The history column of wheel k's normal force F_c . contactNormal() [N], > 0 in compression:
+/// "N_wK (compression > 0) [N]" (with output.wheel_forces and a contact normal).
+std::string normalForceColumn(int wheel);
 
 /// Keeps every output row: RunResult::rows, moved there by finish().
 class HistoryRecorder final : public RunObserver {
