@@ -509,6 +509,10 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
 
 double velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after, double s_dot,
                     const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot) {
+  // Without contact blocks (moving forces: Mcc = 0 and Mnc = 0, Workspace::contact_matrices)
+  // the right-hand side below is zero, so d_eta' = 0 and nothing is dissipated: the update
+  // leaves eta' as it is (adding the zero solution changes no value).
+  if (!after.contact_matrices) return 0.0;
   const int m1 = model.m1(), m2 = model.m2();
   const Eigen::MatrixXd dBs = after.B_s - before.B_s;
   // The slope term of the wheel velocity, B_s eta1 + p_s, jumps by dB_s eta1 + dr_s: at an

@@ -39,6 +39,7 @@ double ReducedSystem::sDdot(double t) const {
 
 void ReducedSystem::evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C,
                              Eigen::Ref<Eigen::MatrixXd> K, Eigen::Ref<Eigen::VectorXd> F) {
+  held_ = false;
   const double s = motion_.s(t);
   if (!onTrack(t, s)) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -63,6 +64,9 @@ long ReducedSystem::evaluateVersioned(double t, Eigen::Ref<Eigen::MatrixXd> M, E
     return -1;
   }
   flextrack::evaluateReusing(model_, ws_, s, motion_.sDot(t), sDdot(t), t, side);
+  held_ = t != left_limit_at;  // s'' = motion_.sDdot(t), as Stepper::sample evaluates it
+  held_t_ = t;
+  held_side_ = side;
   const long version = ws_.matrix_version >= 0 ? ws_.matrix_version : next_version_++;
   if (version != held) {
     M = ws_.M0;
@@ -74,6 +78,7 @@ long ReducedSystem::evaluateVersioned(double t, Eigen::Ref<Eigen::MatrixXd> M, E
 }
 
 void ReducedSystem::evaluateLowRank(double t, LowRankForm& form) {
+  held_ = false;
   if (low_rank_ < 0) SecondOrderSystem::evaluateLowRank(t, form);  // throws
   const double s = motion_.s(t);
   if (!onTrack(t, s)) {
@@ -130,9 +135,18 @@ void Stepper::fail(const std::string& why) {
 }
 
 void Stepper::sample(double t, int side) {
-  // M0, C, K only where they change with s (evaluateReusing): the observers read B and F.
-  evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, side);
-  recover(model_, ws_, integ_.d(), integ_.v(), integ_.a(), t, rec_);
+  // The integrator's last evaluation when it was this one (a fixed step ends at t with an
+  // evaluation there): evaluateReusing of the same (s, s', s'', t, side) fills the same
+  // buffers whatever the workspace held before (the stencils and B are rebuilt; the M0, C, K
+  // it keeps are those of the same matrix version), so the observers see the same bits
+  // without a second evaluation of Eq. (62) per step.
+  sampled_ = sys_.evaluatedAt(t, side);
+  if (!sampled_) {
+    // M0, C, K only where they change with s (evaluateReusing): the observers read B and F.
+    evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, side);
+    sampled_ = &ws_;
+  }
+  recover(model_, *sampled_, integ_.d(), integ_.v(), integ_.a(), t, rec_);
 }
 
 bool Stepper::advanceObservers(const RunState& x) {
@@ -154,7 +168,7 @@ bool Stepper::output(double t) {
   row_(0) = t;
   row_(1) = tau;
   row_(2) = motion_.s(t);
-  const RunState x = state(t, ws_, integ_.a());
+  const RunState x = state(t, sampled(), integ_.a());
   for (std::size_t i = 0; i < obs_.size(); ++i) obs_[i]->fill(x, row_.segment(first_[i], first_[i + 1] - first_[i]));
   if (!row_.allFinite()) return false;
   for (RunObserver* o : obs_)
@@ -179,7 +193,7 @@ void Stepper::run() {
   integ_.setStepListener(this);
   const auto wall0 = std::chrono::steady_clock::now();
   sample(t0, dir_);
-  for (RunObserver* o : obs_) o->start(state(t0, ws_, integ_.a()));
+  for (RunObserver* o : obs_) o->start(state(t0, sampled(), integ_.a()));
   if (!output(t0)) fail("non-finite initial state at t = " + std::to_string(t0) + " s");
 
   for (long k = 1; k <= n_out && res_.ok; ++k) {
@@ -211,7 +225,7 @@ void Stepper::run() {
 // the phase it is in.
 bool Stepper::stepTaken(const Integrator& integ) {
   sample(integ.t(), sys_.side);
-  return advanceObservers(state(integ.t(), ws_, integ.a()));
+  return advanceObservers(state(integ.t(), sampled(), integ.a()));
 }
 
 // One inner step to tb: the events inside (ta, tb] in time order, then tb itself.
@@ -266,7 +280,7 @@ bool Stepper::stepTo(double tb) {
     }
   }
   sample(tb, sys_.side);
-  return advanceObservers(state(tb, ws_, integ_.a()));
+  return advanceObservers(state(tb, sampled(), integ_.a()));
 }
 
 // Integrate up to the event (if it is ahead) and close the interval of the power grid there,
@@ -284,7 +298,7 @@ bool Stepper::reach(const Event& ev, int side_before) {
   }
   if (ev.contact) {
     sample(te, side_before);
-    return advanceObservers(state(te, ws_, integ_.a()));
+    return advanceObservers(state(te, sampled(), integ_.a()));
   }
   // The powers just before the breakpoint: s'' from the left and the acceleration that goes
   // with it (the integrator's a() at te already uses the value after).
@@ -299,7 +313,7 @@ bool Stepper::reach(const Event& ev, int side_before) {
 void Stepper::breakpoint(double te) {
   integ_.reset(integ_.d(), integ_.v());
   sample(te, sys_.side);  // the powers after it (s'' jumped; F_c with it)
-  for (RunObserver* o : obs_) o->restart(state(te, ws_, integ_.a()));
+  for (RunObserver* o : obs_) o->restart(state(te, sampled(), integ_.a()));
 }
 
 // A contact switch point s_e at te: both sides of it (ws_b_ behind, ws_ ahead), the rail-end
@@ -316,6 +330,7 @@ void Stepper::switchPoint(double te, double s_e, int side_before) {
   e.s = s_e;
   for (int w = 0; w < ck.numWheels(); ++w) e.enters_or_leaves = e.enters_or_leaves || entersOrLeaves(ws_b_, ws_, w);
   recover(model_, ws_b_, integ_.d(), integ_.v(), integ_.a(), te, rec_);
+  const double ke_before = rec_.kinetic;  // before the update (noteDisplacedRailEnds reuses rec_)
   for (RunObserver* o : obs_) o->beforeSwitch(state(te, ws_b_, integ_.a()));
   noteDisplacedRailEnds(model_, ws_b_, ws_, integ_.d(), integ_.v(), integ_.a(), te, rec_, res_.notes);
   if (!run_.velocity_jumps) {
@@ -325,8 +340,6 @@ void Stepper::switchPoint(double te, double s_e, int side_before) {
     return;
   }
   Eigen::VectorXd v = integ_.v();
-  recover(model_, ws_b_, integ_.d(), v, integ_.a(), te, rec_);
-  const double ke_before = rec_.kinetic;
   const double dissipated = velocityJump(model_, ws_b_, ws_, sd, integ_.d(), v);
   const double jump = (v - integ_.v()).norm();
   res_.velocity_updates++;
@@ -344,9 +357,9 @@ void Stepper::switchPoint(double te, double s_e, int side_before) {
   if (std::abs(dW) + dissipated > kJumpEnergyShare * std::max(ke_before, rec_.kinetic)) {
     res_.velocity_jumps++;
     res_.max_velocity_jump = std::max(res_.max_velocity_jump, jump);
-    jump_log_.add(model_, ws_b_, ws_, te, jump, dW, dissipated, res_.velocity_jump_events);
+    jump_log_.add(model_, ws_b_, sampled(), te, jump, dW, dissipated, res_.velocity_jump_events);
   }
-  for (RunObserver* o : obs_) o->afterSwitch(state(te, ws_, integ_.a()), e);
+  for (RunObserver* o : obs_) o->afterSwitch(state(te, sampled(), integ_.a()), e);
 }
 
 }  // namespace flextrack::detail

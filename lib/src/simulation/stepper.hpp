@@ -34,6 +34,12 @@ class ReducedSystem final : public SecondOrderSystem {
   /// n_c + m2 when the model has the low-rank form (hasLowRankForm), else -1.
   int lowRank() const override { return low_rank_; }
   void evaluateLowRank(double t, LowRankForm& form) override;
+  /// The workspace of the last evaluateVersioned() when that call was at time t on `side`
+  /// with s'' not a left limit, else null: Stepper::sample() at the same (t, side) would
+  /// compute the same buffers (evaluateReusing with the same arguments), so it reads these.
+  const Workspace* evaluatedAt(double t, int on_side) const {
+    return held_ && held_t_ == t && held_side_ == on_side ? &ws_ : nullptr;
+  }
   int side = +1;  ///< one-sided limits: +1 the element ahead of a boundary, -1 behind
   /// At a motion breakpoint reached from the left, s'' takes its left limit (the step that
   /// ends there belongs to the phase before it).
@@ -46,6 +52,10 @@ class ReducedSystem final : public SecondOrderSystem {
   Workspace ws_;
   int low_rank_ = -1;
   long next_version_ = 2;  ///< the next version of matrices that hold at one s only
+  // ws_ holds evaluateReusing at (held_t_, held_side_) with s'' of motion_.sDdot (evaluatedAt).
+  bool held_ = false;
+  double held_t_ = 0;
+  int held_side_ = 0;
   /// false (error set) when a wheel is beyond all track at s.
   bool onTrack(double t, double s);
   /// s'' at t (its left limit at left_limit_at).
@@ -81,6 +91,9 @@ class Stepper final : private StepListener {
   bool output(double t);
   void sample(double t, int side);
   bool advanceObservers(const RunState& x);
+  /// The workspace sample() evaluated last (ws_, or the integrator's system's when it holds
+  /// the same evaluation).
+  const Workspace& sampled() const { return *sampled_; }
   RunState state(double t, const Workspace& ws, const Eigen::VectorXd& eta_ddot) const {
     return RunState{t, ws, rec_, integ_.d(), integ_.v(), eta_ddot, integ_.stats().steps};
   }
@@ -94,6 +107,7 @@ class Stepper final : private StepListener {
   std::vector<int> first_;  // first column of each observer, then the row size
   RunResult& res_;
   Workspace ws_, ws_b_;     // at the current state; behind a switch point
+  const Workspace* sampled_ = &ws_;  // see sampled()
   Recovered rec_;
   ReducedSystem sys_;
   Eigen::VectorXd row_;     // the output row, filled in place
