@@ -6,6 +6,19 @@
 #include <sstream>
 
 namespace flextrack::detail {
+namespace {
+
+// F_c of recover (Eq. 9 projected on phi~2) is the same at every state when no term of it
+// depends on the state or the time: no contact blocks (Mcc, Kcc, Dcc, Mnc, Dnc all zero: the
+// moving forces of a train, whose F_c is f2c plus the axle weights), no vehicle modes
+// (Mnc^T eta_2'' and Dnc^T eta_2') and no load with a time function. A moving force then never
+// lifts off after the start, and its normal force is the same at every step.
+bool constantContactForce(const ReducedModel& model) {
+  return model.Mcc().isZero(0.0) && model.Kcc().isZero(0.0) && model.Dcc().isZero(0.0) && model.Mnc().isZero(0.0) &&
+         model.Dnc().isZero(0.0) && model.m2() == 0 && model.shapedLoads().empty();
+}
+
+}  // namespace
 
 void LiftOffObserver::begin(const ReducedModel& model, const RunSpec& run, const std::vector<std::string>&) {
   motion_ = run.motion.get();
@@ -13,6 +26,7 @@ void LiftOffObserver::begin(const ReducedModel& model, const RunSpec& run, const
   n_ = contactNormal(model);
   dim_ = model.dim();
   nw_ = model.contact().numWheels();
+  constant_ = constantContactForce(model);
   found_ = LiftOff{};
   found_.checked = n_.squaredNorm() > 0;
   found_.min_normal = std::numeric_limits<double>::infinity();
@@ -26,7 +40,7 @@ double LiftOffObserver::normal(const RunState& x, int k) const {
 }
 
 void LiftOffObserver::take(const RunState& x) {
-  if (!found_.checked) return;
+  if (!found_.checked || constant_) return;
   for (int k = 0; k < nw_; ++k) N_prev_(k) = normal(x, k);
   t_prev_ = x.t;
 }
@@ -61,7 +75,10 @@ bool LiftOffObserver::check(const RunState& x) {
 }
 
 bool LiftOffObserver::advance(const RunState& x) {
-  if (!found_.checked) return true;
+  // A constant F_c: start() has checked it, and each later check would find the same forces
+  // (a wheel tensile at the start is detected there, and a detected lift-off is not reported
+  // again), so it is skipped.
+  if (!found_.checked || constant_) return true;
   if (!check(x) || policy_ != LiftOffPolicy::Stop) return true;
   std::ostringstream os;
   os << "lift-off: the normal contact force of wheel " << found_.wheel << " turned tensile at t = " << found_.t

@@ -34,6 +34,9 @@ class LiftOffObserver final : public RunObserver {
   LiftOffPolicy policy_ = LiftOffPolicy::Warn;
   Eigen::Vector3d n_ = Eigen::Vector3d::Zero();
   int dim_ = 2, nw_ = 0;
+  // The contact force cannot change during the run (constantContactForce): its check at the
+  // start is the whole check.
+  bool constant_ = false;
   Eigen::VectorXd N_prev_;  // per wheel, at t_prev_
   double t_prev_ = 0;
   LiftOff found_;

@@ -17,9 +17,24 @@ ReducedSystem::ReducedSystem(const ReducedModel& model, const MotionProfile& mot
     : model_(model), motion_(motion), ws_(model) {
   ws_.terms = terms;
   if (hasLowRankForm(model, terms)) low_rank_ = lowRankOf(model);
+  // zone() is Beyond where sigma = s + offset_k < -approach - tol or > L + exit + tol
+  // (tol = 1e-12 L). Inside these bounds by 1e-9 of their size, far more than the rounding of
+  // s + offset_k, no wheel can be Beyond; outside, onTrack asks zone() itself.
+  const ContactKinematics& ck = model.contact();
+  on_lo_ = -std::numeric_limits<double>::infinity();
+  on_hi_ = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < ck.numWheels(); ++k) {
+    const Rail& rail = ck.rails()[ck.wheels()[k].rail];
+    const double L = ck.stations(ck.wheels()[k].rail).back();
+    const double lo = -rail.approach_length - ck.offset(k), hi = L + rail.exit_length - ck.offset(k);
+    const double margin = 1e-9 * (1 + std::abs(lo) + std::abs(hi) + std::abs(ck.offset(k)));
+    on_lo_ = std::max(on_lo_, lo + margin);
+    on_hi_ = std::min(on_hi_, hi - margin);
+  }
 }
 
 bool ReducedSystem::onTrack(double t, double s) {
+  if (s >= on_lo_ && s <= on_hi_) return true;
   for (int k = 0; k < model_.contact().numWheels(); ++k) {
     if (model_.contact().zone(k, s) == TrackZone::Beyond) {
       if (error.empty()) {
@@ -101,7 +116,8 @@ Stepper::Stepper(const ReducedModel& model, const RunSpec& run, const TermSet& t
       ws_(model),
       ws_b_(model),
       rec_(model),
-      sys_(model, *run.motion, terms) {
+      sys_(model, *run.motion, terms),
+      switch_table_(model.contact()) {
   res_.columns = {"t [s]", "tau [-]", "s [m]"};
   for (RunObserver* o : obs_) {
     first_.push_back(static_cast<int>(res_.columns.size()));
@@ -230,7 +246,6 @@ bool Stepper::stepTaken(const Integrator& integ) {
 
 // One inner step to tb: the events inside (ta, tb] in time order, then tb itself.
 bool Stepper::stepTo(double tb) {
-  const ContactKinematics& ck = model_.contact();
   const double ta = integ_.t();
   // Events inside (ta, tb], in time order: contact switch points (one-sided limits and the
   // velocity jump) and the motion's breakpoints (s'' jumps: the step ends there and the
@@ -238,7 +253,8 @@ bool Stepper::stepTo(double tb) {
   events_.clear();
   // Element boundaries and rail ends, and the kinks of a piecewise-linear profile (where the
   // wheel's slope r_s jumps: the same one-sided limits and velocity update).
-  std::vector<double> points = ck.switchPoints(motion_.s(ta), motion_.s(tb));
+  std::vector<double>& points = points_;
+  switch_table_.find(motion_.s(ta), motion_.s(tb), points);  // ck.switchPoints, from a table
   if (model_.irregular()) {
     const std::vector<double> kinks = profileKinks(model_, motion_.s(ta), motion_.s(tb));
     if (!kinks.empty()) {

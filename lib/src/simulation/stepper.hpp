@@ -58,6 +58,9 @@ class ReducedSystem final : public SecondOrderSystem {
   int held_side_ = 0;
   /// false (error set) when a wheel is beyond all track at s.
   bool onTrack(double t, double s);
+  // Every wheel is on some track for s in [on_lo_, on_hi_] (a margin inside the bounds of
+  // ContactKinematics::zone), so onTrack asks zone() only outside it.
+  double on_lo_ = 0, on_hi_ = -1;
   /// s'' at t (its left limit at left_limit_at).
   double sDdot(double t) const;
 };
@@ -112,6 +115,8 @@ class Stepper final : private StepListener {
   ReducedSystem sys_;
   Eigen::VectorXd row_;     // the output row, filled in place
   std::vector<Event> events_;
+  SwitchPointTable switch_table_;
+  std::vector<double> points_;  // the switch points of one step (stepTo)
   std::string stop_message_;
   VelocityUpdateLog jump_log_;  // the velocity updates that mattered, for one note and the summary's list
   int dir_ = +1;            // travel direction at the start

@@ -11,6 +11,37 @@ bool entersOrLeaves(const Workspace& before, const Workspace& after, int w) {
   return zb != za && (zb == TrackZone::Structure || za == TrackZone::Structure);
 }
 
+SwitchPointTable::SwitchPointTable(const ContactKinematics& ck) {
+  std::vector<std::pair<double, double>> all;
+  for (int k = 0; k < ck.numWheels(); ++k) {
+    const std::vector<double>& stations = ck.stations(ck.wheels()[k].rail);
+    const double tol = 1e-12 * stations.back();  // as ContactKinematics::switchPoints
+    for (double st : stations) all.emplace_back(st - ck.offset(k), tol);
+  }
+  std::sort(all.begin(), all.end());
+  for (const auto& [v, tol] : all) {
+    v_.push_back(v);
+    tol_.push_back(tol);
+    max_tol_ = std::max(max_tol_, tol);
+  }
+}
+
+// switchPoints takes, per wheel, the points v = station - offset_k with lo + tol < v <=
+// hi + tol, then sorts them and merges those within 1e-12 (1 + |v|). Every such v lies in
+// (lo, hi + max_tol] (tol >= 0, and rounding keeps the order of lo + tol and hi + tol), so the
+// walk over that stretch of the sorted table meets the same points, already in order; the
+// merge is the same.
+void SwitchPointTable::find(double s_lo, double s_hi, std::vector<double>& out) const {
+  const double lo = std::min(s_lo, s_hi), hi = std::max(s_lo, s_hi);
+  out.clear();
+  const double last = hi + max_tol_;
+  for (auto i = static_cast<std::size_t>(std::upper_bound(v_.begin(), v_.end(), lo) - v_.begin());
+       i < v_.size() && v_[i] <= last; ++i)
+    if (v_[i] > lo + tol_[i] && v_[i] <= hi + tol_[i]) out.push_back(v_[i]);
+  out.erase(std::unique(out.begin(), out.end(), [](double a, double b) { return std::abs(a - b) <= 1e-12 * (1 + std::abs(a)); }),
+            out.end());
+}
+
 std::vector<double> profileKinks(const ReducedModel& model, double s_lo, double s_hi) {
   std::vector<double> out;
   if (!model.irregular()) return out;

@@ -16,6 +16,21 @@ namespace flextrack::detail {
 /// Wheel w is on the structure on one side of a switch point and on rigid track on the other.
 bool entersOrLeaves(const Workspace& before, const Workspace& after, int w);
 
+/// ContactKinematics::switchPoints from a table of every wheel's stations sorted once: the
+/// same points in the same order, found by one bisection and a walk over the points near the
+/// interval instead of a bisection per wheel, a sort and an allocation per step.
+class SwitchPointTable {
+ public:
+  explicit SwitchPointTable(const ContactKinematics& ck);
+  /// The points of ck.switchPoints(s_lo, s_hi), into `out` (cleared first).
+  void find(double s_lo, double s_hi, std::vector<double>& out) const;
+
+ private:
+  std::vector<double> v_;    // station - offset_k over every wheel k and station, increasing
+  std::vector<double> tol_;  // the tolerance of each (1e-12 of its rail's length)
+  double max_tol_ = 0;
+};
+
 /// The vehicle positions s in (min(s_lo, s_hi), max(s_lo, s_hi)] where a wheel reaches a kink
 /// of its rail's profile (a piecewise-linear table: r' jumps), increasing. Empty without one.
 std::vector<double> profileKinks(const ReducedModel& model, double s_lo, double s_hi);
