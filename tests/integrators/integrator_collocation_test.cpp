@@ -444,3 +444,81 @@ BOOST_AUTO_TEST_CASE(a_parked_indeterminate_vehicle_stays_in_static_equilibrium)
     }
   }
 }
+
+namespace {
+
+// Checks every accepted step's end acceleration a() and interior stages against the equation of
+// motion of the manufactured system, evaluated and solved here (an LDLT of M of its own).
+class EomChecker final : public flextrack::StepListener {
+ public:
+  bool stepTaken(const flextrack::Integrator& integ) override { return check(integ), true; }
+  void check(const flextrack::Integrator& integ) {
+    worst_end = std::max(worst_end, residual(integ.t(), integ.d(), integ.v(), integ.a()));
+    Eigen::VectorXd d(2), v(2), a(2);
+    for (int i = 0; i < integ.interiorStages(); ++i) {
+      const double t = integ.interiorStage(i, d, v, a);
+      worst_stage = std::max(worst_stage, residual(t, d, v, a));
+      v_max = std::max(v_max, v.cwiseAbs().maxCoeff());
+      ++stages;
+    }
+    v_max = std::max(v_max, integ.v().cwiseAbs().maxCoeff());
+  }
+  double worst_end = 0, worst_stage = 0, v_max = 0;
+  long stages = 0;
+
+ private:
+  // |a - M^-1 (F - C v - K d)| at t.
+  static double residual(double t, const Eigen::VectorXd& d, const Eigen::VectorXd& v, const Eigen::VectorXd& a) {
+    Eigen::MatrixXd M(2, 2), C(2, 2), K(2, 2);
+    Eigen::VectorXd F(2);
+    Manufactured::fill(t, M, C, K, F);
+    const Eigen::VectorXd a_eom = M.ldlt().solve(F - C * v - K * d);
+    return (a - a_eom).cwiseAbs().maxCoeff();
+  }
+};
+
+}  // namespace
+
+// Radau IIA's a() is its last stage's acceleration (stiffly accurate: the node c_s = 1 is the
+// step's end and the stage equation is the equation of motion there), Gauss's the equation of
+// motion solved at the step's end; and the interior stages (interiorStage) satisfy the
+// equation of motion at their times. Each is checked against the equation of motion solved
+// here at the same state. The stage iteration accepts a step whose last change moves the
+// velocity by at most 1e-11 of the run's largest stage velocity (h |dA| <= 1e-11 v_max, the
+// stagnation floor of its stopping test; 1e-13 for the predicted remaining change when it
+// contracts), so a stage acceleration is off the equation of motion by at most 1e-11 v_max / h
+// (1.3e-9 at h = 0.02, v_max ~ 2.5); the independent solve adds round-off of eps cond(M)
+// |M^-1| (|F| + |C v| + |K d|) ~ 1e-14. Bound: 1e-11 v_max / h + 1e-13. Gauss's a() is the
+// same solve as here: equal to the bit.
+BOOST_AUTO_TEST_CASE(the_step_end_acceleration_and_the_stages_satisfy_the_equation_of_motion) {
+  for (IntegratorKind kind : {IntegratorKind::Radau, IntegratorKind::Gauss}) {
+    for (int s = 1; s <= 5; ++s) {
+      CallbackSystem sys(2, Manufactured::fill);
+      IntegratorOptions o;
+      o.kind = kind;
+      o.stages = s;
+      o.dt = 0.02;
+      auto integ = makeIntegrator(o);
+      integ->initialize(sys, 0, Manufactured::d(0), Manufactured::v(0));
+      EomChecker check;
+      integ->setStepListener(&check);
+      BOOST_TEST(integ->interiorStages() == 0);  // no step yet
+      for (int k = 1; k <= 4; ++k) {
+        const auto st = integ->advanceTo(0.5 * k);
+        BOOST_REQUIRE_MESSAGE(st.ok, st.message);
+        check.check(*integ);  // the step that lands on the target
+      }
+      const bool radau = kind == IntegratorKind::Radau;
+      BOOST_TEST(integ->interiorStages() == (radau ? s - 1 : s));
+      BOOST_TEST(check.stages == 100L * (radau ? s - 1 : s));
+      const double bound = 1e-11 * check.v_max / o.dt + 1e-13;
+      BOOST_TEST_MESSAGE((radau ? "radau" : "gauss") << " s=" << s << ": |a() - a_eom| " << check.worst_end
+                                                     << ", stages " << check.worst_stage << " (bound " << bound << ")");
+      BOOST_TEST(check.worst_end <= (radau ? bound : 0.0), "s=" << s);
+      BOOST_TEST(check.worst_stage <= bound, "s=" << s);
+      // After a reset: the equation of motion's acceleration, and no stages until the next step.
+      integ->reset(integ->d(), integ->v());
+      BOOST_TEST(integ->interiorStages() == 0);
+    }
+  }
+}

@@ -296,3 +296,82 @@ BOOST_AUTO_TEST_CASE(the_energy_balance_is_integrated_on_the_steps_whatever_the_
     BOOST_TEST(worst <= 1e-9 * fine.energy_scale, kindName(kind));
   }
 }
+
+// The end of the tensile window of the closed form that starts at t_a (bisection to 1e-15 s).
+double tensileWindowEnd(const ProfileCase& c, const ReducedModel& model, double t_a) {
+  double lo = t_a + 1e-9, hi = lo;
+  BOOST_REQUIRE(normalPerMass(c, model, lo) < 0);
+  while (normalPerMass(c, model, hi) < 0) hi += 1e-7;
+  while (hi - lo > 1e-15) {
+    const double mid = 0.5 * (lo + hi);
+    (normalPerMass(c, model, mid) < 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// A tensile window shorter than a step that falls strictly between two step ends: three
+// collocation steps of h = 1 ms (the step the profile check accepts for this profile at
+// 20 m/s: 1.25 ms at most) with a tensile window of 0.4 h centred in the second one, so both of
+// its ends are compressive and only a middle stage is tensile (Gauss s = 3: c = 0.5; Radau IIA
+// s = 3: c = (4 + sqrt 6) / 10 = 0.645). The window: N / m = g - A sin(theta) with
+// A = v^2 a k^2 is tensile for |theta - pi / 2| < acos(g / A), so A = g / cos(k v W / 2) makes
+// it W long. The lift-off is found at the stages, whether the step ends inside an advance (one
+// output interval) or at its end (an output every step).
+BOOST_AUTO_TEST_CASE(a_tensile_window_inside_one_collocation_step_is_found_at_its_stages) {
+  ProfileCase c;
+  const double h = 1e-3, W = 0.4 * h;
+  c.a = kG / std::cos(c.k() * c.v * W / 2) / (c.v * c.v * c.k() * c.k());
+  {
+    // Centre the first tensile window at 1.5 h: move the start.
+    const ReducedModel model0 = profileModel(c);
+    const double t_a = firstTensileTime(c, model0), t_b = tensileWindowEnd(c, model0, t_a);
+    c.s0 += c.v * (0.5 * (t_a + t_b) - 1.5 * h);
+  }
+  c.t_end = 3 * h;
+  const ReducedModel model = profileModel(c);
+  const double t_a = firstTensileTime(c, model), t_b = tensileWindowEnd(c, model, t_a);
+  BOOST_TEST_MESSAGE("closed form: tensile in [" << t_a << ", " << t_b << "] s, steps end at 1, 2, 3 ms");
+  BOOST_REQUIRE(h < t_a && t_b < 2 * h);
+  for (IntegratorKind kind : {IntegratorKind::Gauss, IntegratorKind::Radau}) {
+    const bool gauss = kind == IntegratorKind::Gauss;
+    // The nodes of the 3-stage methods (Hairer & Wanner, Tables 5.2 and 5.5).
+    const std::vector<double> nodes = gauss ? std::vector<double>{0.5 - std::sqrt(15.0) / 10, 0.5, 0.5 + std::sqrt(15.0) / 10}
+                                            : std::vector<double>{(4 - std::sqrt(6.0)) / 10, (4 + std::sqrt(6.0)) / 10, 1.0};
+    // The closed form at the stage times: the first tensile stage and the lowest N there.
+    double t_first = -1, N_stage_min = 1e300, t_before = h;
+    for (double ci : nodes) {
+      const double ti = h + ci * h, N = c.m * normalPerMass(c, model, ti);
+      N_stage_min = std::min(N_stage_min, N);
+      if (N < 0 && t_first < 0) t_first = ti;
+      if (t_first < 0) t_before = ti;
+    }
+    BOOST_REQUIRE(t_first > 0);
+    for (double out_dt : {c.t_end, h}) {
+      RunSpec run = profileRun(c, kind, LiftOffPolicy::Warn);
+      run.integrator.dt = h;
+      run.integrator.stages = 3;
+      run.output_dt = out_dt;
+      const RunResult res = simulate(model, run);
+      BOOST_REQUIRE_MESSAGE(res.ok, res.message);
+      BOOST_TEST_MESSAGE(kindName(kind) << ", output every " << out_dt << " s: detected " << res.lift_off.detected
+                                        << " at t = " << res.lift_off.t << " s, lowest normal force "
+                                        << res.lift_off.min_normal << " N (closed form at the stages "
+                                        << N_stage_min << " N)");
+      BOOST_TEST(res.stats.steps == 3);
+      BOOST_TEST(res.lift_off.detected, kindName(kind));
+      // The sign change lies between the last compressive sample (a stage or the step's start)
+      // and the first tensile stage, and it is interpolated there.
+      BOOST_TEST(res.lift_off.t > t_before, kindName(kind));
+      BOOST_TEST(res.lift_off.t <= t_first, kindName(kind));
+      BOOST_TEST(res.lift_off.t >= t_a - (t_first - t_before), kindName(kind));
+      // The stage's normal force is the closed form's at the stage time: on a rigid rail F_c is
+      // algebraic in the prescribed motion; 1e-9 m g of round-off.
+      BOOST_TEST(std::abs(res.lift_off.min_normal - N_stage_min) <= 1e-9 * c.m * kG, kindName(kind));
+      // "stop" ends the run there.
+      run.on_lift_off = LiftOffPolicy::Stop;
+      const RunResult stopped = simulate(model, run);
+      BOOST_TEST(!stopped.ok, kindName(kind));
+      BOOST_TEST(stopped.message.find("lift-off") != std::string::npos, stopped.message);
+    }
+  }
+}

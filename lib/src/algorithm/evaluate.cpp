@@ -507,6 +507,13 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
   out.q2b += s * pdir;
 }
 
+void recoverContact(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
+                    const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot, double t, Recovered& out) {
+  recoverWheels(model, ws, eta, eta_dot, eta_ddot, out);
+  out.load_power = recoverContactForce(model, ws, eta_dot, eta_ddot, t, out);
+  out.q2b += ws.s * model.pdir();
+}
+
 double velocityJump(const ReducedModel& model, const Workspace& before, const Workspace& after, double s_dot,
                     const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot) {
   const int m1 = model.m1(), m2 = model.m2();

@@ -98,6 +98,9 @@ void CollocationIntegrator::initialize(SecondOrderSystem& system, double t0, con
   ldlt_M_ = Eigen::LDLT<Eigen::MatrixXd>(nd);
   stats_ = IntegratorStats{};
   have_prev_ = false;
+  stages_valid_ = false;
+  interior_ = 0;
+  for (int i = 0; i < s; ++i) interior_ += tab_.c[i] < 1.0 ? 1 : 0;
   d_ = d0;
   v_ = v0;
   d_scale_ = d0.cwiseAbs().maxCoeff();
@@ -125,6 +128,7 @@ void CollocationIntegrator::reset(const Eigen::VectorXd& d, const Eigen::VectorX
   // last step's stages are no guess across a jump; the factors and the iteration's scales are
   // rebuilt from the new state).
   have_prev_ = false;
+  stages_valid_ = false;
   for (Factors& f : factors_) f.valid = false, f.used = 0;
   d_scale_ = d_.cwiseAbs().maxCoeff();
   v_scale_ = v_.cwiseAbs().maxCoeff();
@@ -164,6 +168,18 @@ bool CollocationIntegrator::eomAcceleration() {
   rhs_.noalias() -= K_ * d_;
   a_ = ldlt_M_.solve(rhs_);
   return a_.allFinite();
+}
+
+bool CollocationIntegrator::endAcceleration() {
+  // Radau IIA is stiffly accurate (a_sj = b_j, c_s = 1): its last stage is the step's end,
+  // V_s = v1 and D_s = d1 (a2_sj = (b^T a)_j), and M(t1) A_s + C(t1) v1 + K(t1) d1 = F(t1) is
+  // its stage equation, solved to the iteration's tolerance. A_s is the step end's acceleration
+  // without another evaluation and factorization of M. Gauss has no node at the step's end.
+  if (stages_valid_ && tab_.family == CollocationFamily::Radau && tab_.c[tab_.s - 1] == 1.0) {
+    a_ = A_.col(tab_.s - 1);
+    return a_.allFinite();
+  }
+  return eomAcceleration();
 }
 
 void CollocationIntegrator::factorizeLowRank(Factors& f, double h) {
@@ -242,10 +258,9 @@ CollocationIntegrator::Factors& CollocationIntegrator::factorsFor(double h, bool
   return *target;
 }
 
-void CollocationIntegrator::residualAndStages(double h) {
+void CollocationIntegrator::stageStates(double h) {
+  // V_i = v0 + h sum_j a_ij A_j, D_i = d0 + h c_i v0 + h^2 sum_j (a^2)_ij A_j.
   const int s = tab_.s;
-  // V_i = v0 + h sum_j a_ij A_j, D_i = d0 + h c_i v0 + h^2 sum_j (a^2)_ij A_j, and the residual
-  // R_i = F_i - M_i A_i - C_i V_i - K_i D_i.
   for (int i = 0; i < s; ++i) {
     V_.col(i) = v_;
     D_.col(i) = d_ + (h * tab_.c[i]) * v_;
@@ -253,6 +268,23 @@ void CollocationIntegrator::residualAndStages(double h) {
       V_.col(i) += (h * tab_.a(i, j)) * A_.col(j);
       D_.col(i) += (h * h * tab_.a2(i, j)) * A_.col(j);
     }
+  }
+}
+
+double CollocationIntegrator::interiorStage(int i, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen::VectorXd& a) const {
+  if (i < 0 || i >= interiorStages())
+    throw std::out_of_range("CollocationIntegrator::interiorStage: stage " + std::to_string(i) + " of " +
+                            std::to_string(interiorStages()));
+  d = D_.col(i);
+  v = V_.col(i);
+  a = A_.col(i);
+  return step_t0_ + tab_.c[i] * h_prev_;
+}
+
+void CollocationIntegrator::residualAndStages(double h) {
+  // The stages and the residual R_i = F_i - M_i A_i - C_i V_i - K_i D_i.
+  stageStates(h);
+  for (int i = 0; i < tab_.s; ++i) {
     if (lr_) {
       residualLowRank(i);
       continue;
@@ -399,8 +431,12 @@ bool CollocationIntegrator::step(double h, double t_next) {
     A_ = A_guess_;
     out = iterate(*f, h);
   }
+  stages_valid_ = false;
   if (out != Outcome::Converged) return false;
   if (contraction_ > kRefreshContraction) f->stale = true;
+  // The stages of the converged A_ (the iteration's last V_, D_ are from the A_ before its
+  // last change), for interiorStage().
+  stageStates(h);
   v_new_ = v_;
   d_new_ = d_ + h * v_;
   for (int j = 0; j < s; ++j) {
@@ -413,6 +449,8 @@ bool CollocationIntegrator::step(double h, double t_next) {
   A_prev_ = A_;
   h_prev_ = h;
   have_prev_ = true;
+  step_t0_ = t_;
+  stages_valid_ = true;
   stats_.countStep(t_next - t_);
   t_ = t_next;
   return true;
@@ -422,7 +460,7 @@ bool CollocationIntegrator::stepOrHalve(double t_next, int depth) {
   if (step(t_next - t_, t_next)) {
     // A step inside the advance goes to the listener with its a() (the equation of motion).
     if (t_ >= t_target_ || !listening()) return true;
-    if (!eomAcceleration()) return false;
+    if (!endAcceleration()) return false;
     stopped_ = !stepTaken();
     return !stopped_;
   }
@@ -459,7 +497,7 @@ StepStatus CollocationIntegrator::advanceTo(double t_target) {
       return {false, msg};
     }
   }
-  if (!eomAcceleration())
+  if (!endAcceleration())
     return {false, "collocation: at t=" + formatDouble(t_) +
                        " M is not symmetric positive definite or M, C, K, F are not finite: the acceleration a() "
                        "is undefined (set to NaN)"};

@@ -52,10 +52,12 @@ namespace flextrack::detail {
 /// iteration's tolerance; only the iteration matrix differs (one stage's instead of the
 /// b-average, an O(h) difference that the simplified Newton iteration absorbs).
 ///
-/// a() is the acceleration from the equation of motion at t(): one extra evaluation
-/// and an LDLT of M at the end of each advanceTo (Radau IIA's last stage satisfies it only to
-/// the iteration's tolerance). Every buffer is sized in initialize(): a step
-/// does not allocate.
+/// a() is the acceleration from the equation of motion at t(). Gauss: one extra evaluation and
+/// an LDLT of M at the end of each advanceTo and of each step handed to a StepListener (Gauss
+/// has no node at the step's end). Radau IIA: its last stage, whose node is the step's end
+/// and whose stage equation is the equation of motion there (stiffly accurate), solved to the
+/// iteration's tolerance; after initialize() and reset() the equation of motion. Every buffer
+/// is sized in initialize(): a step does not allocate.
 class CollocationIntegrator final : public Integrator {
  public:
   /// @param family Gauss or Radau IIA; @param stages 1..5; @param dt the largest step [s] > 0.
@@ -72,6 +74,8 @@ class CollocationIntegrator final : public Integrator {
   const Eigen::VectorXd& v() const override { return v_; }
   const Eigen::VectorXd& a() const override { return a_; }
   const IntegratorStats& stats() const override { return stats_; }
+  int interiorStages() const override { return stages_valid_ ? interior_ : 0; }
+  double interiorStage(int i, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen::VectorXd& a) const override;
   std::string describe() const override;
 
   /// Contraction per iteration above which the factors are refreshed before the next step.
@@ -109,9 +113,14 @@ class CollocationIntegrator final : public Integrator {
   /// The simplified Newton iteration from the guess in A_; sets contraction_.
   Outcome iterate(Factors& f, double h);
   void residualAndStages(double h);
+  /// V_ and D_ from A_ and the step's start (d_, v_).
+  void stageStates(double h);
   void initialGuess(double h);
   /// a_ from the equation of motion at t_ (evaluate + LDLT of M). false when not finite.
   bool eomAcceleration();
+  /// a_ at the end of the step just taken: Radau IIA's last stage acceleration, else
+  /// eomAcceleration().
+  bool endAcceleration();
   void requireInitialized(const char* what) const;
 
   CollocationTableau tab_;
@@ -137,6 +146,9 @@ class CollocationIntegrator final : public Integrator {
   Eigen::MatrixXd Fs_;
   // Stage unknowns and work (n x s): accelerations, velocities, displacements, residuals.
   Eigen::MatrixXd A_, V_, D_, R_, dA_, A_guess_, A_prev_;
+  int interior_ = 0;           // stages with c_i < 1 (those before the step's end)
+  bool stages_valid_ = false;  // V_, D_, A_ are the last accepted step's stages
+  double step_t0_ = 0;         // that step's start
   double h_prev_ = 0;
   bool have_prev_ = false;
   double t_target_ = 0;   // the current advance's target (its inner steps go to the listener)

@@ -71,6 +71,10 @@ void SecondOrderSystem::evaluateLowRank(double, LowRankForm&) {
                          std::to_string(lowRank()) + ")");
 }
 
+double Integrator::interiorStage(int i, Eigen::VectorXd&, Eigen::VectorXd&, Eigen::VectorXd&) const {
+  throw std::out_of_range("Integrator::interiorStage: stage " + std::to_string(i) + " of a method without stages");
+}
+
 std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
   // dt is the step of the fixed-step methods and the first trial step of the adaptive ones.
   requireOption(std::isfinite(o.dt) && o.dt > 0, "dt", o.dt, "a finite step > 0 [s]");

@@ -1,8 +1,8 @@
 #pragma once
 // Lift-off detection: the contact is bilateral, so a wheel whose normal force
 // turns tensile is being pulled onto its rail. This observer finds the first such instant on
-// the power grid, reports it (RunResult::lift_off, a note) and, with on_lift_off = "stop",
-// ends the run there.
+// the power grid (every step's end) and at the interior stages of collocation steps, reports
+// it (RunResult::lift_off, a note) and, with on_lift_off = "stop", ends the run there.
 
 #include <Eigen/Core>
 #include <string>
@@ -19,6 +19,9 @@ class LiftOffObserver final : public RunObserver {
   void start(const RunState& x) override;
   bool advance(const RunState& x) override;
   void restart(const RunState& x) override { take(x); }
+  /// The stages of a collocation step are checked as the steps' ends are.
+  bool wantsStages() const override { return found_.checked; }
+  bool stage(const RunState& x) override { return advance(x); }
   void afterSwitch(const RunState& x, const SwitchEvent&) override { take(x); }
   std::string stopMessage() const override { return message_; }
   void finish(RunResult& result) override;

@@ -122,6 +122,9 @@ Stepper::Stepper(const ReducedModel& model, const RunSpec& run, const TermSet& t
     refuseSlowExplicit(model, run, ws_, dir_);
   sys_.side = dir_;
   integ_.initialize(sys_, t0, d0, Eigen::VectorXd::Zero(n));
+  for (RunObserver* o : obs_)
+    if (o->wantsStages()) stage_obs_.push_back(o);
+  for (Eigen::VectorXd* x : {&stage_d_, &stage_v_, &stage_a_}) x->setZero(n);
 }
 
 void Stepper::fail(const std::string& why) {
@@ -210,8 +213,29 @@ void Stepper::run() {
 // to each event first): the state at such a step is on the side the step runs on, with s'' of
 // the phase it is in.
 bool Stepper::stepTaken(const Integrator& integ) {
+  if (!stages()) return false;
   sample(integ.t(), sys_.side);
   return advanceObservers(state(integ.t(), ws_, integ.a()));
+}
+
+// The stages lie inside the step (no event between: see stepTaken), on its side. The workspace
+// and the recovered quantities are those of the stage until the step's end is sampled.
+bool Stepper::stages() {
+  const long steps = integ_.stats().steps;
+  if (stage_obs_.empty() || steps == stages_seen_) return true;
+  stages_seen_ = steps;
+  for (int i = 0; i < integ_.interiorStages(); ++i) {
+    const double t = integ_.interiorStage(i, stage_d_, stage_v_, stage_a_);
+    evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, sys_.side);
+    recoverContact(model_, ws_, stage_d_, stage_v_, stage_a_, t, rec_);
+    const RunState x{t, ws_, rec_, stage_d_, stage_v_, stage_a_, steps};
+    for (RunObserver* o : stage_obs_)
+      if (!o->stage(x)) {
+        fail(o->stopMessage());
+        return false;
+      }
+  }
+  return true;
 }
 
 // One inner step to tb: the events inside (ta, tb] in time order, then tb itself.
@@ -264,6 +288,7 @@ bool Stepper::stepTo(double tb) {
       if (!st.stopped) fail(sys_.error.empty() ? st.message : sys_.error);  // else an observer did
       return false;
     }
+    if (!stages()) return false;
   }
   sample(tb, sys_.side);
   return advanceObservers(state(tb, ws_, integ_.a()));
@@ -282,6 +307,7 @@ bool Stepper::reach(const Event& ev, int side_before) {
     if (!st.stopped) fail(sys_.error.empty() ? st.message : sys_.error);  // else an observer did
     return false;
   }
+  if (!stages()) return false;
   if (ev.contact) {
     sample(te, side_before);
     return advanceObservers(state(te, ws_, integ_.a()));

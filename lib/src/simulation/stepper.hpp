@@ -74,6 +74,9 @@ class Stepper final : private StepListener {
     bool contact;  // a contact switch point, else a breakpoint of the motion
     double s_e;
   };
+  /// The interior stages of the integrator's last step to the observers that want them
+  /// (RunObserver::stage), once per step; false when one stopped the run.
+  bool stages();
   bool stepTo(double tb);
   bool reach(const Event& ev, int side_before);
   void breakpoint(double te);
@@ -101,6 +104,9 @@ class Stepper final : private StepListener {
   std::string stop_message_;
   VelocityUpdateLog jump_log_;  // the velocity updates that mattered, for one note and the summary's list
   int dir_ = +1;            // travel direction at the start
+  std::vector<RunObserver*> stage_obs_;    // the observers that want the stages
+  Eigen::VectorXd stage_d_, stage_v_, stage_a_;  // a stage's state
+  long stages_seen_ = -1;   // the step count at the last stages() (each step's stages once)
 };
 
 }  // namespace flextrack::detail

@@ -42,4 +42,9 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
              const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot, double t,
              Recovered& out);
 
+/// The wheels' kinematics (q2b, q2b_dot, q2b_ddot, q2b_rel_dot) and contact forces of
+/// recover(), without the energies and powers: what a check of the normal forces needs.
+void recoverContact(const ReducedModel& model, const Workspace& ws, const Eigen::VectorXd& eta,
+                    const Eigen::VectorXd& eta_dot, const Eigen::VectorXd& eta_ddot, double t, Recovered& out);
+
 }  // namespace flextrack

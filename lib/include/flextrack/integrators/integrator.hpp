@@ -160,6 +160,15 @@ class Integrator {
   virtual const IntegratorStats& stats() const = 0;
   /// Method name with its parameters, for summaries ("generalized-alpha rho_inf=0.9").
   virtual std::string describe() const = 0;
+  /// The stages of the last accepted step that lie before its end (collocation: the s stages,
+  /// or s - 1 for Radau IIA, whose last stage is the step's end); 0 for the other methods, and
+  /// after initialize() or reset() until the next step.
+  virtual int interiorStages() const { return 0; }
+  /// Interior stage i of the last step: its time [s], and its state into d, v, a (sized by the
+  /// caller, n): the stage's acceleration satisfies the equation of motion at the stage's
+  /// displacement and velocity (to the stage iteration's tolerance). Must not allocate.
+  /// @throws std::out_of_range unless 0 <= i < interiorStages().
+  virtual double interiorStage(int i, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen::VectorXd& a) const;
   /// Hand every accepted step of advanceTo that ends before its target to `listener` (null:
   /// none, the default). The step that lands on the target is not handed over: the caller has
   /// it when advanceTo returns. With a listener each such step also computes a() (one more

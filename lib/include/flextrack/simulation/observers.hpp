@@ -71,6 +71,12 @@ class RunObserver {
   /// End of an interval of the power grid. Return false to stop the run (stopMessage()).
   virtual bool advance(const RunState& x) { return (void)x, true; }
   virtual void restart(const RunState& x) { (void)x; }
+  /// true: this observer sees the interior stages of the integrator's steps (stage()).
+  virtual bool wantsStages() const { return false; }
+  /// An interior stage of a step (Integrator::interiorStage: collocation), in time order and
+  /// before that step's advance(). x.rec holds the wheels' kinematics and contact forces only
+  /// (recoverContact), not the energies. Return false to stop the run (stopMessage()).
+  virtual bool stage(const RunState& x) { return (void)x, true; }
   virtual void beforeSwitch(const RunState& x) { (void)x; }
   virtual void afterSwitch(const RunState& x, const SwitchEvent& e) { (void)x, (void)e; }
   /// This observer's columns of the row at an output time (the size it added in addColumns).
