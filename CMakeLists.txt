@@ -116,6 +116,7 @@ set(FLEXTRACK_SOURCES_algorithm
 set(FLEXTRACK_SOURCES_integrators
   collocation.cpp
   collocation_tableau.cpp
+  collocation_accuracy.cpp
   generalized_alpha.cpp
   modal_exact.cpp
   gsl_integrator.cpp

@@ -290,3 +290,45 @@ BOOST_AUTO_TEST_CASE(a_span_no_structure_of_that_frequency_has) {
   BOOST_REQUIRE_EQUAL(good.exit_code, 0);
   BOOST_TEST(good.err.find("SI units") == std::string::npos, good.err);
 }
+
+// The collocation methods' step check on the beam above with its first mode (7.95 Hz, period
+// 0.126 s): Gauss with 2 stages needs 2.64 steps a period (collocationStepsPerPeriod), so
+// dt = 0.05 s (2.5 steps, an output every 0.1 s) warns and names the mode, the method and the
+// dt that is enough (0.1257 s / 2.636 = 0.0477 s), dt = 0.04 s (cut to 0.0333 s by the output
+// interval: 3.8 steps) does not; with 3 stages (about 2 steps a period are enough) dt = 0.05 s
+// is quiet. Radau IIA with 1 stage (implicit Euler, which damps) needs 90.9: dt = 2 ms (63
+// steps) warns, 1 ms (126) does not.
+BOOST_AUTO_TEST_CASE(collocation_step_too_coarse_for_the_kept_modes) {
+  struct Case {
+    const char* type;
+    int stages;
+    const char* dt;
+    const char* samples;
+    bool warns;
+  };
+  const Case cases[] = {{"gauss", 2, "0.05", "5", true},  {"gauss", 2, "0.04", "5", false},
+                        {"gauss", 3, "0.05", "5", false}, {"radau", 1, "0.002", "50", true},
+                        {"radau", 1, "0.001", "50", false}};
+  for (const Case& c : cases) {
+    std::string scene = beamScene("20.0", c.dt, "1");
+    scene.replace(scene.find(R"("samples": 50)"), 13, std::string(R"("samples": )") + c.samples);
+    scene.replace(scene.find(R"("type": "generalized_alpha")"), 27,
+                  std::string(R"("type": ")") + c.type + R"(", "stages": )" + std::to_string(c.stages));
+    const std::string name = std::string(c.type) + std::to_string(c.stages) + "_dt_" + c.dt;
+    const cli_run::Result r = cli_run::run("input_warning_test", name, scene);
+    BOOST_TEST_MESSAGE(name << ": exit " << r.exit_code << ", stderr: " << r.err);
+    BOOST_REQUIRE_EQUAL(r.exit_code, 0);
+    const bool warned = r.err.find("steps per period") != std::string::npos;
+    BOOST_TEST(warned == c.warns, name << ": " << r.err);
+    if (!c.warns) continue;
+    BOOST_TEST(r.err.find("steps per period of structure mode 1 (7.95") != std::string::npos, r.err);
+    const std::string method = std::string(c.type) == "gauss" ? "Gauss solution with 2 stages" : "Radau IIA solution with 1 stage";
+    BOOST_TEST(r.err.find(method) != std::string::npos, r.err);
+  }
+  // The dt the Gauss warning asks for: the period over 2.636.
+  std::string scene = beamScene("20.0", "0.05", "1");
+  scene.replace(scene.find(R"("samples": 50)"), 13, R"("samples": 5)");
+  scene.replace(scene.find(R"("type": "generalized_alpha")"), 27, R"("type": "gauss", "stages": 2)");
+  const cli_run::Result r = cli_run::run("input_warning_test", "gauss2_dt_hint", scene);
+  BOOST_TEST(r.err.find("give integrator.dt <= 0.0477 s") != std::string::npos, r.err);
+}

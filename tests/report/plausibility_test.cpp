@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -232,4 +233,46 @@ BOOST_AUTO_TEST_CASE(rho_l_zero_is_noted) {
   }
   j["structure"]["rho_l"] = 50.0;
   BOOST_TEST(parseScene(j.dump(), path).notes.empty());
+}
+
+// The steps per period the collocation step check asks (collocationStepsPerPeriod): the
+// accuracy of the trapezoidal rule at kMinStepsPerPeriod over one period of a free
+// oscillation. Gauss with one stage is the implicit midpoint rule, whose stability function
+// (1 + z / 2) / (1 - z / 2) is the trapezoidal rule's: exactly kMinStepsPerPeriod (to the
+// bisection's 1e-6). The others against the period's error computed here from their closed-form
+// stability functions: Radau IIA s = 1 is implicit Euler, R = 1 / (1 - z), and Gauss s = 2 has
+// R = (1 + z / 2 + z^2 / 12) / (1 - z / 2 + z^2 / 12); at the N* returned the error equals the
+// threshold (to the bisection), and a higher order needs fewer steps.
+BOOST_AUTO_TEST_CASE(collocation_steps_per_period_follow_from_the_stability_functions) {
+  const double tol = trapezoidalPeriodResponseError();
+  BOOST_TEST_MESSAGE("trapezoidal rule at " << kMinStepsPerPeriod << " steps: " << tol << " over one period");
+  BOOST_TEST(std::abs(tol - 2 * std::sin(std::abs(20 * std::atan(M_PI / 10) - 2 * M_PI) / 2)) < 1e-15);
+  const double gauss1 = collocationStepsPerPeriod(IntegratorKind::Gauss, 1);
+  BOOST_TEST(std::abs(gauss1 - kMinStepsPerPeriod) <= 1e-5 * kMinStepsPerPeriod, gauss1);
+  // The period's error of a closed-form R at N steps a period (the phase of these R grows
+  // continuously below N = 2, so the principal value is the followed one at N > 2).
+  auto err = [](auto R, double N) {
+    const std::complex<double> r = R(std::complex<double>(0, 2 * M_PI / N));
+    return std::abs(std::pow(std::abs(r), N) * std::exp(std::complex<double>(0, N * std::arg(r))) - 1.0);
+  };
+  auto euler = [](std::complex<double> z) { return 1.0 / (1.0 - z); };
+  auto gauss2 = [](std::complex<double> z) { return (1.0 + z / 2.0 + z * z / 12.0) / (1.0 - z / 2.0 + z * z / 12.0); };
+  const double radau1 = collocationStepsPerPeriod(IntegratorKind::Radau, 1);
+  const double g2 = collocationStepsPerPeriod(IntegratorKind::Gauss, 2);
+  BOOST_TEST_MESSAGE("steps per period needed: Gauss s=1 " << gauss1 << ", s=2 " << g2 << ", radau s=1 " << radau1);
+  // The error crosses the threshold at N*: within 1e-5 relative on either side.
+  BOOST_TEST(err(euler, radau1 * (1 + 1e-5)) <= tol);
+  BOOST_TEST(err(euler, radau1 * (1 - 1e-5)) > tol);
+  BOOST_TEST(err(gauss2, g2 * (1 + 1e-5)) <= tol);
+  BOOST_TEST(err(gauss2, g2 * (1 - 1e-5)) > tol);
+  for (IntegratorKind kind : {IntegratorKind::Gauss, IntegratorKind::Radau}) {
+    double prev = 1e300;
+    for (int s = 1; s <= 5; ++s) {
+      const double need = collocationStepsPerPeriod(kind, s);
+      BOOST_TEST_MESSAGE((kind == IntegratorKind::Gauss ? "gauss" : "radau") << " s=" << s << ": " << need);
+      BOOST_TEST(need <= prev);
+      BOOST_TEST(need >= 1.0);
+      prev = need;
+    }
+  }
 }

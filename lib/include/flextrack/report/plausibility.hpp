@@ -94,13 +94,24 @@ double periodError(double omega_h);
 /// so a coarse dt is cut to the output interval. 0 for the adaptive methods.
 double stepTaken(const RunSpec& run);
 
+/// The error of the trapezoidal rule over one period of a free oscillation at
+/// kMinStepsPerPeriod steps a period (19.5 %: a phase error of 3.2 % of 2 pi): the accuracy the
+/// step check asks of every fixed-step and collocation method.
+double trapezoidalPeriodResponseError();
+
+/// The fewest steps per period at which the Gauss or Radau IIA method of `stages` stages errs by
+/// at most trapezoidalPeriodResponseError() over one period of a free oscillation (from its
+/// stability function: docs/theory.md, "The step a collocation method needs"). Gauss 1 stage
+/// (the midpoint rule, the trapezoidal rule's factor): 10.
+double collocationStepsPerPeriod(IntegratorKind kind, int stages);
+
 /// A note when a generalized-alpha or Newmark run makes fewer than kMinStepsPerPeriod steps
-/// (stepTaken) per period of the highest kept structure mode the loads excite: the highest
-/// transverse mode (mode_kinds.hpp) whose static deflection at the rail is at least
-/// kExcitedShare of the largest mode's, or with loads.nodal the highest flexible mode of any kind.
-/// The note gives the step, the mode and its frequency, the steps per period, the period
-/// error, and the dt that makes 10. Empty otherwise (and for the adaptive and collocation
-/// methods, whose step is not bound to the highest mode: docs/theory.md).
+/// (stepTaken) per period of the highest kept structure mode the loads excite, or a Gauss or
+/// Radau run fewer than collocationStepsPerPeriod: the highest transverse mode
+/// (mode_kinds.hpp) whose static deflection at the rail is at least kExcitedShare of the
+/// largest mode's, or with loads.nodal the highest flexible mode of any kind. The note gives the
+/// step, the mode and its frequency, the steps per period, the error, and the dt that is
+/// enough. Empty otherwise (and for the adaptive methods, whose step follows the tolerance).
 std::vector<std::string> stepNotes(const Scene& scene, const ReducedModel& model);
 
 /// A kept structure mode whose round-off floor (Modes::lambda_roundoff) exceeds this share of
