@@ -218,15 +218,20 @@ bool Stepper::stepTaken(const Integrator& integ) {
   return advanceObservers(state(integ.t(), ws_, integ.a()));
 }
 
-// The stages lie inside the step (no event between: see stepTaken), on its side. The workspace
-// and the recovered quantities are those of the stage until the step's end is sampled.
+// The stages lie inside the step (no event between: see stepTaken), on its side. The contact
+// force needs the wheels' rows B, B_s, B_ss and the profile at the stage (evaluateContact) and
+// s', s'', not M0, C, K or F (recoverContact reads none of them): those stay as they were, and
+// ws_.matrix_version with them. The workspace's contact part and the recovered quantities are
+// the stage's until the step's end is sampled.
 bool Stepper::stages() {
   const long steps = integ_.stats().steps;
   if (stage_obs_.empty() || steps == stages_seen_) return true;
   stages_seen_ = steps;
   for (int i = 0; i < integ_.interiorStages(); ++i) {
     const double t = integ_.interiorStage(i, stage_d_, stage_v_, stage_a_);
-    evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, sys_.side);
+    evaluateContact(model_, ws_, motion_.s(t), sys_.side);
+    ws_.s_dot = motion_.sDot(t);
+    ws_.s_ddot = motion_.sDdot(t);
     recoverContact(model_, ws_, stage_d_, stage_v_, stage_a_, t, rec_);
     const RunState x{t, ws_, rec_, stage_d_, stage_v_, stage_a_, steps};
     for (RunObserver* o : stage_obs_)
