@@ -7,6 +7,7 @@
 #include <gsl/gsl_errno.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -162,19 +163,28 @@ BOOST_AUTO_TEST_CASE(acceleration_satisfies_the_equation_of_motion) {
   // by O(h) when alpha_m != alpha_f). Computed here with a separate LU of M; the residual of
   // a backward-stable solve is ~ n u ||M|| ||a|| + u (||C v|| + ||K d|| + ||F||), about
   // 1e-15 relative to the largest term. Bound 1e-12 relative to the sum of term norms.
+  // Radau IIA's a() after a step is its last stage's acceleration (stiffly accurate: the stage
+  // equation is the equation of motion at the step's end), which the stage iteration solves to
+  // its stopping test only: it accepts a last change with h |dA|_max <= 1e-11 v_ref (the
+  // stagnation floor; v_ref >= the largest |v| of the step ends, taken here), so M (a - a_ref)
+  // is off by at most |M| sqrt(n) 1e-11 v_max / h more.
   for (const IntegratorOptions& o : allKinds()) {
     CallbackSystem sys = twoDofTimeVarying();
     auto integrator = makeIntegrator(o);
     integrator->initialize(sys, 0, Eigen::Vector2d(0.01, 0), Eigen::Vector2d(0, 0.1));
+    double v_max = 0.1;
     for (double target : {0.0, 0.37, 1.2}) {
       if (target > 0) BOOST_REQUIRE(integrator->advanceTo(target).ok);
+      v_max = std::max(v_max, integrator->v().cwiseAbs().maxCoeff());
       Eigen::MatrixXd M(2, 2), C(2, 2), K(2, 2);
       Eigen::VectorXd F(2);
       sys.evaluate(integrator->t(), M, C, K, F);
       const Eigen::VectorXd a_ref = M.partialPivLu().solve(F - C * integrator->v() - K * integrator->d());
       const double scale = (C * integrator->v()).norm() + (K * integrator->d()).norm() + F.norm();
       BOOST_TEST_INFO(name(o) << " t=" << integrator->t());
-      BOOST_TEST((M * (integrator->a() - a_ref)).norm() <= 1e-12 * scale);
+      const bool stage = o.kind == IntegratorKind::Radau && target > 0;
+      const double iteration = stage ? M.norm() * std::sqrt(2.0) * 1e-11 * v_max / o.dt : 0.0;
+      BOOST_TEST((M * (integrator->a() - a_ref)).norm() <= 1e-12 * scale + iteration);
     }
   }
 }
