@@ -72,6 +72,7 @@ set(FLEXTRACK_SOURCES_linalg
 set(FLEXTRACK_SOURCES_integrators
   collocation.cpp
   collocation_tableau.cpp
+  collocation_accuracy.cpp
   generalized_alpha.cpp
   modal_exact.cpp
   gsl_integrator.cpp

@@ -147,6 +147,9 @@ Stepper::Stepper(const ReducedModel& model, const RunSpec& run, const TermSet& t
     refuseSlowExplicit(model, run, ws_, dir_);
   sys_.side = dir_;
   integ_.initialize(sys_, t0, d0, Eigen::VectorXd::Zero(n));
+  for (RunObserver* o : obs_)
+    if (o->wantsStages()) stage_obs_.push_back(o);
+  for (Eigen::VectorXd* x : {&stage_d_, &stage_v_, &stage_a_}) x->setZero(n);
 }
 
 void Stepper::fail(const std::string& why) {
@@ -244,8 +247,34 @@ void Stepper::run() {
 // to each event first): the state at such a step is on the side the step runs on, with s'' of
 // the phase it is in.
 bool Stepper::stepTaken(const Integrator& integ) {
+  if (!stages()) return false;
   sample(integ.t(), sys_.side);
   return advanceObservers(state(integ.t(), sampled(), integ.a()));
+}
+
+// The stages lie inside the step (no event between: see stepTaken), on its side. The contact
+// force needs the wheels' rows B, B_s, B_ss and the profile at the stage (evaluateContact) and
+// s', s'', not M0, C, K or F (recoverContact reads none of them): those stay as they were, and
+// ws_.matrix_version with them. The workspace's contact part and the recovered quantities are
+// the stage's until the step's end is sampled.
+bool Stepper::stages() {
+  const long steps = integ_.stats().steps;
+  if (stage_obs_.empty() || steps == stages_seen_) return true;
+  stages_seen_ = steps;
+  for (int i = 0; i < integ_.interiorStages(); ++i) {
+    const double t = integ_.interiorStage(i, stage_d_, stage_v_, stage_a_);
+    evaluateContact(model_, ws_, motion_.s(t), sys_.side);
+    ws_.s_dot = motion_.sDot(t);
+    ws_.s_ddot = motion_.sDdot(t);
+    recoverContact(model_, ws_, stage_d_, stage_v_, stage_a_, t, rec_);
+    const RunState x{t, ws_, rec_, stage_d_, stage_v_, stage_a_, steps};
+    for (RunObserver* o : stage_obs_)
+      if (!o->stage(x)) {
+        fail(o->stopMessage());
+        return false;
+      }
+  }
+  return true;
 }
 
 // One inner step to tb: the events inside (ta, tb] in time order, then tb itself.
@@ -298,6 +327,7 @@ bool Stepper::stepTo(double tb) {
       if (!st.stopped) fail(sys_.error.empty() ? st.message : sys_.error);  // else an observer did
       return false;
     }
+    if (!stages()) return false;
   }
   sample(tb, sys_.side);
   return advanceObservers(state(tb, sampled(), integ_.a()));
@@ -316,6 +346,7 @@ bool Stepper::reach(const Event& ev, int side_before) {
     if (!st.stopped) fail(sys_.error.empty() ? st.message : sys_.error);  // else an observer did
     return false;
   }
+  if (!stages()) return false;
   if (ev.contact) {
     sample(te, side_before);
     return advanceObservers(state(te, sampled(), integ_.a()));
