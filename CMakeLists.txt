@@ -126,6 +126,7 @@ set(FLEXTRACK_SOURCES_simulation
   energy_balance.cpp
   lift_off.cpp
   momentum.cpp
+  moving_force_exact.cpp
   observers.cpp
   profile_resolution.cpp
   rigid_motion.cpp

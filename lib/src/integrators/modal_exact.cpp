@@ -10,8 +10,8 @@
 namespace flextrack::detail {
 
 namespace {
-
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+}  // namespace
 
 /// The cubic through g0..g3 at u = 0, 1, 2, 3 (Newton's forward differences), as coefficients
 /// of u^0..u^3 in a[0..3].
@@ -63,8 +63,6 @@ void modeStep(double m, double c, double k, double h, const double F[4], double&
   q = p0 + h * (p1 + h * (p2 + h * p3)) + y;
   w = p1 + h * (2 * p2 + h * 3 * p3) + yd;
 }
-
-}  // namespace
 
 ModalExactIntegrator::ModalExactIntegrator(double dt) : dt_(dt) {}
 

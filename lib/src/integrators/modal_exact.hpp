@@ -10,6 +10,15 @@
 
 namespace flextrack::detail {
 
+/// The cubic through g0..g3 at u = 0, 1, 2, 3 (Newton's forward differences), as coefficients
+/// of u^0..u^3 in a[0..3].
+void cubicThrough(double g0, double g1, double g2, double g3, double a[4]);
+
+/// One mode m q'' + c q' + k q = f(tau), f = sum_j F[j] (tau/h)^j (j <= 3), 0 <= c^2 < 4 m k,
+/// from (q, w = q') at tau = 0 to tau = h > 0, in place: exact to round-off (the closed form
+/// of the damped oscillator under a cubic load, or its Taylor series where omega h <= 1).
+void modeStep(double m, double c, double k, double h, const double F[4], double& q, double& w);
+
 /// Exact integration of M a + C v + K d = F(t) for constant diagonal M, C, K (the structure's
 /// modes under moving forces: every mode an SDOF m q'' + c q' + k q = f(t), 0 <= zeta < 1,
 /// omega > 0) and a load that is a cubic polynomial in t within each step. Moving forces at
@@ -44,6 +53,10 @@ class ModalExactIntegrator final : public Integrator {
   const Eigen::VectorXd& a() const override { return a_; }
   const IntegratorStats& stats() const override { return stats_; }
   std::string describe() const override;
+  /// The diagonals of M, C, K (after initialize()).
+  const Eigen::VectorXd& massDiagonal() const { return m_; }
+  const Eigen::VectorXd& dampingDiagonal() const { return c_; }
+  const Eigen::VectorXd& stiffnessDiagonal() const { return k_; }
 
  private:
   /// F at t into `f` (the matrices must keep their version); false when they did not.

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "simulation/lift_off.hpp"
+#include "simulation/moving_force_exact.hpp"
 #include "simulation/profile_resolution.hpp"
 #include "simulation/rigid_motion.hpp"
 #include "simulation/run_observers.hpp"
@@ -147,6 +148,12 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run, const std::vec
   res.build_peak_rss = model.buildPeakRss();
   res.terms = termsForRun(model, *run.motion, run.t_start, run.t_end);
   if (run.terms) res.terms = restrictTerms(*run.terms, model.modelTerms());
+  if (detail::takesMovingForcePath(model, run, res.terms)) {  // modal_exact on moving forces: event-driven
+    detail::runMovingForces(model, run, res.terms, observers, res);
+    if (!res.ok && !coverage.empty() && res.message.find("beyond all track") != std::string::npos)
+      res.message += ": " + coverage;
+    return res;
+  }
   std::unique_ptr<Integrator> integ = makeIntegrator(run.integrator);
   res.integrator = integ->describe();
 
