@@ -111,7 +111,12 @@ double StaticResponse::vehicleAt(const Eigen::VectorXd& u, double s) const {
   WheelStencil st;
   double w = 0;
   for (int k = 0; k < ck.numWheels(); ++k) {
-    ck.railPointStencil(ck.wheels()[k].rail, ck.sigma(k, s), +1, st);
+    // A wheel off [0, L] (railPointStencil's tolerance) is on the rigid track: its stencil is
+    // not needed, so that a long train costs its axles on the structure.
+    const int r = ck.wheels()[k].rail;
+    const double L = ck.stations(r).back(), tol = 1e-12 * L, sig = ck.sigma(k, s);
+    if (sig < -tol || sig > L + tol) continue;
+    ck.railPointStencil(r, sig, +1, st);
     if (st.zone != TrackZone::Structure) continue;  // on the rigid track: nothing to the structure
     for (int c = 0; c < 12; ++c)
       if (st.dof[c] >= 0) w += weights_[k] * d.dot(st.N.col(c)) * u(st.dof[c]);

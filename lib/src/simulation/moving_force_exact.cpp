@@ -66,6 +66,7 @@ class MovingForceRun {
   void eventTimes();
   void wheelsOn(double ta, double tb);
   bool fitWheel(int k, int element);
+  const Cubic* elementFit(int r, int element);
   void segmentLoad(double ta, double tb);
   void stateAt(double tau, double h);
   bool output(double t);
@@ -91,6 +92,7 @@ class MovingForceRun {
   Cubic G_;                        // the segment's load in powers of u = (t - ta) / (tb - ta)
   std::vector<int> element_;       // per wheel: the element its fit is for (-1 none)
   std::vector<Cubic> fit_;         // per wheel: its share of F on that element, in powers of xi
+  std::vector<std::vector<Cubic>> unit_;  // per rail and element: elementFit (empty until made)
   std::vector<int> on_;            // the wheels on the structure in the current segment
   std::vector<double> events_;     // switch-point times in (t_start, t_end), increasing
   double t_beyond_ = std::numeric_limits<double>::infinity();  // a wheel leaves all track
@@ -152,6 +154,8 @@ MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, co
   }
   element_.assign(ck.numWheels(), -1);
   fit_.assign(ck.numWheels(), Cubic::Zero(m1_, 4));
+  for (std::size_t r = 0; r < ck.rails().size(); ++r)
+    unit_.emplace_back(ck.stations(static_cast<int>(r)).size() - 1);
   G_ = Cubic::Zero(n_, 4);
   d_row_ = d_;
   v_row_ = v_;
@@ -208,28 +212,47 @@ void MovingForceRun::wheelsOn(double ta, double tb) {
   }
 }
 
-// Wheel k's share of the modal load on rail element j, B_k(xi)^T w_k, as a cubic in xi: the
-// interpolation at xi = 0, 1/3, 2/3, 1 (exact, the comment at the top of this file), checked
-// at xi = 1/2. False (the run failed) if the check fails.
+// Wheel k's share of the modal load on rail element j, B_k(xi)^T w_k = sum_i w_(k,i) U_i(xi),
+// with U_i the interpolation of component i times phi_1b (elementFit). False (the run
+// failed) if the element's fit failed its check.
 bool MovingForceRun::fitWheel(int k, int element) {
   const ContactKinematics& ck = model_.contact();
   const int dim = ck.dim(), r = ck.wheels()[k].rail;
+  const Cubic* U = elementFit(r, element);
+  if (!U) return false;
+  Cubic& f = fit_[k];
+  f.setZero();
+  for (int i = 0; i < dim; ++i)
+    if (w_(k * dim + i) != 0.0) f += w_(k * dim + i) * U->middleRows(i * m1_, m1_);
+  element_[k] = element;
+  return true;
+}
+
+// The modal rows of rail element j's interpolation, U_i(xi) = sum_c N(i, c)(xi)
+// phi_1b.row(dof_c) for each component i (dim m1 rows), as cubics in xi: through the values at
+// xi = 0, 1/3, 2/3, 1 (exact, the comment at the top of this file), checked at xi = 1/2. Made
+// once per element of the run and kept; null (the run failed) if the check fails.
+const Cubic* MovingForceRun::elementFit(int r, int element) {
+  std::vector<Cubic>& fits = unit_[r];
+  if (fits[element].size() > 0) return &fits[element];
+  const ContactKinematics& ck = model_.contact();
+  const int dim = ck.dim();
   const Eigen::MatrixXd& phi1b = model_.phi1b();
   WheelStencil st;
-  Eigen::Matrix<double, Eigen::Dynamic, 5> g = Eigen::Matrix<double, Eigen::Dynamic, 5>::Zero(m1_, 5);
+  Eigen::Matrix<double, Eigen::Dynamic, 5> g = Eigen::Matrix<double, Eigen::Dynamic, 5>::Zero(dim * m1_, 5);
   const double xi[5] = {0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0, 0.5};
   for (int p = 0; p < 5; ++p) {
     ck.elementStencil(r, element, xi[p], st);
     for (int c = 0; c < 12; ++c) {
       if (st.dof[c] < 0) continue;  // a fixed or absent DOF: no column of phi_1b
-      double nw = 0;  // N(:, c) . w_k, the weight the slot carries
-      for (int i = 0; i < dim; ++i) nw += st.N(i, c) * w_(k * dim + i);
-      if (nw != 0.0) g.col(p) += nw * phi1b.row(model_.phi1bRow(st.dof[c])).transpose();
+      const auto row = phi1b.row(model_.phi1bRow(st.dof[c])).transpose();
+      for (int i = 0; i < dim; ++i)
+        if (st.N(i, c) != 0.0) g.col(p).segment(i * m1_, m1_) += st.N(i, c) * row;
     }
   }
-  Cubic& f = fit_[k];
+  Cubic f = Cubic::Zero(dim * m1_, 4);
   const double scale = std::max(g.cwiseAbs().maxCoeff(), std::numeric_limits<double>::min());
-  for (int j = 0; j < m1_; ++j) {
+  for (int j = 0; j < dim * m1_; ++j) {
     double a[4];
     cubicThrough(g(j, 0), g(j, 1), g(j, 2), g(j, 3), a);  // in powers of u = 3 xi
     for (int p = 0; p < 4; ++p) f(j, p) = a[p] * std::pow(3.0, p);
@@ -238,15 +261,15 @@ bool MovingForceRun::fitWheel(int k, int element) {
     const double mid = f(j, 0) + 0.5 * (f(j, 1) + 0.5 * (f(j, 2) + 0.5 * f(j, 3)));
     if (std::abs(mid - g(j, 4)) > 1e-9 * scale) {
       std::ostringstream os;
-      os << "modal_exact: the load of wheel " << k << " on element " << element << " of rail " << r
-         << " is not a cubic of its position (mode " << j << ": " << g(j, 4) << " at the element's middle, the cubic "
-         << mid << ")";
+      os << "modal_exact: the interpolation of element " << element << " of rail " << r
+         << " is not a cubic of the position (mode " << j % m1_ << ", component " << j / m1_ << ": " << g(j, 4)
+         << " at the element's middle, the cubic " << mid << ")";
       fail(os.str());
-      return false;
+      return nullptr;
     }
   }
-  element_[k] = element;
-  return true;
+  fits[element] = std::move(f);
+  return &fits[element];
 }
 
 // G_ = the load on [ta, tb] in powers of u = (t - ta) / (tb - ta): F_0 and, for each wheel
