@@ -127,6 +127,7 @@ set(FLEXTRACK_SOURCES_simulation
   lift_off.cpp
   momentum.cpp
   moving_force_exact.cpp
+  moving_force_peaks.cpp
   observers.cpp
   profile_resolution.cpp
   rigid_motion.cpp

@@ -35,6 +35,7 @@
 #include "flextrack/algorithm/recover.hpp"
 #include "integrators/modal_exact.hpp"
 #include "simulation/lift_off.hpp"
+#include "simulation/moving_force_peaks.hpp"
 #include "simulation/rigid_motion.hpp"
 #include "simulation/run_observers.hpp"
 #include "simulation/run_setup.hpp"
@@ -99,6 +100,7 @@ class MovingForceRun {
   std::string beyond_message_;
   IntegratorStats stats_;
   std::string describe_;
+  PeakFinder peaks_;
 };
 
 MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, const TermSet& terms,
@@ -162,6 +164,7 @@ MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, co
   a_row_ = Eigen::VectorXd::Zero(n_);
   f_row_ = Eigen::VectorXd::Zero(n_);
   eventTimes();
+  peaks_.begin(model, run, res_.columns, std::sqrt(k_.cwiseQuotient(m_).maxCoeff()));
 }
 
 // The switch points of the whole run (every wheel at every station of its rail) as times, and
@@ -378,6 +381,7 @@ void MovingForceRun::run() {
       recover(model_, ws_, d_row_, v_row_, a_row_, t0, rec_);
       for (RunObserver* o : obs_) o->start(x0);
       if (!output(t0)) break;
+      peaks_.take(t0, motion_.s(t0), d_row_, a_row_);
       next_row = 1;
     }
     // The rows inside (ta, tb], from the closed form; the peaks between two rows of the segment.
@@ -386,13 +390,16 @@ void MovingForceRun::run() {
       if (t > t_beyond_) break;
       stateAt(t - ta, h);
       if (!output(t)) break;
+      peaks_.take(t, motion_.s(t), d_row_, a_row_);
     }
     if (!res_.ok) break;
     if (tb > t_beyond_) {
       fail(beyond_message_);
       break;
     }
-    // The state at tb: the segment's one step.
+    // The extremes of the probes between the rows (and the segment's ends), then the state at
+    // tb: the segment's one step.
+    peaks_.search(ModalSegment{m_, c_, k_, d_, v_, G_, ta, h}, std::min(tb, rowTime(next_row - 1)), motion_);
     for (int i = 0; i < n_; ++i) {
       const double F[4] = {G_(i, 0), G_(i, 1), G_(i, 2), G_(i, 3)};
       modeStep(m_(i), c_(i), k_(i), h, F, d_(i), v_(i));
@@ -407,6 +414,7 @@ void MovingForceRun::run() {
   res_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res_.integrator = describe_;
   res_.stats = stats_;
+  peaks_.finish(res_);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "flextrack/study/case_envelope.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace flextrack {
 
@@ -44,6 +45,17 @@ const ColumnEnvelope* CaseEnvelope::column(const std::string& name) const {
   return nullptr;
 }
 
+void takePeaks(const std::vector<ColumnEnvelope>& peaks, CaseEnvelope& env) {
+  for (const ColumnEnvelope& p : peaks)
+    for (ColumnEnvelope& e : env.columns) {
+      if (e.column != p.column) continue;
+      if (p.max > e.max) e.max = p.max, e.t_max = p.t_max, e.s_max = p.s_max;
+      if (p.min < e.min) e.min = p.min, e.t_min = p.t_min, e.s_min = p.s_min;
+      if (std::abs(e.max) > e.abs_max) e.abs_max = std::abs(e.max), e.t_abs = e.t_max;
+      if (std::abs(e.min) > e.abs_max) e.abs_max = std::abs(e.min), e.t_abs = e.t_min;
+    }
+}
+
 CaseEnvelope envelopeOf(const RunResult& r, const Eigen::Vector3d& gravity, int dim) {
   CaseEnvelope env;
   if (r.rows.empty()) return env;
@@ -61,6 +73,7 @@ CaseEnvelope envelopeOf(const RunResult& r, const Eigen::Vector3d& gravity, int 
     }
     env.columns.push_back(e);
   }
+  takePeaks(r.peaks, env);
   if (!(gravity.norm() > 0)) return env;
   const Eigen::Vector3d gdir = gravity.normalized();
   for (int k = 0;; ++k) {

@@ -130,7 +130,8 @@ bool runCase(const SweepPlan& plan, std::size_t index, ModelCache& models, const
       run.stiffness = models.statics(g);  // one factorisation for the section forces of every case
       if (scene.envelope) observers.push_back(&deck.emplace(*model, *scene.envelope, run.stiffness));
       RunResult result = simulate(*model, run, observers);
-      const CaseEnvelope env = envelopeOf(extremes, result.columns);
+      CaseEnvelope env = envelopeOf(extremes, result.columns);
+      takePeaks(result.peaks, env);  // the extremes between the rows (modal_exact on moving forces)
       RunReport report = reportRun(scene, *model, result, env, models.statics(g));
       ok = result.ok;
       message = result.message;

@@ -179,6 +179,11 @@ struct RunResult {
   double jump_dissipation = 0;
   std::vector<std::string> notes;     ///< events worth stating (entering over a sloped support...)
   LiftOff lift_off;                   ///< the first tensile normal force, if any
+  /// The extremes of probe columns over the whole run, between the output rows too (the
+  /// event-driven modal_exact path finds them from the closed form, moving_force_peaks.hpp);
+  /// envelopeOf() (case_envelope.hpp) takes them in place of the rows' extremes of the same
+  /// column where they are larger. Empty on every other path.
+  std::vector<ColumnEnvelope> peaks;
 };
 
 /// Terms a run needs given the model and the motion (constant speed: no s'' terms, ...).

@@ -38,7 +38,11 @@ struct CaseEnvelope {
   const ColumnEnvelope* column(const std::string& name) const;
 };
 
-/// Envelope of `result`'s rows (its rows so far if the run failed; no rows: empty).
+/// The extremes of columns found between the output rows (RunResult::peaks) in place of the
+/// rows' extremes of the same column in `env` where they are larger (smaller, for a minimum).
+void takePeaks(const std::vector<ColumnEnvelope>& peaks, CaseEnvelope& env);
+
+/// Envelope of `result`'s rows, with RunResult::peaks taken (takePeaks) (its rows so far if the run failed; no rows: empty).
 /// @param gravity the direction the wheels' normal forces are counted along: contactNormal()
 ///   (observers.hpp), or the scene's gravity [m/s^2] where the rails are normal to it (level)
 /// @param dim 2 or 3: wheel force columns F_w<k>_x, _y (, _z) [N]
