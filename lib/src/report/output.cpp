@@ -88,6 +88,13 @@ std::vector<ColumnMaximum> columnMaxima(const RunResult& r) {
       }
       first = false;
     }
+    for (const ColumnEnvelope& p : r.peaks) {  // the extremes between the rows (RunResult::peaks)
+      if (p.column != m.column) continue;
+      if (p.max > m.max) m.max = p.max, m.t_max = p.t_max;
+      if (p.min < m.min) m.min = p.min, m.t_min = p.t_min;
+      if (std::abs(m.max) > m.abs_max) m.abs_max = std::abs(m.max), m.t = m.t_max;
+      if (std::abs(m.min) > m.abs_max) m.abs_max = std::abs(m.min), m.t = m.t_min;
+    }
     out.push_back(m);
   }
   return out;

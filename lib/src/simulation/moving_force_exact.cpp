@@ -399,7 +399,7 @@ void MovingForceRun::run() {
     }
     // The extremes of the probes between the rows (and the segment's ends), then the state at
     // tb: the segment's one step.
-    peaks_.search(ModalSegment{m_, c_, k_, d_, v_, G_, ta, h}, std::min(tb, rowTime(next_row - 1)), motion_);
+    peaks_.search(ModalSegment{m_, c_, k_, d_, v_, G_, ta, h}, std::min(tb, t_beyond_), motion_);
     for (int i = 0; i < n_; ++i) {
       const double F[4] = {G_(i, 0), G_(i, 1), G_(i, 2), G_(i, 3)};
       modeStep(m_(i), c_(i), k_(i), h, F, d_(i), v_(i));
