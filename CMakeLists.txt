@@ -128,6 +128,8 @@ set(FLEXTRACK_SOURCES_simulation
   energy_balance.cpp
   lift_off.cpp
   momentum.cpp
+  moving_force_exact.cpp
+  moving_force_peaks.cpp
   observers.cpp
   profile_resolution.cpp
   rigid_motion.cpp
