@@ -70,6 +70,7 @@ set(FLEXTRACK_SOURCES_linalg
   exact_energy.cpp
   sparse_cholesky.cpp)
 set(FLEXTRACK_SOURCES_fe
+  element_rigidity.cpp
   fe_deck.cpp
   fe_elements.cpp
   fe_model.cpp
@@ -96,6 +97,7 @@ set(FLEXTRACK_SOURCES_io
   read_dmig.cpp
   unit_systems.cpp)
 set(FLEXTRACK_SOURCES_reduction
+  mechanism_check.cpp
   modal.cpp
   mode_check.cpp
   mode_kinds.cpp

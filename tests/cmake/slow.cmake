@@ -7,3 +7,11 @@ if(TARGET extreme_bdf_test)
     set_tests_properties(extreme_bdf_test/${case} PROPERTIES LABELS slow TIMEOUT 1800)
   endforeach()
 endif()
+# mechanism_check_test's 100,000-element beam (about 20 s in Release; disabled in the default
+# run of that program, which --run_test runs explicitly).
+if(TARGET mechanism_check_test)
+  add_test(NAME mechanism_check_test/a_100000_element_pinned_3d_beam_is_no_mechanism
+           COMMAND mechanism_check_test --run_test=a_100000_element_pinned_3d_beam_is_no_mechanism)
+  set_tests_properties(mechanism_check_test/a_100000_element_pinned_3d_beam_is_no_mechanism PROPERTIES LABELS slow
+                       TIMEOUT 600)
+endif()

@@ -227,6 +227,7 @@ FeModel Assembler::finish(const std::string& name) const {
   model.nodes = nodes_;
   model.name = name;
   model.elements = elements_;
+  model.element_stiffness = true;  // every element's stiffness is scattered into K below
   const int p = dofsPerNode();
   const int nn = static_cast<int>(nodes_.rows());
   const int n = nn * p;

@@ -3,7 +3,7 @@
 /// Private header: the strain energy phi^T K phi of a sparse symmetric K, evaluated in
 /// double-double arithmetic (error-free products and sums), so that it carries the round-off
 /// of K's entries only, not the cancellation of the product K phi in double precision. The
-/// mechanism test of the structure's modes (modal.cpp, classifyZeroEnergy) uses it.
+/// mechanism test of the structure's modes (reduction/mechanism_check.cpp) uses it.
 
 #include <Eigen/SparseCore>
 

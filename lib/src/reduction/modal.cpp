@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "linalg/block_lanczos.hpp"
-#include "linalg/exact_energy.hpp"
+#include "reduction/mechanism_check.hpp"
 #include "flextrack/common/progress.hpp"
 #include "flextrack/fe/rigid_body.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
@@ -339,71 +339,10 @@ void sparseFlexible(const SpMat& K, const SpMat& M, const Eigen::MatrixXd& Z, co
                            " flexible modes of a " + std::to_string(n) + "-DOF model");
 }
 
-// Zero-energy modes among the flexible ones: a mode is a mechanism when its strain energy
-// rho = phi^T K phi is zero to within what K itself tells. Two round-offs are apart here:
-// - The product K phi in double precision cancels: each term phi_i (K phi)_i errs by at most
-//   w eps |phi_i| (|K| |phi|)_i (w = most nonzeros per row); with random signs the sum errs by
-//   about w eps || phi o (|K| |phi|) ||_2 (the root-sum-square rule; the worst case, all signs
-//   alike, w eps |phi|^T |K| |phi|, is sqrt(n) larger). That is floor(j), kept per mode
-//   (lambda_roundoff): the eigen-solve works in double precision and knows lambda to it.
-// - K's entries carry their own rounding, eps relative: a perturbation |dK_ij| <= eps |K_ij|
-//   moves rho by at most eps |phi_i| (|K| |phi|)_i per row, eps || phi o (|K| |phi|) ||_2 =
-//   floor(j) / w root-sum-square. Below that K does not say whether the mode has stiffness.
-// The test evaluates rho exactly (exactEnergy: double-double, none of the first round-off) and
-// compares it with the second: |rho| <= floor(j) / w is a mechanism (lambda set to 0);
-// rho < -floor(j) / w means K is not positive semidefinite. On the 100 m pinned 3D beam of
-// tests/reduction/modal_test.cpp (I = 0.004 m^4, 800 kg/m, lambda_1 = 1.023 rad^2/s^2 closed form) the
-// double floor reaches lambda_1 near 24,000 elements (floor 1.77 at 24,000, 2.86 at 30,000:
-// the earlier test, |rho| or |lambda| <= floor(j) in double, took both first modes for a
-// mechanism there), while the exact rho is 1.61 and 0.858 against floor / w = 0.29 and 0.47.
-// Both floors grow as elements^3.5 on a beam (|K| as h^-3, sqrt(n)), so there is a mesh
-// beyond which K in double precision no longer resolves the lowest modes (by that growth about
-// 36,000 elements on that beam): the stored K's own lambda_1 is then undetermined, and such a mode is
-// refused as zero energy with its floor named (scene_readers.cpp). A mechanism proper
-// (a node or DOF nothing holds: K phi = 0 in the stored entries) has rho = 0 at every size.
-// A mechanism's mode as the eigen-solve returns it is not exact: a null vector of K plus a
-// small part of the other modes, whose energy rho picks up (a node nothing holds on the 24,000-
-// element beam: 3e-11 of the stiff modes, rho = 6.6e-16, where the entries' round-off on that
-// vector, concentrated where K is zero, is 5e-21). Only a mechanism makes the sparse solve
-// shift (sigma = -delta: K_ff has a zero pivot), and its Lanczos accepts theta = 1 / (lambda +
-// delta) to 1e-12 relative, i.e. lambda to 1e-12 delta absolute: solve_floor = 1e-12 delta is
-// a second floor (0 on the unshifted solve, whose accuracy is relative to lambda).
-// Where the double lambda is not positive but the exact rho is above the floor, lambda is the
-// exact rho (the Rayleigh quotient of the same vector, without the cancellation).
-// floor(j) is the double-precision floor of mode j (0 for j < first).
-int classifyZeroEnergy(const SpMat& K, const Eigen::MatrixXd& phi, int first, Eigen::VectorXd& lambda,
-                       Eigen::VectorXd& floor, double solve_floor) {
-  int w = 1;
-  for (int c = 0; c < K.outerSize(); ++c) {
-    int nnz = 0;
-    for (SpMat::InnerIterator it(K, c); it; ++it) ++nnz;
-    w = std::max(w, nnz);
-  }
-  const SpMat absK = K.cwiseAbs();
-  floor = Eigen::VectorXd::Zero(lambda.size());
-  int count = 0;
-  for (int j = first; j < lambda.size(); ++j) {
-    const Eigen::VectorXd p = phi.col(j);
-    const double rho = detail::exactEnergy(K, p);
-    const double entries = std::max(kEps * p.cwiseProduct(absK * p.cwiseAbs()).norm(), solve_floor);
-    floor(j) = w * entries;
-    if (std::abs(rho) <= entries) {
-      lambda(j) = 0;
-      ++count;
-    } else if (rho < 0) {
-      throw std::invalid_argument("stiffness: mode energy phi^T K phi = " + std::to_string(rho) +
-                                  " < 0 (eigenvalue " + std::to_string(lambda(j)) +
-                                  "), expected K positive semidefinite");
-    } else if (lambda(j) <= 0) {
-      lambda(j) = rho;
-    }
-  }
-  return count;
-}
-
 }  // namespace
 
-Modes lowestModes(const SpMat& K, const SpMat& M, int m, const Eigen::Ref<const Eigen::MatrixXd>& rigid) {
+Modes lowestModes(const SpMat& K, const SpMat& M, int m, const Eigen::Ref<const Eigen::MatrixXd>& rigid,
+                  const FeModel* geometry) {
   const int n = static_cast<int>(K.rows());
   if (K.cols() != n || M.rows() != n || M.cols() != n)
     throw std::invalid_argument("lowestModes: K is " + std::to_string(K.rows()) + "x" + std::to_string(K.cols()) +
@@ -450,7 +389,9 @@ Modes lowestModes(const SpMat& K, const SpMat& M, int m, const Eigen::Ref<const 
     out.phi.rightCols(nf) = pf;
     pf.resize(0, 0);
   }
-  out.zero_energy = classifyZeroEnergy(K, out.phi, out.rigid, out.lambda, out.lambda_roundoff, 1e-12 * shift);
+  if (geometry && (!geometry->element_stiffness || geometry->numDofs() != n)) geometry = nullptr;
+  out.zero_energy =
+      detail::classifyZeroEnergy(K, geometry, out.phi, out.rigid, out.lambda, out.lambda_roundoff, 1e-12 * shift);
   // Zeroed modes first (stable: the rigid ones keep their place).
   std::vector<int> order(out.lambda.size());
   std::iota(order.begin(), order.end(), 0);
@@ -471,7 +412,7 @@ Modes lowestModes(const SpMat& K, const SpMat& M, int m, const Eigen::Ref<const 
 
 Modes lowestModes(const FeModel& model, int m) {
   const RigidBodyModes rb = rigidBodyModes(model);
-  Modes out = lowestModes(model.K, model.M, m, rb.basis);
+  Modes out = lowestModes(model.K, model.M, m, rb.basis, &model);
   out.rigid_source = "from the geometry: " + rb.summary();
   return out;
 }

@@ -158,7 +158,8 @@ DampingSpec readDamping(const JsonValue& v, const FeModel& body, int modes, bool
 /// eigenvalues); a mismatch is a missing support or one where none was meant. Then no mode
 /// beyond them may have zero energy (a node or DOF that nothing holds, a truss that racks):
 /// the lowest few modes are computed and one at the round-off floor of its Rayleigh quotient
-/// is a mechanism. Free structures without the key are not checked.
+/// (and, for a generated beam or truss, under which every element moves rigidly) is a
+/// mechanism. Free structures without the key are not checked.
 std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const JsonValue& o, const std::string& type) {
   int expected = -1;
   std::string why;
@@ -194,7 +195,7 @@ std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const J
   auto solved = std::make_shared<SolvedModes>();
   Modes& modes = solved->modes;
   try {
-    modes = lowestModes(m.K, m.M, k, rb.basis);
+    modes = lowestModes(m.K, m.M, k, rb.basis, &m);
   } catch (const std::exception& e) {
     o.failMessage(std::string("cannot compute the structure's lowest modes: ") + e.what());
   }
@@ -204,10 +205,15 @@ std::shared_ptr<const SolvedModes> checkRigidBodyModes(const FeModel& m, const J
     os << "the structure has " << (modes.firstFlexible() == k && k < n ? "at least " : "") << modes.zero_energy
        << " zero-energy mode" << (modes.zero_energy == 1 ? "" : "s") << " besides its " << r
        << " rigid-body mode" << (r == 1 ? "" : "s")
-       << " (strain energy phi^T K phi, evaluated exactly, within the round-off of K's entries), expected none"
-       << ": a mechanism (a DOF or node that nothing restrains, or a truss that can rack), or a mesh so fine that K "
-       << "in double precision no longer resolves its lowest modes (that round-off grows as elements^3.5 on a "
-       << "beam: coarsen the mesh)";
+       << " (strain energy phi^T K phi, evaluated exactly, within the round-off of K's entries";
+    if (m.element_stiffness)
+      os << ", and every element moves rigidly under it), expected none: a mechanism (a DOF or node that nothing "
+         << "restrains, or a truss that can rack)";
+    else
+      os << "), expected none: a mechanism (a DOF or node that nothing restrains, or a truss that can rack), or a "
+         << "mesh so fine that K in double precision no longer resolves its lowest modes (that round-off grows as "
+         << "elements^3.5 on a beam: coarsen the mesh); matrices read from files carry no element stiffnesses, "
+         << "whose deformation would tell the two apart";
     at.failMessage(os.str());
   }
   solved->fingerprint = matrixFingerprint(m.K, m.M);
@@ -633,7 +639,7 @@ double firstFlexibleOmega(const FeModel& m, const JsonValue& where) {
   const int k = std::min(n, rb.count() + 2);  // the rigid ones, then the first flexible one
   Modes modes;
   try {
-    modes = lowestModes(m.K, m.M, k, rb.basis);
+    modes = lowestModes(m.K, m.M, k, rb.basis, &m);
   } catch (const std::exception& e) {
     where.failMessage(std::string("cannot compute the structure's first frequency: ") + e.what());
   }

@@ -41,6 +41,13 @@ struct FeModel {
   Eigen::SparseMatrix<double> K;              ///< stiffness [N/m, N m/rad]
   std::optional<Eigen::SparseMatrix<double>> D;  ///< viscous damping, if given explicitly
   std::vector<Element> elements;              ///< line elements (rails, probes along members)
+  /// True when K holds, for every element of `elements`, that element's own stiffness (a
+  /// positive semidefinite matrix whose null space is the element's rigid-body motions) and
+  /// possibly more: then K u = 0 only if every element moves rigidly under u, and the
+  /// mechanism test of the structure's modes measures the elements' deformation
+  /// (docs/theory.md, "Mechanisms and round-off"). Set by the generators (makeBeam, the
+  /// trusses, the deck); false for matrices read from files, whose elements only name rails.
+  bool element_stiffness = false;
   std::string name;                           ///< for messages ("structure", "vehicle", a file)
   /// Optional, n x 3: column j is the work-equivalent load of a unit uniform acceleration along
   /// axis j, i.e. (M of the model BEFORE supports were removed) times the rigid translation,

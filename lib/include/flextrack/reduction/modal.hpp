@@ -25,9 +25,11 @@ struct Modes {
   /// The first `rigid` columns of phi span rigid-body motions (lambda exactly 0): the count
   /// given to lowestModes (from the geometry, rigidBodyModes), never read off the eigenvalues.
   int rigid = 0;
-  /// Modes after the rigid ones whose strain energy phi^T K phi (evaluated exactly) is within
-  /// the round-off of K's entries, lambda_roundoff / w (set to lambda = 0): zero-energy modes
-  /// that are not rigid motions, a mechanism.
+  /// Modes after the rigid ones (set to lambda = 0) that are not rigid motions but have zero
+  /// energy, a mechanism: their strain energy phi^T K phi (evaluated exactly) is within the
+  /// round-off of K's entries, lambda_roundoff / w, and, when the element data say what K is
+  /// made of (FeModel::element_stiffness), every element moves rigidly under them (docs/theory.md,
+  /// "Mechanisms and round-off").
   int zero_energy = 0;
   /// Per mode, how far two estimates of its lambda disagree [rad^2/s^2]: the eigenvalue of the
   /// factorised shift-invert operator (the Lanczos Ritz value 1 / theta + sigma) and the
@@ -42,7 +44,7 @@ struct Modes {
   /// Per mode, the round-off floor of its Rayleigh quotient phi^T K phi [rad^2/s^2] in double
   /// precision: w eps || phi o (|K| |phi|) ||_2 (w the most nonzeros of a column of K; 0 for
   /// the rigid modes). The zero-energy test evaluates phi^T K phi exactly instead and takes
-  /// this over w, the round-off of K's entries (modal.cpp, classifyZeroEnergy). Every evaluation of K phi in double precision cancels
+  /// this over w, the round-off of K's entries (mechanism_check.cpp). Every evaluation of K phi in double precision cancels
   /// to about this level, so lambda_roundoff(j) / lambda(j) bounds how well the model knows
   /// mode j. Measured on pinned beams against the closed form (tests/reduction/mode_roundoff_test.cpp):
   /// 4.6x to 550x the actual error of lambda_1 while below 1 % (the large factors on slender
@@ -72,15 +74,19 @@ struct GivenModes {
 /// (Eigen) for small n, else a block shift-and-invert Lanczos (Spectra's single-vector one as
 /// its fallback, or with FLEXTRACK_EIGENSOLVER=spectra; docs/theory.md) about 0 with r DOFs held to
 /// make the factorised block nonsingular (docs/theory.md, "Rigid-body modes"). Modes beyond
-/// the rigid ones at the round-off floor of their Rayleigh quotient are counted in
-/// zero_energy (a mechanism).
+/// the rigid ones with zero energy are counted in zero_energy (a mechanism).
 /// @param m number of modes, 1 <= m <= n; r > m returns m rigid modes.
-/// @throws std::invalid_argument if m < 1 or m > n, the sizes disagree, or K has a negative
-///   eigenvalue beyond round-off; std::runtime_error if the solver fails.
+/// @param geometry the model K belongs to, or null: when its K holds its elements' stiffness
+///   (FeModel::element_stiffness, n DOFs), a mode whose energy K's entries cannot resolve is a
+///   mechanism only if every element moves rigidly under it; otherwise its lambda is its exact
+///   Rayleigh quotient (docs/theory.md, "Mechanisms and round-off").
+/// @throws std::invalid_argument if m < 1 or m > n, the sizes disagree, K has a negative
+///   eigenvalue beyond round-off, or (with geometry) a mode deforms the elements but K's
+///   entries give it no positive energy; std::runtime_error if the solver fails.
 Modes lowestModes(const Eigen::SparseMatrix<double>& K, const Eigen::SparseMatrix<double>& M, int m,
-                  const Eigen::Ref<const Eigen::MatrixXd>& rigid);
+                  const Eigen::Ref<const Eigen::MatrixXd>& rigid, const FeModel* geometry = nullptr);
 
-/// Lowest m modes of a body: lowestModes(K, M, m, rigidBodyModes(model).basis), with
+/// Lowest m modes of a body: lowestModes(K, M, m, rigidBodyModes(model).basis, &model), with
 /// Modes::rigid_source telling how the rigid count was found.
 Modes lowestModes(const FeModel& model, int m);
 
