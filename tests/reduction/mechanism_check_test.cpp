@@ -128,9 +128,10 @@ BOOST_AUTO_TEST_CASE(a_pinned_3d_beam_past_the_resolution_of_its_entries_is_no_m
   }
 }
 
-// 100,000 elements (h = 1 mm): the solve's vectors are no longer the bending modes (K's
-// entries leave their energy undetermined by 35 times lambda_1), but they deform the elements
-// (r = 1.9e-9, the (h / L)^2 of a smooth field) and are no mechanism. About 20 s in Release:
+// 100,000 elements (h = 1 mm): K's entries leave the lowest modes' energy undetermined to
+// about 46 rad^2/s^2, 45 lambda_1 (lambda_1 comes out 7.99, with the round-off note), but the
+// solve's vectors deform the elements (r = 1.9e-9, the (h / L)^2 of a smooth field) and are no
+// mechanism. About 20 s in Release:
 // registered apart, labelled slow (tests/cmake/slow.cmake).
 BOOST_AUTO_TEST_CASE(a_100000_element_pinned_3d_beam_is_no_mechanism, *boost::unit_test::disabled()) {
   const FeModel b = makeBeam(3, 100.0, 100000, section(), MassKind::Consistent, BeamEnds::PinnedPinned);

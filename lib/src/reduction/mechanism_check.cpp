@@ -33,16 +33,20 @@
 // at 30,000 elements, 9.4e-15 and 3.2e-15 at 40,000). kRigid = 1e-11 is 180 times the largest
 // of those, and 0.71 (pi h / L)^2 stays above it to L / h = pi sqrt(0.71e11) = 840,000
 // elements per half wave.
-// The test, with geometry: the modes whose exact rho is within the double floor (what the
-// eigen-solve cannot resolve, so that its vectors may come as any mixture of them) are the
-// candidates. Among them the smallest deformation ratios are those of the generalized eigen-
+// The test, with geometry: the candidates are the modes whose exact rho is within the double
+// floor (what the eigen-solve cannot resolve, so that its vectors may come as any mixture of
+// them) or within the worst case of the entries' round-off, eps |phi|^T |K| |phi| (on a
+// mechanism spread over many elements the root-sum-square rule underestimates it: a 150-bay
+// pin-jointed truss with one bay open racks with rho = 1.7e-10, twice that estimate, while its
+// r is 9.4e-14). Among them the least deformed directions are those of the generalized eigen-
 // problem D c = mu N c (D, N the Gram matrices of the candidates' element deformations and
 // scaled norms); the directions with mu < kRigid^2 are the mechanisms in their span. When there
 // are some, the candidates are rotated (an orthogonal Q, which keeps phi^T M phi = I) so that
-// the first ones span those directions. Each candidate is then a mechanism when r <= kRigid and
-// |rho| <= entries (an element-rigid field that K holds, a stiffness besides the elements, is
-// not one); every other candidate whose energy K cannot resolve, or that was rotated, takes
-// lambda = rho (its exact Rayleigh quotient), and one with rho <= 0 is refused as unresolved.
+// the first ones span those directions. A candidate is then a mechanism when r <= kRigid (an
+// element-rigid field has no energy in the elements' stiffness, whatever rho's round-off);
+// every other candidate whose energy K's entries cannot resolve (|rho| <= entries), or that
+// was rotated, takes lambda = rho (its exact Rayleigh quotient), and one with rho <= 0 is
+// refused as unresolved, not as a mechanism.
 // Without geometry (imported matrices), a mode with |rho| <= entries is a mechanism.
 // A mechanism's mode as the eigen-solve returns it is not exact: a null vector of K plus a
 // small part of the other modes, whose energy rho picks up (a node nothing holds on the

@@ -26,10 +26,11 @@ struct Modes {
   /// given to lowestModes (from the geometry, rigidBodyModes), never read off the eigenvalues.
   int rigid = 0;
   /// Modes after the rigid ones (set to lambda = 0) that are not rigid motions but have zero
-  /// energy, a mechanism: their strain energy phi^T K phi (evaluated exactly) is within the
-  /// round-off of K's entries, lambda_roundoff / w, and, when the element data say what K is
-  /// made of (FeModel::element_stiffness), every element moves rigidly under them (docs/theory.md,
-  /// "Mechanisms and round-off").
+  /// energy, a mechanism. When the element data say what K is made of
+  /// (FeModel::element_stiffness): every element moves rigidly under them (their energy being
+  /// within the round-off of the eigen-solve or of K's entries). Otherwise: their strain energy
+  /// phi^T K phi (evaluated exactly) is within the round-off of K's entries,
+  /// lambda_roundoff / w (docs/theory.md, "Body reductions": mechanisms and round-off).
   int zero_energy = 0;
   /// Per mode, how far two estimates of its lambda disagree [rad^2/s^2]: the eigenvalue of the
   /// factorised shift-invert operator (the Lanczos Ritz value 1 / theta + sigma) and the
@@ -79,7 +80,7 @@ struct GivenModes {
 /// @param geometry the model K belongs to, or null: when its K holds its elements' stiffness
 ///   (FeModel::element_stiffness, n DOFs), a mode whose energy K's entries cannot resolve is a
 ///   mechanism only if every element moves rigidly under it; otherwise its lambda is its exact
-///   Rayleigh quotient (docs/theory.md, "Mechanisms and round-off").
+///   Rayleigh quotient (docs/theory.md, "Body reductions").
 /// @throws std::invalid_argument if m < 1 or m > n, the sizes disagree, K has a negative
 ///   eigenvalue beyond round-off, or (with geometry) a mode deforms the elements but K's
 ///   entries give it no positive energy; std::runtime_error if the solver fails.
