@@ -96,10 +96,10 @@ BOOST_AUTO_TEST_CASE(a_constant_curvature_deforms_each_element_by_kappa_h2_over_
 }
 
 BOOST_AUTO_TEST_CASE(a_bar_deforms_by_its_elongation_only) {
-  // A square of four bars (Assembler-free: a box truss's first station would do, but one bay of
-  // a planar model is plainer): moving one corner along its bar's axis by delta stretches that
-  // bar by delta (|d|^2 = delta^2 / 2) and rotates the other one at that corner (no
-  // elongation); the norm is delta^2 (one translation).
+  // One bay of a box truss (2 m, 2 m square): moving the corner node 0 by delta along y
+  // changes the length of each bar at it by the component of that move along its axis
+  // (|d|^2 = elongation^2 / 2 each) and bends the longeron at it; the norm is delta^2 (one
+  // translation).
   BeamSection web = section();
   const FeModel truss = makeBoxTruss(1, 2.0, 2.0, section(), web, MassKind::Consistent);
   // Node 0 is longeron 0 at station 0 (y, z = 0, 0); its bars: the batten to longeron 1 (along
