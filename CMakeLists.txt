@@ -78,6 +78,7 @@ set(FLEXTRACK_SOURCES_integrators
   gsl_integrator.cpp
   integrator.cpp)
 set(FLEXTRACK_SOURCES_fe
+  element_rigidity.cpp
   fe_deck.cpp
   fe_elements.cpp
   fe_model.cpp
@@ -104,6 +105,7 @@ set(FLEXTRACK_SOURCES_io
   read_dmig.cpp
   unit_systems.cpp)
 set(FLEXTRACK_SOURCES_reduction
+  mechanism_check.cpp
   modal.cpp
   mode_check.cpp
   mode_kinds.cpp

@@ -253,7 +253,7 @@ double firstFlexibleOmega(const FeModel& m, const JsonValue& where) {
   const int k = std::min(n, rb.count() + 2);  // the rigid ones, then the first flexible one
   Modes modes;
   try {
-    modes = lowestModes(m.K, m.M, k, rb.basis);
+    modes = lowestModes(m.K, m.M, k, rb.basis, &m);
   } catch (const std::exception& e) {
     where.failMessage(std::string("cannot compute the structure's first frequency: ") + e.what());
   }
