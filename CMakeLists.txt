@@ -111,6 +111,7 @@ set(FLEXTRACK_SOURCES_model
 set(FLEXTRACK_SOURCES_algorithm
   evaluate.cpp
   evaluate_low_rank.cpp
+  free_mode_adequacy.cpp
   section_forces.cpp
   static_response.cpp)
 set(FLEXTRACK_SOURCES_integrators
@@ -166,6 +167,7 @@ set(FLEXTRACK_SOURCES_scene
   structure_cache.cpp)
 set(FLEXTRACK_SOURCES_report
   envelope_output.cpp
+  free_mode_report.cpp
   output.cpp
   plausibility.cpp
   plausibility_step.cpp

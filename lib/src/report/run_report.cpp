@@ -15,6 +15,7 @@
 #include "common/text_detail.hpp"
 #include "report/section_report.hpp"
 #include "report/rail_vehicle_checks.hpp"
+#include "report/free_mode_report.hpp"
 #include <numbers>
 
 namespace flextrack {
@@ -185,6 +186,10 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
   for (std::string& n : spanFrequencyNotes(scene, model)) warnings.push_back(std::move(n));
   for (std::string& n : accelerationCutoffNotes(scene, model)) warnings.push_back(std::move(n));
   for (std::string& n : momentumBalanceNotes(result)) warnings.push_back(std::move(n));
+  // The kept modes of a free structure under the traction (inertia relief): its figure goes in
+  // the summary's numbers, its note among the warnings.
+  std::vector<std::pair<std::string, double>> free_numbers;
+  detail::addFreeModeAdequacy(scene, model, free_numbers, warnings);
   result.notes.insert(result.notes.begin(), warnings.begin(), warnings.end());
 
   SummaryExtra& extra = report.extra;
@@ -209,6 +214,7 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
     if (k == "m1" || k == "m2" || k == "rigid_modes") extra.integers.push_back({k, static_cast<long long>(v)});
     else extra.numbers.push_back({k, v});
   }
+  for (auto& [k, v] : free_numbers) extra.numbers.push_back({k, v});
   // The step the run took: integrator.dt cut to the output interval (stepTaken).
   if (const double h = stepTaken(scene.run); h > 0) {
     extra.numbers.push_back({"dt_step [s]", h});
