@@ -167,3 +167,73 @@ BOOST_AUTO_TEST_CASE(the_note_appears_with_too_few_modes_and_not_with_enough) {
     }
   }
 }
+
+namespace {
+
+/// The bar's elastic axial displacement at x = L under a unit force at the node a: the FE nodal
+/// values are the exact u(x) = int_0^x N / EA, and the rigid fit removes their mean in the
+/// consistent mass, the integral of the linear interpolant (trapezoids between the nodes).
+double barEndDisplacement(double a) {
+  auto u = [&](double x) {
+    return x <= a ? x * x / (2 * kL * kEA)
+                  : a * a / (2 * kL * kEA) - ((kL - a) * (kL - a) - (kL - x) * (kL - x)) / (2 * kL * kEA);
+  };
+  double mean = 0;
+  for (double x0 = 0; x0 < kL - 1e-9; x0 += kH) mean += kH * (u(x0) + u(x0 + kH)) / 2 / kL;
+  return u(kL) - mean;
+}
+
+/// The same probe from a dense eigen-solve: sum over the kept flexible modes of
+/// phi_j(dof) phi_j^T f / lambda_j.
+double denseKeptDeflection(const FeModel& s, const Eigen::VectorXd& f, int dof, const std::vector<double>& kept_lambda) {
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es{Eigen::MatrixXd(s.K), Eigen::MatrixXd(s.M)};
+  double w = 0;
+  for (int j = 3; j < s.numDofs(); ++j) {
+    const double lam = es.eigenvalues()(j);
+    if (std::none_of(kept_lambda.begin(), kept_lambda.end(), [&](double l) { return std::abs(l - lam) < 1e-8 * lam; }))
+      continue;
+    w += es.eigenvectors()(dof, j) * es.eigenvectors().col(j).dot(f) / lam;
+  }
+  return w;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_probes_elastic_deflection_under_the_traction) {
+  for (int kept_axial : {1, 3, 10}) {
+    json j = scene({{"count", kept_axial}, {"kind", "axial"}});
+    j["output"] = {{"probes", {{{"label", "end_ux"}, {"body", "structure"}, {"node", 10}, {"component", "Ux"}},
+                               {{"label", "start_ux"}, {"rail", 0}, {"position", 0.0}, {"component", "Ux"}},
+                               {{"label", "end_uy"}, {"body", "structure"}, {"node", 10}, {"component", "Uy"}}}}};
+    const Scene sc = parseScene(j.dump(), "free_bar.json");
+    const ReducedModel model(sc.model);
+    const FeModel& s = sc.model.structure;
+    const FreeModeAdequacy r = freeModeAdequacy(model, {4.0}, sc.run.probes);
+    BOOST_REQUIRE_MESSAGE(r.available, r.reason);
+    // end_uy: the axial force does not bend the straight bar, so no deflection and no entry.
+    BOOST_REQUIRE(r.probes.size() == 2u);
+    BOOST_TEST(r.probes[0].probe == 0);
+    BOOST_TEST(r.probes[1].probe == 1);
+    // x = 0 by the bar's mirror image x' = L - x: the force +1 at a becomes -1 at L - a, and
+    // u(0) = -u'(L) = barEndDisplacement(L - a) (the response is linear in the force).
+    BOOST_TEST(r.probes[0].full == barEndDisplacement(4.0), boost::test_tools::tolerance(1e-10));
+    BOOST_TEST(r.probes[1].full == barEndDisplacement(kL - 4.0), boost::test_tools::tolerance(1e-10));
+    const Eigen::VectorXd f = unitTractionLoad(model, 4.0);
+    const std::vector<double> lam = keptLambda(model);
+    const double dense0 = denseKeptDeflection(s, f, s.dof(10, 0), lam), dense1 = denseKeptDeflection(s, f, s.dof(0, 0), lam);
+    // As the works: 1e-9 of the probe's deflection.
+    BOOST_TEST(std::abs(r.probes[0].kept - dense0) < 1e-9 * std::abs(r.probes[0].full));
+    BOOST_TEST(std::abs(r.probes[1].kept - dense1) < 1e-9 * std::abs(r.probes[1].full));
+    BOOST_TEST_MESSAGE("axial modes " << kept_axial << ": end_ux missed " << r.probes[0].missed() << ", start_ux missed "
+                                      << r.probes[1].missed());
+    if (kept_axial == 10) BOOST_TEST(r.probes[0].missed() < 1e-10);
+
+    // The report: one note naming the probes that miss more than 1 %, none with every axial mode,
+    // and with probes no note on the work under the load.
+    RunResult result;
+    const std::string all = joined(reportRun(sc, model, result).warnings);
+    BOOST_TEST_MESSAGE(all);
+    BOOST_TEST((all.find("at the probes: end_ux") != std::string::npos) == (kept_axial < 10), all);
+    BOOST_TEST(all.find("of its elastic static response to the vehicle's traction") == std::string::npos, all);
+  }
+}

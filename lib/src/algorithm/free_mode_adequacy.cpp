@@ -102,23 +102,70 @@ class InertiaRelief {
   std::string reason_;
 };
 
-/// The kept flexible modes' part of f^T u_e: sum over them of (phi_j^T f)^2 / lambda_j, from the
-/// rail rows of phi_1 (f lives on the rail DOFs).
-double keptWork(const ReducedModel& model, const Eigen::VectorXd& f) {
+/// c = Lambda^-1 phi^T f over the kept flexible modes (zero for the rigid and zero-energy ones),
+/// from the rail rows of phi_1 (f lives on the rail DOFs): the kept modes' static response
+/// phi c, whose work is c . phi^T f.
+Eigen::VectorXd keptCoordinates(const ReducedModel& model, const Eigen::VectorXd& f, double& work) {
   const Modes& m = model.structureModes();
   Eigen::VectorXd fb = Eigen::VectorXd::Zero(model.phi1b().rows());
   for (int d = 0; d < f.size(); ++d)
     if (f(d) != 0) fb(model.phi1bRow(d)) = f(d);  // a stencil's DOFs are rail DOFs
-  const Eigen::VectorXd c = model.phi1b().transpose() * fb;
-  double w = 0;
-  for (int j = m.firstFlexible(); j < c.size(); ++j)
-    if (m.lambda(j) > 0) w += c(j) * c(j) / m.lambda(j);
-  return w;
+  const Eigen::VectorXd g = model.phi1b().transpose() * fb;
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(g.size());
+  for (int j = m.firstFlexible(); j < g.size(); ++j)
+    if (m.lambda(j) > 0) c(j) = g(j) / m.lambda(j);
+  work = c.dot(g);
+  return c;
+}
+
+/// A structure displacement probe as a sparse row on the structure's DOFs (e_P, with the rows of
+/// phi_1 there): a DOF, or the rail point's stencil row of its component. Empty if not one.
+struct ProbeRow {
+  std::vector<std::pair<int, double>> entries;  ///< (DOF, weight)
+  Eigen::MatrixXd phi;                          ///< their rows of phi_1
+};
+
+ProbeRow probeRow(const ReducedModel& model, const Probe& p) {
+  ProbeRow r;
+  if (p.quantity != Probe::Quantity::Displacement || p.kind == Probe::Kind::VehicleDof) return r;
+  if (p.kind == Probe::Kind::StructureDof) {
+    const int d = model.spec().structure.dof(p.node, p.component);
+    if (d >= 0) r.entries.push_back({d, 1.0});
+  } else {
+    WheelStencil st;
+    model.contact().railPointStencil(p.rail, p.position, +1, st);
+    for (int c = 0; c < 12; ++c)
+      if (st.dof[c] >= 0 && st.N(p.component, c) != 0) r.entries.push_back({st.dof[c], st.N(p.component, c)});
+  }
+  r.phi.resize(static_cast<Eigen::Index>(r.entries.size()), model.m1());
+  for (std::size_t i = 0; i < r.entries.size(); ++i) r.phi.row(static_cast<Eigen::Index>(i)) = model.phi1Row(r.entries[i].first);
+  return r;
 }
 
 }  // namespace
 
-FreeModeAdequacy freeModeAdequacy(const ReducedModel& model, const std::vector<double>& positions) {
+double ProbeTractionStatics::missed() const { return full != 0 ? std::abs(kept - full) / std::abs(full) : 0.0; }
+
+namespace {
+
+/// The probes' deflections at one position: keep, per probe, the position of the largest |full|.
+void updateProbes(const std::vector<ProbeRow>& rows, const Eigen::VectorXd& u, const Eigen::VectorXd& c, double s,
+                  std::vector<ProbeTractionStatics>& out) {
+  for (std::size_t j = 0; j < rows.size(); ++j) {
+    if (rows[j].entries.empty()) continue;
+    double full = 0, kept = 0;
+    for (std::size_t i = 0; i < rows[j].entries.size(); ++i) {
+      full += rows[j].entries[i].second * u(rows[j].entries[i].first);
+      kept += rows[j].entries[i].second * rows[j].phi.row(static_cast<Eigen::Index>(i)).dot(c);
+    }
+    if (std::abs(full) > std::abs(out[j].full)) out[j] = {static_cast<int>(j), full, kept, s};
+  }
+}
+
+}  // namespace
+
+FreeModeAdequacy freeModeAdequacy(const ReducedModel& model, const std::vector<double>& positions,
+                                  const std::vector<Probe>& probes) {
   FreeModeAdequacy out;
   const ModelSpec& spec = model.spec();
   if (model.structureModes().rigid == 0) {
@@ -135,6 +182,9 @@ FreeModeAdequacy freeModeAdequacy(const ReducedModel& model, const std::vector<d
     return out;
   }
   out.missed = -std::numeric_limits<double>::infinity();
+  std::vector<ProbeRow> rows;
+  for (const Probe& p : probes) rows.push_back(probeRow(model, p));
+  std::vector<ProbeTractionStatics> at(probes.size());
   for (double s : positions) {
     const Eigen::VectorXd f = unitTractionLoad(model, s);
     if (f.isZero(0)) continue;
@@ -149,8 +199,11 @@ FreeModeAdequacy freeModeAdequacy(const ReducedModel& model, const std::vector<d
       out.missed = 0;
       return out;
     }
-    const double full = f.dot(u), kept = keptWork(model, f);
+    double kept = 0;
+    const Eigen::VectorXd c = keptCoordinates(model, f, kept);
+    const double full = f.dot(u);
     if (!(full > 0)) continue;  // the traction does not deform the structure there
+    updateProbes(rows, u, c, s, at);
     ++out.positions;
     const double missed = 1 - kept / full;
     if (missed > out.missed) {
@@ -165,6 +218,8 @@ FreeModeAdequacy freeModeAdequacy(const ReducedModel& model, const std::vector<d
     out.missed = 0;
     return out;
   }
+  for (const ProbeTractionStatics& p : at)
+    if (p.probe >= 0) out.probes.push_back(p);
   out.available = std::isfinite(out.missed);
   if (!out.available) out.reason = "non-finite inertia-relief response";
   return out;

@@ -18,8 +18,21 @@
 #include <vector>
 
 #include "flextrack/model/reduced_model.hpp"
+#include "flextrack/simulation/simulation.hpp"
 
 namespace flextrack {
+
+/// The elastic static deflection under the traction at one displacement probe on the structure
+/// (a structure DOF or a rail point), at the position where it is largest.
+struct ProbeTractionStatics {
+  int probe = -1;            ///< index into the probes given
+  double full = 0;           ///< e_P^T u_e for a unit total traction [m/N] (or [rad/N])
+  double kept = 0;           ///< the kept flexible modes' part, e_P^T phi Lambda^-1 phi^T f
+  double s = 0;              ///< the position [m]
+  /// |kept - full| / |full|: the share of the probe's elastic static deflection the kept modes
+  /// miss, as the supported check (ProbeStatics::reducedError).
+  double missed() const;
+};
 
 /// The inertia-relief check at the vehicle positions asked for.
 struct FreeModeAdequacy {
@@ -32,6 +45,9 @@ struct FreeModeAdequacy {
   double work_full = 0;      ///< f^T u_e at s, for a unit total traction [m/N]
   double work_kept = 0;      ///< the kept flexible modes' part of it [m/N]
   int positions = 0;         ///< positions with a wheel on the structure
+  /// The probes given that are displacements of the structure (absolute or relative_to rigid:
+  /// the elastic part is the same), with a non-zero deflection under the traction somewhere.
+  std::vector<ProbeTractionStatics> probes;
 };
 
 /// The unit traction load of the vehicle at position s on the structure's DOFs: a total force
@@ -42,6 +58,8 @@ Eigen::VectorXd unitTractionLoad(const ReducedModel& model, double s);
 
 /// The check at `positions` (vehicle positions s [m]). Available for a structure with rigid-body
 /// modes, given by its FE matrices (not modal input).
-FreeModeAdequacy freeModeAdequacy(const ReducedModel& model, const std::vector<double>& positions);
+/// `probes`: the run's probes (only structure displacement probes are checked).
+FreeModeAdequacy freeModeAdequacy(const ReducedModel& model, const std::vector<double>& positions,
+                                  const std::vector<Probe>& probes = {});
 
 }  // namespace flextrack
