@@ -5,6 +5,9 @@
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -96,4 +99,63 @@ BOOST_AUTO_TEST_CASE(the_normal_vehicle_closes_the_balance_quietly) {
   BOOST_TEST(!normal.warned);
   BOOST_TEST(normal.share < kMomentumBalanceWarning);
   BOOST_TEST(normal.share > 0.0);
+}
+
+namespace {
+
+// The orbit reference scene (reference_models/orbit_truss_transporter.json: a free 100 m truss,
+// a 36 t frame transporter that travels 15 m and stops, 360 s) with the vehicle's members
+// `stiffer` times as stiff, at step dt.
+Scene stiffOrbitScene(double stiffer, double dt) {
+  std::ifstream in(std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/orbit_truss_transporter.json");
+  json j = json::parse(in);
+  for (const char* member : {"chassis", "mast"}) {
+    j["vehicle"][member]["E"] = j["vehicle"][member]["E"].get<double>() * stiffer;
+    j["vehicle"][member]["G"] = j["vehicle"][member]["G"].get<double>() * stiffer;
+  }
+  j["integrator"]["dt"] = dt;
+  return parseScene(j.dump(), std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/orbit_stiff.json");
+}
+
+double columnAbsMax(const RunResult& r, const std::string& name) {
+  const auto it = std::find(r.columns.begin(), r.columns.end(), name);
+  BOOST_REQUIRE_MESSAGE(it != r.columns.end(), name);
+  const Eigen::Index c = it - r.columns.begin();
+  double m = 0;
+  for (const Eigen::VectorXd& row : r.rows) m = std::max(m, std::abs(row(c)));
+  return m;
+}
+
+}  // namespace
+
+// A vehicle 1e4 times as stiff as the transporter's steel on the free 100 m truss: nothing
+// external acts, so the linear momentum stays zero and the angular momentum balance closes.
+// The elastic force Kcc q_2b of the structure's rigid motion at the wheels (metres of recoil,
+// radians of pitch times the arm) is zero in exact arithmetic and eps |Kcc| |q_rigid| computed:
+// with |Kcc| ~ EA / l = 2.1e15 x 0.02 / 2.5 = 1.7e13 N/m and 3 m of recoil, 1e-2 N on the
+// vehicle, which integrated over the 360 s run is N s of momentum no force explains.
+BOOST_AUTO_TEST_CASE(a_stiff_vehicle_on_a_free_truss_keeps_its_momentum) {
+  for (double dt : {0.01, 0.002}) {
+    const Scene scene = stiffOrbitScene(1e4, dt);
+    const ReducedModel model(scene.model);
+    RunResult result = simulate(model, scene.run);
+    BOOST_REQUIRE_MESSAGE(result.ok, result.message);
+    const RunReport report = reportRun(scene, model, result);
+    double p = 0;
+    for (const char* c : {"P_x [N s]", "P_y [N s]", "P_z [N s]"}) p = std::max(p, columnAbsMax(result, c));
+    const double share = result.momentum_residual_max / result.momentum_scale;
+    bool warned = false;
+    for (const std::string& n : result.notes)
+      warned = warned || n.find("angular momentum balance closes only") != std::string::npos;
+    BOOST_TEST_MESSAGE("stiff orbit vehicle, dt " << dt << " s: max |P| " << p << " N s, |L_residual| max "
+                                                  << result.momentum_residual_max << " N m s of "
+                                                  << result.momentum_scale << " N m s (" << share
+                                                  << "), energy_balance_max " << result.energy_balance_max);
+    // The steel vehicle's run holds |P| to 9e-5 N s at both steps (the integrator's error on
+    // the truss's 1e3 N s of recoil momentum); 1e-3 N s leaves a factor 10 for the stiff one.
+    BOOST_TEST(p < 1e-3);
+    BOOST_TEST(share < kMomentumBalanceWarning);
+    BOOST_TEST(!warned);
+    BOOST_TEST(result.energy_balance_max < 1e-2);
+  }
 }

@@ -159,6 +159,11 @@ void evaluateBlocks(const ReducedModel& model, Workspace& ws, double s_dot, doub
   const Eigen::MatrixXd& Bt = ws.Bt;
   setPB(model.Mcc(), B, ws.McB);
   setPB(model.Kcc(), B, ws.KcB);
+  // B phi_r is a rigid field at the wheels, which a free vehicle's Kcc annihilates (TermSet::
+  // k0_rigid): its columns of Kcc B, and the rows of B^T Kcc B, are zero but for round-off of
+  // eps |Kcc| per unit of a rigid coordinate that grows with the run. Dropped.
+  const int nr = on.k0_rigid ? 0 : model.structureModes().rigid;
+  if (nr > 0) ws.KcB.leftCols(nr).setZero();
   const bool moving = s_dot != 0.0;
   const bool accel = s_ddot != 0.0;
   if ((on.motion_damping || on.k_beta) && (moving || accel)) setPB(model.Mcc(), ws.B_s, ws.McBs);
@@ -172,6 +177,7 @@ void evaluateBlocks(const ReducedModel& model, Workspace& ws, double s_dot, doub
   M11.diagonal().array() += 1.0;
   // K0, Eq. (54): [Lambda_1 + B^T Kcc B, 0; 0, Lambda_2] (Knc = 0 by Eq. 25).
   setAtB(B, Bt, ws.KcB, K11);
+  if (nr > 0) K11.topRows(nr).setZero();
   K11.diagonal() += model.structureModes().lambda;
   // D0, Eq. (52) and its general form with body-2 damping on the contact DOFs.
   if (on.structure_damping) C11 = model.D1(); else C11.setZero();
@@ -327,6 +333,7 @@ Recovered::Recovered(const ReducedModel& model) {
   q2b = Eigen::VectorXd::Zero(nc);
   q2b_dot = Eigen::VectorXd::Zero(nc);
   q2b_rel_dot = Eigen::VectorXd::Zero(nc);
+  q2b_strain = Eigen::VectorXd::Zero(nc);
   q2b_ddot = Eigen::VectorXd::Zero(nc);
   contact_force = Eigen::VectorXd::Zero(nc);
   work = Eigen::VectorXd::Zero(nc);
@@ -397,7 +404,7 @@ double recoverContactForce(const ReducedModel& model, const Workspace& ws, const
   // leaving them out changes no bit of the sums (x - 0 = x).
   if (ws.contact_matrices) {
     Fc.noalias() -= model.Mcc() * out.q2b_ddot;
-    Fc.noalias() -= model.Kcc() * out.q2b;
+    Fc.noalias() -= model.Kcc() * out.q2b_strain;
   }
   if (ws.terms.k0_tilde) Fc -= ws.s * model.KccP();
   if (m2 > 0) Fc.noalias() -= model.Mnc().transpose() * e2dd;
@@ -447,8 +454,10 @@ double recoverEnergies(const ReducedModel& model, const Workspace& ws, const Eig
   // drops it from the contact force and Eq. (62)), only the deformation relative to the rigid
   // travel, u = q2b - s p_s, strains the vehicle: 1/2 u^T Kcc u, exactly 0 for a vehicle
   // carried rigidly, where the expanded sum would keep s^2 p_s^T Kcc p_s / 2 ~ s^2 eps k.
-  if (body2) tc.noalias() = model.Kcc() * out.q2b;
-  double strain2 = 0.5 * out.q2b.dot(tc);
+  // On a free structure with a free vehicle (TermSet::k0_rigid off) the structure's rigid motion
+  // is taken out of q2b the same way: q2b_strain.
+  if (body2) tc.noalias() = model.Kcc() * out.q2b_strain;
+  double strain2 = 0.5 * out.q2b_strain.dot(tc);
   if (ws.terms.k0_tilde) strain2 += s * out.q2b.dot(model.KccP()) + 0.5 * s * s * pdir.dot(model.KccP());
   strain += strain2;
   pot += strain2;
@@ -489,6 +498,11 @@ void recover(const ReducedModel& model, const Workspace& ws, const Eigen::Vector
   const double s = ws.s, sd = ws.s_dot;
   const Eigen::VectorXd& pdir = model.pdir();
   recoverWheels(model, ws, eta, eta_dot, eta_ddot, out);
+  out.q2b_strain = out.q2b;
+  if (!ws.terms.k0_rigid) {
+    const int nr = model.structureModes().rigid;
+    out.q2b_strain.noalias() -= ws.B.leftCols(nr) * eta.head(nr);
+  }
   out.load_power = recoverContactForce(model, ws, eta_dot, eta_ddot, t, out);
   const double p_frame = recoverEnergies(model, ws, eta, eta_dot, out);
   // Power of the eliminated constraint forces (the drive): F_c^T (G q1' - q2b') = -s' F_c^T

@@ -410,6 +410,13 @@ void ReducedModel::buildModelTerms(const TrackFrame& frame) {
   model_terms_.k_beta_tilde = Mcc_p_.norm() > 0 || Mnc_p_.norm() > 0;
   model_terms_.k_gamma_tilde = false;  // p_ss = 0 on straight rails
   model_terms_.free_rotation = free_rotation_.active;  // s'' K_rot: a free structure only
+  // A vehicle whose every rigid motion is strain free (rigidBodyModes: the null space of its K
+  // over the rigid fields, certified against the round-off bound) has Kcc R_w = 0 for the rigid
+  // field R_w = B phi_r its wheels get from a rigid mode of the structure: the static extension
+  // of a rigid wheel motion is the rigid motion of the whole vehicle, of zero strain energy, and
+  // Kcc is positive semi-definite.
+  const int fields = dim() == 3 ? 6 : 3;
+  model_terms_.k0_rigid = !(free_rotation_.active && !spec_.moving_force && rigidBodyModes(s2).count() == fields);
   model_terms_.time_loads = !spec_.loads.empty();
   // Track irregularity: p = s e + r(s), p_s = e + r_s, p_ss = r_ss (docs/theory.md, "Track
   // irregularity"). Without one, nothing below is on and the run is the straight-rail run.

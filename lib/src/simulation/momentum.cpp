@@ -48,6 +48,10 @@ MomentumBalance::MomentumBalance(const ReducedModel& model) : model_(model) {
     r.Mh = model.Mcc() * r.h;
     r.Kr0 = model.Kcc() * r.r0;
     r.Kh = model.Kcc() * r.h;
+    if (!model.modelTerms().k0_rigid) {  // rigid fields: zero for a free vehicle (TermSet::k0_rigid), as in evaluate
+      r.Kr0.setZero();
+      r.Kh.setZero();
+    }
     r.Dr0 = model.Dcc() * r.r0;
     r.Dh = model.Dcc() * r.h;
     r.Nr0 = model.Mnc() * r.r0;

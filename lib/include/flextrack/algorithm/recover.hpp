@@ -18,6 +18,9 @@ struct Recovered {
   /// point under the wheel, not the wheel's own (an internal DOF: probe the vehicle node).
   Eigen::VectorXd q2b, q2b_dot, q2b_ddot;
   Eigen::VectorXd q2b_rel_dot;  ///< q2b' - s' p_s: wheel velocities relative to the rigid travel (damped)
+  /// What strains the vehicle through Kcc: q2b without the travel, less the structure's rigid
+  /// modes' part B phi_r eta_r when TermSet::k0_rigid is off (that part strains nothing).
+  Eigen::VectorXd q2b_strain;
   Eigen::VectorXd contact_force;          ///< F_c (n_c): force of body 2 on body 1 [N], Eq. (9); 0 at a free component
   double kinetic = 0, potential = 0;      ///< energies [J] (potential includes gravity)
   /// Vibration energy [J]: the kinetic energy relative to the rigid travel plus the elastic

@@ -39,6 +39,14 @@ struct TermSet {
   /// s'' K_rot: the traction's work on the second-order turn of the vehicle's position about a
   /// free structure (free_rotation.hpp); only when the kept modes span every rigid-body motion.
   bool free_rotation = false;
+  /// B^T Kcc B and Kcc q_2b on the structure's rigid modes. false when the vehicle's stiffness
+  /// annihilates every rigid field at the wheels (a free vehicle on a free structure whose kept
+  /// modes span its rigid motions: B phi_r is such a field, G(s) R_1 = a x X_sigma): then the
+  /// rigid modes' rows and columns of B^T Kcc B and their part of q_2b in Kcc q_2b are dropped.
+  /// They are zero in exact arithmetic; computed, they are eps |Kcc| times the rigid motion,
+  /// which on a free structure grows with the run (docs/theory.md, "A stiff vehicle on a free
+  /// structure: the round-off of its rigid motion").
+  bool k0_rigid = true;
   /// Names of the terms in use, e.g. {"M0", "D0", "2s'D_alpha", "s'^2K_gamma"}.
   std::vector<std::string> names() const;
 };
