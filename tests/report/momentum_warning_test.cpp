@@ -159,3 +159,25 @@ BOOST_AUTO_TEST_CASE(a_stiff_vehicle_on_a_free_truss_keeps_its_momentum) {
     BOOST_TEST(result.energy_balance_max < 1e-2);
   }
 }
+
+// A run whose balance really fails: the orbit reference scene at steps of 1 s, about the period
+// of the truss's first torsion mode (7.4 rad/s: 0.85 s) and a fifth of the drive's 5 s ramps.
+// The torques the balance integrates by the trapezoidal rule are not resolved, and the residual
+// is past 1e-2 of the scale: the warning fires. At a quarter of that step it closes and is quiet.
+BOOST_AUTO_TEST_CASE(a_coarse_step_on_the_free_truss_fails_the_balance_and_warns) {
+  for (double dt : {1.0, 0.25}) {
+    const Scene scene = stiffOrbitScene(1.0, dt);
+    const ReducedModel model(scene.model);
+    RunResult result = simulate(model, scene.run);
+    BOOST_REQUIRE_MESSAGE(result.ok, result.message);
+    const RunReport report = reportRun(scene, model, result);
+    const double share = result.momentum_residual_max / result.momentum_scale;
+    bool warned = false;
+    for (const std::string& n : result.notes)
+      warned = warned || n.find("angular momentum balance closes only") != std::string::npos;
+    BOOST_TEST_MESSAGE("orbit scene, dt " << dt << " s: |L_residual| max " << result.momentum_residual_max
+                                          << " N m s of " << result.momentum_scale << " N m s (" << share << ")");
+    BOOST_TEST(warned == (dt == 1.0));
+    BOOST_TEST((share > kMomentumBalanceWarning) == (dt == 1.0));
+  }
+}
