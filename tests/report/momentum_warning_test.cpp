@@ -1,6 +1,9 @@
 // The warning of an angular-momentum balance that does not close (docs/scene-format.md,
-// "Warnings"; momentum_notes.hpp): its logic on given figures, and a free box truss in orbit
-// with a frame vehicle that travels 5 m and stops, whose consistent run stays quiet.
+// "Warnings"; momentum_notes.hpp): its logic on given figures; a free box truss in orbit with a
+// frame vehicle that travels 5 m and stops, whose consistent run stays quiet; the orbit reference
+// scene with a vehicle 1e4 times as stiff, which keeps its momentum (docs/theory.md, "A stiff
+// vehicle on a free structure: the round-off of its rigid motion"); and the same scene at steps
+// too coarse for its torques, whose balance fails and is warned.
 #define BOOST_TEST_MODULE momentum_warning
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
@@ -92,8 +95,7 @@ BOOST_AUTO_TEST_CASE(the_note_fires_above_its_threshold_only) {
 }
 
 // A consistent run: 1.8e-5 of the scale measured (0.0022 N m s against 124 N m s), far below
-// 1e-2; the run must not warn. (The same truss with the chassis 1e4 times as stiff measures
-// 2.1e-4 at this step: its balance still closes here.)
+// 1e-2; the run must not warn.
 BOOST_AUTO_TEST_CASE(the_normal_vehicle_closes_the_balance_quietly) {
   const Outcome normal = runScene(2.1e11, 0.01);
   BOOST_TEST(!normal.warned);

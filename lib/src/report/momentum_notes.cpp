@@ -15,8 +15,10 @@ namespace flextrack {
 // max |L - L0|), so at the 10 steps per period of the highest excited mode the step check asks
 // for (kMinStepsPerPeriod), a torque wholly at that mode leaves (2 pi / 10)^2 / 12 = 3.3e-2; the
 // drive's torques vary at the motion's own, far lower rates: a free box truss in orbit under a
-// frame vehicle that travels and stops closes to 1.8e-5 of the scale at dt = 0.01 s, and to
-// 2.1e-4 with the chassis 1e4 times as stiff (tests/report/momentum_warning_test.cpp). 1e-2, as
+// frame vehicle that travels and stops closes to 1.8e-5 of the scale at dt = 0.01 s, the orbit
+// reference scene with a vehicle 1e4 times as stiff to 4.7e-6, and the steel one at steps of 1 s,
+// near the period of the truss's first torsion mode, only to 3.6e-2
+// (tests/report/momentum_warning_test.cpp). 1e-2, as
 // kEnergyBalanceWarning for the energy, lies well above a consistent run and below the 3.3e-2 a
 // torque at an unresolved mode leaves.
 std::vector<std::string> momentumBalanceNotes(const RunResult& r) {
