@@ -46,6 +46,9 @@ void evaluateLowRank(const ReducedModel& model, Workspace& ws, double s, double 
   auto YKc = form.YK.topLeftCorner(nc, m1);
   setPB(Mcc, ws.B, YMc);
   setPB(model.Kcc(), ws.B, YKc);
+  // A free vehicle on a free structure: the rigid modes' columns of Kcc B are round-off
+  // (TermSet::k0_rigid, evaluateBlocks); dropped, so no rigid coordinate multiplies them.
+  if (!on.k0_rigid) YKc.leftCols(model.structureModes().rigid).setZero();
   if (on.vehicle_contact_damping) setPB(model.Dcc(), ws.B, YCc); else YCc.setZero();
   if (on.motion_damping && moving) addPB(2.0 * s_dot, Mcc, ws.B_s, YCc);   // 2 s' D_alpha, Eq. (53)
   if (on.k_beta && accel) addPB(s_ddot, Mcc, ws.B_s, YKc);                 // s'' K_beta, Eq. (56)

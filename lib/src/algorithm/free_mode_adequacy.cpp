@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "flextrack/fe/rigid_body.hpp"
 #include "flextrack/linalg/sparse_cholesky.hpp"
@@ -109,7 +110,10 @@ Eigen::VectorXd keptCoordinates(const ReducedModel& model, const Eigen::VectorXd
   const Modes& m = model.structureModes();
   Eigen::VectorXd fb = Eigen::VectorXd::Zero(model.phi1b().rows());
   for (int d = 0; d < f.size(); ++d)
-    if (f(d) != 0) fb(model.phi1bRow(d)) = f(d);  // a stencil's DOFs are rail DOFs
+    if (f(d) != 0) {
+      if (model.phi1bRow(d) < 0) throw std::logic_error("freeModeAdequacy: a wheel load off the rail DOFs");
+      fb(model.phi1bRow(d)) = f(d);  // a stencil's DOFs are rail DOFs
+    }
   const Eigen::VectorXd g = model.phi1b().transpose() * fb;
   Eigen::VectorXd c = Eigen::VectorXd::Zero(g.size());
   for (int j = m.firstFlexible(); j < g.size(); ++j)
@@ -138,7 +142,12 @@ ProbeRow probeRow(const ReducedModel& model, const Probe& p) {
       if (st.dof[c] >= 0 && st.N(p.component, c) != 0) r.entries.push_back({st.dof[c], st.N(p.component, c)});
   }
   r.phi.resize(static_cast<Eigen::Index>(r.entries.size()), model.m1());
-  for (std::size_t i = 0; i < r.entries.size(); ++i) r.phi.row(static_cast<Eigen::Index>(i)) = model.phi1Row(r.entries[i].first);
+  try {
+    for (std::size_t i = 0; i < r.entries.size(); ++i)
+      r.phi.row(static_cast<Eigen::Index>(i)) = model.phi1Row(r.entries[i].first);
+  } catch (const std::out_of_range&) {  // phi_1 pruned to other rows (ModelSpec::prune_phi1): not checked
+    r.entries.clear();
+  }
   return r;
 }
 
