@@ -416,7 +416,23 @@ void ReducedModel::buildModelTerms(const TrackFrame& frame) {
   // of a rigid wheel motion is the rigid motion of the whole vehicle, of zero strain energy, and
   // Kcc is positive semi-definite.
   const int fields = dim() == 3 ? 6 : 3;
-  model_terms_.k0_rigid = !(free_rotation_.active && !spec_.moving_force && rigidBodyModes(s2).count() == fields);
+  // A track irregularity moves the wheels off the vehicle's mesh line by r(s): the structure's
+  // rigid turn then moves them by a x r n too, which strains the vehicle (first order in r).
+  bool rigid_free = free_rotation_.active && !spec_.moving_force && !spec_.irregularity &&
+                    rigidBodyModes(s2).count() == fields;
+  // and, measured, Kcc annihilates the rigid fields at the wheels to 1e-9 of |Kcc| |R_w|
+  for (int a = 0; rigid_free && a < fields; ++a) {
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(nc_);
+    const Eigen::Vector3d t = a < dim() ? Eigen::Vector3d(Eigen::Vector3d::Unit(a)) : Eigen::Vector3d(Eigen::Vector3d::Zero());
+    const Eigen::Vector3d w = a < dim() ? Eigen::Vector3d(Eigen::Vector3d::Zero())
+                                        : Eigen::Vector3d(dim() == 3 ? Eigen::Vector3d::Unit(a - 3) : Eigen::Vector3d::UnitZ());
+    for (int k = 0; k < contact_.numWheels(); ++k) {
+      const Eigen::Vector3d X = s2.nodes.row(contact_.wheels()[k].node).transpose();
+      r.segment(k * dim(), dim()) = (t + w.cross(X)).head(dim());
+    }
+    rigid_free = (Kcc_ * r).norm() <= 1e-9 * maxAbs(Kcc_) * r.norm() * std::sqrt(double(nc_));
+  }
+  model_terms_.k0_rigid = !rigid_free;
   model_terms_.time_loads = !spec_.loads.empty();
   // Track irregularity: p = s e + r(s), p_s = e + r_s, p_ss = r_ss (docs/theory.md, "Track
   // irregularity"). Without one, nothing below is on and the run is the straight-rail run.

@@ -41,7 +41,8 @@ struct TermSet {
   bool free_rotation = false;
   /// B^T Kcc B and Kcc q_2b on the structure's rigid modes. false when the vehicle's stiffness
   /// annihilates every rigid field at the wheels (a free vehicle on a free structure whose kept
-  /// modes span its rigid motions: B phi_r is such a field, G(s) R_1 = a x X_sigma): then the
+  /// modes span its rigid motions, no track irregularity: B phi_r is such a field,
+  /// G(s) R_1 = a x X_sigma): then the
   /// rigid modes' rows and columns of B^T Kcc B and their part of q_2b in Kcc q_2b are dropped.
   /// They are zero in exact arithmetic; computed, they are eps |Kcc| times the rigid motion,
   /// which on a free structure grows with the run (docs/theory.md, "A stiff vehicle on a free
