@@ -122,6 +122,7 @@ set(FLEXTRACK_SOURCES_algorithm
   acceleration_cutoff.cpp
   evaluate.cpp
   evaluate_low_rank.cpp
+  free_mode_adequacy.cpp
   section_forces.cpp
   static_response.cpp)
 set(FLEXTRACK_SOURCES_simulation
@@ -174,6 +175,7 @@ set(FLEXTRACK_SOURCES_scene
   structure_cache.cpp)
 set(FLEXTRACK_SOURCES_report
   envelope_output.cpp
+  free_mode_report.cpp
   output.cpp
   plausibility.cpp
   plausibility_step.cpp
