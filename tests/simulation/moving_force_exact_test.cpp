@@ -15,7 +15,7 @@
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
-#include "flextrack/study/case_envelope.hpp"
+#include "flextrack/simulation/case_envelope.hpp"
 
 using namespace flextrack;
 

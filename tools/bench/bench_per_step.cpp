@@ -21,6 +21,7 @@
 #include <flextrack/fe/fe_model.hpp>
 #include <flextrack/integrators/integrator.hpp>
 #include <flextrack/track/motion.hpp>
+#include <flextrack/algorithm/evaluate.hpp>
 #include <flextrack/model/reduced_model.hpp>
 #include <flextrack/simulation/simulation.hpp>
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "flextrack/model/reduced_model.hpp"
-#include "flextrack/simulation/simulation.hpp"
+#include "flextrack/algorithm/probe.hpp"
 
 namespace flextrack {
 
