@@ -24,6 +24,7 @@
 #include <iomanip>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
@@ -51,9 +52,15 @@ std::string historyHash(const std::string& scene, double dt = 0) {
   const ReducedModel model(s.model);
   const RunResult r = simulate(model, s.run);
   BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  // The columns of f5558ba's history: the wheels' normal-force columns N_wK (added since, each
+  // F_c . n of the F_wK columns hashed here, checked in run_output_test) are left out.
+  std::vector<Eigen::Index> kept;
+  for (std::size_t c = 0; c < r.columns.size(); ++c)
+    if (r.columns[c].rfind("N_w", 0) != 0) kept.push_back(static_cast<Eigen::Index>(c));
   std::uint64_t h = 1469598103934665603ull;
-  for (const std::string& c : r.columns) h = fnv1a(h, c.data(), c.size() + 1);
-  for (const Eigen::VectorXd& row : r.rows) h = fnv1a(h, row.data(), sizeof(double) * static_cast<std::size_t>(row.size()));
+  for (Eigen::Index c : kept) h = fnv1a(h, r.columns[c].data(), r.columns[c].size() + 1);
+  for (const Eigen::VectorXd& row : r.rows)
+    for (Eigen::Index c : kept) h = fnv1a(h, &row(c), sizeof(double));
   std::ostringstream os;
   os << std::hex << std::setw(16) << std::setfill('0') << h << " rows " << std::dec << r.rows.size();
   return os.str();
