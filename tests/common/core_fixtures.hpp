@@ -11,6 +11,19 @@
 
 namespace flextrack::testing {
 
+/// The spatial beam section of the fine-mesh tests (a 100 m pinned beam in tens of thousands of
+/// elements): E 2.1e11, A 0.05, Iy = Iz = 0.004, J 0.008, G 8e10, 800 kg/m.
+inline BeamSection fineBeamSection() {
+  BeamSection s;
+  s.E = 2.1e11;
+  s.A = 0.05;
+  s.Iz = s.Iy = 0.004;
+  s.J = 0.008;
+  s.G = 8e10;
+  s.rho = 800 / s.A;
+  return s;
+}
+
 /// A vehicle of `wheels` contact nodes (translations only) and one body node at `body`,
 /// joined to each wheel by an axial spring of stiffness k [N/m] (a bar), with lumped masses
 /// wheel_mass [kg] at each wheel and body_mass at the body node. Nodes 0..wheels-1 are the

@@ -11,6 +11,7 @@
 #include "fe/element_rigidity.hpp"
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/fe/rigid_body.hpp"
+#include "common/core_fixtures.hpp"
 
 using namespace flextrack;
 
@@ -18,16 +19,7 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-BeamSection section() {
-  BeamSection s;
-  s.E = 2.1e11;
-  s.A = 0.05;
-  s.Iz = s.Iy = 0.004;
-  s.J = 0.008;
-  s.G = 8e10;
-  s.rho = 800 / s.A;
-  return s;
-}
+BeamSection section() { return testing::fineBeamSection(); }
 
 // The field of a constant curvature kappa in the plane of `normal` (Uy or Uz) along a beam on
 // the x axis: transverse displacement kappa x^2 / 2 and its slope as the section rotation

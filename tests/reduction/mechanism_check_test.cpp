@@ -14,6 +14,7 @@
 #include "flextrack/fe/fe_model.hpp"
 #include "flextrack/fe/rigid_body.hpp"
 #include "flextrack/reduction/modal.hpp"
+#include "common/core_fixtures.hpp"
 
 using namespace flextrack;
 
@@ -22,16 +23,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // The beam of the tests: 100 m, E 2.1e11, A 0.05, Iy = Iz = 0.004, J 0.008, G 8e10, 800 kg/m.
-BeamSection section() {
-  BeamSection s;
-  s.E = 2.1e11;
-  s.A = 0.05;
-  s.Iz = s.Iy = 0.004;
-  s.J = 0.008;
-  s.G = 8e10;
-  s.rho = 800 / s.A;
-  return s;
-}
+BeamSection section() { return testing::fineBeamSection(); }
 
 // lambda_1 = (pi / L)^4 EI / m of the pinned-pinned Euler-Bernoulli beam (twice in 3D: Iy = Iz).
 double pinnedLambda1() { return std::pow(kPi / 100.0, 4) * 2.1e11 * 0.004 / 800.0; }

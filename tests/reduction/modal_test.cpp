@@ -17,6 +17,7 @@
 #include "flextrack/report/plausibility.hpp"
 #include "flextrack/fe/rigid_body.hpp"
 #include "flextrack/scene/scene.hpp"
+#include "common/core_fixtures.hpp"
 
 using namespace flextrack;
 
@@ -206,13 +207,7 @@ BOOST_AUTO_TEST_CASE(a_fine_3d_pinned_beam_is_no_mechanism_and_a_loose_node_on_i
   // (two translations, 100 kg each, no stiffness): its translations are zero-energy modes
   // (K phi = 0 in the stored entries at any size; the solve's vectors carry about 1e-11 of the
   // stiff modes, which the shifted solve's floor 1e-12 delta covers), the bending modes not.
-  BeamSection s;
-  s.E = 2.1e11;
-  s.A = 0.05;
-  s.Iz = s.Iy = 0.004;
-  s.J = 0.008;
-  s.G = 8e10;
-  s.rho = 800 / s.A;
+  const BeamSection s = testing::fineBeamSection();
   FeModel b = makeBeam(3, 100.0, 24000, s, MassKind::Consistent, BeamEnds::PinnedPinned);
   const Modes modes = lowestModes(b, 6);
   BOOST_TEST_MESSAGE("24,000 elements: " << modes.zero_energy << " zero-energy modes, lambda_1 " << modes.lambda(0)

@@ -106,14 +106,8 @@ class MovingForceRun {
 MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, const TermSet& terms,
                                std::vector<RunObserver*> observers, RunResult& res)
     : model_(model), run_(run), motion_(*run.motion), obs_(std::move(observers)), res_(res), ws_(model), rec_(model) {
-  res_.columns = {"t [s]", "tau [-]", "s [m]"};
-  for (RunObserver* o : obs_) {
-    first_.push_back(static_cast<int>(res_.columns.size()));
-    o->addColumns(model, run, res_.columns);
-  }
-  first_.push_back(static_cast<int>(res_.columns.size()));
+  layOutColumns(model, run, obs_, res_.columns, first_);
   row_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(res_.columns.size()));
-  for (RunObserver* o : obs_) o->begin(model, run, res_.columns);
 
   // The initial state, as the generic walk makes it (Stepper's constructor).
   n_ = model.size();

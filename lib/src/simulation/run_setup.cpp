@@ -240,4 +240,16 @@ void refuseSlowExplicit(const ReducedModel& model, const RunSpec& run, Workspace
 
 }
 
+void layOutColumns(const ReducedModel& model, const RunSpec& run, const std::vector<RunObserver*>& observers,
+                   std::vector<std::string>& columns, std::vector<int>& first) {
+  columns = {"t [s]", "tau [-]", "s [m]"};
+  first.clear();
+  for (RunObserver* o : observers) {
+    first.push_back(static_cast<int>(columns.size()));
+    o->addColumns(model, run, columns);
+  }
+  first.push_back(static_cast<int>(columns.size()));
+  for (RunObserver* o : observers) o->begin(model, run, columns);
+}
+
 }  // namespace flextrack::detail

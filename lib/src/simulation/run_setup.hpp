@@ -44,4 +44,11 @@ Eigen::VectorXd initialDisplacement(const ReducedModel& model, const RunSpec& ru
 /// the limit, the mode and the advice.
 void refuseSlowExplicit(const ReducedModel& model, const RunSpec& run, Workspace& ws, int dir);
 
+/// The history's columns of a run: "t [s]", "tau [-]", "s [m]", then each observer's
+/// (RunObserver::addColumns), in order; then begin() on every observer with them. first[i] is
+/// observer i's first column, first.back() the row size. Both walks (the stepper's and the
+/// exact moving-force one) start this way.
+void layOutColumns(const ReducedModel& model, const RunSpec& run, const std::vector<RunObserver*>& observers,
+                   std::vector<std::string>& columns, std::vector<int>& first);
+
 }  // namespace flextrack::detail

@@ -122,14 +122,8 @@ Stepper::Stepper(const ReducedModel& model, const RunSpec& run, const TermSet& t
       rec_(model),
       sys_(model, *run.motion, terms),
       switch_table_(model.contact()) {
-  res_.columns = {"t [s]", "tau [-]", "s [m]"};
-  for (RunObserver* o : obs_) {
-    first_.push_back(static_cast<int>(res_.columns.size()));
-    o->addColumns(model, run, res_.columns);
-  }
-  first_.push_back(static_cast<int>(res_.columns.size()));
+  layOutColumns(model, run, obs_, res_.columns, first_);
   row_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(res_.columns.size()));
-  for (RunObserver* o : obs_) o->begin(model, run, res_.columns);
 
   // Initial state.
   const int n = model.size();
