@@ -17,44 +17,12 @@
 #include <vector>
 
 #include "common/cli_run.hpp"
+#include "common/csv_table.hpp"
 
 namespace {
 
-/// A CSV file (history.csv, cases.csv; a cell in double quotes may hold commas, "" a quote):
-/// its header and its rows.
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int column(const std::string& name) const {
-    for (std::size_t c = 0; c < header.size(); ++c)
-      if (header[c] == name) return static_cast<int>(c);
-    BOOST_FAIL("no column \"" + name + "\"");
-    return -1;
-  }
-  double number(std::size_t row, int column) const { return std::stod(rows[row][column]); }
-};
-
-Csv readCsv(const std::filesystem::path& path) {
-  std::istringstream in(cli_run::readText(path));
-  std::string line;
-  Csv csv;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> out(1);
-    bool quoted = false;
-    for (std::size_t i = 0; i < l.size(); ++i) {
-      const char c = l[i];
-      if (quoted && c == '"' && i + 1 < l.size() && l[i + 1] == '"') out.back() += '"', ++i;
-      else if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) out.emplace_back();
-      else out.back() += c;
-    }
-    return out;
-  };
-  if (std::getline(in, line)) csv.header = split(line);
-  while (std::getline(in, line))
-    if (!line.empty()) csv.rows.push_back(split(line));
-  return csv;
-}
+using flextrack::testing::Csv;
+using flextrack::testing::readCsv;
 
 /// The lines of `text` that contain `what`.
 int linesContaining(const std::string& text, const std::string& what) {
@@ -256,10 +224,10 @@ BOOST_AUTO_TEST_CASE(wheel_forces_have_one_sign_convention_named_in_the_column) 
   double rows_min = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 2; ++k) {
     const std::string w = std::to_string(k);
-    const int n = h.column("N_w" + w + " (compression > 0) [N]"), fy = h.column("F_w" + w + "_y [N]");
+    const std::string n = "N_w" + w + " (compression > 0) [N]", fy = "F_w" + w + "_y [N]";
     for (std::size_t i = 0; i < h.rows.size(); ++i) {
-      BOOST_TEST(h.number(i, n) == -h.number(i, fy));
-      rows_min = std::min(rows_min, h.number(i, n));
+      BOOST_TEST(h.num(i, n) == -h.num(i, fy));
+      rows_min = std::min(rows_min, h.num(i, n));
     }
   }
   BOOST_TEST(rows_min > 0);  // 2000 kg wheels at 40 m/s on a 20 m beam stay in compression
@@ -278,11 +246,10 @@ BOOST_AUTO_TEST_CASE(wheel_forces_have_one_sign_convention_named_in_the_column) 
   BOOST_REQUIRE_MESSAGE(std::system(cmd.c_str()) == 0, cli_run::readText(sweep / "stdout.txt"));
   const Csv cases = readCsv(sweep / "out" / "cases.csv");
   BOOST_REQUIRE_EQUAL(cases.rows.size(), 2u);
-  const int all = cases.column("min wheel normal force (compression > 0) [N]");
   for (std::size_t i = 0; i < cases.rows.size(); ++i) {
-    const double w0 = cases.number(i, cases.column("N_w0 (compression > 0) [N] min"));
-    const double w1 = cases.number(i, cases.column("N_w1 (compression > 0) [N] min"));
-    BOOST_TEST(cases.number(i, all) == std::min(w0, w1));
-    BOOST_TEST(cases.number(i, cases.column("F_w0_y [N] max")) == -w0);
+    const double w0 = cases.num(i, "N_w0 (compression > 0) [N] min");
+    const double w1 = cases.num(i, "N_w1 (compression > 0) [N] min");
+    BOOST_TEST(cases.num(i, "min wheel normal force (compression > 0) [N]") == std::min(w0, w1));
+    BOOST_TEST(cases.num(i, "F_w0_y [N] max") == -w0);
   }
 }

@@ -16,6 +16,7 @@
 #include "common/bridge_scene.hpp"
 #include "flextrack/study/study.hpp"
 #include "flextrack/study/study_sweep.hpp"
+#include "common/csv_table.hpp"
 
 using namespace flextrack;
 namespace fs = std::filesystem;
@@ -32,33 +33,8 @@ std::string readText(const fs::path& p) {
   return ss.str();
 }
 
-/// A CSV as its header and rows of cells.
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int col(const std::string& name) const {
-    for (std::size_t c = 0; c < header.size(); ++c)
-      if (header[c] == name) return static_cast<int>(c);
-    BOOST_FAIL("no column " + name);
-    return -1;
-  }
-  double num(std::size_t r, const std::string& name) const { return std::strtod(rows[r][col(name)].c_str(), nullptr); }
-};
-
-Csv readCsv(const fs::path& p) {
-  std::ifstream in(p);
-  Csv out;
-  bool first = true;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    if (first) out.header = cells;
-    else out.rows.push_back(cells);
-    first = false;
-  }
-  return out;
-}
+using testing::Csv;
+using testing::readCsv;
 
 /// The bridge crossed at three speeds, with an envelope every 3 nodes and the ballasted limit.
 Study bridgeStudy() {

@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// A CSV file the CLI writes (history.csv, cases.csv, envelope.csv) as its header and rows of
+/// cells, for Boost.Test programs. A cell in double quotes may hold commas ("" is a quote).
+
+#include <boost/test/unit_test.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace flextrack::testing {
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  /// Index of the column `name`; fails the test when there is none.
+  int col(const std::string& name) const {
+    for (std::size_t c = 0; c < header.size(); ++c)
+      if (header[c] == name) return static_cast<int>(c);
+    BOOST_FAIL("no column \"" + name + "\"");
+    return -1;
+  }
+  double num(std::size_t r, const std::string& name) const { return std::strtod(rows[r][col(name)].c_str(), nullptr); }
+};
+
+/// The cells of one CSV line.
+inline std::vector<std::string> csvCells(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
+    else if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
+}
+
+/// The file at `path`: its first line as the header, the other non-empty lines as rows.
+inline Csv readCsv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  Csv out;
+  bool first = true;
+  for (std::string line; std::getline(in, line);) {
+    if (first) out.header = csvCells(line);
+    else if (!line.empty()) out.rows.push_back(csvCells(line));
+    first = false;
+  }
+  return out;
+}
+
+}  // namespace flextrack::testing
