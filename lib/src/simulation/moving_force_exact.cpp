@@ -314,7 +314,6 @@ void MovingForceRun::stateAt(double tau, double h) {
 // recovered there, as the generic walk's rows. False when it is not finite or an observer
 // stops the run.
 bool MovingForceRun::output(double t) {
-  const double t0 = run_.t_start;
   evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, dir_);
   recover(model_, ws_, d_row_, v_row_, a_row_, t, rec_);
   // The load of the closed form against the model's own at the row: the fits are exact, so the
@@ -328,14 +327,8 @@ bool MovingForceRun::output(double t) {
     fail(os.str());
     return false;
   }
-  double tau = 0.0;
-  if (run_.tau_length > 0)
-    tau = (run_.tau_speed > 0 ? run_.tau_speed * (t - t0) : motion_.s(t) - motion_.s(t0)) / run_.tau_length;
-  row_(0) = t;
-  row_(1) = tau;
-  row_(2) = motion_.s(t);
   const RunState x{t, ws_, rec_, d_row_, v_row_, a_row_, stats_.steps};
-  for (std::size_t i = 0; i < obs_.size(); ++i) obs_[i]->fill(x, row_.segment(first_[i], first_[i + 1] - first_[i]));
+  fillRow(run_, motion_, x, obs_, first_, row_);
   if (!row_.allFinite()) {
     std::ostringstream os;
     os << "non-finite value in the output at t = " << t << " s (segment " << stats_.steps << ")";

@@ -252,4 +252,17 @@ void layOutColumns(const ReducedModel& model, const RunSpec& run, const std::vec
   for (RunObserver* o : observers) o->begin(model, run, columns);
 }
 
+void fillRow(const RunSpec& run, const MotionProfile& motion, const RunState& x,
+             const std::vector<RunObserver*>& observers, const std::vector<int>& first, Eigen::VectorXd& row) {
+  const double t = x.t, t0 = run.t_start;
+  double tau = 0.0;
+  if (run.tau_length > 0)
+    tau = (run.tau_speed > 0 ? run.tau_speed * (t - t0) : motion.s(t) - motion.s(t0)) / run.tau_length;
+  row(0) = t;
+  row(1) = tau;
+  row(2) = motion.s(t);
+  for (std::size_t i = 0; i < observers.size(); ++i)
+    observers[i]->fill(x, row.segment(first[i], first[i + 1] - first[i]));
+}
+
 }  // namespace flextrack::detail

@@ -51,4 +51,10 @@ void refuseSlowExplicit(const ReducedModel& model, const RunSpec& run, Workspace
 void layOutColumns(const ReducedModel& model, const RunSpec& run, const std::vector<RunObserver*>& observers,
                    std::vector<std::string>& columns, std::vector<int>& first);
 
+/// The output row at x.t: t, tau (the dimensionless time of RunSpec::tau_length, from the run's
+/// start), s(t), then each observer's columns (RunObserver::fill) at the state x; `first` as
+/// layOutColumns makes it. No allocation: `row` is sized by the caller.
+void fillRow(const RunSpec& run, const MotionProfile& motion, const RunState& x,
+             const std::vector<RunObserver*>& observers, const std::vector<int>& first, Eigen::VectorXd& row);
+
 }  // namespace flextrack::detail

@@ -178,15 +178,8 @@ bool Stepper::advanceObservers(const RunState& x) {
 // The output row at t from the state last sampled there; false when it is not finite or an
 // observer stops the run (stop_message_).
 bool Stepper::output(double t) {
-  const double t0 = run_.t_start;
-  double tau = 0.0;
-  if (run_.tau_length > 0)
-    tau = (run_.tau_speed > 0 ? run_.tau_speed * (t - t0) : motion_.s(t) - motion_.s(t0)) / run_.tau_length;
-  row_(0) = t;
-  row_(1) = tau;
-  row_(2) = motion_.s(t);
   const RunState x = state(t, sampled(), integ_.a());
-  for (std::size_t i = 0; i < obs_.size(); ++i) obs_[i]->fill(x, row_.segment(first_[i], first_[i + 1] - first_[i]));
+  fillRow(run_, motion_, x, obs_, first_, row_);
   if (!row_.allFinite()) return false;
   for (RunObserver* o : obs_)
     if (!o->record(x, row_)) {
