@@ -42,7 +42,7 @@ BOOST_AUTO_TEST_CASE(a_vehicle_carried_rigidly_strains_nothing_at_any_s) {
     Recovered out(m);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.size());
     for (double s : {10.0, 40.0, 80.0}) {
-      evaluate(m, ws, s, 0.0, 0.0, 0.0, +1);
+      evaluate(m, ws, s, 0.0, 0.0, 0.0, Side::kAhead);
       recover(m, ws, zero, zero, zero, 0.0, out);
       BOOST_TEST_MESSAGE("k = " << k << " N/m, s = " << s << " m: vibration energy " << out.vibration
                                 << " J, potential " << out.potential << " J");

@@ -36,7 +36,7 @@ FeModel springVehicle(int dim, const Eigen::MatrixX3d& wheel_positions, const Ei
   return v;
 }
 
-void denseG(const ContactKinematics& ck, int n1, double s, int side, Eigen::MatrixXd& G, Eigen::MatrixXd& G_s,
+void denseG(const ContactKinematics& ck, int n1, double s, Side side, Eigen::MatrixXd& G, Eigen::MatrixXd& G_s,
             Eigen::MatrixXd& G_ss) {
   const int dim = ck.dim();
   G = Eigen::MatrixXd::Zero(ck.numContactDofs(), n1);
@@ -57,7 +57,7 @@ void denseG(const ContactKinematics& ck, int n1, double s, int side, Eigen::Matr
 }
 
 void denseGOffsetReference(const FeModel& structure, const FeModel& vehicle, const std::vector<Rail>& rails,
-                           const std::vector<Wheel>& wheels, double s, int side, Eigen::MatrixXd& G,
+                           const std::vector<Wheel>& wheels, double s, Side side, Eigen::MatrixXd& G,
                            Eigen::MatrixXd& G_s, Eigen::MatrixXd& G_ss, double h) {
   std::vector<Rail> axis_rails = rails;
   for (Rail& r : axis_rails) r.offset.setZero();
@@ -75,7 +75,7 @@ void denseGOffsetReference(const FeModel& structure, const FeModel& vehicle, con
     f[k] = Eigen::MatrixXd::Zero(ck.numContactDofs(), n1);
     WheelStencil st;
     for (int w = 0; w < ck.numWheels(); ++w) {
-      ck.stencil(w, s + k * side * h, side, st);
+      ck.stencil(w, s + k * sign(side) * h, side, st);
       if (k == 0) element[w] = st.zone == TrackZone::Structure ? st.element : -1 - static_cast<int>(st.zone);
       const int here = st.zone == TrackZone::Structure ? st.element : -1 - static_cast<int>(st.zone);
       if (here != element[w]) throw std::invalid_argument("denseGOffsetReference: the samples leave the element");
@@ -93,7 +93,7 @@ void denseGOffsetReference(const FeModel& structure, const FeModel& vehicle, con
       }
     }
   }
-  const double d = side * h;
+  const double d = sign(side) * h;
   G = f[0];
   G_s = (-25 * f[0] + 48 * f[1] - 36 * f[2] + 16 * f[3] - 3 * f[4]) / (12 * d);
   G_ss = (35 * f[0] - 104 * f[1] + 114 * f[2] - 56 * f[3] + 11 * f[4]) / (12 * d * d);

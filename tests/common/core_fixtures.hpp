@@ -34,7 +34,7 @@ FeModel springVehicle(int dim, const Eigen::MatrixX3d& wheel_positions, const Ei
 
 /// Dense G (rows: wheel translations, columns: body-1 DOFs) and its s-derivatives at s, from
 /// the stencils of `ck`.
-void denseG(const ContactKinematics& ck, int n1, double s, int side, Eigen::MatrixXd& G, Eigen::MatrixXd& G_s,
+void denseG(const ContactKinematics& ck, int n1, double s, Side side, Eigen::MatrixXd& G, Eigen::MatrixXd& G_s,
             Eigen::MatrixXd& G_ss);
 
 /// Dense G, G_s, G_ss of wheels on rails with a contact offset (Rail::offset), built without the
@@ -45,7 +45,7 @@ void denseG(const ContactKinematics& ck, int n1, double s, int side, Eigen::Matr
 /// steps of h into the element being entered (the samples must stay in one element: checked,
 /// throws).
 void denseGOffsetReference(const FeModel& structure, const FeModel& vehicle, const std::vector<Rail>& rails,
-                           const std::vector<Wheel>& wheels, double s, int side, Eigen::MatrixXd& G,
+                           const std::vector<Wheel>& wheels, double s, Side side, Eigen::MatrixXd& G,
                            Eigen::MatrixXd& G_s, Eigen::MatrixXd& G_ss, double h = 0.01);
 
 }  // namespace flextrack::testing

@@ -56,7 +56,7 @@ ModelSpec fullModelScene(int dim) {
   return spec;
 }
 
-FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s, int side) {
+FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s, Side side) {
   FullModel f;
   const FeModel& s1 = spec.structure;
   const FeModel& s2 = spec.vehicle;
@@ -179,7 +179,7 @@ Comparison compareWithFull(const ModelSpec& spec, const ReducedModel& model, Wor
   std::normal_distribution<double> nd;
   Recovered rec(model);
   const ContactKinematics& ck = model.contact();
-  evaluate(model, ws, s, sd, sdd, 0.0, +1);
+  evaluate(model, ws, s, sd, sdd, 0.0, Side::kAhead);
   const int n = model.size();
   Eigen::VectorXd eta(n), eta_d(n);
   for (int k = 0; k < n; ++k) {
@@ -189,7 +189,7 @@ Comparison compareWithFull(const ModelSpec& spec, const ReducedModel& model, Wor
   const Eigen::VectorXd eta_dd = ws.M0.ldlt().solve(ws.F - ws.C * eta_d - ws.K * eta);
   recover(model, ws, eta, eta_d, eta_dd, 0.0, rec);
   // The same physical state in the full coordinates q = [q1; q2i].
-  const FullModel f = buildFull(spec, ck, s, +1);
+  const FullModel f = buildFull(spec, ck, s, Side::kAhead);
   const VehicleReduction& red = model.vehicleReduction();
   const Eigen::MatrixXd& phi1 = model.structureModes().phi;
   const int m1 = model.m1(), m2 = model.m2(), ni = static_cast<int>(f.i.size());

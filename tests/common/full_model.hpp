@@ -32,7 +32,7 @@ struct FullModel {
   int n1, n2;
 };
 
-FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s, int side);
+FullModel buildFull(const ModelSpec& spec, const ContactKinematics& ck, double s, Side side);
 
 /// Accelerations and contact forces of the reduced model in a random state (eta, eta') after
 /// evaluate(model, ws, s, sd, sdd) against the full constrained model in the same physical

@@ -215,11 +215,11 @@ BOOST_AUTO_TEST_CASE(stationary_vehicle_frequencies_equal_full_coupled_eigenvalu
     ws.terms.free_rotation = false;  // not in the full model of Eq. (62) (see above)
     ws.terms.structure_damping = ws.terms.vehicle_damping = false;
     const double s = 0.45;
-    evaluate(model, ws, s, 0.0, 0.0, 0.0, +1);
+    evaluate(model, ws, s, 0.0, 0.0, 0.0, Side::kAhead);
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> red(ws.K, ws.M0);
-    const FullModel f = buildFull(spec, model.contact(), s, +1);
+    const FullModel f = buildFull(spec, model.contact(), s, Side::kAhead);
     Eigen::MatrixXd G, Gs, Gss;
-    testing::denseG(model.contact(), f.n1, s, +1, G, Gs, Gss);
+    testing::denseG(model.contact(), f.n1, s, Side::kAhead, G, Gs, Gss);
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(f.b.size(), f.n1 + f.n2);
     A.leftCols(f.n1) = -G;
     for (size_t c = 0; c < f.b.size(); ++c) A(c, f.n1 + f.b[c]) = 1;
@@ -240,7 +240,7 @@ BOOST_AUTO_TEST_CASE(stationary_vehicle_frequencies_equal_full_coupled_eigenvalu
       for (int m1 : {3, 6, 12}) {
         const ReducedModel small(makeSpec(2, false, m1));
         Workspace w2(small);
-        evaluate(small, w2, s, 0.0, 0.0, 0.0, +1);
+        evaluate(small, w2, s, 0.0, 0.0, 0.0, Side::kAhead);
         Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> rm(w2.K, w2.M0);
         const double l1r = rm.eigenvalues()(0);
         BOOST_TEST(l1r >= full.eigenvalues()(0) * (1 - 1e-12));
@@ -283,9 +283,9 @@ BOOST_AUTO_TEST_CASE(terms_vanish_where_the_scene_does_not_need_them) {
 BOOST_AUTO_TEST_CASE(evaluate_is_repeatable_and_bad_specs_throw) {
   const ReducedModel model(makeSpec(2, false, 5));
   Workspace a(model), b(model);
-  evaluate(model, a, 0.7, 2.0, 0.5, 0.1, +1);
-  evaluate(model, b, 2.1, 1.0, 0.0, 0.0, +1);
-  evaluate(model, b, 0.7, 2.0, 0.5, 0.1, +1);
+  evaluate(model, a, 0.7, 2.0, 0.5, 0.1, Side::kAhead);
+  evaluate(model, b, 2.1, 1.0, 0.0, 0.0, Side::kAhead);
+  evaluate(model, b, 0.7, 2.0, 0.5, 0.1, Side::kAhead);
   BOOST_TEST((a.M0 - b.M0).norm() == 0.0);
   BOOST_TEST((a.K - b.K).norm() == 0.0);
   BOOST_TEST((a.F - b.F).norm() == 0.0);
@@ -320,15 +320,15 @@ BOOST_AUTO_TEST_CASE(velocity_update_is_a_plastic_impulse_and_reports_its_loss) 
   const int n = model.size(), m1 = model.m1(), m2 = model.m2();
   // Wheel 0 (at x = 1.3 on the vehicle mesh) on node 2 of the 1 m elements: s = 0.7.
   const double s = 0.7, sd = 4.0;
-  evaluate(model, before, s, sd, 0.0, 0.0, -1);
-  evaluate(model, after, s, sd, 0.0, 0.0, +1);
+  evaluate(model, before, s, sd, 0.0, 0.0, Side::kBehind);
+  evaluate(model, after, s, sd, 0.0, 0.0, Side::kAhead);
   Eigen::VectorXd eta(n), eta_d(n);
   for (int k = 0; k < n; ++k) {
     eta(k) = 1e-3 * nd(rng);
     eta_d(k) = 1e-2 * nd(rng);
   }
   // Physical velocities of both bodies (structure DOFs, then vehicle DOFs) on one side.
-  const FullModel fb = buildFull(spec, model.contact(), s, -1), fa = buildFull(spec, model.contact(), s, +1);
+  const FullModel fb = buildFull(spec, model.contact(), s, Side::kBehind), fa = buildFull(spec, model.contact(), s, Side::kAhead);
   const VehicleReduction& red = model.vehicleReduction();
   auto velocity = [&](const Workspace& ws, const Eigen::VectorXd& v) {
     recover(model, ws, eta, v, Eigen::VectorXd::Zero(n), 0.0, rec);
@@ -385,8 +385,8 @@ BOOST_AUTO_TEST_CASE(low_rank_form_equals_the_dense_matrices) {
     LowRankForm f;
     f.resize(n, r);
     for (double s : {-0.2, 0.35, 1.0, 2.2}) {
-      evaluate(model, ws, s, 3.0, -1.5, 0.2, +1);
-      evaluateLowRank(model, wl, s, 3.0, -1.5, 0.2, +1, f);
+      evaluate(model, ws, s, 3.0, -1.5, 0.2, Side::kAhead);
+      evaluateLowRank(model, wl, s, 3.0, -1.5, 0.2, Side::kAhead, f);
       const auto check = [&](const Eigen::VectorXd& d, const Eigen::MatrixXd& Y, const Eigen::MatrixXd& X, const char* what) {
         const Eigen::MatrixXd Xl = Eigen::MatrixXd(d.asDiagonal()) + f.L * Y;
         const double e = (Xl - X).cwiseAbs().maxCoeff() / X.cwiseAbs().maxCoeff();

@@ -113,8 +113,8 @@ BOOST_AUTO_TEST_CASE(constraining_the_rolling_wheels_changes_the_dynamics) {
     for (Wheel& w : held.wheels) w.constrained = {true, true, true};
     const ReducedModel a(rolling), b(held);
     Workspace wa(a), wb(b);
-    evaluate(a, wa, 1.0, 3.0, -1.5, 0.0, +1);
-    evaluate(b, wb, 1.0, 3.0, -1.5, 0.0, +1);
+    evaluate(a, wa, 1.0, 3.0, -1.5, 0.0, Side::kAhead);
+    evaluate(b, wb, 1.0, 3.0, -1.5, 0.0, Side::kAhead);
     // At rest (eta = 0) the structure's accelerations M0^-1 F differ through the drive reaction
     // s'' Mcc p_s carried by different wheels.
     const Eigen::VectorXd xa = wa.M0.ldlt().solve(wa.F).head(8), xb = wb.M0.ldlt().solve(wb.F).head(8);
@@ -146,8 +146,8 @@ BOOST_AUTO_TEST_CASE(a_rolling_wheel_crossing_a_node_needs_no_velocity_update) {
   for (int k = 0; k < 2; ++k) {
     const ReducedModel model(k == 0 ? held : rolling);
     Workspace before(model), after(model);
-    evaluate(model, before, s, sd, 0.0, 0.0, -1);
-    evaluate(model, after, s, sd, 0.0, 0.0, +1);
+    evaluate(model, before, s, sd, 0.0, 0.0, Side::kBehind);
+    evaluate(model, after, s, sd, 0.0, 0.0, Side::kAhead);
     const int n = model.size();
     rng.seed(3);
     Eigen::VectorXd eta(model.m1() + 10), eta_d(model.m1() + 10);

@@ -80,7 +80,7 @@ long evaluateRecoverAllocations(const ReducedModel& model, Workspace& ws, Recove
   const Eigen::VectorXd eta = Eigen::VectorXd::Constant(model.size(), 1e-3);
   AllocationWindow window;
   for (double s : at) {
-    evaluate(model, ws, s, 12.0, 0.8, 0.1, +1);
+    evaluate(model, ws, s, 12.0, 0.8, 0.1, Side::kAhead);
     recover(model, ws, eta, eta, eta, 0.1, rec);
   }
   return window.count();
@@ -168,7 +168,7 @@ class System final : public SecondOrderSystem {
   int size() const override { return model.size(); }
   void evaluate(double t, Eigen::Ref<Eigen::MatrixXd> M, Eigen::Ref<Eigen::MatrixXd> C, Eigen::Ref<Eigen::MatrixXd> K,
                 Eigen::Ref<Eigen::VectorXd> F) override {
-    flextrack::evaluate(model, ws, motion.s(t), motion.sDot(t), motion.sDdot(t), t, +1);
+    flextrack::evaluate(model, ws, motion.s(t), motion.sDot(t), motion.sDdot(t), t, Side::kAhead);
     M = ws.M0;
     C = ws.C;
     K = ws.K;

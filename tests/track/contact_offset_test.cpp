@@ -76,7 +76,7 @@ BOOST_AUTO_TEST_CASE(offset_contact_point_follows_the_rotating_section) {
   const Eigen::Vector3d c = rail.offset, t(1e-3, -2e-3, 0.5e-3), a(3e-3, -1e-3, 2e-3);
   WheelStencil st;
   for (double s : {0.0, 0.17, 1.4, 2.9, 3.3}) {
-    ck.stencil(0, s, +1, st);
+    ck.stencil(0, s, Side::kAhead, st);
     BOOST_REQUIRE(st.zone == TrackZone::Structure);
     const double x = s + d;
     const Eigen::Vector3d X(x, 0, 0);
@@ -138,8 +138,8 @@ BOOST_AUTO_TEST_CASE(offset_G_s_and_G_ss_are_the_derivatives_of_G) {
     const double h = 0.02;
     for (double s : {0.0, 0.31, 1.0, 2.55}) {
       WheelStencil st, f[5];
-      ck.stencil(0, s, +1, st);
-      for (int k = 0; k < 5; ++k) ck.stencil(0, s + k * h, +1, f[k]);
+      ck.stencil(0, s, Side::kAhead, st);
+      for (int k = 0; k < 5; ++k) ck.stencil(0, s + k * h, Side::kAhead, f[k]);
       for (int k = 1; k < 5; ++k) BOOST_REQUIRE(f[k].element == st.element);
       const Eigen::Matrix<double, 3, 12> d1 = (-25 * f[0].N + 48 * f[1].N - 36 * f[2].N + 16 * f[3].N - 3 * f[4].N) / (12 * h);
       const Eigen::Matrix<double, 3, 12> d2 =
@@ -188,7 +188,7 @@ BOOST_AUTO_TEST_CASE(static_eccentric_load_twists_the_beam_by_the_closed_form) {
     const ReducedModel model(spec);
     BOOST_TEST(model.modelTerms().contact_offset == (run == 0));
     Workspace ws(model);
-    evaluate(model, ws, 0.0, 0.0, 0.0, 0.0, +1);
+    evaluate(model, ws, 0.0, 0.0, 0.0, 0.0, Side::kAhead);
     const Eigen::VectorXd eta = ws.K.ldlt().solve(ws.F);
     q[run] = model.structureModes().phi * eta;
   }

@@ -96,7 +96,7 @@ BOOST_AUTO_TEST_CASE(rigid_body_motion_is_reproduced_exactly_2d_and_3d) {
       Eigen::MatrixXd G, Gs, Gss;
       // At the far end the element behind is the one on the structure (side -1); ahead of
       // it lies the exit track.
-      testing::denseG(ck, beam.numDofs(), 0.0, x == 7.0 ? -1 : +1, G, Gs, Gss);
+      testing::denseG(ck, beam.numDofs(), 0.0, x == 7.0 ? Side::kBehind : Side::kAhead, G, Gs, Gss);
       Eigen::Vector3d t(u(rng), u(rng), u(rng)), w(u(rng), u(rng), u(rng));
       if (dim == 2) {
         t.z() = 0;
@@ -126,8 +126,8 @@ BOOST_AUTO_TEST_CASE(G_is_continuous_and_bending_slope_is_continuous_at_element_
       BeamRail br(beam, x);
       const ContactKinematics ck = br.kinematics();
       Eigen::MatrixXd Gm, Gsm, Gssm, Gp, Gsp, Gssp;
-      testing::denseG(ck, beam.numDofs(), 0.0, -1, Gm, Gsm, Gssm);
-      testing::denseG(ck, beam.numDofs(), 0.0, +1, Gp, Gsp, Gssp);
+      testing::denseG(ck, beam.numDofs(), 0.0, Side::kBehind, Gm, Gsm, Gssm);
+      testing::denseG(ck, beam.numDofs(), 0.0, Side::kAhead, Gp, Gsp, Gssp);
       // Both sides give the nodal displacement exactly (xi = 1 of one element, 0 of the next).
       BOOST_TEST((Gm * q - Gp * q).norm() < 1e-13 * q.norm());
       // Bending rows of G_s (transverse slope = r x e) are continuous; the axial row of a
@@ -153,7 +153,7 @@ BOOST_AUTO_TEST_CASE(G_transpose_is_the_consistent_load_of_a_point_force_eq8) {
       BeamRail br(beam, a);
       const ContactKinematics ck = br.kinematics();
       Eigen::MatrixXd G, Gs, Gss;
-      testing::denseG(ck, beam.numDofs(), 0.0, +1, G, Gs, Gss);
+      testing::denseG(ck, beam.numDofs(), 0.0, Side::kAhead, G, Gs, Gss);
       Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(beam.K);
       BOOST_REQUIRE(ldlt.info() == Eigen::Success);
       for (int dir = 1; dir < dim; ++dir) {  // y, and in 3D also z (the minus-sign row)
@@ -193,7 +193,7 @@ BOOST_AUTO_TEST_CASE(virtual_work_Tbar_transpose_Ebar_vanishes_eq18) {
     const ContactKinematics ck(beam, veh, {r}, {Wheel{0, 0}, Wheel{1, 0}});
     for (double s : {0.0, 0.4, 1.1}) {  // the wheels at x = 1.3 + s, 4.1 + s: inside elements
       Eigen::MatrixXd G, Gs, Gss;
-      testing::denseG(ck, beam.numDofs(), s, +1, G, Gs, Gss);
+      testing::denseG(ck, beam.numDofs(), s, Side::kAhead, G, Gs, Gss);
       const int n1 = beam.numDofs(), n2 = veh.numDofs(), nc = ck.numContactDofs(), n2i = n2 - nc;
       // Order qbar = [q1; q2i; q2b] (wheels are vehicle nodes 0, 1: their DOFs are 0..nc-1).
       Eigen::MatrixXd Tbar = Eigen::MatrixXd::Zero(n1 + n2, n1 + n2i);
@@ -242,14 +242,14 @@ BOOST_AUTO_TEST_CASE(zones_switch_points_and_track_limits) {
   BOOST_TEST(sw[0] == 0.0);
   BOOST_TEST(sw[2] == 5.0);
   WheelStencil st;
-  BOOST_CHECK_THROW(ck.stencil(0, 12.5, +1, st), std::out_of_range);
+  BOOST_CHECK_THROW(ck.stencil(0, 12.5, Side::kAhead, st), std::out_of_range);
   try {
-    ck.stencil(0, 12.5, +1, st);
+    ck.stencil(0, 12.5, Side::kAhead, st);
   } catch (const std::out_of_range& e) {
     BOOST_TEST(std::string(e.what()).find("wheel 0") != std::string::npos);
   }
   // On the approach G = 0.
-  ck.stencil(0, -0.5, +1, st);
+  ck.stencil(0, -0.5, Side::kAhead, st);
   BOOST_TEST(st.N.cwiseAbs().maxCoeff() == 0.0);
 }
 

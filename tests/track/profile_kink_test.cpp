@@ -334,8 +334,8 @@ BOOST_AUTO_TEST_CASE(scene_table_interpolation_key) {
   // 7 is on a straight stretch (slope 1e-3 on both sides): kinks at 5 and 9 only.
   BOOST_TEST(p.kinks() == std::vector<double>({5.0, 9.0}));
   std::size_t cache = 0;
-  BOOST_TEST(p.eval(5.0, cache, -1).r_s == 0.0);
-  BOOST_TEST(p.eval(5.0, cache, +1).r_s == 1e-3, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(p.eval(5.0, cache, Side::kBehind).r_s == 0.0);
+  BOOST_TEST(p.eval(5.0, cache, Side::kAhead).r_s == 1e-3, boost::test_tools::tolerance(1e-12));
   BOOST_TEST(p.eval(6.0, cache).r == 1e-3, boost::test_tools::tolerance(1e-12));
   BOOST_TEST(p.eval(8.0, cache).r_ss == 0.0);
   const Scene spl = parseScene(scene(""), "kink.json");

@@ -25,7 +25,7 @@ inline double timeEvaluate(const ReducedModel& model, double length, double s_do
     const auto t0 = Clock::now();
     for (int i = 0; i < steps; ++i) {
       const double s = length * (i + 0.5) / steps;
-      evaluate(model, ws, s, s_dot, s_ddot, 0.0, +1);
+      evaluate(model, ws, s, s_dot, s_ddot, 0.0, Side::kAhead);
       sink += ws.F(0);
     }
     const double dt = std::chrono::duration<double>(Clock::now() - t0).count() / steps;

@@ -44,7 +44,7 @@ namespace {
 
 // The wheels' profile offsets r, r_s, r_ss at s (one cached lookup per profile and wheel); at a
 // kink of a piecewise-linear table, the slope on `side` (the one-sided limit of a switch point).
-void evaluateProfile(const ReducedModel& model, Workspace& ws, double s, int side) {
+void evaluateProfile(const ReducedModel& model, Workspace& ws, double s, Side side) {
   const ContactKinematics& ck = model.contact();
   const TrackIrregularity& ti = *model.irregularity();
   const int dim = ck.dim();
@@ -81,7 +81,7 @@ bool staysOffStructure(const ContactKinematics& ck, int k, double s, const Wheel
 
 }  // namespace
 
-void evaluateContact(const ReducedModel& model, Workspace& ws, double s, int side) {
+void evaluateContact(const ReducedModel& model, Workspace& ws, double s, Side side) {
   const ContactKinematics& ck = model.contact();
   const int dim = ck.dim();
   const Eigen::Index m1 = model.m1();
@@ -262,7 +262,7 @@ void addFreeRotation(const ReducedModel& model, Workspace& ws, double s, double 
 }  // namespace
 
 void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t,
-              int side) {
+              Side side) {
   evaluateContact(model, ws, s, side);
   ws.s_dot = s_dot;
   ws.s_ddot = s_ddot;
@@ -273,7 +273,7 @@ void evaluate(const ReducedModel& model, Workspace& ws, double s, double s_dot, 
 }
 
 void evaluateReusing(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t,
-                     int side) {
+                     Side side) {
   evaluateContact(model, ws, s, side);
   ws.s_dot = s_dot;
   ws.s_ddot = s_ddot;

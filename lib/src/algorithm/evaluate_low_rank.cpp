@@ -24,7 +24,7 @@ bool hasLowRankForm(const ReducedModel& model, const TermSet& terms) {
 int lowRankOf(const ReducedModel& model) { return model.nc() + model.m2(); }
 
 void evaluateLowRank(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t,
-                     int side, LowRankForm& form) {
+                     Side side, LowRankForm& form) {
   using detail::addPB;
   using detail::setPB;
   const int m1 = model.m1(), m2 = model.m2(), nc = model.nc();

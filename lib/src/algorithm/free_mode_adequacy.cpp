@@ -32,7 +32,7 @@ Eigen::VectorXd unitTractionLoad(const ReducedModel& model, double s) {
   const Eigen::Vector3d F = e / static_cast<double>(carrying.size());
   WheelStencil st;
   for (int k : carrying) {
-    ck.stencil(k, s, +1, st);
+    ck.stencil(k, s, Side::kAhead, st);
     // The generalised load of a force F at the contact: G^T F (Eq. (63), the transpose of the
     // contact's interpolation), over the stencil's free DOFs.
     for (int c = 0; c < 12; ++c) {
@@ -137,7 +137,7 @@ ProbeRow probeRow(const ReducedModel& model, const Probe& p) {
     if (d >= 0) r.entries.push_back({d, 1.0});
   } else {
     WheelStencil st;
-    model.contact().railPointStencil(p.rail, p.position, +1, st);
+    model.contact().railPointStencil(p.rail, p.position, Side::kAhead, st);
     for (int c = 0; c < 12; ++c)
       if (st.dof[c] >= 0 && st.N(p.component, c) != 0) r.entries.push_back({st.dof[c], st.N(p.component, c)});
   }

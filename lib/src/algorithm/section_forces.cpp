@@ -279,7 +279,7 @@ double SectionForces::staticVehicleAt(int i, const std::vector<double>& weights,
   const Eigen::Vector3d dg = model_.spec().gravity.normalized();
   double q = 0;
   for (int k = 0; k < ck.numWheels(); ++k) {
-    ck.railPointStencil(ck.wheels()[k].rail, ck.sigma(k, s), +1, tmp_);
+    ck.railPointStencil(ck.wheels()[k].rail, ck.sigma(k, s), Side::kAhead, tmp_);
     if (tmp_.zone != TrackZone::Structure) continue;
     const Eigen::Vector3d F = weights[k] * dg;
     q += wheelQuasiStatic(sec_[i], tmp_, F) + wheelLocal(sec_[i], sections_[i], k, tmp_, F);

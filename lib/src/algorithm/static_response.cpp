@@ -17,7 +17,7 @@ namespace {
 /// e_P: the load vector of a unit force along the probe's component at its rail point.
 Eigen::VectorXd probeLoad(const ReducedModel& model, const Probe& p) {
   WheelStencil st;
-  model.contact().railPointStencil(p.rail, p.position, +1, st);
+  model.contact().railPointStencil(p.rail, p.position, Side::kAhead, st);
   Eigen::VectorXd e = Eigen::VectorXd::Zero(model.spec().structure.numDofs());
   for (int c = 0; c < 12; ++c)
     if (st.dof[c] >= 0) e(st.dof[c]) += st.N(p.component, c);
@@ -116,7 +116,7 @@ double StaticResponse::vehicleAt(const Eigen::VectorXd& u, double s) const {
     const int r = ck.wheels()[k].rail;
     const double L = ck.stations(r).back(), tol = 1e-12 * L, sig = ck.sigma(k, s);
     if (sig < -tol || sig > L + tol) continue;
-    ck.railPointStencil(r, sig, +1, st);
+    ck.railPointStencil(r, sig, Side::kAhead, st);
     if (st.zone != TrackZone::Structure) continue;  // on the rigid track: nothing to the structure
     for (int c = 0; c < 12; ++c)
       if (st.dof[c] >= 0) w += weights_[k] * d.dot(st.N.col(c)) * u(st.dof[c]);

@@ -197,6 +197,67 @@ json stepTakenJson(const IntegratorStats& s) {
   return {{"count", s.steps}, {"largest [s]", s.h_max}, {"smallest [s]", s.h_min}};
 }
 
+/// summary.json "maxima": per column the largest magnitude, the max and the min, with their times.
+json maximaJson(const CaseEnvelope& env) {
+  json maxima = json::object();
+  for (const ColumnEnvelope& m : env.columns) {
+    requireFiniteSummaryField(m.abs_max, "maxima." + m.column);
+    requireFiniteSummaryField(m.max, "maxima." + m.column);
+    requireFiniteSummaryField(m.min, "maxima." + m.column);
+    maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t_abs}, {"max", m.max}, {"t_max [s]", m.t_max},
+                        {"min", m.min}, {"t_min [s]", m.t_min}};
+  }
+  return maxima;
+}
+
+/// summary.json "lift_off": the first tensile normal contact force, on the power grid
+/// (simulation.hpp, LiftOff).
+json liftOffJson(const LiftOff& l) {
+  json lift = {{"checked", l.checked}, {"detected", l.detected}};
+  if (l.checked) {
+    requireFiniteSummaryField(l.min_normal, "lift_off.min_normal_force");
+    lift["min_normal_force (compression > 0) [N]"] = l.min_normal;
+  }
+  if (l.detected) {
+    requireFiniteSummaryField(l.t, "lift_off.t");
+    requireFiniteSummaryField(l.s, "lift_off.s");
+    lift["wheel"] = l.wheel;
+    lift["t [s]"] = l.t;
+    lift["s [m]"] = l.s;
+    lift["on_structure"] = l.on_structure;
+  }
+  return lift;
+}
+
+/// summary.json "scene_info": the scene's figures, texts, counts (JSON integers) and flags.
+json sceneInfoJson(const SummaryExtra& extra) {
+  json info = json::object();
+  for (const auto& [k, v] : extra.numbers) {
+    requireFiniteSummaryField(v, "scene_info." + k);
+    info[k] = v;
+  }
+  for (const auto& [k, v] : extra.texts) info[k] = v;
+  for (const auto& [k, v] : extra.integers) info[k] = v;
+  for (const auto& [k, v] : extra.flags) info[k] = v;
+  return info;
+}
+
+/// summary.json "deck_acceleration": the deck's peak acceleration against its limit.
+json deckAccelerationJson(const DeckAccelerationCheck& d) {
+  for (double v : {d.peak, d.s, d.t, d.limit, d.margin, d.ratio, d.cutoff_hz})
+    requireFiniteSummaryField(v, "deck_acceleration");
+  json dj = {{"peak [m/s^2]", d.peak}, {"rail", d.rail}, {"s [m]", d.s}, {"t [s]", d.t},
+             {"cutoff", d.cutoff}, {"modes_summed", d.modes_below}, {"deck", d.deck}};
+  if (d.cutoff_hz > 0) dj["cutoff [Hz]"] = d.cutoff_hz;
+  if (d.limit > 0) {
+    dj["limit [m/s^2]"] = d.limit;
+    dj["margin [m/s^2]"] = d.margin;
+    dj["ratio peak/limit"] = d.ratio;
+    dj["within_limit"] = d.peak <= d.limit;
+  }
+  return dj;
+}
+
 }  // namespace
 
 std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra) {
@@ -232,32 +293,10 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
   j["build_seconds"] = r.build_seconds;
   j["build_peak_rss_mb"] = r.build_peak_rss / 1e6;
   j["terms"] = r.terms.names();
-  json maxima = json::object();
-  for (const ColumnEnvelope& m : env.columns) {
-    requireFiniteSummaryField(m.abs_max, "maxima." + m.column);
-    requireFiniteSummaryField(m.max, "maxima." + m.column);
-    requireFiniteSummaryField(m.min, "maxima." + m.column);
-    maxima[m.column] = {{"abs_max", m.abs_max}, {"t [s]", m.t_abs}, {"max", m.max}, {"t_max [s]", m.t_max},
-                        {"min", m.min}, {"t_min [s]", m.t_min}};
-  }
-  j["maxima"] = maxima;
+  j["maxima"] = maximaJson(env);
   if (!extra.window.empty()) j["window"] = windowJson(extra);
   j["velocity_jumps"] = velocityJumpsJson(r);
-  // The first tensile normal contact force (lift-off), on the power grid (simulation.hpp, LiftOff).
-  json lift = {{"checked", r.lift_off.checked}, {"detected", r.lift_off.detected}};
-  if (r.lift_off.checked) {
-    requireFiniteSummaryField(r.lift_off.min_normal, "lift_off.min_normal_force");
-    lift["min_normal_force (compression > 0) [N]"] = r.lift_off.min_normal;
-  }
-  if (r.lift_off.detected) {
-    requireFiniteSummaryField(r.lift_off.t, "lift_off.t");
-    requireFiniteSummaryField(r.lift_off.s, "lift_off.s");
-    lift["wheel"] = r.lift_off.wheel;
-    lift["t [s]"] = r.lift_off.t;
-    lift["s [m]"] = r.lift_off.s;
-    lift["on_structure"] = r.lift_off.on_structure;
-  }
-  j["lift_off"] = lift;
+  j["lift_off"] = liftOffJson(r.lift_off);
   requireFiniteSummaryField(r.energy_balance_max, "energy_balance_max");
   requireFiniteSummaryField(r.energy_scale, "energy_scale");
   requireFiniteSummaryField(r.vibration_energy_max, "vibration_energy_max");
@@ -267,31 +306,10 @@ std::string summaryJsonText(const RunResult& r, const SummaryExtra& extra, const
   std::vector<std::string> notes = r.notes;
   notes.insert(notes.end(), extra.notes.begin(), extra.notes.end());
   j["notes"] = notes;
-  json info = json::object();
-  for (const auto& [k, v] : extra.numbers) {
-    requireFiniteSummaryField(v, "scene_info." + k);
-    info[k] = v;
-  }
-  for (const auto& [k, v] : extra.texts) info[k] = v;
-  for (const auto& [k, v] : extra.integers) info[k] = v;  // counts as JSON integers, flags as booleans
-  for (const auto& [k, v] : extra.flags) info[k] = v;
-  j["scene_info"] = info;
+  j["scene_info"] = sceneInfoJson(extra);
   j["plot"] = {{"probes", extra.probe_columns}, {"forces", extra.force_columns}};
   if (!extra.envelope.empty()) j["envelope"] = extra.envelope;
-  if (const std::optional<DeckAccelerationCheck>& d = extra.deck_acceleration) {
-    for (double v : {d->peak, d->s, d->t, d->limit, d->margin, d->ratio, d->cutoff_hz})
-      requireFiniteSummaryField(v, "deck_acceleration");
-    json dj = {{"peak [m/s^2]", d->peak}, {"rail", d->rail}, {"s [m]", d->s}, {"t [s]", d->t},
-               {"cutoff", d->cutoff}, {"modes_summed", d->modes_below}, {"deck", d->deck}};
-    if (d->cutoff_hz > 0) dj["cutoff [Hz]"] = d->cutoff_hz;
-    if (d->limit > 0) {
-      dj["limit [m/s^2]"] = d->limit;
-      dj["margin [m/s^2]"] = d->margin;
-      dj["ratio peak/limit"] = d->ratio;
-      dj["within_limit"] = d->peak <= d->limit;
-    }
-    j["deck_acceleration"] = dj;
-  }
+  if (extra.deck_acceleration) j["deck_acceleration"] = deckAccelerationJson(*extra.deck_acceleration);
   return j.dump(2) + "\n";
 }
 

@@ -21,7 +21,7 @@ class RailPointModal final : public DeckQuantity {
     for (const DeckPoint& p : points) {
       // The element ahead of the node, as a probe's stencil takes it, except at the rail's
       // last node, where only the element behind lies on the structure.
-      const int side = p.node + 1 < static_cast<int>(ck.stations(p.rail).size()) ? +1 : -1;
+      const Side side = p.node + 1 < static_cast<int>(ck.stations(p.rail).size()) ? Side::kAhead : Side::kBehind;
       WheelStencil st;
       ck.railPointStencil(p.rail, p.s, side, st);
       Eigen::VectorXd r = Eigen::VectorXd::Zero(m1_);

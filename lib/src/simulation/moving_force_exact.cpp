@@ -85,7 +85,8 @@ class MovingForceRun {
   Workspace ws_;
   Recovered rec_;
   Eigen::VectorXd row_;
-  int n_ = 0, m1_ = 0, dir_ = +1;
+  int n_ = 0, m1_ = 0;
+  Side dir_ = Side::kAhead;  // the side the travel enters at the start
   Eigen::VectorXd m_, c_, k_;      // the modes' diagonals
   Eigen::VectorXd d_, v_;          // the state at the start of the segment
   Eigen::VectorXd d_row_, v_row_, a_row_, f_row_;  // the state and the load at a row
@@ -114,7 +115,7 @@ MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, co
   m1_ = model.m1();
   const ContactKinematics& ck = model.contact();
   const double t0 = run.t_start;
-  dir_ = motion_.sDot(t0) < 0 ? -1 : +1;
+  dir_ = sideEntered(motion_.sDot(t0));
   ws_.terms = terms;
   for (int k = 0; k < ck.numWheels(); ++k)
     if (ck.zone(k, motion_.s(t0)) == TrackZone::Beyond)

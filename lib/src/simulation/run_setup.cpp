@@ -134,7 +134,7 @@ std::vector<ProbeRows> probeRows(const ReducedModel& model, const RunSpec& run, 
         continue;
       }
       WheelStencil st;
-      ck.railPointStencil(p.rail, p.position, +1, st);
+      ck.railPointStencil(p.rail, p.position, Side::kAhead, st);
       for (int c = 0; c < 12; ++c)
         if (st.dof[c] >= 0) r.r1 += st.N(p.component, c) * model.phi1Row(st.dof[c]).transpose();
     }
@@ -176,7 +176,7 @@ std::vector<Section> probeSections(const ContactKinematics& ck, const FeModel& s
   return out;
 }
 
-Eigen::VectorXd initialDisplacement(const ReducedModel& model, const RunSpec& run, Workspace& ws, int dir) {
+Eigen::VectorXd initialDisplacement(const ReducedModel& model, const RunSpec& run, Workspace& ws, Side dir) {
   const int m1 = model.m1();
   const MotionProfile& motion = *run.motion;
   const double t0 = run.t_start;
@@ -208,7 +208,7 @@ Eigen::VectorXd initialDisplacement(const ReducedModel& model, const RunSpec& ru
   return d0;
 }
 
-void refuseSlowExplicit(const ReducedModel& model, const RunSpec& run, Workspace& ws, int dir) {
+void refuseSlowExplicit(const ReducedModel& model, const RunSpec& run, Workspace& ws, Side dir) {
   const MotionProfile& motion = *run.motion;
   const double t0 = run.t_start, sd0 = motion.sDot(t0);
   // Explicit Runge-Kutta is only conditionally stable: its step must stay below c / omega_max,

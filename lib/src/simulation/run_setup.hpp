@@ -37,12 +37,12 @@ std::vector<Section> probeSections(const ContactKinematics& ck, const FeModel& s
 /// eta at t_start for run.initial (Rest, Static, Mode); `ws` is scratch, `dir` the side of the
 /// one-sided limits (the travel direction). @throws std::invalid_argument on an initial state
 /// the model cannot have.
-Eigen::VectorXd initialDisplacement(const ReducedModel& model, const RunSpec& run, Workspace& ws, int dir);
+Eigen::VectorXd initialDisplacement(const ReducedModel& model, const RunSpec& run, Workspace& ws, Side dir);
 
 /// Explicit Runge-Kutta is only conditionally stable: refuse a run that would need more than
 /// run.explicit_step_limit steps at its stability limit. @throws std::invalid_argument naming
 /// the limit, the mode and the advice.
-void refuseSlowExplicit(const ReducedModel& model, const RunSpec& run, Workspace& ws, int dir);
+void refuseSlowExplicit(const ReducedModel& model, const RunSpec& run, Workspace& ws, Side dir);
 
 /// The history's columns of a run: "t [s]", "tau [-]", "s [m]", then each observer's
 /// (RunObserver::addColumns), in order; then begin() on every observer with them. first[i] is

@@ -129,7 +129,7 @@ Stepper::Stepper(const ReducedModel& model, const RunSpec& run, const TermSet& t
   const int n = model.size();
   const ContactKinematics& ck = model.contact();
   const double t0 = run.t_start;
-  dir_ = motion_.sDot(t0) < 0 ? -1 : +1;
+  dir_ = sideEntered(motion_.sDot(t0));
   ws_.terms = terms;
   ws_b_.terms = terms;
   for (int k = 0; k < ck.numWheels(); ++k)
@@ -151,7 +151,7 @@ void Stepper::fail(const std::string& why) {
   res_.message = why;
 }
 
-void Stepper::sample(double t, int side) {
+void Stepper::sample(double t, Side side) {
   // The integrator's last evaluation when it was this one (a fixed step ends at t with an
   // evaluation there): evaluateReusing of the same (s, s', s'', t, side) fills the same
   // buffers whatever the workspace held before (the stencils and B are rebuilt; the M0, C, K
@@ -303,7 +303,7 @@ bool Stepper::stepTo(double tb) {
     return a.t < b.t || (a.t == b.t && !a.contact && b.contact);
   });
   for (const Event& ev : events_) {
-    const int side_before = ev.contact ? (motion_.sDot(ev.t) < 0 ? +1 : -1) : sys_.side;
+    const Side side_before = ev.contact ? opposite(sideEntered(motion_.sDot(ev.t))) : sys_.side;
     if (!reach(ev, side_before)) return false;
     if (ev.contact) switchPoint(ev.t, ev.s_e, side_before);
     else breakpoint(ev.t);
@@ -322,7 +322,7 @@ bool Stepper::stepTo(double tb) {
 
 // Integrate up to the event (if it is ahead) and close the interval of the power grid there,
 // with the state on the side the step came from.
-bool Stepper::reach(const Event& ev, int side_before) {
+bool Stepper::reach(const Event& ev, Side side_before) {
   const double te = ev.t;
   if (!(te > integ_.t())) return true;
   sys_.side = side_before;
@@ -356,13 +356,13 @@ void Stepper::breakpoint(double te) {
 
 // A contact switch point s_e at te: both sides of it (ws_b_ behind, ws_ ahead), the rail-end
 // check, and the velocity update (plastic impulse along the constraint) when it is asked for.
-void Stepper::switchPoint(double te, double s_e, int side_before) {
+void Stepper::switchPoint(double te, double s_e, Side side_before) {
   const ContactKinematics& ck = model_.contact();
   const double sd = motion_.sDot(te), sdd = motion_.sDdot(te);
   // Both sides' M0, C, K only where they change with s (evaluateReusing): moving forces keep
   // the run's constant matrices, and a switch point costs the stencils and the load.
   evaluateReusing(model_, ws_b_, s_e, sd, sdd, te, side_before);
-  evaluateReusing(model_, ws_, s_e, sd, sdd, te, -side_before);
+  evaluateReusing(model_, ws_, s_e, sd, sdd, te, opposite(side_before));
   SwitchEvent e;
   e.t = te;
   e.s = s_e;
@@ -372,7 +372,7 @@ void Stepper::switchPoint(double te, double s_e, int side_before) {
   for (RunObserver* o : obs_) o->beforeSwitch(state(te, ws_b_, integ_.a()));
   noteDisplacedRailEnds(model_, ws_b_, ws_, integ_.d(), integ_.v(), integ_.a(), te, rec_, res_.notes);
   if (!run_.velocity_jumps) {
-    sys_.side = -side_before;
+    sys_.side = opposite(side_before);
     recover(model_, ws_, integ_.d(), integ_.v(), integ_.a(), te, rec_);
     for (RunObserver* o : obs_) o->afterSwitch(state(te, ws_, integ_.a()), e);
     return;
@@ -381,9 +381,9 @@ void Stepper::switchPoint(double te, double s_e, int side_before) {
   const double dissipated = velocityJump(model_, ws_b_, ws_, sd, integ_.d(), v);
   const double jump = (v - integ_.v()).norm();
   res_.velocity_updates++;
-  sys_.side = -side_before;
+  sys_.side = opposite(side_before);
   integ_.reset(integ_.d(), v);
-  sample(te, -side_before);
+  sample(te, opposite(side_before));
   const double dW = rec_.kinetic - ke_before;
   e.velocity_update = true;
   e.kinetic_before = ke_before;

@@ -40,10 +40,10 @@ class ReducedSystem final : public SecondOrderSystem {
   /// The workspace of the last evaluateVersioned() when that call was at time t on `side`
   /// with s'' not a left limit, else null: Stepper::sample() at the same (t, side) would
   /// compute the same buffers (evaluateReusing with the same arguments), so it reads these.
-  const Workspace* evaluatedAt(double t, int on_side) const {
+  const Workspace* evaluatedAt(double t, Side on_side) const {
     return held_ && held_t_ == t && held_side_ == on_side ? &ws_ : nullptr;
   }
-  int side = +1;  ///< one-sided limits: +1 the element ahead of a boundary, -1 behind
+  Side side = Side::kAhead;  ///< the one-sided limits at a rail station (track/side.hpp)
   /// At a motion breakpoint reached from the left, s'' takes its left limit (the step that
   /// ends there belongs to the phase before it).
   double left_limit_at = std::numeric_limits<double>::quiet_NaN();
@@ -58,7 +58,7 @@ class ReducedSystem final : public SecondOrderSystem {
   // ws_ holds evaluateReusing at (held_t_, held_side_) with s'' of motion_.sDdot (evaluatedAt).
   bool held_ = false;
   double held_t_ = 0;
-  int held_side_ = 0;
+  Side held_side_ = Side::kAhead;
   /// false (error set) when a wheel is beyond all track at s.
   bool onTrack(double t, double s);
   // Every wheel is on some track for s in [on_lo_, on_hi_] (a margin inside the bounds of
@@ -94,11 +94,11 @@ class Stepper final : private StepListener {
   /// (RunObserver::stage), once per step; false when one stopped the run.
   bool stages();
   bool stepTo(double tb);
-  bool reach(const Event& ev, int side_before);
+  bool reach(const Event& ev, Side side_before);
   void breakpoint(double te);
-  void switchPoint(double te, double s_e, int side_before);
+  void switchPoint(double te, double s_e, Side side_before);
   bool output(double t);
-  void sample(double t, int side);
+  void sample(double t, Side side);
   bool advanceObservers(const RunState& x);
   /// The workspace sample() evaluated last (ws_, or the integrator's system's when it holds
   /// the same evaluation).
@@ -125,7 +125,7 @@ class Stepper final : private StepListener {
   std::vector<double> points_;  // the switch points of one step (stepTo)
   std::string stop_message_;
   VelocityUpdateLog jump_log_;  // the velocity updates that mattered, for one note and the summary's list
-  int dir_ = +1;            // travel direction at the start
+  Side dir_ = Side::kAhead;  // the side the travel enters at the start
   std::vector<RunObserver*> stage_obs_;    // the observers that want the stages
   Eigen::VectorXd stage_d_, stage_v_, stage_a_;  // a stage's state
   long stages_seen_ = -1;   // the step count at the last stages() (each step's stages once)

@@ -213,7 +213,7 @@ TrackZone ContactKinematics::zone(int wheel, double s) const {
   return TrackZone::Structure;
 }
 
-void ContactKinematics::stencil(int wheel, double s, int side, WheelStencil& out) const {
+void ContactKinematics::stencil(int wheel, double s, Side side, WheelStencil& out) const {
   const int r = wheels_[wheel].rail;
   if (zone(wheel, s) == TrackZone::Beyond) {
     std::ostringstream os;
@@ -225,22 +225,22 @@ void ContactKinematics::stencil(int wheel, double s, int side, WheelStencil& out
   fill(r, sigma(wheel, s), side, out);
 }
 
-void ContactKinematics::railPointStencil(int rail, double sig, int side, WheelStencil& out) const {
+void ContactKinematics::railPointStencil(int rail, double sig, Side side, WheelStencil& out) const {
   // A point of the rail is on the structure over [0, L], both ends included: at an end the one
   // element there is taken whatever `side` asks (fill() would give the rigid track beyond it).
   const double L = stations_[rail].back(), tol = 1e-12 * L;
-  if (sig >= L - tol) side = -1;
-  else if (sig <= tol) side = +1;
+  if (sig >= L - tol) side = Side::kBehind;
+  else if (sig <= tol) side = Side::kAhead;
   fill(rail, sig, side, out);
 }
 
-void ContactKinematics::fill(int r, double sig, int side, WheelStencil& out) const {
+void ContactKinematics::fill(int r, double sig, Side side, WheelStencil& out) const {
   const std::vector<double>& st = stations_[r];
   const double L = st.back();
   const double tol = 1e-12 * L;
   // Zone, with the one-sided limit at the two ends of the structure.
-  const bool before = sig < -tol || (sig <= tol && side < 0);
-  const bool after = !before && (sig > L + tol || (sig >= L - tol && side > 0));
+  const bool before = sig < -tol || (sig <= tol && side == Side::kBehind);
+  const bool after = !before && (sig > L + tol || (sig >= L - tol && side == Side::kAhead));
   // Off the structure G = 0. A stencil that an earlier call left off the structure (element
   // and DOFs -1, N zero) is not cleared again: the axles of a long train on rigid track cost a
   // comparison each, not the 108 entries of N, N_s, N_ss.
@@ -266,8 +266,8 @@ void ContactKinematics::fill(int r, double sig, int side, WheelStencil& out) con
   const int n_el = static_cast<int>(st.size()) - 1;
   int j = static_cast<int>(std::upper_bound(st.begin(), st.end(), sig) - st.begin()) - 1;
   j = std::clamp(j, 0, n_el - 1);
-  if (side < 0 && j > 0 && std::abs(sig - st[j]) <= tol) j -= 1;
-  if (side > 0 && j + 1 < n_el && std::abs(sig - st[j + 1]) <= tol) j += 1;
+  if (side == Side::kBehind && j > 0 && std::abs(sig - st[j]) <= tol) j -= 1;
+  if (side == Side::kAhead && j + 1 < n_el && std::abs(sig - st[j + 1]) <= tol) j += 1;
   const double l = st[j + 1] - st[j];
   fillElement(r, j, std::clamp((sig - st[j]) / l, 0.0, 1.0), out);
   // Columns of absent/fixed DOFs do not contribute; zero them so callers may ignore dof = -1.

@@ -111,7 +111,7 @@ RailProfile RailProfile::harmonics(std::vector<Harmonic> h) {
   return p;
 }
 
-ProfileValue RailProfile::eval(double sigma, std::size_t& cache, int side) const {
+ProfileValue RailProfile::eval(double sigma, std::size_t& cache, Side side) const {
   ProfileValue v;
   if (linear_) {
     if (!(sigma >= lo_ - 1e-12 * (1 + std::abs(lo_)) && sigma <= hi_ + 1e-12 * (1 + std::abs(hi_))))
@@ -121,8 +121,8 @@ ProfileValue RailProfile::eval(double sigma, std::size_t& cache, int side) const
     std::size_t i = gsl_interp_accel_find(&acc, x_.data(), x_.size(), sigma);  // x_i <= sigma < x_{i+1}
     if (i + 1 >= x_.size()) i = x_.size() - 2;
     // At a point (to the resolution of a switch point's position) the interval on `side`.
-    if (side < 0 && i > 0 && std::abs(sigma - x_[i]) <= 1e-12 * (1 + std::abs(x_[i]))) --i;
-    if (side > 0 && i + 2 < x_.size() && std::abs(sigma - x_[i + 1]) <= 1e-12 * (1 + std::abs(x_[i + 1]))) ++i;
+    if (side == Side::kBehind && i > 0 && std::abs(sigma - x_[i]) <= 1e-12 * (1 + std::abs(x_[i]))) --i;
+    if (side == Side::kAhead && i + 2 < x_.size() && std::abs(sigma - x_[i + 1]) <= 1e-12 * (1 + std::abs(x_[i + 1]))) ++i;
     cache = acc.cache;
     v.r_s = (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
     v.r = y_[i] + v.r_s * (sigma - x_[i]);

@@ -5,6 +5,7 @@
 #include "flextrack/integrators/integrator.hpp"
 #include "flextrack/model/term_set.hpp"
 #include "flextrack/model/workspace.hpp"
+#include "flextrack/track/side.hpp"
 
 namespace flextrack {
 
@@ -27,6 +28,6 @@ int lowRankOf(const ReducedModel& model);
 /// not ws.M0, C, K. O(n r^2); no allocation. Requires hasLowRankForm (not checked per call)
 /// and form sized n x r (form.resize(model.size(), lowRankOf(model))).
 void evaluateLowRank(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t,
-                     int side, LowRankForm& form);
+                     Side side, LowRankForm& form);
 
 }  // namespace flextrack

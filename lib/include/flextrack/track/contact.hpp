@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "flextrack/fe/fe_model.hpp"
+#include "flextrack/track/side.hpp"
 
 namespace flextrack {
 
@@ -117,9 +118,9 @@ class ContactKinematics {
   bool hasOffset(int rail) const { return has_offset_[rail] != 0; }
 
   /// Fill the stencil of wheel k at s. At an element boundary the element being entered is
-  /// used: `side` = +1 takes the element ahead of the boundary, -1 the one behind (paper, end
-  /// of Sec. IV: one-sided limits). @throws std::out_of_range if the wheel is beyond all track.
-  void stencil(int wheel, double s, int side, WheelStencil& out) const;
+  /// used: `side` kAhead takes the element ahead of the boundary, kBehind the one behind (paper,
+  /// end of Sec. IV: one-sided limits; track/side.hpp). @throws std::out_of_range if the wheel is beyond all track.
+  void stencil(int wheel, double s, Side side, WheelStencil& out) const;
 
   /// Zone of a wheel at s without filling a stencil.
   TrackZone zone(int wheel, double s) const;
@@ -129,7 +130,7 @@ class ContactKinematics {
   std::vector<double> switchPoints(double s_lo, double s_hi) const;
 
   /// Interpolation of a rail point at sigma (a probe), same layout as a wheel stencil.
-  void railPointStencil(int rail, double sigma, int side, WheelStencil& out) const;
+  void railPointStencil(int rail, double sigma, Side side, WheelStencil& out) const;
 
   /// The stencil of the point xi in [0, 1] of element `element` (its index along the rail), with
   /// EVERY column of N filled, those of fixed DOFs too (dof = -1 there, and where absent): the
@@ -137,7 +138,7 @@ class ContactKinematics {
   void elementStencil(int rail, int element, double xi, WheelStencil& out) const;
 
  private:
-  void fill(int rail, double sigma, int side, WheelStencil& out) const;
+  void fill(int rail, double sigma, Side side, WheelStencil& out) const;
   void fillElement(int rail, int element, double xi, WheelStencil& out) const;  // N, N_s, N_ss, dof
 
   int dim_ = 2;

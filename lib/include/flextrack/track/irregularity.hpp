@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "flextrack/track/side.hpp"
+
 namespace flextrack {
 
 /// One harmonic a sin(2 pi sigma / lambda + phase).
@@ -67,8 +69,8 @@ class RailProfile {
   /// caller's last lookup (a gsl_interp_accel cache; start at 0): a lookup near the last one
   /// costs O(1). @throws std::out_of_range outside [sigmaMin, sigmaMax].
   /// A piecewise-linear table at a kink (within 1e-12 (1 + |sigma|) of it) gives the slope of
-  /// the interval on `side` (+1 ahead, -1 behind: the one-sided limits of a switch point).
-  ProfileValue eval(double sigma, std::size_t& cache, int side = +1) const;
+  /// the interval on `side` (track/side.hpp: the one-sided limits of a switch point).
+  ProfileValue eval(double sigma, std::size_t& cache, Side side = Side::kAhead) const;
   /// The same without a cache (bisection for a table).
   ProfileValue eval(double sigma) const {
     std::size_t c = 0;
