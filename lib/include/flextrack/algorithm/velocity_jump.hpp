@@ -15,8 +15,8 @@ class ReducedModel;
 /// the profile's slope r_s does (a kink of a piecewise-linear table): plastic impulse along the
 /// eliminated constraint, T^T Mbar (qbar'+ - qbar'-) = 0, i.e.
 ///   M0 (eta'+ - eta'-) = -s' [B^T Mcc dBe; Mnc dBe],  dBe = (B_s+ - B_s-) eta_1 + (r_s+ - r_s-).
-/// `before` holds B_s behind the switch point (evaluateContact with side -1 for forward
-/// travel) and `after` the full evaluate() ahead of it (side +1). Updates eta_dot in place.
+/// `before` holds B_s behind the switch point (evaluateContact with Side::kBehind for forward
+/// travel) and `after` the full evaluate() ahead of it (Side::kAhead). Updates eta_dot in place.
 /// Runs only at switch points, so it may allocate (one small LDLT).
 /// @return the kinetic energy the impact dissipates [J], 1/2 |qbar'+ - qbar'-|^2 in the Mbar
 ///   norm (>= 0): with T^T Mbar (qbar'+ - qbar'-) = 0 it is
