@@ -140,7 +140,8 @@ set(FLEXTRACK_SOURCES_simulation
   run_setup.cpp
   simulation.cpp
   stepper.cpp
-  switch_points.cpp)
+  switch_points.cpp
+  window_recorder.cpp)
 set(FLEXTRACK_SOURCES_scene
   frame_payload.cpp
   frame_vehicle.cpp

@@ -22,6 +22,7 @@
 #include "flextrack/simulation/deck_envelope.hpp"
 #include "flextrack/track/motion.hpp"
 #include "flextrack/simulation/observers.hpp"
+#include "flextrack/simulation/window_recorder.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/simulation/simulation.hpp"
 #include "flextrack/algorithm/evaluate.hpp"
@@ -323,11 +324,14 @@ BOOST_AUTO_TEST_CASE(the_run_walk_with_envelope_and_balances_does_not_allocate) 
   // is in the walk checked here.
   BOOST_TEST_REQUIRE(deck.sectionForcesLeftOut().empty(), deck.sectionForcesLeftOut());
   BOOST_TEST_REQUIRE(deck.numQuantities() == 4u);
+  WindowRecorder window(0.5);  // output.window from mid-run: the window metrics as the rows pass
   CountDuringRun guard(run.t_end);
-  const RunResult r = simulate(model, run, {&env, &deck, &guard});
+  const RunResult r = simulate(model, run, {&env, &deck, &window, &guard});
   BOOST_TEST(guard.during == 0);
   BOOST_TEST(r.ok);
   BOOST_TEST(r.velocity_updates == 0);
+  BOOST_TEST(window.rows() == 101);  // t = 0.5, 0.505, ..., 1.0
+  BOOST_TEST(window.metrics().size() == r.columns.size() - 1);
   BOOST_TEST(env.rows() == 201);
   BOOST_TEST(deck.rows() == 201);
   BOOST_TEST(r.stats.steps >= 1000);

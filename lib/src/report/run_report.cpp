@@ -158,17 +158,22 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
   return reportRun(scene, model, result, envelopeOf(result, contactNormal(model), scene.model.structure.dim));
 }
 
+void addWindowToSummary(double from, double to, std::vector<WindowMetric> metrics, SummaryExtra& extra) {
+  extra.window = std::move(metrics);
+  extra.window_from = from;
+  extra.window_to = to;
+  if (extra.window.empty())
+    extra.notes.push_back("output.window: fewer than two output rows from t = " + num(from, 6) +
+                          " s on: no window metrics");
+}
+
 namespace {
 
-// output.window over the run's rows (a sweep's case keeps none: its summary has no window).
+// output.window over the run's rows (a sweep's case keeps none: it adds its WindowRecorder's
+// metrics with addWindowToSummary).
 void addWindow(const Scene& scene, const RunResult& result, SummaryExtra& extra) {
   if (!scene.window_from || result.rows.empty()) return;
-  extra.window = windowMetrics(result, *scene.window_from);
-  extra.window_from = *scene.window_from;
-  extra.window_to = result.rows.back()(0);
-  if (extra.window.empty())
-    extra.notes.push_back("output.window: fewer than two output rows from t = " + num(*scene.window_from, 6) +
-                          " s on: no window metrics");
+  addWindowToSummary(*scene.window_from, result.rows.back()(0), windowMetrics(result, *scene.window_from), extra);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "flextrack/simulation/case_envelope.hpp"
+#include "flextrack/simulation/window_recorder.hpp"
 #include "flextrack/report/envelope_output.hpp"
 #include "flextrack/report/output.hpp"
 #include "flextrack/report/run_report.hpp"
@@ -62,6 +63,12 @@ Row caseRow(const SweepPlan& plan, std::size_t index, const CaseEnvelope* env_p,
       for (const auto& [k, v] : report->extra.texts)
         if (k.rfind("comfort: ", 0) == 0 || k.rfind("wheel unloading: ", 0) == 0) row.add(k, v);
     }
+    if (report)  // output.window: the peak and RMS of each column from window_from on
+      for (const WindowMetric& w : report->extra.window) {
+        if (w.column == "tau [-]" || w.column == "s [m]") continue;
+        row.add(w.column + " window peak", w.peak);
+        row.add(w.column + " window rms", w.rms);
+      }
     if (report && report->extra.deck_acceleration) {  // the peak deck acceleration (envelope_output.hpp)
       const DeckAccelerationCheck& d = *report->extra.deck_acceleration;
       row.add("deck acceleration [m/s^2]", d.peak);
@@ -129,10 +136,13 @@ bool runCase(const SweepPlan& plan, std::size_t index, ModelCache& models, const
       RunSpec run = scene.run;
       run.stiffness = models.statics(g);  // one factorisation for the section forces of every case
       if (scene.envelope) observers.push_back(&deck.emplace(*model, *scene.envelope, run.stiffness));
+      std::optional<WindowRecorder> window;  // output.window: the window metrics without the rows
+      if (scene.window_from) observers.push_back(&window.emplace(*scene.window_from));
       RunResult result = simulate(*model, run, observers);
       CaseEnvelope env = envelopeOf(extremes, result.columns);
       takePeaks(result.peaks, env);  // the extremes between the rows (modal_exact on moving forces)
       RunReport report = reportRun(scene, *model, result, env, models.statics(g));
+      if (window) addWindowToSummary(window->tFrom(), window->tLast(), window->metrics(), report.extra);
       ok = result.ok;
       message = result.message;
       if (deck) {

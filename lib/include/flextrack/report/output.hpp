@@ -12,6 +12,7 @@
 
 #include "flextrack/report/envelope_output.hpp"
 #include "flextrack/simulation/simulation.hpp"
+#include "flextrack/simulation/window_recorder.hpp"  // WindowMetric
 
 namespace flextrack {
 
@@ -28,14 +29,6 @@ struct ColumnMaximum {
 /// Maxima of every history column except the time column "t [s]" (t is column 0).
 /// @throws std::invalid_argument if a row's size differs from the number of columns.
 std::vector<ColumnMaximum> columnMaxima(const RunResult& result);
-
-/// The peak max |x| and the RMS sqrt(int x^2 dt / T) (trapezoidal rule on the rows) of a
-/// history column over a window of the run.
-struct WindowMetric {
-  std::string column;
-  double peak = 0;
-  double rms = 0;
-};
 
 /// The WindowMetric of every column but t over the rows with t >= t_from; empty when fewer than
 /// two rows lie in the window (an RMS needs an interval).

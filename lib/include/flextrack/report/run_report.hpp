@@ -58,4 +58,9 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
 RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& result, const CaseEnvelope& envelope,
                     std::shared_ptr<const StaticStiffness> stiffness = nullptr);
 
+/// summary.json's `window` (output.window): `metrics` over the rows from `from` to `to` [s]
+/// (windowMetrics of a history, or a WindowRecorder's), and a note when they are empty (fewer
+/// than two rows in the window).
+void addWindowToSummary(double from, double to, std::vector<WindowMetric> metrics, SummaryExtra& extra);
+
 }  // namespace flextrack
