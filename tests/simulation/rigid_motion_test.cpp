@@ -1,8 +1,8 @@
 // The rigid-body motion of a free structure and its elastic deformation apart
 // (docs/theory.md, "Rigid and elastic motion of a free structure"), on the orbit reference
 // scene: the rigid fit (cm, theta) against the probes, a probe's elastic part against its
-// absolute value less the rigid field of the fit, and a flexible mode's elastic part against
-// the mode.
+// absolute value less the rigid field of the fit, a flexible mode's elastic part against
+// the mode, and a vehicle probe relative to a rigid truss against the vehicle's own modes.
 #define BOOST_TEST_MODULE rigid_motion
 #include <boost/test/unit_test.hpp>
 
@@ -135,4 +135,58 @@ BOOST_AUTO_TEST_CASE(a_flexible_mode_is_all_elastic) {
   // eta1_7 is the first flexible mode's amplitude, the rigid ones are zero.
   BOOST_TEST(std::abs(row(column(r, "eta1_7 "))) > 0.0);
   for (int j = 1; j <= 6; ++j) BOOST_TEST(row(column(r, "eta1_" + std::to_string(j) + " ")) == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(on_a_rigid_structure_the_vehicle_relative_to_it_is_its_own_elastic_motion) {
+  // The truss keeps its 6 rigid-body modes only: it moves as a rigid body, and so do the rails.
+  // The wheels follow the rails, so the wheel DOFs carry the truss's rigid field at the wheels,
+  // and the vehicle's static extension phi~_2 of a rigid field of its wheels is that rigid field
+  // (the vehicle is free but for its wheels: K_2 annihilates rigid fields). The payload's
+  // displacement less the truss's rigid field at its place (relative_to rigid) is then the
+  // vehicle's own elastic motion, phi_2n eta_2 at the payload DOF: an independent route from
+  // the vehicle's modal coordinates (the eta2 columns) and its reduction's mode shapes. The
+  // start ramp excites the payload on its arm and joint (elastic motion ~1e-4 m, 1e-4 rad);
+  // the truss translates and pitches against the travel, so the rigid field at the payload is
+  // 20 to 1000 times larger (0.43 m along x in 40 s).
+  Setup su;
+  su.scene.model.structure_modes = 6;
+  su.scene.run.t_end = 40.0;  // the start ramp and 35 s of coasting at 0.05 m/s
+  su.scene.run.probes.clear();
+  for (int c : {Ux, Uz, Ry}) {
+    su.scene.run.probes.push_back(probe(Probe::Kind::VehicleDof, su.payload, c, "p" + std::to_string(c), false));
+    su.scene.run.probes.push_back(probe(Probe::Kind::VehicleDof, su.payload, c, "p" + std::to_string(c) + "_rel", true));
+  }
+  const ReducedModel model(su.scene.model);
+  BOOST_REQUIRE_EQUAL(model.m1(), 6);
+  const RunResult r = simulate(model, su.scene.run);
+  BOOST_REQUIRE_MESSAGE(r.ok, r.message);
+  const FeModel& s2 = su.scene.model.vehicle;
+  const Eigen::MatrixXd& phi2n = model.vehicleReduction().phi2n;
+  const int m2 = model.m2(), eta2 = column(r, "eta2_1 ");
+  BOOST_REQUIRE(m2 > 0);
+  for (int c : {Ux, Uz, Ry}) {
+    const int d = s2.dof(su.payload, c), rel = column(r, "p" + std::to_string(c) + "_rel");
+    const int abs_col = column(r, "p" + std::to_string(c) + " ");
+    BOOST_REQUIRE(d >= 0);
+    double worst = 0, elastic = 0, absolute = 0;
+    for (const Eigen::VectorXd& row : r.rows) {
+      const double own = phi2n.row(d).dot(row.segment(eta2, m2));
+      worst = std::max(worst, std::abs(row(rel) - own));
+      elastic = std::max(elastic, std::abs(own));
+      absolute = std::max(absolute, std::abs(row(abs_col)));
+    }
+    BOOST_TEST_MESSAGE("payload component " << c << ": max |relative - phi_2n eta_2| " << worst << ", max |phi_2n eta_2| "
+                                            << elastic << ", max |absolute| " << absolute);
+    // A motion to see: the payload vibrates on its arm, and it moves rigidly far more.
+    BOOST_TEST(elastic > 0);
+    BOOST_TEST(absolute > 10 * elastic);
+    // The relative column is the absolute one less a rigid field of its size: what is left is
+    // the round-off of that cancellation, amplified by the static extension phi~_2 =
+    // -K_ii^-1 K_ib, which reproduces rigid fields to eps times the condition of the vehicle's
+    // interior stiffness (a 1e9 N/m joint against steel beams of 2 elements a member: up to
+    // ~1e6). Measured: 4e-13 of |absolute|. 1e-10 of it is still below 1e-6 of the elastic
+    // motion, so a wrong term of the rigid field (an arm, a sign, the travel's s e) fails it
+    // by orders of magnitude.
+    BOOST_TEST(worst < 1e-10 * absolute);
+  }
 }
