@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <string>
 
@@ -233,7 +234,54 @@ BOOST_AUTO_TEST_CASE(the_probes_elastic_deflection_under_the_traction) {
     RunResult result;
     const std::string all = joined(reportRun(sc, model, result).warnings);
     BOOST_TEST_MESSAGE(all);
-    BOOST_TEST((all.find("at the probes: end_ux") != std::string::npos) == (kept_axial < 10), all);
+    BOOST_TEST((all.find("against what each probe reads: end_ux") != std::string::npos) == (kept_axial < 10), all);
     BOOST_TEST(all.find("of its elastic static response to the vehicle's traction") == std::string::npos, all);
   }
+}
+
+BOOST_AUTO_TEST_CASE(a_probe_is_judged_by_what_it_reads) {
+  // The free bar with its first axial mode only: the kept modes miss 1.96 % of the end's elastic
+  // static displacement per newton. The absolute probe end_ux reads the bar's rigid recoil too,
+  // m_v / (m_s + m_v) of the 2 m travel (0.78 m), against which that static error under the
+  // largest traction (1.8e-9 m) is 2e-9: no note. The elastic probe end_ux_el reads the elastic
+  // part only (1.7e-7 m at most), so the same error is 1.07 % of it: noted. The share is
+  //   |kept - full| F / max(peak, |full| F),  F = m* max|s''|,
+  // with m* = m_s m_v / (m_s + m_v) = 780 * 500 / 1280 kg (the bar's 78 kg/m over 10 m, the
+  // 500 kg wheel) and max|s''| = 0.5 m/s^2 (the trapezoid's ramps), the peak from the rows.
+  json j = scene({{"count", 1}, {"kind", "axial"}});
+  j["output"] = {{"probes", {{{"label", "end_ux"}, {"body", "structure"}, {"node", 10}, {"component", "Ux"}},
+                             {{"label", "end_ux_el"}, {"body", "structure"}, {"node", 10}, {"component", "Ux"},
+                              {"relative_to", "rigid"}}}}};
+  const Scene sc = parseScene(j.dump(), "free_bar.json");
+  const ReducedModel model(sc.model);
+  RunResult result = simulate(model, sc.run);
+  BOOST_REQUIRE_MESSAGE(result.ok, result.message);
+  std::vector<double> peak(2, 0.0);
+  for (const Eigen::VectorXd& row : result.rows)
+    for (int k = 0; k < 2; ++k)
+      peak[k] = std::max(peak[k], std::abs(row(std::find(result.columns.begin(), result.columns.end(),
+                                                           k == 0 ? "end_ux [m]" : "end_ux_el [m]") -
+                                               result.columns.begin())));
+  const RunReport rep = reportRun(sc, model, result);
+  const std::string all = joined(rep.warnings);
+  BOOST_TEST_MESSAGE(all);
+  std::map<std::string, double> n(rep.extra.numbers.begin(), rep.extra.numbers.end());
+  const double F = 780.0 * 500.0 / 1280.0 * 0.5;
+  BOOST_TEST(n.at("free_modes_peak_traction [N]") == F, boost::test_tools::tolerance(1e-12));
+  for (int k = 0; k < 2; ++k) {
+    const std::string lab = k == 0 ? "end_ux" : "end_ux_el";
+    const double full = n.at(lab + ": traction static elastic deflection [m/N]");
+    const double kept = n.at(lab + ": traction static elastic deflection, kept modes [m/N]");
+    const double share = n.at(lab + ": traction static error share of the probe's peak [-]");
+    // The one axial mode misses more than 1 % per newton (1.96 % at s = 3 m, where |full| is
+    // largest): the share of its own static deflection would note both probes.
+    BOOST_TEST(std::abs(kept - full) > 0.01 * std::abs(full));
+    BOOST_TEST(share == std::abs(kept - full) * F / std::max(peak[k], std::abs(full) * F), boost::test_tools::tolerance(1e-12));
+    BOOST_TEST_MESSAGE(lab << ": peak " << peak[k] << " m, static error " << std::abs(kept - full) * F << " m, share " << share);
+  }
+  BOOST_TEST(peak[0] > 0.5);  // the rigid recoil, 0.78 m at the end of the travel
+  BOOST_TEST(n.at("end_ux: traction static error share of the probe's peak [-]") < 1e-6);
+  BOOST_TEST(n.at("end_ux_el: traction static error share of the probe's peak [-]") > 0.01);
+  BOOST_TEST(all.find("at the probes, against what each probe reads: end_ux_el") != std::string::npos, all);
+  BOOST_TEST(all.find("end_ux ") == std::string::npos, all);
 }

@@ -100,6 +100,9 @@ BOOST_AUTO_TEST_CASE(free_truss_translates_and_pitches_as_the_exact_rigid_bodies
 
   const cli_run::Result run = cli_run::run("orbit_reference", "orbit", cli_run::readText(kScene));
   BOOST_REQUIRE_MESSAGE(run.exit_code == 0, run.err);
+  // A reference scene runs clean: enough steps per period of the modes the wheels excite, and
+  // kept modes whose static error under the traction is small against what each probe reads.
+  BOOST_TEST(run.err.find("warning") == std::string::npos, run.err);
   auto h = readHistory(std::string(FLEXTRACK_BINARY_DIR) + "/orbit_reference/orbit/out/history.csv");
   const double theta_run = h.at("theta_y [rad]").back(), cx_run = h.at("cm_x [m]").back();
   const double cz_run = h.at("cm_z [m]").back();

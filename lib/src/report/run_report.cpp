@@ -194,7 +194,7 @@ RunReport reportRun(const Scene& scene, const ReducedModel& model, RunResult& re
   // The kept modes of a free structure under the traction (inertia relief): its figure goes in
   // the summary's numbers, its note among the warnings.
   std::vector<std::pair<std::string, double>> free_numbers;
-  detail::addFreeModeAdequacy(scene, model, free_numbers, warnings);
+  detail::addFreeModeAdequacy(scene, model, env, free_numbers, warnings);
   result.notes.insert(result.notes.begin(), warnings.begin(), warnings.end());
 
   SummaryExtra& extra = report.extra;
