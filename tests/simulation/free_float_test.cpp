@@ -11,6 +11,7 @@
 #define BOOST_TEST_MODULE free_float
 #include <boost/test/unit_test.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/core_fixtures.hpp"
@@ -121,12 +122,15 @@ void checkPlanarStop(const ReducedModel& model, const char* what, double scale, 
 }
 
 // The spatial case: finite rotations do not commute, and the linear model's L after the stop
-// keeps an error of second order in the rotation (quadratic in the travel's acceleration), not
-// a step error. Checked: (a) it falls at least 3 times when the speed and the acceleration are
-// halved (second order: 4; the first-order error of the model without s''K_rot falls 2 times,
-// measured below), (b) it is below 2e-3 of that first-order error. The stiff vehicle keeps a
-// part that falls only 1.8 times (2.0e-3 and 1.1e-3 N m s, 1e-4 of the uncorrected model's
-// error): (a) is not asked of it (docs/theory.md, "Free structures", Limits).
+// keeps an error of second order in the truss's rigid turn, not a step error, and for a
+// flexible vehicle a part proportional to its deformation under the traction (quadratic in the
+// travel's acceleration; the_spatial_remainder_is_... below takes the two apart). Checked: (a)
+// the flexible vehicle's falls at least 3 times when the speed and the acceleration are halved
+// (its deformation part: 4; the first-order error of the model without s''K_rot falls 2 times,
+// measured below), (b) it is below 2e-3 of that first-order error. The stiff vehicle keeps the
+// turn's part only, which at a fixed travel is linear in the acceleration (the turn is set by
+// the travel): 2.0e-3 and 1.1e-3 N m s, 1e-4 of the uncorrected model's error, so (a) is not
+// asked of it (docs/theory.md, "Free structures", Limits).
 void checkSpatialStop(const ReducedModel& model, const char* what, int steps, bool second_order) {
   double t_stop = 0;
   RunSpec full = stopRun(4.0, 2.0, 2.0, 1.0, &t_stop), half = stopRun(4.0, 1.0, 1.0, 1.0, &t_stop);
@@ -182,4 +186,86 @@ BOOST_AUTO_TEST_CASE(a_supported_structure_has_no_free_rotation_term) {
   const ReducedModel model(spec);
   BOOST_TEST(!model.freeRotation().active);
   BOOST_TEST(!model.modelTerms().free_rotation);
+}
+
+namespace {
+
+// |L| after the stop of the spatial pair: the truss's density `rho_scale` times the fixture's,
+// `m1` structure modes (6: rigid only), `m2` vehicle modes (0: its static extension only),
+// leg stiffness k, the 4 m trapezoid at `f` times 2 m/s and 2 m/s^2, steps of dt; with or
+// without s''K_rot.
+double spatialRemainder(double rho_scale, int m1, int m2, double k, double f, double dt, bool corrected = true,
+                        double* turn = nullptr) {
+  ModelSpec spec = spatialPair(k);
+  BeamSection lon = testBeamSection(), web = testBeamSection();
+  web.A = 2e-3;
+  lon.rho *= rho_scale;
+  web.rho *= rho_scale;
+  spec.structure = makeBoxTruss(8, 1.0, 1.0, lon, web, MassKind::Consistent);
+  spec.structure_modes = m1;
+  spec.vehicle_modes = m2;
+  const ReducedModel model(spec);
+  double t_stop = 0;
+  RunSpec run = stopRun(4.0, 2.0 * f, 2.0 * f, 1.0, &t_stop);
+  const int steps = static_cast<int>(std::lround((run.t_end - run.t_start) / dt));
+  if (!corrected) {
+    run.terms = termsForRun(model, *run.motion, run.t_start, run.t_end);
+    run.terms->free_rotation = false;
+  }
+  if (turn) {  // the truss's attitude at the end, |theta|
+    RunSpec r = run;
+    r.rigid_body = true;
+    r.integrator.dt = (r.t_end - r.t_start) / steps;
+    const RunResult res = simulate(model, r);
+    BOOST_REQUIRE(res.ok);
+    Eigen::Vector3d th;
+    for (int a = 0; a < 3; ++a)
+      th(a) = res.rows.back()(std::find(res.columns.begin(), res.columns.end(), std::string("theta_") + "xyz"[a] + " [rad]") -
+                              res.columns.begin());
+    *turn = th.norm();
+  }
+  return afterStop(model, run, steps, t_stop).L;
+}
+
+}  // namespace
+
+// What the spatial remainder is (docs/theory.md, "Free structures", Limits). The truss's turn at
+// the stop depends on the travel only (the exact rigid-body solution: theta is a function of
+// the vehicle's place on the truss, whatever s(t)), so an error of second order in the rigid
+// rotation, O(m* s'' theta^2 |g|) over the ramps, is proportional to the acceleration at a fixed
+// travel, as the uncorrected model's first-order error is. A stiff vehicle on a truss kept rigid
+// (its 6 rigid modes, the vehicle's static extension only) keeps it whole: (a) not a step error,
+// (b) linear in the acceleration, (c) its share of the uncorrected error grows with the turn
+// (a heavier truss turns less): second order in the rotation. The flexible vehicle adds a part
+// proportional to its deformation under the traction, ~ s''^2 / k: (d) it falls as 1 / k.
+BOOST_AUTO_TEST_CASE(the_spatial_remainder_is_second_order_in_the_turn_plus_the_vehicle_deformation) {
+  const double dt = 5e-4;
+  const double fine = spatialRemainder(1, 6, 0, 2e8, 1.0, dt / 2), coarse = spatialRemainder(1, 6, 0, 2e8, 1.0, dt);
+  const double half = spatialRemainder(1, 6, 0, 2e8, 0.5, dt);
+  double turn1 = 0, turn2 = 0;
+  const double share1 = coarse / spatialRemainder(1, 6, 0, 2e8, 1.0, dt, false, &turn1);
+  const double share2 = spatialRemainder(2, 6, 0, 2e8, 1.0, dt) / spatialRemainder(2, 6, 0, 2e8, 1.0, dt, false, &turn2);
+  BOOST_TEST_MESSAGE("stiff vehicle, rigid truss: |L| after the stop " << coarse << " / " << fine << " at dt " << dt << " / "
+                     << dt / 2 << ", " << half << " at half the acceleration; share of the uncorrected error " << share1
+                     << " at a turn of " << turn1 << " rad, " << share2 << " at " << turn2 << " rad (truss twice as heavy)");
+  // (a) measured 2.04e-3 at both steps (a step error would fall 4 times): within 3 %.
+  BOOST_TEST(std::abs(fine - coarse) < 0.03 * coarse);
+  // (b) measured 1.82 times at half the acceleration: a first- and a second-order term in the
+  // acceleration would give 2 and 4.
+  BOOST_TEST(coarse / half > 1.6);
+  BOOST_TEST(coarse / half < 2.2);
+  // (c) measured 9.3e-5 and 5.2e-5 at turns |theta| of 0.0318 and 0.0171 rad (1.78 against a
+  // turn ratio of 1.86): an error of first order in the rotation keeps its share (1), one of
+  // second order scales it with the turn. 1.5 is between the two.
+  BOOST_TEST(turn1 / turn2 > 1.5);
+  BOOST_TEST(share1 / share2 > 1.5);
+  // (d) the full model (16 truss modes, 3 vehicle modes) at k = 2e5 and 6e5 N/m less the stiff
+  // vehicle's remainder (2e8): measured 0.0255 and 0.0081 N m s, 3.15 times for 3 times the
+  // stiffness. [2.5, 3.8] keeps 1 / k (3) apart from a remainder independent of k (1) and one
+  // in 1 / k^2 (9).
+  const double stiff = spatialRemainder(1, 16, 3, 2e8, 1.0, dt);
+  const double soft = spatialRemainder(1, 16, 3, 2e5, 1.0, dt) - stiff, firmer = spatialRemainder(1, 16, 3, 6e5, 1.0, dt) - stiff;
+  BOOST_TEST_MESSAGE("flexible part of the remainder: " << soft << " N m s at k = 2e5, " << firmer << " at 6e5 (ratio " << soft / firmer << ")");
+  BOOST_TEST(soft / firmer > 2.5);
+  BOOST_TEST(soft / firmer < 3.8);
 }
