@@ -142,7 +142,8 @@ bool runCase(const SweepPlan& plan, std::size_t index, ModelCache& models, const
       CaseEnvelope env = envelopeOf(extremes, result.columns);
       takePeaks(result.peaks, env);  // the extremes between the rows (modal_exact on moving forces)
       RunReport report = reportRun(scene, *model, result, env, models.statics(g));
-      if (window) addWindowToSummary(window->tFrom(), window->tLast(), window->metrics(), report.extra);
+      if (window && extremes.rows() > 0)  // as flextrack run: a run with rows gets the window or its note
+        addWindowToSummary(window->tFrom(), window->tLast(), window->metrics(), report.extra);
       ok = result.ok;
       message = result.message;
       if (deck) {
