@@ -120,6 +120,7 @@ set(FLEXTRACK_SOURCES_model
   reduced_model.cpp)
 set(FLEXTRACK_SOURCES_algorithm
   acceleration_cutoff.cpp
+  arrow_solve.cpp
   evaluate.cpp
   evaluate_low_rank.cpp
   free_mode_adequacy.cpp
@@ -135,6 +136,7 @@ set(FLEXTRACK_SOURCES_simulation
   moving_force_peaks.cpp
   observers.cpp
   profile_resolution.cpp
+  reduced_system_structured.cpp
   rigid_motion.cpp
   run_observers.cpp
   run_setup.cpp

@@ -21,12 +21,17 @@ AlphaParameters chungHulbertParameters(double rho_inf) {
 
 GeneralizedAlphaIntegrator::GeneralizedAlphaIntegrator(double dt, const AlphaParameters& parameters,
                                                        bool acceleration_form,
-                                                       std::string description, bool reuse)
+                                                       std::string description, bool reuse, bool structured)
     : dt_(dt),
       p_(parameters),
       acceleration_form_(acceleration_form),
       description_(std::move(description)),
-      reuse_(reuse) {}
+      reuse_(reuse),
+      structured_(structured) {}
+
+std::string GeneralizedAlphaIntegrator::describe() const {
+  return ss_ != nullptr ? description_ + ", " + ss_->describe() : description_;
+}
 
 void GeneralizedAlphaIntegrator::requireInitialized(const char* what) const {
   if (system_ == nullptr) {
@@ -60,6 +65,11 @@ void GeneralizedAlphaIntegrator::initialize(SecondOrderSystem& system, double t0
   for (Eigen::MatrixXd* A : {&M_, &C_, &K_, &S_}) A->setZero(n, n);
   res_.setZero(n);
   dx_.setZero(n);
+  mul_.setZero(n);
+  // The structured solve replaces the dense matrices in the acceleration form (the force
+  // form needs (M a)_n, which the dense M gives).
+  ss_ = structured_ && acceleration_form_ ? system.structuredSolve() : nullptr;
+  for (SsSlot& slot : ss_slot_) slot = SsSlot{};
   for (LuSlot& slot : lu_slot_) slot = LuSlot{SmallLU(n)};
   ldlt_M_ = Eigen::LDLT<Eigen::MatrixXd>(n);
   version_ = ldlt_version_ = norms_version_ = -1;
@@ -97,6 +107,14 @@ void GeneralizedAlphaIntegrator::reset(const Eigen::VectorXd& d, const Eigen::Ve
 }
 
 void GeneralizedAlphaIntegrator::evaluateAt(double t) {
+  if (ss_ != nullptr) {
+    const long held = version_;
+    version_ = ss_->evaluate(t, F_);
+    if (!reuse_) version_ = -1;
+    if (version_ >= 0 && version_ == held) ++stats_.load_evaluations;
+    else ++stats_.evaluations;
+    return;
+  }
   if (!reuse_) {
     system_->evaluate(t, M_, C_, K_, F_);
     ++stats_.evaluations;
@@ -117,6 +135,10 @@ void GeneralizedAlphaIntegrator::evaluateAt(double t) {
 // (the shortened step before an event) is kept in a second slot.
 void GeneralizedAlphaIntegrator::solveIteration(double h, double cm, double a, double b, Eigen::VectorXd& x) {
   const bool regular = std::abs(h - dt_) <= kNearStep * dt_;
+  if (ss_ != nullptr) {
+    solveStructured(regular, cm, a, b, x);
+    return;
+  }
   LuSlot& slot = regular ? lu_slot_[0] : lu_slot_[1];
   if (version_ >= 0 && slot.version == version_) {
     if (slot.cm == cm && slot.a == a && slot.b == b) {
@@ -133,6 +155,39 @@ void GeneralizedAlphaIntegrator::solveIteration(double h, double cm, double a, d
   slot.a = a;
   slot.b = b;
   x = slot.lu.solve(rhs_);
+}
+
+// The structured solve of S x = rhs_ (StructuredSolve). A grid step factors S at the
+// coefficients of the run's first grid step, whatever the round-off of its own h (a few ulp
+// of t), so that the system's constant blocks are factorized once per run; one correction
+// x <- x + S_kept^-1 (rhs - S x) with the step's own S then leaves an error of
+// ||S_kept^-1 (S - S_kept)||^2 relative: S - S_kept = delta_a C + delta_b K with
+// |delta_a / a|, |delta_b / b| <= 2 kNearStep (+ round-off), and ||S_kept^-1 (a C + b K)|| <= 1
+// in the energy norm for M, C, K symmetric positive semi-definite, so below (4e-9)^2 = 1.6e-17,
+// under the round-off of the solve itself. Other steps (the shortened step before an event)
+// and the acceleration of the equation of motion factor at their own coefficients.
+void GeneralizedAlphaIntegrator::solveStructured(bool regular, double cm, double a, double b, Eigen::VectorXd& x) {
+  const int index = regular ? 0 : 1;
+  SsSlot& slot = ss_slot_[index];
+  const bool same = slot.cm == cm && slot.a == a && slot.b == b;
+  if (!slot.have || (!regular && !same)) {
+    slot.have = true;
+    slot.cm = cm;
+    slot.a = a;
+    slot.b = b;
+    slot.version = -1;
+  }
+  if (version_ < 0 || slot.version != version_) {
+    ss_->factor(index, slot.cm, slot.a, slot.b);
+    ++stats_.factorizations;
+    slot.version = version_;
+  }
+  ss_->solve(index, rhs_, x);
+  if (slot.cm == cm && slot.a == a && slot.b == b) return;
+  ss_->multiply(cm, x, a, x, b, x, mul_);  // r = rhs - S x
+  res_ = rhs_ - mul_;
+  ss_->solve(index, res_, dx_);
+  x += dx_;
 }
 
 bool GeneralizedAlphaIntegrator::refine(const LuSlot& slot, double cm, double a, double b, Eigen::VectorXd& x) {
@@ -170,6 +225,22 @@ bool GeneralizedAlphaIntegrator::refine(const LuSlot& slot, double cm, double a,
 }
 
 bool GeneralizedAlphaIntegrator::computeEomAcceleration() {
+  if (ss_ != nullptr) {
+    SsSlot& slot = ss_slot_[2];  // M itself: cm = 1, a = b = 0
+    if (version_ < 0 || slot.version != version_) {
+      ldlt_ok_ = ss_->factor(2, 1.0, 0.0, 0.0);
+      ++stats_.factorizations;
+      slot.version = version_;
+    }
+    if (!ldlt_ok_) {
+      a_eom_.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return false;
+    }
+    ss_->multiply(0.0, v_, 1.0, v_, 1.0, d_, mul_);
+    rhs_ = F_ - mul_;
+    ss_->solve(2, rhs_, a_eom_);  // a = M^-1 (F - C v - K d)
+    return a_eom_.allFinite();
+  }
   if (version_ < 0 || ldlt_version_ != version_) {
     ldlt_M_.compute(M_);
     ++stats_.factorizations;
@@ -200,6 +271,7 @@ void GeneralizedAlphaIntegrator::restartAtCurrentState() {
   // A consistent start: the algorithmic acceleration equals the physical one, and
   // (M a)_0 + R_0 = 0 holds to round-off.
   a_alg_ = a_eom_;
+  if (ss_ != nullptr) return;   // the acceleration form: no (M a)_n, R_n
   Ma_.noalias() = M_ * a_alg_;  // (M a)_n
   R_ = -F_;
   R_.noalias() += C_ * v_;      // R_n = C v_n + K d_n - F_n
@@ -232,9 +304,14 @@ void GeneralizedAlphaIntegrator::stepAccelerationForm(double h) {
   v_pred_ = v_ + (h * (1 - gamma)) * a_alg_ + (h * gamma) * a_known_;
 
   // S = M_{n+1} + c (gamma h C_{n+1} + beta h^2 K_{n+1})
-  rhs_ = F_;  // rhs = F_{n+1} - C_{n+1} v^ - K_{n+1} d^
-  rhs_.noalias() -= C_ * v_pred_;
-  rhs_.noalias() -= K_ * d_pred_;
+  if (ss_ != nullptr) {
+    ss_->multiply(0.0, v_pred_, 1.0, v_pred_, 1.0, d_pred_, mul_);
+    rhs_ = F_ - mul_;  // rhs = F_{n+1} - C_{n+1} v^ - K_{n+1} d^
+  } else {
+    rhs_ = F_;  // rhs = F_{n+1} - C_{n+1} v^ - K_{n+1} d^
+    rhs_.noalias() -= C_ * v_pred_;
+    rhs_.noalias() -= K_ * d_pred_;
+  }
 
   solveIteration(h, 1.0, c * gamma * h, c * beta * h * h, qdd_new_);  // S q''_{n+1} = rhs
   d_new_ = d_pred_ + (c * beta * h * h) * qdd_new_;  // d_{n+1} = d^ + c beta h^2 q''_{n+1}

@@ -70,8 +70,10 @@ class GeneralizedAlphaIntegrator final : public Integrator {
   /// @param description text returned by describe().
   /// @param reuse keep M, C, K and the factorizations while the system's matrix version stays
   ///   (IntegratorOptions::reuse_factorizations).
+  /// @param structured use the system's StructuredSolve in the acceleration form when it has
+  ///   one (IntegratorOptions::structured_solve).
   GeneralizedAlphaIntegrator(double dt, const AlphaParameters& parameters, bool acceleration_form,
-                             std::string description, bool reuse = true);
+                             std::string description, bool reuse = true, bool structured = true);
 
   void initialize(SecondOrderSystem& system, double t0, const Eigen::VectorXd& d0,
                   const Eigen::VectorXd& v0) override;
@@ -82,7 +84,8 @@ class GeneralizedAlphaIntegrator final : public Integrator {
   const Eigen::VectorXd& v() const override { return v_; }
   const Eigen::VectorXd& a() const override { return a_eom_; }
   const IntegratorStats& stats() const override { return stats_; }
-  std::string describe() const override { return description_; }
+  /// The description, with the system's structured solve when the integrator uses it.
+  std::string describe() const override;
 
  private:
   /// One step of size h from t_ to t_next; on success the n-level buffers hold the new state.
@@ -107,6 +110,8 @@ class GeneralizedAlphaIntegrator final : public Integrator {
   /// x = S^-1 rhs_ by the kept LU of a nearby S and iterative refinement; false when it does not
   /// reach the backward error of a direct solve in kRefinements corrections.
   bool refine(const LuSlot& slot, double cm, double a, double b, Eigen::VectorXd& x);
+  /// x = S^-1 rhs_ by the system's StructuredSolve (see the .cpp for the grid steps).
+  void solveStructured(bool regular, double cm, double a, double b, Eigen::VectorXd& x);
   /// A step within kNearStep dt of dt uses the grid step's LU (refined): the round-off of
   /// t_{n+1} - t_n is a few ulp of t, 1e-12 dt and less for runs of up to 1e3 s.
   static constexpr double kNearStep = 1e-9;
@@ -147,6 +152,17 @@ class GeneralizedAlphaIntegrator final : public Integrator {
   LuSlot lu_slot_[2];
   double norm_M_ = 0, norm_C_ = 0, norm_K_ = 0;  // infinity norms of M_, C_, K_
   Eigen::VectorXd res_, dx_;  // refinement residual and correction
+  // The structured solve: the system's (null: the dense matrices), and per slot of it (0: the
+  // grid step, 1: another step, 2: M) the coefficients factorized and the matrices' version.
+  bool structured_;
+  StructuredSolve* ss_ = nullptr;
+  struct SsSlot {
+    bool have = false;
+    double cm = 0, a = 0, b = 0;
+    long version = -1;
+  };
+  SsSlot ss_slot_[StructuredSolve::kSlots];
+  Eigen::VectorXd mul_;  // a product of the structured solve
   IntegratorStats stats_;
 };
 

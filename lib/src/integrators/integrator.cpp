@@ -87,7 +87,8 @@ std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
           "generalized-alpha rho_inf=" + formatDouble(o.rho_inf) + " (alpha_m=" +
               formatDouble(p.alpha_m) + ", alpha_f=" + formatDouble(p.alpha_f) +
               ", beta=" + formatDouble(p.beta) + ", gamma=" + formatDouble(p.gamma) +
-              ") dt=" + formatDouble(o.dt) + form(o), o.reuse_factorizations);
+              ") dt=" + formatDouble(o.dt) + form(o), o.reuse_factorizations,
+          o.structured_solve);
     }
     case IntegratorKind::Newmark: {
       // gamma < 1/2 is negatively damped (unstable); gamma > 1 and beta > 1/2 are far outside
@@ -102,7 +103,8 @@ std::unique_ptr<Integrator> makeIntegrator(const IntegratorOptions& o) {
       return std::make_unique<detail::GeneralizedAlphaIntegrator>(
           o.dt, p, o.alpha_acceleration_form,
           "Newmark beta=" + formatDouble(o.beta) + " gamma=" + formatDouble(o.gamma) +
-              " dt=" + formatDouble(o.dt) + form(o), o.reuse_factorizations);
+              " dt=" + formatDouble(o.dt) + form(o), o.reuse_factorizations,
+          o.structured_solve);
     }
     case IntegratorKind::RungeKutta:
     case IntegratorKind::RungeKutta8:

@@ -21,6 +21,7 @@ ReducedSystem::ReducedSystem(const ReducedModel& model, const MotionProfile& mot
     : model_(model), motion_(motion), ws_(model) {
   ws_.terms = terms;
   if (hasLowRankForm(model, terms)) low_rank_ = lowRankOf(model);
+  structured_ = makeStructured(*this, terms);
   // zone() is Beyond where sigma = s + offset_k < -approach - tol or > L + exit + tol
   // (tol = 1e-12 L). Inside these bounds by 1e-9 of their size, far more than the rounding of
   // s + offset_k, no wheel can be Beyond; outside, onTrack asks zone() itself.

@@ -18,6 +18,9 @@
 #include "flextrack/algorithm/low_rank.hpp"
 #include "flextrack/algorithm/recover.hpp"
 #include "simulation/switch_points.hpp"
+#include "algorithm/arrow_solve.hpp"
+
+#include <memory>
 
 namespace flextrack::detail {
 
@@ -37,6 +40,9 @@ class ReducedSystem final : public SecondOrderSystem {
   /// n_c + m2 when the model has the low-rank form (hasLowRankForm), else -1.
   int lowRank() const override { return low_rank_; }
   void evaluateLowRank(double t, LowRankForm& form) override;
+  /// The arrow-structured solve of Eq. (62) (arrow_solve.hpp) where it covers the model and
+  /// these terms and pays (reduced_system_structured.cpp, ReducedSystem::Structured), else null.
+  StructuredSolve* structuredSolve() override { return structured_.get(); }
   /// The workspace of the last evaluateVersioned() when that call was at time t on `side`
   /// with s'' not a left limit, else null: Stepper::sample() at the same (t, side) would
   /// compute the same buffers (evaluateReusing with the same arguments), so it reads these.
@@ -66,6 +72,9 @@ class ReducedSystem final : public SecondOrderSystem {
   double on_lo_ = 0, on_hi_ = -1;
   /// s'' at t (its left limit at left_limit_at).
   double sDdot(double t) const;
+  class Structured;
+  std::unique_ptr<StructuredSolve> structured_;
+  static std::unique_ptr<StructuredSolve> makeStructured(ReducedSystem& sys, const TermSet& terms);
 };
 
 /// One run's walk. The constructor makes the columns (the observers' addColumns and begin)

@@ -26,6 +26,30 @@ struct LowRankForm {
   void resize(int n, int r);
 };
 
+/// A system's own solver for its iteration matrices S = cm M + a C + b K, for systems whose
+/// structure makes that cheaper than a dense LU of n x n matrices (Eq. (62) of a train:
+/// docs/theory.md, "Structured solve of the step"). The matrices are those of the last
+/// evaluate(); every call must not allocate.
+class StructuredSolve {
+ public:
+  virtual ~StructuredSolve() = default;
+  /// Number of factorization slots (factor, solve).
+  static constexpr int kSlots = 3;
+  /// F (n) at time t, and the system's matrices at t kept inside: returns their version as
+  /// SecondOrderSystem::evaluateVersioned does (the same version >= 0: the same matrices).
+  virtual long evaluate(double t, Eigen::Ref<Eigen::VectorXd> F) = 0;
+  /// y = cm M a + cc C v + ck K d with the matrices of the last evaluate (all n).
+  virtual void multiply(double cm, const Eigen::VectorXd& a, double cc, const Eigen::VectorXd& v, double ck,
+                        const Eigen::VectorXd& d, Eigen::VectorXd& y) = 0;
+  /// Factor cm M + a C + b K of the last evaluate into `slot` (0 <= slot < kSlots); false when
+  /// it is singular or not finite.
+  virtual bool factor(int slot, double cm, double a, double b) = 0;
+  /// x = S^-1 rhs by the factor in `slot` (NaN after a failed factor).
+  virtual void solve(int slot, const Eigen::VectorXd& rhs, Eigen::VectorXd& x) = 0;
+  /// What the solver exploits, for describe() ("arrow-structured: ...").
+  virtual std::string describe() const = 0;
+};
+
 /// The system being integrated. evaluate() must not allocate (it runs per step).
 class SecondOrderSystem {
  public:
@@ -54,6 +78,9 @@ class SecondOrderSystem {
   /// system as evaluate(t) gives, to round-off. Must not allocate. The default throws
   /// std::logic_error (a system with lowRank() >= 0 overrides it).
   virtual void evaluateLowRank(double t, LowRankForm& form);
+  /// The system's StructuredSolve, or null when it has none (the default): the generalized-
+  /// alpha integrators then factorize the dense matrices of evaluate().
+  virtual StructuredSolve* structuredSolve() { return nullptr; }
 };
 
 /// Outcome of one advance: ok, or why not (the caller stops and reports; the state is the
@@ -136,6 +163,10 @@ struct IntegratorOptions {
   /// iteration matrix per version and step size. false: evaluate and factorize every step (the
   /// reference the reuse is tested against; the same history to the bit).
   bool reuse_factorizations = true;
+  /// Generalized-alpha/Newmark in the acceleration form: use the system's StructuredSolve when
+  /// it has one (SecondOrderSystem::structuredSolve) instead of dense n x n matrices. false:
+  /// always the dense ones (the reference the structured path is tested against).
+  bool structured_solve = true;
 };
 
 /// A time stepper for SecondOrderSystem. Usage: initialize, then advanceTo(t_out) for
