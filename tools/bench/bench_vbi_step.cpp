@@ -7,8 +7,11 @@
 /// one scene file: the coach train as given (default
 /// reference_models/studies/hslm_bridge_15m_coaches.json: 18 articulated car bodies on 19
 /// bogies, 38 axles, generalized-alpha at 0.5 ms) and the same scene with its vehicle replaced
-/// by one point mass of 17 t; both with m1 structure modes. It prints, per run, the steps, the
-/// median over the repeats of the wall and the CPU time per step, and the ratio coach / mass.
+/// by one point mass of 17 t; both with m1 structure modes. The train runs twice: with the
+/// integrator's choice of solve (the arrow-structured one of docs/theory.md, "Structured solve
+/// of the step") and with the dense n x n path (IntegratorOptions::structured_solve = false).
+/// It prints, per run, the solve taken, the steps, the median over the repeats of the wall and
+/// the CPU time per step, and the ratios coach / mass and dense / structured.
 ///
 /// Usage: bench_vbi_step [--scene FILE] [--m1 N] [--repeats N]   (run from the repository root)
 
@@ -26,6 +29,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -67,10 +71,11 @@ double median(std::vector<double> v) {
 struct Timing {
   int wheels = 0, m1 = 0, m2 = 0;
   long steps = 0;
+  bool structured = false;  // the run took the arrow-structured solve
   double wall_us = 0, cpu_us = 0;  // per step, medians
 };
 
-Timing measure(const nlohmann::json& j, const std::string& path, int repeats) {
+Timing measure(const nlohmann::json& j, const std::string& path, int repeats, bool structured = true) {
   const flextrack::Scene scene = flextrack::parseScene(j.dump(), path);
   const flextrack::ReducedModel model(scene.model);
   Timing out;
@@ -78,14 +83,17 @@ Timing measure(const nlohmann::json& j, const std::string& path, int repeats) {
   out.m1 = model.m1();
   out.m2 = model.m2();
   std::vector<double> wall, cpu;
+  flextrack::RunSpec spec = scene.run;
+  spec.integrator.structured_solve = structured;
   for (int r = 0; r < repeats; ++r) {
     const std::clock_t c0 = std::clock();
     const auto t0 = std::chrono::steady_clock::now();
-    const flextrack::RunResult res = flextrack::simulate(model, scene.run);
+    const flextrack::RunResult res = flextrack::simulate(model, spec);
     const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double c = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     if (!res.ok) throw std::runtime_error(path + ": the run failed: " + res.message);
     out.steps = res.stats.steps;
+    out.structured = res.integrator.find("arrow-structured") != std::string::npos;
     wall.push_back(1e6 * w / res.stats.steps);
     cpu.push_back(1e6 * c / res.stats.steps);
   }
@@ -114,16 +122,20 @@ int main(int argc, char** argv) {
 
     const Timing m = measure(mass, o.scene + " (point mass)", o.repeats);
     const Timing c = measure(coach, o.scene, o.repeats);
+    const Timing dense = measure(coach, o.scene + " (dense)", o.repeats, false);
     std::printf("bench_vbi_step: %s, m1 = %d, medians of %d runs (whole simulate(): steps, switch points, "
                 "recovery, observers)\n\n", o.scene.c_str(), o.m1, o.repeats);
-    std::printf("%-14s %7s %4s %4s %8s %14s %13s\n", "vehicle", "wheels", "m1", "m2", "steps", "wall [us/step]",
-                "CPU [us/step]");
-    std::printf("%-14s %7d %4d %4d %8ld %14.3f %13.3f\n", "point mass", m.wheels, m.m1, m.m2, m.steps, m.wall_us,
-                m.cpu_us);
-    std::printf("%-14s %7d %4d %4d %8ld %14.3f %13.3f\n", "coach train", c.wheels, c.m1, c.m2, c.steps, c.wall_us,
-                c.cpu_us);
+    std::printf("%-20s %-10s %7s %4s %4s %8s %14s %13s\n", "vehicle", "solve", "wheels", "m1", "m2", "steps",
+                "wall [us/step]", "CPU [us/step]");
+    const std::pair<const char*, const Timing*> rows[] = {
+        {"point mass", &m}, {"coach train", &c}, {"coach train (dense)", &dense}};
+    for (const auto& [name, t] : rows)
+      std::printf("%-20s %-10s %7d %4d %4d %8ld %14.3f %13.3f\n", name, t->structured ? "structured" : "dense",
+                  t->wheels, t->m1, t->m2, t->steps, t->wall_us, t->cpu_us);
     std::printf("\ncoach train / point mass per step: wall %.2fx, CPU %.2fx\n", c.wall_us / m.wall_us,
                 c.cpu_us / m.cpu_us);
+    std::printf("coach train dense / structured per step: wall %.2fx, CPU %.2fx\n", dense.wall_us / c.wall_us,
+                dense.cpu_us / c.cpu_us);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_vbi_step: %s\n", e.what());

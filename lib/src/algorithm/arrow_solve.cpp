@@ -37,6 +37,7 @@ ArrowSolver::ArrowSolver(const ReducedModel& model, const TermSet& terms)
     s.sigma.setZero(m1_, m1_);
     s.Xm.setZero(nc_, m1_);
     s.Xn.setZero(nc_, m1_);
+    s.B.setZero(nc_, m1_);
     for (Eigen::MatrixXd* A : {&s.HmJ, &s.HdJ}) A->setZero(nc_, nc_);
     s.PtJ.setZero(nc_, m2_);
     for (Eigen::MatrixXd* A : {&s.ZmJ, &s.ZdJ}) A->setZero(m2_, nc_);
@@ -183,6 +184,8 @@ bool ArrowSolver::factor(int slot, double cm, double a, double b) {
   G.leftCols(nr_).setZero();
   s.sigma.bottomRows(m1_ - nr_).noalias() += B.rightCols(m1_ - nr_).transpose() * G;
   s.lu.compute(s.sigma);
+  s.nj = n;
+  s.B.topRows(n) = B;
   s.ok = s.veh.ok && s.sigma.allFinite() && std::abs(s.lu.determinant()) > 0.0 && std::isfinite(s.lu.determinant());
   return s.ok;
 }
@@ -193,8 +196,10 @@ void ArrowSolver::solve(int slot, const Eigen::VectorXd& rhs, Eigen::VectorXd& x
     x.setConstant(std::numeric_limits<double>::quiet_NaN());
     return;
   }
-  const int n = nj_;
-  const Eigen::Ref<const Eigen::MatrixXd> B = Bj_.topRows(n);
+  // The slot's own rows: a factor kept for a matrix version solves with the B it was made
+  // with (a moving force's B changes with s under constant matrices, where S12 = S21 = 0).
+  const int n = s.nj;
+  const Eigen::Ref<const Eigen::MatrixXd> B = s.B.topRows(n);
   r1_ = rhs.head(m1_);
   if (m2_ > 0) {
     y2_ = s.veh.lu.solve(rhs.tail(m2_));                          // y_2 = S22^-1 r_2

@@ -68,7 +68,8 @@ class ArrowSolver {
     Vehicle veh;
     bool ok = false;
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // Sigma, m1 x m1
-    Eigen::MatrixXd sigma, Xm, Xn;            // Sigma; the n_J x m1 row combinations
+    int nj = 0;                               // n_J and B_J at the factor
+    Eigen::MatrixXd sigma, Xm, Xn, B;         // Sigma; the n_J x m1 row combinations; B_J
     Eigen::MatrixXd HmJ, HdJ, PtJ, ZmJ, ZdJ;  // the vehicle's constants at the rows J
   };
   void factorVehicle(Vehicle& v, double cm, double a, double b);

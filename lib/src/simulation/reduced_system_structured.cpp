@@ -50,8 +50,10 @@ class ReducedSystem::Structured final : public StructuredSolve {
   bool factor(int slot, double cm, double a, double b) override { return solver_.factor(slot, cm, a, b); }
   void solve(int slot, const Eigen::VectorXd& rhs, Eigen::VectorXd& x) override { solver_.solve(slot, rhs, x); }
   std::string describe() const override {
-    return "arrow-structured solve (m1 = " + std::to_string(sys_.model_.m1()) + " modal Schur complement, m2 = " +
-           std::to_string(sys_.model_.m2()) + " vehicle block factorized once)";
+    const ReducedModel& m = sys_.model_;
+    std::string text = "arrow-structured solve (Schur complement on the m1 = " + std::to_string(m.m1()) + " modes";
+    if (m.m2() > 0) text += ", the vehicle block of m2 = " + std::to_string(m.m2()) + " factorized once per step length";
+    return text + ")";
   }
 
  private:
@@ -63,11 +65,12 @@ class ReducedSystem::Structured final : public StructuredSolve {
 // system costs (2/3) n^3 a step, the structured one (2/3) m1^3 for the Schur complement and
 // O(m2^2) for the vehicle block (its LU kept); with n_c + m2 <= m1 (a few wheels, no vehicle
 // modes: a moving mass) the dense n x n matrices are as small as the modal block and the dense
-// path is kept.
+// path is kept. Without contact blocks (moving forces) the dense matrices are constant and
+// factorized once (evaluateVersioned): nothing to gain either.
 std::unique_ptr<StructuredSolve> ReducedSystem::makeStructured(ReducedSystem& sys, const TermSet& terms) {
   const ReducedModel& model = sys.model_;
   if (!ArrowSolver::covers(model, terms)) return nullptr;
-  if (model.nc() + model.m2() <= model.m1()) return nullptr;
+  if (model.nc() + model.m2() <= model.m1() || !sys.ws_.contact_matrices) return nullptr;
   return std::make_unique<Structured>(sys, terms);
 }
 
