@@ -15,9 +15,11 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "algorithm/arrow_solve.hpp"
 #include "flextrack/algorithm/evaluate.hpp"
+#include "flextrack/algorithm/velocity_jump.hpp"
 #include "flextrack/model/reduced_model.hpp"
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
@@ -150,4 +152,44 @@ BOOST_AUTO_TEST_CASE(train_history_equals_the_dense_path) {
   const double tol = static_cast<double>(dense.stats.steps) * 8 * n * std::numeric_limits<double>::epsilon() * 30;
   BOOST_TEST_MESSAGE("largest relative history difference " << worst << " (" << worst_column << "), bound " << tol);
   BOOST_CHECK_LE(worst, tol);
+}
+
+// The velocity update at a switch point (a wheel entering the bridge over its support): the
+// structured M0 gives velocityJump's update and dissipated energy.
+BOOST_AUTO_TEST_CASE(velocity_jump_matches_the_dense_update) {
+  const Scene scene = parseScene(coachTrain(3, 8).dump(), kScene);
+  const ReducedModel model(scene.model);
+  const int n = model.size();
+  // The second bogie's first axle (offset -28 m: 18 m behind the first bogie's at -10 m)
+  // entering at s = 28 m, with the first bogie's axles on the bridge at 18 m and 16 m.
+  const std::vector<double> points = model.contact().switchPoints(27.9, 28.1);
+  BOOST_REQUIRE_EQUAL(points.size(), 1u);
+  const double s_e = points.front(), s_dot = 40.0;
+  Workspace before(model), after(model);
+  evaluate(model, before, s_e, s_dot, 0.0, 0.0, -1);
+  evaluate(model, after, s_e, s_dot, 0.0, 0.0, +1);
+  // This scene's slopes barely jump there (|d eta'| ~ 1e-30 for eta ~ 1): a jump of B_s of
+  // order 1 in the rows of the wheels on the structure makes the update one to compare (both
+  // functions read the same B_s-, B_s+, B+ and M0 of B+).
+  std::srand(11);
+  const int dim = model.contact().dim();
+  for (int k = 0; k < model.contact().numWheels(); ++k)
+    if (after.stencils[k].zone == TrackZone::Structure)
+      for (int i = 0; i < dim; ++i) before.B_s.row(k * dim + i) += Eigen::RowVectorXd::Random(model.m1());
+  // eta' = 0 before: the update itself is then what is compared (not lost in eta's round-off).
+  const Eigen::VectorXd eta = Eigen::VectorXd::Random(n), eta_dot = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd v_dense = eta_dot, v_fast = eta_dot;
+  const double loss_dense = velocityJump(model, before, after, s_dot, eta, v_dense);
+  detail::ArrowSolver solver(model, after.terms);
+  const double loss_fast = solver.velocityJump(before, after, s_dot, eta, v_fast);
+  const double dv = maxAbs(v_dense - eta_dot);
+  BOOST_TEST_MESSAGE("s_e = " << s_e << ": |d eta'| " << dv << ", |difference| " << maxAbs(v_fast - v_dense)
+                              << "; dissipated " << loss_dense << " J, " << loss_fast << " J");
+  BOOST_REQUIRE_GT(dv, 0.0);
+  // Both solve M0 d = r backward-stably (cond(M0) ~ 24 at this s, as products_and_solves...):
+  // the updates agree to 8 n eps cond |d|, the energies to the same relative size of the
+  // larger of their two terms, s'^2 dBe^T Mcc dBe.
+  const double rel = 8 * n * std::numeric_limits<double>::epsilon() * 30;
+  BOOST_CHECK_LE(maxAbs(v_fast - v_dense), rel * dv);
+  BOOST_CHECK_LE(std::abs(loss_fast - loss_dense), rel * std::max(loss_dense, 1e-30) + 1e-12 * loss_dense);
 }

@@ -5,13 +5,24 @@
 
 #include "algorithm/arrow_solve.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "flextrack/algorithm/evaluate.hpp"
 #include "flextrack/algorithm/low_rank.hpp"
 #include "flextrack/model/reduced_model.hpp"
+#include "model/reduced_model_detail.hpp"
 
 namespace flextrack::detail {
+
+void evaluateRows(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t, int side) {
+  evaluateContact(model, ws, s, side);
+  ws.s_dot = s_dot;
+  ws.s_ddot = s_ddot;
+  ws.matrix_version = -1;
+  evaluateLoad(model, ws, s, s_dot, s_ddot, t);
+}
 
 bool ArrowSolver::covers(const ReducedModel& model, const TermSet& terms) {
   return hasLowRankForm(model, terms) && !terms.free_rotation;
@@ -30,6 +41,9 @@ ArrowSolver::ArrowSolver(const ReducedModel& model, const TermSet& terms)
   for (Eigen::MatrixXd* A : {&Mnc_, &Dnc_}) A->setZero(m2_, nc_);
   for (Eigen::VectorXd* x : {&ua_, &uv_, &uvs_, &ud_, &uds_, &udss_, &w_, &wk_, &z_, &zd_}) x->setZero(nc_);
   t1_.setZero(m1_);
+  dBs_.setZero(nc_, m1_);
+  for (Eigen::VectorXd* x : {&dBe_, &mdbe_}) x->setZero(nc_);
+  for (Eigen::VectorXd* x : {&jrhs_, &jd_, &jmd_}) x->setZero(m1_ + m2_);
   r1_.setZero(m1_);
   y2_.setZero(m2_);
   for (Slot& s : slots_) {
@@ -214,6 +228,34 @@ void ArrowSolver::solve(int slot, const Eigen::VectorXd& rhs, Eigen::VectorXd& x
   x2.noalias() -= s.ZmJ.leftCols(n) * z_.head(n);
   z_.head(n).noalias() = s.Xn.topRows(n) * x.head(m1_);
   x2.noalias() -= s.ZdJ.leftCols(n) * z_.head(n);
+}
+
+}  // namespace flextrack::detail
+
+namespace flextrack::detail {
+
+// velocity_jump.hpp's update, M0 (eta'+ - eta'-) = -s' [B^T Mcc dBe; Mnc dBe], solved with the
+// structured M0 (cm = 1, a = b = 0: S22 = I, Sigma = I + B_J^T (Mcc - Mnc^T Mnc)_JJ B_J).
+double ArrowSolver::velocityJump(const Workspace& before, const Workspace& after, double s_dot,
+                                 const Eigen::VectorXd& eta, Eigen::VectorXd& eta_dot) {
+  if (!after.contact_matrices) return 0.0;  // as velocityJump: the right-hand side is zero
+  dBs_ = after.B_s - before.B_s;
+  dBe_.noalias() = dBs_ * eta.head(m1_);
+  if (model_.irregular()) dBe_ += after.r_s - before.r_s;
+  if (dBe_.cwiseAbs().maxCoeff() == 0.0 || s_dot == 0.0) return 0.0;
+  mdbe_.noalias() = model_.Mcc() * dBe_;
+  jrhs_.head(m1_).noalias() = -s_dot * (after.B.transpose() * mdbe_);
+  if (m2_ > 0) jrhs_.tail(m2_).noalias() = -s_dot * (model_.Mnc() * dBe_);
+  bind(after);
+  if (!factor(0, 1.0, 0.0, 0.0)) {
+    eta_dot.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return 0.0;
+  }
+  solve(0, jrhs_, jd_);
+  eta_dot += jd_;
+  multiply(1.0, jd_, 0.0, jd_, 0.0, jd_, jmd_);  // M0 d_eta'
+  const double loss = 0.5 * (s_dot * s_dot * dBe_.dot(mdbe_) - jd_.dot(jmd_));
+  return std::max(0.0, loss);  // >= 0 up to round-off
 }
 
 }  // namespace flextrack::detail

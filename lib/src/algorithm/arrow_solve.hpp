@@ -34,6 +34,11 @@ class ReducedModel;
 
 namespace flextrack::detail {
 
+/// evaluateContact and evaluateLoad at (s, s', s'', t) on `side`: the wheels' rows B, B_s, B_ss,
+/// s', s'' and F, not the blocks of M0, C, K (ws.matrix_version = -1: not those of this s, so
+/// evaluateReusing recomputes them). What the structured solve and the recovery read.
+void evaluateRows(const ReducedModel& model, Workspace& ws, double s, double s_dot, double s_ddot, double t, int side);
+
 class ArrowSolver {
  public:
   /// Number of factorization slots (solve() and factor() name one).
@@ -55,6 +60,11 @@ class ArrowSolver {
   void solve(int slot, const Eigen::VectorXd& rhs, Eigen::VectorXd& x);
   /// Wheel rows on the structure at the bound s.
   int rowsOnStructure() const { return nj_; }
+  /// velocityJump (flextrack/algorithm/velocity_jump.hpp) with M0 of the structured form at
+  /// `after` (bound here; factor slot 0 holds M0 afterwards): the same update and dissipated
+  /// energy to round-off, without the n x n M0 and its LDLT.
+  double velocityJump(const Workspace& before, const Workspace& after, double s_dot, const Eigen::VectorXd& eta,
+                      Eigen::VectorXd& eta_dot);
 
  private:
   // The constants of one coefficient set (cm, a, b): S22's LU, P^T, S22^-1 Mnc, S22^-1 Dnc, H_m, H_d.
@@ -89,6 +99,8 @@ class ArrowSolver {
   Eigen::MatrixXd Mnc_, Dnc_;           // (.)_{:,J}, m2 x n_c capacity
   Slot slots_[kSlots];
   Eigen::MatrixXd G_, Xd_;                           // n_J x m1 work
+  Eigen::MatrixXd dBs_;                              // n_c x m1: the jump of B_s
+  Eigen::VectorXd dBe_, mdbe_, jrhs_, jd_, jmd_;     // velocityJump's vectors
   Eigen::VectorXd ua_, uv_, uvs_, ud_, uds_, udss_, w_, wk_, t1_, y2_, r1_, z_, zd_;  // work
 };
 

@@ -28,11 +28,7 @@ class ReducedSystem::Structured final : public StructuredSolve {
       return -1;
     }
     Workspace& ws = y.ws_;
-    evaluateContact(y.model_, ws, s, y.side);
-    ws.s_dot = y.motion_.sDot(t);
-    ws.s_ddot = y.sDdot(t);
-    ws.matrix_version = -1;
-    evaluateLoad(y.model_, ws, s, ws.s_dot, ws.s_ddot, t);
+    evaluateRows(y.model_, ws, s, y.motion_.sDot(t), y.sDdot(t), t, y.side);
     F = ws.F;
     solver_.bind(ws);
     y.held_ = t != y.left_limit_at;

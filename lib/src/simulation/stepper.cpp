@@ -144,6 +144,11 @@ Stepper::Stepper(const ReducedModel& model, const RunSpec& run, const TermSet& t
   integ_.initialize(sys_, t0, d0, Eigen::VectorXd::Zero(n));
   for (RunObserver* o : obs_)
     if (o->wantsStages()) stage_obs_.push_back(o);
+  // The integrator's rule for its structured solve (GeneralizedAlphaIntegrator::initialize).
+  const IntegratorOptions& io = run.integrator;
+  const bool alpha = io.kind == IntegratorKind::GeneralizedAlpha || io.kind == IntegratorKind::Newmark;
+  if (alpha && io.alpha_acceleration_form && io.structured_solve && sys_.structuredSolve() != nullptr)
+    jump_solver_ = std::make_unique<ArrowSolver>(model, terms);
   for (Eigen::VectorXd* x : {&stage_d_, &stage_v_, &stage_a_}) x->setZero(n);
 }
 
@@ -161,10 +166,15 @@ void Stepper::sample(double t, int side) {
   sampled_ = sys_.evaluatedAt(t, side);
   if (!sampled_) {
     // M0, C, K only where they change with s (evaluateReusing): the observers read B and F.
-    evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, side);
+    evaluateAt(ws_, t, motion_.sDdot(t), side);
     sampled_ = &ws_;
   }
   recover(model_, *sampled_, integ_.d(), integ_.v(), integ_.a(), t, rec_);
+}
+
+void Stepper::evaluateAt(Workspace& ws, double t, double sdd, int side) {
+  if (jump_solver_) evaluateRows(model_, ws, motion_.s(t), motion_.sDot(t), sdd, t, side);
+  else evaluateReusing(model_, ws, motion_.s(t), motion_.sDot(t), sdd, t, side);
 }
 
 bool Stepper::advanceObservers(const RunState& x) {
@@ -362,8 +372,13 @@ void Stepper::switchPoint(double te, double s_e, int side_before) {
   const double sd = motion_.sDot(te), sdd = motion_.sDdot(te);
   // Both sides' M0, C, K only where they change with s (evaluateReusing): moving forces keep
   // the run's constant matrices, and a switch point costs the stencils and the load.
-  evaluateReusing(model_, ws_b_, s_e, sd, sdd, te, side_before);
-  evaluateReusing(model_, ws_, s_e, sd, sdd, te, -side_before);
+  if (jump_solver_) {  // the structured path: the rows and F (the velocity update has its own M0)
+    evaluateRows(model_, ws_b_, s_e, sd, sdd, te, side_before);
+    evaluateRows(model_, ws_, s_e, sd, sdd, te, -side_before);
+  } else {
+    evaluateReusing(model_, ws_b_, s_e, sd, sdd, te, side_before);
+    evaluateReusing(model_, ws_, s_e, sd, sdd, te, -side_before);
+  }
   SwitchEvent e;
   e.t = te;
   e.s = s_e;
@@ -379,7 +394,8 @@ void Stepper::switchPoint(double te, double s_e, int side_before) {
     return;
   }
   Eigen::VectorXd v = integ_.v();
-  const double dissipated = velocityJump(model_, ws_b_, ws_, sd, integ_.d(), v);
+  const double dissipated = jump_solver_ ? jump_solver_->velocityJump(ws_b_, ws_, sd, integ_.d(), v)
+                                         : velocityJump(model_, ws_b_, ws_, sd, integ_.d(), v);
   const double jump = (v - integ_.v()).norm();
   res_.velocity_updates++;
   sys_.side = -side_before;

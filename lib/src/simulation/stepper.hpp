@@ -138,6 +138,13 @@ class Stepper final : private StepListener {
   std::vector<RunObserver*> stage_obs_;    // the observers that want the stages
   Eigen::VectorXd stage_d_, stage_v_, stage_a_;  // a stage's state
   long stages_seen_ = -1;   // the step count at the last stages() (each step's stages once)
+  /// With the integrator on the structured solve (sys_.structuredSolve()): the switch points'
+  /// and samples' evaluations take the wheels' rows and F only (evaluateRows), and the velocity
+  /// update solves with this solver's M0 (ArrowSolver::velocityJump); null on the dense path.
+  std::unique_ptr<ArrowSolver> jump_solver_;
+  /// Evaluate `ws` at t on `side` for the observers: evaluateRows on the structured path, else
+  /// evaluateReusing (s'' = sdd).
+  void evaluateAt(Workspace& ws, double t, double sdd, int side);
 };
 
 }  // namespace flextrack::detail
