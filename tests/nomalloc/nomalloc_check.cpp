@@ -358,6 +358,24 @@ BOOST_AUTO_TEST_CASE(the_low_rank_collocation_walk_does_not_allocate) {
   }
 }
 
+// Generalized-alpha's arrow-structured solve (ReducedSystem's StructuredSolve, taken when
+// n_c + m2 > m1: here 3 modes for the wheels' rows): the walk's steps, its evaluations of the
+// wheels' rows and F and its samples do not allocate either.
+BOOST_AUTO_TEST_CASE(the_structured_alpha_walk_does_not_allocate) {
+  ModelSpec spec = scene();
+  spec.structure_modes = 3;
+  const ReducedModel model(spec);
+  BOOST_TEST_REQUIRE(model.nc() + model.m2() > model.m1());
+  const RunSpec run = walkRun(IntegratorKind::GeneralizedAlpha);
+  EnvelopeRecorder env;
+  CountDuringRun guard(run.t_end);
+  const RunResult r = simulate(model, run, {&env, &guard});
+  BOOST_TEST(r.ok);
+  BOOST_TEST(r.integrator.find("arrow-structured") != std::string::npos, r.integrator);
+  BOOST_TEST(guard.during == 0);
+  BOOST_TEST(r.stats.steps >= 1000);
+}
+
 // With a track irregularity (a 2001-point table on the rail, Rayleigh vehicle damping so that
 // s' K~_alpha r_s is on too): the profile lookups at the wheels, the profile's forces in
 // evaluate() and its terms in recover() and the run walk do not allocate either.
