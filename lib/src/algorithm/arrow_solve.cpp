@@ -112,9 +112,9 @@ void ArrowSolver::multiply(double cm, const Eigen::VectorXd& a, double cc, const
   z_.head(n) = cm * ua + ck * (k_.kb * uds + k_.kg * udss);  // Mcc (cm B a + s'' B_s d + s'^2 B_ss d)
   z_.head(n) += (cc * k_.md) * uvs;                           // + 2 s' Mcc B_s v
   w.noalias() = Mcc * z_.head(n);
-  if (k_.vcd) {
-    zd_.head(n) = cc * uv + (ck * k_.ka) * uds;
-    w.noalias() += Dcc * zd_.head(n);  // Dcc (B v + s' B_s d)
+  if (k_.vcd || k_.ka != 0.0) {  // Dcc (B v + s' B_s d): C's Dcc B where the run has it, K's s' Dcc B_s
+    zd_.head(n) = (k_.vcd ? cc : 0.0) * uv + (ck * k_.ka) * uds;
+    w.noalias() += Dcc * zd_.head(n);
   }
   if (m2_ > 0) {
     const Eigen::Ref<const Eigen::MatrixXd> Mnc = Mnc_.leftCols(n), Dnc = Dnc_.leftCols(n);
@@ -168,9 +168,9 @@ bool ArrowSolver::factor(int slot, double cm, double a, double b) {
   Xm = cm * B + (a * k_.md + b * k_.kb) * Bs + (b * k_.kg) * Bss;
   Xn = (k_.vdc ? a : 0.0) * B + (b * k_.ka) * Bs;
   G.noalias() = Mcc_.topLeftCorner(n, n) * Xm;
-  if (k_.vcd) {
+  if (k_.vcd || k_.ka != 0.0) {
     auto Xd = Xd_.topRows(n);
-    Xd = a * B + (b * k_.ka) * Bs;
+    Xd = (k_.vcd ? a : 0.0) * B + (b * k_.ka) * Bs;
     G.noalias() += Dcc_.topLeftCorner(n, n) * Xd;
   }
   if (m2_ > 0) {
