@@ -2,6 +2,7 @@ find_package(Boost REQUIRED COMPONENTS unit_test_framework)
 
 # Shared fixtures (a beam, a truss, a vehicle), like Drake's test_utilities.
 file(GLOB FLEXTRACK_TEST_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+list(REMOVE_ITEM FLEXTRACK_TEST_COMMON ${CMAKE_CURRENT_SOURCE_DIR}/common/test_main.cpp)
 if(FLEXTRACK_TEST_COMMON)
   add_library(flextrack_test_common STATIC ${FLEXTRACK_TEST_COMMON})
   target_link_libraries(flextrack_test_common PUBLIC flextrack)
@@ -19,10 +20,28 @@ endif()
 # programs' unoptimised copies of the Eigen templates they share with the library are the ones
 # the linker keeps: the sanitizer tests run about 3 times as long, 570 s against 175.)
 set(FLEXTRACK_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options of the tests/<folder>/*_test.cpp programs")
+
+# One main() for every test program (tests/common/test_main.cpp, Boost.Test's module entry),
+# compiled once, so that the test sources do not define BOOST_TEST_MODULE and can share one
+# precompiled header.
+add_library(flextrack_test_main OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/common/test_main.cpp)
+target_link_libraries(flextrack_test_main PRIVATE Boost::unit_test_framework)
+target_compile_definitions(flextrack_test_main PRIVATE BOOST_TEST_DYN_LINK)
+
+# FLEXTRACK_TEST_PCH: the headers every test program parses (Boost.Test, Eigen, the JSON
+# library, the standard headers they use most), precompiled once and reused by all of them.
+# Parsing them is about 4 s of a test source's 8-10 s (clang 14 -fsyntax-only of
+# tests/track/contact_test.cpp: 3.9 s of 10.4 s at -O1 with AddressSanitizer), and CI builds
+# the tests twice (Release and the sanitizer stage). A header a test source forgets to include
+# is then supplied by the precompiled one: the option OFF builds each source on its own.
+option(FLEXTRACK_TEST_PCH "Precompile the headers shared by the test programs" ON)
+set(FLEXTRACK_TEST_PCH_HEADERS <boost/test/unit_test.hpp> <Eigen/Dense> <nlohmann/json.hpp> <algorithm>
+    <cmath> <filesystem> <fstream> <limits> <numbers> <sstream> <stdexcept> <string> <vector>)
+
 file(GLOB_RECURSE FLEXTRACK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${FLEXTRACK_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+  add_executable(${name} ${src} $<TARGET_OBJECTS:flextrack_test_main>)
   target_compile_options(${name} PRIVATE ${FLEXTRACK_TEST_COMPILE_OPTIONS})
   target_link_libraries(${name} PRIVATE flextrack::internal Boost::unit_test_framework GSL::gsl nlohmann_json::nlohmann_json)
   if(TARGET flextrack_test_common)
@@ -31,6 +50,14 @@ foreach(src ${FLEXTRACK_TESTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${SPECTRA_INCLUDE_DIR})
   target_compile_definitions(${name} PRIVATE BOOST_TEST_DYN_LINK
     FLEXTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXTRACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(FLEXTRACK_TEST_PCH)
+    if(NOT DEFINED _flextrack_pch_owner)  # the first test precompiles, the others reuse it
+      set(_flextrack_pch_owner ${name})
+      target_precompile_headers(${name} PRIVATE ${FLEXTRACK_TEST_PCH_HEADERS})
+    else()
+      target_precompile_headers(${name} REUSE_FROM ${_flextrack_pch_owner})
+    endif()
+  endif()
   if(NOT name STREQUAL "extreme_bdf_test")  # one ctest test per case: cmake/slow.cmake
     add_test(NAME ${name} COMMAND ${name})
   endif()

@@ -7,7 +7,6 @@
 //    every mode;
 //  - the note of reportRun with one axial mode kept, and none with all of them.
 
-#define BOOST_TEST_MODULE free_mode_adequacy
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -3,7 +3,6 @@
 // energy is that of its deformation relative to the rigid travel, so a vehicle carried rigidly
 // to s strains nothing, at any s and any stiffness. The independent value is exact: at
 // eta = 0 every wheel is at s p_s, a rigid translation, and the elastic energy is 0.
-#define BOOST_TEST_MODULE rest_energy
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

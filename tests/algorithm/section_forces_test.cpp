@@ -4,7 +4,6 @@
 // Loads, Ch. 1) with the closed-form influence lines for its quasi-static part; the plain modal
 // sum with the same modes, which misses far more; the static influence lines; an imported
 // model (Matrix Market) against the beam type.
-#define BOOST_TEST_MODULE section_forces
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

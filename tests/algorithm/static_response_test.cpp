@@ -5,7 +5,6 @@
 //  - the static influence-line envelope of a 4-axle vehicle against a hand computation from
 //    the closed-form deflection of a simply supported beam.
 
-#define BOOST_TEST_MODULE static_response
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

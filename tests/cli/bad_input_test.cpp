@@ -13,7 +13,6 @@
 // NaN, to reach the parser), adds the key if it is absent, or deletes it ("DELETE"). "@DATA@"
 // in any text is replaced by the absolute path of tests/bad_inputs.
 
-#define BOOST_TEST_MODULE bad_input
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -6,7 +6,6 @@
 // completed scene is run with `flextrack run` (a study with `flextrack sweep`), as a user would
 // run it: it must exit 0 with a complete summary. So an example that stops working when the
 // reader changes fails here.
-#define BOOST_TEST_MODULE docs_examples
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

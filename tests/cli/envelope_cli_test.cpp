@@ -1,7 +1,6 @@
 // `flextrack run` with output.envelope (docs/scene-format.md, "The envelope along the deck"):
 // envelope.csv and the summary's deck acceleration of a complete run; a failed run leaves
 // envelope.incomplete.csv and no envelope.csv; a bad "every" is an input error (exit 2).
-#define BOOST_TEST_MODULE envelope_cli
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>

@@ -5,7 +5,6 @@
 // gets no such warning (docs/scene-format.md, "Warnings"). Mistakes the reader can tell for
 // certain are errors (exit 2) naming the field and the values: a rail that skips a node.
 
-#define BOOST_TEST_MODULE input_warning
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -10,7 +10,6 @@
 // truss's in the truss's frame (xi_1 = xi_0 + d), I_s and I_v the pitch inertias of the two
 // bodies about their own centres. The masses, centres and inertias come from the scene's own FE
 // mass matrices (rigid-body fields, not the run), the rest from the formula above.
-#define BOOST_TEST_MODULE orbit_reference
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Geometry>

@@ -3,7 +3,6 @@
 // in summary.json, the steps the integrator actually took, the plot script, and the wheel
 // forces in one sign convention in history, summary and sweep table.
 
-#define BOOST_TEST_MODULE run_output
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

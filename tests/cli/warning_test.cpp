@@ -3,7 +3,6 @@
 // and prints a "warning:" line on stderr that names the cause. Each case below also runs a
 // sound variant of the same scene and checks that it gets no such warning.
 
-#define BOOST_TEST_MODULE warning
 #include <boost/test/unit_test.hpp>
 
 #include <string>

@@ -2,7 +2,6 @@
 // (lib/src/fe/element_rigidity.hpp): zero to round-off under rigid motions, the closed form
 // under a constant curvature and a uniform stretch.
 
-#define BOOST_TEST_MODULE element_rigidity
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

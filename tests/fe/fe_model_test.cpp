@@ -1,7 +1,6 @@
 // Tests of fe_model.hpp: beam element matrices, beam generator, supports and helpers.
 // Every check is against an independent computation (closed forms, Gauss quadrature of the
 // shape functions, rigid-body kinematics); each tolerance is derived where it is used.
-#define BOOST_TEST_MODULE fe_model
 #include <boost/test/unit_test.hpp>
 
 #include "common/fixtures.hpp"

@@ -1,7 +1,6 @@
 // Tests of the truss generators of fe_model.hpp (makePlanarTruss, makeBoxTruss) against
 // independent computations: geometry, member-by-member stiffness sums, pin-jointed truss
 // statics (method of joints and virtual work), rigid-body kinematics and member masses.
-#define BOOST_TEST_MODULE fe_truss
 #include <boost/test/unit_test.hpp>
 
 #include "common/fixtures.hpp"

@@ -2,7 +2,6 @@
 // support_dofs, support_rigid_load; flextrack/fe/fe_model.hpp): they are the rows of the
 // unsupported K at the fixed DOFs, over the free ones, through repeated applySupports, and the
 // reactions they give balance the loads (equilibrium of the whole beam).
-#define BOOST_TEST_MODULE support_rows
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/SparseCholesky>

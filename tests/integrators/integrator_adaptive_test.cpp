@@ -1,6 +1,5 @@
 // Accuracy of the adaptive GSL integrators (rkf45, msbdf) against closed forms and an
 // independent rk8pd reference.
-#define BOOST_TEST_MODULE integrator_adaptive
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

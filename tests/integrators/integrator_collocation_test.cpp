@@ -3,7 +3,6 @@
 // convergence on a manufactured closed form with time-varying M, C, K and F, unconditional
 // stability (omega h = 1e4), and a stiff two-mode system whose slow mode stays accurate at a
 // step far beyond the fast mode's explicit stability limit.
-#define BOOST_TEST_MODULE integrator_collocation
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

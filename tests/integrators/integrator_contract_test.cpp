@@ -1,7 +1,6 @@
 // The Integrator contract (integrator.hpp) for every IntegratorKind: exact landing on output
 // times, reset, determinism, a() from the equation of motion, failures as a status, option
 // validation, misuse, and no allocation in the step.
-#define BOOST_TEST_MODULE integrator_contract
 #include <boost/test/unit_test.hpp>
 
 #include <gsl/gsl_errno.h>

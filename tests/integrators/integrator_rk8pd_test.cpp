@@ -1,7 +1,6 @@
 // The high-order adaptive integrator (IntegratorKind::RungeKutta8, GSL rk8pd) against the
 // closed form of the damped oscillator: its error follows the tolerance down to 1e-12, and the
 // cost of a tighter tolerance shows its order (8) - well above rkf45's (5) on the same problem.
-#define BOOST_TEST_MODULE integrator_rk8pd
 #include <boost/test/unit_test.hpp>
 
 #include <gsl/gsl_errno.h>

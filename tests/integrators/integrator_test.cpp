@@ -1,6 +1,5 @@
 // Tests of the fixed-step integrators (generalized-alpha, Newmark) and of makeIntegrator.
 // The adaptive GSL integrators are tested in integrator_gsl_test.cpp.
-#define BOOST_TEST_MODULE integrator
 #include <boost/test/unit_test.hpp>
 
 #include <gsl/gsl_poly.h>

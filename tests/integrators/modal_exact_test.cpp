@@ -1,7 +1,6 @@
 // The exact integrator of uncoupled modes (IntegratorKind::ModalExact) on small diagonal
 // systems: against closed forms, against GSL rk8pd at tight tolerances for a piecewise cubic
 // load with kinks (steps of any length, from 1e-7 s to 0.3 s), and its refusals.
-#define BOOST_TEST_MODULE modal_exact
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -11,7 +11,6 @@
 // file's right-hand side (gravity_load {"rhs": g}); then each malformed input (a bad Fortran format,
 // counts that disagree, an unsymmetric type, an entry above the diagonal, a bad value, a missing
 // mapping equation, an unknown DOF label, mappings that disagree, NBLOCK errors, a rotated node).
-#define BOOST_TEST_MODULE fe_import_ansys
 #include <boost/test/unit_test.hpp>
 
 #include "common/fe_import_common.hpp"

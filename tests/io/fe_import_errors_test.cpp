@@ -3,7 +3,6 @@
 // undefined coordinate system, an asymmetric entry, a complex or missing matrix, Abaqus internal nodes,
 // a massless DOF), and scene-level errors on imported models name the FE code's node labels.
 
-#define BOOST_TEST_MODULE fe_import_errors
 #include <boost/test/unit_test.hpp>
 
 #include "common/fe_import_common.hpp"

@@ -9,7 +9,6 @@
 //     of its cylindrical CD, a missing continuation, a duplicate id, a CORD1 system as a RID,
 //     a rotated grid without all its components; each error names the file, line and card.
 
-#define BOOST_TEST_MODULE fe_import_frames
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Geometry>

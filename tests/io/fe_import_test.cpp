@@ -8,7 +8,6 @@
 // a small-field punch written here from the built-in model (4-5 significant digits, NASTRAN's
 // implied exponents "1.2346+8", values abutting the field before); a 3D box truss through both
 // formats; a rail with its own beam elements. Malformed files: fe_import_errors_test.cpp.
-#define BOOST_TEST_MODULE fe_import
 #include <boost/test/unit_test.hpp>
 
 #include "common/fe_import_common.hpp"

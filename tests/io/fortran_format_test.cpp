@@ -3,7 +3,6 @@
 // exponent letter E or D or a bare sign, d implied decimals when the field has no point) and
 // 10.8.5 (the scale factor kP: a real without an exponent is divided by 10^k on input), each
 // expected value written out by hand or given to strtod as the decimal it must equal.
-#define BOOST_TEST_MODULE fortran_format
 #include <boost/test/unit_test.hpp>
 
 #include <cstdlib>

@@ -1,5 +1,4 @@
 // Tests of matrix_market.hpp: Matrix Market reading/writing and FE models read from files.
-#define BOOST_TEST_MODULE matrix_market
 #include <boost/test/unit_test.hpp>
 
 #include "common/fixtures.hpp"

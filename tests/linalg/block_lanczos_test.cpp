@@ -2,7 +2,6 @@
 // block sparse product against Eigen's, its eigenpairs against a dense solve (independent) and
 // against Spectra's single-vector Lanczos (the path it replaces), with and without restarts,
 // for several block sizes; and the residual of the defining equation K x = lambda M x.
-#define BOOST_TEST_MODULE block_lanczos
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -2,7 +2,6 @@
 // expressions they replace: that is what keeps the histories byte-identical after the
 // per-step speed-up. Each case compares whole matrices with memcmp, on operands whose entries
 // span many binades (so that a different summation order would show in the last bits).
-#define BOOST_TEST_MODULE small_dense
 #include <boost/test/unit_test.hpp>
 
 #include <cstring>

@@ -1,7 +1,6 @@
 // SparseCholesky (CHOLMOD supernodal, when compiled in, and Eigen's SimplicialLLT, always: each
 // test runs on every backend this build has) and the sparse eigen-solve of lowestModes that
 // runs on it, checked against dense Eigen computations.
-#define BOOST_TEST_MODULE sparse_cholesky
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -5,7 +5,6 @@
 // gravity and load projections, each mode's peak translation, phi_1^T M_1 r for the momentum
 // balance). Nothing is recomputed from different data, so no round-off may differ.
 
-#define BOOST_TEST_MODULE phi1_pruning
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

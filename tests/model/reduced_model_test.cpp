@@ -1,6 +1,5 @@
 // Tests of lib/include/flextrack/model/reduced_model.hpp: Eq. (62) against the full constrained
 // model built here by direct elimination with Tbar (Eq. 15), with no modal truncation.
-#define BOOST_TEST_MODULE reduced_model
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -2,7 +2,6 @@
 // (Wheel::constrained). A component left free is an internal DOF of the vehicle in the
 // boundary-retained reduction (Eqs. 23-25); the contact constrains only the others
 // (docs/theory.md, "Wheels that roll along the rail").
-#define BOOST_TEST_MODULE rolling_wheel
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

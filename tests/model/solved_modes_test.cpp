@@ -3,7 +3,6 @@
 // solved for (matrixFingerprint). At 1e6 DOFs the second solve was a factorisation and a
 // Lanczos run of its own (docs/benchmarks.md).
 
-#define BOOST_TEST_MODULE solved_modes
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -2,7 +2,6 @@
 // equations of motion written by hand, its roll frequencies against the closed form, and a
 // symmetric spatial coach on a symmetric 3D beam against the planar coach on the planar beam
 // (docs/theory.md, "Rail vehicles", "In 3D").
-#define BOOST_TEST_MODULE coach_3d
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -3,7 +3,6 @@
 // Lagrange-multiplier model eliminated by Tbar (tests/common/full_model.hpp), in random
 // states, for a coach with rigid contact, a coach with contact springs and an articulated
 // train, with wheels on the beam and on the rigid approach track.
-#define BOOST_TEST_MODULE coach_full_model
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

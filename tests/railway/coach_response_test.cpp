@@ -3,7 +3,6 @@
 // accelerations against the coach's frequency response with the four wheel inputs delayed by
 // the axle positions, computed here from the hand-written 10-DOF equations
 // (tests/common/coach_equations.hpp) with complex arithmetic.
-#define BOOST_TEST_MODULE coach_response
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -6,7 +6,6 @@
 // its internal DOFs for any stiffness: with no fixed-interface mode kept (modes 0) the reduced
 // coach is that rigid-mass vehicle exactly, and with all modes it tends to it as the
 // suspension stiffens. The rigid-mass vehicle is built here by hand.
-#define BOOST_TEST_MODULE coach_rigid_limit
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

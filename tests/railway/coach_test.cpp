@@ -1,7 +1,6 @@
 // Tests of the rail-vehicle builder (flextrack/railway/coach.hpp): the coach's M, K, D against
 // the equations of motion written by hand (tests/common/coach_equations.hpp), the static wheel
 // loads against statics, trains (articulated and coupled) and the contact spring.
-#define BOOST_TEST_MODULE coach
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

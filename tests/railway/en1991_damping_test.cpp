@@ -1,6 +1,5 @@
 // Tests of the additional damping of EN 1991-2:2003, 6.4.6.3.1(3) (railway/en1991_damping.hpp)
 // against the formula evaluated by hand.
-#define BOOST_TEST_MODULE en1991_damping
 #include <boost/test/unit_test.hpp>
 
 #include "flextrack/railway/en1991_damping.hpp"

@@ -3,7 +3,6 @@
 // coach from its static loads, and the frequencies of the coach on those springs (wheels held)
 // against the bounce chain written by hand and solved in closed form (docs/theory.md, "Rail
 // vehicles", "Contact spring").
-#define BOOST_TEST_MODULE hertz_contact
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

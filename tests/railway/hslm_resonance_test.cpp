@@ -6,7 +6,6 @@
 // taken from the model's own first mode (an independent check of the trains' geometry, the
 // moving-force runs and the acceleration together: a coach length or axle spacing off by a
 // metre moves the peak by f1 / i = 3 m/s per metre).
-#define BOOST_TEST_MODULE hslm_resonance
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,6 @@
 // Table 6.3 (N, D, d, P of HSLM-A1 .. A10) and the dimensions of Figure 6.12 (power car axles
 // 3 m, 11 m, 3 m apart, 3.525 m from the power car's last axle to the end coach's first, the
 // articulated bogies D apart), and HSLM-B of Figure 6.13.
-#define BOOST_TEST_MODULE hslm
 #include <boost/test/unit_test.hpp>
 
 #include "flextrack/railway/hslm.hpp"

@@ -1,6 +1,5 @@
 // Tests of the train file reader (railway/train_file.hpp): a file read back as written, and
 // each kind of bad content rejected with the file, the line and the value in the message.
-#define BOOST_TEST_MODULE train_file
 #include <boost/test/unit_test.hpp>
 
 #include "flextrack/common/errors.hpp"

@@ -4,7 +4,6 @@
 // checks of M and of K + sigma M, the scene's mechanism check, the build's eigen-solve); now
 // two: M's check and the one eigen-solve, whose factorisation of K_ff is also the test of K.
 
-#define BOOST_TEST_MODULE factorisation_count
 #include <boost/test/unit_test.hpp>
 
 #include <filesystem>

@@ -2,7 +2,6 @@
 // module's pickle) equals the one that solved for them, bit for bit; checkModes refuses modes
 // that are not M-orthonormal eigenpairs of the structure.
 
-#define BOOST_TEST_MODULE given_modes
 #include <boost/test/unit_test.hpp>
 
 #include <string>

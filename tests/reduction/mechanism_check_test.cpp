@@ -3,7 +3,6 @@
 // resolve its lowest modes the element deformations still tell them from a mechanism, and
 // nodes nothing holds, a node hung on one bar, a truss bay without a diagonal are found.
 
-#define BOOST_TEST_MODULE mechanism_check
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

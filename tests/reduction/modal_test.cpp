@@ -1,7 +1,6 @@
 // Modal reduction of body 1 (flextrack/reduction/modal.hpp): rigid-body modes are counted by what
 // they are, whatever the mesh; the lowest flexible modes match the analytic free-free beam.
 
-#define BOOST_TEST_MODULE modal
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

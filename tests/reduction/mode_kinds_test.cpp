@@ -1,7 +1,6 @@
 // Mode kinds (mode_kinds.hpp) against the closed-form spectra of straight beams, and the
 // choice of modes by kind (structure.modes = {"count", "kind"}).
 
-#define BOOST_TEST_MODULE mode_kinds
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>

@@ -5,7 +5,6 @@
 // so what separates the computed lambda_1 from the closed form here is round-off: K in double
 // precision cancels to about eps times the top of its spectrum, and the top grows as h^-4.
 
-#define BOOST_TEST_MODULE mode_roundoff
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

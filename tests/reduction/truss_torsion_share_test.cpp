@@ -5,7 +5,6 @@
 // against an independent fit: per section, a mass-weighted least-squares fit of the in-plane
 // rigid motion (two translations and the rotation about x) to the node translations by a
 // generic solver, its rotation's kinetic energy over the mode's.
-#define BOOST_TEST_MODULE truss_torsion_share
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -2,7 +2,6 @@
 // of its scene keys (output.envelope, acceleration_cutoff; docs/scene-format.md): envelope.csv
 // read back against the envelope, its incomplete twin, the summary's deck acceleration and
 // margin against the envelope, and the errors of bad keys.
-#define BOOST_TEST_MODULE envelope_output
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 

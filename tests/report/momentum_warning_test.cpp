@@ -4,7 +4,6 @@
 // scene with a vehicle 1e4 times as stiff, which keeps its momentum (docs/theory.md, "A stiff
 // vehicle on a free structure: the round-off of its rigid motion"); and the same scene at steps
 // too coarse for its torques, whose balance fails and is warned.
-#define BOOST_TEST_MODULE momentum_warning
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 

@@ -2,7 +2,6 @@
 // on a structure without supports is free fall, named as such; without gravity the vehicle's
 // prescribed acceleration loads the pair (no "nothing loads the structure", and never a
 // suggestion to add gravity to a free structure); no "static" wheel loads without supports.
-#define BOOST_TEST_MODULE orbit_notes
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,6 @@
 // Output writers (flextrack/report/output.hpp): CSV header and rows, atomic rename, complete versus
 // incomplete histories, refusal of non-finite values, summary maxima, gnuplot PNG.
 
-#define BOOST_TEST_MODULE output
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -3,7 +3,6 @@
 // the wheel, the values) and a control scene without the mistake that gets no note, so that
 // no check passes by saying something always.
 
-#define BOOST_TEST_MODULE plausibility
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

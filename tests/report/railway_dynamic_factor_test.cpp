@@ -1,6 +1,5 @@
 // The EN 1991-2 6.4.5.2 dynamic factors (flextrack/report/railway_dynamic_factor.hpp) against
 // values worked by hand from Eqs. (6.4) and (6.5).
-#define BOOST_TEST_MODULE railway_dynamic_factor
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

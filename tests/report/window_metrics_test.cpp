@@ -1,6 +1,5 @@
 // output.window (docs/scene-format.md): the peak and RMS of every column over the rows from a
 // time on, against a known sinusoid, and the window's start "stop" + after of a scene.
-#define BOOST_TEST_MODULE window_metrics
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -1,7 +1,6 @@
 // The documentation against the program: defaults and lists that docs/scene-format.md and
 // docs/studies.md state are read from the docs here and checked against what the scene reader
 // does, so that the two cannot drift apart unseen.
-#define BOOST_TEST_MODULE docs
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -7,7 +7,6 @@
 // model and the Simbody full-order model agreed) the wheel force at the first chord node was
 // 2.4e7 N and the run grew without bound. The scenes now carry a rail (chord I = 1e-6 m^4,
 // 20 kg/m; docs/example2-calibration.md). These tests fail for the tube-only rail.
-#define BOOST_TEST_MODULE example2
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

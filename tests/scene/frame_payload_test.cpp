@@ -3,7 +3,6 @@
 // independent computation: the rigid-body mass and inertia of the FE mass matrix against a hand
 // sum over the members, and the joint's natural frequencies against a rigid body on springs
 // (and the closed form sqrt(k / J) of a mass on a torsion spring).
-#define BOOST_TEST_MODULE frame_payload
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Eigenvalues>

@@ -8,7 +8,6 @@
 // amplified at most by the number of steps in the worst case: 1e-12 of each column's largest
 // magnitude covers 4 eps x 1000 steps.
 
-#define BOOST_TEST_MODULE modal_input
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -5,7 +5,6 @@
 //   - rho l (the mass of the unsupported structure, for mu = m / (rho l)) of a model without
 //     Ux DOFs, and the scene's own structure.rho_l.
 
-#define BOOST_TEST_MODULE own_model
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -1,7 +1,6 @@
 // The scene's vehicle type "rail_vehicle" (docs/scene-format.md): the train forms, the parts by
 // name, the probes by part, the comfort and wheel-unloading outputs of the report (against the
 // history they are made of), and the errors for bad input.
-#define BOOST_TEST_MODULE rail_vehicle_scene
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

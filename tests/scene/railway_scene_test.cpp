@@ -3,7 +3,6 @@
 // same history, bit for bit, as the "wheels" scene with its axles written out by hand; a speed
 // in km/h runs as the same speed in m/s; the additional damping is the formula's value; bad
 // input names the key, the file and the value.
-#define BOOST_TEST_MODULE railway_scene
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

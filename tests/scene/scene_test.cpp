@@ -1,7 +1,6 @@
 // Scene reader (flextrack/scene/scene.hpp): the reference models parse to the intended models, and
 // bad input gives messages naming the file, the JSON path and the offending value.
 
-#define BOOST_TEST_MODULE scene
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,6 @@
 // and shear_force at rail points and structure nodes, reactions, output.determinant_length,
 // the errors that name a bad one; and a run's summary numbers (flextrack/report/run_report.hpp):
 // the static envelope of a moment is P l / 4 and phi'_dyn = DAF - 1.
-#define BOOST_TEST_MODULE section_probe
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -2,7 +2,6 @@
 // read through the cache is the scene parseScene reads without one (the independent path),
 // bit for bit: K, M, the first flexible frequency and the nondimensional speed it sets.
 
-#define BOOST_TEST_MODULE structure_cache
 #include <boost/test/unit_test.hpp>
 
 #include <cstring>

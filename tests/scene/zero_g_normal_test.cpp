@@ -4,7 +4,6 @@
 // two top longerons (z = w) and a frame vehicle whose mast points along +z: the "transverse"
 // modes are then the bending modes in the x-z plane, a rail offset along the normal lifts the
 // running line along z, and where gravity and `up` disagree a warning says so.
-#define BOOST_TEST_MODULE zero_g_normal
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 

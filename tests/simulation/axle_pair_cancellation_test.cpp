@@ -14,7 +14,6 @@
 // midspan displacement and velocity, A = sqrt(w^2 + (w'/omega)^2) (one mode: exact at any
 // row): its ratio to A(v) is one constant C over the speeds, and it vanishes at both kinds of
 // cancellation speed.
-#define BOOST_TEST_MODULE axle_pair_cancellation
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

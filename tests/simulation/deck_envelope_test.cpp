@@ -3,7 +3,6 @@
 // envelope at a probe's node against the probe's history, the points kept by "every", a
 // filtered acceleration against a modal sum written here from the model's modes, and the
 // EN 1990 cutoff on pinned beams against their closed-form frequencies.
-#define BOOST_TEST_MODULE deck_envelope
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -5,7 +5,6 @@
 // the sanitizer job leaves out (tools/dev/sanitize.sh: the same msbdf code runs there on the 1e2
 // and 1e3 scenes of extreme_stiff_test.cpp).
 
-#define BOOST_TEST_MODULE extreme_bdf
 #include <boost/test/unit_test.hpp>
 
 #include "extreme_common.hpp"

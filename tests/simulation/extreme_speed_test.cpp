@@ -3,7 +3,6 @@
 // vehicle, heavy vehicles (mu = 1, 2, 5, 10). Figures are printed (--log_level=message) and
 // listed in docs/stability.md.
 
-#define BOOST_TEST_MODULE extreme_speed
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/SparseCholesky>

@@ -4,7 +4,6 @@
 // must be refused up front with the stable step named, or handled; generalized-alpha must stay
 // stable at steps chosen for the low modes. Figures: docs/stability.md.
 
-#define BOOST_TEST_MODULE extreme_stiff
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

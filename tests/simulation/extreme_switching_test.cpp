@@ -3,7 +3,6 @@
 // sloped supports, start and stop on the structure with a 2 g trapezoid, and a heavy mass on a
 // free-free beam in free fall. Figures: docs/stability.md.
 
-#define BOOST_TEST_MODULE extreme_switching
 #include <boost/test/unit_test.hpp>
 
 #include <cstdio>

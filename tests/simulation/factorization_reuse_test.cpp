@@ -4,7 +4,6 @@
 // the matrices are constant only while no wheel is on the structure. Checked against the path
 // that evaluates and factorizes every step (IntegratorOptions::reuse_factorizations = false).
 
-#define BOOST_TEST_MODULE factorization_reuse
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

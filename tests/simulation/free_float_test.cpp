@@ -8,7 +8,6 @@
 // linearised about the configuration at rest, and require it to vanish to the integrator's
 // second-order error (it falls about 4 times at half the step) -- nothing in it is integrated
 // but the state.
-#define BOOST_TEST_MODULE free_float
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>

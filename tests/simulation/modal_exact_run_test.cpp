@@ -2,7 +2,6 @@
 // switch points): against the moving-force series of a simply supported beam, against
 // generalized-alpha at fine steps (its O(dt^2) error estimated by step halving), and the
 // scene's refusals.
-#define BOOST_TEST_MODULE modal_exact_run
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

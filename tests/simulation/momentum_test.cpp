@@ -2,7 +2,6 @@
 // where no torque acts (a free-free structure, no loads, no damping, constant speed), and L - L0 -
 // integral of the torques - rail-end jumps ~ 0 to the integrator's second-order error otherwise.
 // The conservation cases are the independent check: nothing in them is integrated but the state.
-#define BOOST_TEST_MODULE momentum
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

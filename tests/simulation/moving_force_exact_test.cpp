@@ -2,7 +2,6 @@
 // its maxima between coarse output rows against the closed form of one mode, its rows
 // against the generic walk's (which steps by dt and restarts at every switch point), its
 // switch points between rows, and its counters.
-#define BOOST_TEST_MODULE moving_force_exact
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -1,6 +1,5 @@
 // Tests of lib/include/flextrack/simulation/observers.hpp: the observer form of simulate() against the
 // history form of the same run.
-#define BOOST_TEST_MODULE observers
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

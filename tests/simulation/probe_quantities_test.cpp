@@ -1,7 +1,6 @@
 // Tests of the probe quantities (flextrack/simulation/simulation.hpp Probe::quantity): velocity and
 // acceleration columns against the differentiated closed-form series of a moving force on a
 // pinned beam, and against finite differences of the displacement history.
-#define BOOST_TEST_MODULE probe_quantities
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

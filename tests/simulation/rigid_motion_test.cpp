@@ -3,7 +3,6 @@
 // scene: the rigid fit (cm, theta) against the probes, a probe's elastic part against its
 // absolute value less the rigid field of the fit, a flexible mode's elastic part against
 // the mode, and a vehicle probe relative to a rigid truss against the vehicle's own modes.
-#define BOOST_TEST_MODULE rigid_motion
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Geometry>

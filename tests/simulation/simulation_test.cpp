@@ -1,6 +1,5 @@
 // Tests of lib/include/flextrack/simulation/simulation.hpp: whole runs against closed forms and
 // conservation laws.
-#define BOOST_TEST_MODULE simulation
 #include <boost/test/data/test_case.hpp>
 #include <boost/test/unit_test.hpp>
 

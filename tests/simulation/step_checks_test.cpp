@@ -3,7 +3,6 @@
 // on a rigid rail, at every step of every method, counted along the rail's normal; and the
 // energy balance integrated on the steps whatever the output grid (docs/theory.md,
 // "Lift-off", "Energy balance", "The run loop: stepper and observers").
-#define BOOST_TEST_MODULE step_checks
 #include <boost/test/unit_test.hpp>
 
 #include <algorithm>

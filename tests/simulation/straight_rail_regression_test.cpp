@@ -13,7 +13,6 @@
 // deformation relative to the rigid travel (docs/theory.md, "Energy balance"): its E and
 // E_residual columns differ from f5558ba's by the round-off that removes (at most 2.2e-5 J of
 // 214 J), every other column is bit-identical.
-#define BOOST_TEST_MODULE straight_rail_regression
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -3,7 +3,6 @@
 // matrices of evaluate(): its products and solves at one s of a coach train, and the whole
 // generalized-alpha run of the train with and without it (IntegratorOptions::structured_solve).
 
-#define BOOST_TEST_MODULE structured_solve
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

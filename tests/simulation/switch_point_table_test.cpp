@@ -1,6 +1,5 @@
 // Tests of lib/src/simulation/switch_points.hpp: SwitchPointTable finds the switch points of a
 // step as ContactKinematics::switchPoints does (its independent, per-wheel search), bit for bit.
-#define BOOST_TEST_MODULE switch_point_table
 #include <boost/test/unit_test.hpp>
 
 #include <cstring>

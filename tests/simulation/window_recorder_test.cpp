@@ -1,7 +1,6 @@
 // Tests of lib/include/flextrack/simulation/window_recorder.hpp: the window metrics kept as the
 // rows pass against the same metrics from the rows of the run's history (windowMetrics), and
 // against the closed-form RMS of a sinusoid.
-#define BOOST_TEST_MODULE window_recorder
 #include <boost/test/unit_test.hpp>
 
 #include <cmath>

@@ -3,7 +3,6 @@
 // (per point the max and min over the cases, the governing case and its time); the same file
 // for 1 and 2 threads, for two shards merged and for a resumed sweep; DIR/deck_acceleration.json against the
 // study envelope; a failed case gives envelope.incomplete.csv, never an envelope.csv.
-#define BOOST_TEST_MODULE study_envelope
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 

@@ -1,7 +1,6 @@
 // The sweep report (study_report.hpp) against the cases' own summaries: the peak of each group
 // over the speeds, the governing case and the margin to a limit are recomputed here from every
 // case's summary.json maxima (what `flextrack run` writes for that case), not from cases.csv.
-#define BOOST_TEST_MODULE study_report
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 

@@ -4,7 +4,6 @@
 // killed and resumed sweep, of merged shards and of MPI ranks against the uninterrupted one,
 // byte for byte (the cells are shortest round-trip numbers, so equal text = equal doubles).
 
-#define BOOST_TEST_MODULE study
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 

@@ -2,7 +2,6 @@
 // {"km/h": v} in each case's scene, names its cases.csv column and plot axis
 // "motion.speed [km/h]" and runs as the same speed in m/s; an axis over trains by name; bad
 // units named with the axis.
-#define BOOST_TEST_MODULE study_units
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

@@ -3,7 +3,6 @@
 // the window of the rows of a single run of the same case scene (windowMetrics): the cells
 // "X window peak" and "X window rms" of cases.csv and the case summary's `window` equal the
 // single run's figures.
-#define BOOST_TEST_MODULE study_window
 #include <boost/test/unit_test.hpp>
 #include <nlohmann/json.hpp>
 

@@ -4,7 +4,6 @@
 // G_ss against exact polynomial differentiation of G, a static eccentric load against the
 // closed-form torsion of the beam, the energy balance of a crossing (and that it fails without
 // the offset's share of G_s or G_ss), and the scene key.
-#define BOOST_TEST_MODULE contact_offset
 #include <boost/test/unit_test.hpp>
 
 #include <nlohmann/json.hpp>

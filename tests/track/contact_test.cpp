@@ -1,5 +1,4 @@
 // Tests of lib/include/flextrack/track/contact.hpp: the interpolation G(s) of Eqs. (63)-(78).
-#define BOOST_TEST_MODULE contact
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -2,7 +2,6 @@
 // themselves (spline, harmonics, PSD generator against the spectra's closed-form variance),
 // and whole runs: a sprung mass on a rigid rail against the closed-form base-excitation
 // transmissibility, the energy balance with the profile, and the terms a run uses.
-#define BOOST_TEST_MODULE irregularity
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Dense>

@@ -1,6 +1,5 @@
 // Tests of the prescribed motion profiles (motion.hpp) against closed forms, finite
 // differences and the error theory of the natural cubic spline.
-#define BOOST_TEST_MODULE motion
 #include <boost/test/unit_test.hpp>
 
 #include <Eigen/Core>

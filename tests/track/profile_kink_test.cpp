@@ -4,7 +4,6 @@
 // 1.3901 N m^2, 18358 kg/m, undamped, no self weight) crossed by a 5750 kg body on a
 // 1595 kN/m spring (and a 4e5 N s/m damper) over a massless contact point, from the left support
 // in static equilibrium, over a 10 mm ramp of the rail profile from L/3 to L/2.
-#define BOOST_TEST_MODULE profile_kink
 #include <boost/test/unit_test.hpp>
 
 #include <gsl/gsl_errno.h>
