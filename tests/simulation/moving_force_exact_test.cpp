@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -16,6 +17,7 @@
 #include "flextrack/scene/scene.hpp"
 #include "flextrack/simulation/simulation.hpp"
 #include "flextrack/simulation/case_envelope.hpp"
+#include "flextrack/simulation/observers.hpp"
 
 using namespace flextrack;
 
@@ -185,4 +187,50 @@ BOOST_AUTO_TEST_CASE(counters_show_the_event_driven_work) {
   const RunResult gen = runScene(j);
   BOOST_CHECK_GE(gen.stats.steps, 300);
   BOOST_CHECK_GE(gen.stats.load_evaluations, 4 * gen.stats.steps);
+}
+
+namespace {
+
+// An observer that reads the wheels' state at every row (RunObserver::readsWheelState): with
+// it the event-driven walk evaluates Eq. (62) and recovers the wheels at each row, and checks
+// the closed form's load against the model's there. It records the wheels' normal forces.
+class WheelReader final : public RunObserver {
+ public:
+  bool record(const RunState& x, const Eigen::VectorXd&) override {
+    min_force = std::min(min_force, x.rec.contact_force.minCoeff());
+    ++rows;
+    return true;
+  }
+  double min_force = std::numeric_limits<double>::infinity();
+  long rows = 0;
+};
+
+}  // namespace
+
+// The rows of the modes alone (no observer reads the wheels: no evaluation, no recovery) are
+// the rows with the wheels recovered, bit for bit: the same closed form, the same probe rows;
+// only the evaluation of Eq. (62) and its check of the load are left out. The envelope's
+// smallest normal force of each wheel (taken at the first row when the forces are constant)
+// is the smallest over all rows of the recovered contact forces: each axle's weight.
+BOOST_AUTO_TEST_CASE(rows_without_the_wheel_state_are_the_rows_with_it) {
+  const nlohmann::json loads = {80.0, 60.0, 80.0}, offsets = {0.0, -2.0, -4.0};
+  const nlohmann::json j = beamScene(6, 5, 0.02, 15.0, loads, offsets, 0.007);
+  const Scene scene = parseScene(j.dump(), "moving_force_exact_test.json");
+  const ReducedModel model(scene.model);
+  HistoryRecorder lean_rows, full_rows;
+  EnvelopeRecorder lean_env, full_env;
+  WheelReader reader;
+  const RunResult lean = simulate(model, scene.run, {&lean_rows, &lean_env});
+  const RunResult full = simulate(model, scene.run, {&full_rows, &full_env, &reader});
+  BOOST_REQUIRE_MESSAGE(lean.ok && full.ok, lean.message << " / " << full.message);
+  BOOST_REQUIRE_EQUAL(lean_rows.rows().size(), full_rows.rows().size());
+  BOOST_REQUIRE_GT(reader.rows, 10);
+  for (std::size_t i = 0; i < lean_rows.rows().size(); ++i)
+    BOOST_REQUIRE_MESSAGE(lean_rows.rows()[i] == full_rows.rows()[i], "row " << i << " differs");
+  BOOST_REQUIRE_EQUAL(lean_env.wheels().size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    BOOST_CHECK_EQUAL(lean_env.wheels()[k].min_normal, full_env.wheels()[k].min_normal);
+    BOOST_CHECK_CLOSE(lean_env.wheels()[k].min_normal, 1e3 * loads[k].get<double>(), 1e-10);
+  }
+  BOOST_CHECK_CLOSE(-reader.min_force, 80e3, 1e-10);  // F_c along -y: the largest weight
 }

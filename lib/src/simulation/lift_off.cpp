@@ -6,7 +6,6 @@
 #include <sstream>
 
 namespace flextrack::detail {
-namespace {
 
 // F_c of recover (Eq. 9 projected on phi~2) is the same at every state when no term of it
 // depends on the state or the time: no contact blocks (Mcc, Kcc, Dcc, Mnc, Dnc all zero: the
@@ -17,8 +16,6 @@ bool constantContactForce(const ReducedModel& model) {
   return model.Mcc().isZero(0.0) && model.Kcc().isZero(0.0) && model.Dcc().isZero(0.0) && model.Mnc().isZero(0.0) &&
          model.Dnc().isZero(0.0) && model.m2() == 0 && model.shapedLoads().empty();
 }
-
-}  // namespace
 
 void LiftOffObserver::begin(const ReducedModel& model, const RunSpec& run, const std::vector<std::string>&) {
   motion_ = run.motion.get();

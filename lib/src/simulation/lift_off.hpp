@@ -13,6 +13,11 @@
 
 namespace flextrack::detail {
 
+/// Whether recover()'s contact force F_c is the same at every state and time of a run on
+/// `model`: no contact blocks and no vehicle modes (moving forces, whose F_c is f2c plus the
+/// axle weights), no load with a time function.
+bool constantContactForce(const ReducedModel& model);
+
 class LiftOffObserver final : public RunObserver {
  public:
   void begin(const ReducedModel& model, const RunSpec& run, const std::vector<std::string>& columns) override;
@@ -24,6 +29,7 @@ class LiftOffObserver final : public RunObserver {
   bool stage(const RunState& x) override { return advance(x); }
   void afterSwitch(const RunState& x, const SwitchEvent&) override { take(x); }
   std::string stopMessage() const override { return message_; }
+  bool readsWheelState() const override { return false; }  // no fill() or record()
   void finish(RunResult& result) override;
 
  private:

@@ -69,8 +69,8 @@ class MovingForceRun {
   bool fitWheel(int k, int element);
   const Cubic* elementFit(int r, int element);
   void segmentLoad(double ta, double tb);
-  void stateAt(double tau, double h);
   bool output(double t);
+  bool wheelState(double t);
   void fail(const std::string& why) {
     res_.ok = false;
     res_.message = why;
@@ -101,6 +101,10 @@ class MovingForceRun {
   IntegratorStats stats_;
   std::string describe_;
   PeakFinder peaks_;
+  ModalSegment seg_;  // the closed form of the current segment
+  // No observer reads the wheels' state at a row (RunObserver::readsWheelState): the rows
+  // skip the evaluation of Eq. (62) and the recovery, and cost the modes times the columns.
+  bool lean_ = false;
 };
 
 MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, const TermSet& terms,
@@ -158,6 +162,8 @@ MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, co
   a_row_ = Eigen::VectorXd::Zero(n_);
   f_row_ = Eigen::VectorXd::Zero(n_);
   eventTimes();
+  seg_.begin(m_, c_, k_);
+  lean_ = std::none_of(obs_.begin(), obs_.end(), [](const RunObserver* o) { return o->readsWheelState(); });
   peaks_.begin(model, run, res_.columns, std::sqrt(k_.cwiseQuotient(m_).maxCoeff()));
 }
 
@@ -291,42 +297,11 @@ void MovingForceRun::segmentLoad(double ta, double tb) {
   }
 }
 
-// The state tau after the segment's start (0 <= tau <= h) into d_row_, v_row_, a_row_: each
-// mode's closed form from (d_, v_) under the load G_ (in powers of tau / h, rescaled to powers
-// of tau / tau for modeStep).
-void MovingForceRun::stateAt(double tau, double h) {
-  const double u = h > 0 ? tau / h : 0.0;
-  for (int i = 0; i < n_; ++i) {
-    double q = d_(i), w = v_(i);
-    if (tau > 0) {
-      const double F[4] = {G_(i, 0), G_(i, 1) * u, G_(i, 2) * u * u, G_(i, 3) * u * u * u};
-      modeStep(m_(i), c_(i), k_(i), tau, F, q, w);
-    }
-    const double f = G_(i, 0) + u * (G_(i, 1) + u * (G_(i, 2) + u * G_(i, 3)));
-    f_row_(i) = f;
-    d_row_(i) = q;
-    v_row_(i) = w;
-    a_row_(i) = (f - c_(i) * w - k_(i) * q) / m_(i);
-  }
-}
-
 // The output row at t from (d_row_, v_row_, a_row_): the observers' columns from the state
 // recovered there, as the generic walk's rows. False when it is not finite or an observer
 // stops the run.
 bool MovingForceRun::output(double t) {
-  evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, dir_);
-  recover(model_, ws_, d_row_, v_row_, a_row_, t, rec_);
-  // The load of the closed form against the model's own at the row: the fits are exact, so the
-  // two differ by the round-off of sums of a few dozen products of the load's size; 1e-9 of
-  // its largest entry is far above that and far below any real departure from a cubic.
-  const double scale = ws_.F.cwiseAbs().maxCoeff();
-  if ((ws_.F - f_row_).cwiseAbs().maxCoeff() > 1e-9 * scale) {
-    std::ostringstream os;
-    os << "modal_exact: the load of the closed form departs from the model's at t = " << t << " s by "
-       << (ws_.F - f_row_).cwiseAbs().maxCoeff() << " (largest entry " << scale << ")";
-    fail(os.str());
-    return false;
-  }
+  if (!lean_ && !wheelState(t)) return false;
   const RunState x{t, ws_, rec_, d_row_, v_row_, a_row_, stats_.steps};
   fillRow(run_, motion_, x, obs_, first_, row_);
   if (!row_.allFinite()) {
@@ -341,6 +316,26 @@ bool MovingForceRun::output(double t) {
                                     : o->stopMessage());
       return false;
     }
+  return true;
+}
+
+// Eq. (62) evaluated and the wheels recovered at the row t (for the observers that read them),
+// and the load of the closed form checked against the model's own there. False (the run
+// failed) when they differ.
+bool MovingForceRun::wheelState(double t) {
+  evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, dir_);
+  recover(model_, ws_, d_row_, v_row_, a_row_, t, rec_);
+  // The load of the closed form against the model's own at the row: the fits are exact, so the
+  // two differ by the round-off of sums of a few dozen products of the load's size; 1e-9 of
+  // its largest entry is far above that and far below any real departure from a cubic.
+  const double scale = ws_.F.cwiseAbs().maxCoeff();
+  if ((ws_.F - f_row_).cwiseAbs().maxCoeff() > 1e-9 * scale) {
+    std::ostringstream os;
+    os << "modal_exact: the load of the closed form departs from the model's at t = " << t << " s by "
+       << (ws_.F - f_row_).cwiseAbs().maxCoeff() << " (largest entry " << scale << ")";
+    fail(os.str());
+    return false;
+  }
   return true;
 }
 
@@ -361,8 +356,9 @@ void MovingForceRun::run() {
     wheelsOn(ta, tb);
     if (!res_.ok) break;
     segmentLoad(ta, tb);
+    seg_.set(d_, v_, G_, ta, h);
     if (next_row == 0) {  // the initial row
-      stateAt(0.0, h);
+      seg_.at(0.0, d_row_, v_row_, a_row_, nullptr, &f_row_);
       const RunState x0{t0, ws_, rec_, d_row_, v_row_, a_row_, 0};
       evaluateReusing(model_, ws_, motion_.s(t0), motion_.sDot(t0), motion_.sDdot(t0), t0, dir_);
       recover(model_, ws_, d_row_, v_row_, a_row_, t0, rec_);
@@ -375,7 +371,7 @@ void MovingForceRun::run() {
     for (; next_row <= n_out && rowTime(next_row) <= tb; ++next_row) {
       const double t = rowTime(next_row);
       if (t > t_beyond_) break;
-      stateAt(t - ta, h);
+      seg_.at(t - ta, d_row_, v_row_, a_row_, nullptr, &f_row_);
       if (!output(t)) break;
       peaks_.take(t, motion_.s(t), d_row_, a_row_);
     }
@@ -386,7 +382,7 @@ void MovingForceRun::run() {
     }
     // The extremes of the probes between the rows (and the segment's ends), then the state at
     // tb: the segment's one step.
-    peaks_.search(ModalSegment{m_, c_, k_, d_, v_, G_, ta, h}, std::min(tb, t_beyond_), motion_);
+    peaks_.search(seg_, std::min(tb, t_beyond_), motion_);
     for (int i = 0; i < n_; ++i) {
       const double F[4] = {G_(i, 0), G_(i, 1), G_(i, 2), G_(i, 3)};
       modeStep(m_(i), c_(i), k_(i), h, F, d_(i), v_(i));

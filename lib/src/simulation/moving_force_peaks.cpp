@@ -7,27 +7,67 @@
 #include <cmath>
 #include <numbers>
 
-#include "integrators/modal_exact.hpp"
 #include "simulation/run_setup.hpp"
 
 namespace flextrack::detail {
 
-void ModalSegment::at(double tau, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen::VectorXd& a,
-                      Eigen::VectorXd* jerk) const {
-  const double u = h > 0 ? tau / h : 0.0;
+void ModalSegment::begin(const Eigen::VectorXd& m, const Eigen::VectorXd& c, const Eigen::VectorXd& k) {
+  modes_.assign(static_cast<std::size_t>(m.size()), Mode{});
   for (Eigen::Index i = 0; i < m.size(); ++i) {
-    double q = d0(i), w = v0(i);
-    if (tau > 0) {  // the load in powers of tau / tau for modeStep
-      const double F[4] = {G(i, 0), G(i, 1) * u, G(i, 2) * u * u, G(i, 3) * u * u * u};
-      modeStep(m(i), c(i), k(i), tau, F, q, w);
-    }
-    const double f = G(i, 0) + u * (G(i, 1) + u * (G(i, 2) + u * G(i, 3)));
-    d(i) = q;
-    v(i) = w;
-    a(i) = (f - c(i) * w - k(i) * q) / m(i);
+    Mode& md = modes_[static_cast<std::size_t>(i)];
+    md.m = m(i);
+    md.c = c(i);
+    md.k = k(i);
+    md.w2 = k(i) / m(i);
+    md.sigma = c(i) / (2 * m(i));
+    md.wd = std::sqrt(md.w2 - md.sigma * md.sigma);
+  }
+}
+
+void ModalSegment::set(const Eigen::VectorXd& d0, const Eigen::VectorXd& v0,
+                       const Eigen::Matrix<double, Eigen::Dynamic, 4>& G, double ta, double h) {
+  ta_ = ta;
+  h_ = h;
+  for (std::size_t i = 0; i < modes_.size(); ++i) {
+    Mode& md = modes_[i];
+    const Eigen::Index r = static_cast<Eigen::Index>(i);
+    md.g[0] = G(r, 0);
+    md.g[1] = G(r, 1) / h;
+    md.g[2] = G(r, 2) / (h * h);
+    md.g[3] = G(r, 3) / (h * h * h);
+    // The cubic p with m p'' + c p' + k p = f, from the highest power down (modeStep).
+    const double m = md.m, c = md.c, k = md.k;
+    md.p[3] = md.g[3] / k;
+    md.p[2] = (md.g[2] - 3 * c * md.p[3]) / k;
+    md.p[1] = (md.g[1] - 2 * c * md.p[2] - 6 * m * md.p[3]) / k;
+    md.p[0] = (md.g[0] - c * md.p[1] - 2 * m * md.p[2]) / k;
+    md.q0 = d0(r);
+    md.w0 = v0(r);
+    md.y0 = d0(r) - md.p[0];
+    md.y1 = v0(r) - md.p[1];
+  }
+}
+
+void ModalSegment::at(double tau, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen::VectorXd& a, Eigen::VectorXd* jerk,
+                      Eigen::VectorXd* f_out) const {
+  for (std::size_t i = 0; i < modes_.size(); ++i) {
+    const Mode& md = modes_[i];
+    const Eigen::Index r = static_cast<Eigen::Index>(i);
+    const double e = std::exp(-md.sigma * tau), cs = std::cos(md.wd * tau), sn = std::sin(md.wd * tau);
+    const double y = e * (md.y0 * cs + (md.y1 + md.sigma * md.y0) / md.wd * sn);
+    const double yd = e * (md.y1 * cs - (md.sigma * md.y1 + md.w2 * md.y0) / md.wd * sn);
+    const double* p = md.p;
+    const double* g = md.g;
+    const double q = tau > 0 ? p[0] + tau * (p[1] + tau * (p[2] + tau * p[3])) + y : md.q0;
+    const double w = tau > 0 ? p[1] + tau * (2 * p[2] + tau * 3 * p[3]) + yd : md.w0;
+    const double f = g[0] + tau * (g[1] + tau * (g[2] + tau * g[3]));
+    d(r) = q;
+    v(r) = w;
+    a(r) = (f - md.c * w - md.k * q) / md.m;
+    if (f_out) (*f_out)(r) = f;
     if (jerk) {
-      const double f_t = h > 0 ? (G(i, 1) + u * (2 * G(i, 2) + u * 3 * G(i, 3))) / h : 0.0;  // df/dt
-      (*jerk)(i) = (f_t - c(i) * a(i) - k(i) * w) / m(i);
+      const double f_t = g[1] + tau * (2 * g[2] + tau * 3 * g[3]);  // df/dt
+      (*jerk)(r) = (f_t - md.c * a(r) - md.k * w) / md.m;
     }
   }
 }
@@ -76,8 +116,8 @@ void PeakFinder::take(double t, double s, const Eigen::VectorXd& d, const Eigen:
 }
 
 void PeakFinder::search(const ModalSegment& seg, double t_end, const MotionProfile& motion) {
-  if (probes_.empty() || !(seg.h > 0)) return;
-  const double span = std::min(seg.h, t_end - seg.ta);
+  if (probes_.empty() || !(seg.h() > 0)) return;
+  const double span = std::min(seg.h(), t_end - seg.ta());
   if (!(span > 0)) return;
   const int pieces = std::max(1, static_cast<int>(std::ceil(span / piece_)));
   seg.at(0.0, d_, v_, a_, &j_);
@@ -85,7 +125,7 @@ void PeakFinder::search(const ModalSegment& seg, double t_end, const MotionProfi
   for (int i = 1; i <= pieces; ++i) {
     const double ta = span * (i - 1) / pieces, tb = i == pieces ? span : span * i / pieces;
     seg.at(tb, d_, v_, a_, &j_);
-    take(seg.ta + tb, motion.s(seg.ta + tb), d_, a_);
+    take(seg.ta() + tb, motion.s(seg.ta() + tb), d_, a_);
     for (std::size_t q = 0; q < probes_.size(); ++q) {
       Probe& p = probes_[q];
       const double ga = slope_a_[q], gb = slope(p, v_, j_);
@@ -120,7 +160,7 @@ void PeakFinder::search(const ModalSegment& seg, double t_end, const MotionProfi
       const double root = 0.5 * (a + b);
       seg.at(root, d_, v_, a_, nullptr);
       const double y = value(p, d_, a_);
-      p.env.add(y, seg.ta + root, motion.s(seg.ta + root), !p.any);
+      p.env.add(y, seg.ta() + root, motion.s(seg.ta() + root), !p.any);
       p.any = true;
       seg.at(tb, d_, v_, a_, &j_);  // back to the piece's end for the next probe
     }

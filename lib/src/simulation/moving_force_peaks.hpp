@@ -17,17 +17,35 @@ namespace flextrack::detail {
 
 /// The closed form of every mode on one segment [ta, ta + h] between switch points:
 /// m q'' + c q' + k q = f(t), f = sum_p G(:, p) u^p, u = (t - ta) / h, from (d0, v0) at ta.
-struct ModalSegment {
-  const Eigen::VectorXd& m;
-  const Eigen::VectorXd& c;
-  const Eigen::VectorXd& k;
-  const Eigen::VectorXd& d0;
-  const Eigen::VectorXd& v0;
-  const Eigen::Matrix<double, Eigen::Dynamic, 4>& G;
-  double ta = 0, h = 0;
+/// set() splits each mode's motion into the cubic particular solution p(tau) and the free
+/// damped oscillation y(tau) = exp(-sigma tau) (y0 cos(wd tau) + (y1 + sigma y0) / wd sin(wd tau))
+/// that matches (d0, v0) (modeStep's closed form, docs/theory.md, "The exact moving-force
+/// integrator"), once per segment; at() is then an exponential, a sine and a cosine per mode.
+class ModalSegment {
+ public:
+  /// The modes' diagonals (m > 0, k > 0, 0 <= c^2 < 4 m k: ModalExactIntegrator's checks).
+  void begin(const Eigen::VectorXd& m, const Eigen::VectorXd& c, const Eigen::VectorXd& k);
+  /// The segment [ta, ta + h], h > 0, its load G (n x 4, powers of u) and the state at ta.
+  void set(const Eigen::VectorXd& d0, const Eigen::VectorXd& v0, const Eigen::Matrix<double, Eigen::Dynamic, 4>& G,
+           double ta, double h);
   /// The state at ta + tau (0 <= tau <= h): d, v, a = (f - c v - k d) / m and, when `jerk` is
-  /// not null, a' = (f' - c a - k v) / m (the load is C^1 along the run: f' exists).
-  void at(double tau, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen::VectorXd& a, Eigen::VectorXd* jerk) const;
+  /// not null, a' = (f' - c a - k v) / m (the load is C^1 along the run: f' exists); `f` the
+  /// load at tau when not null.
+  void at(double tau, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen::VectorXd& a, Eigen::VectorXd* jerk,
+          Eigen::VectorXd* f = nullptr) const;
+  double ta() const { return ta_; }
+  double h() const { return h_; }
+
+ private:
+  struct Mode {
+    double m = 1, c = 0, k = 1, sigma = 0, wd = 1, w2 = 1;  // w2 = omega^2 = k / m
+    double g[4] = {0, 0, 0, 0};  // the load in powers of tau [s]
+    double p[4] = {0, 0, 0, 0};  // the particular solution in powers of tau
+    double y0 = 0, y1 = 0;       // the free part and its rate at tau = 0
+    double q0 = 0, w0 = 0;       // the state at tau = 0 (at() returns it there, not p + y)
+  };
+  std::vector<Mode> modes_;
+  double ta_ = 0, h_ = 0;
 };
 
 /// Extremes of the probe columns that are linear functionals of eta_1 alone (displacements

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "flextrack/simulation/simulation.hpp"
+#include "simulation/lift_off.hpp"
 
 namespace flextrack {
 
@@ -38,6 +39,7 @@ void EnvelopeRecorder::begin(const ReducedModel& model, const RunSpec&, const st
   normal_ = contactNormal(model);
   dim_ = model.dim();
   wheels_.assign(normal_.squaredNorm() > 0 ? model.contact().numWheels() : 0, WheelEnvelope{});
+  constant_forces_ = detail::constantContactForce(model);
   rows_ = 0;
   t_first_ = t_last_ = 0;
 }
@@ -48,7 +50,8 @@ bool EnvelopeRecorder::record(const RunState& x, const Eigen::VectorXd& row) {
   if (first) t_first_ = t;
   t_last_ = t;
   for (std::size_t c = 0; c < columns_.size(); ++c) columns_[c].add(row(static_cast<Eigen::Index>(c + 1)), t, s, first);
-  for (std::size_t k = 0; k < wheels_.size(); ++k) {
+  const std::size_t nw = first || !constant_forces_ ? wheels_.size() : 0;  // a constant force: its first row
+  for (std::size_t k = 0; k < nw; ++k) {
     double N = 0;  // F_c is the force of the vehicle on the rail: > 0 along the normal in compression
     for (int c = 0; c < dim_; ++c) N += x.rec.contact_force(static_cast<Eigen::Index>(k) * dim_ + c) * normal_(c);
     WheelEnvelope& w = wheels_[k];

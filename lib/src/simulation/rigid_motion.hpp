@@ -49,6 +49,7 @@ class RigidMotionColumns final : public RunObserver {
   void addColumns(const ReducedModel& model, const RunSpec& run, std::vector<std::string>& columns) override;
   void start(const RunState& x) override;
   void fill(const RunState& x, Eigen::Ref<Eigen::VectorXd> own) override;
+  bool readsWheelState() const override { return rigid_body_; }  // the vehicle's share: rec.q2b
 
  private:
   void totalMoment(const RunState& x, Eigen::Ref<Eigen::VectorXd> out) const;

@@ -41,6 +41,8 @@ ProbeColumns::ProbeColumns(const ReducedModel& model, const RunSpec& run)
     sections_ = std::make_unique<SectionForces>(model, std::move(sections), section_names, run.stiffness);
     section_values_ = Eigen::VectorXd::Zero(sections_->size());
   }
+  wheel_state_ = sections_ || wheel_forces_ || normal_.squaredNorm() > 0 || profile_vertical_;
+  for (const ProbeRows& r : rows_) wheel_state_ = wheel_state_ || !r.rc.isZero(0.0) || r.r1_s.size() > 0;
 }
 
 void ProbeColumns::addColumns(const ReducedModel&, const RunSpec&, std::vector<std::string>& columns) {
@@ -50,7 +52,7 @@ void ProbeColumns::addColumns(const ReducedModel&, const RunSpec&, std::vector<s
 void ProbeColumns::fill(const RunState& x, Eigen::Ref<Eigen::VectorXd> own) {
   const int m1 = model_.m1(), m2 = model_.m2(), nc = model_.nc();
   int c = 0;
-  q2b_el_ = x.rec.q2b - x.ws.s * model_.pdir();
+  if (wheel_state_) q2b_el_ = x.rec.q2b - x.ws.s * model_.pdir();  // else rc = 0: no share
   if (sections_) sections_->evaluate(x.ws, x.rec, x.eta_dot, x.eta_ddot, x.t, section_values_);
   int section = 0;
   for (const ProbeRows& r : rows_) {
@@ -60,15 +62,20 @@ void ProbeColumns::fill(const RunState& x, Eigen::Ref<Eigen::VectorXd> own) {
       case Probe::Quantity::Reaction:
         own(c++) = section_values_(section++);
         break;
+      // Without wheel state every rc is zero and r1_s empty: the rows of eta alone.
       case Probe::Quantity::Displacement:  // the vehicle's relative to the rigid travel
-        own(c++) = r.r1.dot(x.eta.head(m1)) + r.rc.dot(q2b_el_) + r.rn.dot(x.eta.tail(m2)) +
-                   (r.r1_s.size() > 0 ? x.ws.s * r.r1_s.dot(x.eta.head(m1)) : 0.0);
+        own(c++) = !wheel_state_ ? r.r1.dot(x.eta.head(m1)) + r.rn.dot(x.eta.tail(m2))
+                                 : r.r1.dot(x.eta.head(m1)) + r.rc.dot(q2b_el_) + r.rn.dot(x.eta.tail(m2)) +
+                                       (r.r1_s.size() > 0 ? x.ws.s * r.r1_s.dot(x.eta.head(m1)) : 0.0);
         break;
       case Probe::Quantity::Velocity:  // absolute: q_2b' includes s' p_s
-        own(c++) = r.r1.dot(x.eta_dot.head(m1)) + r.rc.dot(x.rec.q2b_dot) + r.rn.dot(x.eta_dot.tail(m2));
+        own(c++) = !wheel_state_ ? r.r1.dot(x.eta_dot.head(m1)) + r.rn.dot(x.eta_dot.tail(m2))
+                                 : r.r1.dot(x.eta_dot.head(m1)) + r.rc.dot(x.rec.q2b_dot) + r.rn.dot(x.eta_dot.tail(m2));
         break;
       case Probe::Quantity::Acceleration:  // absolute: q_2b'' includes s'' p_s
-        own(c++) = r.r1.dot(x.eta_ddot.head(m1)) + r.rc.dot(x.rec.q2b_ddot) + r.rn.dot(x.eta_ddot.tail(m2));
+        own(c++) = !wheel_state_
+                       ? r.r1.dot(x.eta_ddot.head(m1)) + r.rn.dot(x.eta_ddot.tail(m2))
+                       : r.r1.dot(x.eta_ddot.head(m1)) + r.rc.dot(x.rec.q2b_ddot) + r.rn.dot(x.eta_ddot.tail(m2));
         break;
     }
   }

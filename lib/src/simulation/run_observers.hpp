@@ -27,6 +27,9 @@ class ProbeColumns final : public RunObserver {
   ProbeColumns(const ReducedModel& model, const RunSpec& run);
   void addColumns(const ReducedModel& model, const RunSpec& run, std::vector<std::string>& columns) override;
   void fill(const RunState& x, Eigen::Ref<Eigen::VectorXd> own) override;
+  /// False when every column is a functional of eta_1 alone (structure displacements,
+  /// velocities, accelerations; no section force, wheel force or profile column).
+  bool readsWheelState() const override { return wheel_state_; }
 
  private:
   const ReducedModel& model_;
@@ -40,6 +43,7 @@ class ProbeColumns final : public RunObserver {
   Eigen::VectorXd section_values_;
   bool profile_vertical_ = false, profile_lateral_ = false;  // track irregularity columns
   Eigen::VectorXd q2b_el_;  // n_c: wheel displacements relative to the rigid travel
+  bool wheel_state_ = true;  // some column reads x.ws or x.rec (readsWheelState)
 };
 
 /// Linear and angular momentum of both bodies and the angular-momentum balance

@@ -87,6 +87,12 @@ class RunObserver {
   /// reports a non-finite state).
   virtual bool record(const RunState& x, const Eigen::VectorXd& row) { return (void)x, (void)row, true; }
   virtual std::string stopMessage() const { return {}; }
+  /// Whether fill() and record() read more of x than t, eta, eta_dot, eta_ddot and
+  /// x.rec.contact_force: the wheels' kinematics (x.rec.q2b...), the energies, the evaluation
+  /// x.ws. The event-driven moving-force walk (docs/theory.md, "The exact moving-force
+  /// integrator") evaluates Eq. (62) and recovers the wheels at its output rows only when some
+  /// observer does; the default (true) is the safe answer.
+  virtual bool readsWheelState() const { return true; }
   /// After the run: add to the result (counters, notes, the history).
   virtual void finish(RunResult& result) { (void)result; }
 };
@@ -108,6 +114,7 @@ std::string normalForceColumn(int wheel);
 class HistoryRecorder final : public RunObserver {
  public:
   bool record(const RunState& x, const Eigen::VectorXd& row) override;
+  bool readsWheelState() const override { return false; }
   void finish(RunResult& result) override;
   const std::vector<Eigen::VectorXd>& rows() const { return rows_; }
 
@@ -142,6 +149,7 @@ class EnvelopeRecorder final : public RunObserver {
  public:
   void begin(const ReducedModel& model, const RunSpec& run, const std::vector<std::string>& columns) override;
   bool record(const RunState& x, const Eigen::VectorXd& row) override;
+  bool readsWheelState() const override { return false; }  ///< the row and rec.contact_force
   /// One per column except "t [s]" (columns()[1..]), in column order.
   const std::vector<ColumnEnvelope>& columns() const { return columns_; }
   /// One per wheel; empty when the scene has no gravity (contactNormal() is zero).
@@ -155,6 +163,9 @@ class EnvelopeRecorder final : public RunObserver {
   std::vector<WheelEnvelope> wheels_;
   Eigen::Vector3d normal_ = Eigen::Vector3d::Zero();
   int dim_ = 2;
+  // The contact forces cannot change during the run (moving forces, detail::
+  // constantContactForce): the smallest normal force is the first row's.
+  bool constant_forces_ = false;
   long rows_ = 0;
   double t_first_ = 0, t_last_ = 0;
 };
