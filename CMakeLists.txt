@@ -131,6 +131,7 @@ set(FLEXTRACK_SOURCES_simulation
   energy_balance.cpp
   lift_off.cpp
   momentum.cpp
+  moving_force_energy.cpp
   moving_force_exact.cpp
   moving_force_peaks.cpp
   observers.cpp

@@ -141,7 +141,7 @@ BOOST_AUTO_TEST_CASE(maxima_between_rows_are_the_closed_form_maxima) {
 
 // Three axles on the damped beam of 6 elements with 5 modes, rows every 7 ms (switch points
 // fall between rows): the event-driven rows against those of the generic walk, forced by
-// asking for the energy columns (output.energy: the generic walk steps by dt = 1 ms, fits a
+// asking for the momentum columns (output.momentum: the generic walk steps by dt = 1 ms, fits a
 // cubic through four load evaluations a step and restarts at every switch point). Both are
 // exact to round-off: the deflections agree to 1e-12 of their peak (a few hundred steps'
 // round-off on each side), the accelerations to 1e-10 of theirs (omega_5^2 times the
@@ -150,7 +150,7 @@ BOOST_AUTO_TEST_CASE(rows_are_the_generic_walks_rows) {
   const nlohmann::json loads = {80.0, 80.0, 80.0}, offsets = {0.0, -2.0, -4.0};
   nlohmann::json j = beamScene(6, 5, 0.02, 15.0, loads, offsets, 0.007);
   const RunResult ev = runScene(j);
-  j["output"]["energy"] = true;
+  j["output"]["momentum"] = true;
   const RunResult gen = runScene(j);
   BOOST_REQUIRE_EQUAL(ev.rows.size(), gen.rows.size());
   BOOST_CHECK(ev.peaks.size() == 2 && gen.peaks.empty());
@@ -183,7 +183,7 @@ BOOST_AUTO_TEST_CASE(counters_show_the_event_driven_work) {
   BOOST_CHECK(r.lift_off.checked && !r.lift_off.detected);
   BOOST_CHECK_CLOSE(r.lift_off.min_normal, 100e3, 1e-10);
   nlohmann::json j = beamScene(48, 1, 0.0, 40.0, {100.0}, {0.0}, 0.025);
-  j["output"]["energy"] = true;
+  j["output"]["momentum"] = true;
   const RunResult gen = runScene(j);
   BOOST_CHECK_GE(gen.stats.steps, 300);
   BOOST_CHECK_GE(gen.stats.load_evaluations, 4 * gen.stats.steps);
@@ -233,4 +233,54 @@ BOOST_AUTO_TEST_CASE(rows_without_the_wheel_state_are_the_rows_with_it) {
     BOOST_CHECK_CLOSE(lean_env.wheels()[k].min_normal, 1e3 * loads[k].get<double>(), 1e-10);
   }
   BOOST_CHECK_CLOSE(-reader.min_force, 80e3, 1e-10);  // F_c along -y: the largest weight
+}
+
+// The energy columns of the event-driven walk (energies from the modal state, works by Gauss
+// quadrature on the closed form, moving_force_energy.hpp) against the generic walk's
+// (recover()'s energies, the works by the trapezoidal rule on its steps; forced by
+// output.momentum) at dt = 0.4 and 0.2 ms. E is a function of the state: both walks' states
+// agree to round-off, so E agrees to 1e-9 of the energy scale. The trapezoidal works carry an
+// error of (dt^2 / 12) times the integral of |P''|, which falls 4 times when dt halves: the
+// generic W_drive must approach the event-driven one so (a factor 3 at least), and be within
+// 1e-4 of the scale at 0.2 ms ((omega_5 dt)^2 / 12 ~ 2e-3 on the highest mode, which carries a
+// small share of the power). The event-driven balance closes to its quadrature bound, 1e-7 of
+// the scale (moving_force_energy.cpp), and the generic one to its trapezoidal error.
+BOOST_AUTO_TEST_CASE(energy_columns_are_the_generic_walks_at_fine_steps) {
+  const nlohmann::json loads = {80.0, 60.0, 80.0}, offsets = {0.0, -2.0, -4.0};
+  nlohmann::json j = beamScene(6, 5, 0.02, 15.0, loads, offsets, 0.007);
+  j["output"]["energy"] = true;
+  const RunResult ev = runScene(j);
+  BOOST_CHECK(ev.integrator.find("event-driven") != std::string::npos);
+  BOOST_REQUIRE_GT(ev.energy_scale, 0.0);
+  BOOST_CHECK_LE(ev.energy_balance_max, 1e-7);
+  const int E = column(ev, "E [J]"), W = column(ev, "W_drive [J]"), R = column(ev, "E_residual [J]");
+  double err_prev = 0;
+  for (double dt : {4e-4, 2e-4}) {
+    j["output"]["momentum"] = true;
+    j["integrator"]["dt"] = dt;
+    const RunResult gen = runScene(j);
+    BOOST_REQUIRE(gen.integrator.find("event-driven") == std::string::npos);
+    // The summary says why the generic walk ran.
+    BOOST_CHECK(std::any_of(gen.notes.begin(), gen.notes.end(),
+                            [](const std::string& n) { return n.find("output.momentum") != std::string::npos; }));
+    BOOST_REQUIRE_EQUAL(ev.rows.size(), gen.rows.size());
+    const int Eg = column(gen, "E [J]"), Wg = column(gen, "W_drive [J]"), Rg = column(gen, "E_residual [J]");
+    double dE = 0, dW = 0, r_ev = 0, r_gen = 0;
+    for (std::size_t i = 0; i < ev.rows.size(); ++i) {
+      dE = std::max(dE, std::abs(ev.rows[i](E) - gen.rows[i](Eg)));
+      dW = std::max(dW, std::abs(ev.rows[i](W) - gen.rows[i](Wg)));
+      r_ev = std::max(r_ev, std::abs(ev.rows[i](R)));
+      r_gen = std::max(r_gen, std::abs(gen.rows[i](Rg)));
+    }
+    BOOST_TEST_MESSAGE("dt " << dt << ": max |dE| " << dE << ", max |dW_drive| " << dW << ", residual event " << r_ev
+                             << " generic " << r_gen << ", scale " << ev.energy_scale << " (generic "
+                             << gen.energy_scale << ")");
+    BOOST_CHECK_LE(dE, 1e-9 * ev.energy_scale);
+    BOOST_CHECK_CLOSE(gen.energy_scale, ev.energy_scale, 1e-2);
+    if (err_prev > 0) {
+      BOOST_CHECK_LE(dW, err_prev / 3);
+      BOOST_CHECK_LE(dW, 1e-4 * ev.energy_scale);
+    }
+    err_prev = dW;
+  }
 }

@@ -62,6 +62,13 @@ void EnergyBalance::accumulate(double t, const Recovered& rec) {
   restart(rec);
 }
 
+void EnergyBalance::addWork(double t, double drive, double load, double damp) {
+  t_prev_ = t;
+  W_drive_ += drive;
+  W_load_ += load;
+  W_damp_ += damp;
+}
+
 void EnergyBalance::jump(double kinetic_before, double kinetic_after, double dissipated) {
   W_jump_ += kinetic_after - kinetic_before;
   dissipated_ += dissipated;

@@ -33,6 +33,9 @@ class EnergyBalance {
   void accumulate(double t, const Recovered& rec);
   /// After an event (s'' or the contact changed): the powers the next interval starts from.
   void restart(const Recovered& rec);
+  /// Works over (t_prev, t] integrated elsewhere (the event-driven moving-force walk's
+  /// quadrature on the closed form, moving_force_energy.hpp): added as they are.
+  void addWork(double t, double drive, double load, double damp);
   /// A velocity update: the kinetic energy before and after it, and the loss it reports.
   void jump(double kinetic_before, double kinetic_after, double dissipated);
 

@@ -35,6 +35,7 @@
 #include "flextrack/algorithm/recover.hpp"
 #include "integrators/modal_exact.hpp"
 #include "simulation/lift_off.hpp"
+#include "simulation/moving_force_energy.hpp"
 #include "simulation/moving_force_peaks.hpp"
 #include "simulation/rigid_motion.hpp"
 #include "simulation/run_observers.hpp"
@@ -47,7 +48,9 @@ namespace flextrack::detail {
 bool takesMovingForcePath(const ReducedModel& model, const RunSpec& run, const TermSet& terms) {
   if (run.integrator.kind != IntegratorKind::ModalExact || !run.motion) return false;
   if (!run.motion->constantSpeed() || run.motion->sDot(run.t_start) == 0.0) return false;
-  if (run.energy || run.momentum) return false;
+  // The angular-momentum balance integrates its torques on the steps of the generic walk;
+  // the energy balance is the walk's own (moving_force_energy.hpp) where it is the model's.
+  if (run.momentum || (run.energy && !movingForceEnergyExact(model))) return false;
   if (model.irregular() || !model.shapedLoads().empty()) return false;
   if (terms.k0_tilde || terms.k_beta_tilde || terms.free_rotation || terms.irregularity) return false;
   return !Workspace(model).contact_matrices;
@@ -60,7 +63,7 @@ using Cubic = Eigen::Matrix<double, Eigen::Dynamic, 4>;  ///< n x 4: coefficient
 class MovingForceRun {
  public:
   MovingForceRun(const ReducedModel& model, const RunSpec& run, const TermSet& terms,
-                 std::vector<RunObserver*> observers, RunResult& res);
+                 std::vector<RunObserver*> observers, EnergyObserver* energy, RunResult& res);
   void run();
 
  private:
@@ -105,11 +108,22 @@ class MovingForceRun {
   // No observer reads the wheels' state at a row (RunObserver::readsWheelState): the rows
   // skip the evaluation of Eq. (62) and the recovery, and cost the modes times the columns.
   bool lean_ = false;
+  // The energy balance (with run.energy): its observer, the closed-form energies and works,
+  // each wheel's share of B^T f2c (as fit_ of B^T w), the segment's Ag = B^T f2c, and the time
+  // up to which the works are integrated.
+  EnergyObserver* energy_obs_ = nullptr;
+  std::optional<MovingForceEnergy> energy_;
+  std::vector<Cubic> fit_g_;
+  Cubic Ag_;
+  double t_work_ = 0;
+  void workTo(double t, double ta);
+  void energiesAt(double t, double ta);
 };
 
 MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, const TermSet& terms,
-                               std::vector<RunObserver*> observers, RunResult& res)
-    : model_(model), run_(run), motion_(*run.motion), obs_(std::move(observers)), res_(res), ws_(model), rec_(model) {
+                               std::vector<RunObserver*> observers, EnergyObserver* energy, RunResult& res)
+    : model_(model), run_(run), motion_(*run.motion), obs_(std::move(observers)), res_(res), ws_(model), rec_(model),
+      energy_obs_(energy) {
   layOutColumns(model, run, obs_, res_.columns, first_);
   row_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(res_.columns.size()));
 
@@ -164,7 +178,14 @@ MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, co
   eventTimes();
   seg_.begin(m_, c_, k_);
   lean_ = std::none_of(obs_.begin(), obs_.end(), [](const RunObserver* o) { return o->readsWheelState(); });
-  peaks_.begin(model, run, res_.columns, std::sqrt(k_.cwiseQuotient(m_).maxCoeff()));
+  const double omega_max = std::sqrt(k_.cwiseQuotient(m_).maxCoeff());
+  peaks_.begin(model, run, res_.columns, omega_max);
+  if (energy_obs_) {
+    energy_.emplace(model, F0_, w_, m_, c_, k_, omega_max, motion_.sDot(t0));
+    fit_g_.assign(ck.numWheels(), Cubic::Zero(m1_, 4));
+    Ag_ = Cubic::Zero(m1_, 4);
+  }
+  t_work_ = t0;
 }
 
 // The switch points of the whole run (every wheel at every station of its rail) as times, and
@@ -227,6 +248,12 @@ bool MovingForceRun::fitWheel(int k, int element) {
   f.setZero();
   for (int i = 0; i < dim; ++i)
     if (w_(k * dim + i) != 0.0) f += w_(k * dim + i) * U->middleRows(i * m1_, m1_);
+  if (energy_) {  // the share of the wheel's gravity alone, B_k^T f2c_k
+    const Eigen::VectorXd& g = model_.f2c();
+    fit_g_[k].setZero();
+    for (int i = 0; i < dim; ++i)
+      if (g(k * dim + i) != 0.0) fit_g_[k] += g(k * dim + i) * U->middleRows(i * m1_, m1_);
+  }
   element_[k] = element;
   return true;
 }
@@ -282,26 +309,44 @@ void MovingForceRun::segmentLoad(double ta, double tb) {
   const ContactKinematics& ck = model_.contact();
   G_.setZero();
   G_.col(0) = F0_;
+  if (energy_) Ag_.setZero();
   const double sa = motion_.s(ta), sb = motion_.s(tb);
   for (int k : on_) {
     const std::vector<double>& st = ck.stations(ck.wheels()[k].rail);
     const int j = element_[k];
     const double l = st[j + 1] - st[j];
     const double xa = (ck.sigma(k, sa) - st[j]) / l, dx = (ck.sigma(k, sb) - st[j]) / l - xa;
-    const Cubic& f = fit_[k];
-    auto g = G_.topRows(m1_);
-    g.col(0) += f.col(0) + xa * (f.col(1) + xa * (f.col(2) + xa * f.col(3)));
-    g.col(1) += dx * (f.col(1) + 2 * xa * f.col(2) + 3 * xa * xa * f.col(3));
-    g.col(2) += dx * dx * (f.col(2) + 3 * xa * f.col(3));
-    g.col(3) += dx * dx * dx * f.col(3);
+    auto add = [&](const Cubic& f, auto g) {
+      g.col(0) += f.col(0) + xa * (f.col(1) + xa * (f.col(2) + xa * f.col(3)));
+      g.col(1) += dx * (f.col(1) + 2 * xa * f.col(2) + 3 * xa * xa * f.col(3));
+      g.col(2) += dx * dx * (f.col(2) + 3 * xa * f.col(3));
+      g.col(3) += dx * dx * dx * f.col(3);
+    };
+    add(fit_[k], G_.topRows(m1_));
+    if (energy_) add(fit_g_[k], Ag_.topRows(m1_));
   }
+}
+
+// The works from t_work_ to t (inside the current segment, which starts at ta) into the
+// energy observer.
+void MovingForceRun::workTo(double t, double ta) {
+  if (!energy_ || !(t > t_work_)) return;
+  double drive = 0, load = 0, damp = 0;
+  energy_->integrate(seg_, t_work_ - ta, t - ta, drive, load, damp);
+  energy_obs_->addWork(t, drive, load, damp);
+  t_work_ = t;
+}
+
+// recover()'s energies and powers at the row t of the current segment into rec_, from the
+// row's state (d_row_, v_row_).
+void MovingForceRun::energiesAt(double t, double ta) {
+  if (energy_) energy_->energies(t - ta, motion_.s(t), d_row_, v_row_, rec_);
 }
 
 // The output row at t from (d_row_, v_row_, a_row_): the observers' columns from the state
 // recovered there, as the generic walk's rows. False when it is not finite or an observer
 // stops the run.
 bool MovingForceRun::output(double t) {
-  if (!lean_ && !wheelState(t)) return false;
   const RunState x{t, ws_, rec_, d_row_, v_row_, a_row_, stats_.steps};
   fillRow(run_, motion_, x, obs_, first_, row_);
   if (!row_.allFinite()) {
@@ -357,11 +402,12 @@ void MovingForceRun::run() {
     if (!res_.ok) break;
     segmentLoad(ta, tb);
     seg_.set(d_, v_, G_, ta, h);
+    if (energy_) energy_->segment(G_, Ag_, h);
     if (next_row == 0) {  // the initial row
       seg_.at(0.0, d_row_, v_row_, a_row_, nullptr, &f_row_);
       const RunState x0{t0, ws_, rec_, d_row_, v_row_, a_row_, 0};
-      evaluateReusing(model_, ws_, motion_.s(t0), motion_.sDot(t0), motion_.sDdot(t0), t0, dir_);
-      recover(model_, ws_, d_row_, v_row_, a_row_, t0, rec_);
+      if (!wheelState(t0)) break;  // the observers' start() reads the contact forces
+      energiesAt(t0, ta);
       for (RunObserver* o : obs_) o->start(x0);
       if (!output(t0)) break;
       peaks_.take(t0, motion_.s(t0), d_row_, a_row_);
@@ -372,6 +418,9 @@ void MovingForceRun::run() {
       const double t = rowTime(next_row);
       if (t > t_beyond_) break;
       seg_.at(t - ta, d_row_, v_row_, a_row_, nullptr, &f_row_);
+      workTo(t, ta);
+      if (!lean_ && !wheelState(t)) break;
+      energiesAt(t, ta);
       if (!output(t)) break;
       peaks_.take(t, motion_.s(t), d_row_, a_row_);
     }
@@ -383,6 +432,7 @@ void MovingForceRun::run() {
     // The extremes of the probes between the rows (and the segment's ends), then the state at
     // tb: the segment's one step.
     peaks_.search(seg_, std::min(tb, t_beyond_), motion_);
+    workTo(std::min(tb, t_beyond_), ta);
     for (int i = 0; i < n_; ++i) {
       const double F[4] = {G_(i, 0), G_(i, 1), G_(i, 2), G_(i, 3)};
       modeStep(m_(i), c_(i), k_(i), h, F, d_(i), v_(i));
@@ -404,18 +454,22 @@ void MovingForceRun::run() {
 
 void runMovingForces(const ReducedModel& model, const RunSpec& run, const TermSet& terms,
                      const std::vector<RunObserver*>& observers, RunResult& res) {
-  // The column observers of simulate(), in its order (no momentum or energy columns here).
+  // The column observers of simulate(), in its order (no momentum columns here; the energy
+  // balance with run.energy only: its works come from the walk's quadrature).
   ProbeColumns probes(model, run);
   std::optional<RigidMotionColumns> rigid;
   if (run.rigid_body || run.modal_amplitudes) rigid.emplace(model, run);
+  std::optional<EnergyObserver> energy;
+  if (run.energy) energy.emplace(model, run, false);
   // A moving force's normal force is its weight, constant: the lift-off check at the start
   // (LiftOffObserver::start) is the check of the whole run.
   LiftOffObserver lift_off;
   std::vector<RunObserver*> all = {&probes};
   if (rigid) all.push_back(&*rigid);
+  if (energy) all.push_back(&*energy);
   all.push_back(&lift_off);
   all.insert(all.end(), observers.begin(), observers.end());
-  MovingForceRun walk(model, run, terms, all, res);
+  MovingForceRun walk(model, run, terms, all, energy ? &*energy : nullptr, res);
   walk.run();
   for (RunObserver* o : all) o->finish(res);
 }

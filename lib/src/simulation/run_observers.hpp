@@ -87,6 +87,11 @@ class EnergyObserver final : public RunObserver {
   void fill(const RunState& x, Eigen::Ref<Eigen::VectorXd> own) override;
   bool record(const RunState& x, const Eigen::VectorXd& row) override;
   std::string stopMessage() const override { return energy_.growthMessage(); }
+  /// It reads rec's energies, which the event-driven moving-force walk fills at every row.
+  bool readsWheelState() const override { return false; }
+  /// Works over (t_prev, t] from a quadrature of the walk (EnergyBalance::addWork); the
+  /// event-driven walk calls no advance().
+  void addWork(double t, double drive, double load, double damp) { energy_.addWork(t, drive, load, damp); }
   void finish(RunResult& result) override;
 
  private:

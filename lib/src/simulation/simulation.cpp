@@ -181,6 +181,15 @@ RunResult simulate(const ReducedModel& model, const RunSpec& run, const std::vec
   res.integrator = integ->describe();  // as initialized (the collocation's low-rank path shows)
   res.stats = integ->stats();
   for (RunObserver* o : all) o->finish(res);
+  if (run.momentum && run.integrator.kind == IntegratorKind::ModalExact) {
+    RunSpec without = run;
+    without.momentum = false;
+    if (detail::takesMovingForcePath(model, without, res.terms))
+      res.notes.push_back(
+          "modal_exact: the generic walk ran (steps of at most integrator.dt, four load evaluations a step), not the "
+          "event-driven one, because output.momentum asks for the momentum balance, which integrates its torques on "
+          "the steps of the generic walk (docs/theory.md, \"The exact moving-force integrator\")");
+  }
   return res;
 }
 

@@ -87,9 +87,9 @@ class RunObserver {
   /// reports a non-finite state).
   virtual bool record(const RunState& x, const Eigen::VectorXd& row) { return (void)x, (void)row, true; }
   virtual std::string stopMessage() const { return {}; }
-  /// Whether fill() and record() read more of x than t, eta, eta_dot, eta_ddot and
-  /// x.rec.contact_force: the wheels' kinematics (x.rec.q2b...), the energies, the evaluation
-  /// x.ws. The event-driven moving-force walk (docs/theory.md, "The exact moving-force
+  /// Whether fill() and record() read more of x than t, eta, eta_dot, eta_ddot,
+  /// x.rec.contact_force and the energies x.rec.kinetic, potential, vibration: the wheels'
+  /// kinematics (x.rec.q2b...), the powers, the evaluation x.ws. The event-driven moving-force walk (docs/theory.md, "The exact moving-force
   /// integrator") evaluates Eq. (62) and recovers the wheels at its output rows only when some
   /// observer does; the default (true) is the safe answer.
   virtual bool readsWheelState() const { return true; }
