@@ -396,6 +396,7 @@ void MovingForceRun::run() {
   bounds.insert(bounds.end(), events_.begin(), events_.end());
   bounds.push_back(t1);
   long next_row = 0;
+  seg_.setStep(0, out_dt);
   for (std::size_t seg = 0; seg + 1 < bounds.size() && res_.ok; ++seg) {
     const double ta = bounds[seg], tb = bounds[seg + 1], h = tb - ta;
     wheelsOn(ta, tb);
@@ -417,7 +418,7 @@ void MovingForceRun::run() {
     for (; next_row <= n_out && rowTime(next_row) <= tb; ++next_row) {
       const double t = rowTime(next_row);
       if (t > t_beyond_) break;
-      seg_.at(t - ta, d_row_, v_row_, a_row_, nullptr, &f_row_);
+      seg_.at(t - ta, d_row_, v_row_, a_row_, nullptr, &f_row_, 0);  // the rows: series 0
       workTo(t, ta);
       if (!lean_ && !wheelState(t)) break;
       energiesAt(t, ta);

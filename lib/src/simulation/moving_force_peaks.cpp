@@ -21,6 +21,23 @@ void ModalSegment::begin(const Eigen::VectorXd& m, const Eigen::VectorXd& c, con
     md.w2 = k(i) / m(i);
     md.sigma = c(i) / (2 * m(i));
     md.wd = std::sqrt(md.w2 - md.sigma * md.sigma);
+    omega_max_ = std::max(omega_max_, std::sqrt(md.w2));
+  }
+  for (Series& sr : series_) {
+    sr.z.assign(modes_.size(), 1.0);
+    sr.z_step.assign(modes_.size(), 1.0);
+    sr.valid = false;
+  }
+}
+
+void ModalSegment::setStep(int series, double step) const {
+  Series& sr = series_[series];
+  if (sr.step == step && sr.step != 0) return;
+  sr.step = step;
+  sr.valid = false;
+  for (std::size_t i = 0; i < modes_.size(); ++i) {
+    const double e = std::exp(-modes_[i].sigma * step);
+    sr.z_step[i] = std::complex<double>(e * std::cos(modes_[i].wd * step), e * std::sin(modes_[i].wd * step));
   }
 }
 
@@ -28,6 +45,7 @@ void ModalSegment::set(const Eigen::VectorXd& d0, const Eigen::VectorXd& v0,
                        const Eigen::Matrix<double, Eigen::Dynamic, 4>& G, double ta, double h) {
   ta_ = ta;
   h_ = h;
+  for (Series& sr : series_) sr.valid = false;
   for (std::size_t i = 0; i < modes_.size(); ++i) {
     Mode& md = modes_[i];
     const Eigen::Index r = static_cast<Eigen::Index>(i);
@@ -49,13 +67,28 @@ void ModalSegment::set(const Eigen::VectorXd& d0, const Eigen::VectorXd& v0,
 }
 
 void ModalSegment::at(double tau, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen::VectorXd& a, Eigen::VectorXd* jerk,
-                      Eigen::VectorXd* f_out) const {
+                      Eigen::VectorXd* f_out, int series) const {
+  Series* sr = series >= 0 ? &series_[series] : nullptr;
+  const double delta = sr ? tau - (sr->tau + sr->step) : 0.0;
+  const bool next = sr && sr->valid && sr->step > 0 && omega_max_ * std::abs(delta) <= 1e-9;
   for (std::size_t i = 0; i < modes_.size(); ++i) {
     const Mode& md = modes_[i];
     const Eigen::Index r = static_cast<Eigen::Index>(i);
-    const double e = std::exp(-md.sigma * tau), cs = std::cos(md.wd * tau), sn = std::sin(md.wd * tau);
-    const double y = e * (md.y0 * cs + (md.y1 + md.sigma * md.y0) / md.wd * sn);
-    const double yd = e * (md.y1 * cs - (md.sigma * md.y1 + md.w2 * md.y0) / md.wd * sn);
+    double ecs, esn;  // exp(-sigma tau) cos(omega_d tau), exp(-sigma tau) sin(omega_d tau)
+    if (next) {  // z(tau_prev) z(step) (1 + lambda delta), multiplied out (no complex library call)
+      const std::complex<double> a = sr->z[i], b = sr->z_step[i];
+      const double pr = a.real() * b.real() - a.imag() * b.imag(), pi = a.real() * b.imag() + a.imag() * b.real();
+      const double cr = 1.0 - md.sigma * delta, ci = md.wd * delta;
+      ecs = pr * cr - pi * ci;
+      esn = pr * ci + pi * cr;
+    } else {
+      const double e = std::exp(-md.sigma * tau);
+      ecs = e * std::cos(md.wd * tau);
+      esn = e * std::sin(md.wd * tau);
+    }
+    if (sr) sr->z[i] = std::complex<double>(ecs, esn);
+    const double y = md.y0 * ecs + (md.y1 + md.sigma * md.y0) / md.wd * esn;
+    const double yd = md.y1 * ecs - (md.sigma * md.y1 + md.w2 * md.y0) / md.wd * esn;
     const double* p = md.p;
     const double* g = md.g;
     const double q = tau > 0 ? p[0] + tau * (p[1] + tau * (p[2] + tau * p[3])) + y : md.q0;
@@ -69,6 +102,10 @@ void ModalSegment::at(double tau, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen:
       const double f_t = g[1] + tau * (2 * g[2] + tau * 3 * g[3]);  // df/dt
       (*jerk)(r) = (f_t - md.c * a(r) - md.k * w) / md.m;
     }
+  }
+  if (sr) {
+    sr->tau = tau;
+    sr->valid = true;
   }
 }
 
@@ -120,11 +157,12 @@ void PeakFinder::search(const ModalSegment& seg, double t_end, const MotionProfi
   const double span = std::min(seg.h(), t_end - seg.ta());
   if (!(span > 0)) return;
   const int pieces = std::max(1, static_cast<int>(std::ceil(span / piece_)));
-  seg.at(0.0, d_, v_, a_, &j_);
+  seg.setStep(1, span / pieces);
+  seg.at(0.0, d_, v_, a_, &j_, nullptr, 1);
   for (std::size_t q = 0; q < probes_.size(); ++q) slope_a_[q] = slope(probes_[q], v_, j_);
   for (int i = 1; i <= pieces; ++i) {
     const double ta = span * (i - 1) / pieces, tb = i == pieces ? span : span * i / pieces;
-    seg.at(tb, d_, v_, a_, &j_);
+    seg.at(tb, d_, v_, a_, &j_, nullptr, 1);
     take(seg.ta() + tb, motion.s(seg.ta() + tb), d_, a_);
     for (std::size_t q = 0; q < probes_.size(); ++q) {
       Probe& p = probes_[q];

@@ -5,6 +5,7 @@
 // found where the derivative changes sign, not only at the rows.
 
 #include <Eigen/Core>
+#include <complex>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,17 @@ class ModalSegment {
   /// The state at ta + tau (0 <= tau <= h): d, v, a = (f - c v - k d) / m and, when `jerk` is
   /// not null, a' = (f' - c a - k v) / m (the load is C^1 along the run: f' exists); `f` the
   /// load at tau when not null.
+  /// With `series` (0 or 1) the instant is taken as the next of that series, tau_prev + step
+  /// (setStep): exp(-sigma tau) and the sine and cosine of omega_d tau come from the previous
+  /// instant's times those of the step, z(tau) = z(tau_prev) z(step) with z(tau) =
+  /// exp((-sigma + i omega_d) tau), corrected to first order in the instant's departure delta
+  /// from tau_prev + step (the rounding of the rows' times); where omega_max |delta| > 1e-9 (the
+  /// dropped (omega delta)^2 / 2 would pass round-off), at the series' first instant of a
+  /// segment and without a series they are computed directly.
   void at(double tau, Eigen::VectorXd& d, Eigen::VectorXd& v, Eigen::VectorXd& a, Eigen::VectorXd* jerk,
-          Eigen::VectorXd* f = nullptr) const;
+          Eigen::VectorXd* f = nullptr, int series = -1) const;
+  /// The step of series 0 or 1 (the rows' interval, the peak finder's pieces): z(step) per mode.
+  void setStep(int series, double step) const;
   double ta() const { return ta_; }
   double h() const { return h_; }
 
@@ -45,7 +55,13 @@ class ModalSegment {
     double q0 = 0, w0 = 0;       // the state at tau = 0 (at() returns it there, not p + y)
   };
   std::vector<Mode> modes_;
-  double ta_ = 0, h_ = 0;
+  double ta_ = 0, h_ = 0, omega_max_ = 0;
+  struct Series {
+    double step = 0, tau = 0;
+    bool valid = false;                               // tau and z are the series' last instant
+    std::vector<std::complex<double>> z, z_step;      // per mode: z(tau), z(step)
+  };
+  mutable Series series_[2];  // evaluation caches (set() invalidates them)
 };
 
 /// Extremes of the probe columns that are linear functionals of eta_1 alone (displacements
