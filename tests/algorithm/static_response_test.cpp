@@ -212,6 +212,34 @@ BOOST_AUTO_TEST_CASE(a_shared_static_stiffness_is_factorised_once_and_gives_the_
   BOOST_TEST(shared->factorizations() == 1);
 }
 
+// The shared stiffness keeps each probe's statics by probe point and wheel weights: other
+// weights on the same model are computed anew (the envelope of a linear structure scales with
+// them: twice the weights, twice the envelope at the same s, to the round-off of the doubled
+// sum) and equal what an own stiffness gives them, to the bit; another probe point likewise.
+BOOST_AUTO_TEST_CASE(shared_statics_are_kept_per_probe_point_and_weights) {
+  const flextrack::Scene scene = flextrack::loadScene(std::string(FLEXTRACK_SOURCE_DIR) + "/reference_models/example1.json");
+  const flextrack::ReducedModel model(scene.model);
+  auto shared = std::make_shared<const flextrack::StaticStiffness>(model);
+  std::vector<double> twice = scene.wheel_weights;
+  for (double& w : twice) w *= 2;
+  flextrack::Probe p = scene.run.probes.at(0);
+  const flextrack::ProbeStatics a = flextrack::StaticResponse(model, scene.wheel_weights, shared).probe(p);
+  const flextrack::ProbeStatics b = flextrack::StaticResponse(model, twice, shared).probe(p);
+  const flextrack::ProbeStatics b_own = flextrack::StaticResponse(model, twice).probe(p);
+  BOOST_REQUIRE_MESSAGE(a.available && b.available, a.reason << " / " << b.reason);
+  BOOST_TEST(b.envelope == b_own.envelope);
+  BOOST_TEST(b.envelope_s == b_own.envelope_s);
+  BOOST_TEST(b.reduced == b_own.reduced);
+  BOOST_TEST(b.envelope == 2 * a.envelope, boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(b.envelope_s == a.envelope_s);
+  p.position *= 0.5;  // another point: a new influence line
+  const flextrack::ProbeStatics c = flextrack::StaticResponse(model, scene.wheel_weights, shared).probe(p);
+  const flextrack::ProbeStatics c_own = flextrack::StaticResponse(model, scene.wheel_weights).probe(p);
+  BOOST_TEST(c.envelope == c_own.envelope);
+  BOOST_TEST(c.envelope != a.envelope);
+  BOOST_TEST(shared->factorizations() == 1);
+}
+
 namespace {
 
 /// Paper Example 1's beam (l = 20 m, rho l = 20,000 kg, EI = 2.1e9 N m^2, 40 elements) with

@@ -7,7 +7,9 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <mutex>
+#include <tuple>
 #include <stdexcept>
 
 namespace flextrack {
@@ -43,6 +45,12 @@ struct StaticStiffness::Impl {
   Eigen::VectorXd u_self;  ///< K^-1 F_self (empty if the self weight is not applied)
   std::mutex solve_mutex;
   int factorizations = 0;
+  // StaticResponse::probe's results on this structure's model, by probe point and wheel
+  // weights: the cases of a sweep that share the model (every speed of one train) compute each
+  // probe's influence line and its envelope over the vehicle positions once.
+  using ProbeKey = std::tuple<int, double, int, std::vector<double>>;  // rail, position, component, weights
+  std::map<ProbeKey, ProbeStatics> probes;
+  std::mutex probes_mutex;
 
   void factorize() {
     const ModelSpec& spec = model.spec();
@@ -152,6 +160,22 @@ Eigen::VectorXd reducedDeflection(const ReducedModel& model, const Eigen::Vector
 }  // namespace
 
 ProbeStatics StaticResponse::probe(const Probe& p) const {
+  if (p.kind != Probe::Kind::RailPoint || !reason_.empty() || &stiffness_->impl_->model != &model_) return compute(p);
+  // The same arithmetic for the same model, probe point and weights: its result, kept.
+  StaticStiffness::Impl& shared = *stiffness_->impl_;
+  const StaticStiffness::Impl::ProbeKey key{p.rail, p.position, p.component, weights_};
+  {
+    std::lock_guard<std::mutex> lock(shared.probes_mutex);
+    const auto it = shared.probes.find(key);
+    if (it != shared.probes.end()) return it->second;
+  }
+  ProbeStatics out = compute(p);
+  std::lock_guard<std::mutex> lock(shared.probes_mutex);
+  shared.probes.emplace(key, out);
+  return out;
+}
+
+ProbeStatics StaticResponse::compute(const Probe& p) const {
   ProbeStatics out;
   if (p.kind != Probe::Kind::RailPoint) {
     out.reason = "not a rail-point probe";

@@ -73,6 +73,7 @@ class StaticStiffness {
   int factorizations() const;
 
  private:
+  friend class StaticResponse;  // keeps its probes' results with the factorization
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -91,7 +92,8 @@ class StaticResponse {
   StaticResponse& operator=(const StaticResponse&) = delete;
 
   /// Static deflections at a probe (available only for a rail-point probe of a supported
-  /// structure under gravity, with the wheel weights known).
+  /// structure under gravity, with the wheel weights known). Computed once per probe point
+  /// and wheel weights for the model of the StaticStiffness (shared by a sweep's cases).
   ProbeStatics probe(const Probe& p) const;
 
   /// The vehicle's static deflection at the probe with the vehicle at s, from an influence
@@ -99,6 +101,7 @@ class StaticResponse {
   double vehicleAt(const Eigen::VectorXd& u, double s) const;
 
  private:
+  ProbeStatics compute(const Probe& p) const;  // probe() without the shared results
   const ReducedModel& model_;
   std::vector<double> weights_;
   std::string reason_;  ///< non-empty: no probe is available (the vehicle's part), and why
