@@ -12,15 +12,17 @@
 #      (hslm_viaduct.json, its section forces and deck envelope), `sweep --jobs 2`, baseline and
 #      new, their maxima compared;
 #   4. the 1000-case grid, `sweep --jobs 2`, baseline and new (tables compared).
-# Each timing is the median of REPEATS runs (default 3): wall time and the CPU time (user + sys)
-# of the process and its children, which a loaded machine inflates less than the wall time.
+# Each timing is the median of REPEATS runs (default 3; VIADUCT_REPEATS, default REPEATS, for
+# the viaduct family, some minutes of CPU a run): wall time and the CPU time (user + sys) of the
+# process and its children, which a loaded machine inflates less than the wall time.
 #
-# usage: tools/bench/bench_trains.sh BASELINE_CLI NEW_CLI WORK_DIR [REPEATS]
+# usage: tools/bench/bench_trains.sh BASELINE_CLI NEW_CLI WORK_DIR [REPEATS [VIADUCT_REPEATS]]
 set -euo pipefail
 base=${1:?usage: bench_trains.sh BASELINE_CLI NEW_CLI WORK_DIR [REPEATS]}
 new=${2:?usage: bench_trains.sh BASELINE_CLI NEW_CLI WORK_DIR [REPEATS]}
 work=${3:?usage: bench_trains.sh BASELINE_CLI NEW_CLI WORK_DIR [REPEATS]}
 repeats=${4:-3}
+viaduct_repeats=${5:-$repeats}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 for c in "$base" "$new"; do [[ -x "$c" ]] || { echo "bench_trains.sh: no executable $c" >&2; exit 2; }; done
 rm -rf "$work"; mkdir -p "$work"
@@ -77,7 +79,7 @@ PY
 # median wall and CPU (user + sys) time [s] of `CLI sweep STUDY --out DIR --jobs J` over the
 # repeats, as "WALL CPU"
 timed() {
-  python3 - "$repeats" "$3" "$@" <<'PY'
+  python3 - "${TIMED_REPEATS:-$repeats}" "$3" "$@" <<'PY'
 import os, resource, shutil, statistics, subprocess, sys, time
 repeats, out, cli, study, _, jobs = int(sys.argv[1]), sys.argv[2], *sys.argv[3:7]
 walls, cpus = [], []
@@ -100,13 +102,13 @@ te=$(timed "$new" "$work/study_exact.json" "$work/new_exact" 1)
 teb=$(timed "$base" "$work/study_exact.json" "$work/base_exact" 1)
 fbb=$(timed "$base" "$work/family_bridge.json" "$work/base_fam_bridge" 2)
 fbn=$(timed "$new" "$work/family_bridge.json" "$work/new_fam_bridge" 2)
-fvb=$(timed "$base" "$work/family_viaduct.json" "$work/base_fam_viaduct" 2)
-fvn=$(timed "$new" "$work/family_viaduct.json" "$work/new_fam_viaduct" 2)
+fvb=$(TIMED_REPEATS=$viaduct_repeats timed "$base" "$work/family_viaduct.json" "$work/base_fam_viaduct" 2)
+fvn=$(TIMED_REPEATS=$viaduct_repeats timed "$new" "$work/family_viaduct.json" "$work/new_fam_viaduct" 2)
 gb=$(timed "$base" "$work/grid/study.json" "$work/base_grid" 2)
 gn=$(timed "$new" "$work/grid/study.json" "$work/new_grid" 2)
 
 python3 - "$work" "$tb" "$tn" "$te" "$gb" "$gn" "$repeats" "$(nproc)" "$(cut -d' ' -f1-3 /proc/loadavg)" \
-  "$teb" "$fbb" "$fbn" "$fvb" "$fvn" <<'PY'
+  "$teb" "$fbb" "$fbn" "$fvb" "$fvn" "$viaduct_repeats" <<'PY'
 import csv, json, sys
 work = sys.argv[1]
 (tb, cb), (tn, cn), (te, ce), (gb, gcb), (gn, gcn) = (map(float, a.split()) for a in sys.argv[2:7])
@@ -119,7 +121,7 @@ def counters(d):
     return "%d steps, %d evaluations, %s load evaluations, %d factorizations" % (
         s["steps"], s["evaluations"], s.get("load_evaluations", "-"), s["factorizations"])
 n = 25
-print("bench_trains: medians of %s runs, %s cores, load %s" % (repeats, cores, load))
+print("bench_trains: medians of %s runs (the viaduct family: %s), %s cores, load %s" % (repeats, sys.argv[15], cores, load))
 print("HSLM-A1 study (25 cases, 50 axles, 4 modes), sweep --jobs 1 (wall; CPU):")
 print("  baseline generalized-alpha   %7.2f s  %8.2f ms/case; CPU %8.2f ms/case   case 0: %s" % (tb, 1e3 * tb / n, 1e3 * cb / n, counters("base_galpha")))
 print("  new generalized-alpha        %7.2f s  %8.2f ms/case; CPU %8.2f ms/case   case 0: %s" % (tn, 1e3 * tn / n, 1e3 * cn / n, counters("new_galpha")))

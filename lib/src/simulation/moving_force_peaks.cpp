@@ -134,6 +134,10 @@ void PeakFinder::begin(const ReducedModel& model, const RunSpec& run, const std:
   v_.setZero(n);
   a_.setZero(n);
   j_.setZero(n);
+  rd_.setZero(n);
+  rv_.setZero(n);
+  ra_.setZero(n);
+  rj_.setZero(n);
   slope_a_.assign(probes_.size(), 0.0);
 }
 
@@ -173,12 +177,12 @@ void PeakFinder::search(const ModalSegment& seg, double t_end, const MotionProfi
       // a bracket of 1e-9 of the piece (or 60 iterations) leaves the extreme at round-off.
       double a = ta, b = tb, fa = ga, fb = gb;
       int side = 0;
-      Eigen::VectorXd& d = d_;
+      // The refinement's own scratch: d_, v_, a_, j_ stay the piece's end for the next probe.
       for (int it = 0; it < 60 && b - a > 1e-9 * (tb - ta); ++it) {
         const double x = (a * fb - b * fa) / (fb - fa);
         const double xc = std::clamp(x, a, b);
-        seg.at(xc, d, v_, a_, &j_);
-        const double fx = slope(p, v_, j_);
+        seg.at(xc, rd_, rv_, ra_, &rj_);
+        const double fx = slope(p, rv_, rj_);
         if (fx == 0) {
           a = b = xc;
           break;
@@ -196,11 +200,10 @@ void PeakFinder::search(const ModalSegment& seg, double t_end, const MotionProfi
         }
       }
       const double root = 0.5 * (a + b);
-      seg.at(root, d_, v_, a_, nullptr);
-      const double y = value(p, d_, a_);
+      seg.at(root, rd_, rv_, ra_, nullptr);
+      const double y = value(p, rd_, ra_);
       p.env.add(y, seg.ta() + root, motion.s(seg.ta() + root), !p.any);
       p.any = true;
-      seg.at(tb, d_, v_, a_, &j_);  // back to the piece's end for the next probe
     }
   }
 }

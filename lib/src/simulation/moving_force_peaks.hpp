@@ -94,7 +94,8 @@ class PeakFinder {
   std::vector<Probe> probes_;
   int m1_ = 0;
   double piece_ = 0;  ///< the longest piece [s]
-  Eigen::VectorXd d_, v_, a_, j_;  // scratch
+  Eigen::VectorXd d_, v_, a_, j_;  // scratch: the piece's end
+  Eigen::VectorXd rd_, rv_, ra_, rj_;  // scratch of the refinement
   std::vector<double> slope_a_;    // per probe: the slope at the piece's start
 };
 
