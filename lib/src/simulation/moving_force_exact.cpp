@@ -35,6 +35,7 @@
 #include "flextrack/algorithm/recover.hpp"
 #include "integrators/modal_exact.hpp"
 #include "simulation/lift_off.hpp"
+#include "simulation/moving_force_energy.hpp"
 #include "simulation/moving_force_peaks.hpp"
 #include "simulation/rigid_motion.hpp"
 #include "simulation/run_observers.hpp"
@@ -47,7 +48,9 @@ namespace flextrack::detail {
 bool takesMovingForcePath(const ReducedModel& model, const RunSpec& run, const TermSet& terms) {
   if (run.integrator.kind != IntegratorKind::ModalExact || !run.motion) return false;
   if (!run.motion->constantSpeed() || run.motion->sDot(run.t_start) == 0.0) return false;
-  if (run.energy || run.momentum) return false;
+  // The angular-momentum balance integrates its torques on the steps of the generic walk;
+  // the energy balance is the walk's own (moving_force_energy.hpp) where it is the model's.
+  if (run.momentum || (run.energy && !movingForceEnergyExact(model))) return false;
   if (model.irregular() || !model.shapedLoads().empty()) return false;
   if (terms.k0_tilde || terms.k_beta_tilde || terms.free_rotation || terms.irregularity) return false;
   return !Workspace(model).contact_matrices;
@@ -60,7 +63,7 @@ using Cubic = Eigen::Matrix<double, Eigen::Dynamic, 4>;  ///< n x 4: coefficient
 class MovingForceRun {
  public:
   MovingForceRun(const ReducedModel& model, const RunSpec& run, const TermSet& terms,
-                 std::vector<RunObserver*> observers, RunResult& res);
+                 std::vector<RunObserver*> observers, EnergyObserver* energy, RunResult& res);
   void run();
 
  private:
@@ -69,8 +72,8 @@ class MovingForceRun {
   bool fitWheel(int k, int element);
   const Cubic* elementFit(int r, int element);
   void segmentLoad(double ta, double tb);
-  void stateAt(double tau, double h);
   bool output(double t);
+  bool wheelState(double t);
   void fail(const std::string& why) {
     res_.ok = false;
     res_.message = why;
@@ -102,11 +105,26 @@ class MovingForceRun {
   IntegratorStats stats_;
   std::string describe_;
   PeakFinder peaks_;
+  ModalSegment seg_;  // the closed form of the current segment
+  // No observer reads the wheels' state at a row (RunObserver::readsWheelState): the rows
+  // skip the evaluation of Eq. (62) and the recovery, and cost the modes times the columns.
+  bool lean_ = false;
+  // The energy balance (with run.energy): its observer, the closed-form energies and works,
+  // each wheel's share of B^T f2c (as fit_ of B^T w), the segment's Ag = B^T f2c, and the time
+  // up to which the works are integrated.
+  EnergyObserver* energy_obs_ = nullptr;
+  std::optional<MovingForceEnergy> energy_;
+  std::vector<Cubic> fit_g_;
+  Cubic Ag_;
+  double t_work_ = 0;
+  void workTo(double t, double ta);
+  void energiesAt(double t, double ta);
 };
 
 MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, const TermSet& terms,
-                               std::vector<RunObserver*> observers, RunResult& res)
-    : model_(model), run_(run), motion_(*run.motion), obs_(std::move(observers)), res_(res), ws_(model), rec_(model) {
+                               std::vector<RunObserver*> observers, EnergyObserver* energy, RunResult& res)
+    : model_(model), run_(run), motion_(*run.motion), obs_(std::move(observers)), res_(res), ws_(model), rec_(model),
+      energy_obs_(energy) {
   layOutColumns(model, run, obs_, res_.columns, first_);
   row_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(res_.columns.size()));
 
@@ -159,7 +177,16 @@ MovingForceRun::MovingForceRun(const ReducedModel& model, const RunSpec& run, co
   a_row_ = Eigen::VectorXd::Zero(n_);
   f_row_ = Eigen::VectorXd::Zero(n_);
   eventTimes();
-  peaks_.begin(model, run, res_.columns, std::sqrt(k_.cwiseQuotient(m_).maxCoeff()));
+  seg_.begin(m_, c_, k_);
+  lean_ = std::none_of(obs_.begin(), obs_.end(), [](const RunObserver* o) { return o->readsWheelState(); });
+  const double omega_max = std::sqrt(k_.cwiseQuotient(m_).maxCoeff());
+  peaks_.begin(model, run, res_.columns, omega_max);
+  if (energy_obs_) {
+    energy_.emplace(model, F0_, w_, m_, c_, k_, omega_max, motion_.sDot(t0));
+    fit_g_.assign(ck.numWheels(), Cubic::Zero(m1_, 4));
+    Ag_ = Cubic::Zero(m1_, 4);
+  }
+  t_work_ = t0;
 }
 
 // The switch points of the whole run (every wheel at every station of its rail) as times, and
@@ -222,6 +249,12 @@ bool MovingForceRun::fitWheel(int k, int element) {
   f.setZero();
   for (int i = 0; i < dim; ++i)
     if (w_(k * dim + i) != 0.0) f += w_(k * dim + i) * U->middleRows(i * m1_, m1_);
+  if (energy_) {  // the share of the wheel's gravity alone, B_k^T f2c_k
+    const Eigen::VectorXd& g = model_.f2c();
+    fit_g_[k].setZero();
+    for (int i = 0; i < dim; ++i)
+      if (g(k * dim + i) != 0.0) fit_g_[k] += g(k * dim + i) * U->middleRows(i * m1_, m1_);
+  }
   element_[k] = element;
   return true;
 }
@@ -277,57 +310,44 @@ void MovingForceRun::segmentLoad(double ta, double tb) {
   const ContactKinematics& ck = model_.contact();
   G_.setZero();
   G_.col(0) = F0_;
+  if (energy_) Ag_.setZero();
   const double sa = motion_.s(ta), sb = motion_.s(tb);
   for (int k : on_) {
     const std::vector<double>& st = ck.stations(ck.wheels()[k].rail);
     const int j = element_[k];
     const double l = st[j + 1] - st[j];
     const double xa = (ck.sigma(k, sa) - st[j]) / l, dx = (ck.sigma(k, sb) - st[j]) / l - xa;
-    const Cubic& f = fit_[k];
-    auto g = G_.topRows(m1_);
-    g.col(0) += f.col(0) + xa * (f.col(1) + xa * (f.col(2) + xa * f.col(3)));
-    g.col(1) += dx * (f.col(1) + 2 * xa * f.col(2) + 3 * xa * xa * f.col(3));
-    g.col(2) += dx * dx * (f.col(2) + 3 * xa * f.col(3));
-    g.col(3) += dx * dx * dx * f.col(3);
+    auto add = [&](const Cubic& f, auto g) {
+      g.col(0) += f.col(0) + xa * (f.col(1) + xa * (f.col(2) + xa * f.col(3)));
+      g.col(1) += dx * (f.col(1) + 2 * xa * f.col(2) + 3 * xa * xa * f.col(3));
+      g.col(2) += dx * dx * (f.col(2) + 3 * xa * f.col(3));
+      g.col(3) += dx * dx * dx * f.col(3);
+    };
+    add(fit_[k], G_.topRows(m1_));
+    if (energy_) add(fit_g_[k], Ag_.topRows(m1_));
   }
 }
 
-// The state tau after the segment's start (0 <= tau <= h) into d_row_, v_row_, a_row_: each
-// mode's closed form from (d_, v_) under the load G_ (in powers of tau / h, rescaled to powers
-// of tau / tau for modeStep).
-void MovingForceRun::stateAt(double tau, double h) {
-  const double u = h > 0 ? tau / h : 0.0;
-  for (int i = 0; i < n_; ++i) {
-    double q = d_(i), w = v_(i);
-    if (tau > 0) {
-      const double F[4] = {G_(i, 0), G_(i, 1) * u, G_(i, 2) * u * u, G_(i, 3) * u * u * u};
-      modeStep(m_(i), c_(i), k_(i), tau, F, q, w);
-    }
-    const double f = G_(i, 0) + u * (G_(i, 1) + u * (G_(i, 2) + u * G_(i, 3)));
-    f_row_(i) = f;
-    d_row_(i) = q;
-    v_row_(i) = w;
-    a_row_(i) = (f - c_(i) * w - k_(i) * q) / m_(i);
-  }
+// The works from t_work_ to t (inside the current segment, which starts at ta) into the
+// energy observer.
+void MovingForceRun::workTo(double t, double ta) {
+  if (!energy_ || !(t > t_work_)) return;
+  double drive = 0, load = 0, damp = 0;
+  energy_->integrate(seg_, t_work_ - ta, t - ta, drive, load, damp);
+  energy_obs_->addWork(t, drive, load, damp);
+  t_work_ = t;
+}
+
+// recover()'s energies and powers at the row t of the current segment into rec_, from the
+// row's state (d_row_, v_row_).
+void MovingForceRun::energiesAt(double t, double ta) {
+  if (energy_) energy_->energies(t - ta, motion_.s(t), d_row_, v_row_, rec_);
 }
 
 // The output row at t from (d_row_, v_row_, a_row_): the observers' columns from the state
 // recovered there, as the generic walk's rows. False when it is not finite or an observer
 // stops the run.
 bool MovingForceRun::output(double t) {
-  evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, dir_);
-  recover(model_, ws_, d_row_, v_row_, a_row_, t, rec_);
-  // The load of the closed form against the model's own at the row: the fits are exact, so the
-  // two differ by the round-off of sums of a few dozen products of the load's size; 1e-9 of
-  // its largest entry is far above that and far below any real departure from a cubic.
-  const double scale = ws_.F.cwiseAbs().maxCoeff();
-  if ((ws_.F - f_row_).cwiseAbs().maxCoeff() > 1e-9 * scale) {
-    std::ostringstream os;
-    os << "modal_exact: the load of the closed form departs from the model's at t = " << t << " s by "
-       << (ws_.F - f_row_).cwiseAbs().maxCoeff() << " (largest entry " << scale << ")";
-    fail(os.str());
-    return false;
-  }
   const RunState x{t, ws_, rec_, d_row_, v_row_, a_row_, stats_.steps};
   fillRow(run_, motion_, x, obs_, first_, row_);
   if (!row_.allFinite()) {
@@ -345,6 +365,26 @@ bool MovingForceRun::output(double t) {
   return true;
 }
 
+// Eq. (62) evaluated and the wheels recovered at the row t (for the observers that read them),
+// and the load of the closed form checked against the model's own there. False (the run
+// failed) when they differ.
+bool MovingForceRun::wheelState(double t) {
+  evaluateReusing(model_, ws_, motion_.s(t), motion_.sDot(t), motion_.sDdot(t), t, dir_);
+  recover(model_, ws_, d_row_, v_row_, a_row_, t, rec_);
+  // The load of the closed form against the model's own at the row: the fits are exact, so the
+  // two differ by the round-off of sums of a few dozen products of the load's size; 1e-9 of
+  // its largest entry is far above that and far below any real departure from a cubic.
+  const double scale = ws_.F.cwiseAbs().maxCoeff();
+  if ((ws_.F - f_row_).cwiseAbs().maxCoeff() > 1e-9 * scale) {
+    std::ostringstream os;
+    os << "modal_exact: the load of the closed form departs from the model's at t = " << t << " s by "
+       << (ws_.F - f_row_).cwiseAbs().maxCoeff() << " (largest entry " << scale << ")";
+    fail(os.str());
+    return false;
+  }
+  return true;
+}
+
 void MovingForceRun::run() {
   const double t0 = run_.t_start, t1 = run_.t_end;
   // The output grid of the generic walk (Stepper::run).
@@ -357,16 +397,19 @@ void MovingForceRun::run() {
   bounds.insert(bounds.end(), events_.begin(), events_.end());
   bounds.push_back(t1);
   long next_row = 0;
+  seg_.setStep(0, out_dt);
   for (std::size_t seg = 0; seg + 1 < bounds.size() && res_.ok; ++seg) {
     const double ta = bounds[seg], tb = bounds[seg + 1], h = tb - ta;
     wheelsOn(ta, tb);
     if (!res_.ok) break;
     segmentLoad(ta, tb);
+    seg_.set(d_, v_, G_, ta, h);
+    if (energy_) energy_->segment(G_, Ag_, h);
     if (next_row == 0) {  // the initial row
-      stateAt(0.0, h);
+      seg_.at(0.0, d_row_, v_row_, a_row_, nullptr, &f_row_);
       const RunState x0{t0, ws_, rec_, d_row_, v_row_, a_row_, 0};
-      evaluateReusing(model_, ws_, motion_.s(t0), motion_.sDot(t0), motion_.sDdot(t0), t0, dir_);
-      recover(model_, ws_, d_row_, v_row_, a_row_, t0, rec_);
+      if (!wheelState(t0)) break;  // the observers' start() reads the contact forces
+      energiesAt(t0, ta);
       for (RunObserver* o : obs_) o->start(x0);
       if (!output(t0)) break;
       peaks_.take(t0, motion_.s(t0), d_row_, a_row_);
@@ -376,7 +419,10 @@ void MovingForceRun::run() {
     for (; next_row <= n_out && rowTime(next_row) <= tb; ++next_row) {
       const double t = rowTime(next_row);
       if (t > t_beyond_) break;
-      stateAt(t - ta, h);
+      seg_.at(t - ta, d_row_, v_row_, a_row_, nullptr, &f_row_, 0);  // the rows: series 0
+      workTo(t, ta);
+      if (!lean_ && !wheelState(t)) break;
+      energiesAt(t, ta);
       if (!output(t)) break;
       peaks_.take(t, motion_.s(t), d_row_, a_row_);
     }
@@ -387,7 +433,8 @@ void MovingForceRun::run() {
     }
     // The extremes of the probes between the rows (and the segment's ends), then the state at
     // tb: the segment's one step.
-    peaks_.search(ModalSegment{m_, c_, k_, d_, v_, G_, ta, h}, std::min(tb, t_beyond_), motion_);
+    peaks_.search(seg_, std::min(tb, t_beyond_), motion_);
+    workTo(std::min(tb, t_beyond_), ta);
     for (int i = 0; i < n_; ++i) {
       const double F[4] = {G_(i, 0), G_(i, 1), G_(i, 2), G_(i, 3)};
       modeStep(m_(i), c_(i), k_(i), h, F, d_(i), v_(i));
@@ -409,18 +456,22 @@ void MovingForceRun::run() {
 
 void runMovingForces(const ReducedModel& model, const RunSpec& run, const TermSet& terms,
                      const std::vector<RunObserver*>& observers, RunResult& res) {
-  // The column observers of simulate(), in its order (no momentum or energy columns here).
+  // The column observers of simulate(), in its order (no momentum columns here; the energy
+  // balance with run.energy only: its works come from the walk's quadrature).
   ProbeColumns probes(model, run);
   std::optional<RigidMotionColumns> rigid;
   if (run.rigid_body || run.modal_amplitudes) rigid.emplace(model, run);
+  std::optional<EnergyObserver> energy;
+  if (run.energy) energy.emplace(model, run, false);
   // A moving force's normal force is its weight, constant: the lift-off check at the start
   // (LiftOffObserver::start) is the check of the whole run.
   LiftOffObserver lift_off;
   std::vector<RunObserver*> all = {&probes};
   if (rigid) all.push_back(&*rigid);
+  if (energy) all.push_back(&*energy);
   all.push_back(&lift_off);
   all.insert(all.end(), observers.begin(), observers.end());
-  MovingForceRun walk(model, run, terms, all, res);
+  MovingForceRun walk(model, run, terms, all, energy ? &*energy : nullptr, res);
   walk.run();
   for (RunObserver* o : all) o->finish(res);
 }
