@@ -29,11 +29,14 @@ target_link_libraries(flextrack_test_main PRIVATE Boost::unit_test_framework)
 target_compile_definitions(flextrack_test_main PRIVATE BOOST_TEST_DYN_LINK)
 
 # FLEXTRACK_TEST_PCH: the headers every test program parses (Boost.Test, Eigen, the JSON
-# library, the standard headers they use most), precompiled once and reused by all of them.
-# Parsing them is about 4 s of a test source's 8-10 s (clang 14 -fsyntax-only of
-# tests/track/contact_test.cpp: 3.9 s of 10.4 s at -O1 with AddressSanitizer), and CI builds
-# the tests twice (Release and the sanitizer stage). A header a test source forgets to include
-# is then supplied by the precompiled one: the option OFF builds each source on its own.
+# library, the standard headers they use most), precompiled once (3.2 s, clang 14 with the
+# sanitizer stage's flags) and reused by all of them. CPU seconds of one test source, without
+# and with it: gcc 12 -O3 contact_test 7.7 / 7.1, moving_force_exact_test 6.8 / 5.3,
+# plausibility_test 8.1 / 6.7, scene_test 16.8 / 15.3; clang 14 -O1 with AddressSanitizer
+# contact_test 7.8 / 6.7, moving_force_exact_test 7.1 / 5.2, plausibility_test 9.2 / 7.1. About
+# 1.5 s of each of the ~100 test sources, which CI compiles twice (Release and the sanitizer
+# stage). A header a test source forgets to include is supplied by the precompiled one: the
+# option OFF builds each source on its own.
 option(FLEXTRACK_TEST_PCH "Precompile the headers shared by the test programs" ON)
 set(FLEXTRACK_TEST_PCH_HEADERS <boost/test/unit_test.hpp> <Eigen/Dense> <nlohmann/json.hpp> <algorithm>
     <cmath> <filesystem> <fstream> <limits> <numbers> <sstream> <stdexcept> <string> <vector>)
