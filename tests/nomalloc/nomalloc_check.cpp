@@ -343,6 +343,23 @@ BOOST_AUTO_TEST_CASE(the_run_walk_with_envelope_and_balances_does_not_allocate) 
   BOOST_TEST(control.during >= 201);
 }
 
+namespace {
+
+// The walk of `run` on `model` with an envelope recorder allocates nothing between its first
+// and last step, and takes the solve a case means to exercise: `path` is part of the
+// integrator's description.
+void checkWalkAllocatesNothing(const ReducedModel& model, const RunSpec& run, const std::string& path) {
+  EnvelopeRecorder env;
+  CountDuringRun guard(run.t_end);
+  const RunResult r = simulate(model, run, {&env, &guard});
+  BOOST_TEST(r.ok);
+  BOOST_TEST(r.integrator.find(path) != std::string::npos, r.integrator);
+  BOOST_TEST(guard.during == 0);
+  BOOST_TEST(r.stats.steps >= 1000);
+}
+
+}  // namespace
+
 // The collocation integrators on the reduced model take its low-rank form (evaluateLowRank,
 // Woodbury iteration matrices): that walk does not allocate either. Same run as above, with
 // 20 modes (the path needs n >= 3 r, r = n_c = 4).
@@ -350,16 +367,8 @@ BOOST_AUTO_TEST_CASE(the_low_rank_collocation_walk_does_not_allocate) {
   ModelSpec spec = scene();
   spec.structure_modes = 20;
   const ReducedModel model(spec);
-  for (IntegratorKind kind : {IntegratorKind::Gauss, IntegratorKind::Radau}) {
-    const RunSpec run = walkRun(kind);
-    EnvelopeRecorder env;
-    CountDuringRun guard(run.t_end);
-    const RunResult r = simulate(model, run, {&env, &guard});
-    BOOST_TEST(r.ok);
-    BOOST_TEST(r.integrator.find("low-rank") != std::string::npos, r.integrator);
-    BOOST_TEST(guard.during == 0);
-    BOOST_TEST(r.stats.steps >= 1000);
-  }
+  for (IntegratorKind kind : {IntegratorKind::Gauss, IntegratorKind::Radau})
+    checkWalkAllocatesNothing(model, walkRun(kind), "low-rank");
 }
 
 // Generalized-alpha's arrow-structured solve (ReducedSystem's StructuredSolve, taken when
@@ -370,14 +379,7 @@ BOOST_AUTO_TEST_CASE(the_structured_alpha_walk_does_not_allocate) {
   spec.structure_modes = 3;
   const ReducedModel model(spec);
   BOOST_TEST_REQUIRE(model.nc() + model.m2() > model.m1());
-  const RunSpec run = walkRun(IntegratorKind::GeneralizedAlpha);
-  EnvelopeRecorder env;
-  CountDuringRun guard(run.t_end);
-  const RunResult r = simulate(model, run, {&env, &guard});
-  BOOST_TEST(r.ok);
-  BOOST_TEST(r.integrator.find("arrow-structured") != std::string::npos, r.integrator);
-  BOOST_TEST(guard.during == 0);
-  BOOST_TEST(r.stats.steps >= 1000);
+  checkWalkAllocatesNothing(model, walkRun(IntegratorKind::GeneralizedAlpha), "arrow-structured");
 }
 
 // With a track irregularity (a 2001-point table on the rail, Rayleigh vehicle damping so that
