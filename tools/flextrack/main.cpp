@@ -190,6 +190,59 @@ int commandModes(const Args& a) {
   return kExitOk;
 }
 
+// The run's totals on stdout after the files are written: the integrator's steps and times,
+// the terms, the velocity jumps, the energy balance, the notes and the probes' and wheel
+// forces' maxima.
+void printRunTotals(const RunResult& result, const ReducedModel& model, const SummaryExtra& extra, bool energy) {
+  std::cout << "integrator: " << result.integrator << ", " << result.stats.steps << " steps ("
+            << result.stats.rejected << " rejected; taken from " << fmt(result.stats.h_min, 4) << " to "
+            << fmt(result.stats.h_max, 4) << " s), wall " << fmt(result.wall_seconds, 4)
+            << " s, build " << fmt(result.build_seconds, 4) << " s, peak RSS after the build "
+            << formatBytes(model.buildPeakRss()) << ", at the end " << formatBytes(peakRssBytes()) << "\n";
+  std::cout << "terms used:";
+  for (const std::string& t : result.terms.names()) std::cout << " " << t;
+  std::cout << "\n";
+  if (result.velocity_jumps > 0)
+    std::cout << "velocity jumps: " << result.velocity_jumps << " (largest |d eta'| = "
+              << fmt(result.max_velocity_jump) << ", W_jumps = " << fmt(result.work_jumps) << " J)\n";
+  if (energy)
+    std::cout << "energy balance residual (max, relative to the vibration energy and work exchanged, "
+              << fmt(result.energy_scale) << " J): " << fmt(result.energy_balance_max) << "\n";
+  for (const std::string& n : result.notes) std::cout << "note: " << n << "\n";
+  for (const std::string& n : extra.notes) std::cout << "note: " << n << "\n";
+  const std::vector<ColumnMaximum> maxima = columnMaxima(result);
+  for (const ColumnMaximum& m : maxima) {
+    const bool probe = std::find(extra.probe_columns.begin(), extra.probe_columns.end(), m.column) !=
+                       extra.probe_columns.end();
+    const bool force = std::find(extra.force_columns.begin(), extra.force_columns.end(), m.column) !=
+                       extra.force_columns.end();
+    if (probe || force)
+      std::cout << (result.ok ? "  max |" : "  max so far (partial run) |") << m.column << "| = " << fmt(m.abs_max)
+                << " at t = " << fmt(m.t) << " s (max " << fmt(m.max) << ", min " << fmt(m.min) << ")\n";
+  }
+}
+
+// --plot: the history's probes and wheel forces, and the envelope along the deck, as PNGs
+// (gnuplot; without it a message and no plot).
+void writeRunPlots(const std::string& out, const std::string& scene_path, const SummaryExtra& extra,
+                   bool has_envelope) {
+  if (!gnuplotAvailable()) {
+    std::cerr << "flextrack: --plot: gnuplot is not on PATH, no plot written\n";
+  } else if (extra.probe_columns.empty() && extra.force_columns.empty()) {
+    std::cerr << "flextrack: --plot: the scene has no probes and no wheel forces to plot\n";
+  } else {
+    const std::string png = writePlot(out, "history.csv", extra.probe_columns, extra.force_columns,
+                                      std::filesystem::path(scene_path).filename().string());
+    std::cout << "wrote " << png << "\n";
+  }
+  if (has_envelope && gnuplotAvailable()) {
+    std::cout << "wrote "
+              << writeEnvelopePlot(out, "envelope.csv",
+                                   std::filesystem::path(scene_path).filename().string() + ": envelope along the deck")
+              << "\n";
+  }
+}
+
 int commandRun(const Args& a) {
   Scene scene = loadScene(a.scene);
   // A run reads phi_1 only at the rail DOFs and its probes: drop the other rows after the
@@ -240,55 +293,14 @@ int commandRun(const Args& a) {
                                      " m/s^2, ratio " + fmt(d->ratio)
                                : std::string())
               << "\n";
-  std::cout << "integrator: " << result.integrator << ", " << result.stats.steps << " steps ("
-            << result.stats.rejected << " rejected; taken from " << fmt(result.stats.h_min, 4) << " to "
-            << fmt(result.stats.h_max, 4) << " s), wall " << fmt(result.wall_seconds, 4)
-            << " s, build " << fmt(result.build_seconds, 4) << " s, peak RSS after the build "
-            << formatBytes(model.buildPeakRss()) << ", at the end " << formatBytes(peakRssBytes()) << "\n";
-  std::cout << "terms used:";
-  for (const std::string& t : result.terms.names()) std::cout << " " << t;
-  std::cout << "\n";
-  if (result.velocity_jumps > 0)
-    std::cout << "velocity jumps: " << result.velocity_jumps << " (largest |d eta'| = "
-              << fmt(result.max_velocity_jump) << ", W_jumps = " << fmt(result.work_jumps) << " J)\n";
-  if (scene.run.energy)
-    std::cout << "energy balance residual (max, relative to the vibration energy and work exchanged, "
-              << fmt(result.energy_scale) << " J): " << fmt(result.energy_balance_max) << "\n";
-  for (const std::string& n : result.notes) std::cout << "note: " << n << "\n";
-  for (const std::string& n : extra.notes) std::cout << "note: " << n << "\n";
-  const std::vector<ColumnMaximum> maxima = columnMaxima(result);
-  for (const ColumnMaximum& m : maxima) {
-    const bool probe = std::find(extra.probe_columns.begin(), extra.probe_columns.end(), m.column) !=
-                       extra.probe_columns.end();
-    const bool force = std::find(extra.force_columns.begin(), extra.force_columns.end(), m.column) !=
-                       extra.force_columns.end();
-    if (probe || force)
-      std::cout << (result.ok ? "  max |" : "  max so far (partial run) |") << m.column << "| = " << fmt(m.abs_max)
-                << " at t = " << fmt(m.t) << " s (max " << fmt(m.max) << ", min " << fmt(m.min) << ")\n";
-  }
+  printRunTotals(result, model, extra, scene.run.energy);
   for (const std::string& l : static_lines) std::cout << l << "\n";
   warn(scene.path, warnings);
   if (!result.ok) {
     std::cerr << "flextrack: run failed: " << result.message << " (" << a.scene << ")\n";
     return kExitRunFailed;
   }
-  if (a.plot) {
-    if (!gnuplotAvailable()) {
-      std::cerr << "flextrack: --plot: gnuplot is not on PATH, no plot written\n";
-    } else if (extra.probe_columns.empty() && extra.force_columns.empty()) {
-      std::cerr << "flextrack: --plot: the scene has no probes and no wheel forces to plot\n";
-    } else {
-      const std::string png = writePlot(a.out, "history.csv", extra.probe_columns, extra.force_columns,
-                                        std::filesystem::path(scene.path).filename().string());
-      std::cout << "wrote " << png << "\n";
-    }
-    if (deck && gnuplotAvailable()) {
-      std::cout << "wrote "
-                << writeEnvelopePlot(a.out, "envelope.csv",
-                                     std::filesystem::path(scene.path).filename().string() + ": envelope along the deck")
-                << "\n";
-    }
-  }
+  if (a.plot) writeRunPlots(a.out, scene.path, extra, deck.has_value());
   return kExitOk;
 }
 
