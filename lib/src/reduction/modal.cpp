@@ -386,7 +386,8 @@ Modes lowestModes(const SpMat& K, const SpMat& M, int m, const Eigen::Ref<const 
   } else {
     out.phi.resize(n, out.rigid + nf);
     out.phi.leftCols(out.rigid) = Z.leftCols(out.rigid);
-    out.phi.rightCols(nf) = pf;
+    // Only rigid modes asked (m <= r): no flexible block, and pf is empty (0 x 0, not n x 0).
+    if (nf > 0) out.phi.rightCols(nf) = pf;
     pf.resize(0, 0);
   }
   if (geometry && (!geometry->element_stiffness || geometry->numDofs() != n)) geometry = nullptr;
