@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "common/text_detail.hpp"
+
 namespace flextrack::testing {
 
 struct Csv {
@@ -26,28 +28,14 @@ struct Csv {
   double num(std::size_t r, const std::string& name) const { return std::strtod(rows[r][col(name)].c_str(), nullptr); }
 };
 
-/// The cells of one CSV line.
-inline std::vector<std::string> csvCells(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-    else if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) out.emplace_back();
-    else out.back() += c;
-  }
-  return out;
-}
-
 /// The file at `path`: its first line as the header, the other non-empty lines as rows.
 inline Csv readCsv(const std::filesystem::path& path) {
   std::ifstream in(path);
   Csv out;
   bool first = true;
   for (std::string line; std::getline(in, line);) {
-    if (first) out.header = csvCells(line);
-    else if (!line.empty()) out.rows.push_back(csvCells(line));
+    if (first) out.header = flextrack::detail::csvFields(line);
+    else if (!line.empty()) out.rows.push_back(flextrack::detail::csvFields(line));
     first = false;
   }
   return out;

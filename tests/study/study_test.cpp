@@ -16,6 +16,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "common/text_detail.hpp"
 #include "flextrack/simulation/case_envelope.hpp"
 #include "flextrack/report/output.hpp"
 #include "flextrack/report/run_report.hpp"
@@ -87,22 +88,13 @@ std::string sweepTable(const std::string& name, const std::string& options, cons
   return readText(kWork / name / "cases.csv");
 }
 
-/// cases.csv as rows of name -> cell (a minimal reader: quoted fields with "" escapes).
+/// cases.csv as rows of name -> cell (the library's own field splitter: quoted fields, "" escapes).
 std::vector<std::map<std::string, std::string>> readTable(const fs::path& p) {
   std::ifstream in(p);
   std::vector<std::vector<std::string>> lines;
   std::string line;
   while (std::getline(in, line)) {
-    std::vector<std::string> f(1);
-    bool q = false;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-      const char c = line[i];
-      if (q && c == '"' && i + 1 < line.size() && line[i + 1] == '"') f.back() += '"', ++i;
-      else if (c == '"') q = !q;
-      else if (c == ',' && !q) f.emplace_back();
-      else f.back() += c;
-    }
-    lines.push_back(f);
+    lines.push_back(detail::csvFields(line));
   }
   std::vector<std::map<std::string, std::string>> rows;
   for (std::size_t r = 1; r < lines.size(); ++r) {

@@ -9,6 +9,20 @@
 
 namespace flextrack::detail {
 
+/// One CSV line into fields (RFC 4180 quotes, as cases.csv writes them).
+inline std::vector<std::string> csvFields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
+    else if (c == '"') quoted = !quoted;
+    else if (c == ',' && !quoted) out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
+}
+
 /// `s` without its leading and trailing blanks (space, tab, carriage return).
 inline std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r");

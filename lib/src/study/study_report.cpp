@@ -44,30 +44,16 @@ struct Table {
   }
 };
 
-/// One CSV line into fields (RFC 4180 quotes, as cases.csv writes them).
-std::vector<std::string> csvFields(const std::string& line) {
-  std::vector<std::string> out(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-    else if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) out.emplace_back();
-    else out.back() += c;
-  }
-  return out;
-}
-
 Table readTable(const fs::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "", "cannot read the table: the sweep has not finished (run it, or --merge its shards)");
   Table t;
   std::string line;
   std::getline(in, line);
-  t.header = csvFields(line);
+  t.header = detail::csvFields(line);
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
-    t.rows.push_back(csvFields(line));
+    t.rows.push_back(detail::csvFields(line));
     if (t.rows.back().size() != t.header.size())
       throw InputError(path.string(), "line " + std::to_string(n),
                        "found " + std::to_string(t.rows.back().size()) + " cells, expected " +
